@@ -26,7 +26,7 @@ pub mod variables;
 /// The linear algebra of the model contract (`DMatrix` in `Model::jacobian`), for generated models.
 pub use nalgebra;
 pub use ffi::Status;
-pub use model::{Harmonic, LinearForm, Model};
+pub use model::{EventUpdate, Harmonic, LinearForm, Model};
 pub use slave::{FmiError, FmiResult, Integrator, Slave};
 pub use variables::{
     content_guid,

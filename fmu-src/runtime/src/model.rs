@@ -53,6 +53,18 @@ impl Harmonic {
     }
 }
 
+/// What the model did at an event (the model's part of FMI 2.0's `fmi2EventInfo`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventUpdate {
+    /// The continuous state was changed (re-initialised) by the update.
+    pub states_changed: bool,
+    /// Discrete variables changed in a way that needs another update at the same instant
+    /// (FMI 2.0's `newDiscreteStatesNeeded`: event iteration).
+    pub iterate: bool,
+    /// The model asks the simulation to end here.
+    pub terminate: bool,
+}
+
 impl LinearForm {
     /// A zero form of dimension `n`, to be filled by [`Model::linear_form`].
     pub fn zeros(n: usize) -> LinearForm {
@@ -111,5 +123,40 @@ pub trait Model: Sized + 'static {
     /// parameters or inputs change; a linear form still takes precedence. The default is `false`.
     fn is_stiff(&self, _store: &Store) -> bool {
         false
+    }
+
+    /// Directional derivative of the calculated variables (forward mode): for a change `dx` of
+    /// the continuous state and `d_reals` of the Real parameters and inputs (indexed by value
+    /// reference, like `store.reals`), writes into `d_out` (zeroed, the length of
+    /// `store.reals`) the resulting first-order change of every Real variable the model
+    /// computes in [`Model::calculate_values`] — outputs, state derivatives, locals — and of the
+    /// states themselves (`d_out[vr of state i] = dx[i]`). Returns `true` when it did. The
+    /// default declines, and the runtime differentiates numerically.
+    fn directional_derivative(
+        &self,
+        _store: &Store,
+        _t: f64,
+        _x: &[f64],
+        _dx: &[f64],
+        _d_reals: &[f64],
+        _d_out: &mut [f64],
+    ) -> bool {
+        false
+    }
+
+    /// The event indicators `z(t, x)` (`info().event_indicators` of them): an event happens
+    /// when one changes sign. The default has none.
+    fn event_indicators(&self, _store: &Store, _t: f64, _x: &[f64], _z: &mut [f64]) {}
+
+    /// The first time event strictly after `t` (a sample instant, a scheduled switch), if any.
+    fn next_time_event(&self, _store: &Store, _t: f64) -> Option<f64> {
+        None
+    }
+
+    /// Handles an event at time `t` (a sign change of an event indicator, a time event, or the
+    /// end of initialization): updates discrete variables in `store` and may re-initialise `x`.
+    /// The runtime calls it again at the same instant while it answers `iterate`.
+    fn event_update(&self, _store: &mut Store, _t: f64, _x: &mut [f64]) -> Result<EventUpdate, String> {
+        Ok(EventUpdate::default())
     }
 }

@@ -84,7 +84,7 @@ enum StepWork {
 
 /// The three value stores of FMI 2.0.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Kind {
+pub(crate) enum Kind {
     Real,
     Integer,
     Boolean,
@@ -101,7 +101,7 @@ impl Kind {
 }
 
 /// The variable of each value reference, per type: an O(1) look-up for `fmi2Get*`/`fmi2Set*`.
-struct VariableIndex {
+pub(crate) struct VariableIndex {
     real: Vec<Option<&'static Variable>>,
     integer: Vec<Option<&'static Variable>>,
     boolean: Vec<Option<&'static Variable>>,
@@ -122,7 +122,7 @@ impl VariableIndex {
         index
     }
 
-    fn variable(&self, kind: Kind, vr: u32) -> Option<&'static Variable> {
+    pub(crate) fn variable(&self, kind: Kind, vr: u32) -> Option<&'static Variable> {
         let table = match kind {
             Kind::Real => &self.real,
             Kind::Integer => &self.integer,
@@ -134,36 +134,36 @@ impl VariableIndex {
 
 /// An FMU instance of model `M`.
 pub struct Slave<M: Model> {
-    instance_name: String,
-    state: State,
-    store: Store,
-    x: Vec<f64>,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    tolerance: Option<f64>,
+    pub(crate) instance_name: String,
+    pub(crate) state: State,
+    pub(crate) store: Store,
+    pub(crate) x: Vec<f64>,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) tolerance: Option<f64>,
     /// Parameters or inputs changed since they were last checked.
-    inputs_changed: bool,
+    pub(crate) inputs_changed: bool,
     /// Calculated variables are stale (an input changed after they were computed).
-    values_stale: bool,
+    pub(crate) values_stale: bool,
     /// `form` holds the model's answer to `linear_form` for the current parameters and inputs
     /// (`form_is_linear`).
-    form_valid: bool,
-    form_is_linear: bool,
+    pub(crate) form_valid: bool,
+    pub(crate) form_is_linear: bool,
     /// The model's [`Model::is_stiff`] hint for the current parameters and inputs (asked with
     /// the linear form, under `Automatic`).
-    model_says_stiff: bool,
+    pub(crate) model_says_stiff: bool,
     /// When `Automatic` found this run stiff and switched to the implicit method.
-    stiff_since: Option<f64>,
-    index: VariableIndex,
-    last_successful_time: f64,
-    integrator: Integrator,
-    dopri5: Dopri5,
-    rodas: Rodas,
-    exact: ExactStepper,
-    form: LinearForm,
-    logger: Logger,
-    model: M,
+    pub(crate) stiff_since: Option<f64>,
+    pub(crate) index: VariableIndex,
+    pub(crate) last_successful_time: f64,
+    pub(crate) integrator: Integrator,
+    pub(crate) dopri5: Dopri5,
+    pub(crate) rodas: Rodas,
+    pub(crate) exact: ExactStepper,
+    pub(crate) form: LinearForm,
+    pub(crate) logger: Logger,
+    pub(crate) model: M,
 }
 
 impl<M: Model + Default> Slave<M> {
@@ -250,7 +250,7 @@ impl<M: Model> Slave<M> {
 
     // ----- logging and errors -------------------------------------------------------------
 
-    fn debug(&mut self, category: Category, message: impl FnOnce() -> String) {
+    pub(crate) fn debug(&mut self, category: Category, message: impl FnOnce() -> String) {
         if self.logger.is_enabled(category) {
             let text = message();
             self.logger.log(Status::Ok, category, &text);
@@ -258,17 +258,17 @@ impl<M: Model> Slave<M> {
     }
 
     /// Logs `message` under the category of `status` and returns the error.
-    fn fail(&mut self, call: Call, status: Status, message: impl Into<String>) -> FmiError {
+    pub(crate) fn fail(&mut self, call: Call, status: Status, message: impl Into<String>) -> FmiError {
         let message = format!("{}: {}", call.name(), message.into());
         self.logger.log(status, Category::for_status(status), &message);
         FmiError { status, message }
     }
 
-    fn error(&mut self, call: Call, message: impl Into<String>) -> FmiError {
+    pub(crate) fn error(&mut self, call: Call, message: impl Into<String>) -> FmiError {
         self.fail(call, Status::Error, message)
     }
 
-    fn check_state(&mut self, call: Call) -> FmiResult {
+    pub(crate) fn check_state(&mut self, call: Call) -> FmiResult {
         if call.allowed_in(self.state) {
             Ok(())
         } else {
@@ -359,7 +359,7 @@ impl<M: Model> Slave<M> {
     }
 
     /// Checks the parameters and computes the initial state and calculated values.
-    fn initialize(&mut self, call: Call) -> FmiResult {
+    pub(crate) fn initialize(&mut self, call: Call) -> FmiResult {
         if let Err(why) = self.model.check(&self.store) {
             return Err(self.error(call, why));
         }
@@ -411,7 +411,7 @@ impl<M: Model> Slave<M> {
     // ----- values --------------------------------------------------------------------------
 
     /// Brings the calculated variables up to date before a read.
-    fn refresh(&mut self, call: Call) -> FmiResult {
+    pub(crate) fn refresh(&mut self, call: Call) -> FmiResult {
         if !self.values_stale {
             return Ok(());
         }
@@ -431,7 +431,7 @@ impl<M: Model> Slave<M> {
 
     /// Checks the state, the lengths and every value reference before anything is read or
     /// written, so that a bad one rejects the whole call.
-    fn check_references(&mut self, call: Call, kind: Kind, vrs: &[u32], n_values: usize) -> FmiResult {
+    pub(crate) fn check_references(&mut self, call: Call, kind: Kind, vrs: &[u32], n_values: usize) -> FmiResult {
         self.check_state(call)?;
         if vrs.len() != n_values {
             return Err(self.error(call, format!("{} value references but {} values", vrs.len(), n_values)));
@@ -443,7 +443,7 @@ impl<M: Model> Slave<M> {
     }
 
     /// Checks that every variable may be set in the current state.
-    fn check_settable(&mut self, call: Call, kind: Kind, vrs: &[u32]) -> FmiResult {
+    pub(crate) fn check_settable(&mut self, call: Call, kind: Kind, vrs: &[u32]) -> FmiResult {
         let stepping = matches!(self.state, State::StepComplete);
         for &vr in vrs {
             let v = self.index.variable(kind, vr).expect("references checked first");
@@ -460,7 +460,7 @@ impl<M: Model> Slave<M> {
 
     /// Records that values changed: parameters and inputs must be checked again, the linear
     /// form rebuilt, calculated variables recomputed.
-    fn values_set(&mut self) {
+    pub(crate) fn values_set(&mut self) {
         self.inputs_changed = true;
         self.values_stale = true;
         self.form_valid = false;

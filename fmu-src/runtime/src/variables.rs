@@ -267,6 +267,9 @@ pub struct ModelInfo {
     /// Dependencies of outputs and derivatives; an unknown not listed depends on all knowns
     /// (so an empty slice states nothing).
     pub dependencies: &'static [Dependency],
+    /// Number of event indicators ([`crate::Model::event_indicators`]); 0 for a model without
+    /// state events.
+    pub event_indicators: usize,
 }
 
 impl ModelInfo {

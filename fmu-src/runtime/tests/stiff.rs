@@ -329,6 +329,7 @@ mod kinetics {
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 40.0, tolerance: 1e-6, step_size: 0.4 },
         states: &[vr::Y1, vr::Y2, vr::Y3],
         dependencies: &[],
+        event_indicators: 0,
     };
 
     /// The model, with switches for what the tests vary.

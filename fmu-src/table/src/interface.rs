@@ -143,6 +143,7 @@ pub fn interface(table: &Table, settings: &Settings, guid: String) -> Result<&'s
         states: &[],
         // Every output depends on the one input (none for a time table): the default, stated.
         dependencies: &[],
+        event_indicators: 0,
     };
     Ok(Box::leak(Box::new(info)))
 }

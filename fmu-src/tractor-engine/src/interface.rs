@@ -193,6 +193,7 @@ pub static INFO: ModelInfo = ModelInfo {
     default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, tolerance: 1e-8, step_size: 1e-3 },
     states: &STATES,
     dependencies: &[],
+    event_indicators: 0,
 };
 
 #[cfg(test)]

@@ -157,9 +157,9 @@ fn info_source(info: &ModelInfo) -> String {
     let e = info.default_experiment;
     writeln!(
         out,
-        "pub static INFO: ModelInfo = ModelInfo {{ model_name: {}, model_identifier: {}, guid: {}, description: {}, author: {}, version: {}, variables: &VARIABLES, units: &UNITS, default_experiment: DefaultExperiment {{ start_time: {}, stop_time: {}, tolerance: {}, step_size: {} }}, states: &STATES, dependencies: &DEPENDENCIES }};",
+        "pub static INFO: ModelInfo = ModelInfo {{ model_name: {}, model_identifier: {}, guid: {}, description: {}, author: {}, version: {}, variables: &VARIABLES, units: &UNITS, default_experiment: DefaultExperiment {{ start_time: {}, stop_time: {}, tolerance: {}, step_size: {} }}, states: &STATES, dependencies: &DEPENDENCIES, event_indicators: {} }};",
         string(info.model_name), string(info.model_identifier), string(info.guid), string(info.description), string(info.author), string(info.version),
-        number(e.start_time), number(e.stop_time), number(e.tolerance), number(e.step_size)
+        number(e.start_time), number(e.stop_time), number(e.tolerance), number(e.step_size), info.event_indicators
     )
     .unwrap();
     out

@@ -154,6 +154,7 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
         },
         states: Box::leak(sorted.states.iter().map(|&x| vrs[x]).collect::<Vec<_>>().into_boxed_slice()),
         dependencies: dependencies(sorted, &vrs),
+        event_indicators: 0,
     };
     Ok(Box::leak(Box::new(info)))
 }
