@@ -15,8 +15,14 @@
 //! on 15 accepted steps without 6 consecutive steps below that in between, the problem is
 //! declared stiff. DOPRI5 makes the test only every 1000 steps until it first fires; here it is
 //! made on every accepted step, since it costs two norms against six evaluations of `f`.
+//!
+//! Dense output ([`Dopri5::dense_output`]), for locating events inside a step: the continuous
+//! extension of order 4 of Hairer–Nørsett–Wanner I, section II.6 (Shampine's interpolant, as
+//! in DOPRI5's `CONTD5`), `y(t + θh) = r₁ + θ(r₂ + (1−θ)(r₃ + θ(r₄ + (1−θ)r₅)))` with
+//! `r₁ = y₀`, `r₂ = y₁ − y₀`, `r₃ = h·k₁ − r₂`, `r₄ = r₂ − h·k₇ − r₃` and `r₅ = h·Σ dᵢkᵢ`. It costs
+//! no evaluation of `f` (k₇ is the FSAL stage) and is kept only when an observer asks for it.
 
-use super::{all_finite, error_norm, starting_step, trial_step, SolverError, Stats};
+use super::{all_finite, error_norm, starting_step, trial_step, Halt, SolverError, Stats};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -49,6 +55,13 @@ const E4: f64 = 71.0 / 1920.0;
 const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
+// Dense output: the weights of the fourth-degree term of the continuous extension.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Step-size controller constants (Hairer's DOPRI5 defaults).
 const SAFETY: f64 = 0.9;
@@ -81,6 +94,11 @@ pub struct Dopri5 {
     k: [Vec<f64>; 7],
     y_stage: Vec<f64>,
     y_new: Vec<f64>,
+    /// Dense output of the last accepted step of an observed integration: its start, its size
+    /// and the coefficients `r₁ … r₅` (see the module documentation).
+    dense_t: f64,
+    dense_h: f64,
+    dense: [Vec<f64>; 5],
 }
 
 impl Dopri5 {
@@ -97,6 +115,9 @@ impl Dopri5 {
             k: std::array::from_fn(|_| vec![0.0; n]),
             y_stage: vec![0.0; n],
             y_new: vec![0.0; n],
+            dense_t: 0.0,
+            dense_h: 0.0,
+            dense: std::array::from_fn(|_| vec![0.0; n]),
         }
     }
 
@@ -114,7 +135,56 @@ impl Dopri5 {
     where
         F: Fn(f64, &[f64], &mut [f64]),
     {
-        self.run(f, t0, t1, y, false).map(|(stats, _)| stats)
+        self.run(f, t0, t1, y, false, None).map(|(stats, _)| stats)
+    }
+
+    /// As [`Dopri5::integrate`] (with the stiffness test when `watch_stiffness`), calling
+    /// `observe(t, y)` after every accepted step with its end time and state. When the observer
+    /// answers `true` the integration stops there with [`Halt::Observed`], `y` is the state at
+    /// that time, and [`Dopri5::dense_output`] interpolates over the step just taken.
+    pub fn integrate_observed<F, O>(
+        &mut self,
+        f: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        watch_stiffness: bool,
+        mut observe: O,
+    ) -> Result<(Stats, Halt), SolverError>
+    where
+        F: Fn(f64, &[f64], &mut [f64]),
+        O: FnMut(f64, &[f64]) -> bool,
+    {
+        self.run(f, t0, t1, y, watch_stiffness, Some(&mut observe))
+    }
+
+    /// The state at `t` from the continuous extension of the last accepted step of an observed
+    /// integration (`t` within that step).
+    pub fn dense_output(&self, t: f64, out: &mut [f64]) {
+        let theta = if self.dense_h > 0.0 { (t - self.dense_t) / self.dense_h } else { 0.0 };
+        let theta1 = 1.0 - theta;
+        let [r1, r2, r3, r4, r5] = &self.dense;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
+        }
+    }
+
+    /// Keeps the continuous extension of the step of size `h` from `(t, y)` just accepted
+    /// (before the FSAL swap: `k[6]` is `f(t + h, y_new)`).
+    fn keep_dense_output(&mut self, t: f64, h: f64, y: &[f64]) {
+        self.dense_t = t;
+        self.dense_h = h;
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        let [r1, r2, r3, r4, r5] = &mut self.dense;
+        for i in 0..y.len() {
+            let difference = self.y_new[i] - y[i];
+            let spline = h * k1[i] - difference;
+            r1[i] = y[i];
+            r2[i] = difference;
+            r3[i] = spline;
+            r4[i] = difference - h * k7[i] - spline;
+            r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
     }
 
     /// As [`Dopri5::integrate`], but with the stiffness test (see the module documentation). When
@@ -131,10 +201,22 @@ impl Dopri5 {
     where
         F: Fn(f64, &[f64], &mut [f64]),
     {
-        self.run(f, t0, t1, y, true)
+        self.run(f, t0, t1, y, true, None).map(|(stats, halt)| match halt {
+            Halt::Stiff(at) => (stats, Some(at)),
+            _ => (stats, None),
+        })
     }
 
-    fn run<F>(&mut self, f: F, t0: f64, t1: f64, y: &mut [f64], watch: bool) -> Result<(Stats, Option<f64>), SolverError>
+    #[allow(clippy::type_complexity)]
+    fn run<F>(
+        &mut self,
+        f: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        watch: bool,
+        mut observe: Option<&mut dyn FnMut(f64, &[f64]) -> bool>,
+    ) -> Result<(Stats, Halt), SolverError>
     where
         F: Fn(f64, &[f64], &mut [f64]),
     {
@@ -143,7 +225,7 @@ impl Dopri5 {
         let mut stats = Stats::default();
         let mut t = t0;
         if t1 <= t0 {
-            return Ok((stats, None));
+            return Ok((stats, Halt::End));
         }
         f(t, y, &mut self.k[0]);
         stats.evaluations += 1;
@@ -181,19 +263,28 @@ impl Dopri5 {
                 self.err_old = err.max(1e-4);
                 stats.accepted += 1;
                 let stiff = watch && self.stiffness_test(h);
+                if observe.is_some() {
+                    self.keep_dense_output(t, h, y);
+                }
                 t = if finishing { t1 } else { t + h };
                 y.copy_from_slice(&self.y_new);
                 self.k.swap(0, 6); // FSAL: the last stage is f(t + h, y_new).
                 let h_next = if last_rejected { h.min(h * fac) } else { h * fac };
                 last_rejected = false;
+                if let Some(observe) = observe.as_mut() {
+                    if observe(t, y) {
+                        self.next_step = Some(if finishing { h_next.max(h) } else { h_next });
+                        return Ok((stats, Halt::Observed(t)));
+                    }
+                }
                 if finishing {
                     // Keep the controller's proposal, not the clipped last step.
                     self.next_step = Some(h_next.max(h));
-                    return Ok((stats, stiff.then_some(t)));
+                    return Ok((stats, if stiff { Halt::Stiff(t) } else { Halt::End }));
                 }
                 if stiff {
                     self.next_step = Some(h_next);
-                    return Ok((stats, Some(t)));
+                    return Ok((stats, Halt::Stiff(t)));
                 }
                 h = h_next;
             } else if err.is_finite() {
@@ -318,6 +409,39 @@ mod tests {
         }
         assert!((y[0] - (w * t).cos()).abs() < 1e-8, "{} vs {}", y[0], (w * t).cos());
         assert!((y[1] + w * (w * t).sin()).abs() < 3e-8);
+    }
+
+    /// The continuous extension inside every step of the harmonic oscillator matches the
+    /// analytic solution at eleven points per step to within a small multiple of the tolerance
+    /// (a wrong weight would leave an error of the order of the step's change in the state).
+    #[test]
+    fn dense_output_follows_the_analytic_solution() {
+        let w = 2.0;
+        let f = |_t: f64, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[1];
+            dy[1] = -w * w * y[0];
+        };
+        for tol in [1e-6, 1e-9] {
+            let mut solver = Dopri5::new(tol, vec![tol; 2]);
+            let mut y = [1.0, 0.0];
+            let mut worst: f64 = 0.0;
+            let mut steps = 0;
+            let mut t_end = 0.0;
+            while t_end < 5.0 {
+                let (_, halt) = solver.integrate_observed(f, t_end, 5.0, &mut y, false, |_, _| true).unwrap();
+                let Halt::Observed(t1) = halt else { panic!("every step is observed: {halt:?}") };
+                steps += 1;
+                let mut out = [0.0; 2];
+                for j in 0..=10 {
+                    let t = t_end + (t1 - t_end) * j as f64 / 10.0;
+                    solver.dense_output(t, &mut out);
+                    worst = worst.max((out[0] - (w * t).cos()).abs()).max((out[1] + w * (w * t).sin()).abs() / w);
+                }
+                t_end = t1;
+            }
+            assert!(steps > 10, "tol {tol}: {steps} steps");
+            assert!(worst < 50.0 * tol, "tol {tol}: dense output off by {worst:e}");
+        }
     }
 
     /// The error at the end scales with the tolerance (the controller works).

@@ -57,6 +57,19 @@ impl std::fmt::Display for SolverError {
     }
 }
 
+/// Where an observed integration ([`dopri5::Dopri5::integrate_observed`],
+/// [`rodas::Rodas::integrate_observed`]) stopped, without error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Halt {
+    /// The end time was reached.
+    End,
+    /// The stiffness test fired after the accepted step ending at this time (Dormand–Prince only).
+    Stiff(f64),
+    /// The observer asked to stop after the accepted step ending at this time; the integrator's
+    /// dense output covers that step.
+    Observed(f64),
+}
+
 /// Work done by an integrator over one call, for the solver log.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stats {

@@ -33,10 +33,15 @@
 //! safety factor 0.9 and step ratios within [0.2, 6]. The first step is Hairer's estimate for a
 //! method of order 3 (Solving ODEs I, II.4); the step size and the controller's memory carry over
 //! from one call to the next. Each call stops exactly at its end time.
+//!
+//! **Dense output** ([`Rodas::dense_output`]), for locating events inside a step: the continuous
+//! extension of RODAS (Hairer–Wanner II, section VI.4, as in the code's `CONTRO`),
+//! `y(t + θh) = (1−θ)·y₀ + θ·(y₁ + (1−θ)·(q₁ + θ·q₂))`, with `q₁`, `q₂` fixed combinations of the
+//! first five stage values `uᵢ` of the step; it costs no evaluation of `f`.
 
 use nalgebra::{DMatrix, DVectorViewMut, Dyn, LU};
 
-use super::{all_finite, error_norm, jacobian, starting_step, trial_step, SolverError, Stats};
+use super::{all_finite, error_norm, jacobian, starting_step, trial_step, Halt, SolverError, Stats};
 
 const GAMMA: f64 = 0.25;
 const STAGES: usize = 6;
@@ -66,6 +71,12 @@ const CC: [[f64; STAGES - 1]; STAGES] = [
     [-0.107_352_905_815_137_5, -9.594_562_251_023_355, -20.470_286_148_096_16, 0.0, 0.0],
     [7.496_443_313_967_647, -10.246_804_314_643_52, -33.999_903_528_199_05, 11.708_908_932_061_6, 0.0],
     [8.083_246_795_921_522, -7.981_132_988_064_893, -31.521_594_328_743_71, 16.319_305_431_231_36, -6.058_818_238_834_054],
+];
+
+/// Dense output: `q₁ = Σ H[0][j]·uⱼ`, `q₂ = Σ H[1][j]·uⱼ` over the first five stages.
+const H: [[f64; STAGES - 1]; 2] = [
+    [10.126_235_083_445_86, -7.487_995_877_610_167, -34.800_918_615_557_47, -7.992_771_707_568_823, 1.025_137_723_295_662],
+    [-0.676_280_339_280_125_3, 6.087_714_651_680_015, 16.430_843_208_924_78, 24.767_225_114_183_86, -6.594_389_125_716_872],
 ];
 
 /// Step-size controller constants.
@@ -99,6 +110,11 @@ pub struct Rodas {
     y_stage: Vec<f64>,
     dy: Vec<f64>,
     y_new: Vec<f64>,
+    /// Dense output of the last accepted step of an observed integration: its start, its size,
+    /// `y₀`, `y₁`, `q₁` and `q₂` (see the module documentation).
+    dense_t: f64,
+    dense_h: f64,
+    dense: [Vec<f64>; 4],
 }
 
 impl Rodas {
@@ -120,6 +136,9 @@ impl Rodas {
             y_stage: vec![0.0; n],
             dy: vec![0.0; n],
             y_new: vec![0.0; n],
+            dense_t: 0.0,
+            dense_h: 0.0,
+            dense: std::array::from_fn(|_| vec![0.0; n]),
         }
     }
 
@@ -144,12 +163,75 @@ impl Rodas {
         F: Fn(f64, &[f64], &mut [f64]),
         J: Fn(f64, &[f64], &mut DMatrix<f64>) -> bool,
     {
+        self.run(f, jacobian, t0, t1, y, None).map(|(stats, _)| stats)
+    }
+
+    /// As [`Rodas::integrate`], calling `observe(t, y)` after every accepted step with its end
+    /// time and state. When the observer answers `true` the integration stops there with
+    /// [`Halt::Observed`], `y` is the state at that time, and [`Rodas::dense_output`]
+    /// interpolates over the step just taken.
+    pub fn integrate_observed<F, J, O>(
+        &mut self,
+        f: F,
+        jacobian: J,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        mut observe: O,
+    ) -> Result<(Stats, Halt), SolverError>
+    where
+        F: Fn(f64, &[f64], &mut [f64]),
+        J: Fn(f64, &[f64], &mut DMatrix<f64>) -> bool,
+        O: FnMut(f64, &[f64]) -> bool,
+    {
+        self.run(f, jacobian, t0, t1, y, Some(&mut observe))
+    }
+
+    /// The state at `t` from the continuous extension of the last accepted step of an observed
+    /// integration (`t` within that step).
+    pub fn dense_output(&self, t: f64, out: &mut [f64]) {
+        let theta = if self.dense_h > 0.0 { (t - self.dense_t) / self.dense_h } else { 0.0 };
+        let theta1 = 1.0 - theta;
+        let [y0, y1, q1, q2] = &self.dense;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = theta1 * y0[i] + theta * (y1[i] + theta1 * (q1[i] + theta * q2[i]));
+        }
+    }
+
+    /// Keeps the continuous extension of the step of size `h` from `(t, y)` just accepted (the
+    /// stage values and `y_new` are those of the step).
+    fn keep_dense_output(&mut self, t: f64, h: f64, y: &[f64]) {
+        self.dense_t = t;
+        self.dense_h = h;
+        let [y0, y1, q1, q2] = &mut self.dense;
+        for i in 0..y.len() {
+            y0[i] = y[i];
+            y1[i] = self.y_new[i];
+            q1[i] = (0..STAGES - 1).map(|j| H[0][j] * self.u[j][i]).sum();
+            q2[i] = (0..STAGES - 1).map(|j| H[1][j] * self.u[j][i]).sum();
+        }
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn run<F, J>(
+        &mut self,
+        f: F,
+        jacobian: J,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        mut observe: Option<&mut dyn FnMut(f64, &[f64]) -> bool>,
+    ) -> Result<(Stats, Halt), SolverError>
+    where
+        F: Fn(f64, &[f64], &mut [f64]),
+        J: Fn(f64, &[f64], &mut DMatrix<f64>) -> bool,
+    {
         let n = y.len();
         assert_eq!(n, self.atol.len(), "state dimension differs from the tolerance vector");
         let mut stats = Stats::default();
         let mut t = t0;
         if t1 <= t0 {
-            return Ok(stats);
+            return Ok((stats, Halt::End));
         }
         f(t, y, &mut self.f0);
         stats.evaluations += 1;
@@ -195,13 +277,17 @@ impl Rodas {
                     h_next = h_next.min(h);
                 }
                 last_rejected = false;
+                if observe.is_some() {
+                    self.keep_dense_output(t, h, y);
+                }
                 t = if finishing { t1 } else { t + h };
                 y.copy_from_slice(&self.y_new);
-                if finishing {
+                let observed = observe.as_mut().is_some_and(|observe| observe(t, y));
+                if finishing || observed {
                     // A last step clipped to the end says little about the step size the
                     // solution allows: keep the planned one if it was larger.
                     self.next_step = Some(if h < planned { h_next.max(planned) } else { h_next });
-                    return Ok(stats);
+                    return Ok((stats, if observed { Halt::Observed(t) } else { Halt::End }));
                 }
                 f(t, y, &mut self.f0);
                 stats.evaluations += 1;
@@ -539,6 +625,37 @@ mod tests {
         let t = err.time();
         assert!(t > 0.99 && t < 1.001, "{err:?}");
         assert!(y[0].is_finite() && y[0] > 1e3, "state left at {}", y[0]);
+    }
+
+    /// The continuous extension inside every step of the harmonic oscillator matches the
+    /// analytic solution at eleven points per step to within a small multiple of the tolerance
+    /// (a wrong coefficient would leave an error of the order of the step's change in the state).
+    #[test]
+    fn dense_output_follows_the_analytic_solution() {
+        let w = 2.0;
+        let f = |_t: f64, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[1];
+            dy[1] = -w * w * y[0];
+        };
+        for tol in [1e-5, 1e-8] {
+            let mut rodas = Rodas::new(tol, vec![tol; 2]);
+            let mut y = [1.0, 0.0];
+            let (mut worst, mut steps, mut t_end): (f64, usize, f64) = (0.0, 0, 0.0);
+            while t_end < 5.0 {
+                let (_, halt) = rodas.integrate_observed(f, jacobian::none, t_end, 5.0, &mut y, |_, _| true).unwrap();
+                let Halt::Observed(t1) = halt else { panic!("every step is observed: {halt:?}") };
+                steps += 1;
+                let mut out = [0.0; 2];
+                for j in 0..=10 {
+                    let t = t_end + (t1 - t_end) * j as f64 / 10.0;
+                    rodas.dense_output(t, &mut out);
+                    worst = worst.max((out[0] - (w * t).cos()).abs()).max((out[1] + w * (w * t).sin()).abs() / w);
+                }
+                t_end = t1;
+            }
+            assert!(steps > 10, "tol {tol}: {steps} steps");
+            assert!(worst < 100.0 * tol, "tol {tol}: dense output off by {worst:e}");
+        }
     }
 
     #[test]
