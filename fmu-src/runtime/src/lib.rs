@@ -9,12 +9,14 @@
 //! - [`logging`]: log categories and the host's logger;
 //! - [`slave`]: an instance as a safe Rust type — values, initialization, stepping;
 //! - [`solver`]: the integrators used inside `fmi2DoStep`;
+//! - [`events`]: state and time events inside `fmi2DoStep`;
 //! - [`abi`]: the C boundary — pointer checks, panics caught, statuses.
 //!
 //! This crate has no XML, zip or importer code, and it is all an FMU binary links besides its
 //! model and nalgebra.
 
 pub mod abi;
+pub mod events;
 pub mod ffi;
 pub mod logging;
 pub mod model;

@@ -73,7 +73,7 @@ pub enum Integrator {
 }
 
 /// What integrated a step, for the solver log.
-enum StepWork {
+pub(crate) enum StepWork {
     Nothing,
     Exact,
     Explicit(Stats),
@@ -164,6 +164,8 @@ pub struct Slave<M: Model> {
     pub(crate) form: LinearForm,
     pub(crate) logger: Logger,
     pub(crate) model: M,
+    /// Event handling inside steps ([`crate::events`]).
+    pub(crate) events: crate::events::EventState,
 }
 
 impl<M: Model + Default> Slave<M> {
@@ -202,6 +204,7 @@ impl<M: Model> Slave<M> {
             form: LinearForm::zeros(n),
             logger: Logger::new(sink, logging_on),
             model,
+            events: Default::default(),
         };
         slave.debug(Category::Calls, || format!("fmi2Instantiate(\"{instance_name}\")"));
         slave
@@ -354,6 +357,7 @@ impl<M: Model> Slave<M> {
         self.stiff_since = None;
         self.form = LinearForm::zeros(n);
         self.form_valid = false;
+        self.events.terminated = false;
         self.state = State::StepComplete;
         Ok(())
     }
@@ -405,6 +409,7 @@ impl<M: Model> Slave<M> {
         self.stiff_since = None;
         self.exact = ExactStepper::new();
         self.form_valid = false;
+        self.events.terminated = false;
         Ok(())
     }
 
@@ -612,7 +617,7 @@ impl<M: Model> Slave<M> {
             self.form_valid = true;
             self.exact.form_changed();
         }
-        let (outcome, switched) = self.integrate(t, end, step);
+        let (outcome, switched) = self.integrate_with_events(t, end, step);
         if let Some(at) = switched {
             self.stiff_since = Some(at);
             self.debug(Category::Solver, || format!(
@@ -656,7 +661,7 @@ impl<M: Model> Slave<M> {
     /// Integrates the state from `t` to `end` (a step of length `step`) with the integrator the
     /// rule in the module documentation chooses. Also returns the time at which `Automatic`
     /// found the run stiff, when that happened in this step.
-    fn integrate(&mut self, t: f64, end: f64, step: f64) -> (Result<StepWork, SolverError>, Option<f64>) {
+    pub(crate) fn integrate(&mut self, t: f64, end: f64, step: f64) -> (Result<StepWork, SolverError>, Option<f64>) {
         if self.x.is_empty() {
             return (Ok(StepWork::Nothing), None); // nothing to integrate: outputs are functions of time and inputs
         }
@@ -696,10 +701,11 @@ impl<M: Model> Slave<M> {
         Ok(self.last_successful_time)
     }
 
-    /// `fmi2GetBooleanStatus(fmi2Terminated)`: this FMU never asks the master to stop early.
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: whether the model asked, at an event inside the
+    /// last step, to end the simulation (that step then returned `fmi2Discard`).
     pub fn terminated(&mut self) -> FmiResult<bool> {
         self.check_state(Call::GetBooleanStatus)?;
-        Ok(false)
+        Ok(self.events.terminated)
     }
 
     /// A status query whose kind carries no information here (asynchronous steps are not

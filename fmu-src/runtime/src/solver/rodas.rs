@@ -187,6 +187,11 @@ impl Rodas {
         self.run(f, jacobian, t0, t1, y, Some(&mut observe))
     }
 
+    /// The start time of the step [`Self::dense_output`] covers.
+    pub fn dense_start(&self) -> f64 {
+        self.dense_t
+    }
+
     /// The state at `t` from the continuous extension of the last accepted step of an observed
     /// integration (`t` within that step).
     pub fn dense_output(&self, t: f64, out: &mut [f64]) {
