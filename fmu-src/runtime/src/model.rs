@@ -144,18 +144,30 @@ pub trait Model: Sized + 'static {
         false
     }
 
-    /// The event indicators `z(t, x)` (`info().event_indicators` of them): an event happens
-    /// when one changes sign. The default has none.
+    /// The event indicators `z(t, x)` (`info().event_indicators` of them) into `z`. Each is in
+    /// the domain `z > 0` or `z ≤ 0`, and a state event happens when one passes from one domain
+    /// to the other (FMI 2.0). They must be continuous in `t` and `x` between events: the runtime
+    /// evaluates them after every internal step and locates a crossing on the integrator's dense
+    /// output ([`crate::events`]). The default has none.
     fn event_indicators(&self, _store: &Store, _t: f64, _x: &[f64], _z: &mut [f64]) {}
 
     /// The first time event strictly after `t` (a sample instant, a scheduled switch), if any.
+    /// The runtime ends an internal step exactly at the returned time and passes that very
+    /// value to [`Model::event_update`].
     fn next_time_event(&self, _store: &Store, _t: f64) -> Option<f64> {
         None
     }
 
     /// Handles an event at time `t` (a sign change of an event indicator, a time event, or the
     /// end of initialization): updates discrete variables in `store` and may re-initialise `x`.
-    /// The runtime calls it again at the same instant while it answers `iterate`.
+    /// The model decides from `store`, `t` and `x` what happened (as in FMI 2.0's
+    /// `fmi2NewDiscreteStates`); after a state event `x` is just past the crossing, with the
+    /// indicator already in its new domain, so the update must leave the indicators in the
+    /// domains the motion continues in (else the crossing is found again at once). The runtime
+    /// calls it again at the same instant while it answers `iterate` (a bounded number of
+    /// times), and after the last call asks for [`Model::linear_form`] and
+    /// [`Model::is_stiff`] again. `Err` rejects the event: the step ends there with
+    /// `fmi2Discard`.
     fn event_update(&self, _store: &mut Store, _t: f64, _x: &mut [f64]) -> Result<EventUpdate, String> {
         Ok(EventUpdate::default())
     }

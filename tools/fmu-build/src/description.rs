@@ -172,7 +172,7 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
         version: Some(info.version.to_owned()),
         generation_tool: Some(format!("fmu-build {}", env!("CARGO_PKG_VERSION"))),
         variable_naming_convention: Some(modeldesc::VariableNamingConvention::Structured),
-        number_of_event_indicators: Some(0),
+        number_of_event_indicators: Some(info.event_indicators as u32),
         co_simulation: Some(co_simulation),
         unit_definitions: info.units.iter().map(unit).collect(),
         log_categories: LOG_CATEGORIES

@@ -116,6 +116,19 @@ pub fn build_tractor_engine(out_dir: &Path, release: bool) -> Result<PathBuf, Er
     write_fmu(&tractor_engine::interface::INFO, &library, tractor_engine::DOCUMENTATION_HTML, &[], out_dir)
 }
 
+/// Builds `BouncingMass.fmu` (the model with state events, see `bouncing_mass`) into `out_dir`.
+pub fn build_bouncing_mass(out_dir: &Path, release: bool) -> Result<PathBuf, Error> {
+    let library = build_library("bouncing-mass-fmu", release)?;
+    write_fmu(&bouncing_mass::interface::INFO, &library, BOUNCING_MASS_INTRODUCTION, &[], out_dir)
+}
+
+const BOUNCING_MASS_INTRODUCTION: &str = "<p>A mass dropped at rest from the height <code>h0</code> onto a \
+rigid floor. Each impact reverses its velocity, scaled by the coefficient of restitution <code>e</code>; a \
+rebound slower than <code>v_rest</code> leaves it resting. The impacts are state events (event indicator: \
+the height), located inside each communication step; <code>impacts</code> counts them and \
+<code>t_impact</code> holds the time of the last. With <code>v1 = sqrt(2 g h0)</code> the first impact is at \
+<code>v1/g</code> and the k-th rebound lasts <code>2 e^k v1/g</code>.</p>";
+
 /// Builds a table FMU (see `table_model`) named `model_name` from the CSV file `table` into
 /// `out_dir`: a time series when the table's first column is `time`, else a lookup in the
 /// input named by the first column.

@@ -22,6 +22,8 @@ struct Args {
 enum Fmu {
     /// TractorEngine.fmu (the default).
     TractorEngine,
+    /// BouncingMass.fmu: a mass bouncing on a floor (state events).
+    BouncingMass,
     /// An FMU whose outputs are the columns of a CSV table, interpolated linearly in time
     /// (first column `time`) or in the input named by the first column.
     Table {
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
     let release = !args.debug;
     let built = match args.fmu.unwrap_or(Fmu::TractorEngine) {
         Fmu::TractorEngine => fmu_build::build_tractor_engine(&out, release),
+        Fmu::BouncingMass => fmu_build::build_bouncing_mass(&out, release),
         Fmu::Table { csv, name, description } => fmu_build::build_table_fmu(&csv, &name, &description, &out, release),
     };
     match built {
