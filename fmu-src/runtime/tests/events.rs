@@ -210,6 +210,8 @@ fn impacts_against_a_stop_are_at_the_analytic_times() {
             }
             let model = slave.model();
             let impacts = model.impacts.borrow();
+            let worst = impacts.iter().enumerate().map(|(k, &t)| (t - model.impact(k)).abs()).fold(0.0, f64::max);
+            eprintln!("{name}, step {step}: {} impacts within {worst:.1e} s of the analytic times", impacts.len());
             let expected = (0..).take_while(|&k| model.impact(k) <= t_end).count();
             assert_eq!(impacts.len(), expected, "{name}, step {step}: impacts {impacts:?}");
             for (k, &t) in impacts.iter().enumerate() {
