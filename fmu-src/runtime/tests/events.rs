@@ -114,7 +114,7 @@ impl Model for Stop {
             // At the stop, leaving it: the smallest positive position keeps the indicator in
             // the domain it leaves the stop into.
             x[0] = f64::MIN_POSITIVE;
-            x[1] = -self.e * x[1];
+            x[1] *= -self.e;
             self.impacts.borrow_mut().push(t);
             update.states_changed = true;
         }
