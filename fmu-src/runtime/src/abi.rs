@@ -20,6 +20,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Mutex;
 
 use crate::ffi::*;
+use crate::fmu_state;
 use crate::logging::LogSink;
 use crate::model::Model;
 use crate::slave::{FmiError, FmiResult, Slave};
@@ -393,28 +394,28 @@ unsafe fn unsupported<M: Model>(c: fmi2Component, call: Call, why: &'static str)
     })
 }
 
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    unsupported::<M>(c, Call::GetFmuState, "canGetAndSetFMUstate=\"false\"")
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave::<M>(c, Call::GetFmuState, |s| fmu_state::get_c(s, state))
 }
 
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
-    unsupported::<M>(c, Call::SetFmuState, "canGetAndSetFMUstate=\"false\"")
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    with_slave::<M>(c, Call::SetFmuState, |s| fmu_state::set_c(s, state))
 }
 
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    unsupported::<M>(c, Call::FreeFmuState, "canGetAndSetFMUstate=\"false\"")
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave::<M>(c, Call::FreeFmuState, |s| fmu_state::free_c(s, state))
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, _state: fmi2FMUstate, _size: *mut usize) -> fmi2Status {
-    unsupported::<M>(c, Call::SerializedFmuStateSize, "canSerializeFMUstate=\"false\"")
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    with_slave::<M>(c, Call::SerializedFmuStateSize, |s| fmu_state::size_c(s, state, size))
 }
 
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, _state: fmi2FMUstate, _bytes: *mut fmi2Byte, _size: usize) -> fmi2Status {
-    unsupported::<M>(c, Call::SerializeFmuState, "canSerializeFMUstate=\"false\"")
+pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+    with_slave::<M>(c, Call::SerializeFmuState, |s| fmu_state::serialize_c(s, state, bytes, size))
 }
 
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, _bytes: *const fmi2Byte, _size: usize, _state: *mut fmi2FMUstate) -> fmi2Status {
-    unsupported::<M>(c, Call::DeSerializeFmuState, "canSerializeFMUstate=\"false\"")
+pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave::<M>(c, Call::DeSerializeFmuState, |s| fmu_state::deserialize_c(s, bytes, size, state))
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(

@@ -8,6 +8,7 @@
 //! - [`state_machine`]: which call is legal in which state, as a table;
 //! - [`logging`]: log categories and the host's logger;
 //! - [`slave`]: an instance as a safe Rust type — values, initialization, stepping;
+//! - [`fmu_state`]: FMU state — snapshots of an instance, their handles and serialized form;
 //! - [`solver`]: the integrators used inside `fmi2DoStep`;
 //! - [`abi`]: the C boundary — pointer checks, panics caught, statuses.
 //!
@@ -16,6 +17,7 @@
 
 pub mod abi;
 pub mod ffi;
+pub mod fmu_state;
 pub mod logging;
 pub mod model;
 pub mod slave;
@@ -27,6 +29,7 @@ pub mod variables;
 pub use nalgebra;
 pub use ffi::Status;
 pub use model::{EventUpdate, Harmonic, LinearForm, Model};
+pub use fmu_state::FmuState;
 pub use slave::{FmiError, FmiResult, Integrator, Slave};
 pub use variables::{
     content_guid,

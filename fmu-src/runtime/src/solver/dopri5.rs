@@ -73,11 +73,11 @@ pub struct Dopri5 {
     /// Internal steps allowed per call of [`Dopri5::integrate`].
     pub max_steps: usize,
     /// Step size to try first on the next call (kept from the last accepted step).
-    next_step: Option<f64>,
-    err_old: f64,
+    pub(crate) next_step: Option<f64>,
+    pub(crate) err_old: f64,
     /// Stiffness test counts: steps limited by stability, consecutive steps that were not.
-    stiff_steps: usize,
-    non_stiff_steps: usize,
+    pub(crate) stiff_steps: usize,
+    pub(crate) non_stiff_steps: usize,
     k: [Vec<f64>; 7],
     y_stage: Vec<f64>,
     y_new: Vec<f64>,

@@ -86,11 +86,11 @@ pub struct Rodas {
     /// Internal steps (accepted and rejected) allowed per call of [`Rodas::integrate`].
     pub max_steps: usize,
     /// Step size to try first on the next call.
-    next_step: Option<f64>,
+    pub(crate) next_step: Option<f64>,
     /// Gustafsson's controller memory: the last accepted step and its error.
-    last_accepted: Option<(f64, f64)>,
+    pub(crate) last_accepted: Option<(f64, f64)>,
     /// Whether the last Jacobian came from the caller (`true`) or from finite differences.
-    analytic_jacobian: bool,
+    pub(crate) analytic_jacobian: bool,
     jacobian: DMatrix<f64>,
     typical: Vec<f64>,
     f0: Vec<f64>,
