@@ -168,21 +168,44 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     h.expect(s, ERROR, &["no String variable has value reference 0"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::OMEGA, 1, &1, &1.0));
     h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "not supported", "canInterpolateInputs"]);
-    let mut state: *mut c_void = null_mut();
+    // FMU state: NULL pointers and handles, a pointer that is no state, bad bytes.
+    let s = call!(h, fmi2GetFMUstate(c, null_mut()));
+    h.expect(s, ERROR, &["fmi2GetFMUstate", "pointer to the state handle) is NULL"]);
+    let mut state: *mut c_void = foreign;
     let s = call!(h, fmi2GetFMUstate(c, &mut state));
-    h.expect(s, ERROR, &["fmi2GetFMUstate", "not supported"]);
-    let s = call!(h, fmi2SetFMUstate(c, state));
-    h.expect(s, ERROR, &["fmi2SetFMUstate", "not supported"]);
+    h.expect(s, ERROR, &["fmi2GetFMUstate", "neither NULL nor a live FMU state"]);
+    let s = call!(h, fmi2SetFMUstate(c, null_mut()));
+    h.expect(s, ERROR, &["fmi2SetFMUstate", "FMUstate is NULL"]);
+    let s = call!(h, fmi2SetFMUstate(c, foreign));
+    h.expect(s, ERROR, &["fmi2SetFMUstate", "not a live FMU state"]);
+    let s = call!(h, fmi2FreeFMUstate(c, null_mut()));
+    h.expect(s, ERROR, &["fmi2FreeFMUstate", "pointer to the state handle) is NULL"]);
     let s = call!(h, fmi2FreeFMUstate(c, &mut state));
-    h.expect(s, ERROR, &["fmi2FreeFMUstate", "not supported"]);
+    h.expect(s, ERROR, &["fmi2FreeFMUstate", "not a live FMU state"]);
+    assert_eq!(state, foreign, "a refused free leaves the handle");
     let mut size = 0usize;
-    let s = call!(h, fmi2SerializedFMUstateSize(c, state, &mut size));
-    h.expect(s, ERROR, &["fmi2SerializedFMUstateSize", "not supported"]);
+    let s = call!(h, fmi2SerializedFMUstateSize(c, null_mut(), &mut size));
+    h.expect(s, ERROR, &["fmi2SerializedFMUstateSize", "FMUstate is NULL"]);
     let mut bytes = [0 as c_char; 16];
-    let s = call!(h, fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), bytes.len()));
-    h.expect(s, ERROR, &["fmi2SerializeFMUstate", "not supported"]);
+    let s = call!(h, fmi2SerializeFMUstate(c, foreign, bytes.as_mut_ptr(), bytes.len()));
+    h.expect(s, ERROR, &["fmi2SerializeFMUstate", "not a live FMU state"]);
+    let mut state: *mut c_void = null_mut();
     let s = call!(h, fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut state));
-    h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "not supported"]);
+    h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "magic bytes"]);
+    let s = call!(h, fmi2DeSerializeFMUstate(c, null(), 16, &mut state));
+    h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "serializedState is NULL"]);
+    let s = call!(h, fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), null_mut()));
+    h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "pointer to the state handle) is NULL"]);
+    assert!(state.is_null());
+    // A good state in Instantiated, with NULL outputs for its size and bytes.
+    let s = call!(h, fmi2GetFMUstate(c, &mut state));
+    assert_eq!(s, OK);
+    let s = call!(h, fmi2SerializedFMUstateSize(c, state, null_mut()));
+    h.expect(s, ERROR, &["fmi2SerializedFMUstateSize", "size is NULL"]);
+    let s = call!(h, fmi2SerializeFMUstate(c, state, null_mut(), 100));
+    h.expect(s, ERROR, &["fmi2SerializeFMUstate", "serializedState is NULL"]);
+    assert_eq!(call!(h, fmi2FreeFMUstate(c, &mut state)), OK);
+    assert!(state.is_null());
 
     // The rejected calls changed nothing: the parameter still has its start value and the
     // lifecycle goes on.

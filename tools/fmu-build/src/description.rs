@@ -162,8 +162,8 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
     co_simulation.can_run_asynchronuously = Some(false);
     co_simulation.can_be_instantiated_only_once_per_process = Some(false);
     co_simulation.can_not_use_memory_management_functions = Some(true);
-    co_simulation.can_get_and_set_fmu_state = Some(false);
-    co_simulation.can_serialize_fmu_state = Some(false);
+    co_simulation.can_get_and_set_fmu_state = Some(true);
+    co_simulation.can_serialize_fmu_state = Some(true);
     co_simulation.provides_directional_derivative = Some(false);
     let e = info.default_experiment;
     ModelDescription {

@@ -1,0 +1,386 @@
+//! FMU state through the C ABI of the packaged TractorEngine binary (loaded with `dlopen`):
+//! continuing from a restored state — in the same instance, or in a fresh one from the
+//! serialized bytes — gives bitwise the outputs of the original continuation, with a linear
+//! support (exact stepper) and with a non-linear one (Dormand–Prince, whose step-size memory is
+//! part of the state); corrupted bytes, freed and foreign handles and a table FMU's state are
+//! refused with a message and change nothing.
+
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::ptr::null_mut;
+
+use fmu_tests::host::{Api, Component, Log};
+use tractor_engine::interface::{vr, INFO};
+
+const OK: c_int = 0;
+const ERROR: c_int = 3;
+const CO_SIMULATION: c_int = 1;
+const STEP: f64 = 1e-3;
+
+/// Every output of TractorEngine: y1, y2, phi, y_d, their velocities, F_d, F_u.
+const OUTPUTS: [u32; 10] = [
+    vr::Y1, vr::Y2, vr::PHI, vr::Y_D, vr::Y1_DOT, vr::Y2_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::F_D, vr::F_U,
+];
+
+type State = *mut c_void;
+
+/// One loaded FMU binary with a log and the checks the tests need.
+struct Fmu {
+    api: Api,
+    log: Box<Log>,
+    guid: CString,
+    resources: Option<CString>,
+}
+
+impl Fmu {
+    fn tractor() -> Fmu {
+        let binary = fmu_tests::unpacked_tractor_fmu().join("binaries/linux64/TractorEngine.so");
+        Fmu { api: Api::load(&binary).unwrap(), log: Log::new(), guid: CString::new(INFO.guid).unwrap(), resources: None }
+    }
+
+    /// A table FMU (a load profile) built by fmu-build and unpacked.
+    fn table() -> Fmu {
+        let dir = fmu_build::target_dir().join("fmu-tests").join(format!("fmu-state-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = dir.join("load.csv");
+        std::fs::write(&csv, "time [s], M_res [N.m]\n0, 0\n1, 500\n").unwrap();
+        let fmu = fmu_build::build_table_fmu(&csv, "Load", "a load ramp", &dir, true).unwrap();
+        let unpacked = dir.join("Load");
+        let _ = std::fs::remove_dir_all(&unpacked);
+        zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap().extract(&unpacked).unwrap();
+        let description = std::fs::read_to_string(unpacked.join("modelDescription.xml")).unwrap();
+        let guid = description.split("guid=\"").nth(1).and_then(|rest| rest.split('"').next()).expect("a guid attribute");
+        let resources = format!("file://{}", unpacked.join("resources").display());
+        Fmu {
+            api: Api::load(&unpacked.join("binaries/linux64/Load.so")).unwrap(),
+            log: Log::new(),
+            guid: CString::new(guid).unwrap(),
+            resources: Some(CString::new(resources).unwrap()),
+        }
+    }
+
+    fn instantiate(&self) -> Component {
+        let callbacks = self.log.callbacks();
+        let name = CString::new("state").unwrap();
+        let resources = self.resources.as_ref().map_or(std::ptr::null(), |r| r.as_ptr());
+        // SAFETY (for this and every call below): the FMU's own functions, called as FMI 2.0
+        // prescribes with live pointers and correctly sized arrays.
+        let c = unsafe { (self.api.fmi2Instantiate)(name.as_ptr(), CO_SIMULATION, self.guid.as_ptr(), resources, &callbacks, 0, 0) };
+        assert!(!c.is_null(), "instantiate: {:?}", self.log.take());
+        c
+    }
+
+    /// An instance in StepComplete at t = 0 with `parameters` set during initialization.
+    fn initialized(&self, parameters: &[(u32, f64)]) -> Component {
+        let c = self.instantiate();
+        unsafe {
+            assert_eq!((self.api.fmi2SetupExperiment)(c, 1, 1e-8, 0.0, 1, 20.0), OK);
+            assert_eq!((self.api.fmi2EnterInitializationMode)(c), OK);
+            for &(v, value) in parameters {
+                assert_eq!((self.api.fmi2SetReal)(c, &v, 1, &value), OK);
+            }
+            assert_eq!((self.api.fmi2ExitInitializationMode)(c), OK);
+        }
+        c
+    }
+
+    fn set(&self, c: Component, v: u32, value: f64) {
+        assert_eq!(unsafe { (self.api.fmi2SetReal)(c, &v, 1, &value) }, OK);
+    }
+
+    fn outputs(&self, c: Component) -> [f64; 10] {
+        let mut y = [0.0; 10];
+        assert_eq!(unsafe { (self.api.fmi2GetReal)(c, OUTPUTS.as_ptr(), OUTPUTS.len(), y.as_mut_ptr()) }, OK);
+        y
+    }
+
+    /// Steps `from` → `to` in 1 ms steps with input changes at fixed step numbers, and returns
+    /// the bits of every output after every step.
+    fn run(&self, c: Component, from: usize, to: usize) -> Vec<u64> {
+        let mut bits = Vec::with_capacity((to - from) * OUTPUTS.len());
+        for i in from..to {
+            match i {
+                1000 => self.set(c, vr::M_RES, 800.0),
+                2500 => self.set(c, vr::Z1, 0.01),
+                4000 => self.set(c, vr::OMEGA, 190.0),
+                6000 => self.set(c, vr::Z2, -0.005),
+                8000 => self.set(c, vr::C_D, 280e3),
+                _ => {}
+            }
+            let s = unsafe { (self.api.fmi2DoStep)(c, i as f64 * STEP, STEP, 1) };
+            assert_eq!(s, OK, "step {i}: {:?}", self.log.take());
+            bits.extend(self.outputs(c).map(f64::to_bits));
+        }
+        bits
+    }
+
+    fn get_state(&self, c: Component) -> State {
+        let mut state: State = null_mut();
+        assert_eq!(unsafe { (self.api.fmi2GetFMUstate)(c, &mut state) }, OK, "{:?}", self.log.take());
+        assert!(!state.is_null());
+        state
+    }
+
+    fn set_state(&self, c: Component, state: State) {
+        assert_eq!(unsafe { (self.api.fmi2SetFMUstate)(c, state) }, OK, "{:?}", self.log.take());
+    }
+
+    fn free_state(&self, c: Component, mut state: State) {
+        assert_eq!(unsafe { (self.api.fmi2FreeFMUstate)(c, &mut state) }, OK);
+        assert!(state.is_null(), "fmi2FreeFMUstate sets *FMUstate = NULL");
+    }
+
+    fn serialize(&self, c: Component, state: State) -> Vec<u8> {
+        let mut size = 0usize;
+        assert_eq!(unsafe { (self.api.fmi2SerializedFMUstateSize)(c, state, &mut size) }, OK);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(unsafe { (self.api.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr() as *mut c_char, size) }, OK);
+        bytes
+    }
+
+    /// `fmi2DeSerializeFMUstate` into `*state`; the status.
+    fn deserialize_into(&self, c: Component, bytes: &[u8], state: &mut State) -> c_int {
+        unsafe { (self.api.fmi2DeSerializeFMUstate)(c, bytes.as_ptr() as *const c_char, bytes.len(), state) }
+    }
+
+    /// Checks a status and that exactly one error message was logged naming `fragments`.
+    #[track_caller]
+    fn expect_error(&self, status: c_int, fragments: &[&str]) {
+        let entries = self.log.take();
+        assert_eq!(status, ERROR, "{entries:?}");
+        assert_eq!(entries.len(), 1, "one message expected, got {entries:?}");
+        assert_eq!((entries[0].status, entries[0].category.as_str()), (ERROR, "logStatusError"), "{entries:?}");
+        for fragment in fragments {
+            assert!(entries[0].message.contains(fragment), "message {:?} lacks {fragment:?}", entries[0].message);
+        }
+    }
+
+    fn free(&self, c: Component) {
+        unsafe { (self.api.fmi2FreeInstance)(c) }
+    }
+}
+
+/// Runs 0 → 5 s, takes the state, records 5 → 10 s, then replays 5 → 10 s from the state in
+/// the same instance and in a fresh one through the serialized bytes.
+fn replay_is_bitwise_identical(parameters: &[(u32, f64)]) {
+    let fmu = Fmu::tractor();
+    let c = fmu.initialized(parameters);
+    fmu.run(c, 0, 5000);
+    let state = fmu.get_state(c);
+    let original = fmu.run(c, 5000, 10000);
+    assert_eq!(original.len(), 5000 * OUTPUTS.len());
+
+    fmu.set_state(c, state);
+    assert_eq!(fmu.run(c, 5000, 10000), original, "same instance, parameters {parameters:?}");
+
+    let bytes = fmu.serialize(c, state);
+    fmu.free_state(c, state);
+    let fresh = fmu.initialized(parameters);
+    let mut restored: State = null_mut();
+    assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
+    fmu.set_state(fresh, restored);
+    assert_eq!(fmu.run(fresh, 5000, 10000), original, "fresh instance from bytes, parameters {parameters:?}");
+    // The bytes of a state of the fresh instance taken now equal those of the original now.
+    let (a, b) = (fmu.get_state(c), fmu.get_state(fresh));
+    assert_eq!(fmu.serialize(c, a), fmu.serialize(fresh, b));
+    for (instance, s) in [(c, a), (fresh, b), (fresh, restored)] {
+        fmu.free_state(instance, s);
+    }
+    fmu.free(c);
+    fmu.free(fresh);
+    assert!(fmu.log.take().is_empty());
+}
+
+#[test]
+fn replay_from_a_state_is_bitwise_identical_with_a_linear_support() {
+    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0)]);
+}
+
+#[test]
+fn replay_from_a_state_is_bitwise_identical_with_a_non_linear_support() {
+    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0), (vr::C_D3, 1e12)]);
+}
+
+/// A seeded xorshift64* generator.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+#[test]
+fn corrupted_serialized_states_are_refused_and_change_nothing() {
+    let fmu = Fmu::tractor();
+    let c = fmu.initialized(&[(vr::OMEGA, 200.0), (vr::C_D3, 1e12)]);
+    fmu.run(c, 0, 300);
+    let state = fmu.get_state(c);
+    let good = fmu.serialize(c, state);
+    let before = fmu.outputs(c);
+    // A live state to deserialize over: a refused call must leave it as it was.
+    let target = fmu.get_state(c);
+    let target_bytes = fmu.serialize(c, target);
+
+    let mut rng = Rng(0x5eed_f00d_cafe_0001);
+    let mut kinds = [0usize; 3];
+    for trial in 0..1000 {
+        let mut bytes = good.clone();
+        let kind = rng.below(3);
+        kinds[kind] += 1;
+        match kind {
+            0 => {
+                for _ in 0..1 + rng.below(4) {
+                    let at = rng.below(bytes.len());
+                    bytes[at] ^= 1 + rng.below(255) as u8; // never zero: the byte changes
+                }
+            }
+            1 => bytes.truncate(rng.below(bytes.len())),
+            _ => {
+                for _ in 0..1 + rng.below(16) {
+                    bytes.push(rng.next() as u8);
+                }
+            }
+        }
+        if bytes == good {
+            continue; // two changes of one byte may cancel
+        }
+        let mut fresh: State = null_mut();
+        let s = fmu.deserialize_into(c, &bytes, &mut fresh);
+        fmu.expect_error(s, &["fmi2DeSerializeFMUstate"]);
+        assert!(fresh.is_null(), "trial {trial}: no state may be returned");
+        let mut over = target;
+        let s = fmu.deserialize_into(c, &bytes, &mut over);
+        fmu.expect_error(s, &["fmi2DeSerializeFMUstate"]);
+        assert_eq!(over, target, "trial {trial}: the handle is kept");
+    }
+    assert!(kinds.iter().all(|&k| k > 250), "{kinds:?}");
+    assert_eq!(fmu.serialize(c, target), target_bytes, "a refused deserialization changes the state it would overwrite");
+    assert_eq!(fmu.outputs(c), before, "the instance is unchanged");
+    let now = fmu.get_state(c);
+    assert_eq!(fmu.serialize(c, now), good, "the instance's state is bit for bit what it was");
+    // And the good bytes still restore.
+    let mut restored: State = null_mut();
+    assert_eq!(fmu.deserialize_into(c, &good, &mut restored), OK);
+    for s in [state, target, now, restored] {
+        fmu.free_state(c, s);
+    }
+    fmu.free(c);
+}
+
+#[test]
+fn freed_foreign_and_other_fmus_states_are_refused() {
+    let tractor = Fmu::tractor();
+    let c = tractor.initialized(&[(vr::OMEGA, 200.0)]);
+    tractor.run(c, 0, 100);
+    let before = tractor.outputs(c);
+
+    // A freed handle.
+    let freed = tractor.get_state(c);
+    tractor.free_state(c, freed);
+    let s = unsafe { (tractor.api.fmi2SetFMUstate)(c, freed) };
+    tractor.expect_error(s, &["fmi2SetFMUstate", "not a live FMU state"]);
+    let mut again = freed;
+    let s = unsafe { (tractor.api.fmi2FreeFMUstate)(c, &mut again) };
+    tractor.expect_error(s, &["fmi2FreeFMUstate", "already freed"]);
+    let mut size = 0usize;
+    let s = unsafe { (tractor.api.fmi2SerializedFMUstateSize)(c, freed, &mut size) };
+    tractor.expect_error(s, &["fmi2SerializedFMUstateSize", "not a live FMU state"]);
+    let mut over = freed;
+    let s = unsafe { (tractor.api.fmi2GetFMUstate)(c, &mut over) };
+    tractor.expect_error(s, &["fmi2GetFMUstate", "neither NULL nor a live FMU state"]);
+    assert_eq!(over, freed);
+    // *FMUstate == NULL: the standard says the call is ignored.
+    let mut none: State = null_mut();
+    assert_eq!(unsafe { (tractor.api.fmi2FreeFMUstate)(c, &mut none) }, OK);
+
+    // The state of a table FMU (another library, another GUID).
+    let table = Fmu::table();
+    let t = table.initialized(&[]);
+    assert_eq!(unsafe { (table.api.fmi2DoStep)(t, 0.0, 0.5, 1) }, OK);
+    let table_state = table.get_state(t);
+    let table_bytes = table.serialize(t, table_state);
+    // Its handle means nothing to the TractorEngine library ...
+    let s = unsafe { (tractor.api.fmi2SetFMUstate)(c, table_state) };
+    tractor.expect_error(s, &["fmi2SetFMUstate", "not a live FMU state"]);
+    let mut bytes = vec![0u8; 64];
+    let s = unsafe { (tractor.api.fmi2SerializeFMUstate)(c, table_state, bytes.as_mut_ptr() as *mut c_char, bytes.len()) };
+    tractor.expect_error(s, &["fmi2SerializeFMUstate", "not a live FMU state"]);
+    // ... and its bytes name the other model.
+    let mut from_table: State = null_mut();
+    let s = tractor.deserialize_into(c, &table_bytes, &mut from_table);
+    tractor.expect_error(s, &["fmi2DeSerializeFMUstate", "serialized by model \"Load\"", "not by this FMU \"TractorEngine\""]);
+    assert!(from_table.is_null());
+    // The other way round, too.
+    let tractor_state = tractor.get_state(c);
+    let tractor_bytes = tractor.serialize(c, tractor_state);
+    let mut into_table: State = null_mut();
+    let s = table.deserialize_into(t, &tractor_bytes, &mut into_table);
+    table.expect_error(s, &["fmi2DeSerializeFMUstate", "\"TractorEngine\""]);
+
+    // Serialization into a buffer of the wrong size.
+    let s = unsafe { (tractor.api.fmi2SerializeFMUstate)(c, tractor_state, bytes.as_mut_ptr() as *mut c_char, bytes.len()) };
+    tractor.expect_error(s, &["fmi2SerializeFMUstate", "size is 64 bytes", "fmi2SerializedFMUstateSize"]);
+
+    assert_eq!(tractor.outputs(c), before, "refused calls change nothing");
+    tractor.free_state(c, tractor_state);
+    table.free_state(t, table_state);
+    table.free(t);
+    tractor.free(c);
+}
+
+#[test]
+fn a_state_carries_the_state_machine_and_can_be_overwritten_and_shared() {
+    let fmu = Fmu::tractor();
+    let c = fmu.instantiate();
+    // Taken in Instantiated, InitializationMode and StepComplete.
+    let instantiated = fmu.get_state(c);
+    unsafe {
+        assert_eq!((fmu.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, 2.0), OK);
+        assert_eq!((fmu.api.fmi2EnterInitializationMode)(c), OK);
+    }
+    let initializing = fmu.get_state(c);
+    assert_eq!(unsafe { (fmu.api.fmi2ExitInitializationMode)(c) }, OK);
+    fmu.run(c, 0, 10);
+    let mut state = fmu.get_state(c);
+    let first = fmu.serialize(c, state);
+    fmu.run(c, 10, 20);
+    // Overwriting an existing state keeps its handle.
+    let handle = state;
+    let mut now = 0.0;
+    assert_eq!(unsafe { (fmu.api.fmi2GetRealStatus)(c, 2, &mut now) }, OK);
+    assert_eq!(unsafe { (fmu.api.fmi2GetFMUstate)(c, &mut state) }, OK);
+    assert_eq!(state, handle);
+    assert_ne!(fmu.serialize(c, state), first);
+    // Terminated: stepping is refused until a state in StepComplete is restored.
+    assert_eq!(unsafe { (fmu.api.fmi2Terminate)(c) }, OK);
+    let s = unsafe { (fmu.api.fmi2DoStep)(c, now, STEP, 1) };
+    fmu.expect_error(s, &["not allowed in state Terminated"]);
+    fmu.set_state(c, state);
+    assert_eq!(unsafe { (fmu.api.fmi2DoStep)(c, now, STEP, 1) }, OK);
+    // Back to InitializationMode: exit is allowed again, stepping is not.
+    fmu.set_state(c, initializing);
+    let s = unsafe { (fmu.api.fmi2DoStep)(c, 0.0, STEP, 1) };
+    fmu.expect_error(s, &["not allowed in state InitializationMode"]);
+    assert_eq!(unsafe { (fmu.api.fmi2ExitInitializationMode)(c) }, OK);
+    // Back to Instantiated: setting up is allowed again.
+    fmu.set_state(c, instantiated);
+    assert_eq!(unsafe { (fmu.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
+    // A state of one instance restores in another instance of the same FMU.
+    let other = fmu.initialized(&[]);
+    fmu.set_state(other, state);
+    let mut t = 0.0;
+    assert_eq!(unsafe { (fmu.api.fmi2GetRealStatus)(other, 2, &mut t) }, OK);
+    assert_eq!(t, now);
+    for s in [instantiated, initializing, state] {
+        fmu.free_state(c, s);
+    }
+    fmu.free(other);
+    fmu.free(c);
+    assert!(fmu.log.take().is_empty());
+}
