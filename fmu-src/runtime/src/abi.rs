@@ -431,22 +431,34 @@ pub unsafe fn get_directional_derivative<M: Model>(
 
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _n: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
-    unsupported::<M>(c, Call::SetRealInputDerivatives, "canInterpolateInputs=\"false\"")
+    let call = Call::SetRealInputDerivatives;
+    with_slave::<M>(c, call, |s| {
+        let vr = slice(s, call, "vr", vr, n)?;
+        let order = slice(s, call, "order", order, n)?;
+        let value = slice(s, call, "value", value, n)?;
+        s.set_real_input_derivatives(vr, order, value)
+    })
 }
 
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _n: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported::<M>(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder=\"0\"")
+    let call = Call::GetRealOutputDerivatives;
+    with_slave::<M>(c, call, |s| {
+        let vr = slice(s, call, "vr", vr, n)?;
+        let order = slice(s, call, "order", order, n)?;
+        let value = slice_mut(s, call, "value", value, n)?;
+        s.get_real_output_derivatives(vr, order, value)
+    })
 }
 
 pub unsafe fn do_step<M: Model>(c: fmi2Component, point: fmi2Real, step: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {

@@ -16,6 +16,7 @@
 
 pub mod abi;
 pub mod ffi;
+pub mod input_derivatives;
 pub mod logging;
 pub mod model;
 pub mod slave;

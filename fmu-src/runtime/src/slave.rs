@@ -22,6 +22,7 @@
 //! `atolᵢ = rtol · nominalᵢ` per state.
 
 use crate::ffi::Status;
+use crate::input_derivatives::{InputDerivatives, Ramp, RampedStore};
 use crate::logging::{Category, LogSink, Logger};
 use crate::model::{LinearForm, Model};
 use crate::solver::dopri5::Dopri5;
@@ -162,6 +163,8 @@ pub struct Slave<M: Model> {
     pub(crate) rodas: Rodas,
     pub(crate) exact: ExactStepper,
     pub(crate) form: LinearForm,
+    /// Input derivatives set for the coming step (`fmi2SetRealInputDerivatives`).
+    pub(crate) input_derivatives: InputDerivatives,
     pub(crate) logger: Logger,
     pub(crate) model: M,
 }
@@ -200,6 +203,7 @@ impl<M: Model> Slave<M> {
             rodas: Rodas::new(DEFAULT_TOLERANCE, vec![DEFAULT_TOLERANCE; n]),
             exact: ExactStepper::new(),
             form: LinearForm::zeros(n),
+            input_derivatives: InputDerivatives::default(),
             logger: Logger::new(sink, logging_on),
             model,
         };
@@ -405,6 +409,7 @@ impl<M: Model> Slave<M> {
         self.stiff_since = None;
         self.exact = ExactStepper::new();
         self.form_valid = false;
+        self.input_derivatives.clear();
         Ok(())
     }
 
@@ -604,6 +609,7 @@ impl<M: Model> Slave<M> {
             }
             self.inputs_changed = false;
         }
+        let mut ramp = self.begin_ramp(call, t, step)?;
         let end = t + step;
         if !self.form_valid {
             let automatic = self.integrator == Integrator::Automatic;
@@ -612,7 +618,14 @@ impl<M: Model> Slave<M> {
             self.form_valid = true;
             self.exact.form_changed();
         }
-        let (outcome, switched) = self.integrate(t, end, step);
+        if let Some(r) = ramp.as_mut() {
+            self.ramp_forcing(r, step);
+        }
+        let (outcome, switched) = self.integrate(t, end, step, ramp.as_ref());
+        if let Some(r) = &ramp {
+            let reached = outcome.as_ref().map_or_else(|e| e.time(), |_| end);
+            self.end_ramp(r, reached, outcome.is_ok());
+        }
         if let Some(at) = switched {
             self.stiff_since = Some(at);
             self.debug(Category::Solver, || format!(
@@ -655,17 +668,25 @@ impl<M: Model> Slave<M> {
 
     /// Integrates the state from `t` to `end` (a step of length `step`) with the integrator the
     /// rule in the module documentation chooses. Also returns the time at which `Automatic`
-    /// found the run stiff, when that happened in this step.
-    fn integrate(&mut self, t: f64, end: f64, step: f64) -> (Result<StepWork, SolverError>, Option<f64>) {
+    /// found the run stiff, when that happened in this step. With input `ramp`s the step is exact
+    /// only when they enter the linear form affinely (`input_derivatives`).
+    fn integrate(&mut self, t: f64, end: f64, step: f64, ramp: Option<&Ramp>) -> (Result<StepWork, SolverError>, Option<f64>) {
         if self.x.is_empty() {
             return (Ok(StepWork::Nothing), None); // nothing to integrate: outputs are functions of time and inputs
         }
         if self.form_is_linear {
-            return (self.exact.step(&self.form, &mut self.x, step, t).map(|()| StepWork::Exact), None);
+            match ramp {
+                None => return (self.exact.step(&self.form, &mut self.x, step, t).map(|()| StepWork::Exact), None),
+                Some(Ramp { slope_of_b: Some(b1), .. }) => {
+                    return (self.exact.step_with_ramp(&self.form, b1, &mut self.x, step, t).map(|()| StepWork::Exact), None)
+                }
+                Some(_) => {} // the ramp changes A or the harmonic: integrate it as a non-linear model
+            }
         }
-        let (model, store) = (&self.model, &self.store);
-        let f = |t: f64, x: &[f64], dx: &mut [f64]| model.derivatives(store, t, x, dx);
-        let jacobian = |t: f64, x: &[f64], jac: &mut nalgebra::DMatrix<f64>| model.jacobian(store, t, x, jac);
+        let model = &self.model;
+        let store = RampedStore::new(&self.store, ramp, &self.input_derivatives);
+        let f = |t: f64, x: &[f64], dx: &mut [f64]| store.with(t, |s| model.derivatives(s, t, x, dx));
+        let jacobian = |t: f64, x: &[f64], jac: &mut nalgebra::DMatrix<f64>| store.with(t, |s| model.jacobian(s, t, x, jac));
         let implicit = match self.integrator {
             Integrator::RungeKutta => {
                 return (self.dopri5.integrate(f, t, end, &mut self.x).map(StepWork::Explicit), None);

@@ -157,8 +157,8 @@ fn model_structure(info: &ModelInfo) -> ModelStructure {
 pub fn model_description(info: &ModelInfo) -> ModelDescription {
     let mut co_simulation = CoSimulation::new(info.model_identifier);
     co_simulation.can_handle_variable_communication_step_size = Some(true);
-    co_simulation.can_interpolate_inputs = Some(false);
-    co_simulation.max_output_derivative_order = Some(0);
+    co_simulation.can_interpolate_inputs = Some(true);
+    co_simulation.max_output_derivative_order = Some(1);
     co_simulation.can_run_asynchronuously = Some(false);
     co_simulation.can_be_instantiated_only_once_per_process = Some(false);
     co_simulation.can_not_use_memory_management_functions = Some(true);

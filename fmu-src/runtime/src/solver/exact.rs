@@ -14,6 +14,11 @@
 //! particular solution above does not exist — the step falls back to the exponential of the
 //! system augmented with the oscillator `ṡ = Ω·c, ċ = −Ω·s` driving the forcing, which is exact
 //! in every case.
+//!
+//! Ramp inputs (FMI 2.0 input derivatives) add a forcing growing linearly over the step,
+//! `ẋ = A·x + b + b₁·τ + …` ([`ExactStepper::step_with_ramp`]). By superposition its part of
+//! `x(h)` is `Γ₂·b₁` with `Γ₂ = ∫₀ʰ e^{A·(h−s)}·s ds`, the top-right block of the exponential of
+//! `[[A, I, 0], [0, 0, I], [0, 0, 0]]·h` (Van Loan, the same paper); cached with `A` and `h`.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -31,6 +36,8 @@ pub struct ExactStepper {
     /// The form may have changed since the caches were filled: compare before reuse.
     form_changed: bool,
     work: Work,
+    /// `Γ₂` for a ramp forcing, with the `A` and `h` it belongs to.
+    ramp: Option<(DMatrix<f64>, f64, DMatrix<f64>)>,
     /// Matrix exponentials computed so far (for the solver log and the caching tests).
     pub exponentials: usize,
 }
@@ -158,6 +165,35 @@ impl ExactStepper {
             return Err(SolverError::NonFinite { time: t0 });
         }
         x.copy_from_slice(x1.as_slice());
+        Ok(())
+    }
+
+    /// Advances `x` by `h` under `form` plus the ramp forcing `b₁·τ` (τ the time since `t0`).
+    /// On error `x` is unchanged.
+    pub fn step_with_ramp(&mut self, form: &LinearForm, b1: &DVector<f64>, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
+        let x0 = x.to_vec();
+        self.step(form, x, h, t0)?;
+        let fresh = matches!(&self.ramp, Some((a, hh, _)) if *hh == h && *a == form.a);
+        if !fresh {
+            let n = form.a.nrows();
+            let mut block = DMatrix::zeros(3 * n, 3 * n);
+            block.view_mut((0, 0), (n, n)).copy_from(&form.a);
+            block.view_mut((0, n), (n, n)).fill_with_identity();
+            block.view_mut((n, 2 * n), (n, n)).fill_with_identity();
+            let e = (block * h).exp();
+            self.exponentials += 1;
+            self.ramp = Some((form.a.clone(), h, e.view((0, 2 * n), (n, n)).into_owned()));
+        }
+        let (_, _, gamma2) = self.ramp.as_ref().expect("filled above");
+        let mut ramp_part = DVector::zeros(x.len());
+        mat_vec(&mut ramp_part, gamma2, b1);
+        for (xi, r) in x.iter_mut().zip(ramp_part.iter()) {
+            *xi += r;
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            x.copy_from_slice(&x0);
+            return Err(SolverError::NonFinite { time: t0 });
+        }
         Ok(())
     }
 
@@ -305,6 +341,25 @@ mod tests {
         let t: f64 = 5.0;
         let y = f / (2.0 * w) * ((w * t).sin() / w - t * (w * t).cos());
         assert!((x[0] - y).abs() < 1e-10 * y.abs().max(1.0), "{} vs {y}", x[0]);
+    }
+
+    /// A ramp force on a damped oscillator, against its closed-form solution: for
+    /// `ÿ + 2ζω₀ẏ + ω₀²y = r·t` from rest, `y = r/ω₀²·(t − 2ζ/ω₀) + e^{−ζω₀t}(C cos ω_d t + D sin ω_d t)`
+    /// with `C = 2ζr/ω₀³` and `D` fitting `ẏ(0) = 0`.
+    #[test]
+    fn ramp_forcing_matches_closed_form() {
+        let (zeta, w0, r) = (0.2, 3.0, 1.5);
+        let form = oscillator(zeta, w0, 0.0, 0.0, 0.0);
+        let b1 = DVector::from_vec(vec![0.0, r, 0.0]);
+        let mut x = [0.0, 0.0, 0.0];
+        let t: f64 = 2.3;
+        ExactStepper::new().step_with_ramp(&form, &b1, &mut x, t, 0.0).unwrap();
+        let wd = w0 * (1.0 - zeta * zeta).sqrt();
+        let c = 2.0 * zeta * r / w0.powi(3);
+        // ẏ(0) = r/ω₀² − ζω₀C + ω_d D = 0.
+        let d = (zeta * w0 * c - r / (w0 * w0)) / wd;
+        let y = r / (w0 * w0) * (t - 2.0 * zeta / w0) + (-zeta * w0 * t).exp() * (c * (wd * t).cos() + d * (wd * t).sin());
+        assert!((x[0] - y).abs() < 1e-12, "{} vs {y}", x[0]);
     }
 
     #[test]
