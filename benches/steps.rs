@@ -45,6 +45,7 @@ fn field_work_10s(c: &mut Criterion) {
         algorithm: cosim::Algorithm::Jacobi,
         record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
         progress: false,
+        extrapolate_inputs: false,
     };
     let mut group = c.benchmark_group("field_work");
     group.sample_size(10);

@@ -27,6 +27,7 @@ fn ours(system: &Path, algorithm: Algorithm) -> Results {
         algorithm,
         record: field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
         progress: false,
+        extrapolate_inputs: false,
     };
     cosim::run(&system, &options).unwrap()
 }

@@ -75,6 +75,7 @@ fn a_pythonfmu_fmu_runs_through_our_master() {
             .map(String::from)
             .to_vec(),
         progress: false,
+        extrapolate_inputs: false,
     };
     let results = cosim::run(&system, &options).unwrap();
     let omega = results.column("LoadProfile.omega").unwrap();

@@ -10,7 +10,7 @@
 //! let system = cosim::System::load("field-work.ssp".as_ref())?;
 //! let options = cosim::Options {
 //!     start: None, stop: Some(10.0), step: 1e-3,
-//!     algorithm: cosim::Algorithm::Jacobi, record: vec!["TractorEngine.y_d".into()], progress: false,
+//!     algorithm: cosim::Algorithm::Jacobi, record: vec!["TractorEngine.y_d".into()], progress: false, extrapolate_inputs: false,
 //! };
 //! let results = cosim::run(&system, &options)?;
 //! results.write_csv("out.csv".as_ref())?;

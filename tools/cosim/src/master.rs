@@ -10,6 +10,15 @@
 //! - Jacobi: every component's inputs come from the outputs at `t_k`; all step; all read.
 //! - Gauss–Seidel: in the order of the system's components, each reads the newest outputs of
 //!   those before it (at `t_{k+1}`) and those after it (at `t_k`), steps and is read.
+//!
+//! First-order input extrapolation ([`Options::extrapolate_inputs`], off by default): a Real
+//! connection whose source declares `maxOutputDerivativeOrder ≥ 1` and whose receiver declares
+//! `canInterpolateInputs` also carries the derivative. After initialization and after each step
+//! the master reads the source's `fmi2GetRealOutputDerivatives` (order 1), and before each step
+//! it passes them with `fmi2SetRealInputDerivatives`, so the receiver integrates the step with
+//! the ramp `u(t) = y(t_k) + ẏ(t_k)·(t − t_k)` instead of holding `y(t_k)`. Under Gauss–Seidel a
+//! source already stepped to `t_{k+1}` gives its value there without a derivative (extrapolating
+//! it from `t_k` would double-count the step), so only feeds from later components ramp.
 
 use fmi_import::{BaseType, Instance};
 
@@ -39,6 +48,8 @@ pub struct Options {
     pub record: Vec<String>,
     /// Show a progress bar on the terminal.
     pub progress: bool,
+    /// First-order input extrapolation where both sides support it (module documentation).
+    pub extrapolate_inputs: bool,
 }
 
 /// The values a component exchanges, per type: value references and their latest values.
@@ -79,12 +90,24 @@ struct Node {
     real_feeds: Vec<Feed>,
     integer_feeds: Vec<Feed>,
     boolean_feeds: Vec<Feed>,
+    /// First derivatives of `real_out` (zero where not read).
+    real_out_rate: Vec<f64>,
+    /// Slots of `real_out` whose derivatives are read (they feed an interpolating receiver),
+    /// with their value references and scratch values.
+    rate_slots: Vec<usize>,
+    rate_vrs: Vec<u32>,
+    rate_values: Vec<f64>,
+    /// Indices into `real_in` whose derivatives are set (fed by a source with derivatives).
+    ramped_inputs: Vec<usize>,
+    ramped_vrs: Vec<u32>,
+    ramped_values: Vec<f64>,
 }
 
 struct Runner<'a> {
     system: &'a System,
     instances: Vec<Instance>,
     nodes: Vec<Node>,
+    gauss_seidel: bool,
 }
 
 /// Where a recorded variable is read from.
@@ -124,6 +147,19 @@ impl<'a> Runner<'a> {
         for (i, f) in node.real_feeds.iter().enumerate() {
             node.real_in.values[i] = if f.from == c { node.real_out.values[f.source] } else { source(f.from).real_out.values[f.source] };
         }
+        let gauss_seidel = self.gauss_seidel;
+        for (&i, value) in node.ramped_inputs.iter().zip(node.ramped_values.iter_mut()) {
+            let f = &node.real_feeds[i];
+            // Under Gauss–Seidel an earlier component has already stepped: its value is at t_{k+1}.
+            let stepped = gauss_seidel && f.from < c;
+            *value = if stepped {
+                0.0
+            } else if f.from == c {
+                node.real_out_rate[f.source]
+            } else {
+                source(f.from).real_out_rate[f.source]
+            };
+        }
         for (i, f) in node.integer_feeds.iter().enumerate() {
             node.integer_in.values[i] = if f.from == c { node.integer_out.values[f.source] } else { source(f.from).integer_out.values[f.source] };
         }
@@ -138,6 +174,10 @@ impl<'a> Runner<'a> {
         let result = (|| {
             if !node.real_in.vrs.is_empty() {
                 instance.set_real(&node.real_in.vrs, &node.real_in.values)?;
+            }
+            if !node.ramped_vrs.is_empty() {
+                let orders = vec![1; node.ramped_vrs.len()];
+                instance.set_real_input_derivatives(&node.ramped_vrs, &orders, &node.ramped_values)?;
             }
             if !node.integer_in.vrs.is_empty() {
                 instance.set_integer(&node.integer_in.vrs, &node.integer_in.values)?;
@@ -165,6 +205,20 @@ impl<'a> Runner<'a> {
             }
             Ok(())
         })();
+        result.map_err(self.fail(c, time))
+    }
+
+    /// Reads the first derivatives of the outputs of `c` that feed interpolating receivers.
+    fn read_output_rates(&mut self, c: usize, time: f64) -> Result<(), Error> {
+        let node = &mut self.nodes[c];
+        if node.rate_vrs.is_empty() {
+            return Ok(());
+        }
+        let orders = vec![1; node.rate_vrs.len()];
+        let result = self.instances[c].get_real_output_derivatives(&node.rate_vrs, &orders, &mut node.rate_values);
+        for (&slot, &rate) in node.rate_slots.iter().zip(&node.rate_values) {
+            node.real_out_rate[slot] = rate;
+        }
         result.map_err(self.fail(c, time))
     }
 
@@ -236,6 +290,33 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
             BaseType::String => unreachable!("System::load refuses String connections"),
         }
     }
+    if options.extrapolate_inputs {
+        let capability = |c: usize| {
+            let cs = system.components[c].fmu.description().co_simulation.as_ref();
+            (cs.is_some_and(|cs| cs.max_output_derivative_order() >= 1), cs.is_some_and(|cs| cs.can_interpolate_inputs()))
+        };
+        for link in system.links.iter().filter(|l| l.base_type == BaseType::Real) {
+            let (provides, _) = capability(link.from);
+            let (_, interpolates) = capability(link.to);
+            if !(provides && interpolates) {
+                continue;
+            }
+            let source = nodes[link.from].real_out.slot(link.from_reference);
+            let from = &mut nodes[link.from];
+            if !from.rate_slots.contains(&source) {
+                from.rate_slots.push(source);
+                from.rate_vrs.push(link.from_reference);
+                from.rate_values.push(0.0);
+            }
+            let to = &mut nodes[link.to];
+            let input = to.real_in.slot(link.to_reference);
+            if !to.ramped_inputs.contains(&input) {
+                to.ramped_inputs.push(input);
+                to.ramped_vrs.push(link.to_reference);
+                to.ramped_values.push(0.0);
+            }
+        }
+    }
     let names = if options.record.is_empty() { system.outputs() } else { options.record.clone() };
     let mut columns = Vec::with_capacity(names.len());
     for name in &names {
@@ -265,7 +346,11 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
             .map_err(|source| Error::Simulation { component: component.name.clone(), time: start, source })?;
         instances.push(instance);
     }
-    let mut r = Runner { system, instances, nodes };
+    for node in &mut nodes {
+        node.real_out_rate = vec![0.0; node.real_out.vrs.len()];
+    }
+    let gauss_seidel = options.algorithm == Algorithm::GaussSeidel;
+    let mut r = Runner { system, instances, nodes, gauss_seidel };
     let n = system.components.len();
 
     // Initialization, as libcosim does it.
@@ -302,6 +387,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         r.set_inputs(c, start)?;
         r.instances[c].exit_initialization_mode().map_err(r.fail(c, start))?;
         r.read_outputs(c, start)?;
+        r.read_output_rates(c, start)?;
     }
 
     let steps = ((stop_ns - start_ns) + step_ns - 1) / step_ns;
@@ -329,6 +415,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
                     r.set_inputs(c, t)?;
                     r.instances[c].do_step(t, h).map_err(r.fail(c, t))?;
                     r.read_outputs(c, t_next)?;
+                    r.read_output_rates(c, t_next)?;
                 }
             }
             Algorithm::GaussSeidel => {
@@ -337,6 +424,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
                     r.set_inputs(c, t)?;
                     r.instances[c].do_step(t, h).map_err(r.fail(c, t))?;
                     r.read_outputs(c, t_next)?;
+                    r.read_output_rates(c, t_next)?;
                 }
             }
         }

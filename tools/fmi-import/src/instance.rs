@@ -249,6 +249,36 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2SetRealInputDerivatives`: the `orders[i]`-th time derivatives of Real inputs at
+    /// the current communication point, for the coming step (the FMU declares
+    /// `canInterpolateInputs="true"` when it uses them).
+    pub fn set_real_input_derivatives(&mut self, value_references: &[u32], orders: &[i32], values: &[f64]) -> Result<(), Error> {
+        same_length("fmi2SetRealInputDerivatives", value_references, values.len())?;
+        same_length("fmi2SetRealInputDerivatives", value_references, orders.len())?;
+        self.call("fmi2SetRealInputDerivatives", |api, c| {
+            // SAFETY: three arrays of the length passed, alive for the call.
+            unsafe {
+                (api.set_real_input_derivatives)(c, value_references.as_ptr(), value_references.len(), orders.as_ptr(), values.as_ptr())
+            }
+        })?;
+        Ok(())
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: the `orders[i]`-th time derivatives of Real outputs at
+    /// the FMU's current time (up to the FMU's `maxOutputDerivativeOrder`).
+    pub fn get_real_output_derivatives(&mut self, value_references: &[u32], orders: &[i32], values: &mut [f64]) -> Result<(), Error> {
+        same_length("fmi2GetRealOutputDerivatives", value_references, values.len())?;
+        same_length("fmi2GetRealOutputDerivatives", value_references, orders.len())?;
+        self.call("fmi2GetRealOutputDerivatives", |api, c| {
+            // SAFETY: three arrays of the length passed, alive for the call; the FMU writes only
+            // `values`.
+            unsafe {
+                (api.get_real_output_derivatives)(c, value_references.as_ptr(), value_references.len(), orders.as_ptr(), values.as_mut_ptr())
+            }
+        })?;
+        Ok(())
+    }
+
     /// Integer and Enumeration variables.
     pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Result<(), Error> {
         same_length("fmi2GetInteger", value_references, values.len())?;

@@ -55,6 +55,8 @@ api! {
     set_integer: SetInteger = "fmi2SetInteger",
     set_boolean: SetBoolean = "fmi2SetBoolean",
     set_string: SetString = "fmi2SetString",
+    set_real_input_derivatives: SetRealInputDerivatives = "fmi2SetRealInputDerivatives",
+    get_real_output_derivatives: GetRealOutputDerivatives = "fmi2GetRealOutputDerivatives",
     do_step: DoStep = "fmi2DoStep",
     get_real_status: GetRealStatus = "fmi2GetRealStatus",
     get_boolean_status: GetBooleanStatus = "fmi2GetBooleanStatus",

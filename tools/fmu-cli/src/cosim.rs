@@ -44,6 +44,11 @@ pub struct Args {
     /// Variables to plot, separated by commas [default: the recorded ones].
     #[arg(long, value_delimiter = ',', value_name = "NAMES", requires = "plot")]
     pub plot_variables: Vec<String>,
+    /// First-order input extrapolation: pass output derivatives as input derivatives on every
+    /// Real connection whose source has maxOutputDerivativeOrder >= 1 and whose receiver
+    /// canInterpolateInputs.
+    #[arg(long)]
+    pub extrapolate_inputs: bool,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -58,6 +63,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         },
         record: args.variables.clone(),
         progress: std::io::stderr().is_terminal(),
+        extrapolate_inputs: args.extrapolate_inputs,
     };
     let results = ::cosim::run(&system, &options)?;
     let output = args.output.clone().unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", system.name)));

@@ -60,6 +60,7 @@ fn field_work(out: Option<PathBuf>, gauss_seidel: bool) -> ExitCode {
             algorithm: if gauss_seidel { cosim::Algorithm::GaussSeidel } else { cosim::Algorithm::Jacobi },
             record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
             progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+            extrapolate_inputs: false,
         };
         let results = cosim::run(&system, &options)?;
         let csv = out.join("field-work.csv");
