@@ -166,8 +166,10 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let text = CString::new("x").unwrap();
     let s = call!(h, fmi2SetString(c, &0, 1, &text.as_ptr()));
     h.expect(s, ERROR, &["no String variable has value reference 0"]);
-    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::OMEGA, 1, &1, &1.0));
-    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "not supported", "canInterpolateInputs"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::Y_D, 1, &1, &1.0));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "\"y_d\"", "not a continuous input"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::OMEGA, 1, null(), &1.0));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "order is NULL"]);
     let mut state: *mut c_void = null_mut();
     let s = call!(h, fmi2GetFMUstate(c, &mut state));
     h.expect(s, ERROR, &["fmi2GetFMUstate", "not supported"]);
@@ -228,8 +230,33 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let mut derivative = 0.0;
     let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::Y_D, 1, &vr::OMEGA, 1, &1.0, &mut derivative));
     h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "not supported"]);
-    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &1, &mut derivative));
-    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "not supported"]);
+    derivative = 7.0;
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::OMEGA, 1, &1, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "\"omega\"", "not an output"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "order 0 is not allowed"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &2, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "order 2 is not supported"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &999, 1, &1, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "no Real variable has value reference 999"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &1, null_mut()));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "value is NULL"]);
+    assert_eq!(derivative, 7.0, "a rejected call writes nothing");
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &1, &f64::NAN));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "\"M_res\"", "not a finite number"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &2, &1.0));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "order 2 is not supported"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &0, &1.0));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "order 0 is not allowed"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &999, 1, &1, &1.0));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "no Real variable has value reference 999"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, null(), 1, &1, &1.0));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "vr is NULL"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::C_D, 1, &1, &-1e9));
+    assert_eq!(s, OK, "a derivative is checked against the range when the step uses it");
+    let s = call!(h, fmi2DoStep(c, 0.0, 1e-3, 1));
+    h.expect(s, ERROR, &["fmi2DoStep", "\"c_d\"", "outside its range"]);
+    assert_eq!(call!(h, fmi2SetRealInputDerivatives(c, &vr::C_D, 1, &1, &0.0)), OK);
     let s = call!(h, fmi2CancelStep(c));
     h.expect(s, ERROR, &["fmi2CancelStep", "not allowed in state StepComplete"]);
     let s = call!(h, fmi2DoStep(c, 0.5, 1e-3, 1));
@@ -262,6 +289,14 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     assert_eq!(call!(h, fmi2GetBooleanStatus(c, 3, &mut flag)), OK);
     assert_eq!(flag, 0);
     assert!(h.real(c, vr::Y_D).abs() > 0.0);
+    // The first derivative of an output that is a state is that state's derivative, here
+    // itself an output: dy_d/dt = y_d_dot.
+    let mut rates = [0.0; 2];
+    let pair = [vr::Y_D, vr::PHI];
+    assert_eq!(call!(h, fmi2GetRealOutputDerivatives(c, pair.as_ptr(), 2, [1, 1].as_ptr(), rates.as_mut_ptr())), OK);
+    let (y_d_dot, phi_dot) = (h.real(c, vr::Y_D_DOT), h.real(c, vr::PHI_DOT));
+    assert!((rates[0] - y_d_dot).abs() <= 1e-6 * y_d_dot.abs(), "{} vs {y_d_dot}", rates[0]);
+    assert!((rates[1] - phi_dot).abs() <= 1e-6 * phi_dot.abs(), "{} vs {phi_dot}", rates[1]);
     assert!(h.log.take().is_empty());
 
     // ----- Terminated -----

@@ -9,6 +9,7 @@
 //! the state instead of from sampled peaks, which would underestimate it by up to
 //! `1 − cos(Ω·h/2)`.
 
+pub mod extrapolation;
 pub mod field_work;
 
 use fmu_runtime::{FmiError, Slave};

@@ -32,12 +32,26 @@ enum Study {
         #[arg(long)]
         gauss_seidel: bool,
     },
+    /// The field-work system at a coarse step with inputs held and with first-order input
+    /// extrapolation, against a fine-step reference: errors of y_d and F_d.
+    Extrapolation {
+        /// Coarse communication step (s).
+        #[arg(long, default_value_t = 0.01)]
+        step: f64,
+        /// Step of the reference run (s).
+        #[arg(long, default_value_t = 1e-4)]
+        reference_step: f64,
+        /// Stop time (s).
+        #[arg(long, default_value_t = 60.0)]
+        stop: f64,
+    },
 }
 
 fn main() -> ExitCode {
     match Args::parse().study {
         Study::PaperSweep { csv } => paper_sweep(csv),
         Study::FieldWork { out, gauss_seidel } => field_work(out, gauss_seidel),
+        Study::Extrapolation { step, reference_step, stop } => extrapolation(step, reference_step, stop),
     }
 }
 
@@ -76,6 +90,26 @@ fn field_work(out: Option<PathBuf>, gauss_seidel: bool) -> ExitCode {
         Ok((csv, png)) => {
             println!("CSV: {}
 PNG: {}", csv.display(), png.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("studies: {}", e.0);
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn extrapolation(step: f64, reference_step: f64, stop: f64) -> ExitCode {
+    let out = fmu_build::target_dir().join("examples");
+    let outcome = (|| -> Result<String, fmu_cli::Failure> {
+        let assembled = studies::field_work::assemble(&out).map_err(|e| fmu_cli::Failure(e.to_string()))?;
+        let system = cosim::System::load(&assembled.archive)?;
+        let comparison = studies::extrapolation::compare(&system, step, reference_step, stop)?;
+        Ok(studies::extrapolation::to_table(&comparison))
+    })();
+    match outcome {
+        Ok(table) => {
+            println!("field-work, {stop} s, against a {} ms reference:\n\n{table}", reference_step * 1e3);
             ExitCode::SUCCESS
         }
         Err(e) => {
