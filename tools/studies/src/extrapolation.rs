@@ -33,6 +33,8 @@ pub struct Comparison {
     pub extrapolated: Vec<SignalError>,
     /// The fine run with extrapolation against the fine run with inputs held.
     pub reference_spread: Vec<SignalError>,
+    /// The coarse run with extrapolation against the fine run with extrapolation.
+    pub extrapolated_vs_extrapolated: Vec<SignalError>,
 }
 
 fn options(step: f64, stop: f64, extrapolate_inputs: bool) -> Options {
@@ -78,6 +80,7 @@ pub fn compare(system: &System, coarse_step: f64, fine_step: f64, stop: f64) -> 
         held: errors(&held, &reference, ratio),
         extrapolated: errors(&extrapolated, &reference, ratio),
         reference_spread: errors(&fine_extrapolated, &reference, 1),
+        extrapolated_vs_extrapolated: errors(&extrapolated, &fine_extrapolated, ratio),
     })
 }
 
@@ -87,8 +90,15 @@ pub fn to_table(c: &Comparison) -> String {
         "| signal | inputs over a {} ms step | max error | RMS error | max error / max reference |\n|---|---|---|---|---|\n",
         c.coarse_step * 1e3
     );
-    let spread = format!("reference at {} ms, extrapolated", c.fine_step * 1e3);
-    for (label, errors) in [("held", &c.held), ("extrapolated", &c.extrapolated), (spread.as_str(), &c.reference_spread)] {
+    let spread = format!("{} ms run extrapolated (vs the {} ms held reference)", c.fine_step * 1e3, c.fine_step * 1e3);
+    let both = format!("extrapolated, vs the {} ms extrapolated run", c.fine_step * 1e3);
+    let rows = [
+        ("held", &c.held),
+        ("extrapolated", &c.extrapolated),
+        (spread.as_str(), &c.reference_spread),
+        (both.as_str(), &c.extrapolated_vs_extrapolated),
+    ];
+    for (label, errors) in rows {
         for e in errors {
             out += &format!(
                 "| {} | {label} | {:.3e} | {:.3e} | {:.2e} |\n",
