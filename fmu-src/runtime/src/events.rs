@@ -42,6 +42,7 @@
 use crate::logging::Category;
 use crate::model::Model;
 use crate::slave::{Integrator, Slave, StepWork};
+use crate::input_derivatives::Ramp;
 use crate::solver::{Halt, SolverError, Stats};
 
 /// Events (state and time) allowed in one communication step.
@@ -166,12 +167,16 @@ impl<M: Model> Slave<M> {
     /// Integrates from `t` to `end` (a step of length `step`) as [`Slave::integrate`] does,
     /// handling the model's state and time events on the way (see the module documentation).
     /// A model without indicators and time events goes straight to [`Slave::integrate`].
-    pub(crate) fn integrate_with_events(&mut self, t: f64, end: f64, step: f64) -> (Result<StepWork, StepFailure>, Option<f64>) {
+    pub(crate) fn integrate_with_events(&mut self, t: f64, end: f64, step: f64, ramp: Option<&Ramp>) -> (Result<StepWork, StepFailure>, Option<f64>) {
         let indicators = self.model.info().event_indicators;
         let time_event = self.model.next_time_event(&self.store, t).is_some_and(|te| te <= end);
         if indicators == 0 && !time_event {
-            let (outcome, switched) = self.integrate(t, end, step);
+            let (outcome, switched) = self.integrate(t, end, step, ramp);
             return (outcome.map_err(StepFailure::Solver), switched);
+        }
+        if ramp.is_some() {
+            let message = "input derivatives over a step with events are not supported: the inputs are held".to_owned();
+            return (Err(StepFailure::Model { time: t, message }), None);
         }
         let mut switched = None;
         let outcome = self.step_with_events(t, end, step, &mut switched);

@@ -20,6 +20,7 @@ pub mod abi;
 pub mod events;
 pub mod ffi;
 pub mod fmu_state;
+pub mod input_derivatives;
 pub mod logging;
 pub mod model;
 pub mod slave;
