@@ -16,7 +16,7 @@
 //! declared stiff. DOPRI5 makes the test only every 1000 steps until it first fires; here it is
 //! made on every accepted step, since it costs two norms against six evaluations of `f`.
 
-use super::{all_finite, error_norm, starting_step, trial_step, SolverError, Stats};
+use super::{all_finite, Deadline, error_norm, starting_step, trial_step, SolverError, Stats};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -156,10 +156,12 @@ impl Dopri5 {
             None => self.initial_step(&f, t, y, span, &mut stats),
         };
         let mut last_rejected = false;
+        let mut deadline = Deadline::default();
         loop {
             if stats.accepted + stats.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
+            deadline.check(stats.accepted + stats.rejected, t)?;
             // Finish exactly at t1; avoid a sliver of a last step.
             let remaining = t1 - t;
             let finishing = h >= remaining * (1.0 - 1e-12);

@@ -14,11 +14,51 @@
 //! particular solution above does not exist — the step falls back to the exponential of the
 //! system augmented with the oscillator `ṡ = Ω·c, ċ = −Ω·s` driving the forcing, which is exact
 //! in every case.
+//!
+//! Guards (see [`super`], "Bounded work"): an exponential is computed only of a finite matrix
+//! whose 1-norm is at most [`MAX_EXPONENT_NORM`], and the harmonic amplitude is used only when
+//! finite; otherwise the step fails with the state unchanged, before nalgebra's panicking or
+//! non-terminating paths are reached.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
 use super::SolverError;
 use crate::model::LinearForm;
+
+/// Largest 1-norm of a matrix whose exponential the stepper computes. nalgebra's Padé
+/// approximation forms powers up to the tenth of its argument before scaling, so the norm must
+/// stay far below `1e30` for them to be finite; at `1e10` it squares about 31 times, where the
+/// rounding error of the squarings is still small. A step of the tractor at its default
+/// parameters has `‖A·h‖₁ ≈ 3·10³·h/s`, so the limit allows steps of about a month.
+pub const MAX_EXPONENT_NORM: f64 = 1e10;
+
+/// `‖m‖₁`, the largest column sum of magnitudes; NaN when an entry is NaN, infinite when one
+/// is infinite.
+fn one_norm(m: &DMatrix<f64>) -> f64 {
+    let mut largest: f64 = 0.0;
+    for column in m.column_iter() {
+        let sum: f64 = column.iter().map(|v| v.abs()).sum();
+        if sum.is_nan() {
+            return f64::NAN;
+        }
+        largest = largest.max(sum);
+    }
+    largest
+}
+
+/// `e^{m}`, or the error refusing it (see [`MAX_EXPONENT_NORM`]).
+fn checked_exp(m: &DMatrix<f64>, time: f64) -> Result<DMatrix<f64>, SolverError> {
+    let norm = one_norm(m);
+    if !(norm <= MAX_EXPONENT_NORM) {
+        return Err(SolverError::ExponentTooLarge { time, norm });
+    }
+    let e = m.exp();
+    if e.iter().all(|v| v.is_finite()) {
+        Ok(e)
+    } else {
+        Err(SolverError::NonFinite { time })
+    }
+}
 
 /// Below this ratio of smallest to largest pivot, `iΩ·I − A` is treated as singular.
 const RESONANCE_PIVOT_RATIO: f64 = 1e-10;
@@ -116,10 +156,10 @@ impl ExactStepper {
                 harmonic = None;
             }
         }
-        self.refresh_homogeneous(&form.a, h);
+        self.refresh_homogeneous(&form.a, h, t0)?;
         let resonant = match harmonic {
             Some(hm) => {
-                self.refresh_harmonic(&form.a, &hm.g, hm.frequency);
+                self.refresh_harmonic(&form.a, &hm.g, hm.frequency, t0)?;
                 self.harmonic.as_ref().is_some_and(|c| c.amplitude.is_none())
             }
             None => false,
@@ -129,7 +169,7 @@ impl ExactStepper {
         let Work { x0, b, x1, particular, gamma_b, gamma_b_valid } = &mut self.work;
         if resonant {
             let hm = harmonic.expect("resonance needs a harmonic");
-            let z = augmented_step(&form.a, b, &hm.g, hm.frequency, x0, phase, h);
+            let z = augmented_step(&form.a, b, &hm.g, hm.frequency, x0, phase, h, t0)?;
             self.exponentials += 1;
             x1.copy_from(&z);
         } else {
@@ -162,17 +202,19 @@ impl ExactStepper {
     }
 
     /// Fills `Φ = e^{A·h}` and `Γ = ∫₀ʰ e^{A·s} ds` unless the cache holds them for `A` and `h`.
-    fn refresh_homogeneous(&mut self, a: &DMatrix<f64>, h: f64) {
+    /// On error (see [`checked_exp`]) the cache is left empty.
+    fn refresh_homogeneous(&mut self, a: &DMatrix<f64>, h: f64, time: f64) -> Result<(), SolverError> {
         let fresh = matches!(&self.homogeneous, Some(c) if c.h == h && (!self.form_changed || c.a == *a));
         if fresh {
-            return;
+            return Ok(());
         }
+        self.homogeneous = None;
         let n = a.nrows();
         let mut block = DMatrix::zeros(2 * n, 2 * n);
         block.view_mut((0, 0), (n, n)).copy_from(&(a * h));
         block.view_mut((0, n), (n, n)).fill_with_identity();
         block.view_mut((0, n), (n, n)).scale_mut(h);
-        let e = block.exp();
+        let e = checked_exp(&block, time)?;
         self.exponentials += 1;
         self.work.gamma_b_valid = false;
         self.homogeneous = Some(Homogeneous {
@@ -181,14 +223,21 @@ impl ExactStepper {
             phi: e.view((0, 0), (n, n)).into_owned(),
             gamma: e.view((0, n), (n, n)).into_owned(),
         });
+        Ok(())
     }
 
     /// Solves `(iΩ·I − A)·X = g` unless the cache holds the solution for `A`, `Ω` and `g`.
-    fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64) {
+    /// An amplitude that is not finite (forcing or frequency too large) is an error, and the
+    /// cache is left empty.
+    fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64, time: f64) -> Result<(), SolverError> {
         let fresh = matches!(&self.harmonic,
             Some(c) if c.frequency == frequency && c.g == *g && (!self.form_changed || c.a == *a));
         if fresh {
-            return;
+            return Ok(());
+        }
+        self.harmonic = None;
+        if !frequency.is_finite() || !g.iter().all(|v| v.is_finite()) || !a.iter().all(|v| v.is_finite()) {
+            return Err(SolverError::NonFinite { time });
         }
         let n = a.nrows();
         let m = DMatrix::from_fn(n, n, |i, j| {
@@ -204,11 +253,18 @@ impl ExactStepper {
         } else {
             None
         };
+        if let Some((p, q)) = &amplitude {
+            if !p.iter().chain(q.iter()).all(|v| v.is_finite()) {
+                return Err(SolverError::NonFinite { time });
+            }
+        }
         self.harmonic = Some(HarmonicSolution { a: a.clone(), g: g.clone(), frequency, amplitude });
+        Ok(())
     }
 }
 
 /// One step of the system augmented with `[1, sin ψ, cos ψ]`: exact at resonance.
+#[allow(clippy::too_many_arguments)]
 fn augmented_step(
     a: &DMatrix<f64>,
     b: &DVector<f64>,
@@ -217,7 +273,8 @@ fn augmented_step(
     x0: &DVector<f64>,
     phase: f64,
     h: f64,
-) -> DVector<f64> {
+    time: f64,
+) -> Result<DVector<f64>, SolverError> {
     let n = x0.len();
     let mut m = DMatrix::zeros(n + 3, n + 3);
     m.view_mut((0, 0), (n, n)).copy_from(a);
@@ -225,13 +282,13 @@ fn augmented_step(
     m.view_mut((0, n + 1), (n, 1)).copy_from(g);
     m[(n + 1, n + 2)] = frequency;
     m[(n + 2, n + 1)] = -frequency;
-    let e = (m * h).exp();
+    let e = checked_exp(&(m * h), time)?;
     let mut z0 = DVector::zeros(n + 3);
     z0.rows_mut(0, n).copy_from(x0);
     z0[n] = 1.0;
     z0[n + 1] = phase.sin();
     z0[n + 2] = phase.cos();
-    (e * z0).rows(0, n).into_owned()
+    Ok((e * z0).rows(0, n).into_owned())
 }
 
 #[cfg(test)]
@@ -321,5 +378,71 @@ mod tests {
         stepper.form_changed();
         stepper.step(&stiffer, &mut x, 0.2, 0.4).unwrap();
         assert_eq!(stepper.exponentials, 3);
+    }
+
+    /// A stiffness of 1e100 (ω₀ = 1e50 rad/s): nalgebra's exponential would never return; the
+    /// stepper refuses it, leaves the state alone and reports the norm.
+    #[test]
+    fn refuses_a_huge_exponent_and_keeps_the_state() {
+        let form = oscillator(0.1, 1e50, 1.0, 0.0, 3.0);
+        let mut x = [0.1, 0.2, 0.3];
+        let err = ExactStepper::new().step(&form, &mut x, 0.01, 2.0).unwrap_err();
+        match err {
+            SolverError::ExponentTooLarge { time, norm } => {
+                assert_eq!(time, 2.0);
+                assert!(norm > 1e97 && norm.is_finite(), "{norm}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(x, [0.1, 0.2, 0.3]);
+    }
+
+    /// Entries that overflow when multiplied by the step give an infinite norm; a NaN entry a
+    /// NaN norm: both refused.
+    #[test]
+    fn refuses_non_finite_exponents() {
+        let mut stepper = ExactStepper::new();
+        let mut x = [0.0, 0.0, 0.0];
+        let mut form = oscillator(0.1, 1e154, 0.0, 0.0, 1.0);
+        let err = stepper.step(&form, &mut x, 1e10, 0.0).unwrap_err();
+        assert!(matches!(err, SolverError::ExponentTooLarge { norm, .. } if norm == f64::INFINITY), "{err:?}");
+        form.a[(1, 1)] = f64::NAN;
+        stepper.form_changed();
+        let err = stepper.step(&form, &mut x, 0.1, 0.0).unwrap_err();
+        assert!(matches!(err, SolverError::ExponentTooLarge { norm, .. } if norm.is_nan()), "{err:?}");
+        assert_eq!(x, [0.0, 0.0, 0.0]);
+        // Then a sane form works again: no stale cache survives the failures.
+        let sane = oscillator(0.1, 2.0, 0.0, 0.0, 1.0);
+        stepper.form_changed();
+        let mut x = [1.0, 0.0, 0.0];
+        stepper.step(&sane, &mut x, 0.1, 0.0).unwrap();
+        assert!(x.iter().all(|v| v.is_finite()) && x[0] < 1.0);
+    }
+
+    /// At the limit the exponential is still right: a pure decay ẏ = −λy over λh = 1e9 is 0,
+    /// and at λh = 20 it is e^{−20} to rounding.
+    #[test]
+    fn large_but_allowed_exponents_are_accurate() {
+        let decay = |lambda: f64| LinearForm {
+            a: DMatrix::from_row_slice(2, 2, &[-lambda, 0.0, 0.0, 0.0]),
+            b: DVector::zeros(2),
+            harmonic: None,
+        };
+        let mut x = [1.0, 0.0];
+        ExactStepper::new().step(&decay(1e9), &mut x, 1.0, 0.0).unwrap();
+        assert!(x[0].abs() < 1e-300, "{}", x[0]);
+        let mut x = [1.0, 0.0];
+        ExactStepper::new().step(&decay(20.0), &mut x, 1.0, 0.0).unwrap();
+        assert!((x[0] - (-20.0f64).exp()).abs() < 1e-12 * (-20.0f64).exp(), "{}", x[0]);
+    }
+
+    /// A harmonic forcing so large that its particular solution overflows fails the step.
+    #[test]
+    fn refuses_an_overflowing_harmonic_amplitude() {
+        let form = oscillator(0.01, 0.5, f64::MAX, 0.0, 1.0);
+        let mut x = [0.0, 0.0, 0.0];
+        let err = ExactStepper::new().step(&form, &mut x, 0.1, 0.0).unwrap_err();
+        assert!(matches!(err, SolverError::NonFinite { .. }), "{err:?}");
+        assert_eq!(x, [0.0, 0.0, 0.0]);
     }
 }

@@ -11,6 +11,19 @@
 //!   constant and harmonic forcing).
 //!
 //! All leave the state at the last time they reached, and say when that is short of the goal.
+//!
+//! **Bounded work.** Every call returns in bounded time, whatever the model's parameters:
+//! - the error-controlled integrators count internal steps (accepted and rejected) against
+//!   their `max_steps` and, every [`CLOCK_CHECK_INTERVAL`] internal steps, the wall-clock time
+//!   of the call against [`MAX_STEP_DURATION`]; either limit ends the call with
+//!   [`SolverError::TooManySteps`] or [`SolverError::TimeLimit`];
+//! - the exact stepper refuses a matrix exponential whose argument `A·h` is not finite or has a
+//!   1-norm above [`exact::MAX_EXPONENT_NORM`] ([`SolverError::ExponentTooLarge`]). Without
+//!   that guard nalgebra's scaling and squaring computes its number of squarings from the
+//!   norms of `A⁴…A¹⁰`, which overflow to infinity for a huge `A·h`; the count then saturates
+//!   at `u64::MAX` and the squaring loop never ends (a support stiffness of 1e100 N/m hangs
+//!   the step), and a NaN in the Padé denominator makes its LU solve fail, which nalgebra
+//!   unwraps (a panic).
 
 pub mod dopri5;
 pub mod exact;
@@ -27,6 +40,43 @@ pub enum SolverError {
     TooManySteps { time: f64, steps: usize },
     /// The derivatives or the new state were NaN or infinite.
     NonFinite { time: f64 },
+    /// The call ran longer than its wall-clock limit (seconds).
+    TimeLimit { time: f64, seconds: f64 },
+    /// The exact stepper's matrix exponential `e^{A·h}` was refused: `A·h` is not finite or its
+    /// 1-norm (`norm`) exceeds [`exact::MAX_EXPONENT_NORM`].
+    ExponentTooLarge { time: f64, norm: f64 },
+}
+
+/// Wall-clock limit of one integrator call (one communication step, or the part of it one
+/// integrator takes). A backstop behind the step counts: it fires only when single steps are
+/// unusually expensive (a large model, a slow machine).
+pub const MAX_STEP_DURATION: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// The integrators read the clock once per so many internal steps (the first reading at the
+/// first multiple), so that a cheap step pays nothing for the limit.
+pub const CLOCK_CHECK_INTERVAL: usize = 64;
+
+/// The wall-clock half of the work limit: started lazily at the first check, so the common
+/// short call never reads the clock.
+#[derive(Debug, Default)]
+pub(crate) struct Deadline {
+    started: Option<std::time::Instant>,
+}
+
+impl Deadline {
+    /// Called after every internal step with the count of steps so far; `Err` once the call
+    /// has run longer than [`MAX_STEP_DURATION`] (measured from its first clock reading).
+    pub(crate) fn check(&mut self, steps: usize, time: f64) -> Result<(), SolverError> {
+        if steps == 0 || steps % CLOCK_CHECK_INTERVAL != 0 {
+            return Ok(());
+        }
+        let now = std::time::Instant::now();
+        let started = *self.started.get_or_insert(now);
+        if now.duration_since(started) > MAX_STEP_DURATION {
+            return Err(SolverError::TimeLimit { time, seconds: MAX_STEP_DURATION.as_secs_f64() });
+        }
+        Ok(())
+    }
 }
 
 impl SolverError {
@@ -35,7 +85,9 @@ impl SolverError {
         match *self {
             SolverError::StepSizeTooSmall { time, .. }
             | SolverError::TooManySteps { time, .. }
-            | SolverError::NonFinite { time } => time,
+            | SolverError::NonFinite { time }
+            | SolverError::TimeLimit { time, .. }
+            | SolverError::ExponentTooLarge { time, .. } => time,
         }
     }
 }
@@ -53,6 +105,19 @@ impl std::fmt::Display for SolverError {
             SolverError::NonFinite { time } => {
                 write!(f, "the state became NaN or infinite at t = {time} s")
             }
+            SolverError::TimeLimit { time, seconds } => {
+                write!(f, "the integration took longer than its limit of {seconds} s (stopped at t = {time} s)")
+            }
+            SolverError::ExponentTooLarge { time, norm } if norm.is_finite() => write!(
+                f,
+                "the exact step's matrix exponential e^(A*h) at t = {time} s has |A*h| = {norm:e}, above the limit {:e}: \
+                 the model's time constants are too short for this step (take shorter communication steps)",
+                exact::MAX_EXPONENT_NORM
+            ),
+            SolverError::ExponentTooLarge { time, .. } => write!(
+                f,
+                "the exact step's system matrix A*h at t = {time} s is not finite (parameters or inputs too large)"
+            ),
         }
     }
 }

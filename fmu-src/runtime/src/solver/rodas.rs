@@ -36,7 +36,7 @@
 
 use nalgebra::{DMatrix, DVectorViewMut, Dyn, LU};
 
-use super::{all_finite, error_norm, jacobian, starting_step, trial_step, SolverError, Stats};
+use super::{all_finite, Deadline, error_norm, jacobian, starting_step, trial_step, SolverError, Stats};
 
 const GAMMA: f64 = 0.25;
 const STAGES: usize = 6;
@@ -163,10 +163,12 @@ impl Rodas {
         };
         let mut new_point = true;
         let mut last_rejected = false;
+        let mut deadline = Deadline::default();
         loop {
             if stats.accepted + stats.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
+            deadline.check(stats.accepted + stats.rejected, t)?;
             let planned = h;
             let remaining = t1 - t;
             let finishing = h >= remaining * (1.0 - 1e-12);
