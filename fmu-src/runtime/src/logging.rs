@@ -5,6 +5,11 @@
 //! on from instantiation so that a host sees why a call failed even with debug logging off
 //! (`loggingOn = fmi2False` is the usual default of importers). `logCalls` and `logSolver` are
 //! debug categories, off unless `loggingOn` or `fmi2SetDebugLogging` switches them on.
+//!
+//! `fmi2SetDebugLogging(c, on, 0, NULL)` (no categories named) switches the debug categories
+//! only: the status categories stay on, so that `fmi2SetDebugLogging(fmi2False, 0, NULL)` — the
+//! usual way to silence an FMU — still lets the host see why a call failed. A status category
+//! is switched off only when it is named explicitly.
 
 use crate::ffi::Status;
 use crate::variables::LogCategory;
@@ -31,6 +36,9 @@ pub enum Category {
 }
 
 impl Category {
+    /// The debug categories: those `loggingOn` and an empty `fmi2SetDebugLogging` switch.
+    pub const DEBUG: [Category; 2] = [Category::Calls, Category::Solver];
+
     /// The category that explains a status.
     pub fn for_status(status: Status) -> Category {
         match status {
@@ -58,9 +66,9 @@ pub struct Logger {
 impl Logger {
     /// Status categories on; debug categories on only if `logging_on`.
     pub fn new(sink: Option<LogSink>, logging_on: bool) -> Logger {
-        let mut enabled = [logging_on; LOG_CATEGORIES.len()];
-        for c in [Category::StatusWarning, Category::StatusDiscard, Category::StatusError, Category::StatusFatal] {
-            enabled[c as usize] = true;
+        let mut enabled = [true; LOG_CATEGORIES.len()];
+        for c in Category::DEBUG {
+            enabled[c as usize] = logging_on;
         }
         Logger { sink, enabled }
     }
@@ -77,8 +85,9 @@ impl Logger {
         }
     }
 
-    /// `fmi2SetDebugLogging`: switches the named categories (all when `names` is empty).
-    /// An unknown name rejects the whole call and is returned.
+    /// `fmi2SetDebugLogging`: switches the named categories, or every debug category when
+    /// `names` is empty (the status categories change only when named). An unknown name
+    /// rejects the whole call and is returned.
     pub fn set_categories<'a>(&mut self, on: bool, names: &[&'a str]) -> Result<(), &'a str> {
         let mut indices = Vec::with_capacity(names.len());
         for &name in names {
@@ -88,11 +97,52 @@ impl Logger {
             }
         }
         if names.is_empty() {
-            self.enabled = [on; LOG_CATEGORIES.len()];
+            for c in Category::DEBUG {
+                self.enabled[c as usize] = on;
+            }
         }
         for i in indices {
             self.enabled[i] = on;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn switches(logger: &Logger) -> Vec<bool> {
+        LOG_CATEGORIES.iter().enumerate().map(|(i, _)| logger.enabled[i]).collect()
+    }
+
+    #[test]
+    fn an_empty_list_switches_the_debug_categories_only() {
+        let mut logger = Logger::new(None, true);
+        logger.set_categories(false, &[]).unwrap();
+        assert_eq!(switches(&logger), [true, true, true, true, false, false]);
+        logger.set_categories(true, &[]).unwrap();
+        assert_eq!(switches(&logger), [true; 6]);
+    }
+
+    #[test]
+    fn a_status_category_goes_off_only_when_named() {
+        let mut logger = Logger::new(None, false);
+        assert_eq!(switches(&logger), [true, true, true, true, false, false]);
+        logger.set_categories(false, &["logStatusError", "logSolver"]).unwrap();
+        assert_eq!(switches(&logger), [true, true, false, true, false, false]);
+        assert_eq!(logger.set_categories(true, &["logCalls", "noSuchCategory"]), Err("noSuchCategory"));
+        assert_eq!(switches(&logger), [true, true, false, true, false, false], "a rejected call changes nothing");
+    }
+
+    #[test]
+    fn messages_reach_the_sink_of_enabled_categories() {
+        let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let sink = seen.clone();
+        let mut logger = Logger::new(Some(Box::new(move |_, c: &str, m: &str| sink.lock().unwrap().push(format!("{c}: {m}")))), false);
+        logger.set_categories(false, &[]).unwrap();
+        logger.log(Status::Error, Category::StatusError, "bad");
+        logger.log(Status::Ok, Category::Calls, "hidden");
+        assert_eq!(*seen.lock().unwrap(), ["logStatusError: bad"]);
     }
 }
