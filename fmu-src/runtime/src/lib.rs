@@ -8,7 +8,8 @@
 //! - [`state_machine`]: which call is legal in which state, as a table;
 //! - [`logging`]: log categories and the host's logger;
 //! - [`slave`]: an instance as a safe Rust type — values, initialization, stepping;
-//! - [`solver`]: the integrators used inside `fmi2DoStep`;
+//! - [`solver`]: the integrators used inside `fmi2DoStep` (with bounded work);
+//! - `finite`: the guard that no NaN or infinite value reaches the host;
 //! - [`abi`]: the C boundary — pointer checks, panics caught, statuses.
 //!
 //! This crate has no XML, zip or importer code, and it is all an FMU binary links besides its
@@ -16,6 +17,7 @@
 
 pub mod abi;
 pub mod ffi;
+pub(crate) mod finite;
 pub mod logging;
 pub mod model;
 pub mod slave;

@@ -22,6 +22,7 @@
 //! `atolᵢ = rtol · nominalᵢ` per state.
 
 use crate::ffi::Status;
+use crate::finite::Snapshot;
 use crate::logging::{Category, LogSink, Logger};
 use crate::model::{LinearForm, Model};
 use crate::solver::dopri5::Dopri5;
@@ -36,7 +37,9 @@ use crate::variables::{ModelInfo, Store, Variable};
 pub const DEFAULT_TOLERANCE: f64 = 1e-8;
 
 /// Relative slack when comparing the host's `currentCommunicationPoint` with the FMU's time, and
-/// the end of a step with the stop time (hosts accumulate time in floating point).
+/// the end of a step with the stop time (hosts accumulate time in floating point). It scales
+/// with the magnitude of the times compared only, never with the step size, so a long step
+/// cannot hide a wrong start (at t = 0 the start must be exact).
 const TIME_SLACK: f64 = 1e-9;
 
 /// A rejected or failed call: its status (`Discard`, `Error` or `Fatal`) and the message that
@@ -163,6 +166,8 @@ pub struct Slave<M: Model> {
     pub(crate) exact: ExactStepper,
     pub(crate) form: LinearForm,
     pub(crate) logger: Logger,
+    /// What a rejected call puts back ([`crate::finite`]).
+    pub(crate) snapshot: Snapshot,
     pub(crate) model: M,
 }
 
@@ -201,6 +206,7 @@ impl<M: Model> Slave<M> {
             exact: ExactStepper::new(),
             form: LinearForm::zeros(n),
             logger: Logger::new(sink, logging_on),
+            snapshot: Snapshot::default(),
             model,
         };
         slave.debug(Category::Calls, || format!("fmi2Instantiate(\"{instance_name}\")"));
@@ -367,10 +373,16 @@ impl<M: Model> Slave<M> {
         if let Err(why) = self.model.initial_state(&self.store, &mut x) {
             return Err(self.error(call, why));
         }
-        self.x = x;
+        let previous = (std::mem::replace(&mut self.x, x), self.time, self.last_successful_time);
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
         self.model.calculate_values(&mut self.store, self.time, &self.x);
+        if let Some((name, value)) = self.first_non_finite() {
+            (self.x, self.time, self.last_successful_time) = previous;
+            self.values_stale = true;
+            return Err(self.error(call, format!(
+                "the variable \"{name}\" is {value} at the initial state: the parameters or inputs are out of the model's numerical range")));
+        }
         self.inputs_changed = false;
         self.values_stale = false;
         Ok(())
@@ -424,6 +436,9 @@ impl<M: Model> Slave<M> {
             self.last_successful_time = last;
         } else {
             self.model.calculate_values(&mut self.store, self.time, &self.x);
+            if let Some((name, value)) = self.first_non_finite() {
+                return Err(self.error(call, format!("the variable \"{name}\" is {value}: no finite value at t = {}", self.time)));
+            }
         }
         self.values_stale = false;
         Ok(())
@@ -495,16 +510,15 @@ impl<M: Model> Slave<M> {
                 }
             }
         }
-        let mut changed = false;
+        if vrs.iter().zip(values).all(|(&vr, &value)| self.store.reals[vr as usize] == value) {
+            return Ok(());
+        }
+        self.save_snapshot();
         for (&vr, &value) in vrs.iter().zip(values) {
-            let slot = &mut self.store.reals[vr as usize];
-            changed |= *slot != value;
-            *slot = value;
+            self.store.reals[vr as usize] = value;
         }
-        if changed {
-            self.values_set();
-        }
-        Ok(())
+        self.values_set();
+        self.check_values_after_set(call)
     }
 
     /// `fmi2GetInteger`.
@@ -533,11 +547,17 @@ impl<M: Model> Slave<M> {
                 }
             }
         }
+        self.save_snapshot();
+        let previous: Vec<i32> = vrs.iter().map(|&vr| self.store.integers[vr as usize]).collect();
         for (&vr, &value) in vrs.iter().zip(values) {
             self.store.integers[vr as usize] = value;
         }
         self.values_set();
-        Ok(())
+        self.check_values_after_set(call).inspect_err(|_| {
+            for (&vr, &value) in vrs.iter().zip(&previous).rev() {
+                self.store.integers[vr as usize] = value;
+            }
+        })
     }
 
     /// `fmi2GetBoolean`.
@@ -556,11 +576,17 @@ impl<M: Model> Slave<M> {
         let call = Call::SetBoolean;
         self.check_references(call, Kind::Boolean, vrs, values.len())?;
         self.check_settable(call, Kind::Boolean, vrs)?;
+        self.save_snapshot();
+        let previous: Vec<bool> = vrs.iter().map(|&vr| self.store.booleans[vr as usize]).collect();
         for (&vr, &value) in vrs.iter().zip(values) {
             self.store.booleans[vr as usize] = value;
         }
         self.values_set();
-        Ok(())
+        self.check_values_after_set(call).inspect_err(|_| {
+            for (&vr, &value) in vrs.iter().zip(&previous).rev() {
+                self.store.booleans[vr as usize] = value;
+            }
+        })
     }
 
     /// `fmi2GetString` / `fmi2SetString`: models on this runtime have no String variables, so
@@ -588,13 +614,12 @@ impl<M: Model> Slave<M> {
         if step <= 0.0 {
             return Err(self.error(call, format!("communicationStepSize {step} must be positive")));
         }
-        let slack = TIME_SLACK * self.time.abs().max(step).max(1.0);
-        if (t - self.time).abs() > slack {
+        if (t - self.time).abs() > TIME_SLACK * self.time.abs().max(t.abs()) {
             let now = self.time;
             return Err(self.error(call, format!("currentCommunicationPoint {t} is not the FMU's time {now}")));
         }
         if let Some(stop) = self.stop_time {
-            if t + step > stop + TIME_SLACK * stop.abs().max(step).max(1.0) {
+            if t + step > stop + TIME_SLACK * stop.abs() {
                 return Err(self.error(call, format!("a step to {} goes past the stopTime {stop} set in fmi2SetupExperiment", t + step)));
             }
         }
@@ -612,6 +637,7 @@ impl<M: Model> Slave<M> {
             self.form_valid = true;
             self.exact.form_changed();
         }
+        self.save_state();
         let (outcome, switched) = self.integrate(t, end, step);
         if let Some(at) = switched {
             self.stiff_since = Some(at);
@@ -621,9 +647,22 @@ impl<M: Model> Slave<M> {
         }
         match outcome {
             Ok(work) => {
+                self.model.calculate_values(&mut self.store, end, &self.x);
+                if let Some((name, value)) = self.first_non_finite() {
+                    self.restore_state();
+                    self.model.calculate_values(&mut self.store, t, &self.x);
+                    self.time = t;
+                    self.last_successful_time = t;
+                    self.values_stale = self.first_non_finite().is_some();
+                    self.form_valid = false;
+                    self.state = State::StepFailed;
+                    return Err(self.fail(call, Status::Discard, format!(
+                        "step {t} -> {end} not completed: the variable \"{name}\" would be {value} at its end; \
+                         the FMU stays at t = {t}")));
+                }
                 self.time = end;
                 self.last_successful_time = end;
-                self.values_stale = true; // computed when read
+                self.values_stale = false;
                 let jacobian = if self.rodas.jacobian_is_analytic() { "the model's" } else { "finite differences" };
                 self.debug(Category::Solver, || {
                     let rodas = |s: &Stats| format!(

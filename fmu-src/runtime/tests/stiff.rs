@@ -245,6 +245,7 @@ fn explicit_pair_needs_over_100_times_the_steps() {
         let (y_implicit, implicit_stats) = implicit(&p, rtol, true);
         let mut dopri5 = Dopri5::new(rtol, atol(&p, rtol));
         dopri5.max_steps = 10_000_000;
+        dopri5.max_duration = std::time::Duration::from_secs(600);
         let mut y = p.y0.clone();
         let explicit_stats = dopri5.integrate(p.f, 0.0, p.t_end, &mut y).unwrap();
         let steps = |s: &Stats| (s.accepted + s.rejected) as f64;

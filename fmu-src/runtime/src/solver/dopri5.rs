@@ -72,6 +72,8 @@ pub struct Dopri5 {
     pub atol: Vec<f64>,
     /// Internal steps allowed per call of [`Dopri5::integrate`].
     pub max_steps: usize,
+    /// Wall-clock time allowed per call (checked every [`super::CLOCK_CHECK_INTERVAL`] steps).
+    pub max_duration: std::time::Duration,
     /// Step size to try first on the next call (kept from the last accepted step).
     next_step: Option<f64>,
     err_old: f64,
@@ -90,6 +92,7 @@ impl Dopri5 {
             rtol,
             atol,
             max_steps: 1_000_000,
+            max_duration: super::MAX_STEP_DURATION,
             next_step: None,
             err_old: 1e-4,
             stiff_steps: 0,
@@ -161,7 +164,7 @@ impl Dopri5 {
             if stats.accepted + stats.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
-            deadline.check(stats.accepted + stats.rejected, t)?;
+            deadline.check(stats.accepted + stats.rejected, t, self.max_duration)?;
             // Finish exactly at t1; avoid a sliver of a last step.
             let remaining = t1 - t;
             let finishing = h >= remaining * (1.0 - 1e-12);

@@ -15,7 +15,7 @@
 //! **Bounded work.** Every call returns in bounded time, whatever the model's parameters:
 //! - the error-controlled integrators count internal steps (accepted and rejected) against
 //!   their `max_steps` and, every [`CLOCK_CHECK_INTERVAL`] internal steps, the wall-clock time
-//!   of the call against [`MAX_STEP_DURATION`]; either limit ends the call with
+//!   of the call against their `max_duration` ([`MAX_STEP_DURATION`] unless changed); either limit ends the call with
 //!   [`SolverError::TooManySteps`] or [`SolverError::TimeLimit`];
 //! - the exact stepper refuses a matrix exponential whose argument `A·h` is not finite or has a
 //!   1-norm above [`exact::MAX_EXPONENT_NORM`] ([`SolverError::ExponentTooLarge`]). Without
@@ -47,7 +47,7 @@ pub enum SolverError {
     ExponentTooLarge { time: f64, norm: f64 },
 }
 
-/// Wall-clock limit of one integrator call (one communication step, or the part of it one
+/// Default wall-clock limit of one integrator call (one communication step, or the part of it one
 /// integrator takes). A backstop behind the step counts: it fires only when single steps are
 /// unusually expensive (a large model, a slow machine).
 pub const MAX_STEP_DURATION: std::time::Duration = std::time::Duration::from_secs(1);
@@ -65,15 +65,15 @@ pub(crate) struct Deadline {
 
 impl Deadline {
     /// Called after every internal step with the count of steps so far; `Err` once the call
-    /// has run longer than [`MAX_STEP_DURATION`] (measured from its first clock reading).
-    pub(crate) fn check(&mut self, steps: usize, time: f64) -> Result<(), SolverError> {
+    /// has run longer than `limit` (measured from its first clock reading).
+    pub(crate) fn check(&mut self, steps: usize, time: f64, limit: std::time::Duration) -> Result<(), SolverError> {
         if steps == 0 || steps % CLOCK_CHECK_INTERVAL != 0 {
             return Ok(());
         }
         let now = std::time::Instant::now();
         let started = *self.started.get_or_insert(now);
-        if now.duration_since(started) > MAX_STEP_DURATION {
-            return Err(SolverError::TimeLimit { time, seconds: MAX_STEP_DURATION.as_secs_f64() });
+        if now.duration_since(started) > limit {
+            return Err(SolverError::TimeLimit { time, seconds: limit.as_secs_f64() });
         }
         Ok(())
     }

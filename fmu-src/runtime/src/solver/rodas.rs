@@ -85,6 +85,8 @@ pub struct Rodas {
     pub atol: Vec<f64>,
     /// Internal steps (accepted and rejected) allowed per call of [`Rodas::integrate`].
     pub max_steps: usize,
+    /// Wall-clock time allowed per call (checked every [`super::CLOCK_CHECK_INTERVAL`] steps).
+    pub max_duration: std::time::Duration,
     /// Step size to try first on the next call.
     next_step: Option<f64>,
     /// Gustafsson's controller memory: the last accepted step and its error.
@@ -109,6 +111,7 @@ impl Rodas {
             rtol,
             atol,
             max_steps: 100_000,
+            max_duration: super::MAX_STEP_DURATION,
             next_step: None,
             last_accepted: None,
             analytic_jacobian: false,
@@ -168,7 +171,7 @@ impl Rodas {
             if stats.accepted + stats.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
-            deadline.check(stats.accepted + stats.rejected, t)?;
+            deadline.check(stats.accepted + stats.rejected, t, self.max_duration)?;
             let planned = h;
             let remaining = t1 - t;
             let finishing = h >= remaining * (1.0 - 1e-12);
