@@ -72,6 +72,12 @@ pub mod vr {
 /// velocities, and the crank angle.
 pub const STATES: [u32; 7] = [vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA];
 
+/// The smallest value of a quantity that must be positive (a mass, a length, a stiffness): the
+/// smallest normal double. The declared `min` of such a variable, and the bound
+/// [`crate::TractorEngine`]'s check applies, so that the two cannot disagree; denormal values
+/// (below it) are rejected, as their reciprocals overflow.
+pub const POSITIVE: f64 = f64::MIN_POSITIVE;
+
 /// Imbalance of the power unit (kg·m) that reproduces the paper's 0.55 mm amplitude at
 /// 200 rad/s with the default parameters (see docs/model.md, "Excitation").
 pub const IMBALANCE: f64 = 0.2326;
@@ -103,7 +109,7 @@ const fn calculated(name: &'static str, vr: u32, unit: &'static str, description
 /// Every variable of the FMU, in model-description order.
 pub static VARIABLES: [Variable; 47] = [
     input("omega", vr::OMEGA, "rad/s", 200.0, "Crankshaft angular speed").with_display_unit("rpm").with_min(0.0),
-    input("c_d", vr::C_D, "N/m", 300e3, "Stiffness of the power-unit support").with_display_unit("kN/m").with_min(0.0),
+    input("c_d", vr::C_D, "N/m", 300e3, "Stiffness of the power-unit support").with_display_unit("kN/m").with_min(POSITIVE),
     input("alpha_d", vr::ALPHA_D, "N.s/m", 3000.0, "Damping coefficient of the power-unit support").with_min(0.0),
     input("M_res", vr::M_RES, "N.m", 0.0, "External resistance moment from the load, acting on the frame in pitch (positive nose-up)"),
     input("z1", vr::Z1, "m", 0.0, "Ground displacement under the front wheels (upward)").with_display_unit("mm"),
@@ -128,21 +134,21 @@ pub static VARIABLES: [Variable; 47] = [
     derivative("der(phi_dot)", vr::DER_PHI_DOT, vr::PHI_DOT, "rad/s2"),
     derivative("der(y_d_dot)", vr::DER_Y_D_DOT, vr::Y_D_DOT, "m/s2"),
     derivative("der(theta)", vr::DER_THETA, vr::THETA, "rad/s"),
-    parameter("m_tr", vr::M_TR, "kg", 3900.0, "Mass of the tractor, power unit included"),
-    parameter("m_d", vr::M_D, "kg", 430.0, "Mass of the power unit"),
-    parameter("L", vr::L, "m", 2.45, "Wheelbase (tractor base)").with_display_unit("mm"),
-    parameter("h", vr::H, "m", 1.2, "Height of the tractor's centre of mass above the ground (enters no equation of the planar vertical model)").with_display_unit("mm"),
+    parameter("m_tr", vr::M_TR, "kg", 3900.0, "Mass of the tractor, power unit included").with_min(POSITIVE),
+    parameter("m_d", vr::M_D, "kg", 430.0, "Mass of the power unit").with_min(POSITIVE),
+    parameter("L", vr::L, "m", 2.45, "Wheelbase (tractor base)").with_display_unit("mm").with_min(POSITIVE),
+    parameter("h", vr::H, "m", 1.2, "Height of the tractor's centre of mass above the ground (enters no equation of the planar vertical model)").with_display_unit("mm").with_min(0.0),
     parameter("d", vr::D, "m", 1.0, "Distance from the tractor's centre of mass forward to the power unit's centre of mass").with_display_unit("mm"),
-    parameter("m1", vr::M1, "kg", 1560.0, "Static load on the front axle, as a mass"),
-    parameter("J0", vr::J0, "kg.m2", 3500.0, "Pitch moment of inertia of the frame (tractor without power unit) about the tractor's centre of mass"),
-    parameter("c1", vr::C1, "N/m", 400e3, "Vertical stiffness of the front tyres (both wheels)").with_display_unit("kN/m"),
-    parameter("c2", vr::C2, "N/m", 800e3, "Vertical stiffness of the rear tyres (both wheels)").with_display_unit("kN/m"),
-    parameter("alpha1", vr::ALPHA1, "N.s/m", 3000.0, "Vertical damping coefficient of the front tyres (both wheels)"),
-    parameter("alpha2", vr::ALPHA2, "N.s/m", 5000.0, "Vertical damping coefficient of the rear tyres (both wheels)"),
-    parameter("U", vr::U, "kg.m", IMBALANCE, "Rotating imbalance of the power unit (mass times eccentricity)"),
-    parameter("c_d3", vr::C_D3, "N/m3", 0.0, "Cubic coefficient of the support characteristic F = c_d*x + c_d3*x^3 (0: linear, the paper's case)"),
-    parameter("l_g", vr::L_G, "m", 0.45, "Distance from the rear hinge forward to the power unit's centre of mass").with_display_unit("mm"),
-    parameter("l_s", vr::L_S, "m", 0.45, "Distance from the rear hinge forward to the elastic-damping support (l_s = l_g: the paper's lumped scheme)").with_display_unit("mm"),
+    parameter("m1", vr::M1, "kg", 1560.0, "Static load on the front axle, as a mass").with_min(POSITIVE),
+    parameter("J0", vr::J0, "kg.m2", 3500.0, "Pitch moment of inertia of the frame (tractor without power unit) about the tractor's centre of mass").with_min(POSITIVE),
+    parameter("c1", vr::C1, "N/m", 400e3, "Vertical stiffness of the front tyres (both wheels)").with_display_unit("kN/m").with_min(POSITIVE),
+    parameter("c2", vr::C2, "N/m", 800e3, "Vertical stiffness of the rear tyres (both wheels)").with_display_unit("kN/m").with_min(POSITIVE),
+    parameter("alpha1", vr::ALPHA1, "N.s/m", 3000.0, "Vertical damping coefficient of the front tyres (both wheels)").with_min(0.0),
+    parameter("alpha2", vr::ALPHA2, "N.s/m", 5000.0, "Vertical damping coefficient of the rear tyres (both wheels)").with_min(0.0),
+    parameter("U", vr::U, "kg.m", IMBALANCE, "Rotating imbalance of the power unit (mass times eccentricity)").with_min(0.0),
+    parameter("c_d3", vr::C_D3, "N/m3", 0.0, "Cubic coefficient of the support characteristic F = c_d*x + c_d3*x^3 (0: linear, the paper's case)").with_min(0.0),
+    parameter("l_g", vr::L_G, "m", 0.45, "Distance from the rear hinge forward to the power unit's centre of mass").with_display_unit("mm").with_min(POSITIVE),
+    parameter("l_s", vr::L_S, "m", 0.45, "Distance from the rear hinge forward to the elastic-damping support (l_s = l_g: the paper's lumped scheme)").with_display_unit("mm").with_min(POSITIVE),
     parameter("theta_0", vr::THETA_0, "rad", 0.0, "Crank angle at the start time"),
     calculated("m2", vr::M2, "kg", "Static load on the rear axle, as a mass: m_tr - m1"),
     calculated("a", vr::A, "m", "Distance from the centre of mass back to the rear axle: L*m1/m_tr").with_display_unit("mm"),

@@ -41,6 +41,9 @@ impl Model for TractorEngine {
         &interface::INFO
     }
 
+    /// Each parameter and input alone: exactly its declared range (`interface::VARIABLES`; a
+    /// property test holds the two together). Across variables: `m_d < m_tr`, `m1 < m_tr`, and a
+    /// positive-definite mass matrix (`J0 > m_f·x_f²`).
     fn check(&self, s: &Store) -> Result<(), String> {
         let r = |v: u32| s.reals[v as usize];
         let positive = [
@@ -48,8 +51,8 @@ impl Model for TractorEngine {
             ("c1", vr::C1), ("c2", vr::C2), ("c_d", vr::C_D), ("l_g", vr::L_G), ("l_s", vr::L_S),
         ];
         for (name, v) in positive {
-            if r(v).is_nan() || r(v) <= 0.0 {
-                return Err(format!("{name} = {} must be positive", r(v)));
+            if !(r(v) >= interface::POSITIVE) {
+                return Err(format!("{name} = {} must be positive (at least {:e})", r(v), interface::POSITIVE));
             }
         }
         let non_negative = [
@@ -57,7 +60,7 @@ impl Model for TractorEngine {
             ("U", vr::U), ("c_d3", vr::C_D3), ("omega", vr::OMEGA), ("h", vr::H),
         ];
         for (name, v) in non_negative {
-            if r(v).is_nan() || r(v) < 0.0 {
+            if !(r(v) >= 0.0) {
                 return Err(format!("{name} = {} must not be negative", r(v)));
             }
         }
