@@ -1,6 +1,8 @@
-//! Shared helpers of the integration tests: the packaged FMU, and a raw FMI 2.0 host that
-//! loads its binary with `dlopen` and records what the FMU logs.
+//! Shared helpers of the integration tests: the packaged FMU, a raw FMI 2.0 host that loads
+//! its binary with `dlopen` and records what the FMU logs, and a call-sequence fuzzer of the
+//! C API ([`fuzz`]; run it with `cargo run --release -p fmu-tests --bin fmi2-fuzz`).
 
+pub mod fuzz;
 pub mod host;
 
 use std::path::{Path, PathBuf};

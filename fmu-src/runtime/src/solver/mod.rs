@@ -49,8 +49,9 @@ pub enum SolverError {
 
 /// Default wall-clock limit of one integrator call (one communication step, or the part of it one
 /// integrator takes). A backstop behind the step counts: it fires only when single steps are
-/// unusually expensive (a large model, a slow machine).
-pub const MAX_STEP_DURATION: std::time::Duration = std::time::Duration::from_secs(1);
+/// unusually expensive (a large model, a slow machine, a very long step of a non-linear or
+/// stiff model). Half a second, so that with the last internal step no call reaches a second.
+pub const MAX_STEP_DURATION: std::time::Duration = std::time::Duration::from_millis(500);
 
 /// The integrators read the clock once per so many internal steps (the first reading at the
 /// first multiple), so that a cheap step pays nothing for the limit.

@@ -1,0 +1,34 @@
+//! `fmi2-fuzz --calls N --seed S`: runs the call-sequence fuzzer ([`fmu_tests::fuzz`]) against
+//! the packaged TractorEngine binary and prints the report; exits with status 1 on a finding.
+
+use fmu_tests::fuzz;
+
+fn main() {
+    let mut calls: u64 = 1_000_000;
+    let mut seed: u64 = 1;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        let value = |args: &mut dyn Iterator<Item = String>| -> u64 {
+            args.next().and_then(|v| v.replace('_', "").parse().ok()).unwrap_or_else(|| {
+                eprintln!("{arg} needs a number");
+                std::process::exit(2)
+            })
+        };
+        match arg.as_str() {
+            "--calls" => calls = value(&mut args),
+            "--seed" => seed = value(&mut args),
+            _ => {
+                eprintln!("usage: fmi2-fuzz [--calls N] [--seed S]");
+                std::process::exit(2);
+            }
+        }
+    }
+    let binary = fmu_tests::unpacked_tractor_fmu().join("binaries/linux64/TractorEngine.so");
+    let symbols = fuzz::symbols::Symbols::load(&binary).unwrap_or_else(|e| panic!("{e}"));
+    println!("fuzzing {} with seed {seed}", binary.display());
+    let report = fuzz::run(&symbols, &tractor_engine::interface::INFO, calls, seed);
+    print!("{}", fuzz::render(&report));
+    if !report.findings.is_empty() {
+        std::process::exit(1);
+    }
+}
