@@ -9,8 +9,9 @@
 //! - [`logging`]: log categories and the host's logger;
 //! - [`slave`]: an instance as a safe Rust type — values, initialization, stepping;
 //! - [`fmu_state`]: FMU state — snapshots of an instance, their handles and serialized form;
-//! - [`solver`]: the integrators used inside `fmi2DoStep`;
+//! - [`solver`]: the integrators used inside `fmi2DoStep` (with bounded work);
 //! - [`events`]: state and time events inside `fmi2DoStep`;
+//! - `finite`: the guard that no NaN or infinite value reaches the host;
 //! - [`abi`]: the C boundary — pointer checks, panics caught, statuses.
 //!
 //! This crate has no XML, zip or importer code, and it is all an FMU binary links besides its
@@ -21,6 +22,7 @@ pub mod events;
 pub mod ffi;
 pub mod fmu_state;
 pub mod input_derivatives;
+pub(crate) mod finite;
 pub mod logging;
 pub mod model;
 pub mod slave;

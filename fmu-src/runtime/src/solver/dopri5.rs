@@ -22,7 +22,7 @@
 //! `r₁ = y₀`, `r₂ = y₁ − y₀`, `r₃ = h·k₁ − r₂`, `r₄ = r₂ − h·k₇ − r₃` and `r₅ = h·Σ dᵢkᵢ`. It costs
 //! no evaluation of `f` (k₇ is the FSAL stage) and is kept only when an observer asks for it.
 
-use super::{all_finite, error_norm, starting_step, trial_step, Halt, SolverError, Stats};
+use super::{all_finite, error_norm, starting_step, trial_step, Deadline, Halt, SolverError, Stats};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -85,6 +85,8 @@ pub struct Dopri5 {
     pub atol: Vec<f64>,
     /// Internal steps allowed per call of [`Dopri5::integrate`].
     pub max_steps: usize,
+    /// Wall-clock time allowed per call (checked every [`super::CLOCK_CHECK_INTERVAL`] steps).
+    pub max_duration: std::time::Duration,
     /// Step size to try first on the next call (kept from the last accepted step).
     pub(crate) next_step: Option<f64>,
     pub(crate) err_old: f64,
@@ -108,6 +110,7 @@ impl Dopri5 {
             rtol,
             atol,
             max_steps: 1_000_000,
+            max_duration: super::MAX_STEP_DURATION,
             next_step: None,
             err_old: 1e-4,
             stiff_steps: 0,
@@ -243,10 +246,12 @@ impl Dopri5 {
             None => self.initial_step(&f, t, y, span, &mut stats),
         };
         let mut last_rejected = false;
+        let mut deadline = Deadline::default();
         loop {
             if stats.accepted + stats.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
+            deadline.check(stats.accepted + stats.rejected, t, self.max_duration)?;
             // Finish exactly at t1; avoid a sliver of a last step.
             let remaining = t1 - t;
             let finishing = h >= remaining * (1.0 - 1e-12);

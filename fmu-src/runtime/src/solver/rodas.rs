@@ -41,7 +41,7 @@
 
 use nalgebra::{DMatrix, DVectorViewMut, Dyn, LU};
 
-use super::{all_finite, error_norm, jacobian, starting_step, trial_step, Halt, SolverError, Stats};
+use super::{all_finite, error_norm, jacobian, starting_step, trial_step, Deadline, Halt, SolverError, Stats};
 
 const GAMMA: f64 = 0.25;
 const STAGES: usize = 6;
@@ -96,6 +96,8 @@ pub struct Rodas {
     pub atol: Vec<f64>,
     /// Internal steps (accepted and rejected) allowed per call of [`Rodas::integrate`].
     pub max_steps: usize,
+    /// Wall-clock time allowed per call (checked every [`super::CLOCK_CHECK_INTERVAL`] steps).
+    pub max_duration: std::time::Duration,
     /// Step size to try first on the next call.
     pub(crate) next_step: Option<f64>,
     /// Gustafsson's controller memory: the last accepted step and its error.
@@ -125,6 +127,7 @@ impl Rodas {
             rtol,
             atol,
             max_steps: 100_000,
+            max_duration: super::MAX_STEP_DURATION,
             next_step: None,
             last_accepted: None,
             analytic_jacobian: false,
@@ -250,10 +253,12 @@ impl Rodas {
         };
         let mut new_point = true;
         let mut last_rejected = false;
+        let mut deadline = Deadline::default();
         loop {
             if stats.accepted + stats.rejected >= self.max_steps {
                 return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
+            deadline.check(stats.accepted + stats.rejected, t, self.max_duration)?;
             let planned = h;
             let remaining = t1 - t;
             let finishing = h >= remaining * (1.0 - 1e-12);
