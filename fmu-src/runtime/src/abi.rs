@@ -1,7 +1,8 @@
 //! The FMI 2.0 C ABI over [`Slave`], generic in the model.
 //!
 //! [`export_fmi2!`](crate::export_fmi2) expands, in a model's `cdylib`, to one
-//! `#[no_mangle] extern "C"` function per FMI 2.0 common and co-simulation function, each
+//! `#[no_mangle] extern "C"` function per FMI 2.0 common, co-simulation and model-exchange
+//! function, each
 //! calling the function of the same name here. These functions own the C side of every call:
 //! the component pointer is checked against the registry of live instances (so a NULL, freed or
 //! foreign pointer gets `fmi2Error` instead of undefined behaviour), NULL arrays and strings are
@@ -23,7 +24,7 @@ use crate::ffi::*;
 use crate::logging::LogSink;
 use crate::model::Model;
 use crate::slave::{FmiError, FmiResult, Slave};
-use crate::state_machine::Call;
+use crate::state_machine::{Call, Interface};
 
 /// Addresses of the live instances of this library.
 static LIVE: Mutex<Vec<usize>> = Mutex::new(Vec::new());
@@ -191,12 +192,16 @@ pub unsafe fn instantiate<M: Model>(
             Err(why) => return refuse(why),
         };
         let info = model.info();
-        if fmu_type != fmi2CoSimulation {
+        let interface = if fmu_type == fmi2CoSimulation {
+            Interface::CoSimulation
+        } else if fmu_type == fmi2ModelExchange {
+            Interface::ModelExchange
+        } else {
             return refuse(format!(
-                "fmuType {fmu_type} requested, but {} supports only Co-Simulation (fmi2CoSimulation = 1)",
+                "fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1), the interfaces {} supports",
                 info.model_identifier
             ));
-        }
+        };
         if guid.is_null() {
             return refuse("fmuGUID is NULL".into());
         }
@@ -205,7 +210,7 @@ pub unsafe fn instantiate<M: Model>(
             return refuse(format!("fmuGUID \"{given}\" does not match this binary's \"{}\"; the modelDescription.xml belongs to another build", info.guid));
         }
         let sink: Option<LogSink> = host.map(|h| Box::new(move |s: Status, c: &str, m: &str| h.send(s, c, m)) as LogSink);
-        let slave = Box::new(Slave::with_model(model, &name, sink, logging_on != fmi2False));
+        let slave = Box::new(Slave::with_interface(model, interface, &name, sink, logging_on != fmi2False));
         let c = Box::into_raw(slave) as fmi2Component;
         register(c);
         c
@@ -514,6 +519,102 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKin
 pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
     let call = Call::GetStringStatus;
     with_slave::<M>(c, call, |s| Err(s.status_not_available(call, &format!("{} as a String", kind_name(kind)))))
+}
+
+// ----- Model Exchange ---------------------------------------------------------------------
+
+pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    with_slave::<M>(c, Call::EnterEventMode, |s| s.enter_event_mode())
+}
+
+pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
+    let call = Call::NewDiscreteStates;
+    with_slave::<M>(c, call, |s| {
+        if event_info.is_null() {
+            return Err(s.reject(call, "fmi2EventInfo is NULL"));
+        }
+        let info = s.new_discrete_states()?;
+        let flag = |b: bool| if b { fmi2True } else { fmi2False };
+        // SAFETY: a non-NULL pointer to the host's fmi2EventInfo (the FMI contract).
+        *event_info = fmi2EventInfo {
+            new_discrete_states_needed: flag(info.new_discrete_states_needed),
+            terminate_simulation: flag(info.terminate_simulation),
+            nominals_of_continuous_states_changed: flag(info.nominals_of_continuous_states_changed),
+            values_of_continuous_states_changed: flag(info.values_of_continuous_states_changed),
+            next_event_time_defined: flag(info.next_event_time.is_some()),
+            next_event_time: info.next_event_time.unwrap_or(0.0),
+        };
+        Ok(())
+    })
+}
+
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    with_slave::<M>(c, Call::EnterContinuousTimeMode, |s| s.enter_continuous_time_mode())
+}
+
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: fmi2Component,
+    no_set_fmu_state_prior: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    let call = Call::CompletedIntegratorStep;
+    with_slave::<M>(c, call, |s| {
+        if enter_event_mode.is_null() || terminate_simulation.is_null() {
+            let which = if enter_event_mode.is_null() { "enterEventMode" } else { "terminateSimulation" };
+            return Err(s.reject(call, format!("{which} is NULL")));
+        }
+        let outcome = s.completed_integrator_step(no_set_fmu_state_prior != fmi2False)?;
+        // SAFETY: both pointers are non-NULL and point to the host's fmi2Boolean variables.
+        *enter_event_mode = if outcome.enter_event_mode { fmi2True } else { fmi2False };
+        // SAFETY: as above.
+        *terminate_simulation = if outcome.terminate_simulation { fmi2True } else { fmi2False };
+        Ok(())
+    })
+}
+
+pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with_slave::<M>(c, Call::SetTime, |s| s.set_time(time))
+}
+
+pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    let call = Call::SetContinuousStates;
+    with_slave::<M>(c, call, |s| {
+        let x = slice(s, call, "x", x, nx)?;
+        s.set_continuous_states(x)
+    })
+}
+
+pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+    let call = Call::GetDerivatives;
+    with_slave::<M>(c, call, |s| {
+        let dx = slice_mut(s, call, "derivatives", derivatives, nx)?;
+        s.get_derivatives(dx)
+    })
+}
+
+pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+    let call = Call::GetEventIndicators;
+    with_slave::<M>(c, call, |s| {
+        let z = slice_mut(s, call, "eventIndicators", indicators, ni)?;
+        s.get_event_indicators(z)
+    })
+}
+
+pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    let call = Call::GetContinuousStates;
+    with_slave::<M>(c, call, |s| {
+        let x = slice_mut(s, call, "x", x, nx)?;
+        s.get_continuous_states(x)
+    })
+}
+
+pub unsafe fn get_nominals_of_continuous_states<M: Model>(c: fmi2Component, nominals: *mut fmi2Real, nx: usize) -> fmi2Status {
+    let call = Call::GetNominalsOfContinuousStates;
+    with_slave::<M>(c, call, |s| {
+        let nominals = slice_mut(s, call, "x_nominal", nominals, nx)?;
+        s.get_nominals_of_continuous_states(nominals)
+    })
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 //! The C types of the FMI 2.0 API, declared for this project from the standard's type list
-//! (FMI 2.0, section 2.1.2 and 4.2).
+//! (FMI 2.0, sections 2.1.2, 3.2 and 4.2).
 
 #![allow(non_camel_case_types, non_upper_case_globals)]
 
@@ -79,4 +79,16 @@ pub struct fmi2CallbackFunctions {
     pub free_memory: fmi2CallbackFreeMemory,
     pub step_finished: fmi2StepFinished,
     pub component_environment: fmi2ComponentEnvironment,
+}
+
+/// `fmi2EventInfo`, filled by `fmi2NewDiscreteStates` (Model Exchange).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct fmi2EventInfo {
+    pub new_discrete_states_needed: fmi2Boolean,
+    pub terminate_simulation: fmi2Boolean,
+    pub nominals_of_continuous_states_changed: fmi2Boolean,
+    pub values_of_continuous_states_changed: fmi2Boolean,
+    pub next_event_time_defined: fmi2Boolean,
+    pub next_event_time: fmi2Real,
 }

@@ -1,13 +1,17 @@
-//! The FMI 2.0 Co-Simulation runtime, written once for every FMU of the project.
+//! The FMI 2.0 runtime, Co-Simulation and Model Exchange, written once for every FMU of the
+//! project.
 //!
 //! A model implements [`Model`] (its static interface as a [`ModelInfo`], its equations as pure
 //! functions); `export_fmi2!(MyModel)` in the model's `cdylib` then exports the complete FMI 2.0
-//! common and co-simulation C API for it. The runtime owns:
+//! common, co-simulation and model-exchange C API for it, so one binary serves both interfaces.
+//! The runtime owns:
 //!
 //! - [`ffi`]: the C types of the standard;
 //! - [`state_machine`]: which call is legal in which state, as a table;
 //! - [`logging`]: log categories and the host's logger;
 //! - [`slave`]: an instance as a safe Rust type — values, initialization, stepping;
+//! - [`model_exchange`]: the Model Exchange functions of an instance — time, states,
+//!   derivatives, event indicators, event iteration;
 //! - [`solver`]: the integrators used inside `fmi2DoStep`;
 //! - [`abi`]: the C boundary — pointer checks, panics caught, statuses.
 //!
@@ -18,6 +22,7 @@ pub mod abi;
 pub mod ffi;
 pub mod logging;
 pub mod model;
+pub mod model_exchange;
 pub mod slave;
 pub mod solver;
 pub mod state_machine;
@@ -27,14 +32,16 @@ pub mod variables;
 pub use nalgebra;
 pub use ffi::Status;
 pub use model::{EventUpdate, Harmonic, LinearForm, Model};
+pub use model_exchange::{EventInfo, IntegratorStepOutcome};
 pub use slave::{FmiError, FmiResult, Integrator, Slave};
+pub use state_machine::Interface;
 pub use variables::{
     content_guid,
     Causality, DefaultExperiment, Dependency, DisplayUnit, Initial, LogCategory, ModelInfo, Start, Store, Type, Unit,
     Variability, Variable,
 };
 
-/// Exports the FMI 2.0 common and co-simulation functions for model type `$model`.
+/// Exports the FMI 2.0 common, co-simulation and model-exchange functions for model type `$model`.
 ///
 /// Use once, at the root of a `cdylib` crate: `fmu_runtime::export_fmi2!(TractorEngine);`
 #[macro_export]
@@ -190,6 +197,47 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
                 abi::get_string_status::<M>(c, kind, value)
             }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                abi::enter_event_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
+                abi::new_discrete_states::<M>(c, event_info)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                abi::enter_continuous_time_mode::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: fmi2Component, no_set_prior: fmi2Boolean,
+                enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean) -> fmi2Status {
+                abi::completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate_simulation)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+                abi::set_time::<M>(c, time)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+                abi::set_continuous_states::<M>(c, x, nx)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+                abi::get_derivatives::<M>(c, derivatives, nx)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+                abi::get_event_indicators::<M>(c, indicators, ni)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+                abi::get_continuous_states::<M>(c, x, nx)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
+                abi::get_nominals_of_continuous_states::<M>(c, x_nominal, nx)
+            }
         }
     };
 }
@@ -203,5 +251,7 @@ pub const EXPORTED_FUNCTIONS: &[&str] = &[
     "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
     "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
     "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
+    "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
 ];

@@ -1,4 +1,4 @@
-//! One co-simulation slave: the safe Rust form of an FMU instance.
+//! One FMU instance (a co-simulation slave or a model-exchange instance) as a safe Rust type.
 //!
 //! [`Slave`] owns everything an instance is — the variable store, the continuous state, the
 //! time, the experiment settings, the integrators and the logger — and implements each FMI 2.0
@@ -28,7 +28,7 @@ use crate::solver::dopri5::Dopri5;
 use crate::solver::exact::ExactStepper;
 use crate::solver::rodas::Rodas;
 use crate::solver::{SolverError, Stats};
-use crate::state_machine::{Call, State};
+use crate::state_machine::{Call, Interface, State};
 use crate::variables::{ModelInfo, Store, Variable};
 
 /// Relative tolerance of the error-controlled integrators when `fmi2SetupExperiment` defines
@@ -135,6 +135,8 @@ impl VariableIndex {
 /// An FMU instance of model `M`.
 pub struct Slave<M: Model> {
     pub(crate) instance_name: String,
+    /// Co-Simulation or Model Exchange: which state table applies.
+    pub(crate) interface: Interface,
     pub(crate) state: State,
     pub(crate) store: Store,
     pub(crate) x: Vec<f64>,
@@ -163,6 +165,8 @@ pub struct Slave<M: Model> {
     pub(crate) exact: ExactStepper,
     pub(crate) form: LinearForm,
     pub(crate) logger: Logger,
+    /// Model Exchange: the event iteration in progress (`crate::model_exchange`).
+    pub(crate) events: crate::model_exchange::EventIteration,
     pub(crate) model: M,
 }
 
@@ -180,6 +184,7 @@ impl<M: Model> Slave<M> {
         let n = info.states.len();
         let mut slave = Slave {
             instance_name: instance_name.to_owned(),
+            interface: Interface::CoSimulation,
             state: State::Instantiated,
             store: Store::with_start_values(info),
             x: vec![0.0; n],
@@ -201,6 +206,7 @@ impl<M: Model> Slave<M> {
             exact: ExactStepper::new(),
             form: LinearForm::zeros(n),
             logger: Logger::new(sink, logging_on),
+            events: Default::default(),
             model,
         };
         slave.debug(Category::Calls, || format!("fmi2Instantiate(\"{instance_name}\")"));
@@ -269,8 +275,11 @@ impl<M: Model> Slave<M> {
     }
 
     pub(crate) fn check_state(&mut self, call: Call) -> FmiResult {
-        if call.allowed_in(self.state) {
+        if call.allowed_in(self.interface, self.state) {
             Ok(())
+        } else if call.allowed_states(self.interface) == 0 {
+            let (own, other) = (self.interface.name(), call.interface().map_or("other", |i| i.name()));
+            Err(self.error(call, format!("a {other} function, not available to an instance instantiated for {own}")))
         } else {
             let state = self.state.name();
             Err(self.error(call, format!("not allowed in state {state}")))
@@ -354,7 +363,11 @@ impl<M: Model> Slave<M> {
         self.stiff_since = None;
         self.form = LinearForm::zeros(n);
         self.form_valid = false;
-        self.state = State::StepComplete;
+        self.events = Default::default();
+        self.state = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         Ok(())
     }
 
@@ -405,6 +418,7 @@ impl<M: Model> Slave<M> {
         self.stiff_since = None;
         self.exact = ExactStepper::new();
         self.form_valid = false;
+        self.events = Default::default();
         Ok(())
     }
 
@@ -444,10 +458,13 @@ impl<M: Model> Slave<M> {
 
     /// Checks that every variable may be set in the current state.
     pub(crate) fn check_settable(&mut self, call: Call, kind: Kind, vrs: &[u32]) -> FmiResult {
-        let stepping = matches!(self.state, State::StepComplete);
         for &vr in vrs {
             let v = self.index.variable(kind, vr).expect("references checked first");
-            let allowed = if stepping { v.settable_while_stepping() } else { v.settable_during_initialization() };
+            let allowed = match self.state {
+                State::StepComplete | State::EventMode => v.settable_while_stepping(),
+                State::ContinuousTimeMode => crate::model_exchange::settable_in_continuous_time_mode(v),
+                _ => v.settable_during_initialization(),
+            };
             if !allowed {
                 let state = self.state.name();
                 return Err(self.error(call, format!(
