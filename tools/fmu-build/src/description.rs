@@ -2,14 +2,15 @@
 //!
 //! The runtime's interface table is the only definition of an FMU's variables; this module
 //! maps it, field by field, onto the `modeldesc` types. The capability flags are those of the
-//! runtime (co-simulation, variable communication steps, no FMU state, no directional
-//! derivatives, no input interpolation yet).
+//! runtime: one binary serves Model Exchange and Co-Simulation (variable communication steps),
+//! no FMU state, no directional derivatives, no input interpolation yet; Model Exchange needs
+//! no `fmi2CompletedIntegratorStep` (the runtime has no step events).
 
 use fmu_runtime::logging::LOG_CATEGORIES;
 use fmu_runtime::{self as rt, ModelInfo};
 use modeldesc::{
     BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, IntegerVariable, ModelDescription,
-    ModelStructure, RealVariable, ScalarVariable, Unit, Unknown, VariableKind,
+    ModelExchange, ModelStructure, RealVariable, ScalarVariable, Unit, Unknown, VariableKind,
 };
 
 fn causality(c: rt::Causality) -> modeldesc::Causality {
@@ -165,6 +166,13 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
     co_simulation.can_get_and_set_fmu_state = Some(false);
     co_simulation.can_serialize_fmu_state = Some(false);
     co_simulation.provides_directional_derivative = Some(false);
+    let mut model_exchange = ModelExchange::new(info.model_identifier);
+    model_exchange.completed_integrator_step_not_needed = Some(true);
+    model_exchange.can_be_instantiated_only_once_per_process = Some(false);
+    model_exchange.can_not_use_memory_management_functions = Some(true);
+    model_exchange.can_get_and_set_fmu_state = Some(false);
+    model_exchange.can_serialize_fmu_state = Some(false);
+    model_exchange.provides_directional_derivative = Some(false);
     let e = info.default_experiment;
     ModelDescription {
         description: Some(info.description.to_owned()),
@@ -172,7 +180,8 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
         version: Some(info.version.to_owned()),
         generation_tool: Some(format!("fmu-build {}", env!("CARGO_PKG_VERSION"))),
         variable_naming_convention: Some(modeldesc::VariableNamingConvention::Structured),
-        number_of_event_indicators: Some(0),
+        number_of_event_indicators: Some(info.event_indicators as u32),
+        model_exchange: Some(model_exchange),
         co_simulation: Some(co_simulation),
         unit_definitions: info.units.iter().map(unit).collect(),
         log_categories: LOG_CATEGORIES
