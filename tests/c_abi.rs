@@ -7,12 +7,13 @@ use std::collections::BTreeSet;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 
-use fmu_tests::host::{Api, Component, Log};
+use fmu_tests::host::{Api, Component, EventInfo, Log};
 use tractor_engine::interface::{vr, INFO};
 
 const OK: c_int = 0;
 const DISCARD: c_int = 2;
 const ERROR: c_int = 3;
+const MODEL_EXCHANGE: c_int = 0;
 const CO_SIMULATION: c_int = 1;
 
 struct Host {
@@ -45,8 +46,12 @@ impl Host {
     }
 
     fn instantiate(&mut self) -> Component {
+        self.instantiate_as(CO_SIMULATION)
+    }
+
+    fn instantiate_as(&mut self, fmu_type: c_int) -> Component {
         let callbacks = self.log.callbacks();
-        let c = call!(self, fmi2Instantiate(self.name.as_ptr(), CO_SIMULATION, self.guid.as_ptr(), null(), &callbacks, 0, 0));
+        let c = call!(self, fmi2Instantiate(self.name.as_ptr(), fmu_type, self.guid.as_ptr(), null(), &callbacks, 0, 0));
         assert!(!c.is_null());
         c
     }
@@ -99,7 +104,7 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let version = unsafe { CStr::from_ptr(call!(h, fmi2GetVersion())) };
     assert_eq!(version.to_str().unwrap(), "2.0");
 
-    // fmi2Instantiate: no callbacks, wrong GUID, Model Exchange, no name.
+    // fmi2Instantiate: no callbacks, wrong GUID, an unknown fmuType, no name.
     let callbacks = h.log.callbacks();
     let c = call!(h, fmi2Instantiate(h.name.as_ptr(), CO_SIMULATION, h.guid.as_ptr(), null(), null(), 0, 0));
     assert!(c.is_null());
@@ -107,9 +112,9 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let c = call!(h, fmi2Instantiate(h.name.as_ptr(), CO_SIMULATION, wrong.as_ptr(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
     h.expect(ERROR, ERROR, &["fmi2Instantiate", "fmuGUID", "does not match"]);
-    let c = call!(h, fmi2Instantiate(h.name.as_ptr(), 0, h.guid.as_ptr(), null(), &callbacks, 0, 0));
+    let c = call!(h, fmi2Instantiate(h.name.as_ptr(), 2, h.guid.as_ptr(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
-    h.expect(ERROR, ERROR, &["fmi2Instantiate", "Co-Simulation"]);
+    h.expect(ERROR, ERROR, &["fmi2Instantiate", "fmuType 2 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"]);
     let c = call!(h, fmi2Instantiate(null(), CO_SIMULATION, h.guid.as_ptr(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
     let entries = h.log.take();
@@ -285,8 +290,136 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     assert!(entries.iter().any(|e| e.category == "logSolver" && e.message.contains("exact discretization")), "{entries:?}");
     call!(h, fmi2FreeInstance(c));
 
+    model_exchange_rejects_bad_input(&mut h);
+
     let missing: Vec<&&str> = fmu_runtime::EXPORTED_FUNCTIONS.iter().filter(|f| !h.covered.contains(**f)).collect();
     assert!(missing.is_empty(), "functions never called: {missing:?}");
+}
+
+/// The Model Exchange functions under bad input: wrong states, NULL pointers, wrong sizes, NaN;
+/// each rejected call logs one message and changes nothing. And the interface functions of one
+/// type on an instance of the other.
+fn model_exchange_rejects_bad_input(h: &mut Host) {
+    let nx = INFO.states.len();
+    let c = h.instantiate_as(MODEL_EXCHANGE);
+    let mut buffer = vec![0.0; nx + 1];
+    let b = buffer.as_mut_ptr();
+
+    // ----- Instantiated -----
+    let s = call!(h, fmi2GetDerivatives(c, b, nx));
+    h.expect(s, ERROR, &["fmi2GetDerivatives", "not allowed in state Instantiated"]);
+    let s = call!(h, fmi2SetTime(c, 0.0));
+    h.expect(s, ERROR, &["fmi2SetTime", "not allowed in state Instantiated"]);
+    let s = call!(h, fmi2GetNominalsOfContinuousStates(c, null_mut(), nx));
+    h.expect(s, ERROR, &["fmi2GetNominalsOfContinuousStates", "x_nominal is NULL"]);
+    let s = call!(h, fmi2GetNominalsOfContinuousStates(c, b, nx + 1));
+    h.expect(s, ERROR, &[&format!("nx = {}, but the model has {nx} continuous states", nx + 1)]);
+    assert_eq!(call!(h, fmi2GetNominalsOfContinuousStates(c, b, nx)), OK);
+    assert!(buffer[..nx].iter().all(|&n| n > 0.0), "{buffer:?}");
+    let s = call!(h, fmi2DoStep(c, 0.0, 1e-3, 1));
+    h.expect(s, ERROR, &["fmi2DoStep", "a Co-Simulation function", "instantiated for Model Exchange"]);
+
+    // ----- InitializationMode -----
+    assert_eq!(call!(h, fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)), OK);
+    assert_eq!(call!(h, fmi2EnterInitializationMode(c)), OK);
+    let s = call!(h, fmi2GetContinuousStates(c, null_mut(), nx));
+    h.expect(s, ERROR, &["fmi2GetContinuousStates", "x is NULL"]);
+    let mut z = [0.0];
+    let s = call!(h, fmi2GetEventIndicators(c, z.as_mut_ptr(), 1));
+    h.expect(s, ERROR, &["fmi2GetEventIndicators", "ni = 1, but the model has 0 event indicators"]);
+    assert_eq!(call!(h, fmi2GetEventIndicators(c, null_mut(), 0)), OK);
+    let s = call!(h, fmi2EnterEventMode(c));
+    h.expect(s, ERROR, &["fmi2EnterEventMode", "not allowed in state InitializationMode"]);
+    assert_eq!(call!(h, fmi2ExitInitializationMode(c)), OK);
+
+    // ----- EventMode -----
+    let s = call!(h, fmi2SetContinuousStates(c, b, nx));
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", "not allowed in state EventMode"]);
+    let (mut enter, mut terminate) = (7, 7);
+    let s = call!(h, fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate));
+    h.expect(s, ERROR, &["fmi2CompletedIntegratorStep", "not allowed in state EventMode"]);
+    let s = call!(h, fmi2NewDiscreteStates(c, null_mut()));
+    h.expect(s, ERROR, &["fmi2NewDiscreteStates", "fmi2EventInfo is NULL"]);
+    let mut info = EventInfo { new_discrete_states_needed: 7, next_event_time_defined: 7, ..Default::default() };
+    assert_eq!(call!(h, fmi2NewDiscreteStates(c, &mut info)), OK);
+    assert_eq!(info, EventInfo::default(), "no events: nothing needed, no time event");
+    let s = call!(h, fmi2SetReal(c, &vr::M_D, 1, &400.0));
+    h.expect(s, ERROR, &["\"m_d\"", "cannot be set in state EventMode"]);
+    assert_eq!(call!(h, fmi2EnterContinuousTimeMode(c)), OK);
+
+    // ----- ContinuousTimeMode -----
+    let s = call!(h, fmi2EnterContinuousTimeMode(c));
+    h.expect(s, ERROR, &["fmi2EnterContinuousTimeMode", "not allowed in state ContinuousTimeMode"]);
+    let s = call!(h, fmi2NewDiscreteStates(c, &mut info));
+    h.expect(s, ERROR, &["fmi2NewDiscreteStates", "not allowed in state ContinuousTimeMode"]);
+    let mut x0 = vec![0.0; nx];
+    assert_eq!(call!(h, fmi2GetContinuousStates(c, x0.as_mut_ptr(), nx)), OK);
+    let mut dx0 = vec![0.0; nx];
+    assert_eq!(call!(h, fmi2GetDerivatives(c, dx0.as_mut_ptr(), nx)), OK);
+    let s = call!(h, fmi2SetTime(c, f64::NAN));
+    h.expect(s, ERROR, &["fmi2SetTime", "time NaN is not a finite number"]);
+    let mut bad = x0.clone();
+    bad[2] = f64::NAN;
+    let s = call!(h, fmi2SetContinuousStates(c, bad.as_ptr(), nx));
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", "x[2] = NaN", "\"y_d\""]);
+    let s = call!(h, fmi2SetContinuousStates(c, x0.as_ptr(), nx - 1));
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", &format!("nx = {}", nx - 1)]);
+    let s = call!(h, fmi2SetContinuousStates(c, null(), nx));
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", "x is NULL"]);
+    buffer.fill(7.0);
+    let s = call!(h, fmi2GetDerivatives(c, buffer.as_mut_ptr(), nx + 1));
+    h.expect(s, ERROR, &["fmi2GetDerivatives", &format!("nx = {}", nx + 1)]);
+    assert!(buffer.iter().all(|&v| v == 7.0), "a rejected call writes nothing");
+    let s = call!(h, fmi2GetDerivatives(c, null_mut(), nx));
+    h.expect(s, ERROR, &["fmi2GetDerivatives", "derivatives is NULL"]);
+    let s = call!(h, fmi2CompletedIntegratorStep(c, 1, null_mut(), &mut terminate));
+    h.expect(s, ERROR, &["fmi2CompletedIntegratorStep", "enterEventMode is NULL"]);
+    let s = call!(h, fmi2CompletedIntegratorStep(c, 1, &mut enter, null_mut()));
+    h.expect(s, ERROR, &["fmi2CompletedIntegratorStep", "terminateSimulation is NULL"]);
+    let s = call!(h, fmi2SetReal(c, &vr::M_D, 1, &400.0));
+    h.expect(s, ERROR, &["\"m_d\"", "cannot be set in state ContinuousTimeMode"]);
+    let s = call!(h, fmi2GetRealStatus(c, 2, &mut 0.0));
+    h.expect(s, ERROR, &["fmi2GetRealStatus", "a Co-Simulation function"]);
+    // Nothing changed: the same state and the same derivatives.
+    let mut x = vec![0.0; nx];
+    assert_eq!(call!(h, fmi2GetContinuousStates(c, x.as_mut_ptr(), nx)), OK);
+    assert_eq!(x, x0);
+    let mut dx = vec![0.0; nx];
+    assert_eq!(call!(h, fmi2GetDerivatives(c, dx.as_mut_ptr(), nx)), OK);
+    assert_eq!(dx, dx0);
+    assert_eq!(call!(h, fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate)), OK);
+    assert_eq!((enter, terminate), (0, 0));
+    // A state the host sets is what fmi2GetReal reports on.
+    let mut moved = x0.clone();
+    moved[2] += 1e-3;
+    assert_eq!(call!(h, fmi2SetTime(c, 0.01)), OK);
+    assert_eq!(call!(h, fmi2SetContinuousStates(c, moved.as_ptr(), nx)), OK);
+    assert_eq!(h.real(c, vr::Y_D), moved[2]);
+    // A state so large the derivatives overflow: fmi2Discard naming the derivative.
+    let mut huge = x0.clone();
+    huge[2] = 1e308;
+    assert_eq!(call!(h, fmi2SetContinuousStates(c, huge.as_ptr(), nx)), OK);
+    buffer.fill(7.0);
+    let s = call!(h, fmi2GetDerivatives(c, buffer.as_mut_ptr(), nx));
+    h.expect(s, DISCARD, &["fmi2GetDerivatives", "the derivative \"der("]);
+    assert!(buffer.iter().all(|&v| v == 7.0), "a discarded call writes nothing");
+    assert_eq!(call!(h, fmi2EnterEventMode(c)), OK);
+
+    // ----- Terminated -----
+    assert_eq!(call!(h, fmi2Terminate(c)), OK);
+    let s = call!(h, fmi2SetTime(c, 1.0));
+    h.expect(s, ERROR, &["fmi2SetTime", "not allowed in state Terminated"]);
+    assert_eq!(call!(h, fmi2Reset(c)), OK);
+    let s = call!(h, fmi2GetContinuousStates(c, x.as_mut_ptr(), nx));
+    h.expect(s, ERROR, &["fmi2GetContinuousStates", "not allowed in state Instantiated"]);
+    call!(h, fmi2FreeInstance(c));
+
+    // A Model Exchange function on a Co-Simulation instance.
+    let c = h.initialized();
+    let s = call!(h, fmi2SetTime(c, 1.0));
+    h.expect(s, ERROR, &["fmi2SetTime", "a Model Exchange function", "instantiated for Co-Simulation"]);
+    call!(h, fmi2FreeInstance(c));
+    assert!(h.log.take().is_empty());
 }
 
 #[test]

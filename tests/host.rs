@@ -24,6 +24,18 @@ extern "C" {
     fn fmu_tests_logger(env: *mut c_void, instance: Str, status: c_int, category: Str, message: Str, ...);
 }
 
+/// `fmi2EventInfo` of Model Exchange.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: c_int,
+    pub terminate_simulation: c_int,
+    pub nominals_of_continuous_states_changed: c_int,
+    pub values_of_continuous_states_changed: c_int,
+    pub next_event_time_defined: c_int,
+    pub next_event_time: f64,
+}
+
 /// One message the FMU logged.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogEntry {
@@ -150,4 +162,14 @@ fmi2_api! {
     fmi2GetIntegerStatus: fn(Component, c_int, *mut c_int) -> c_int;
     fmi2GetBooleanStatus: fn(Component, c_int, *mut c_int) -> c_int;
     fmi2GetStringStatus: fn(Component, c_int, *mut Str) -> c_int;
+    fmi2EnterEventMode: fn(Component) -> c_int;
+    fmi2NewDiscreteStates: fn(Component, *mut EventInfo) -> c_int;
+    fmi2EnterContinuousTimeMode: fn(Component) -> c_int;
+    fmi2CompletedIntegratorStep: fn(Component, c_int, *mut c_int, *mut c_int) -> c_int;
+    fmi2SetTime: fn(Component, f64) -> c_int;
+    fmi2SetContinuousStates: fn(Component, *const f64, usize) -> c_int;
+    fmi2GetDerivatives: fn(Component, *mut f64, usize) -> c_int;
+    fmi2GetEventIndicators: fn(Component, *mut f64, usize) -> c_int;
+    fmi2GetContinuousStates: fn(Component, *mut f64, usize) -> c_int;
+    fmi2GetNominalsOfContinuousStates: fn(Component, *mut f64, usize) -> c_int;
 }
