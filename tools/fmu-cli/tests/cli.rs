@@ -62,7 +62,7 @@ fn info_lists_inputs_and_outputs_with_units() {
     let out = stdout(&succeeds(fmu(dir.path(), &["info", fmu_path()])));
     assert!(out.contains("\nModel Info\n"), "{out}");
     assert!(out.contains("  FMI Version        2.0\n"), "{out}");
-    assert!(out.contains("  FMI Type           Co-Simulation\n"), "{out}");
+    assert!(out.contains("  FMI Type           Model Exchange, Co-Simulation\n"), "{out}");
     assert!(out.contains("  Model Name         TractorEngine\n"), "{out}");
     assert!(out.contains("  Platforms          linux64\n"), "{out}");
     assert!(out.contains("  Stop Time          10\n"), "{out}");
