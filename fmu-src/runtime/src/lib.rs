@@ -13,7 +13,8 @@
 //! - [`model_exchange`]: the Model Exchange functions of an instance — time, states,
 //!   derivatives, event indicators, event iteration;
 //! - [`solver`]: the integrators used inside `fmi2DoStep`;
-//! - [`abi`]: the C boundary — pointer checks, panics caught, statuses.
+//! - [`abi`]: the C boundary — pointer checks, panics caught, statuses (Model Exchange in
+//!   `abi/model_exchange.rs`).
 //!
 //! This crate has no XML, zip or importer code, and it is all an FMU binary links besides its
 //! model and nalgebra.
