@@ -1,7 +1,8 @@
 //! The FMI 2.0 C ABI over [`Slave`], generic in the model.
 //!
 //! [`export_fmi2!`](crate::export_fmi2) expands, in a model's `cdylib`, to one
-//! `#[no_mangle] extern "C"` function per FMI 2.0 common and co-simulation function, each
+//! `#[no_mangle] extern "C"` function per FMI 2.0 common, co-simulation and model-exchange
+//! function, each
 //! calling the function of the same name here. These functions own the C side of every call:
 //! the component pointer is checked against the registry of live instances (so a NULL, freed or
 //! foreign pointer gets `fmi2Error` instead of undefined behaviour), NULL arrays and strings are
@@ -24,7 +25,10 @@ use crate::fmu_state;
 use crate::logging::LogSink;
 use crate::model::Model;
 use crate::slave::{FmiError, FmiResult, Slave};
-use crate::state_machine::Call;
+use crate::state_machine::{Call, Interface};
+
+mod model_exchange;
+pub use model_exchange::*;
 
 /// Addresses of the live instances of this library.
 static LIVE: Mutex<Vec<usize>> = Mutex::new(Vec::new());
@@ -192,12 +196,16 @@ pub unsafe fn instantiate<M: Model>(
             Err(why) => return refuse(why),
         };
         let info = model.info();
-        if fmu_type != fmi2CoSimulation {
+        let interface = if fmu_type == fmi2CoSimulation {
+            Interface::CoSimulation
+        } else if fmu_type == fmi2ModelExchange {
+            Interface::ModelExchange
+        } else {
             return refuse(format!(
-                "fmuType {fmu_type} requested, but {} supports only Co-Simulation (fmi2CoSimulation = 1)",
+                "fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1), the interfaces {} supports",
                 info.model_identifier
             ));
-        }
+        };
         if guid.is_null() {
             return refuse("fmuGUID is NULL".into());
         }
@@ -206,7 +214,7 @@ pub unsafe fn instantiate<M: Model>(
             return refuse(format!("fmuGUID \"{given}\" does not match this binary's \"{}\"; the modelDescription.xml belongs to another build", info.guid));
         }
         let sink: Option<LogSink> = host.map(|h| Box::new(move |s: Status, c: &str, m: &str| h.send(s, c, m)) as LogSink);
-        let slave = Box::new(Slave::with_model(model, &name, sink, logging_on != fmi2False));
+        let slave = Box::new(Slave::with_interface(model, interface, &name, sink, logging_on != fmi2False));
         let c = Box::into_raw(slave) as fmi2Component;
         register(c);
         c

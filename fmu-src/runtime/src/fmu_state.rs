@@ -41,7 +41,8 @@ use crate::model::Model;
 use crate::slave::{FmiResult, Integrator, Slave};
 use crate::solver::dopri5::Dopri5;
 use crate::solver::rodas::Rodas;
-use crate::state_machine::{Call, State};
+use crate::model_exchange::EventIteration;
+use crate::state_machine::{Call, Interface, State};
 use crate::variables::Store;
 
 /// A snapshot of an instance. Plain data: a new [`Slave`] field that decides what the instance
@@ -52,7 +53,8 @@ pub struct FmuState {
     /// Whose state this is: the model's GUID and identifier.
     pub(crate) guid: &'static str,
     pub(crate) model_identifier: &'static str,
-    /// The state-machine state.
+    /// The interface the instance was instantiated for, and its state-machine state.
+    pub(crate) interface: Interface,
     pub(crate) machine: State,
     pub(crate) store: Store,
     pub(crate) x: Vec<f64>,
@@ -69,6 +71,12 @@ pub struct FmuState {
     /// read, so only the settings and the memory are serialized).
     pub(crate) dopri5: Dopri5,
     pub(crate) rodas: Rodas,
+    /// Events: the model asked to terminate (Co-Simulation), and Model Exchange's event
+    /// iteration in progress.
+    pub(crate) terminated: bool,
+    pub(crate) event_iteration: EventIteration,
+    /// Input derivatives set for the coming step: `(value reference, u̇)`.
+    pub(crate) input_slopes: Vec<(u32, f64)>,
 }
 
 impl FmuState {
@@ -169,6 +177,11 @@ impl<M: Model> Slave<M> {
                 "the FMU state holds {sr} Real, {si} Integer, {sb} Boolean values and {} states, \
                  this FMU has {nr}, {ni}, {nb} and {}", state.x.len(), self.x.len())));
         }
+        if state.interface != self.interface {
+            return Err(self.error(call, format!(
+                "the FMU state was taken from an instance for {}, but this instance is for {}",
+                state.interface.name(), self.interface.name())));
+        }
         Ok(())
     }
 
@@ -177,6 +190,7 @@ impl<M: Model> Slave<M> {
         FmuState {
             guid: info.guid,
             model_identifier: info.model_identifier,
+            interface: self.interface,
             machine: self.state,
             store: self.store.clone(),
             x: self.x.clone(),
@@ -191,6 +205,9 @@ impl<M: Model> Slave<M> {
             stiff_since: self.stiff_since,
             dopri5: self.dopri5.clone(),
             rodas: self.rodas.clone(),
+            terminated: self.events.terminated,
+            event_iteration: self.event_iteration,
+            input_slopes: self.input_derivatives.slopes.clone(),
         }
     }
 
@@ -211,6 +228,9 @@ impl<M: Model> Slave<M> {
         self.stiff_since = s.stiff_since;
         self.dopri5.clone_from(&s.dopri5);
         self.rodas.clone_from(&s.rodas);
+        self.events.terminated = s.terminated;
+        self.event_iteration = s.event_iteration;
+        self.input_derivatives.slopes.clone_from(&s.input_slopes);
         // Caches: asked for again on the next step, from the restored store.
         self.form_valid = false;
     }

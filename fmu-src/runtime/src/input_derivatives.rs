@@ -58,7 +58,7 @@ const AFFINE_TOLERANCE: f64 = 1e-12;
 #[derive(Debug, Default)]
 pub(crate) struct InputDerivatives {
     /// `(value reference, u̇)` of every input with a non-zero derivative.
-    slopes: Vec<(u32, f64)>,
+    pub(crate) slopes: Vec<(u32, f64)>,
     /// The store with the ramping inputs at an intermediate time (adaptive path).
     scratch: RefCell<Option<Store>>,
 }

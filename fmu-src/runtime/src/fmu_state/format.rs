@@ -1,7 +1,7 @@
 //! The serialized form of an [`FmuState`] (`fmi2SerializeFMUstate`, `fmi2DeSerializeFMUstate`),
 //! and its checks.
 //!
-//! # Format, version 1
+//! # Format, version 2
 //! All numbers little-endian; `f64` as its IEEE 754 bits; an optional number is a presence byte
 //! (0 or 1) followed by 8 bytes (all zero when absent); a text is a `u32` byte count and UTF-8.
 //!
@@ -13,9 +13,11 @@
 //! | text | the model's GUID |
 //! | text | the model identifier |
 //! | 4 × 4 | `u32` counts: Real, Integer and Boolean values in the store, continuous states (n) |
+//! | 1 | interface: 0 Model Exchange, 1 Co-Simulation |
 //! | 1 | state-machine state (code of [`state_code`]) |
 //! | 1 | integrator: 0 automatic, 1 Runge–Kutta, 2 implicit |
-//! | 1 | flags: bit 0 parameters/inputs changed since checked, bit 1 calculated values stale |
+//! | 1 | flags: bit 0 parameters/inputs changed since checked, bit 1 calculated values stale, bit 2 the model asked to terminate, bit 3 an event iteration asks for another update |
+//! | 8 | consecutive event updates at the current instant, `u64` |
 //! | 3 × 8 | time, start time, last successful time |
 //! | 3 × 9 | optional: stop time, tolerance, time stiffness was detected |
 //! | 8 per value | the store's Reals (`f64`) |
@@ -24,6 +26,7 @@
 //! | 8 n | the continuous state |
 //! | 8 + 8 n + 8 + 9 + 8 + 8 + 8 | Dormand–Prince: rtol, atol, step limit, optional next step, last error, stiff and non-stiff step counts |
 //! | 8 + 8 n + 8 + 9 + 1 + 16 + 1 | Rodas: rtol, atol, step limit, optional next step, optional last accepted step and its error (one presence byte, two `f64`), Jacobian-was-analytic |
+//! | 4 + 12 per input | input derivatives for the coming step: a `u32` count, then per input its value reference (`u32`) and u̇ (`f64`) |
 //! | 8 | 64-bit FNV-1a hash of every byte before it |
 //!
 //! # Checks
@@ -40,13 +43,14 @@ use crate::fmu_state::FmuState;
 use crate::slave::Integrator;
 use crate::solver::dopri5::Dopri5;
 use crate::solver::rodas::Rodas;
-use crate::state_machine::{Call, State};
+use crate::model_exchange::EventIteration;
+use crate::state_machine::{Call, Interface, State};
 use crate::variables::{Causality, ModelInfo, Store, Type};
 
 /// The first bytes of every serialized state of this runtime.
 pub const MAGIC: [u8; 8] = *b"FMU-RTS\0";
 /// The format this runtime writes and reads.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Magic, version and length.
 const HEADER: usize = 8 + 4 + 8;
 const CHECKSUM: usize = 8;
@@ -69,6 +73,8 @@ pub fn state_code(state: State) -> u8 {
         State::Terminated => 6,
         State::Error => 7,
         State::Fatal => 8,
+        State::EventMode => 9,
+        State::ContinuousTimeMode => 10,
     }
 }
 
@@ -83,6 +89,8 @@ fn state_of_code(code: u8) -> Option<State> {
         State::Terminated,
         State::Error,
         State::Fatal,
+        State::EventMode,
+        State::ContinuousTimeMode,
     ]
     .into_iter()
     .find(|&s| state_code(s) == code)
@@ -135,9 +143,17 @@ pub fn encode(state: &FmuState) -> Vec<u8> {
     for n in [state.store.reals.len(), state.store.integers.len(), state.store.booleans.len(), state.x.len()] {
         w.u32(n);
     }
+    w.u8(match state.interface {
+        Interface::ModelExchange => 0,
+        Interface::CoSimulation => 1,
+    });
     w.u8(state_code(state.machine));
     w.u8(integrator_code(state.integrator));
-    w.u8(state.inputs_changed as u8 | (state.values_stale as u8) << 1);
+    w.u8(state.inputs_changed as u8
+        | (state.values_stale as u8) << 1
+        | (state.terminated as u8) << 2
+        | (state.event_iteration.pending as u8) << 3);
+    w.u64(state.event_iteration.updates as u64);
     for t in [state.time, state.start_time, state.last_successful_time] {
         w.f64(t);
     }
@@ -166,6 +182,11 @@ pub fn encode(state: &FmuState) -> Vec<u8> {
     w.f64(h);
     w.f64(err);
     w.u8(r.analytic_jacobian as u8);
+    w.u32(state.input_slopes.len());
+    for &(vr, slope) in &state.input_slopes {
+        w.bytes(&vr.to_le_bytes());
+        w.f64(slope);
+    }
     let length = (w.0.len() + CHECKSUM) as u64;
     w.0[12..20].copy_from_slice(&length.to_le_bytes());
     let sum = fnv1a(&w.0);
@@ -316,9 +337,14 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
             "the state holds {} Real, {} Integer, {} Boolean values and {} states; this FMU has {nr}, {ni}, {nb} and {nx}",
             counts[0], counts[1], counts[2], counts[3]));
     }
+    let interface = match r.u8("the interface")? {
+        0 => Interface::ModelExchange,
+        1 => Interface::CoSimulation,
+        other => return Err(format!("the interface code {other} is not 0 (Model Exchange) or 1 (Co-Simulation)")),
+    };
     let code = r.u8("the state-machine state")?;
     let machine = state_of_code(code).ok_or_else(|| format!("the state-machine state code {code} is not a state"))?;
-    if !Call::GetFmuState.allowed_in(machine) {
+    if !Call::GetFmuState.allowed_in(interface, machine) {
         return Err(format!("the state-machine state {} is not one in which an FMU state can be taken", machine.name()));
     }
     let integrator = match r.u8("the integrator")? {
@@ -328,9 +354,10 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         other => return Err(format!("the integrator code {other} is not 0, 1 or 2")),
     };
     let flags = r.u8("the flags")?;
-    if flags > 0b11 {
-        return Err(format!("the flags byte {flags:#04x} has bits other than 0 and 1 set"));
+    if flags > 0b1111 {
+        return Err(format!("the flags byte {flags:#04x} has bits other than 0 to 3 set"));
     }
+    let event_updates = r.count("the event update count")?;
     let time = r.finite("the time")?;
     let start_time = r.finite("the start time")?;
     let last_successful_time = r.finite("the last successful time")?;
@@ -369,12 +396,23 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         false => return Err("the Rodas controller memory is absent but its bytes are not zero".into()),
     };
     rodas.analytic_jacobian = r.flag("the Rodas Jacobian flag")?;
+    let n_slopes = r.u32("the number of input derivatives")?;
+    let mut input_slopes = Vec::with_capacity(n_slopes.min(nr));
+    for i in 0..n_slopes {
+        let vr = u32::from_le_bytes(r.array(&format!("the value reference of input derivative {i}"))?);
+        let is_input = info.real(vr).is_some_and(|v| v.causality == Causality::Input);
+        if !is_input {
+            return Err(format!("input derivative {i} names value reference {vr}, which is not a Real input of this FMU"));
+        }
+        input_slopes.push((vr, r.finite(&format!("input derivative {i}"))?));
+    }
     if r.at != body.len() {
         return Err(format!("{} unexpected bytes follow the last field of the serialized state", body.len() - r.at));
     }
     Ok(FmuState {
         guid: info.guid,
         model_identifier: info.model_identifier,
+        interface,
         machine,
         store,
         x,
@@ -389,6 +427,9 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         stiff_since,
         dopri5,
         rodas,
+        terminated: flags & 4 != 0,
+        event_iteration: EventIteration { updates: event_updates, pending: flags & 8 != 0 },
+        input_slopes,
     })
 }
 
