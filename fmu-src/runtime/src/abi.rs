@@ -7,6 +7,13 @@
 //! foreign pointer gets `fmi2Error` instead of undefined behaviour), NULL arrays and strings are
 //! rejected, and the body runs under `catch_unwind`, so no panic ever crosses into the host.
 //!
+//! An `fmi2Component` is the address of the instance's slot in [`registry`], not of the
+//! instance: the check reads one slot of a static table with one atomic load and takes no lock,
+//! so calls on different instances from different threads never contend. Only `instantiate`
+//! and `free_instance` write the registry. The design and its limits are in [`registry`]'s
+//! documentation. Code here reaches an instance only through `with_slave` (never by casting
+//! the component).
+//!
 //! # Safety
 //! Every function here is `unsafe`: the host must pass arrays at least `n` elements long where
 //! it passes `n`, and strings that are NUL-terminated. That is the FMI 2.0 contract, and it is
@@ -17,36 +24,13 @@
 
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Mutex;
 
 use crate::ffi::*;
 use crate::logging::LogSink;
 use crate::model::Model;
+use crate::registry;
 use crate::slave::{FmiError, FmiResult, Slave};
 use crate::state_machine::Call;
-
-/// Addresses of the live instances of this library.
-static LIVE: Mutex<Vec<usize>> = Mutex::new(Vec::new());
-
-fn is_live(c: fmi2Component) -> bool {
-    let live = LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    live.contains(&(c as usize))
-}
-
-fn register(c: fmi2Component) {
-    LIVE.lock().unwrap_or_else(|p| p.into_inner()).push(c as usize);
-}
-
-fn unregister(c: fmi2Component) -> bool {
-    let mut live = LIVE.lock().unwrap_or_else(|p| p.into_inner());
-    match live.iter().position(|&a| a == c as usize) {
-        Some(i) => {
-            live.swap_remove(i);
-            true
-        }
-        None => false,
-    }
-}
 
 fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -67,11 +51,13 @@ fn status_of(result: FmiResult) -> fmi2Status {
 
 /// Runs `body` on the instance behind `c`, with every C-side check and no unwinding out.
 unsafe fn with_slave<M: Model>(c: fmi2Component, call: Call, body: impl FnOnce(&mut Slave<M>) -> FmiResult) -> fmi2Status {
-    if c.is_null() || !is_live(c) {
+    let Some(slave) = registry::lookup::<Slave<M>>(c) else {
         // No instance, so no logger to tell: the status is all the host gets.
         return Status::Error as fmi2Status;
-    }
-    let slave = &mut *(c as *mut Slave<M>);
+    };
+    // SAFETY: the registry vouches that `slave` is a live instance of this model, and FMI 2.0
+    // makes the host serialise calls on one instance, so this is the only reference to it.
+    let slave = &mut *slave;
     if slave.state() == crate::state_machine::State::Fatal {
         return Status::Fatal as fmi2Status;
     }
@@ -113,7 +99,9 @@ struct HostLogger {
     instance_name: CString,
 }
 
-// The host's environment pointer is only handed back to the host's own logger.
+// SAFETY: the logger is a plain C function, and the host's environment pointer is only ever
+// handed back to that logger, never dereferenced here; FMI 2.0 lets the FMU call the logger
+// from the thread of whichever call it is serving.
 unsafe impl Send for HostLogger {}
 
 impl HostLogger {
@@ -205,10 +193,15 @@ pub unsafe fn instantiate<M: Model>(
             return refuse(format!("fmuGUID \"{given}\" does not match this binary's \"{}\"; the modelDescription.xml belongs to another build", info.guid));
         }
         let sink: Option<LogSink> = host.map(|h| Box::new(move |s: Status, c: &str, m: &str| h.send(s, c, m)) as LogSink);
-        let slave = Box::new(Slave::with_model(model, &name, sink, logging_on != fmi2False));
-        let c = Box::into_raw(slave) as fmi2Component;
-        register(c);
-        c
+        let slave = Slave::with_model(model, &name, sink, logging_on != fmi2False);
+        match registry::register(slave) {
+            Ok(c) => c,
+            Err(mut slave) => {
+                let message = format!("fmi2Instantiate: {} instances of this FMU are alive, as many as it can hold", registry::CAPACITY);
+                slave.logger.log(Status::Error, crate::logging::Category::for_status(Status::Error), &message);
+                std::ptr::null_mut()
+            }
+        }
     }));
     outcome.unwrap_or(std::ptr::null_mut())
 }
@@ -253,10 +246,9 @@ pub fn resource_dir(uri: &str) -> Result<Option<std::path::PathBuf>, String> {
 
 /// `fmi2FreeInstance`: always frees a live instance, whatever its state, so nothing leaks.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    if c.is_null() || !unregister(c) {
-        return;
+    if let Some(slave) = registry::unregister::<Slave<M>>(c) {
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(slave)));
     }
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Slave<M>))));
 }
 
 pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {

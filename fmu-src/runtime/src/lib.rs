@@ -18,6 +18,7 @@ pub mod abi;
 pub mod ffi;
 pub mod logging;
 pub mod model;
+pub(crate) mod registry;
 pub mod slave;
 pub mod solver;
 pub mod state_machine;
