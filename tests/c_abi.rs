@@ -27,6 +27,10 @@ struct Host {
 macro_rules! call {
     ($host:expr, $f:ident($($arg:expr),*)) => {{
         $host.covered.insert(stringify!($f));
+        // SAFETY: what these tests exercise: the FMU's functions with the standard's
+        // signatures, resolved from a library `Host` keeps loaded. Every pointer a test passes
+        // is NULL, a live local of the length it states, or a component the test means to be
+        // bad (NULL, foreign, freed) — which the FMU must recognise without reading it.
         #[allow(unused_unsafe)]
         unsafe { ($host.api.$f)($($arg),*) }
     }};
@@ -94,8 +98,10 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let mut h = Host::new();
 
     // fmi2GetTypesPlatform, fmi2GetVersion: no arguments to get wrong; their answers.
+    // SAFETY: both functions return a static NUL-terminated string (asserted non-NULL by use).
     let platform = unsafe { CStr::from_ptr(call!(h, fmi2GetTypesPlatform())) };
     assert_eq!(platform.to_str().unwrap(), "default");
+    // SAFETY: as above.
     let version = unsafe { CStr::from_ptr(call!(h, fmi2GetVersion())) };
     assert_eq!(version.to_str().unwrap(), "2.0");
 

@@ -1,5 +1,5 @@
 //! TractorEngine.fmu driven by a plain C host (`c/host.c` with the project's own FMI 2.0
-//! declarations in `c/fmi2_host.h`), compiled here with the C compiler the `cc` crate finds:
+//! declarations in `fmi2-sys/include/fmi2_api.h`), compiled here with the C compiler the `cc` crate finds:
 //! the packaged binary, loaded with `dlopen` by a separate C process, reaches the steady-state
 //! amplitude of the paper and rejects a step at the wrong time. A missing C compiler fails the
 //! test.
@@ -36,6 +36,7 @@ fn compile_host() -> PathBuf {
         .extra_warnings(true)
         .std("c11")
         .include(&sources)
+        .include(fmi2_sys::C_INCLUDE_DIR)
         .try_get_compiler()
         .unwrap_or_else(|e| panic!("no C compiler for {triple}: {e}"));
     let mut command = compiler.to_command();

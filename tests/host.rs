@@ -1,23 +1,18 @@
 #![allow(non_snake_case)]
 
 //! A raw FMI 2.0 host for tests: every function of the FMU's C API resolved by name from the
-//! shared library, and a logger that records each message with its status and category.
+//! shared library (with the function-pointer types of `fmi2-sys`, the workspace's one
+//! declaration of the API), and a logger that records each message with its status and category.
 
-use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
+use std::ffi::{c_int, c_void, CStr};
 use std::path::Path;
 use std::sync::Mutex;
 
-pub type Component = *mut c_void;
-pub type Str = *const c_char;
+use fmi2_sys::*;
 
-#[repr(C)]
-pub struct CallbackFunctions {
-    pub logger: Option<unsafe extern "C" fn(*mut c_void, Str, c_int, Str, Str, ...)>,
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    pub component_environment: *mut c_void,
-}
+pub type Component = fmi2Component;
+pub type Str = fmi2String;
+pub type CallbackFunctions = fmi2CallbackFunctions;
 
 extern "C" {
     /// The C logger of `c/logger.c`.
@@ -90,21 +85,25 @@ impl Log {
 }
 
 macro_rules! fmi2_api {
-    ($($name:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+    ($($name:ident: $ty:ident;)*) => {
         /// The FMI 2.0 functions of one shared library.
         #[allow(non_snake_case)]
         pub struct Api {
             _library: libloading::Library,
-            $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
+            $(pub $name: $ty,)*
         }
 
         impl Api {
             /// Loads the library and resolves every function; a missing one is an error naming it.
             pub fn load(path: &Path) -> Result<Api, String> {
+                // SAFETY: loading runs the library's initialisers, which is what testing an FMU
+                // binary means; each symbol is resolved with the standard's signature of its
+                // name (the `fmi2...TYPE` of fmi2-sys), and the pointers live no longer than
+                // the library, which the struct keeps.
                 unsafe {
                     let library = libloading::Library::new(path).map_err(|e| format!("{}: {e}", path.display()))?;
                     $(let $name = *library
-                        .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!(stringify!($name), "\0").as_bytes())
+                        .get::<$ty>(concat!(stringify!($name), "\0").as_bytes())
                         .map_err(|e| format!("{}: {e}", stringify!($name)))?;)*
                     Ok(Api { _library: library, $($name,)* })
                 }
@@ -113,41 +112,39 @@ macro_rules! fmi2_api {
     };
 }
 
-type Vr = *const c_uint;
-
 fmi2_api! {
-    fmi2GetTypesPlatform: fn() -> Str;
-    fmi2GetVersion: fn() -> Str;
-    fmi2SetDebugLogging: fn(Component, c_int, usize, *const Str) -> c_int;
-    fmi2Instantiate: fn(Str, c_int, Str, Str, *const CallbackFunctions, c_int, c_int) -> Component;
-    fmi2FreeInstance: fn(Component);
-    fmi2SetupExperiment: fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
-    fmi2EnterInitializationMode: fn(Component) -> c_int;
-    fmi2ExitInitializationMode: fn(Component) -> c_int;
-    fmi2Terminate: fn(Component) -> c_int;
-    fmi2Reset: fn(Component) -> c_int;
-    fmi2GetReal: fn(Component, Vr, usize, *mut f64) -> c_int;
-    fmi2GetInteger: fn(Component, Vr, usize, *mut c_int) -> c_int;
-    fmi2GetBoolean: fn(Component, Vr, usize, *mut c_int) -> c_int;
-    fmi2GetString: fn(Component, Vr, usize, *mut Str) -> c_int;
-    fmi2SetReal: fn(Component, Vr, usize, *const f64) -> c_int;
-    fmi2SetInteger: fn(Component, Vr, usize, *const c_int) -> c_int;
-    fmi2SetBoolean: fn(Component, Vr, usize, *const c_int) -> c_int;
-    fmi2SetString: fn(Component, Vr, usize, *const Str) -> c_int;
-    fmi2GetFMUstate: fn(Component, *mut *mut c_void) -> c_int;
-    fmi2SetFMUstate: fn(Component, *mut c_void) -> c_int;
-    fmi2FreeFMUstate: fn(Component, *mut *mut c_void) -> c_int;
-    fmi2SerializedFMUstateSize: fn(Component, *mut c_void, *mut usize) -> c_int;
-    fmi2SerializeFMUstate: fn(Component, *mut c_void, *mut c_char, usize) -> c_int;
-    fmi2DeSerializeFMUstate: fn(Component, *const c_char, usize, *mut *mut c_void) -> c_int;
-    fmi2GetDirectionalDerivative: fn(Component, Vr, usize, Vr, usize, *const f64, *mut f64) -> c_int;
-    fmi2SetRealInputDerivatives: fn(Component, Vr, usize, *const c_int, *const f64) -> c_int;
-    fmi2GetRealOutputDerivatives: fn(Component, Vr, usize, *const c_int, *mut f64) -> c_int;
-    fmi2DoStep: fn(Component, f64, f64, c_int) -> c_int;
-    fmi2CancelStep: fn(Component) -> c_int;
-    fmi2GetStatus: fn(Component, c_int, *mut c_int) -> c_int;
-    fmi2GetRealStatus: fn(Component, c_int, *mut f64) -> c_int;
-    fmi2GetIntegerStatus: fn(Component, c_int, *mut c_int) -> c_int;
-    fmi2GetBooleanStatus: fn(Component, c_int, *mut c_int) -> c_int;
-    fmi2GetStringStatus: fn(Component, c_int, *mut Str) -> c_int;
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE;
+    fmi2GetVersion: fmi2GetVersionTYPE;
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE;
+    fmi2Instantiate: fmi2InstantiateTYPE;
+    fmi2FreeInstance: fmi2FreeInstanceTYPE;
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE;
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE;
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE;
+    fmi2Terminate: fmi2TerminateTYPE;
+    fmi2Reset: fmi2ResetTYPE;
+    fmi2GetReal: fmi2GetRealTYPE;
+    fmi2GetInteger: fmi2GetIntegerTYPE;
+    fmi2GetBoolean: fmi2GetBooleanTYPE;
+    fmi2GetString: fmi2GetStringTYPE;
+    fmi2SetReal: fmi2SetRealTYPE;
+    fmi2SetInteger: fmi2SetIntegerTYPE;
+    fmi2SetBoolean: fmi2SetBooleanTYPE;
+    fmi2SetString: fmi2SetStringTYPE;
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE;
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE;
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE;
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE;
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE;
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE;
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE;
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE;
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE;
+    fmi2DoStep: fmi2DoStepTYPE;
+    fmi2CancelStep: fmi2CancelStepTYPE;
+    fmi2GetStatus: fmi2GetStatusTYPE;
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE;
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE;
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE;
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE;
 }

@@ -19,22 +19,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2_host.h"
+#include "fmi2_api.h" /* fmi2-sys/include */
 
 /* The functions this host calls, resolved from the library. */
 struct fmu_api {
-    fmi2GetTypesPlatformFn GetTypesPlatform;
-    fmi2GetVersionFn GetVersion;
-    fmi2InstantiateFn Instantiate;
-    fmi2FreeInstanceFn FreeInstance;
-    fmi2SetupExperimentFn SetupExperiment;
-    fmi2EnterInitializationModeFn EnterInitializationMode;
-    fmi2ExitInitializationModeFn ExitInitializationMode;
-    fmi2TerminateFn Terminate;
-    fmi2SetRealFn SetReal;
-    fmi2GetRealFn GetReal;
-    fmi2DoStepFn DoStep;
-    fmi2GetRealStatusFn GetRealStatus;
+    fmi2GetTypesPlatformTYPE *GetTypesPlatform;
+    fmi2GetVersionTYPE *GetVersion;
+    fmi2InstantiateTYPE *Instantiate;
+    fmi2FreeInstanceTYPE *FreeInstance;
+    fmi2SetupExperimentTYPE *SetupExperiment;
+    fmi2EnterInitializationModeTYPE *EnterInitializationMode;
+    fmi2ExitInitializationModeTYPE *ExitInitializationMode;
+    fmi2TerminateTYPE *Terminate;
+    fmi2SetRealTYPE *SetReal;
+    fmi2GetRealTYPE *GetReal;
+    fmi2DoStepTYPE *DoStep;
+    fmi2GetRealStatusTYPE *GetRealStatus;
 };
 
 /* What the logger saw, kept in the component environment. */

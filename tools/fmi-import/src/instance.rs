@@ -160,6 +160,7 @@ impl Instance {
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<(), Error> {
         let categories = c_strings(categories, "a log category")?;
         let pointers: Vec<*const c_char> = categories.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: the live component of this instance and `pointers.len()` NUL-terminated strings, kept alive by `categories` across the call.
         self.call("fmi2SetDebugLogging", |api, c| unsafe {
             (api.set_debug_logging)(c, c_int::from(logging_on), pointers.len(), pointers.as_ptr())
         })?;
@@ -168,6 +169,7 @@ impl Instance {
 
     /// `fmi2SetupExperiment`. `None` leaves the tolerance or stop time undefined.
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), Error> {
+        // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2SetupExperiment", |api, c| unsafe {
             (api.setup_experiment)(
                 c,
@@ -182,18 +184,21 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), Error> {
+        // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2EnterInitializationMode", |api, c| unsafe { (api.enter_initialization_mode)(c) })?;
         self.phase = Phase::Initialization;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), Error> {
+        // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2ExitInitializationMode", |api, c| unsafe { (api.exit_initialization_mode)(c) })?;
         self.phase = Phase::Stepping;
         Ok(())
     }
 
     pub fn terminate(&mut self) -> Result<(), Error> {
+        // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2Terminate", |api, c| unsafe { (api.terminate)(c) })?;
         self.phase = Phase::Terminated;
         Ok(())
@@ -201,6 +206,7 @@ impl Instance {
 
     /// `fmi2Reset`: back to the state right after instantiation.
     pub fn reset(&mut self) -> Result<(), Error> {
+        // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2Reset", |api, c| unsafe { (api.reset)(c) })?;
         self.phase = Phase::Instantiated;
         self.failed = false;
@@ -212,6 +218,7 @@ impl Instance {
     /// true. An `fmi2Discard` is an [`Error::Fmu`] whose status says so;
     /// [`Instance::last_successful_time`] then says how far the FMU got.
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Result<(), Error> {
+        // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2DoStep", |api, c| unsafe { (api.do_step)(c, current_communication_point, step, ffi::TRUE) })?;
         Ok(())
     }
@@ -219,6 +226,7 @@ impl Instance {
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
     pub fn last_successful_time(&mut self) -> Result<f64, Error> {
         let mut time = f64::NAN;
+        // SAFETY: the live component of this instance and a pointer to a local the FMU writes one value to.
         self.call("fmi2GetRealStatus", |api, c| unsafe { (api.get_real_status)(c, ffi::LAST_SUCCESSFUL_TIME, &mut time) })?;
         Ok(time)
     }
@@ -227,6 +235,7 @@ impl Instance {
     /// the simulation (after a step returned `fmi2Discard`).
     pub fn terminate_requested(&mut self) -> Result<bool, Error> {
         let mut terminated = 0;
+        // SAFETY: the live component of this instance and a pointer to a local the FMU writes one value to.
         self.call("fmi2GetBooleanStatus", |api, c| unsafe { (api.get_boolean_status)(c, ffi::TERMINATED, &mut terminated) })?;
         Ok(terminated != 0)
     }
@@ -235,6 +244,7 @@ impl Instance {
 
     pub fn get_real(&mut self, value_references: &[u32], values: &mut [f64]) -> Result<(), Error> {
         same_length("fmi2GetReal", value_references, values.len())?;
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetReal", |api, c| unsafe {
             (api.get_real)(c, value_references.as_ptr(), value_references.len(), values.as_mut_ptr())
         })?;
@@ -243,6 +253,7 @@ impl Instance {
 
     pub fn set_real(&mut self, value_references: &[u32], values: &[f64]) -> Result<(), Error> {
         same_length("fmi2SetReal", value_references, values.len())?;
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetReal", |api, c| unsafe {
             (api.set_real)(c, value_references.as_ptr(), value_references.len(), values.as_ptr())
         })?;
@@ -252,6 +263,7 @@ impl Instance {
     /// Integer and Enumeration variables.
     pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Result<(), Error> {
         same_length("fmi2GetInteger", value_references, values.len())?;
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetInteger", |api, c| unsafe {
             (api.get_integer)(c, value_references.as_ptr(), value_references.len(), values.as_mut_ptr())
         })?;
@@ -260,6 +272,7 @@ impl Instance {
 
     pub fn set_integer(&mut self, value_references: &[u32], values: &[i32]) -> Result<(), Error> {
         same_length("fmi2SetInteger", value_references, values.len())?;
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetInteger", |api, c| unsafe {
             (api.set_integer)(c, value_references.as_ptr(), value_references.len(), values.as_ptr())
         })?;
@@ -269,6 +282,7 @@ impl Instance {
     pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [bool]) -> Result<(), Error> {
         same_length("fmi2GetBoolean", value_references, values.len())?;
         let mut raw = vec![0 as ffi::Boolean; values.len()];
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetBoolean", |api, c| unsafe {
             (api.get_boolean)(c, value_references.as_ptr(), value_references.len(), raw.as_mut_ptr())
         })?;
@@ -281,6 +295,7 @@ impl Instance {
     pub fn set_boolean(&mut self, value_references: &[u32], values: &[bool]) -> Result<(), Error> {
         same_length("fmi2SetBoolean", value_references, values.len())?;
         let raw: Vec<ffi::Boolean> = values.iter().map(|&v| ffi::Boolean::from(v)).collect();
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetBoolean", |api, c| unsafe {
             (api.set_boolean)(c, value_references.as_ptr(), value_references.len(), raw.as_ptr())
         })?;
@@ -291,6 +306,7 @@ impl Instance {
     /// until its next call); a NULL from the FMU becomes an empty string.
     pub fn get_string(&mut self, value_references: &[u32]) -> Result<Vec<String>, Error> {
         let mut raw: Vec<ffi::FmiString> = vec![std::ptr::null(); value_references.len()];
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetString", |api, c| unsafe {
             (api.get_string)(c, value_references.as_ptr(), value_references.len(), raw.as_mut_ptr())
         })?;
@@ -302,6 +318,7 @@ impl Instance {
         same_length("fmi2SetString", value_references, values.len())?;
         let strings = c_strings(values, "a string value")?;
         let pointers: Vec<ffi::FmiString> = strings.iter().map(|s| s.as_ptr()).collect();
+        // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetString", |api, c| unsafe {
             (api.set_string)(c, value_references.as_ptr(), value_references.len(), pointers.as_ptr())
         })?;

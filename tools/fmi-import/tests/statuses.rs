@@ -21,8 +21,11 @@ fn probe(dir: &tempfile::TempDir, name: &str, u: f64) -> (Fmu, Instance) {
 /// How many Probe instances its library has not freed.
 fn live_instances(fmu: &Fmu) -> i32 {
     // Loading the same path again gives the library already loaded.
+    // SAFETY: the probe's library is loaded already, so no initialiser runs again.
     let library = unsafe { libloading::Library::new(fmu.library_path()) }.unwrap();
+    // SAFETY: probe.c defines `int probe_live_instances(void)`.
     let count: libloading::Symbol<unsafe extern "C" fn() -> i32> = unsafe { library.get(b"probe_live_instances\0") }.unwrap();
+    // SAFETY: no arguments; it reads one static counter of the probe.
     unsafe { count() }
 }
 

@@ -53,6 +53,7 @@ pub fn compile_probe(dir: &Path, defines: &[&str]) -> PathBuf {
         .expect("a C compiler");
     let mut command = compiler.to_command();
     command.args(["-shared", "-fPIC", "-Wall", "-o"]).arg(&output).arg(&source);
+    command.arg(format!("-I{}", fmi2_sys::C_INCLUDE_DIR));
     for define in defines {
         command.arg(format!("-D{define}"));
     }
