@@ -68,8 +68,8 @@ struct Entry<T> {
 /// The index of the slot `c` is the address of, if it is one.
 fn slot_index(c: *const c_void) -> Option<usize> {
     let offset = (c as usize).wrapping_sub(SLOTS.as_ptr() as usize);
-    let size = std::mem::size_of::<Slot>();
-    (offset % size == 0 && offset / size < CAPACITY).then_some(offset / size)
+    let size = std::mem::size_of::<Slot>(); // a power of two
+    (offset & (size - 1) == 0 && offset / size < CAPACITY).then_some(offset / size)
 }
 
 /// The entry of slot `i` if it holds a `T`.
@@ -133,6 +133,7 @@ mod tests {
         let mut foreign = [0u64; 4];
         assert!(lookup::<u32>(foreign.as_mut_ptr() as *const c_void).is_none());
         let c = register(7u32).unwrap();
+        // SAFETY: `c` is live, so the pointer `lookup` gives is valid until `unregister(c)`.
         assert_eq!(lookup::<u32>(c).map(|p| unsafe { *p }), Some(7));
         assert!(lookup::<u32>((c as usize + 1) as *const c_void).is_none(), "inside a slot, not at its start");
         // Another type's instance.
@@ -154,6 +155,7 @@ mod tests {
                     for round in 0..2000u64 {
                         let mine: Vec<_> = (0..8u64).map(|k| register((t, round, k)).unwrap()).collect();
                         for (k, &c) in mine.iter().enumerate() {
+                            // SAFETY: `c` is live (this thread registered it and frees it below).
                             assert_eq!(lookup::<(u64, u64, u64)>(c).map(|p| unsafe { *p }), Some((t, round, k as u64)));
                         }
                         for &c in &mine {
