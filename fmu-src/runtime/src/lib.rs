@@ -31,6 +31,7 @@ pub(crate) mod finite;
 pub mod logging;
 pub mod model;
 pub mod model_exchange;
+pub(crate) mod registry;
 pub mod slave;
 pub mod solver;
 pub mod state_machine;
