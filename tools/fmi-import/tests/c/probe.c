@@ -163,6 +163,16 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
     return 0;
 }
 
+/* The probe declares no input interpolation and no output derivatives: both refuse. */
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[], const fmi2Real value[]) {
+    (void)c; (void)vr; (void)n; (void)order; (void)value;
+    return 3;
+}
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[], fmi2Real value[]) {
+    (void)c; (void)vr; (void)n; (void)order; (void)value;
+    return 3;
+}
+
 #ifndef PROBE_OMIT_DO_STEP
 fmi2Status fmi2DoStep(fmi2Component c, double t, double h, int no_set_prior) {
     (void)no_set_prior;
