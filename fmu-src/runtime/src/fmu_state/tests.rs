@@ -230,8 +230,8 @@ fn decoding_names_what_is_wrong() {
     reject(&good[..5], "magic");
     reject(&MAGIC, "truncated");
     let mut b = good.clone();
-    b[8] = 2;
-    reject(&b, "format version 2");
+    b[8] = 1;
+    reject(&b, "format version 1");
     reject(&good[..good.len() - 1], "truncated or extended");
     let mut b = good.clone();
     b.push(0);
@@ -251,8 +251,13 @@ fn decoding_names_what_is_wrong() {
     b[counts_at] += 1;
     rechecksum(&mut b);
     reject(&b, "this FMU has 4, 0, 1 and 2");
-    let machine_at = counts_at + 16;
-    for (code, fragment) in [(3, "StepInProgress"), (8, "Fatal"), (9, "code 9")] {
+    let interface_at = counts_at + 16;
+    let mut b = good.clone();
+    b[interface_at] = 2;
+    rechecksum(&mut b);
+    reject(&b, "interface code 2");
+    let machine_at = interface_at + 1;
+    for (code, fragment) in [(3, "StepInProgress"), (8, "Fatal"), (9, "EventMode"), (11, "code 11")] {
         let mut b = good.clone();
         b[machine_at] = code;
         rechecksum(&mut b);
@@ -263,10 +268,10 @@ fn decoding_names_what_is_wrong() {
     rechecksum(&mut b);
     reject(&b, "integrator code 3");
     let mut b = good.clone();
-    b[machine_at + 2] = 4;
+    b[machine_at + 2] = 16;
     rechecksum(&mut b);
     reject(&b, "flags");
-    let time_at = machine_at + 3;
+    let time_at = machine_at + 3 + 8;
     let mut b = good.clone();
     b[time_at..time_at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
     rechecksum(&mut b);
