@@ -1,5 +1,5 @@
 //! Interop with real importers: the Python suite in `interop/` runs TractorEngine.fmu and the
-//! field-work example's table FMUs and the FMUs moc compiles from examples/*.mo through fmpy (validation, the FMI 2.0 XSD, simulations
+//! field-work example's table FMUs and the FMUs moc compiles from examples/*.mo and the event model BouncingMass.fmu through fmpy (validation, the FMI 2.0 XSD, simulations
 //! against independent numpy references).
 
 #[test]
@@ -13,6 +13,8 @@ fn fmpy_suite() {
         let file = moc::syntax::SourceFile::new(example, std::fs::read_to_string(&path).unwrap());
         moc::build_fmu(&file, None, &moc_fmus).unwrap_or_else(|e| panic!("moc build {example}: {e}"));
     }
+    let bouncing = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu-tests/interop"), true)
+        .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
     let suite = fmu_build::workspace_root().join("tests/interop");
     let output = std::process::Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "."])
@@ -20,6 +22,7 @@ fn fmpy_suite() {
         .env("TRACTOR_FMU", fmu)
         .env("FIELD_WORK", &field_work.folder)
         .env("MOC_FMUS", &moc_fmus)
+        .env("BOUNCING_FMU", &bouncing)
         .output()
         .expect("running pytest");
     let stdout = String::from_utf8_lossy(&output.stdout);
