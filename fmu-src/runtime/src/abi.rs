@@ -419,14 +419,22 @@ pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, _bytes: *const f
 
 pub unsafe fn get_directional_derivative<M: Model>(
     c: fmi2Component,
-    _unknowns: *const fmi2ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const fmi2ValueReference,
-    _n_knowns: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
+    unknowns: *const fmi2ValueReference,
+    n_unknowns: usize,
+    knowns: *const fmi2ValueReference,
+    n_knowns: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported::<M>(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative=\"false\"")
+    let call = Call::GetDirectionalDerivative;
+    with_slave::<M>(c, call, |s| {
+        s.check_call(call)?;
+        let unknowns = slice(s, call, "vUnknown_ref", unknowns, n_unknowns)?;
+        let knowns = slice(s, call, "vKnown_ref", knowns, n_knowns)?;
+        let dv_known = slice(s, call, "dvKnown", dv_known, n_knowns)?;
+        let dv_unknown = slice_mut(s, call, "dvUnknown", dv_unknown, n_unknowns)?;
+        s.get_directional_derivative(unknowns, knowns, dv_known, dv_unknown)
+    })
 }
 
 pub unsafe fn set_real_input_derivatives<M: Model>(

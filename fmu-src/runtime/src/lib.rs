@@ -15,6 +15,7 @@
 //! model and nalgebra.
 
 pub mod abi;
+mod directional;
 pub mod ffi;
 pub mod logging;
 pub mod model;
@@ -30,7 +31,7 @@ pub use model::{EventUpdate, Harmonic, LinearForm, Model};
 pub use slave::{FmiError, FmiResult, Integrator, Slave};
 pub use variables::{
     content_guid,
-    Causality, DefaultExperiment, Dependency, DisplayUnit, Initial, LogCategory, ModelInfo, Start, Store, Type, Unit,
+    Causality, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, LogCategory, ModelInfo, Start, Store, Type, Unit,
     Variability, Variable,
 };
 

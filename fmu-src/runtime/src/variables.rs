@@ -239,14 +239,45 @@ pub struct DefaultExperiment {
     pub step_size: f64,
 }
 
-/// What an output or a state derivative depends on: the Real value references of the inputs
-/// and states (FMI 2.0's `ModelStructure` `dependencies`).
+/// How a known enters an unknown (FMI 2.0's `dependenciesKind`, section 2.2.8): what the
+/// partial derivative `∂unknown/∂known` is a function of. Ordered from the most to the least
+/// specific, so that the kind of a sum or product of partials is the larger of theirs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum DependencyKind {
+    /// The partial derivative is a constant number (`y = 2·x + …`).
+    Constant,
+    /// It is a function of fixed parameters only: constant after initialization.
+    Fixed,
+    /// It is a function of fixed and tunable parameters: constant between parameter changes.
+    Tunable,
+    /// It changes only at events (a function of discrete variables and parameters).
+    Discrete,
+    /// No particular structure: it may change with states, inputs or time.
+    Dependent,
+}
+
+/// What an output, a state derivative or an initial unknown depends on (FMI 2.0's
+/// `ModelStructure` `dependencies` and `dependenciesKind`).
+///
+/// Outside initialization (`initial: false`, an entry of `Outputs` or `Derivatives`) the
+/// knowns are the Real inputs and the continuous states. In initialization mode
+/// (`initial: true`, an entry of `InitialUnknowns`) they are the inputs and the variables with
+/// `initial="exact"` (parameters, and states with exact start values), of any type; there only
+/// the kinds `Dependent` and `Constant` are allowed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dependency {
-    /// Real value reference of the output or derivative.
+    /// Real value reference of the unknown.
     pub unknown: u32,
-    /// Real value references of the inputs and states it depends on.
+    /// Value references of the knowns it depends on (Real ones, except in initialization,
+    /// where an exact Integer parameter may be listed with `integers`).
     pub on: &'static [u32],
+    /// One kind per entry of `on`; empty: not stated (each may be `Dependent`).
+    pub kinds: &'static [DependencyKind],
+    /// Integer value references of the exact Integer parameters an initial unknown depends on
+    /// (always `Dependent`); empty outside initialization.
+    pub integers: &'static [u32],
+    /// Whether this is the unknown's dependency at initialization (`InitialUnknowns`).
+    pub initial: bool,
 }
 
 /// Everything static about a model: identity, interface and defaults.
@@ -264,8 +295,9 @@ pub struct ModelInfo {
     pub default_experiment: DefaultExperiment,
     /// Value references of the continuous states, in the order of the state vector.
     pub states: &'static [u32],
-    /// Dependencies of outputs and derivatives; an unknown not listed depends on all knowns
-    /// (so an empty slice states nothing).
+    /// Dependencies of outputs and derivatives (`initial: false`) and of the initial unknowns
+    /// (`initial: true`); an unknown not listed depends on all knowns (so an empty slice
+    /// states nothing).
     pub dependencies: &'static [Dependency],
     /// Number of event indicators ([`crate::Model::event_indicators`]); 0 for a model without
     /// state events.

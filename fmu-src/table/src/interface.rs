@@ -5,7 +5,7 @@
 //! agree. The GUID is a hash of the two resource files: a model description that does not
 //! belong to the resources in its archive is refused at `fmi2Instantiate`.
 
-use fmu_runtime::{Causality, DefaultExperiment, Initial, ModelInfo, Unit, Variability, Variable};
+use fmu_runtime::{Causality, DefaultExperiment, Dependency, DependencyKind, Initial, ModelInfo, Unit, Variability, Variable};
 
 use crate::table::Table;
 
@@ -128,6 +128,7 @@ pub fn interface(table: &Table, settings: &Settings, guid: String) -> Result<&'s
         }
         variables.push(v);
     }
+    let variables_len = variables.len();
     let stop_time = if time_table { *table.x.last().expect("two rows at least") } else { 10.0 };
     let start_time = if time_table { table.x[0] } else { 0.0 };
     let info = ModelInfo {
@@ -141,9 +142,20 @@ pub fn interface(table: &Table, settings: &Settings, guid: String) -> Result<&'s
         units: Box::leak(units.into_boxed_slice()),
         default_experiment: DefaultExperiment { start_time, stop_time, tolerance: 1e-6, step_size: 1e-3 },
         states: &[],
-        // Every output depends on the one input (none for a time table): the default, stated.
-        dependencies: &[],
+        dependencies: dependencies(time_table, variables_len),
         event_indicators: 0,
     };
     Ok(Box::leak(Box::new(info)))
+}
+
+/// Every output depends on the lookup input (value reference 0), in steps and at
+/// initialization, with a slope that changes with it; a time table's outputs depend on no
+/// known (time is not one).
+fn dependencies(time_table: bool, n_variables: usize) -> &'static [Dependency] {
+    let (first_output, on, kinds): (u32, &'static [u32], &'static [DependencyKind]) =
+        if time_table { (0, &[], &[]) } else { (1, &[0], &[DependencyKind::Dependent]) };
+    let entries: Vec<Dependency> = (first_output..n_variables as u32)
+        .flat_map(|unknown| [false, true].map(|initial| Dependency { unknown, on, kinds, integers: &[], initial }))
+        .collect();
+    Box::leak(entries.into_boxed_slice())
 }

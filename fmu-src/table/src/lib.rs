@@ -81,4 +81,17 @@ impl Model for TableModel {
             store.reals[first_output + column] = self.table.interpolate(column, at);
         }
     }
+
+    /// The outputs' change is the table's slope times the change of the lookup input (nothing
+    /// for a time table, which has no inputs).
+    fn directional_derivative(&self, store: &Store, _t: f64, _x: &[f64], _dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {
+        if self.time_table {
+            return true;
+        }
+        let (at, d_at) = (store.reals[0], d_reals[0]);
+        for column in 0..self.table.columns.len() {
+            d_out[1 + column] = self.table.slope(column, at) * d_at;
+        }
+        true
+    }
 }

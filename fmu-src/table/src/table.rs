@@ -5,6 +5,11 @@
 //! abscissa and must increase strictly; the others are the interpolated columns. Blank lines
 //! and lines starting with `#` are ignored. Between rows values are interpolated linearly;
 //! outside the abscissa's range the first or last row holds.
+//!
+//! The slope of the interpolation ([`Table::slope`]) is its right-hand derivative: the slope
+//! of the segment `[x_i, x_{i+1})` whose formula gives the value, so at a breakpoint it is the
+//! slope of the segment that starts there (and 0 from the last breakpoint on, and before the
+//! first).
 
 /// One named column with its unit (`None`: dimensionless or not given).
 #[derive(Debug, Clone, PartialEq)]
@@ -107,6 +112,17 @@ impl Table {
         let (y0, y1) = (self.values[i][column], self.values[i + 1][column]);
         y0 + (y1 - y0) * (at - x0) / (x1 - x0)
     }
+
+    /// The derivative of [`Table::interpolate`] with respect to `at`, right-handed at the
+    /// breakpoints (see the module documentation).
+    pub fn slope(&self, column: usize, at: f64) -> f64 {
+        let n = self.x.len();
+        if !(at >= self.x[0] && at < self.x[n - 1]) {
+            return 0.0;
+        }
+        let i = self.x.partition_point(|&xi| xi <= at) - 1;
+        (self.values[i + 1][column] - self.values[i][column]) / (self.x[i + 1] - self.x[i])
+    }
 }
 
 #[cfg(test)]
@@ -132,6 +148,21 @@ mod tests {
         assert_eq!(t.interpolate(1, 1.0), 1000.0);
         assert_eq!(t.interpolate(0, -5.0), 100.0);
         assert_eq!(t.interpolate(1, 99.0), -1000.0);
+    }
+
+    #[test]
+    fn the_slope_is_the_right_hand_derivative() {
+        let t = Table::parse(PROFILE).unwrap();
+        assert_eq!(t.slope(0, -1.0), 0.0);
+        assert_eq!(t.slope(0, 0.0), 100.0);
+        assert_eq!(t.slope(0, 0.5), 100.0);
+        assert_eq!(t.slope(0, 1.0), 0.0, "the segment starting at the breakpoint");
+        assert_eq!(t.slope(1, 1.0), -1000.0);
+        assert_eq!(t.slope(1, 3.0), 0.0, "held after the last row");
+        // Against the difference quotient of the interpolation inside a segment.
+        let h = 1e-6;
+        let quotient = (t.interpolate(1, 2.0 + h) - t.interpolate(1, 2.0 - h)) / (2.0 * h);
+        assert!((t.slope(1, 2.0) - quotient).abs() < 1e-6);
     }
 
     #[test]

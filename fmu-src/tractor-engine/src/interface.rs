@@ -6,7 +6,8 @@
 //! to that.
 
 use fmu_runtime::{
-    Causality::*, DefaultExperiment, DisplayUnit, Initial, ModelInfo, Unit, Variability::*, Variable,
+    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo, Unit, Variability::*,
+    Variable,
 };
 
 /// Value references of the Real variables.
@@ -180,6 +181,86 @@ pub static UNITS: [Unit; 14] = [
     unit("kg.m", [1, 1, 0, 0, 0, 0, 0, 0], &[]),
 ];
 
+const C: DependencyKind = DependencyKind::Constant;
+const F: DependencyKind = DependencyKind::Fixed;
+const D: DependencyKind = DependencyKind::Dependent;
+
+const fn step(unknown: u32, on: &'static [u32], kinds: &'static [DependencyKind]) -> Dependency {
+    Dependency { unknown, on, kinds, integers: &[], initial: false }
+}
+
+const fn init(unknown: u32, on: &'static [u32], kinds: &'static [DependencyKind], integers: &'static [u32]) -> Dependency {
+    Dependency { unknown, on, kinds, integers, initial: true }
+}
+
+/// Knowns of the accelerations of the frame, `(ÿ_c, φ̈)`: the mass matrix is block-diagonal
+/// (the power unit's mass is not coupled), so the imbalance (ω, θ) reaches only `ÿ_d`, and the
+/// frame's loads (z1, z2, M_res) only the frame.
+const FRAME_ACCELERATION: [u32; 11] = [
+    vr::C_D, vr::ALPHA_D, vr::M_RES, vr::Z1, vr::Z2,
+    vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT,
+];
+const FRAME_ACCELERATION_KINDS: [DependencyKind; 11] = [D, D, F, F, F, D, D, D, D, D, D];
+const SUPPORT_FORCE: [u32; 8] = [vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT];
+
+/// Knowns of the static equilibrium `q(0)`: `K·q + c_d3·δ³·λ·e_d = Q_static`, whose
+/// stiffness and loads involve the axle positions (L, m1, m_tr), the lever (d, l_g, l_s), the
+/// tyres, the support and the static loads — not the masses' inertia, damping or imbalance.
+const EQUILIBRIUM: [u32; 13] =
+    [vr::C_D, vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::D, vr::M1, vr::C1, vr::C2, vr::C_D3, vr::L_G, vr::L_S];
+const EQUILIBRIUM_KINDS: [DependencyKind; 13] = [D; 13];
+
+/// The model structure, from the equations in [`crate::mechanics`]: outputs and derivatives
+/// on the states and inputs (kinds: `constant` for identities, `fixed` for factors of
+/// parameters, `dependent` where an input or the state multiplies), and the initial unknowns
+/// on the inputs and exact parameters through the static equilibrium (velocities start at
+/// zero, so their initial values depend on nothing).
+pub static DEPENDENCIES: [Dependency; 41] = [
+    step(vr::Y1, &[vr::Y_C, vr::PHI], &[C, F]),
+    step(vr::Y2, &[vr::Y_C, vr::PHI], &[C, F]),
+    step(vr::PHI, &[vr::PHI], &[C]),
+    step(vr::Y_D, &[vr::Y_D], &[C]),
+    step(vr::Y1_DOT, &[vr::Y_C_DOT, vr::PHI_DOT], &[C, F]),
+    step(vr::Y2_DOT, &[vr::Y_C_DOT, vr::PHI_DOT], &[C, F]),
+    step(vr::PHI_DOT, &[vr::PHI_DOT], &[C]),
+    step(vr::Y_D_DOT, &[vr::Y_D_DOT], &[C]),
+    step(vr::F_D, &SUPPORT_FORCE, &[D; 8]),
+    step(vr::F_U, &[vr::OMEGA, vr::THETA], &[D, D]),
+    step(vr::DER_Y_C, &[vr::Y_C_DOT], &[C]),
+    step(vr::DER_PHI, &[vr::PHI_DOT], &[C]),
+    step(vr::DER_Y_D, &[vr::Y_D_DOT], &[C]),
+    step(vr::DER_Y_C_DOT, &FRAME_ACCELERATION, &FRAME_ACCELERATION_KINDS),
+    step(vr::DER_PHI_DOT, &FRAME_ACCELERATION, &FRAME_ACCELERATION_KINDS),
+    step(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA], &[D; 10]),
+    step(vr::DER_THETA, &[vr::OMEGA], &[C]),
+    // Initialization.
+    init(vr::Y1, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::Y2, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::PHI, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::Y_D, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::Y1_DOT, &[], &[], &[]),
+    init(vr::Y2_DOT, &[], &[], &[]),
+    init(vr::PHI_DOT, &[], &[], &[]),
+    init(vr::Y_D_DOT, &[], &[], &[]),
+    init(vr::F_D, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::F_U, &[vr::OMEGA, vr::U, vr::THETA_0], &[D, D, D], &[vr::K]),
+    init(vr::Y_C, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::Y_C_DOT, &[], &[], &[]),
+    init(vr::THETA, &[vr::THETA_0], &[C], &[]),
+    init(vr::DER_Y_C, &[], &[], &[]),
+    init(vr::DER_PHI, &[], &[], &[]),
+    init(vr::DER_Y_D, &[], &[], &[]),
+    // At the equilibrium the frame is at rest; only the imbalance accelerates the power unit.
+    init(vr::DER_Y_C_DOT, &[], &[], &[]),
+    init(vr::DER_PHI_DOT, &[], &[], &[]),
+    init(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::M_D, vr::U, vr::THETA_0], &[D, D, D, D], &[vr::K]),
+    init(vr::DER_THETA, &[vr::OMEGA], &[C], &[]),
+    init(vr::M2, &[vr::M_TR, vr::M1], &[C, C], &[]),
+    init(vr::A, &[vr::M_TR, vr::L, vr::M1], &[D, D, D], &[]),
+    init(vr::B, &[vr::M_TR, vr::L, vr::M1], &[D, D, D], &[]),
+    init(vr::M_F, &[vr::M_TR, vr::M_D], &[C, C], &[]),
+];
+
 /// The static description of the model.
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "TractorEngine",
@@ -192,7 +273,7 @@ pub static INFO: ModelInfo = ModelInfo {
     units: &UNITS,
     default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, tolerance: 1e-8, step_size: 1e-3 },
     states: &STATES,
-    dependencies: &[],
+    dependencies: &DEPENDENCIES,
     event_indicators: 0,
 };
 

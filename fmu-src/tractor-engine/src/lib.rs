@@ -10,7 +10,9 @@
 //!
 //! The state vector is `(y_c, φ, y_d, ẏ_c, φ̇, ẏ_d, θ)`. With a linear support (`c_d3 = 0`)
 //! the model offers the runtime its [`LinearForm`], so steps are integrated exactly; with a
-//! non-linear one the runtime's Dormand–Prince integrator takes over.
+//! non-linear one the runtime's Dormand–Prince integrator takes over. The directional
+//! derivatives of every calculated variable with respect to the state and the inputs are exact
+//! ([`mechanics::Tractor::tangent`]).
 
 pub mod interface;
 pub mod mechanics;
@@ -22,7 +24,7 @@ use fmu_runtime::{Harmonic, LinearForm, Model, ModelInfo, Store};
 use nalgebra::Vector3;
 
 use interface::vr;
-use mechanics::Tractor;
+use mechanics::{InputChange, Tractor};
 
 /// The TractorEngine model (it needs no resources and carries no data).
 #[derive(Debug, Clone, Copy, Default)]
@@ -116,6 +118,37 @@ impl Model for TractorEngine {
         r[vr::A as usize] = tractor.a;
         r[vr::B as usize] = tractor.b;
         r[vr::M_F as usize] = tractor.m_f;
+    }
+
+    /// Exact forward-mode derivative for changes of the state and the inputs. A change of a
+    /// parameter is declined (the runtime then differentiates numerically).
+    fn directional_derivative(&self, s: &Store, _t: f64, x: &[f64], dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {
+        let inputs = [vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::M_RES, vr::Z1, vr::Z2];
+        let parameter_changed = d_reals.iter().enumerate().any(|(i, &d)| d != 0.0 && !inputs.contains(&(i as u32)));
+        if parameter_changed {
+            return false;
+        }
+        let tractor = Tractor::from_store(s);
+        let d = |v: u32| d_reals[v as usize];
+        let du = InputChange { omega: d(vr::OMEGA), c_d: d(vr::C_D), alpha_d: d(vr::ALPHA_D), m_res: d(vr::M_RES), z1: d(vr::Z1), z2: d(vr::Z2) };
+        let (q, q_dot, theta) = coordinates(x);
+        let (dq, dq_dot, dtheta) = coordinates(dx);
+        let (dq_ddot, d_force, d_imbalance) = tractor.tangent((&q, &q_dot, theta), (&dq, &dq_dot, dtheta), &du);
+        for (i, &state) in interface::STATES.iter().enumerate() {
+            d_out[state as usize] = dx[i];
+        }
+        let derivatives = [vr::DER_Y_C, vr::DER_PHI, vr::DER_Y_D, vr::DER_Y_C_DOT, vr::DER_PHI_DOT, vr::DER_Y_D_DOT, vr::DER_THETA];
+        let d_derivatives = [dq_dot[0], dq_dot[1], dq_dot[2], dq_ddot[0], dq_ddot[1], dq_ddot[2], du.omega];
+        for (&der, &value) in derivatives.iter().zip(&d_derivatives) {
+            d_out[der as usize] = value;
+        }
+        d_out[vr::Y1 as usize] = dq[0] + tractor.b * dq[1];
+        d_out[vr::Y2 as usize] = dq[0] - tractor.a * dq[1];
+        d_out[vr::Y1_DOT as usize] = dq_dot[0] + tractor.b * dq_dot[1];
+        d_out[vr::Y2_DOT as usize] = dq_dot[0] - tractor.a * dq_dot[1];
+        d_out[vr::F_D as usize] = d_force;
+        d_out[vr::F_U as usize] = d_imbalance;
+        true
     }
 
     fn linear_form(&self, s: &Store, form: &mut LinearForm) -> bool {

@@ -19,6 +19,16 @@
 //! `e2 = (1, −a, 0)`, `e_d = (−1, −d, 1)`, and the generalized force
 //! `Q = c1·z1·e1 + c2·z2·e2 + (0, M_res, U·(kω)²·sin kθ)`. The derivation and every difference
 //! from the paper's equations (1)–(4) are in docs/model.md.
+//!
+//! [`Tractor::tangent`] is the exact first-order change of the accelerations and forces for a
+//! change of the state and of the inputs (the mass matrix is constant, so `∂q̈ = M⁻¹·∂r` with
+//! `r` the right-hand side above):
+//!
+//! `∂r = ∂Q + e3·∂F_u − g·(3·c_d3·δ²·∂δ + δ·∂c_d + δ̇·∂α_d) − K·∂q − C·∂q̇`, `g = λ·e_d`,
+//! `e3 = (0, 0, 1)`, `∂δ = gᵀ·∂q`, the imbalance force's change
+//! `∂F_u = U·k²·(2·ω·sin kθ·∂ω + ω²·k·cos kθ·∂θ)`,
+//! `∂Q = c1·∂z1·e1 + c2·∂z2·e2 + (0, ∂M_res, 0)`, and for the support force
+//! `∂F_d = (c_d + 3·c_d3·δ²)·∂δ + α_d·∂δ̇ + δ·∂c_d + δ̇·∂α_d`.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -48,6 +58,17 @@ pub struct Tractor {
     pub imbalance: f64,
     pub order: f64,
     pub omega: f64,
+    pub m_res: f64,
+    pub z1: f64,
+    pub z2: f64,
+}
+
+/// A change of the inputs, for [`Tractor::tangent`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct InputChange {
+    pub omega: f64,
+    pub c_d: f64,
+    pub alpha_d: f64,
     pub m_res: f64,
     pub z1: f64,
     pub z2: f64,
@@ -142,6 +163,26 @@ impl Tractor {
         let nonlinear = self.support_gradient() * (self.c_d3 * delta.powi(3));
         let rhs = self.static_force() + excitation - nonlinear - self.stiffness() * q - self.damping() * q_dot;
         self.mass().cholesky().expect("mass matrix checked positive definite").solve(&rhs)
+    }
+
+    /// The exact first-order change `(∂q̈, ∂F_d, ∂F_u)` at `(q, q̇, θ)` for a change `(dq, dq̇,
+    /// dθ)` of the state and `du` of the inputs (the formulas are in the module documentation).
+    pub fn tangent(&self, x: (&Vector3<f64>, &Vector3<f64>, f64), dx: (&Vector3<f64>, &Vector3<f64>, f64), du: &InputChange) -> (Vector3<f64>, f64, f64) {
+        let ((q, q_dot, theta), (dq, dq_dot, dtheta)) = (x, dx);
+        let g = self.support_gradient();
+        let (delta, rate) = (g.dot(q), g.dot(q_dot));
+        let (d_delta, d_rate) = (g.dot(dq), g.dot(dq_dot));
+        let k_theta = self.order * theta;
+        let d_imbalance = self.imbalance
+            * self.order
+            * self.order
+            * (2.0 * self.omega * k_theta.sin() * du.omega + self.omega * self.omega * self.order * k_theta.cos() * dtheta);
+        let d_load = self.e1() * (self.c1 * du.z1) + self.e2() * (self.c2 * du.z2) + Vector3::new(0.0, du.m_res, d_imbalance);
+        let d_support = 3.0 * self.c_d3 * delta * delta * d_delta + delta * du.c_d + rate * du.alpha_d;
+        let d_rhs = d_load - g * d_support - self.stiffness() * dq - self.damping() * dq_dot;
+        let d_q_ddot = self.mass().cholesky().expect("mass matrix checked positive definite").solve(&d_rhs);
+        let d_force = (self.c_d + 3.0 * self.c_d3 * delta * delta) * d_delta + self.alpha_d * d_rate + delta * du.c_d + rate * du.alpha_d;
+        (d_q_ddot, d_force, d_imbalance)
     }
 
     /// Static equilibrium under the constant loads: `K·q + c_d3·δ³·λ·e_d = Q_static`, by

@@ -2,8 +2,8 @@
 //!
 //! The runtime's interface table is the only definition of an FMU's variables; this module
 //! maps it, field by field, onto the `modeldesc` types. The capability flags are those of the
-//! runtime (co-simulation, variable communication steps, no FMU state, no directional
-//! derivatives, no input interpolation yet).
+//! runtime (co-simulation, variable communication steps, directional derivatives, no FMU
+//! state, no input interpolation yet).
 
 use fmu_runtime::logging::LOG_CATEGORIES;
 use fmu_runtime::{self as rt, ModelInfo};
@@ -117,38 +117,73 @@ fn scalar_variable(info: &ModelInfo, v: &rt::Variable) -> ScalarVariable {
     sv
 }
 
+/// The 1-based index, in `info.variables`, of the Integer variable with value reference `vr`.
+fn integer_index(info: &ModelInfo, vr: u32) -> usize {
+    1 + info
+        .variables
+        .iter()
+        .position(|v| matches!(v.ty, rt::Type::Integer { .. }) && v.value_reference == vr)
+        .expect("a dependency names an Integer variable of the model")
+}
+
+fn kind(k: rt::DependencyKind) -> modeldesc::DependencyKind {
+    use modeldesc::DependencyKind as K;
+    match k {
+        rt::DependencyKind::Constant => K::Constant,
+        rt::DependencyKind::Fixed => K::Fixed,
+        rt::DependencyKind::Tunable => K::Tunable,
+        rt::DependencyKind::Discrete => K::Discrete,
+        rt::DependencyKind::Dependent => K::Dependent,
+    }
+}
+
+/// The `Unknown` element of variable `index` (1-based) from its declared dependency: the
+/// knowns as indices in ascending order, with their kinds when the model states them. An
+/// unknown without a declared dependency gets none (the standard reads that as "depends on
+/// all knowns").
+fn unknown(info: &ModelInfo, index: usize, declared: Option<&rt::Dependency>) -> Unknown {
+    let Some(d) = declared else { return Unknown::new(index) };
+    let kinds = (!d.kinds.is_empty()).then_some(d.kinds);
+    let mut entries: Vec<(usize, modeldesc::DependencyKind)> = d
+        .on
+        .iter()
+        .enumerate()
+        .map(|(i, &vr)| (real_index(info, vr), kinds.map_or(modeldesc::DependencyKind::Dependent, |k| kind(k[i]))))
+        .chain(d.integers.iter().map(|&vr| (integer_index(info, vr), modeldesc::DependencyKind::Dependent)))
+        .collect();
+    entries.sort_unstable_by_key(|e| e.0);
+    entries.dedup_by_key(|e| e.0);
+    let mut u = Unknown::with_dependencies(index, entries.iter().map(|e| e.0).collect());
+    if kinds.is_some() || !d.integers.is_empty() {
+        u.dependencies_kind = Some(entries.iter().map(|e| e.1).collect());
+    }
+    u
+}
+
 /// The model structure: every output, every state derivative, and as initial unknowns the
 /// outputs, calculated parameters, states and derivatives that are calculated at
-/// initialization. Outputs and derivatives carry the dependencies the model declares (the
-/// others, and the initial unknowns, none: the standard reads that as "depends on all").
+/// initialization, each with the dependencies (and kinds) the model declares for it — for
+/// outputs and derivatives those with `initial: false`, for initial unknowns those with
+/// `initial: true`.
 fn model_structure(info: &ModelInfo) -> ModelStructure {
     let indexed = || info.variables.iter().enumerate().map(|(i, v)| (i + 1, v));
     let is_derivative = |v: &rt::Variable| matches!(v.ty, rt::Type::Real { derivative_of: Some(_), .. });
     let is_state = |v: &rt::Variable| v.is_real() && info.states.contains(&v.value_reference);
     let calculated = |v: &rt::Variable| matches!(v.initial, Some(rt::Initial::Approx) | Some(rt::Initial::Calculated));
-    // Declared dependencies, as 1-based indices in ascending order.
-    let unknown = |(i, v): (usize, &rt::Variable)| -> Unknown {
-        let declared = v.is_real().then(|| info.dependencies.iter().find(|d| d.unknown == v.value_reference)).flatten();
-        match declared {
-            Some(d) => {
-                let mut indices: Vec<usize> = d.on.iter().map(|&vr| real_index(info, vr)).collect();
-                indices.sort_unstable();
-                indices.dedup();
-                Unknown::with_dependencies(i, indices)
-            }
-            None => Unknown::new(i),
-        }
+    let declared = |v: &rt::Variable, initial: bool| {
+        v.is_real().then(|| info.dependencies.iter().find(|d| d.unknown == v.value_reference && d.initial == initial)).flatten()
     };
+    let step = |(i, v): (usize, &rt::Variable)| unknown(info, i, declared(v, false));
     ModelStructure {
-        outputs: indexed().filter(|(_, v)| v.causality == rt::Causality::Output).map(unknown).collect(),
-        derivatives: indexed().filter(|(_, v)| is_derivative(v)).map(unknown).collect(),
+        outputs: indexed().filter(|(_, v)| v.causality == rt::Causality::Output).map(step).collect(),
+        derivatives: indexed().filter(|(_, v)| is_derivative(v)).map(step).collect(),
         initial_unknowns: indexed()
             .filter(|(_, v)| {
                 (v.causality == rt::Causality::Output && calculated(v))
                     || v.causality == rt::Causality::CalculatedParameter
                     || ((is_state(v) || is_derivative(v)) && calculated(v))
             })
-            .map(|(i, _)| Unknown::new(i))
+            .map(|(i, v)| unknown(info, i, declared(v, true)))
             .collect(),
     }
 }
@@ -164,7 +199,7 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
     co_simulation.can_not_use_memory_management_functions = Some(true);
     co_simulation.can_get_and_set_fmu_state = Some(false);
     co_simulation.can_serialize_fmu_state = Some(false);
-    co_simulation.provides_directional_derivative = Some(false);
+    co_simulation.provides_directional_derivative = Some(true);
     let e = info.default_experiment;
     ModelDescription {
         description: Some(info.description.to_owned()),
