@@ -4,9 +4,9 @@
 //! Which variables may be asked (FMI 2.0, sections 2.1.9 and 4.2.1), checked whole before
 //! anything is computed:
 //!
-//! - outside initialization, the unknowns are calculated Reals — outputs, state derivatives,
-//!   locals and calculated parameters, not the states — and the knowns are the continuous
-//!   states and the Real inputs;
+//! - outside initialization, the unknowns are calculated Reals — outputs (a state that is an
+//!   output too), state derivatives, locals and calculated parameters, not the other states —
+//!   and the knowns are the continuous states and the Real inputs;
 //! - in initialization mode, the unknowns are the initial unknowns (calculated Reals and the
 //!   states with a calculated initial value) and the knowns are the Real inputs and the Reals
 //!   with `initial="exact"` (parameters, exact start values of states): the derivative then
@@ -283,8 +283,11 @@ fn unknown_role(v: &Variable, is_state: bool, initializing: bool) -> Result<(), 
         Causality::Input => Err("is an input: only calculated variables are unknowns"),
         Causality::Parameter => Err("is a parameter: only calculated variables are unknowns"),
         Causality::Independent => Err("is the independent variable"),
-        _ if is_state && !initializing => Err("is a continuous state, a known of the derivative, not an unknown"),
-        _ if is_state && v.initial == Some(Initial::Exact) => Err("is a state with an exact start value, a known during initialization"),
+        // A state that is an output is an unknown like any output (its derivative is the seed).
+        _ if is_state && !initializing && v.causality != Causality::Output => {
+            Err("is a continuous state, a known of the derivative, not an unknown")
+        }
+        _ if is_state && initializing && v.initial == Some(Initial::Exact) => Err("is a state with an exact start value, a known during initialization"),
         _ if v.variability == Variability::Constant => Err("is a constant"),
         _ => Ok(()),
     }

@@ -203,18 +203,23 @@ const FRAME_ACCELERATION: [u32; 11] = [
 const FRAME_ACCELERATION_KINDS: [DependencyKind; 11] = [D, D, F, F, F, D, D, D, D, D, D];
 const SUPPORT_FORCE: [u32; 8] = [vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT];
 
-/// Knowns of the static equilibrium `q(0)`: `K·q + c_d3·δ³·λ·e_d = Q_static`, whose
-/// stiffness and loads involve the axle positions (L, m1, m_tr), the lever (d, l_g, l_s), the
-/// tyres, the support and the static loads — not the masses' inertia, damping or imbalance.
-const EQUILIBRIUM: [u32; 13] =
-    [vr::C_D, vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::D, vr::M1, vr::C1, vr::C2, vr::C_D3, vr::L_G, vr::L_S];
-const EQUILIBRIUM_KINDS: [DependencyKind; 13] = [D; 13];
+/// Knowns of the static equilibrium. The power unit carries no static load, so the third row
+/// of `K·q + c_d3·δ³·λ·e_d = Q_static` is `λ·(c_d·δ + c_d3·δ³) = 0`: the support is
+/// undeflected (`δ = 0`, so `y_d = y_c + d·φ` and `F_d = 0`) and the frame rests on its tyres
+/// alone. Their balance of forces and moments gives the axles `y1 = z1 + M_res/(L·c1)`,
+/// `y2 = z2 − M_res/(L·c2)`, then `φ = (y1 − y2)/L` and `y_c = (a·y1 + b·y2)/L`, with
+/// `a = L·m1/m_tr`.
+const FRONT_AXLE: [u32; 4] = [vr::M_RES, vr::Z1, vr::L, vr::C1];
+const REAR_AXLE: [u32; 4] = [vr::M_RES, vr::Z2, vr::L, vr::C2];
+const PITCH: [u32; 6] = [vr::M_RES, vr::Z1, vr::Z2, vr::L, vr::C1, vr::C2];
+const FRAME: [u32; 8] = [vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::M1, vr::C1, vr::C2];
+const POWER_UNIT: [u32; 9] = [vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::D, vr::M1, vr::C1, vr::C2];
 
 /// The model structure, from the equations in [`crate::mechanics`]: outputs and derivatives
 /// on the states and inputs (kinds: `constant` for identities, `fixed` for factors of
 /// parameters, `dependent` where an input or the state multiplies), and the initial unknowns
-/// on the inputs and exact parameters through the static equilibrium (velocities start at
-/// zero, so their initial values depend on nothing).
+/// on the inputs and exact parameters through the static equilibrium (velocities and the
+/// support force start at zero, so their initial values depend on nothing).
 pub static DEPENDENCIES: [Dependency; 41] = [
     step(vr::Y1, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::Y2, &[vr::Y_C, vr::PHI], &[C, F]),
@@ -234,17 +239,17 @@ pub static DEPENDENCIES: [Dependency; 41] = [
     step(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA], &[D; 10]),
     step(vr::DER_THETA, &[vr::OMEGA], &[C]),
     // Initialization.
-    init(vr::Y1, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
-    init(vr::Y2, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
-    init(vr::PHI, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
-    init(vr::Y_D, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::Y1, &FRONT_AXLE, &[D; 4], &[]),
+    init(vr::Y2, &REAR_AXLE, &[D; 4], &[]),
+    init(vr::PHI, &PITCH, &[D; 6], &[]),
+    init(vr::Y_D, &POWER_UNIT, &[D; 9], &[]),
     init(vr::Y1_DOT, &[], &[], &[]),
     init(vr::Y2_DOT, &[], &[], &[]),
     init(vr::PHI_DOT, &[], &[], &[]),
     init(vr::Y_D_DOT, &[], &[], &[]),
-    init(vr::F_D, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::F_D, &[], &[], &[]),
     init(vr::F_U, &[vr::OMEGA, vr::U, vr::THETA_0], &[D, D, D], &[vr::K]),
-    init(vr::Y_C, &EQUILIBRIUM, &EQUILIBRIUM_KINDS, &[]),
+    init(vr::Y_C, &FRAME, &[D; 8], &[]),
     init(vr::Y_C_DOT, &[], &[], &[]),
     init(vr::THETA, &[vr::THETA_0], &[C], &[]),
     init(vr::DER_Y_C, &[], &[], &[]),

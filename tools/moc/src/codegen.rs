@@ -151,7 +151,9 @@ fn info_source(info: &ModelInfo) -> String {
     writeln!(out, "static STATES: [u32; {}] = {:?};", info.states.len(), info.states).unwrap();
     writeln!(out, "static DEPENDENCIES: [Dependency; {}] = [", info.dependencies.len()).unwrap();
     for d in info.dependencies {
-        writeln!(out, "    Dependency {{ unknown: {}, on: &{:?} }},", d.unknown, d.on).unwrap();
+        let kinds: Vec<String> = d.kinds.iter().map(|k| format!("DependencyKind::{k:?}")).collect();
+        writeln!(out, "    Dependency {{ unknown: {}, on: &{:?}, kinds: &[{}], integers: &{:?}, initial: {} }},",
+            d.unknown, d.on, kinds.join(", "), d.integers, d.initial).unwrap();
     }
     writeln!(out, "];").unwrap();
     let e = info.default_experiment;
@@ -292,17 +294,13 @@ fn residuals(block: &Solution) -> (Vec<usize>, Vec<Expr>) {
     }
 }
 
-/// `Model::jacobian` by forward sensitivities through the blocks: for each state `x_j`,
-/// `d[w] = ∂w/∂x_j` for every variable in evaluation order, each block solving
+/// Forward sensitivities through the blocks: `d[w]` is the change of Real `w` for the seed
+/// already in `d`, for every variable in evaluation order, each block solving
 /// `∂r/∂u · du = −Σ_w ∂r/∂w · d[w]` (the implicit-function theorem; for an explicit block
-/// `∂r/∂u = 1`). `None` when some partial derivative has no symbolic form.
-fn jacobian(sorted: &SortedModel, names: &Names, n_reals: usize) -> Option<String> {
+/// `∂r/∂u = 1`). The knowns `w` of a block are the Reals that `varying` admits. `None` when
+/// some partial derivative has no symbolic form.
+fn sensitivities(sorted: &SortedModel, names: &Names, varying: &dyn Fn(usize) -> bool) -> Option<String> {
     let var = |i: usize| names.var(i);
-    let model = &sorted.model;
-    let varying = |i: usize| {
-        let v = &model.variables[i];
-        v.ty == FlatType::Real && matches!(v.variability, FlatVariability::Continuous | FlatVariability::Discrete) && v.causality != crate::flat::Causality::Input
-    };
     let mut body = String::new();
     for block in &sorted.blocks {
         let (unknowns, residuals) = residuals(block);
@@ -335,6 +333,17 @@ fn jacobian(sorted: &SortedModel, names: &Names, n_reals: usize) -> Option<Strin
         }
         writeln!(body, "        }}").unwrap();
     }
+    Some(body)
+}
+
+/// `Model::jacobian`: the [`sensitivities`] of the derivatives for a unit seed on each state.
+fn jacobian(sorted: &SortedModel, names: &Names, n_reals: usize) -> Option<String> {
+    let model = &sorted.model;
+    let varying = |i: usize| {
+        let v = &model.variables[i];
+        v.ty == FlatType::Real && matches!(v.variability, FlatVariability::Continuous | FlatVariability::Discrete) && v.causality != crate::flat::Causality::Input
+    };
+    let body = sensitivities(sorted, names, &varying)?;
     let mut out = String::new();
     writeln!(out, "    fn jacobian(&self, s: &Store, t: f64, x: &[f64], jac: &mut fmu_runtime::nalgebra::DMatrix<f64>) -> bool {{").unwrap();
     writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
@@ -348,6 +357,39 @@ fn jacobian(sorted: &SortedModel, names: &Names, n_reals: usize) -> Option<Strin
     Some(out)
 }
 
+/// `Model::directional_derivative`: the [`sensitivities`] of every Real for the seed `dx` on
+/// the states and `d_reals` on the parameters and inputs, the calculated parameters' changes
+/// first (from their bindings). `d_out` receives the change of every Real, the seeds included.
+fn directional_derivative(sorted: &SortedModel, names: &Names, n_reals: usize) -> Option<String> {
+    let var = |i: usize| names.var(i);
+    let model = &sorted.model;
+    let real = |i: usize| model.variables[i].ty == FlatType::Real;
+    let mut out = String::new();
+    writeln!(out, "    fn directional_derivative(&self, s: &Store, t: f64, x: &[f64], dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {{").unwrap();
+    writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
+    writeln!(out, "        parameters(&mut v, ints, bools);").unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
+    writeln!(out, "        evaluate(&mut v, ints, bools, t);").unwrap();
+    writeln!(out, "        let mut d = [0.0f64; {n_reals}]; d.copy_from_slice(d_reals);").unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ d[i] = dx[k]; }}").unwrap();
+    for &p in &sorted.calculated_parameters {
+        let binding = model.variables[p].binding.as_ref().expect("a calculated parameter has a binding");
+        let mut terms = Vec::new();
+        for w in binding.variables().into_iter().filter(|&w| real(w)) {
+            let partial = differentiate(binding, w).ok()?;
+            if partial.constant() != Some(0.0) {
+                terms.push(format!("{} * d[{}]", rust(&partial, &var), names.vrs[w]));
+            }
+        }
+        let value = if terms.is_empty() { "0.0f64".to_owned() } else { terms.join(" + ") };
+        writeln!(out, "        d[{}] = {value};", names.vrs[p]).unwrap();
+    }
+    out.push_str(&sensitivities(sorted, names, &real)?);
+    writeln!(out, "        d_out.copy_from_slice(&d);").unwrap();
+    writeln!(out, "        d.iter().all(|x| x.is_finite())\n    }}").unwrap();
+    Some(out)
+}
+
 /// The generated crate's `lib.rs`.
 pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
     let names = Names { sorted, vrs: crate::interface::value_references(sorted) };
@@ -356,7 +398,7 @@ pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
     let mut out = String::new();
     writeln!(out, "//! Generated by moc from model {}. Do not edit: edit the .mo file and rebuild.", sorted.model.name).unwrap();
     writeln!(out, "#![allow(unused, clippy::all)]").unwrap();
-    writeln!(out, "use fmu_runtime::{{Causality, DefaultExperiment, Dependency, Initial, Model, ModelInfo, Start, Store, Type, Unit, Variability, Variable}};").unwrap();
+    writeln!(out, "use fmu_runtime::{{Causality, DefaultExperiment, Dependency, DependencyKind, Initial, Model, ModelInfo, Start, Store, Type, Unit, Variability, Variable}};").unwrap();
     out.push_str(&info_source(info));
     out.push_str(RUNTIME_HELPERS);
     for (k, f) in sorted.model.functions.iter().enumerate() {
@@ -429,6 +471,9 @@ pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
     writeln!(out, "        s.reals.copy_from_slice(&v);").unwrap();
     writeln!(out, "    }}").unwrap();
     if let Some(j) = jacobian(sorted, &names, n_reals) {
+        out.push_str(&j);
+    }
+    if let Some(j) = directional_derivative(sorted, &names, n_reals) {
         out.push_str(&j);
     }
     writeln!(out, "}}").unwrap();

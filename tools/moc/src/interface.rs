@@ -159,44 +159,101 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
     Ok(Box::leak(Box::new(info)))
 }
 
-/// The inputs and states each output and derivative depends on, from the incidence of the
-/// sorted blocks: a state or an input depends on itself, a block's unknowns on everything its
-/// equations use, transitively.
+/// The inputs and states each output and derivative depends on, with the kind of each
+/// dependency (FMI 2.0 `dependenciesKind`), from the sorted blocks: a state or an input
+/// depends on itself with kind `constant`; the unknown `u = f(w, …)` of an explicit block on
+/// what each `w` with a non-zero partial `∂f/∂w` depends on, with the larger of the kind of
+/// `∂f/∂w` (what variables it contains: constants, parameters → `fixed`, discrete → `discrete`,
+/// anything else or time → `dependent`) and the kind of `w`'s dependency — the chain rule, the
+/// kinds ordered constant < fixed < tunable < discrete < dependent. The unknowns of a linear or
+/// non-linear block depend, with kind `dependent`, on everything their equations use.
 fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> &'static [rt::Dependency] {
-    use std::collections::BTreeSet;
+    use rt::DependencyKind as K;
+    use std::collections::BTreeMap;
     let model = &sorted.model;
-    let mut on: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); model.variables.len()];
+    let kind_of_variable = |w: usize| match model.variables[w].variability {
+        Variability::Constant => K::Constant,
+        Variability::Parameter => K::Fixed,
+        Variability::Discrete => K::Discrete,
+        Variability::Continuous => K::Dependent,
+    };
+    fn has_time(e: &crate::expr::Expr) -> bool {
+        matches!(e, crate::expr::Expr::Time) || e.children().iter().any(|c| has_time(c))
+    }
+    let kind_of_expression = |e: &crate::expr::Expr| {
+        if has_time(e) {
+            K::Dependent
+        } else {
+            e.variables().into_iter().map(kind_of_variable).max().unwrap_or(K::Constant)
+        }
+    };
+    let mut on: Vec<BTreeMap<usize, K>> = vec![BTreeMap::new(); model.variables.len()];
     for (i, v) in model.variables.iter().enumerate() {
         if sorted.states.contains(&i) || (v.causality == Causality::Input && v.ty == Type::Real) {
-            on[i].insert(i);
+            on[i].insert(i, K::Constant);
         }
     }
+    let merge = |into: &mut BTreeMap<usize, K>, known: usize, kind: K| {
+        let slot = into.entry(known).or_insert(kind);
+        *slot = (*slot).max(kind);
+    };
     for block in &sorted.blocks {
-        let (unknowns, expressions): (Vec<usize>, Vec<&crate::expr::Expr>) = match block {
-            crate::analysis::Solution::Explicit { variable, value } => (vec![*variable], vec![value]),
-            crate::analysis::Solution::Linear { unknowns, matrix, rhs } => (unknowns.clone(), matrix.iter().flatten().chain(rhs.iter()).collect()),
-            crate::analysis::Solution::Nonlinear { unknowns, residuals, .. } => (unknowns.clone(), residuals.iter().collect()),
-        };
-        let mut set = BTreeSet::new();
-        for e in expressions {
-            for w in e.variables() {
-                if !unknowns.contains(&w) {
-                    set.extend(on[w].iter().copied());
+        match block {
+            crate::analysis::Solution::Explicit { variable, value } => {
+                let mut map = BTreeMap::new();
+                for w in value.variables() {
+                    if w == *variable || on[w].is_empty() {
+                        continue;
+                    }
+                    let factor = match crate::symbolic::differentiate(value, w) {
+                        Ok(p) if p.constant() == Some(0.0) => continue,
+                        Ok(p) => kind_of_expression(&p),
+                        Err(_) => K::Dependent,
+                    };
+                    for (&known, &kind) in &on[w] {
+                        merge(&mut map, known, factor.max(kind));
+                    }
                 }
+                on[*variable] = map;
             }
-        }
-        for u in unknowns {
-            on[u] = set.clone();
+            crate::analysis::Solution::Linear { unknowns, matrix, rhs } => {
+                let expressions: Vec<&crate::expr::Expr> = matrix.iter().flatten().chain(rhs.iter()).collect();
+                implicit_block(&mut on, unknowns, &expressions);
+            }
+            crate::analysis::Solution::Nonlinear { unknowns, residuals, .. } => {
+                implicit_block(&mut on, unknowns, &residuals.iter().collect::<Vec<_>>());
+            }
         }
     }
     let listed = model.variables.iter().enumerate().filter(|(_, v)| v.ty == Type::Real && (v.causality == Causality::Output || v.derivative_of.is_some()));
     let entries: Vec<rt::Dependency> = listed
         .map(|(i, _)| rt::Dependency {
             unknown: vrs[i],
-            on: Box::leak(on[i].iter().map(|&w| vrs[w]).collect::<Vec<_>>().into_boxed_slice()),
+            on: Box::leak(on[i].keys().map(|&w| vrs[w]).collect::<Vec<_>>().into_boxed_slice()),
+            kinds: Box::leak(on[i].values().copied().collect::<Vec<_>>().into_boxed_slice()),
+            integers: &[],
+            initial: false,
         })
         .collect();
     Box::leak(entries.into_boxed_slice())
+}
+
+/// The unknowns of a linear or non-linear block depend on everything its equations use, with
+/// kind `dependent`.
+fn implicit_block(on: &mut [std::collections::BTreeMap<usize, rt::DependencyKind>], unknowns: &[usize], expressions: &[&crate::expr::Expr]) {
+    let mut set = std::collections::BTreeMap::new();
+    for e in expressions {
+        for w in e.variables() {
+            if !unknowns.contains(&w) {
+                for &known in on[w].keys() {
+                    set.insert(known, rt::DependencyKind::Dependent);
+                }
+            }
+        }
+    }
+    for &u in unknowns {
+        on[u] = set.clone();
+    }
 }
 
 fn variability_of(v: Variability) -> rt::Variability {
