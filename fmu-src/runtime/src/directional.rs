@@ -315,3 +315,166 @@ fn known_role(v: &Variable, is_state: bool, initializing: bool) -> Result<(), &'
         Err("is neither a continuous state nor an input")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Harmonic;
+    use crate::variables::{DefaultExperiment, ModelInfo};
+    use std::sync::{Arc, Mutex};
+
+    /// `ẋ0 = −2·x0 + 3·sin(2·x1) + u²`, `ẋ1 = 5`, `y = x0·u + exp(x1)`, starting at
+    /// `x = (p/2, 0.3)`: linear in the state but for a harmonic of `x1`, which it declares as a
+    /// linear form when `linear` (and otherwise not, so the runtime differentiates numerically).
+    struct Test {
+        linear: bool,
+    }
+
+    const VARIABLES: [Variable; 7] = [
+        Variable::real("x0", 0, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated),
+        Variable::real("x1", 1, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated),
+        Variable::real("der(x0)", 2, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated).derivative_of(0),
+        Variable::real("der(x1)", 3, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated).derivative_of(1),
+        Variable::real("u", 4, Causality::Input, Variability::Continuous, "", "").with_start(1.5),
+        Variable::real("p", 5, Causality::Parameter, Variability::Fixed, "", "").with_initial(Initial::Exact).with_start(2.0),
+        Variable::real("y", 6, Causality::Output, Variability::Continuous, "", "").with_initial(Initial::Calculated),
+    ];
+
+    static INFO: ModelInfo = ModelInfo {
+        model_name: "Test",
+        model_identifier: "Test",
+        guid: "{test}",
+        description: "",
+        author: "",
+        version: "",
+        variables: &VARIABLES,
+        units: &[],
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-8, step_size: 0.1 },
+        states: &[0, 1],
+        dependencies: &[],
+        event_indicators: 0,
+    };
+
+    impl Model for Test {
+        fn instantiate(_: Option<&std::path::Path>) -> Result<Self, String> {
+            Ok(Test { linear: false })
+        }
+        fn info(&self) -> &'static ModelInfo {
+            &INFO
+        }
+        fn check(&self, _: &Store) -> Result<(), String> {
+            Ok(())
+        }
+        fn initial_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {
+            x[0] = s.reals[5] / 2.0;
+            x[1] = 0.3;
+            Ok(())
+        }
+        fn derivatives(&self, s: &Store, _t: f64, x: &[f64], dx: &mut [f64]) {
+            let u = s.reals[4];
+            dx[0] = -2.0 * x[0] + 3.0 * (2.0 * x[1]).sin() + u * u;
+            dx[1] = 5.0;
+        }
+        fn calculate_values(&self, s: &mut Store, t: f64, x: &[f64]) {
+            let mut dx = [0.0; 2];
+            self.derivatives(s, t, x, &mut dx);
+            s.reals[..2].copy_from_slice(x);
+            s.reals[2..4].copy_from_slice(&dx);
+            s.reals[6] = x[0] * s.reals[4] + x[1].exp();
+        }
+        fn linear_form(&self, s: &Store, form: &mut LinearForm) -> bool {
+            if !self.linear {
+                return false;
+            }
+            form.a[(0, 0)] = -2.0;
+            form.b[0] = s.reals[4] * s.reals[4];
+            form.b[1] = 5.0;
+            form.harmonic = Some(Harmonic { g: nalgebra::DVector::from_vec(vec![3.0, 0.0]), frequency: 10.0, phase_state: 1, phase_factor: 2.0 });
+            true
+        }
+    }
+
+    fn slave(linear: bool, initialize: bool) -> (Slave<Test>, Arc<Mutex<Vec<String>>>) {
+        let log = Arc::new(Mutex::new(Vec::new()));
+        let sink = log.clone();
+        let mut s = Slave::with_model(Test { linear }, "t", Some(Box::new(move |_, _, m: &str| sink.lock().unwrap().push(m.to_owned()))), true);
+        s.set_debug_logging(true, &["logSolver"]).unwrap();
+        s.setup_experiment(None, 0.0, None).unwrap();
+        s.enter_initialization_mode().unwrap();
+        if initialize {
+            s.exit_initialization_mode().unwrap();
+        }
+        log.lock().unwrap().clear();
+        (s, log)
+    }
+
+    fn derivative(s: &mut Slave<Test>, unknowns: &[u32], known: u32) -> Vec<f64> {
+        let mut out = vec![0.0; unknowns.len()];
+        s.get_directional_derivative(unknowns, &[known], &[1.0], &mut out).unwrap();
+        out
+    }
+
+    #[track_caller]
+    fn close(got: &[f64], want: &[f64], tolerance: f64) {
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= tolerance * w.abs().max(1.0), "got {got:?}, want {want:?}");
+        }
+    }
+
+    #[test]
+    fn numerical_derivatives_match_the_analytic_ones() {
+        let (mut s, log) = slave(false, true);
+        let (x0, x1, u): (f64, f64, f64) = (1.0, 0.3, 1.5);
+        close(&derivative(&mut s, &[6, 2, 3], 0), &[u, -2.0, 0.0], 1e-10);
+        close(&derivative(&mut s, &[6, 2, 3], 1), &[x1.exp(), 6.0 * (2.0 * x1).cos(), 0.0], 1e-10);
+        close(&derivative(&mut s, &[6, 2], 4), &[x0, 2.0 * u], 1e-10);
+        assert!(log.lock().unwrap().iter().all(|m| m.contains("numerical differentiation")), "{:?}", log.lock().unwrap());
+        // A combined seed is the linear combination.
+        let mut out = [0.0];
+        s.get_directional_derivative(&[6], &[0, 4], &[2.0, -1.0], &mut out).unwrap();
+        close(&out, &[2.0 * u - x0], 1e-10);
+    }
+
+    #[test]
+    fn the_linear_form_gives_the_state_jacobian_with_its_harmonic() {
+        let (mut s, log) = slave(true, true);
+        let x1: f64 = 0.3;
+        close(&derivative(&mut s, &[2, 3], 1), &[6.0 * (2.0 * x1).cos(), 0.0], 1e-15);
+        assert!(log.lock().unwrap()[0].contains("linear form"), "{:?}", log.lock().unwrap());
+        // An output is not a derivative: numerical differentiation answers.
+        close(&derivative(&mut s, &[6], 1), &[x1.exp()], 1e-10);
+    }
+
+    #[test]
+    fn initialization_derivatives_go_through_the_initial_state() {
+        let (mut s, _) = slave(false, false);
+        let u = 1.5;
+        // x0 = p/2: y = x0·u + exp(x1), der(x0) = −2·x0 + …
+        close(&derivative(&mut s, &[6, 0, 2], 5), &[u / 2.0, 0.5, -1.0], 1e-10);
+        close(&derivative(&mut s, &[6, 2], 4), &[1.0, 2.0 * u], 1e-10);
+        // The parameter is a known only here.
+        s.exit_initialization_mode().unwrap();
+        let e = s.get_directional_derivative(&[6], &[5], &[1.0], &mut [0.0]).unwrap_err();
+        assert!(e.message.contains("parameters are knowns only in initialization mode"), "{e}");
+    }
+
+    #[test]
+    fn bad_requests_are_rejected_and_write_nothing() {
+        let (mut s, _) = slave(false, true);
+        let mut out = [42.0];
+        for (unknowns, knowns, seeds, fragment) in [
+            (&[9][..], &[0][..], &[1.0][..], "no Real variable has value reference 9"),
+            (&[0], &[1], &[1.0], "is a continuous state"),
+            (&[4], &[1], &[1.0], "is an input"),
+            (&[6], &[6], &[1.0], "is an output"),
+            (&[6], &[2], &[1.0], "neither a continuous state nor an input"),
+            (&[6], &[0], &[f64::INFINITY], "not a finite number"),
+        ] {
+            let e = s.get_directional_derivative(unknowns, knowns, seeds, &mut out).unwrap_err();
+            assert!(e.message.contains(fragment) && e.message.starts_with("fmi2GetDirectionalDerivative"), "{e}");
+            assert_eq!(out, [42.0]);
+        }
+        let e = s.get_directional_derivative(&[6], &[0, 1], &[1.0], &mut out).unwrap_err();
+        assert!(e.message.contains("lengths must agree"), "{e}");
+    }
+}
