@@ -228,6 +228,9 @@ fn check_step_derivatives(dir: &Path, what: &str) {
     let knowns: Vec<u32> = STATES.iter().chain(&INPUTS).copied().collect();
     for (parameters, inputs, steps) in operating_points() {
         let f = Instance::open(dir);
+        if let Err(errors) = modeldesc::validate(&f.md) {
+            panic!("{what}: the model description is invalid: {errors:?}");
+        }
         operate(&f, &parameters, &inputs, steps);
         let worst = compare(&f, &unknowns, &knowns, steps as f64 * 0.01, false);
         println!("{what}, c_d3 = {:e}, {steps} steps: largest relative difference {worst:.2e}", f.get(vr::C_D3));
