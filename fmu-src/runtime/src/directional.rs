@@ -42,6 +42,14 @@ const RIDDERS_SAFE: f64 = 2.0;
 /// The first step, as a fraction of each known's scale.
 const FIRST_STEP: f64 = 0.01;
 
+/// A seed direction: the change of the state and of the store's Reals, and whether it is
+/// taken through the initial state.
+struct Seed<'a> {
+    dx: &'a [f64],
+    d_reals: &'a [f64],
+    initializing: bool,
+}
+
 /// How an answer was obtained, for the solver log.
 enum Method {
     Model,
@@ -101,10 +109,11 @@ impl<M: Model> Slave<M> {
             }
         }
         let mut result = vec![0.0; unknowns.len()];
+        let seed = Seed { dx: &dx, d_reals: &d_reals, initializing };
         let method = if initializing {
-            self.numerical(unknowns, &dx, &d_reals, true, &mut result)
+            self.numerical(unknowns, &seed, &mut result)
         } else {
-            self.exact(unknowns, knowns, &dx, &d_reals, &mut result).unwrap_or_else(|| self.numerical(unknowns, &dx, &d_reals, false, &mut result))
+            self.exact(unknowns, knowns, &dx, &d_reals, &mut result).unwrap_or_else(|| self.numerical(unknowns, &seed, &mut result))
         };
         if let Some(i) = result.iter().position(|r| !r.is_finite()) {
             let name = self.index.variable(Kind::Real, unknowns[i]).map_or("?", |v| v.name);
@@ -177,7 +186,8 @@ impl<M: Model> Slave<M> {
 
     /// The unknowns at `point + s·seed`: from the current state outside initialization, through
     /// the model's initial state in it.
-    fn evaluate_at(&self, s: f64, dx: &[f64], d_reals: &[f64], initializing: bool, unknowns: &[u32], scratch: &mut Store, out: &mut [f64]) -> bool {
+    fn evaluate_at(&self, s: f64, seed: &Seed, unknowns: &[u32], scratch: &mut Store, out: &mut [f64]) -> bool {
+        let (dx, d_reals, initializing) = (seed.dx, seed.d_reals, seed.initializing);
         for ((value, &base), &d) in scratch.reals.iter_mut().zip(&self.store.reals).zip(d_reals) {
             *value = base + s * d;
         }
@@ -201,7 +211,8 @@ impl<M: Model> Slave<M> {
     }
 
     /// Method 3: Ridders' extrapolation of central differences, per unknown.
-    fn numerical(&self, unknowns: &[u32], dx: &[f64], d_reals: &[f64], initializing: bool, result: &mut [f64]) -> Method {
+    fn numerical(&self, unknowns: &[u32], seed: &Seed, result: &mut [f64]) -> Method {
+        let (dx, d_reals) = (seed.dx, seed.d_reals);
         let info = self.model.info();
         // The first step: each known moves by FIRST_STEP of its scale.
         let mut reach = 0.0f64;
@@ -225,8 +236,8 @@ impl<M: Model> Slave<M> {
         let mut scratch = self.store.clone();
         let (mut plus, mut minus) = (vec![0.0; m], vec![0.0; m]);
         let mut central = |s: f64, out: &mut Vec<f64>| -> bool {
-            let ok = self.evaluate_at(s, dx, d_reals, initializing, unknowns, &mut scratch, &mut plus)
-                && self.evaluate_at(-s, dx, d_reals, initializing, unknowns, &mut scratch, &mut minus);
+            let ok = self.evaluate_at(s, seed, unknowns, &mut scratch, &mut plus)
+                && self.evaluate_at(-s, seed, unknowns, &mut scratch, &mut minus);
             for k in 0..m {
                 out[k] = if ok { (plus[k] - minus[k]) / (2.0 * s) } else { f64::NAN };
             }
