@@ -214,8 +214,13 @@ fn compare(f: &Instance, unknowns: &[u32], knowns: &[u32], t: f64, initializing:
     worst
 }
 
+/// Values by value reference of the hand-written model.
+type Values = Vec<(u32, f64)>;
+/// Derivatives at one point: `(unknown index, known index)` → (derivative, scale of the pair).
+type Table = BTreeMap<(usize, usize), (f64, f64)>;
+
 /// The operating points: (parameters, inputs, steps).
-fn operating_points() -> Vec<(Vec<(u32, f64)>, Vec<(u32, f64)>, usize)> {
+fn operating_points() -> Vec<(Values, Values, usize)> {
     vec![
         (vec![], vec![(vr::OMEGA, 180.0)], 37),
         (vec![(vr::C_D3, 1e12)], vec![(vr::OMEGA, 150.0), (vr::ALPHA_D, 4000.0), (vr::Z1, 0.01), (vr::M_RES, 2000.0)], 23),
@@ -272,9 +277,8 @@ fn declared(u: &Unknown) -> Option<BTreeMap<usize, DependencyKind>> {
 }
 
 /// Each listed pair non-zero at some point, each pair not listed zero at all, constant and
-/// fixed pairs the same everywhere. `points` are the derivative tables at the points tried:
-/// `tables[p][(unknown index, known index)]`, with the scale of the pair.
-fn check_structure(list: &[Unknown], knowns: &[usize], tables: &[BTreeMap<(usize, usize), (f64, f64)>], what: &str) {
+/// fixed pairs the same everywhere; `tables` holds the derivatives at the points tried.
+fn check_structure(list: &[Unknown], knowns: &[usize], tables: &[Table], what: &str) {
     for u in list {
         let Some(deps) = declared(u) else { panic!("{what}: unknown {} declares no dependencies", u.index) };
         for &k in knowns {
