@@ -365,3 +365,67 @@ fn the_model_structure_lists_exactly_the_non_zero_derivatives() {
     // checked at points that differ in the knowns; the structure check covers both.
     check_structure(&structure.initial_unknowns, &known_indices, &tables, "InitialUnknowns");
 }
+
+/// A table FMU (the field-work example's support schedule, a lookup on `omega`): the slope of
+/// each output through `fmi2GetDirectionalDerivative` against difference quotients of the
+/// FMU's own outputs through `fmi2SetReal`/`fmi2GetReal` — central inside a segment, forward at
+/// a breakpoint (the right-hand slope, the documented choice), zero beyond the last row — and
+/// its model structure: each output on the input, `dependent`.
+#[test]
+fn table_slopes_match_difference_quotients_of_the_outputs() {
+    let root = fmu_build::workspace_root();
+    let out = fmu_build::target_dir().join("fmu-tests").join(format!("table-build-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, true).unwrap();
+    let dir = unpack(&fmu, "table");
+    let md = modeldesc::read(&std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap()).unwrap();
+    for u in &md.model_structure.outputs {
+        assert_eq!(u.dependencies, Some(vec![1]), "output {} on omega", u.index);
+        assert_eq!(u.dependencies_kind, Some(vec![DependencyKind::Dependent]));
+    }
+    let api = Api::load(&dir.join("binaries/linux64/SupportController.so")).unwrap();
+    let log = Log::new();
+    let callbacks = log.callbacks();
+    let (name, guid) = (CString::new("table").unwrap(), CString::new(md.guid.clone()).unwrap());
+    let resources = CString::new(format!("file://{}", dir.join("resources").display())).unwrap();
+    // SAFETY: valid NUL-terminated strings and callbacks that outlive the instance.
+    let c = unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), resources.as_ptr(), &callbacks, 0, 0) };
+    assert!(!c.is_null(), "{:?}", log.take());
+    let outputs = [1u32, 2];
+    let at = |omega: f64| -> [f64; 2] {
+        let mut values = [0.0; 2];
+        // SAFETY: a live instance; arrays of the lengths passed.
+        unsafe {
+            assert_eq!((api.fmi2SetReal)(c, &0, 1, &omega), OK);
+            assert_eq!((api.fmi2GetReal)(c, outputs.as_ptr(), 2, values.as_mut_ptr()), OK);
+        }
+        values
+    };
+    // SAFETY: a live instance.
+    unsafe {
+        assert_eq!((api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((api.fmi2EnterInitializationMode)(c), OK);
+        assert_eq!((api.fmi2ExitInitializationMode)(c), OK);
+    }
+    let h = 1e-3;
+    for (omega, forward) in [(50.0, false), (120.0, false), (150.0, true), (230.0, false), (300.0, false)] {
+        let quotient: Vec<f64> = if forward {
+            let (a, b) = (at(omega), at(omega + h));
+            (0..2).map(|k| (b[k] - a[k]) / h).collect()
+        } else {
+            let (a, b) = (at(omega - h), at(omega + h));
+            (0..2).map(|k| (b[k] - a[k]) / (2.0 * h)).collect()
+        };
+        at(omega);
+        let mut slope = [f64::NAN; 2];
+        // SAFETY: a live instance; arrays of the lengths passed.
+        let status = unsafe { (api.fmi2GetDirectionalDerivative)(c, outputs.as_ptr(), 2, &0, 1, &1.0, slope.as_mut_ptr()) };
+        assert_eq!(status, OK, "{:?}", log.take());
+        for k in 0..2 {
+            assert!((slope[k] - quotient[k]).abs() <= 1e-6 * quotient[k].abs().max(1.0), "omega {omega}: slope {slope:?}, quotient {quotient:?}");
+        }
+    }
+    assert_eq!(at(300.0), at(300.0 + 1.0), "held beyond the last row");
+    // SAFETY: the live instance.
+    unsafe { (api.fmi2FreeInstance)(c) };
+}
