@@ -23,6 +23,7 @@
 //! model and nalgebra.
 
 pub mod abi;
+mod directional;
 pub mod events;
 pub mod ffi;
 pub mod fmu_state;
@@ -47,7 +48,7 @@ pub use slave::{FmiError, FmiResult, Integrator, Slave};
 pub use state_machine::Interface;
 pub use variables::{
     content_guid,
-    Causality, DefaultExperiment, Dependency, DisplayUnit, Initial, LogCategory, ModelInfo, Start, Store, Type, Unit,
+    Causality, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, LogCategory, ModelInfo, Start, Store, Type, Unit,
     Variability, Variable,
 };
 
