@@ -379,7 +379,7 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
 
     model_exchange_rejects_bad_input(&mut h);
 
-    let missing: Vec<&&str> = fmu_runtime::EXPORTED_FUNCTIONS.iter().filter(|f| !h.covered.contains(**f)).collect();
+    let missing: Vec<&str> = fmu_runtime::exported_functions().filter(|f| !h.covered.contains(f)).collect();
     assert!(missing.is_empty(), "functions never called: {missing:?}");
 }
 

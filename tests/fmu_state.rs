@@ -384,3 +384,84 @@ fn a_state_carries_the_state_machine_and_can_be_overwritten_and_shared() {
     fmu.free(c);
     assert!(fmu.log.take().is_empty());
 }
+
+const MODEL_EXCHANGE: c_int = 0;
+const STATES: usize = 7;
+
+impl Fmu {
+    /// A Model Exchange instance in Continuous-Time Mode at t = 0.
+    fn continuous_time(&self) -> Component {
+        let callbacks = self.log.callbacks();
+        let name = CString::new("state-me").unwrap();
+        unsafe {
+            let c = (self.api.fmi2Instantiate)(name.as_ptr(), MODEL_EXCHANGE, self.guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+            assert!(!c.is_null(), "instantiate: {:?}", self.log.take());
+            assert_eq!((self.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!((self.api.fmi2EnterInitializationMode)(c), OK);
+            assert_eq!((self.api.fmi2ExitInitializationMode)(c), OK);
+            let mut info = fmu_tests::host::EventInfo::default();
+            assert_eq!((self.api.fmi2NewDiscreteStates)(c, &mut info), OK);
+            assert_eq!((self.api.fmi2EnterContinuousTimeMode)(c), OK);
+            c
+        }
+    }
+
+    /// Integrates `from` → `to` steps of 1 ms by explicit Euler, as a Model Exchange host does
+    /// (derivatives, new time, new states), with input changes on the way; returns the bits of
+    /// the states and outputs after every step.
+    fn euler(&self, c: Component, from: usize, to: usize) -> Vec<u64> {
+        let mut bits = Vec::new();
+        let (mut x, mut dx) = ([0.0; STATES], [0.0; STATES]);
+        unsafe {
+            assert_eq!((self.api.fmi2GetContinuousStates)(c, x.as_mut_ptr(), STATES), OK);
+            for i in from..to {
+                if i % 700 == 0 {
+                    self.set(c, vr::M_RES, 100.0 * (i as f64).sin());
+                }
+                assert_eq!((self.api.fmi2GetDerivatives)(c, dx.as_mut_ptr(), STATES), OK);
+                for (xi, di) in x.iter_mut().zip(dx) {
+                    *xi += 1e-4 * di;
+                }
+                assert_eq!((self.api.fmi2SetTime)(c, (i + 1) as f64 * 1e-4), OK);
+                assert_eq!((self.api.fmi2SetContinuousStates)(c, x.as_ptr(), STATES), OK);
+                bits.extend(x.map(f64::to_bits));
+                bits.extend(self.outputs(c).map(f64::to_bits));
+            }
+        }
+        bits
+    }
+}
+
+/// FMU state in Model Exchange: a state taken in Continuous-Time Mode brings back the time,
+/// the continuous states and the inputs, so the host's integration continues bitwise — in the
+/// same instance and in a fresh Model Exchange instance from the bytes; a Co-Simulation
+/// instance refuses it, naming the interface.
+#[test]
+fn model_exchange_states_restore_time_states_and_inputs() {
+    let fmu = Fmu::tractor();
+    let c = fmu.continuous_time();
+    fmu.euler(c, 0, 2000);
+    let state = fmu.get_state(c);
+    let original = fmu.euler(c, 2000, 4000);
+    fmu.set_state(c, state);
+    assert_eq!(fmu.euler(c, 2000, 4000), original, "same Model Exchange instance");
+
+    let bytes = fmu.serialize(c, state);
+    let fresh = fmu.continuous_time();
+    let mut restored: State = null_mut();
+    assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
+    fmu.set_state(fresh, restored);
+    assert_eq!(fmu.euler(fresh, 2000, 4000), original, "fresh Model Exchange instance from bytes");
+
+    let cs = fmu.initialized(&[]);
+    let mut in_cs: State = null_mut();
+    assert_eq!(fmu.deserialize_into(cs, &bytes, &mut in_cs), OK);
+    let s = unsafe { (fmu.api.fmi2SetFMUstate)(cs, in_cs) };
+    fmu.expect_error(s, &["fmi2SetFMUstate", "Model Exchange", "Co-Simulation"]);
+    for (instance, s) in [(c, state), (fresh, restored), (cs, in_cs)] {
+        fmu.free_state(instance, s);
+    }
+    for instance in [c, fresh, cs] {
+        fmu.free(instance);
+    }
+}

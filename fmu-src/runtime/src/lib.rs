@@ -253,16 +253,9 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// The names of all functions [`export_fmi2!`] exports, for tests that check a binary.
-pub const EXPORTED_FUNCTIONS: &[&str] = &[
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
-    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
-    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates",
-    "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
-];
+/// The names of all functions [`export_fmi2!`] exports: every function of FMI 2.0, common,
+/// Model Exchange and Co-Simulation (the lists of `fmi2-sys`), for tests that check a binary.
+pub fn exported_functions() -> impl Iterator<Item = &'static str> {
+    let lists = [fmi2_sys::COMMON_FUNCTIONS, fmi2_sys::MODEL_EXCHANGE_FUNCTIONS, fmi2_sys::CO_SIMULATION_FUNCTIONS];
+    lists.into_iter().flatten().copied()
+}
