@@ -19,22 +19,8 @@ const CO_SIMULATION: c_int = 1;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 
-/// The FMU built and unpacked once per test process; returns its folder.
-fn unpacked() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let out = fmu_build::target_dir().join("fmu");
-        let fmu = fmu_build::build_bouncing_mass(&out, true).unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
-        let dir = fmu_build::target_dir().join("fmu-tests").join(format!("BouncingMass-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        let file = std::fs::File::open(fmu).expect("the FMU exists");
-        zip::ZipArchive::new(file).expect("a zip archive").extract(&dir).expect("unpacking the FMU");
-        dir
-    })
-}
-
 fn api() -> Api {
-    Api::load(&unpacked().join("binaries/linux64/BouncingMass.so")).unwrap()
+    Api::load(&fmu_tests::unpacked_bouncing_mass_fmu().join("binaries/linux64/BouncingMass.so")).unwrap()
 }
 
 /// The defaults of the model description.
@@ -180,6 +166,6 @@ fn accumulating_impacts_end_in_discard_at_the_accumulation_time() {
 
 #[test]
 fn the_model_description_counts_the_event_indicator() {
-    let xml = std::fs::read_to_string(unpacked().join("modelDescription.xml")).unwrap();
+    let xml = std::fs::read_to_string(fmu_tests::unpacked_bouncing_mass_fmu().join("modelDescription.xml")).unwrap();
     assert!(xml.contains("numberOfEventIndicators=\"1\""), "{}", &xml[..400]);
 }

@@ -30,6 +30,21 @@ pub fn unpacked_tractor_fmu() -> &'static Path {
     })
 }
 
+/// `BouncingMass.fmu` (the event model), built and unpacked once per test process; returns the
+/// folder.
+pub fn unpacked_bouncing_mass_fmu() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let fmu = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu"), true)
+            .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
+        let dir = fmu_build::target_dir().join("fmu-tests").join(format!("BouncingMass-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let file = std::fs::File::open(fmu).expect("the FMU exists");
+        zip::ZipArchive::new(file).expect("the FMU is a zip archive").extract(&dir).expect("unpacking the FMU");
+        dir
+    })
+}
+
 /// The Python environment of the interop tests (fmpy, numpy, lxml, pytest from PyPI), created
 /// in `<workspace>/.venv-interop` on first use and refreshed when `interop/requirements.txt`
 /// changes. Returns the environment's `python`. A missing `python3` or a failed install fails
