@@ -303,3 +303,34 @@ fn a_value_the_model_refuses_is_outside_its_declared_range() {
     assert_eq!(f.step(0.0, 0.01), OK, "{:?}", f.log.take());
     f.assert_readable_and_finite();
 }
+
+/// Found by the call fuzzer: in initialization mode, with a power-unit mass `m_d` of 1.2e-132 kg
+/// (inside its declared range), the numerical directional derivative with respect to `m_d`
+/// stepped by 0.01 kg — to a negative mass, whose mass matrix is not positive definite — and
+/// the model's equations panicked (`fmi2Fatal`). The runtime now evaluates the model only where its check accepts the
+/// perturbed values, shrinking the difference step near the edge of the valid range.
+#[test]
+fn a_directional_derivative_at_the_edge_of_the_valid_range_is_not_fatal() {
+    let f = Fmu::instantiated("directional derivative at the edge");
+    // SAFETY: a live instance; every array holds as many elements as passed.
+    unsafe {
+        assert_eq!((f.api.fmi2SetupExperiment)(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!((f.api.fmi2EnterInitializationMode)(f.c), OK);
+        assert_eq!(f.set(&[(vr::M1, f64::MIN_POSITIVE), (vr::M_D, 1.1565656803354361e-132), (vr::Z2, 1000.0)]), OK);
+        let unknowns = [vr::DER_Y_D, vr::Y1_DOT, vr::Y_C];
+        let mut derivative = [0.0; 3];
+        for seed in [-1e-310, 1.0] {
+            let s = (f.api.fmi2GetDirectionalDerivative)(f.c, unknowns.as_ptr(), 3, &vr::M_D, 1, &seed, derivative.as_mut_ptr());
+            let entries = f.log.take();
+            assert!(s == OK || s == ERROR, "status {s}: {entries:?}");
+            if s == OK {
+                assert!(derivative.iter().all(|d| d.is_finite()), "{derivative:?}");
+            } else {
+                assert!(entries.len() == 1 && entries[0].message.contains("fmi2GetDirectionalDerivative"), "{entries:?}");
+            }
+        }
+        assert_eq!(f.set(&[(vr::M1, 1560.0), (vr::M_D, 430.0), (vr::Z2, 0.0)]), OK);
+        assert_eq!((f.api.fmi2ExitInitializationMode)(f.c), OK, "{:?}", f.log.take());
+    }
+    f.assert_readable_and_finite();
+}

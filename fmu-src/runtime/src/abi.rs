@@ -64,6 +64,7 @@ unsafe fn with_slave<M: Model>(c: fmi2Component, call: Call, body: impl FnOnce(&
     // makes the host serialise calls on one instance, so this is the only reference to it.
     let slave = &mut *slave;
     if slave.state() == crate::state_machine::State::Fatal {
+        let _ = catch_unwind(AssertUnwindSafe(|| slave.still_fatal(call)));
         return Status::Fatal as fmi2Status;
     }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *slave))) {

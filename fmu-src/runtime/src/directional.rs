@@ -42,6 +42,10 @@ const RIDDERS_SAFE: f64 = 2.0;
 /// The first step, as a fraction of each known's scale.
 const FIRST_STEP: f64 = 0.01;
 
+/// How often the first difference step is divided by 10 when one side of it cannot be
+/// evaluated.
+const MAX_FIRST_STEP_SHRINKS: usize = 12;
+
 /// A seed direction: the change of the state and of the store's Reals, and whether it is
 /// taken through the initial state.
 struct Seed<'a> {
@@ -191,6 +195,12 @@ impl<M: Model> Slave<M> {
         for ((value, &base), &d) in scratch.reals.iter_mut().zip(&self.store.reals).zip(d_reals) {
             *value = base + s * d;
         }
+        // A perturbed parameter or input may leave the model's valid range (a mass matrix that
+        // is no longer positive definite, say): the model is only evaluated where its check
+        // accepts the values.
+        if self.model.check(scratch).is_err() {
+            return false;
+        }
         let mut x: Vec<f64> = self.x.iter().zip(dx).map(|(&x, &d)| x + s * d).collect();
         let time = if initializing {
             if self.model.initial_state(scratch, &mut x).is_err() {
@@ -207,7 +217,7 @@ impl<M: Model> Slave<M> {
         for (o, &vr) in out.iter_mut().zip(unknowns) {
             *o = scratch.reals[vr as usize];
         }
-        true
+        out.iter().all(|o| o.is_finite())
     }
 
     /// Method 3: Ridders' extrapolation of central differences, per unknown.
@@ -246,7 +256,17 @@ impl<M: Model> Slave<M> {
         // tableau[j][k]: the j-times extrapolated estimate of the latest row, for unknown k.
         let mut step = FIRST_STEP / reach;
         let mut previous: Vec<Vec<f64>> = vec![vec![0.0; m]];
-        central(step, &mut previous[0]);
+        // Near the edge of the valid range the first step may leave it: shrink it until both
+        // sides can be evaluated, or give up (the caller reports a non-finite derivative).
+        let mut shrunk = 0;
+        while !central(step, &mut previous[0]) {
+            shrunk += 1;
+            if shrunk == MAX_FIRST_STEP_SHRINKS {
+                result.fill(f64::NAN);
+                return Method::Numerical { error: f64::INFINITY };
+            }
+            step /= 10.0;
+        }
         let mut error = vec![f64::INFINITY; m];
         let mut done = vec![false; m];
         result.copy_from_slice(&previous[0]);

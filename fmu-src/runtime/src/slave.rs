@@ -304,6 +304,12 @@ impl<M: Model> Slave<M> {
         self.error(call, format!("not supported by this FMU ({why})"))
     }
 
+    /// The answer to any call on an instance already `Fatal`: the message says so (the status
+    /// is `fmi2Fatal` again); only `fmi2FreeInstance` is left to the host.
+    pub fn still_fatal(&mut self, call: Call) -> FmiError {
+        self.fail(call, Status::Fatal, "the instance is unusable after an earlier internal error; only fmi2FreeInstance is possible")
+    }
+
     /// Marks the instance `Fatal` after an internal failure (a caught panic).
     pub fn enter_fatal(&mut self, call: Call, what: &str) -> FmiError {
         self.state = State::Fatal;
