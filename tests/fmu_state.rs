@@ -72,6 +72,7 @@ impl Fmu {
     /// An instance in StepComplete at t = 0 with `parameters` set during initialization.
     fn initialized(&self, parameters: &[(u32, f64)]) -> Component {
         let c = self.instantiate();
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe {
             assert_eq!((self.api.fmi2SetupExperiment)(c, 1, 1e-8, 0.0, 1, 20.0), OK);
             assert_eq!((self.api.fmi2EnterInitializationMode)(c), OK);
@@ -84,11 +85,13 @@ impl Fmu {
     }
 
     fn set(&self, c: Component, v: u32, value: f64) {
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2SetReal)(c, &v, 1, &value) }, OK);
     }
 
     fn outputs(&self, c: Component) -> [f64; 10] {
         let mut y = [0.0; 10];
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2GetReal)(c, OUTPUTS.as_ptr(), OUTPUTS.len(), y.as_mut_ptr()) }, OK);
         y
     }
@@ -106,6 +109,7 @@ impl Fmu {
                 8000 => self.set(c, vr::C_D, 280e3),
                 _ => {}
             }
+            // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
             let s = unsafe { (self.api.fmi2DoStep)(c, i as f64 * STEP, STEP, 1) };
             assert_eq!(s, OK, "step {i}: {:?}", self.log.take());
             bits.extend(self.outputs(c).map(f64::to_bits));
@@ -115,30 +119,36 @@ impl Fmu {
 
     fn get_state(&self, c: Component) -> State {
         let mut state: State = null_mut();
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2GetFMUstate)(c, &mut state) }, OK, "{:?}", self.log.take());
         assert!(!state.is_null());
         state
     }
 
     fn set_state(&self, c: Component, state: State) {
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2SetFMUstate)(c, state) }, OK, "{:?}", self.log.take());
     }
 
     fn free_state(&self, c: Component, mut state: State) {
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2FreeFMUstate)(c, &mut state) }, OK);
         assert!(state.is_null(), "fmi2FreeFMUstate sets *FMUstate = NULL");
     }
 
     fn serialize(&self, c: Component, state: State) -> Vec<u8> {
         let mut size = 0usize;
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2SerializedFMUstateSize)(c, state, &mut size) }, OK);
         let mut bytes = vec![0u8; size];
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr() as *mut c_char, size) }, OK);
         bytes
     }
 
     /// `fmi2DeSerializeFMUstate` into `*state`; the status.
     fn deserialize_into(&self, c: Component, bytes: &[u8], state: &mut State) -> c_int {
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe { (self.api.fmi2DeSerializeFMUstate)(c, bytes.as_ptr() as *const c_char, bytes.len(), state) }
     }
 
@@ -155,6 +165,7 @@ impl Fmu {
     }
 
     fn free(&self, c: Component) {
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe { (self.api.fmi2FreeInstance)(c) }
     }
 }
@@ -283,32 +294,40 @@ fn freed_foreign_and_other_fmus_states_are_refused() {
     // A freed handle.
     let freed = tractor.get_state(c);
     tractor.free_state(c, freed);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2SetFMUstate)(c, freed) };
     tractor.expect_error(s, &["fmi2SetFMUstate", "not a live FMU state"]);
     let mut again = freed;
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2FreeFMUstate)(c, &mut again) };
     tractor.expect_error(s, &["fmi2FreeFMUstate", "already freed"]);
     let mut size = 0usize;
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2SerializedFMUstateSize)(c, freed, &mut size) };
     tractor.expect_error(s, &["fmi2SerializedFMUstateSize", "not a live FMU state"]);
     let mut over = freed;
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2GetFMUstate)(c, &mut over) };
     tractor.expect_error(s, &["fmi2GetFMUstate", "neither NULL nor a live FMU state"]);
     assert_eq!(over, freed);
     // *FMUstate == NULL: the standard says the call is ignored.
     let mut none: State = null_mut();
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (tractor.api.fmi2FreeFMUstate)(c, &mut none) }, OK);
 
     // The state of a table FMU (another library, another GUID).
     let table = Fmu::table();
     let t = table.initialized(&[]);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (table.api.fmi2DoStep)(t, 0.0, 0.5, 1) }, OK);
     let table_state = table.get_state(t);
     let table_bytes = table.serialize(t, table_state);
     // Its handle means nothing to the TractorEngine library ...
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2SetFMUstate)(c, table_state) };
     tractor.expect_error(s, &["fmi2SetFMUstate", "not a live FMU state"]);
     let mut bytes = vec![0u8; 64];
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2SerializeFMUstate)(c, table_state, bytes.as_mut_ptr() as *mut c_char, bytes.len()) };
     tractor.expect_error(s, &["fmi2SerializeFMUstate", "not a live FMU state"]);
     // ... and its bytes name the other model.
@@ -324,6 +343,7 @@ fn freed_foreign_and_other_fmus_states_are_refused() {
     table.expect_error(s, &["fmi2DeSerializeFMUstate", "\"TractorEngine\""]);
 
     // Serialization into a buffer of the wrong size.
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (tractor.api.fmi2SerializeFMUstate)(c, tractor_state, bytes.as_mut_ptr() as *mut c_char, bytes.len()) };
     tractor.expect_error(s, &["fmi2SerializeFMUstate", "size is 64 bytes", "fmi2SerializedFMUstateSize"]);
 
@@ -340,11 +360,13 @@ fn a_state_carries_the_state_machine_and_can_be_overwritten_and_shared() {
     let c = fmu.instantiate();
     // Taken in Instantiated, InitializationMode and StepComplete.
     let instantiated = fmu.get_state(c);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     unsafe {
         assert_eq!((fmu.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, 2.0), OK);
         assert_eq!((fmu.api.fmi2EnterInitializationMode)(c), OK);
     }
     let initializing = fmu.get_state(c);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2ExitInitializationMode)(c) }, OK);
     fmu.run(c, 0, 10);
     let mut state = fmu.get_state(c);
@@ -353,28 +375,35 @@ fn a_state_carries_the_state_machine_and_can_be_overwritten_and_shared() {
     // Overwriting an existing state keeps its handle.
     let handle = state;
     let mut now = 0.0;
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2GetRealStatus)(c, 2, &mut now) }, OK);
     assert_eq!(unsafe { (fmu.api.fmi2GetFMUstate)(c, &mut state) }, OK);
     assert_eq!(state, handle);
     assert_ne!(fmu.serialize(c, state), first);
     // Terminated: stepping is refused until a state in StepComplete is restored.
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2Terminate)(c) }, OK);
     let s = unsafe { (fmu.api.fmi2DoStep)(c, now, STEP, 1) };
     fmu.expect_error(s, &["not allowed in state Terminated"]);
     fmu.set_state(c, state);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2DoStep)(c, now, STEP, 1) }, OK);
     // Back to InitializationMode: exit is allowed again, stepping is not.
     fmu.set_state(c, initializing);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (fmu.api.fmi2DoStep)(c, 0.0, STEP, 1) };
     fmu.expect_error(s, &["not allowed in state InitializationMode"]);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2ExitInitializationMode)(c) }, OK);
     // Back to Instantiated: setting up is allowed again.
     fmu.set_state(c, instantiated);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
     // A state of one instance restores in another instance of the same FMU.
     let other = fmu.initialized(&[]);
     fmu.set_state(other, state);
     let mut t = 0.0;
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2GetRealStatus)(other, 2, &mut t) }, OK);
     assert_eq!(t, now);
     for s in [instantiated, initializing, state] {
@@ -393,6 +422,7 @@ impl Fmu {
     fn continuous_time(&self) -> Component {
         let callbacks = self.log.callbacks();
         let name = CString::new("state-me").unwrap();
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe {
             let c = (self.api.fmi2Instantiate)(name.as_ptr(), MODEL_EXCHANGE, self.guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
             assert!(!c.is_null(), "instantiate: {:?}", self.log.take());
@@ -412,6 +442,7 @@ impl Fmu {
     fn euler(&self, c: Component, from: usize, to: usize) -> Vec<u64> {
         let mut bits = Vec::new();
         let (mut x, mut dx) = ([0.0; STATES], [0.0; STATES]);
+        // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe {
             assert_eq!((self.api.fmi2GetContinuousStates)(c, x.as_mut_ptr(), STATES), OK);
             for i in from..to {
@@ -456,6 +487,7 @@ fn model_exchange_states_restore_time_states_and_inputs() {
     let cs = fmu.initialized(&[]);
     let mut in_cs: State = null_mut();
     assert_eq!(fmu.deserialize_into(cs, &bytes, &mut in_cs), OK);
+    // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     let s = unsafe { (fmu.api.fmi2SetFMUstate)(cs, in_cs) };
     fmu.expect_error(s, &["fmi2SetFMUstate", "Model Exchange", "Co-Simulation"]);
     for (instance, s) in [(c, state), (fresh, restored), (cs, in_cs)] {

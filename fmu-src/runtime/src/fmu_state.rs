@@ -305,6 +305,8 @@ unsafe fn existing<'a, M: Model>(s: &mut Slave<M>, call: Call, out: *mut fmi2FMU
 pub(crate) unsafe fn get_c<M: Model>(s: &mut Slave<M>, out: *mut fmi2FMUstate) -> FmiResult {
     let call = Call::GetFmuState;
     s.check_call(call)?;
+    // SAFETY: `out` comes from the host as FMI 2.0's `FMUstate*`; `existing` checks it for NULL
+    // and its target against the live handles before reading through it.
     match unsafe { existing(s, call, out)? } {
         Some(state) => s.get_fmu_state_into(state),
         None => {
@@ -387,6 +389,7 @@ pub(crate) unsafe fn deserialize_c<M: Model>(s: &mut Slave<M>, bytes: *const fmi
     if bytes.is_null() {
         return Err(s.reject(call, format!("serializedState is NULL (size {size})")));
     }
+    // SAFETY: as in `get_c`: `existing` checks `out` and the handle it points to.
     let target = unsafe { existing(s, call, out)? };
     // SAFETY: the host provides `size` readable bytes at `bytes` (FMI 2.0 contract).
     let bytes = unsafe { std::slice::from_raw_parts(bytes as *const u8, size) };

@@ -53,7 +53,7 @@ impl Model for TractorEngine {
             ("c1", vr::C1), ("c2", vr::C2), ("c_d", vr::C_D), ("l_g", vr::L_G), ("l_s", vr::L_S),
         ];
         for (name, v) in positive {
-            if !(r(v) >= interface::POSITIVE) {
+            if r(v).is_nan() || r(v) < interface::POSITIVE {
                 return Err(format!("{name} = {} must be positive (at least {:e})", r(v), interface::POSITIVE));
             }
         }
@@ -62,7 +62,7 @@ impl Model for TractorEngine {
             ("U", vr::U), ("c_d3", vr::C_D3), ("omega", vr::OMEGA), ("h", vr::H),
         ];
         for (name, v) in non_negative {
-            if !(r(v) >= 0.0) {
+            if r(v).is_nan() || r(v) < 0.0 {
                 return Err(format!("{name} = {} must not be negative", r(v)));
             }
         }

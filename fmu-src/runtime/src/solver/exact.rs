@@ -54,7 +54,7 @@ fn one_norm(m: &DMatrix<f64>) -> f64 {
 /// `e^{m}`, or the error refusing it (see [`MAX_EXPONENT_NORM`]).
 fn checked_exp(m: &DMatrix<f64>, time: f64) -> Result<DMatrix<f64>, SolverError> {
     let norm = one_norm(m);
-    if !(norm <= MAX_EXPONENT_NORM) {
+    if norm.is_nan() || norm > MAX_EXPONENT_NORM {
         return Err(SolverError::ExponentTooLarge { time, norm });
     }
     let e = m.exp();

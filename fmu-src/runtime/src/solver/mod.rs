@@ -68,7 +68,7 @@ impl Deadline {
     /// Called after every internal step with the count of steps so far; `Err` once the call
     /// has run longer than `limit` (measured from its first clock reading).
     pub(crate) fn check(&mut self, steps: usize, time: f64, limit: std::time::Duration) -> Result<(), SolverError> {
-        if steps == 0 || steps % CLOCK_CHECK_INTERVAL != 0 {
+        if steps == 0 || !steps.is_multiple_of(CLOCK_CHECK_INTERVAL) {
             return Ok(());
         }
         let now = std::time::Instant::now();
