@@ -5,9 +5,7 @@
 //! at a finite time, must end in `fmi2Discard` from the bound on events per step.
 
 use std::ffi::{c_int, CString};
-use std::path::{Path, PathBuf};
 use std::ptr::null;
-use std::sync::OnceLock;
 
 use bouncing_mass::interface::{vr, INFO};
 use bouncing_mass::{impact_time, Parameters};

@@ -62,8 +62,8 @@ impl Fmu {
         let callbacks = self.log.callbacks();
         let name = CString::new("state").unwrap();
         let resources = self.resources.as_ref().map_or(std::ptr::null(), |r| r.as_ptr());
-        // SAFETY (for this and every call below): the FMU's own functions, called as FMI 2.0
-        // prescribes with live pointers and correctly sized arrays.
+        // SAFETY: the FMU's own function, with live C strings and callbacks that outlive the
+        // instance (the log is boxed in `self`).
         let c = unsafe { (self.api.fmi2Instantiate)(name.as_ptr(), CO_SIMULATION, self.guid.as_ptr(), resources, &callbacks, 0, 0) };
         assert!(!c.is_null(), "instantiate: {:?}", self.log.take());
         c
@@ -377,12 +377,14 @@ fn a_state_carries_the_state_machine_and_can_be_overwritten_and_shared() {
     let mut now = 0.0;
     // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2GetRealStatus)(c, 2, &mut now) }, OK);
+    // SAFETY: as above; `state` is a live handle of this instance.
     assert_eq!(unsafe { (fmu.api.fmi2GetFMUstate)(c, &mut state) }, OK);
     assert_eq!(state, handle);
     assert_ne!(fmu.serialize(c, state), first);
     // Terminated: stepping is refused until a state in StepComplete is restored.
     // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
     assert_eq!(unsafe { (fmu.api.fmi2Terminate)(c) }, OK);
+    // SAFETY: as above.
     let s = unsafe { (fmu.api.fmi2DoStep)(c, now, STEP, 1) };
     fmu.expect_error(s, &["not allowed in state Terminated"]);
     fmu.set_state(c, state);

@@ -53,7 +53,7 @@ fn run(u: u32, u0: f64, r: f64, h: f64, ramp: bool) -> Vec<Vec<f64>> {
 /// The independent reference at the same 10 ms points.
 fn reference(u: u32, u0: f64, r: f64) -> Vec<Vec<f64>> {
     let s = started(u, u0);
-    let model = TractorEngine::default();
+    let model = TractorEngine;
     let base: Store = {
         let mut store = Store::with_start_values(model.info());
         store.reals[u as usize] = u0;
@@ -128,10 +128,10 @@ fn output_derivatives_match_differences_of_outputs_in_time() {
     let mut y = [[0.0; 5]; 3];
     s.get_real(&outputs, &mut y[0]).unwrap();
     let delta = 1e-5;
-    for k in 1..3 {
+    for (k, values) in y.iter_mut().enumerate().skip(1) {
         s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate]).unwrap();
         s.do_step(0.3 + (k - 1) as f64 * delta, delta).unwrap();
-        s.get_real(&outputs, &mut y[k]).unwrap();
+        s.get_real(&outputs, values).unwrap();
     }
     for i in 0..5 {
         let difference = (-3.0 * y[0][i] + 4.0 * y[1][i] - y[2][i]) / (2.0 * delta);

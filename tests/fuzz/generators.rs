@@ -380,7 +380,7 @@ fn deserialize_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
             bytes[i] ^= 1 << fz.rng.below(8);
         }
         1 => bytes.truncate(fz.rng.below(bytes.len() + 1)),
-        2 => bytes = (0..fz.rng.below(256)).map(|_| fz.rng.next() as u8).collect(),
+        2 => bytes = (0..fz.rng.below(256)).map(|_| fz.rng.next_u64() as u8).collect(),
         _ => {}
     }
     let mut state: *mut c_void = null_mut();

@@ -215,7 +215,8 @@ fn a_ramp_leaving_the_input_range_rejects_the_step() {
 fn bad_input_derivatives_are_rejected_and_change_nothing() {
     let (mut s, messages) = started::<Lag>(1e-8);
     s.set_real_input_derivatives(&[U], &[1], &[1.5]).unwrap();
-    let cases: [(&[u32], &[i32], &[f64], &str); 6] = [
+    type Case<'a> = (&'a [u32], &'a [i32], &'a [f64], &'a str);
+    let cases: [Case; 6] = [
         (&[99], &[1], &[1.0], "value reference 99"),
         (&[Y], &[1], &[1.0], "not a continuous input"),
         (&[P], &[1], &[1.0], "not a continuous input"),
