@@ -25,7 +25,11 @@
 //!    Advances in Engineering Software 4 (1982) 75–76): a Neville tableau of central differences
 //!    at steps shrinking by 1.4, each entry cancelling one more even power of `s`, the answer
 //!    the entry whose neighbours agree best. The first step moves each known by 1 % of its
-//!    scale, `max(|value|, nominal)`.
+//!    scale, `max(|value|, nominal)`. The model is evaluated only where its check accepts the
+//!    moved values: near the edge of its valid range the first step shrinks, and where one
+//!    side is outside whatever the step (a parameter at its minimum of 0), the tableau is built
+//!    of one-sided differences towards the other side (each entry then cancelling one more
+//!    power of `s`).
 
 use crate::logging::Category;
 use crate::model::{LinearForm, Model};
@@ -42,9 +46,17 @@ const RIDDERS_SAFE: f64 = 2.0;
 /// The first step, as a fraction of each known's scale.
 const FIRST_STEP: f64 = 0.01;
 
-/// How often the first difference step is divided by 10 when one side of it cannot be
-/// evaluated.
+/// How often the first difference step is divided by 10 when the model cannot be evaluated
+/// at it.
 const MAX_FIRST_STEP_SHRINKS: usize = 12;
+
+/// The difference scheme of the numerical derivative: central, or one-sided towards the sign
+/// given (at the edge of the model's valid range).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Scheme {
+    Central,
+    OneSided(f64),
+}
 
 /// A seed direction: the change of the state and of the store's Reals, and whether it is
 /// taken through the initial state.
@@ -244,22 +256,46 @@ impl<M: Model> Slave<M> {
         }
         let m = unknowns.len();
         let mut scratch = self.store.clone();
-        let (mut plus, mut minus) = (vec![0.0; m], vec![0.0; m]);
-        let mut central = |s: f64, out: &mut Vec<f64>| -> bool {
-            let ok = self.evaluate_at(s, seed, unknowns, &mut scratch, &mut plus)
-                && self.evaluate_at(-s, seed, unknowns, &mut scratch, &mut minus);
+        let (mut plus, mut minus, mut here) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        // Central differences where the model can be evaluated on both sides of the point;
+        // at the edge of its valid range (a parameter at its minimum of 0, say) one-sided
+        // differences towards the side it accepts, whose error is of first order in the step.
+        let scheme;
+        let mut difference = |scheme: Scheme, s: f64, out: &mut Vec<f64>| -> bool {
+            let ok = match scheme {
+                Scheme::Central => {
+                    self.evaluate_at(s, seed, unknowns, &mut scratch, &mut plus)
+                        && self.evaluate_at(-s, seed, unknowns, &mut scratch, &mut minus)
+                }
+                Scheme::OneSided(sign) => {
+                    self.evaluate_at(0.0, seed, unknowns, &mut scratch, &mut minus)
+                        && self.evaluate_at(sign * s, seed, unknowns, &mut scratch, &mut here)
+                }
+            };
             for k in 0..m {
-                out[k] = if ok { (plus[k] - minus[k]) / (2.0 * s) } else { f64::NAN };
+                out[k] = match (ok, scheme) {
+                    (false, _) => f64::NAN,
+                    (true, Scheme::Central) => (plus[k] - minus[k]) / (2.0 * s),
+                    (true, Scheme::OneSided(sign)) => (here[k] - minus[k]) / (sign * s),
+                };
             }
             ok
         };
         // tableau[j][k]: the j-times extrapolated estimate of the latest row, for unknown k.
         let mut step = FIRST_STEP / reach;
         let mut previous: Vec<Vec<f64>> = vec![vec![0.0; m]];
-        // Near the edge of the valid range the first step may leave it: shrink it until both
-        // sides can be evaluated, or give up (the caller reports a non-finite derivative).
+        // Near the edge of the valid range the first step may leave it: shrink it until it can
+        // be evaluated, on both sides or on one, or give up (the caller reports a non-finite
+        // derivative).
         let mut shrunk = 0;
-        while !central(step, &mut previous[0]) {
+        loop {
+            let found = [Scheme::Central, Scheme::OneSided(1.0), Scheme::OneSided(-1.0)]
+                .into_iter()
+                .find(|&candidate| difference(candidate, step, &mut previous[0]));
+            if let Some(found) = found {
+                scheme = found;
+                break;
+            }
             shrunk += 1;
             if shrunk == MAX_FIRST_STEP_SHRINKS {
                 result.fill(f64::NAN);
@@ -267,21 +303,22 @@ impl<M: Model> Slave<M> {
             }
             step /= 10.0;
         }
+        let order = if scheme == Scheme::Central { 2 } else { 1 };
         let mut error = vec![f64::INFINITY; m];
         let mut done = vec![false; m];
         result.copy_from_slice(&previous[0]);
         for row in 1..RIDDERS_ROWS {
             step /= RIDDERS_SHRINK;
             let mut current = vec![vec![0.0; m]; row + 1];
-            if !central(step, &mut current[0]) {
+            if !difference(scheme, step, &mut current[0]) {
                 break;
             }
-            let mut factor = RIDDERS_SHRINK * RIDDERS_SHRINK;
+            let mut factor = RIDDERS_SHRINK.powi(order);
             for j in 1..=row {
                 for k in 0..m {
                     current[j][k] = (current[j - 1][k] * factor - previous[j - 1][k]) / (factor - 1.0);
                 }
-                factor *= RIDDERS_SHRINK * RIDDERS_SHRINK;
+                factor *= RIDDERS_SHRINK.powi(order);
                 for k in 0..m {
                     if done[k] {
                         continue;
