@@ -9,7 +9,8 @@
 //! - [`ffi`]: the C types of the standard;
 //! - [`state_machine`]: which call is legal in which state, as a table;
 //! - [`logging`]: log categories and the host's logger;
-//! - [`slave`]: an instance as a safe Rust type — values, initialization, stepping;
+//! - [`slave`]: an instance as a safe Rust type — setup, initialization, stepping;
+//! - `access`: its `fmi2Get*`/`fmi2Set*`, checked whole before a value is touched;
 //! - [`model_exchange`]: the Model Exchange functions of an instance — time, states,
 //!   derivatives, event indicators, event iteration;
 //! - [`fmu_state`]: FMU state — snapshots of an instance, their handles and serialized form;
@@ -23,6 +24,7 @@
 //! model and nalgebra.
 
 pub mod abi;
+mod access;
 mod directional;
 pub mod events;
 pub mod ffi;

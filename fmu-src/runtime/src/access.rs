@@ -1,0 +1,195 @@
+//! Reading and writing an instance's variables: `fmi2Get*` and `fmi2Set*` of every type.
+//!
+//! Every call is checked whole before anything is read or written — the state machine, the
+//! lengths, each value reference (an O(1) look-up in the instance's `VariableIndex`), whether
+//! the variable may be set in the current state and interface, NaN, infinity and the declared
+//! range — so a bad one rejects the call and changes nothing. Reads first bring the calculated
+//! variables up to date; a `Set*` that changes a value between steps or in initialization mode
+//! recomputes them and is refused when one would be NaN or infinite (`crate::finite`).
+
+use crate::model::Model;
+use crate::slave::{FmiResult, Kind, Slave};
+use crate::state_machine::{Call, State};
+
+impl<M: Model> Slave<M> {
+
+    /// Brings the calculated variables up to date before a read.
+    pub(crate) fn refresh(&mut self, call: Call) -> FmiResult {
+        if !self.values_stale {
+            return Ok(());
+        }
+        if self.state == State::InitializationMode {
+            // Outputs during initialization follow the current parameters and inputs.
+            let (time, last) = (self.time, self.last_successful_time);
+            self.initialize(call)?;
+            self.inputs_changed = true; // re-check at exit: values may still change
+            self.time = time;
+            self.last_successful_time = last;
+        } else {
+            self.model.calculate_values(&mut self.store, self.time, &self.x);
+            if let Some((name, value)) = self.first_non_finite() {
+                return Err(self.error(call, format!("the variable \"{name}\" is {value}: no finite value at t = {}", self.time)));
+            }
+        }
+        self.values_stale = false;
+        Ok(())
+    }
+
+    /// Checks the state, the lengths and every value reference before anything is read or
+    /// written, so that a bad one rejects the whole call.
+    pub(crate) fn check_references(&mut self, call: Call, kind: Kind, vrs: &[u32], n_values: usize) -> FmiResult {
+        self.check_state(call)?;
+        if vrs.len() != n_values {
+            return Err(self.error(call, format!("{} value references but {} values", vrs.len(), n_values)));
+        }
+        if let Some(&vr) = vrs.iter().find(|&&vr| self.index.variable(kind, vr).is_none()) {
+            return Err(self.error(call, format!("no {} variable has value reference {vr}", kind.name())));
+        }
+        Ok(())
+    }
+
+    /// Checks that every variable may be set in the current state.
+    pub(crate) fn check_settable(&mut self, call: Call, kind: Kind, vrs: &[u32]) -> FmiResult {
+        for &vr in vrs {
+            let v = self.index.variable(kind, vr).expect("references checked first");
+            let allowed = match self.state {
+                State::StepComplete | State::EventMode => v.settable_while_stepping(),
+                State::ContinuousTimeMode => crate::model_exchange::settable_in_continuous_time_mode(v),
+                _ => v.settable_during_initialization(),
+            };
+            if !allowed {
+                let state = self.state.name();
+                return Err(self.error(call, format!(
+                    "variable \"{}\" (causality {:?}, variability {:?}) cannot be set in state {state}",
+                    v.name, v.causality, v.variability)));
+            }
+        }
+        Ok(())
+    }
+
+    /// Records that values changed: parameters and inputs must be checked again, the linear
+    /// form rebuilt, calculated variables recomputed.
+    pub(crate) fn values_set(&mut self) {
+        self.inputs_changed = true;
+        self.values_stale = true;
+        self.form_valid = false;
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+        let call = Call::GetReal;
+        self.check_references(call, Kind::Real, vrs, values.len())?;
+        self.refresh(call)?;
+        for (value, &vr) in values.iter_mut().zip(vrs) {
+            *value = self.store.reals[vr as usize];
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetReal`. NaN, infinite and out-of-range values reject the whole call.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        let call = Call::SetReal;
+        self.check_references(call, Kind::Real, vrs, values.len())?;
+        self.check_settable(call, Kind::Real, vrs)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.index.variable(Kind::Real, vr).expect("references checked first");
+            if !value.is_finite() {
+                return Err(self.error(call, format!("value {value} for \"{}\" is not a finite number", v.name)));
+            }
+            if let crate::variables::Type::Real { min, max, unit, .. } = v.ty {
+                if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                    return Err(self.error(call, format!(
+                        "value {value} {} for \"{}\" is outside its range [{}, {}]",
+                        unit.unwrap_or(""), v.name, min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))));
+                }
+            }
+        }
+        if vrs.iter().zip(values).all(|(&vr, &value)| self.store.reals[vr as usize] == value) {
+            return Ok(());
+        }
+        self.save_snapshot();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.store.reals[vr as usize] = value;
+        }
+        self.values_set();
+        self.check_values_after_set(call)
+    }
+
+    /// `fmi2GetInteger`.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> FmiResult {
+        let call = Call::GetInteger;
+        self.check_references(call, Kind::Integer, vrs, values.len())?;
+        self.refresh(call)?;
+        for (value, &vr) in values.iter_mut().zip(vrs) {
+            *value = self.store.integers[vr as usize];
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetInteger`. Out-of-range values reject the whole call.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+        let call = Call::SetInteger;
+        self.check_references(call, Kind::Integer, vrs, values.len())?;
+        self.check_settable(call, Kind::Integer, vrs)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.index.variable(Kind::Integer, vr).expect("references checked first");
+            if let crate::variables::Type::Integer { min, max } = v.ty {
+                if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                    return Err(self.error(call, format!(
+                        "value {value} for \"{}\" is outside its range [{}, {}]",
+                        v.name, min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX))));
+                }
+            }
+        }
+        self.save_snapshot();
+        let previous: Vec<i32> = vrs.iter().map(|&vr| self.store.integers[vr as usize]).collect();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.store.integers[vr as usize] = value;
+        }
+        self.values_set();
+        self.check_values_after_set(call).inspect_err(|_| {
+            for (&vr, &value) in vrs.iter().zip(&previous).rev() {
+                self.store.integers[vr as usize] = value;
+            }
+        })
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> FmiResult {
+        let call = Call::GetBoolean;
+        self.check_references(call, Kind::Boolean, vrs, values.len())?;
+        self.refresh(call)?;
+        for (value, &vr) in values.iter_mut().zip(vrs) {
+            *value = self.store.booleans[vr as usize];
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult {
+        let call = Call::SetBoolean;
+        self.check_references(call, Kind::Boolean, vrs, values.len())?;
+        self.check_settable(call, Kind::Boolean, vrs)?;
+        self.save_snapshot();
+        let previous: Vec<bool> = vrs.iter().map(|&vr| self.store.booleans[vr as usize]).collect();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.store.booleans[vr as usize] = value;
+        }
+        self.values_set();
+        self.check_values_after_set(call).inspect_err(|_| {
+            for (&vr, &value) in vrs.iter().zip(&previous).rev() {
+                self.store.booleans[vr as usize] = value;
+            }
+        })
+    }
+
+    /// `fmi2GetString` / `fmi2SetString`: models on this runtime have no String variables, so
+    /// any value reference is unknown.
+    pub fn check_strings(&mut self, call: Call, vrs: &[u32]) -> FmiResult {
+        self.check_state(call)?;
+        match vrs.first() {
+            None => Ok(()),
+            Some(vr) => Err(self.error(call, format!("no String variable has value reference {vr}"))),
+        }
+    }
+}
