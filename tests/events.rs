@@ -167,3 +167,35 @@ fn the_model_description_counts_the_event_indicator() {
     let xml = std::fs::read_to_string(fmu_tests::unpacked_bouncing_mass_fmu().join("modelDescription.xml")).unwrap();
     assert!(xml.contains("numberOfEventIndicators=\"1\""), "{}", &xml[..400]);
 }
+
+/// Found by the call fuzzer: a communication step of 5e-324 s (the smallest subnormal) made
+/// the exact stepper's sub-intervals of the step vanish (5e-324 / 8 = 0), and the event loop
+/// never advanced: `fmi2DoStep` did not return. It now ends with `fmi2Discard` and a message,
+/// the mass where it was. The call runs on a thread of its own, so that a hang fails the test
+/// instead of stalling the run.
+#[test]
+fn a_subnormal_communication_step_returns() {
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let api = api();
+        let log = Log::new();
+        let c = initialized(&api, &log, 0.01);
+        let h_before = get_real(&api, c, vr::H);
+        // SAFETY: a live instance of this library.
+        let status = unsafe { (api.fmi2DoStep)(c, 0.0, 5e-324, 1) };
+        let entries = log.take();
+        let h_after = get_real(&api, c, vr::H);
+        // SAFETY: a live instance, freed once.
+        unsafe { (api.fmi2FreeInstance)(c) };
+        let _ = sender.send((status, entries, h_before, h_after));
+    });
+    let (status, entries, h_before, h_after) = receiver
+        .recv_timeout(std::time::Duration::from_secs(30))
+        .expect("fmi2DoStep(0, 5e-324) did not return within 30 s");
+    assert!(status == OK || status == DISCARD, "status {status}: {entries:?}");
+    if status == DISCARD {
+        assert_eq!(entries.len(), 1, "{entries:?}");
+        assert!(entries[0].message.contains("fmi2DoStep"), "{entries:?}");
+    }
+    assert_eq!(h_after, h_before, "a step of 5e-324 s moves nothing");
+}

@@ -278,6 +278,9 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
     let mut history: VecDeque<String> = VecDeque::with_capacity(17);
     let mut before: Option<Vec<f64>> = None;
     let start = Instant::now();
+    // `FMI2_FUZZ_TRACE=1`: every call is written to standard error as it returns, so that the
+    // calls before one that does not return can be read back.
+    let trace = std::env::var_os("FMI2_FUZZ_TRACE").is_some();
     while report.calls < calls {
         let generator = GENERATORS[f.rng.below(GENERATORS.len())];
         let began = Instant::now();
@@ -289,6 +292,9 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
             history.pop_front();
         }
         history.push_back(format!("{} -> {:?}", done.text, done.status));
+        if trace {
+            eprintln!("{} {} -> {:?} ({:.3} s)", report.calls, done.text, done.status, took.as_secs_f64());
+        }
         let counts = report.statuses.entry(done.function).or_insert([0; 7]);
         counts[done.status.map_or(6, |s| s.clamp(0, 5) as usize)] += 1;
         if took > report.longest_call.1 {

@@ -43,7 +43,7 @@ use crate::logging::Category;
 use crate::model::Model;
 use crate::slave::{Integrator, Slave, StepWork};
 use crate::input_derivatives::Ramp;
-use crate::solver::{Halt, SolverError, Stats};
+use crate::solver::{Deadline, Halt, SolverError, Stats};
 
 /// Events (state and time) allowed in one communication step.
 pub const MAX_EVENTS_PER_STEP: usize = 1000;
@@ -161,6 +161,18 @@ struct Work {
     explicit: Option<Stats>,
     implicit: Option<Stats>,
     exact: bool,
+    /// Rounds of the event loop and exact sub-intervals so far, and the wall-clock limit they
+    /// are held to (the same bounded work as the integrators', `crate::solver`).
+    rounds: usize,
+    deadline: Deadline,
+}
+
+impl Work {
+    /// Counts one more round of work; `Err` when the call has used up its time.
+    fn round(&mut self, time: f64, limit: std::time::Duration) -> Result<(), StepFailure> {
+        self.rounds += 1;
+        self.deadline.check(self.rounds, time, limit).map_err(StepFailure::Solver)
+    }
 }
 
 impl<M: Model> Slave<M> {
@@ -197,6 +209,7 @@ impl<M: Model> Slave<M> {
         let mut now = t;
         let mut events = 0;
         while end - now > negligible(end, step) {
+            work.round(now, self.dopri5.max_duration)?;
             let time_event = self.model.next_time_event(&self.store, now).filter(|&te| te <= end);
             let segment_end = time_event.unwrap_or(end);
             let event_time = match self.advance(now, segment_end, step, &mut work, switched)? {
@@ -248,7 +261,7 @@ impl<M: Model> Slave<M> {
         }
         if self.form_is_linear || self.x.is_empty() {
             work.exact = true;
-            return self.advance_exactly(t0, t1, step);
+            return self.advance_exactly(t0, t1, step, work);
         }
         let implicit = match self.integrator {
             Integrator::RungeKutta => false,
@@ -289,13 +302,18 @@ impl<M: Model> Slave<M> {
     }
 
     /// The exact stepper on the sub-intervals of [`EXACT_SAMPLES`] per communication step.
-    fn advance_exactly(&mut self, t0: f64, t1: f64, step: f64) -> Result<Advance, StepFailure> {
+    fn advance_exactly(&mut self, t0: f64, t1: f64, step: f64, work: &mut Work) -> Result<Advance, StepFailure> {
         let sample = step / EXACT_SAMPLES as f64;
         let mut a = t0;
         while a < t1 {
+            work.round(a, self.dopri5.max_duration)?;
             let mut b = (a + sample).min(t1);
             if t1 - b <= negligible(t1, step) {
                 b = t1;
+            }
+            if b <= a {
+                // The sub-interval vanished in rounding: no progress can be made.
+                return Err(StepFailure::Solver(SolverError::StepSizeTooSmall { time: a, step: sample }));
             }
             self.events.x_start.copy_from_slice(&self.x);
             if !self.x.is_empty() {
