@@ -436,11 +436,7 @@ impl<M: Model> Slave<M> {
             }
         }
         // Discrete variables may have changed the equations: ask for the form again.
-        let automatic = self.integrator == Integrator::Automatic;
-        self.form_is_linear = automatic && self.model.linear_form(&self.store, &mut self.form);
-        self.model_says_stiff = automatic && !self.form_is_linear && self.model.is_stiff(&self.store);
-        self.form_valid = true;
-        self.exact.form_changed();
+        self.ask_for_form();
         self.dopri5.restart();
         self.rodas.restart();
         self.model.event_indicators(&self.store, t, &self.x, &mut self.events.z_ref);

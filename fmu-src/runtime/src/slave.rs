@@ -485,11 +485,7 @@ impl<M: Model> Slave<M> {
         let mut ramp = self.begin_ramp(call, t, step)?;
         let end = t + step;
         if !self.form_valid {
-            let automatic = self.integrator == Integrator::Automatic;
-            self.form_is_linear = automatic && self.model.linear_form(&self.store, &mut self.form);
-            self.model_says_stiff = automatic && !self.form_is_linear && self.model.is_stiff(&self.store);
-            self.form_valid = true;
-            self.exact.form_changed();
+            self.ask_for_form();
         }
         self.save_state();
         if let Some(r) = ramp.as_mut() {
@@ -551,6 +547,16 @@ impl<M: Model> Slave<M> {
                     "step {t} -> {end} not completed: {e}; the FMU stopped at the last successful time {}", self.time)))
             }
         }
+    }
+
+    /// Asks the model for its linear form and stiffness hint for the current values (they
+    /// matter only under `Automatic`), and tells the exact stepper its caches may be stale.
+    pub(crate) fn ask_for_form(&mut self) {
+        let automatic = self.integrator == Integrator::Automatic;
+        self.form_is_linear = automatic && self.model.linear_form(&self.store, &mut self.form);
+        self.model_says_stiff = automatic && !self.form_is_linear && self.model.is_stiff(&self.store);
+        self.form_valid = true;
+        self.exact.form_changed();
     }
 
     /// Integrates the state from `t` to `end` (a step of length `step`) with the integrator the
