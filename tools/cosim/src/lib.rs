@@ -3,7 +3,8 @@
 //! - [`ssp`]: `SystemStructure.ssd` as plain data;
 //! - [`system`]: the structure with its FMUs opened (through `fmi-import`) and every connection
 //!   and parameter binding resolved;
-//! - [`master`]: the fixed-step master (Jacobi and Gauss–Seidel);
+//! - [`master`]: the fixed-step master (Jacobi and Gauss–Seidel), also for one FMU;
+//! - [`signals`]: input signals fed into a system from outside (tables of time and value);
 //! - [`results`]: recorded variables and their CSV form.
 //!
 //! ```no_run
@@ -19,13 +20,15 @@
 
 pub mod master;
 pub mod results;
+pub mod signals;
 pub mod ssp;
 pub mod system;
 
 use std::path::PathBuf;
 
 pub use master::{run, Algorithm, Options};
-pub use results::Results;
+pub use results::{Ending, Results};
+pub use signals::{Interpolation, Signal};
 pub use system::System;
 
 /// What can go wrong loading or running a system; each says which file, component or variable.

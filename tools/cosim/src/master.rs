@@ -19,10 +19,20 @@
 //! the ramp `u(t) = y(t_k) + ẏ(t_k)·(t − t_k)` instead of holding `y(t_k)`. Under Gauss–Seidel a
 //! source already stepped to `t_{k+1}` gives its value there without a derivative (extrapolating
 //! it from `t_k` would double-count the step), so only feeds from later components ramp.
+//!
+//! Signals from outside the system ([`System::feed`], see [`crate::signals`]) are set with the
+//! input bindings in initialization mode (their values at `t₀`) and after each step of their
+//! component (their values at `t_{k+1}`), before its outputs are read.
+//!
+//! Termination: a component whose `fmi2DoStep` returns `fmi2Discard` and which then answers
+//! `fmi2GetBooleanStatus(fmi2Terminated)` with true ends the run normally. No later component
+//! steps; the outputs of all are read, and the last row is at the time the component reached
+//! (`fmi2LastSuccessfulTime`, at least `t_k`). [`Results::ended`] says who ended it and when.
+//! A Discard without Terminated is an error, as every other failed call is.
 
 use fmi_import::{BaseType, Instance};
 
-use crate::results::Results;
+use crate::results::{Ending, Results};
 use crate::ssp::Value;
 use crate::system::System;
 use crate::Error;
@@ -101,6 +111,8 @@ struct Node {
     ramped_inputs: Vec<usize>,
     ramped_vrs: Vec<u32>,
     ramped_values: Vec<f64>,
+    /// Indices into the system's signal feeds of this component's inputs.
+    signals: Vec<usize>,
 }
 
 struct Runner<'a> {
@@ -206,6 +218,36 @@ impl<'a> Runner<'a> {
             Ok(())
         })();
         result.map_err(self.fail(c, time))
+    }
+
+    /// Sets the inputs of `c` fed by signals to their values at `time`.
+    fn apply_signals(&mut self, c: usize, time: f64) -> Result<(), Error> {
+        let instance = &mut self.instances[c];
+        let result = self.nodes[c].signals.iter().try_for_each(|&f| {
+            let feed = &self.system.feeds[f];
+            let value = feed.signal.at(time);
+            let vr = [feed.value_reference];
+            match feed.base_type {
+                BaseType::Real => instance.set_real(&vr, &[value]),
+                BaseType::Integer => instance.set_integer(&vr, &[value.round() as i32]),
+                _ => instance.set_boolean(&vr, &[value != 0.0]),
+            }
+        });
+        result.map_err(self.fail(c, time))
+    }
+
+    /// `fmi2DoStep` of `c` from `t` over `h`: `None` when the step is complete, or the time the
+    /// component reached when it asks to end the simulation (Discard with Terminated).
+    fn step(&mut self, c: usize, t: f64, h: f64) -> Result<Option<f64>, Error> {
+        let instance = &mut self.instances[c];
+        match instance.do_step(t, h) {
+            Ok(()) => Ok(None),
+            Err(error) if error.status() == Some(fmi_import::Status::Discard) && instance.terminate_requested().unwrap_or(false) => {
+                let reached = instance.last_successful_time().ok().filter(|r| r.is_finite() && *r >= t && *r <= t + h);
+                Ok(Some(reached.unwrap_or(t)))
+            }
+            Err(error) => Err(self.fail(c, t)(error)),
+        }
     }
 
     /// Reads the first derivatives of the outputs of `c` that feed interpolating receivers.
@@ -335,6 +377,26 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
                 return Err(Error::Options(format!(
                     "input \"{}.{}\" is both connected and bound to a parameter value", component.name, b.name)));
             }
+            if system.feeds.iter().any(|f| f.component == c && f.value_reference == b.value_reference) {
+                return Err(Error::Options(format!(
+                    "input \"{}.{}\" is both fed by a signal and bound to a value", component.name, b.name)));
+            }
+        }
+    }
+    for (f, feed) in system.feeds.iter().enumerate() {
+        nodes[feed.component].signals.push(f);
+    }
+    // A last step shorter than the others needs canHandleVariableCommunicationStepSize.
+    if (stop_ns - start_ns) % step_ns != 0 && (stop_ns - start_ns) > step_ns {
+        let fixed = system.components.iter().find(|c| {
+            let cs = c.fmu.description().co_simulation.as_ref();
+            !cs.and_then(|cs| cs.can_handle_variable_communication_step_size).unwrap_or(false)
+        });
+        if let Some(component) = fixed {
+            return Err(Error::Options(format!(
+                "the step {} s does not divide the time from {start} s to {stop} s, and component \"{}\" cannot handle a variable communication step size",
+                options.step, component.name
+            )));
         }
     }
 
@@ -342,7 +404,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
     for component in &system.components {
         let instance = component
             .fmu
-            .instantiate(&component.name, false)
+            .instantiate(&component.name, component.logging_on)
             .map_err(|source| Error::Simulation { component: component.name.clone(), time: start, source })?;
         instances.push(instance);
     }
@@ -360,7 +422,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         for b in bindings.iter().filter(|b| !b.is_input) {
             set_binding(&mut r.instances[c], b.value_reference, &b.value).map_err(&fail)?;
         }
-        r.instances[c].setup_experiment(None, start, Some(stop)).map_err(&fail)?;
+        r.instances[c].setup_experiment(system.tolerance, start, Some(stop)).map_err(&fail)?;
         r.instances[c].enter_initialization_mode().map_err(&fail)?;
     }
     for c in 0..n {
@@ -374,6 +436,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
                 for b in system.components[c].bindings.iter().filter(|b| b.is_input) {
                     set_binding(&mut r.instances[c], b.value_reference, &b.value).map_err(r.fail(c, start))?;
                 }
+                r.apply_signals(c, start)?;
             }
         }
         for c in 0..n {
@@ -406,27 +469,33 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         let t = seconds(start_ns + k * step_ns);
         let t_next = seconds((start_ns + (k + 1) * step_ns).min(stop_ns));
         let h = t_next - t;
-        match options.algorithm {
-            Algorithm::Jacobi => {
-                for c in 0..n {
-                    r.transfer(c);
-                }
-                for c in 0..n {
-                    r.set_inputs(c, t)?;
-                    r.instances[c].do_step(t, h).map_err(r.fail(c, t))?;
-                    r.read_outputs(c, t_next)?;
-                    r.read_output_rates(c, t_next)?;
-                }
+        // Set when a component asks to end the run: (component, time reached).
+        let mut ending: Option<(usize, f64)> = None;
+        if options.algorithm == Algorithm::Jacobi {
+            for c in 0..n {
+                r.transfer(c);
             }
-            Algorithm::GaussSeidel => {
-                for c in 0..n {
-                    r.transfer(c);
-                    r.set_inputs(c, t)?;
-                    r.instances[c].do_step(t, h).map_err(r.fail(c, t))?;
-                    r.read_outputs(c, t_next)?;
-                    r.read_output_rates(c, t_next)?;
-                }
+        }
+        for c in 0..n {
+            if options.algorithm == Algorithm::GaussSeidel {
+                r.transfer(c);
             }
+            r.set_inputs(c, t)?;
+            if let Some(reached) = r.step(c, t, h)? {
+                ending = Some((c, reached));
+                break;
+            }
+            r.apply_signals(c, t_next)?;
+            r.read_outputs(c, t_next)?;
+            r.read_output_rates(c, t_next)?;
+        }
+        if let Some((ended_by, reached)) = ending {
+            for c in 0..n {
+                r.read_outputs(c, reached)?;
+            }
+            results.push(r.row(reached, &columns));
+            results.ended = Some(Ending { component: system.components[ended_by].name.clone(), time: reached });
+            break;
         }
         results.push(r.row(t_next, &columns));
         if k % 1000 == 0 {

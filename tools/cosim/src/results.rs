@@ -2,6 +2,7 @@
 //! quoted names starting with `"time"`, then one row per communication point, numbers in the
 //! shortest form that reads back exactly.
 
+use std::io::Write;
 use std::path::Path;
 
 /// Values of the recorded variables at each communication point.
@@ -11,11 +12,22 @@ pub struct Results {
     pub names: Vec<String>,
     /// Rows of `[time, values...]`.
     pub rows: Vec<Vec<f64>>,
+    /// Set when a component ended the run before the stop time.
+    pub ended: Option<Ending>,
+}
+
+/// A component asked to end the simulation: a step returned `fmi2Discard` with
+/// `fmi2GetBooleanStatus(fmi2Terminated) = true`. The last row is at `time`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ending {
+    pub component: String,
+    /// The time the component reached (`fmi2LastSuccessfulTime`).
+    pub time: f64,
 }
 
 impl Results {
     pub fn new(names: Vec<String>, capacity: usize) -> Results {
-        Results { names, rows: Vec::with_capacity(capacity) }
+        Results { names, rows: Vec::with_capacity(capacity), ended: None }
     }
 
     pub fn push(&mut self, row: Vec<f64>) {
@@ -35,17 +47,30 @@ impl Results {
 
     /// The CSV text; numbers as [`number`] writes them.
     pub fn to_csv(&self) -> String {
-        let mut csv = String::from("\"time\"");
-        for name in &self.names {
-            csv.push_str(&format!(",\"{name}\""));
+        let mut csv = Vec::new();
+        self.write_csv_to(&mut csv, &self.names).expect("writing to memory");
+        String::from_utf8(csv).expect("the CSV is UTF-8")
+    }
+
+    /// Writes the CSV with `names` in the header instead of the recorded names (same count).
+    pub fn write_csv_to(&self, out: &mut dyn Write, names: &[String]) -> std::io::Result<()> {
+        debug_assert_eq!(names.len(), self.names.len());
+        let mut line = String::from("\"time\"");
+        for name in names {
+            line.push_str(&format!(",\"{}\"", name.replace('"', "\"\"")));
         }
-        csv.push('\n');
+        writeln!(out, "{line}")?;
         for row in &self.rows {
-            let cells: Vec<String> = row.iter().map(|&v| number(v)).collect();
-            csv.push_str(&cells.join(","));
-            csv.push('\n');
+            line.clear();
+            for (i, &v) in row.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                line.push_str(&number(v));
+            }
+            writeln!(out, "{line}")?;
         }
-        csv
+        out.flush()
     }
 
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {

@@ -1,11 +1,16 @@
 //! A system ready to run: the SSP structure with its FMUs opened and every connection and
 //! parameter binding resolved to value references and checked against the model descriptions.
+//!
+//! A system is also built from one FMU ([`System::single`]: what `fmu simulate` runs), and any
+//! system takes bindings ([`System::bind`]) and input signals ([`System::feed`]) from outside
+//! its structure, checked the same way.
 
 use std::path::{Path, PathBuf};
 
 use fmi_import::modeldesc::{Causality, ScalarVariable, VariableKind};
 use fmi_import::{BaseType, Fmu};
 
+use crate::signals::{Feed, Signal};
 use crate::ssp::{SystemStructure, Value};
 use crate::Error;
 
@@ -15,6 +20,8 @@ pub struct Component {
     pub fmu: Fmu,
     /// Parameter bindings, resolved.
     pub bindings: Vec<Binding>,
+    /// `loggingOn` for `fmi2Instantiate`: the FMU's debug logging.
+    pub logging_on: bool,
 }
 
 /// A value bound to a variable of a component.
@@ -44,6 +51,10 @@ pub struct System {
     pub links: Vec<Link>,
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
+    /// The relative tolerance passed to every component's `fmi2SetupExperiment` (none: undefined).
+    pub tolerance: Option<f64>,
+    /// Input signals from outside the system.
+    pub feeds: Vec<Feed>,
     /// Where an `.ssp` archive was unpacked; removed with the system.
     _unpacked: Option<tempfile::TempDir>,
 }
@@ -55,7 +66,84 @@ fn find<'a>(fmu: &'a Fmu, component: &str, variable: &str, file: &Path) -> Resul
     })
 }
 
+/// A binding of `value` to `name` of `fmu` (component `component`), checked: the variable
+/// exists, is a parameter or an input, and has the value's type.
+fn binding(fmu: &Fmu, component: &str, name: &str, value: &Value) -> Result<Binding, String> {
+    let v = fmu.variable(name).map_err(|_| format!("component \"{component}\" ({}) has no variable \"{name}\"", fmu.path().display()))?;
+    let base = BaseType::of(&v.kind);
+    let matches = matches!(
+        (value, base),
+        (Value::Real(_), BaseType::Real)
+            | (Value::Integer(_), BaseType::Integer)
+            | (Value::Boolean(_), BaseType::Boolean)
+            | (Value::String(_), BaseType::String)
+    );
+    if !matches {
+        return Err(format!("parameter \"{name}\" of component \"{component}\" is bound to a value of another type than its {base} variable"));
+    }
+    if matches!(v.causality(), Causality::Output | Causality::Local | Causality::CalculatedParameter | Causality::Independent) {
+        return Err(format!(
+            "\"{name}\" of component \"{component}\" is a {} {}: only parameters and inputs can be bound",
+            v.variability(),
+            v.causality()
+        ));
+    }
+    Ok(Binding { name: name.to_owned(), value_reference: v.value_reference, value: value.clone(), is_input: v.causality() == Causality::Input })
+}
+
 impl System {
+    /// A system of one component, `fmu`, named after its model, without connections; start
+    /// and stop time and tolerance from the FMU's default experiment.
+    pub fn single(fmu: Fmu) -> System {
+        let experiment = fmu.description().default_experiment.clone().unwrap_or_default();
+        let name = fmu.description().model_name.clone();
+        System {
+            name: name.clone(),
+            components: vec![Component { name, fmu, bindings: Vec::new(), logging_on: false }],
+            links: Vec::new(),
+            start_time: experiment.start_time,
+            stop_time: experiment.stop_time,
+            tolerance: experiment.tolerance,
+            feeds: Vec::new(),
+            _unpacked: None,
+        }
+    }
+
+    /// Binds `value` to parameter or input `variable` of component `component` (set before
+    /// initialization, inputs in initialization mode), replacing an earlier binding.
+    pub fn bind(&mut self, component: usize, variable: &str, value: Value) -> Result<(), Error> {
+        let c = &mut self.components[component];
+        let binding = binding(&c.fmu, &c.name, variable, &value).map_err(Error::Options)?;
+        c.bindings.retain(|b| b.value_reference != binding.value_reference || b.is_input != binding.is_input);
+        c.bindings.push(binding);
+        Ok(())
+    }
+
+    /// Feeds `signal` into input `variable` of component `component`; Integer and Boolean
+    /// inputs take the signal rounded and as `≠ 0`. The input must not be connected or fed.
+    pub fn feed(&mut self, component: usize, variable: &str, signal: Signal) -> Result<(), Error> {
+        let c = &self.components[component];
+        let qualified = format!("{}.{variable}", c.name);
+        let v = c.fmu.variable(variable).map_err(|_| Error::UnknownVariable { name: qualified.clone() })?;
+        let base_type = BaseType::of(&v.kind);
+        let refuse = |why: &str| Err(Error::Options(format!("cannot feed a signal into \"{qualified}\": {why}")));
+        if v.causality() != Causality::Input {
+            return refuse(&format!("it is not an input but a {:?} variable", v.causality()));
+        }
+        if base_type == BaseType::String {
+            return refuse("it is a String input");
+        }
+        let vr = v.value_reference;
+        if self.links.iter().any(|l| l.to == component && l.to_reference == vr && l.base_type == base_type) {
+            return refuse("it is connected");
+        }
+        if self.feeds.iter().any(|f| f.component == component && f.value_reference == vr && f.base_type == base_type) {
+            return refuse("it is fed already");
+        }
+        self.feeds.push(Feed { component, name: variable.to_owned(), base_type, value_reference: vr, signal });
+        Ok(())
+    }
+
     /// Loads a system from an `.ssd` file, a folder holding `SystemStructure.ssd`, or an
     /// `.ssp` archive.
     pub fn load(path: &Path) -> Result<System, Error> {
@@ -79,35 +167,10 @@ impl System {
             let fmu = Fmu::open(&c.source).map_err(|source| Error::Component { component: c.name.clone(), source })?;
             let mut bindings = Vec::new();
             for p in &c.parameters {
-                let v = find(&fmu, &c.name, &p.name, &shown)?;
-                let base = BaseType::of(&v.kind);
-                let matches = matches!(
-                    (&p.value, base),
-                    (Value::Real(_), BaseType::Real)
-                        | (Value::Integer(_), BaseType::Integer)
-                        | (Value::Boolean(_), BaseType::Boolean)
-                        | (Value::String(_), BaseType::String)
-                );
-                if !matches {
-                    return Err(Error::System {
-                        file: shown.clone(),
-                        message: format!("parameter \"{}\" of component \"{}\" is bound to a value of another type than its {base} variable", p.name, c.name),
-                    });
-                }
-                if matches!(v.causality(), Causality::Output | Causality::Local | Causality::CalculatedParameter | Causality::Independent) {
-                    return Err(Error::System {
-                        file: shown.clone(),
-                        message: format!("\"{}\" of component \"{}\" is a {:?} variable: only parameters and inputs can be bound", p.name, c.name, v.causality()),
-                    });
-                }
-                bindings.push(Binding {
-                    name: p.name.clone(),
-                    value_reference: v.value_reference,
-                    value: p.value.clone(),
-                    is_input: v.causality() == Causality::Input,
-                });
+                let binding = binding(&fmu, &c.name, &p.name, &p.value).map_err(|message| Error::System { file: shown.clone(), message })?;
+                bindings.push(binding);
             }
-            components.push(Component { name: c.name.clone(), fmu, bindings });
+            components.push(Component { name: c.name.clone(), fmu, bindings, logging_on: false });
         }
         let index = |name: &str| components.iter().position(|c| c.name == name);
         let mut links = Vec::new();
@@ -149,6 +212,8 @@ impl System {
             links,
             start_time: experiment.start_time,
             stop_time: experiment.stop_time,
+            tolerance: None,
+            feeds: Vec::new(),
             _unpacked: unpacked,
         })
     }

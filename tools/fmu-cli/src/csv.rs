@@ -1,17 +1,15 @@
-//! Time series as CSV files, the formats fmpy uses:
+//! Input tables read from CSV files, in fmpy's format and in the project's own:
 //!
-//! * an input table ([`Table`]): a header line, `time` as first column and
-//!   one column per signal, then one row per time point, times not
-//!   decreasing (a repeated time is a jump). Names may be quoted.
-//!   [`Table::interpolate`] is linear between rows and holds the first and
-//!   last value outside them; [`Table::hold`] is the last row at or before
-//!   a time, for discrete signals. At a repeated time both take the last
-//!   row (the value after the jump).
-//! * a result file ([`write_results`]): the header is the quoted names,
-//!   `"time","y_d",...`, as fmpy's `write_csv` writes it; then one line of
-//!   values per time point.
+//! a header line, `time` as first column and one column per signal, then one row per time
+//! point, times not decreasing (a repeated time is a jump). Names may be quoted. Lines that
+//! start with `#` are comments, anywhere. A header cell may carry a unit in brackets,
+//! `omega [rad/s]` (the time's must be `s`), which the caller checks against the variable.
+//! [`Table::interpolate`] is linear between rows and holds the first and last value outside
+//! them; [`Table::hold`] is the last row at or before a time, for discrete signals. At a
+//! repeated time both take the last row (the value after the jump).
+//!
+//! Results are written by `cosim::Results` in fmpy's result convention.
 
-use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use crate::{number, Failure};
@@ -22,6 +20,8 @@ pub struct Table {
     pub path: PathBuf,
     /// The column names after `time`.
     pub names: Vec<String>,
+    /// Their units, where the header gives one (`name [unit]`).
+    pub units: Vec<Option<String>>,
     pub time: Vec<f64>,
     /// `columns[c][row]`, one per name.
     pub columns: Vec<Vec<f64>>,
@@ -36,16 +36,20 @@ impl Table {
 
     pub fn parse(path: &Path, text: &str) -> Result<Table, Failure> {
         let file = path.display();
-        let mut lines = text.lines().enumerate().filter(|(_, line)| !line.trim().is_empty());
+        let mut lines = text.lines().enumerate().filter(|(_, line)| !line.trim().is_empty() && !line.trim_start().starts_with('#'));
         let Some((_, header)) = lines.next() else {
             return Err(Failure(format!("{file}: the file is empty; it needs a header line such as \"time\",\"omega\"")));
         };
-        let header = split(header);
+        let cells = split(header);
+        let (header, units): (Vec<String>, Vec<Option<String>>) = cells.iter().map(|cell| name_and_unit(cell)).unzip();
         if header.first().map(String::as_str) != Some("time") {
             return Err(Failure(format!(
                 "{file}: the first column is \"{}\", but it must be \"time\"",
-                header.first().map(String::as_str).unwrap_or_default()
+                cells.first().map(String::as_str).unwrap_or_default()
             )));
+        }
+        if let Some(unit) = units[0].as_deref().filter(|&u| u != "s") {
+            return Err(Failure(format!("{file}: the time is in {unit}, but it must be in s")));
         }
         let names = header[1..].to_vec();
         for (i, name) in names.iter().enumerate() {
@@ -56,7 +60,7 @@ impl Table {
                 return Err(Failure(format!("{file}: column \"{name}\" appears twice")));
             }
         }
-        let mut table = Table { path: path.to_owned(), names, time: Vec::new(), columns: vec![Vec::new(); header.len() - 1] };
+        let mut table = Table { path: path.to_owned(), names, units: units[1..].to_vec(), time: Vec::new(), columns: vec![Vec::new(); header.len() - 1] };
         for (index, line) in lines {
             let at = format!("{file}, line {}", index + 1);
             let fields = split(line);
@@ -92,25 +96,24 @@ impl Table {
 
     /// Linear interpolation of column `c` at time `t`.
     pub fn interpolate(&self, c: usize, t: f64) -> f64 {
-        let column = &self.columns[c];
-        // Rows at or before t.
-        let after = self.time.partition_point(|&time| time <= t);
-        if after == 0 {
-            return column[0];
-        }
-        if after == self.time.len() {
-            return column[after - 1];
-        }
-        let (t0, t1) = (self.time[after - 1], self.time[after]);
-        let (v0, v1) = (column[after - 1], column[after]);
-        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+        cosim::signals::interpolate(&self.time, &self.columns[c], t)
     }
 
     /// The value of column `c` in the last row at or before `t` (the first row before it).
     pub fn hold(&self, c: usize, t: f64) -> f64 {
-        let after = self.time.partition_point(|&time| time <= t);
-        self.columns[c][after.saturating_sub(1)]
+        cosim::signals::hold(&self.time, &self.columns[c], t)
     }
+}
+
+/// A header cell `name [unit]` as its name and unit; a cell without brackets has no unit.
+fn name_and_unit(cell: &str) -> (String, Option<String>) {
+    if let Some((name, rest)) = cell.strip_suffix(']').and_then(|c| c.rsplit_once('[')) {
+        let unit = rest.trim();
+        if !name.trim().is_empty() {
+            return (name.trim().to_owned(), (!unit.is_empty()).then(|| unit.to_owned()));
+        }
+    }
+    (cell.to_owned(), None)
 }
 
 /// The fields of a CSV line: separated by commas, each optionally in
@@ -133,34 +136,6 @@ fn split(line: &str) -> Vec<String> {
     }
     fields.push(field.trim().to_owned());
     fields
-}
-
-/// One value of a result row.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Cell {
-    Number(f64),
-    Text(String),
-}
-
-/// Writes a result file: the quoted header `"time","a",...` and one line per row.
-pub fn write_results(out: &mut dyn Write, names: &[&str], rows: &[Vec<Cell>]) -> io::Result<()> {
-    let header: Vec<String> = names.iter().map(|name| quote(name)).collect();
-    writeln!(out, "{}", header.join(","))?;
-    for row in rows {
-        let cells: Vec<String> = row
-            .iter()
-            .map(|cell| match cell {
-                Cell::Number(x) => number(*x),
-                Cell::Text(text) => quote(text),
-            })
-            .collect();
-        writeln!(out, "{}", cells.join(","))?;
-    }
-    out.flush()
-}
-
-fn quote(text: &str) -> String {
-    format!("\"{}\"", text.replace('"', "\"\""))
 }
 
 #[cfg(test)]
@@ -206,10 +181,12 @@ mod tests {
     }
 
     #[test]
-    fn results_follow_fmpys_header_convention() {
-        let mut out = Vec::new();
-        let rows = vec![vec![Cell::Number(0.0), Cell::Number(1e-8), Cell::Text("a\"b".into())]];
-        write_results(&mut out, &["time", "y_d", "s"], &rows).unwrap();
-        assert_eq!(String::from_utf8(out).unwrap(), "\"time\",\"y_d\",\"s\"\n0,1e-8,\"a\"\"b\"\n");
+    fn reads_comments_and_units_in_the_header() {
+        let t = table("# a cycle\n# of two rows\ntime [s], omega [rad/s], \"M_res [N.m]\", n\n0, 100, 0\n# halfway\n1, 200, 5, 1\n".replace(", 0\n", ", 0, 0\n").as_str()).unwrap();
+        assert_eq!(t.names, ["omega", "M_res", "n"]);
+        assert_eq!(t.units, [Some("rad/s".to_owned()), Some("N.m".to_owned()), None]);
+        assert_eq!(t.time, [0.0, 1.0]);
+        assert_eq!(t.columns[1], [0.0, 5.0]);
+        assert_eq!(table("time [ms],u\n0,1\n").unwrap_err().0, "in.csv: the time is in ms, but it must be in s");
     }
 }

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use fmi_import::modeldesc::{Causality, ModelDescription, ScalarVariable, SimpleTypeKind, VariableKind};
+use fmi_import::modeldesc::{Causality, ScalarVariable, VariableKind};
 use fmi_import::Contents;
 
 use crate::{number, Failure};
@@ -39,7 +39,8 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     if contents.has_sources {
         platforms.insert(0, "c-code".to_owned());
     }
-    let optional = |value: &Option<String>| value.clone().unwrap_or_default();
+    // An optional attribute the model description leaves out says so.
+    let optional = |value: &Option<String>| value.clone().filter(|v| !v.trim().is_empty()).unwrap_or_else(|| "(not given)".to_owned());
 
     let mut out = String::from("\nModel Info\n\n");
     field(&mut out, "FMI Version", &md.fmi_version);
@@ -132,11 +133,4 @@ fn start(v: &ScalarVariable) -> String {
     .unwrap_or_default()
 }
 
-/// The unit of a Real variable, its own or its declared type's.
-pub fn unit(md: &ModelDescription, v: &ScalarVariable) -> Option<String> {
-    let real = v.as_real()?;
-    real.unit.clone().or_else(|| match &md.simple_type(real.declared_type.as_deref()?)?.kind {
-        SimpleTypeKind::Real(t) => t.unit.clone(),
-        _ => None,
-    })
-}
+pub use crate::units::unit;

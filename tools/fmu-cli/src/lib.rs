@@ -5,8 +5,10 @@
 pub mod cosim;
 pub mod csv;
 pub mod info;
+pub mod output;
 pub mod plot;
 pub mod simulate;
+pub mod units;
 
 pub use ::cosim::results::number;
 

@@ -1,27 +1,31 @@
-//! `fmu simulate`: runs one Co-Simulation FMU from start to stop with a
-//! fixed communication step, like fmpy's `simulate_fmu`:
+//! `fmu simulate`: runs one Co-Simulation FMU from start to stop with a fixed communication
+//! step, like fmpy's `simulate_fmu`. It is the co-simulation master of `cosim` run on a system
+//! of one component ([`cosim::System::single`]): the same nanosecond clock, initialization and
+//! termination (an FMU that asks to end the run ends it normally, with its last row). This
+//! module turns the command line into that system:
 //!
-//! 1. `--set name=value` start values, set right after instantiation;
-//! 2. `fmi2SetupExperiment`, initialization mode, the inputs at the start
-//!    time, `fmi2ExitInitializationMode`;
-//! 3. at each communication point: the inputs from `--input` (Real inputs
-//!    interpolated linearly, Integer and Boolean ones held from the last
-//!    row), then the recorded variables, then `fmi2DoStep` to the next point
-//!    (the last step is shorter when the step does not divide the time span).
+//! 1. `--set name=value` start values become bindings (parameters set before
+//!    `fmi2SetupExperiment`, inputs in initialization mode);
+//! 2. the columns of `--input` become signals fed into the inputs: continuous Real inputs
+//!    interpolated linearly, discrete and Integer and Boolean ones held from the last row at or
+//!    before the time (as fmpy does); a column in a display unit is converted;
+//! 3. the recorded variables (outputs by default, or `--variables`) are read after
+//!    initialization and after every step.
 //!
-//! The recorded rows go to a CSV file in fmpy's convention (outputs by
-//! default, or `--variables`), and optionally to a PNG plot. Every name from
-//! the command line or the input file is checked before the FMU runs; a
-//! failure says which file, column or variable caused it.
+//! The rows go to a CSV file in fmpy's convention, and optionally to a PNG plot; both are
+//! written only when the run succeeded. Every name from the command line or the input file is
+//! checked before the FMU runs; a failure says which file, column or variable caused it.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use fmi_import::modeldesc::{Causality, VariableKind};
-use fmi_import::{BaseType, Fmu, Instance, Var};
+use ::cosim::ssp::Value;
+use ::cosim::{Algorithm, Interpolation, Options, Results, Signal, System};
+use fmi_import::modeldesc::{Causality, Variability, VariableKind};
+use fmi_import::{BaseType, Fmu};
 
-use crate::csv::{self, Cell, Table};
-use crate::{number, plot, Failure};
+use crate::csv::Table;
+use crate::output::{self, Pending};
+use crate::{number, plot, units, Failure};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -39,7 +43,8 @@ pub struct Args {
     /// Relative tolerance passed to fmi2SetupExperiment [default: the FMU's default experiment].
     #[arg(long)]
     pub tolerance: Option<f64>,
-    /// Input signals: a CSV file with "time" first and one column per input variable.
+    /// Input signals: a CSV file with "time" first and one column per input variable; "#" lines
+    /// are comments, a header may give units ("omega [rpm]": the variable's unit or a display unit).
     #[arg(long, value_name = "CSV")]
     pub input: Option<PathBuf>,
     /// Where to write the results ("-" for standard output) [default: <model name>_out.csv].
@@ -62,40 +67,30 @@ pub struct Args {
     pub debug_logging: bool,
 }
 
-/// The experiment after defaults are applied.
-#[derive(Debug, Clone, PartialEq)]
+/// Start, stop and step after defaults are applied.
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Experiment {
     start: f64,
     stop: f64,
-    tolerance: Option<f64>,
-    /// The communication points, from start to stop.
-    points: Vec<f64>,
-}
-
-/// An input variable fed from a column of the input table.
-enum Feed {
-    Real(Var<f64>),
-    Integer(Var<i32>),
-    Boolean(Var<bool>),
-}
-
-/// A recorded variable.
-enum Probe {
-    Real(Var<f64>),
-    Integer(Var<i32>),
-    Boolean(Var<bool>),
-    String(Var<String>),
+    step: f64,
 }
 
 pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
     let fmu = if args.fmu.is_dir() { Fmu::open_dir(&args.fmu)? } else { Fmu::open(&args.fmu)? };
     let file = args.fmu.display().to_string();
     let experiment = experiment(&fmu, args)?;
-    let table = args.input.as_deref().map(Table::read).transpose()?;
-    let feeds = match &table {
-        Some(table) => feeds(&fmu, &file, table)?,
-        None => Vec::new(),
-    };
+    let mut system = System::single(fmu.clone());
+    system.components[0].logging_on = args.debug_logging;
+    system.tolerance = args.tolerance.or(system.tolerance);
+    for (setting, name, value) in start_values(&fmu, &file, &args.set)? {
+        system.bind(0, &name, value).map_err(|e| Failure(format!("--set {setting}: {e}")))?;
+    }
+    if let Some(path) = &args.input {
+        let table = Table::read(path)?;
+        for (name, signal) in signals(&fmu, &file, &table)? {
+            system.feed(0, &name, signal).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+        }
+    }
     let columns = recorded(&fmu, &file, args)?;
     let plotted = match &args.plot {
         Some(_) if args.plot_variables.is_empty() => columns.clone(),
@@ -108,27 +103,42 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
             names.push(name.clone());
         }
     }
-    let probes = probes(&fmu, &file, &names, &plotted)?;
-    let starts = start_values(&fmu, &file, &args.set)?;
+    check_recorded(&fmu, &file, &names, &plotted)?;
     let output = args.output.clone().unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", fmu.description().model_name)));
-    let sink = open_output(&output)?;
+    let mut csv = Pending::new(&output, "results", ".csv")?;
+    let mut png = args.plot.as_deref().map(|png| Pending::new(png, "plot", ".png")).transpose()?;
 
-    let mut instance = fmu.instantiate(fmu.model_identifier(), args.debug_logging)?;
-    let mut rows: Vec<Vec<Cell>> = Vec::with_capacity(experiment.points.len());
-    let outcome = simulate(&mut instance, &experiment, &starts, table.as_ref().map(|t| (t, &feeds[..])), &probes, &mut rows);
-    drop(instance);
+    let component = &system.components[0].name;
+    let options = Options {
+        start: Some(experiment.start),
+        stop: Some(experiment.stop),
+        step: experiment.step,
+        algorithm: Algorithm::Jacobi,
+        record: names.iter().map(|n| format!("{component}.{n}")).collect(),
+        progress: false,
+        extrapolate_inputs: false,
+    };
+    let results = ::cosim::run(&system, &options).map_err(|e| Failure(format!("{file}: {e}")))?;
 
-    // What was recorded is written even when the run failed part way.
-    let header: Vec<&str> = std::iter::once("time").chain(columns.iter().map(String::as_str)).collect();
-    let written: Vec<Vec<Cell>> = rows.iter().map(|row| row[..header.len()].to_vec()).collect();
-    write(sink, &output, &header, &written)?;
-    if verbose {
-        eprintln!("{} rows written to {}", written.len(), output.display());
+    let written = Results {
+        names: columns.clone(),
+        rows: results.rows.iter().map(|row| row[..=columns.len()].to_vec()).collect(),
+        ended: results.ended.clone(),
+    };
+    csv.write(|out| written.write_csv_to(out, &columns))?;
+    let mut files = vec![csv];
+    if let Some(mut png) = png.take() {
+        draw(&fmu, &mut png, &names, &plotted, &results)?;
+        files.push(png);
     }
-    if let Some(png) = &args.plot {
-        draw(&fmu, png, &names, &plotted, &rows)?;
+    output::commit(files)?;
+    if let Some(ended) = &results.ended {
+        eprintln!("{file}: the FMU ended the simulation at t = {} s (fmi2Terminated)", number(ended.time));
     }
-    outcome.map_err(|e| Failure(format!("{file}: {e}")))
+    if verbose && output != Path::new("-") {
+        eprintln!("{} rows written to {}", written.rows.len(), output.display());
+    }
+    Ok(())
 }
 
 fn experiment(fmu: &Fmu, args: &Args) -> Result<Experiment, Failure> {
@@ -142,48 +152,26 @@ fn experiment(fmu: &Fmu, args: &Args) -> Result<Experiment, Failure> {
     if !(step.is_finite() && step > 0.0) {
         return Err(Failure(format!("the step {} must be a positive number", number(step))));
     }
-    let span = stop - start;
-    let full_steps = (span / step * (1.0 + 1e-12)).floor();
-    if full_steps > 1e8 {
-        return Err(Failure(format!("{} steps of {} are too many for one run", full_steps, number(step))));
+    let steps = ((stop - start) / step).ceil();
+    if steps > 1e8 {
+        return Err(Failure(format!("{steps} steps of {} are too many for one run", number(step))));
     }
-    let mut points: Vec<f64> = (0..=full_steps as u64).map(|k| start + k as f64 * step).collect();
-    let last = points.last_mut().expect("at least the start");
-    if (stop - *last).abs() <= 1e-9 * step {
-        *last = stop;
-    } else if *last < stop {
-        points.push(stop);
-    }
-    let can_vary = fmu
-        .description()
-        .co_simulation
-        .as_ref()
-        .and_then(|cs| cs.can_handle_variable_communication_step_size)
-        .unwrap_or(false);
-    if !can_vary && points.len() > 2 && {
-        let n = points.len();
-        (points[n - 1] - points[n - 2] - step).abs() > 1e-9 * step
-    } {
-        return Err(Failure(format!(
-            "{}: the step {} does not divide the time from {} to {}, and the FMU cannot handle a variable communication step size",
-            fmu.path().display(),
-            number(step),
-            number(start),
-            number(stop)
-        )));
-    }
-    Ok(Experiment { start, stop, tolerance: args.tolerance.or(default.tolerance), points })
+    Ok(Experiment { start, stop, step })
 }
 
-/// Maps each column of the input table to an input variable.
-fn feeds(fmu: &Fmu, file: &str, table: &Table) -> Result<Vec<Feed>, Failure> {
+/// The signals the input table feeds, by input name: each column checked against the FMU's
+/// inputs, its unit against the input's, and converted to the input's unit.
+fn signals(fmu: &Fmu, file: &str, table: &Table) -> Result<Vec<(String, Signal)>, Failure> {
     let csv = table.path.display();
+    let md = fmu.description();
     let inputs: Vec<&str> = fmu.variables_with(Causality::Input).map(|v| v.name.as_str()).collect();
     let list = if inputs.is_empty() { "it has none".to_owned() } else { format!("inputs: {}", inputs.join(", ")) };
     table
         .names
         .iter()
-        .map(|name| {
+        .zip(&table.units)
+        .enumerate()
+        .map(|(c, (name, unit))| {
             let not_an_input = |what: String| Failure(format!("{csv}: column \"{name}\" is not an input of {file}{what} ({list})"));
             let variable = fmu.variable(name).map_err(|_| not_an_input(String::new()))?;
             if variable.causality() != Causality::Input {
@@ -191,17 +179,24 @@ fn feeds(fmu: &Fmu, file: &str, table: &Table) -> Result<Vec<Feed>, Failure> {
                 let article = if matches!(causality, Causality::Input | Causality::Output | Causality::Independent) { "an" } else { "a" };
                 return Err(not_an_input(format!(": it is {article} {causality}")));
             }
-            let typed = |e: fmi_import::Error| Failure(format!("{csv}: column \"{name}\": {e}"));
-            Ok(match BaseType::of(&variable.kind) {
-                BaseType::Real => Feed::Real(fmu.var(name).map_err(typed)?),
-                BaseType::Integer => Feed::Integer(fmu.var(name).map_err(typed)?),
-                BaseType::Boolean => Feed::Boolean(fmu.var(name).map_err(typed)?),
-                BaseType::String => {
-                    return Err(Failure(format!(
-                        "{csv}: column \"{name}\" is a String input of {file}; a CSV file can feed only Real, Integer and Boolean inputs"
-                    )))
+            let base = BaseType::of(&variable.kind);
+            if base == BaseType::String {
+                return Err(Failure(format!(
+                    "{csv}: column \"{name}\" is a String input of {file}; a CSV file can feed only Real, Integer and Boolean inputs"
+                )));
+            }
+            let mut values = table.columns[c].clone();
+            if let Some(unit) = unit {
+                if base != BaseType::Real {
+                    return Err(Failure(format!("{csv}: column \"{name} [{unit}]\": \"{name}\" is an {base} input, which has no unit")));
                 }
-            })
+                let scale = units::reading(md, variable, unit).map_err(|why| Failure(format!("{csv}: column \"{name} [{unit}]\": {why}")))?;
+                values.iter_mut().for_each(|v| *v = scale.read(*v));
+            }
+            let held = base != BaseType::Real || variable.variability() == Variability::Discrete;
+            let interpolation = if held { Interpolation::Hold } else { Interpolation::Linear };
+            let signal = Signal::new(table.time.clone(), values, interpolation).map_err(|why| Failure(format!("{csv}: column \"{name}\": {why}")))?;
+            Ok((name.clone(), signal))
         })
         .collect()
 }
@@ -211,42 +206,30 @@ fn recorded(fmu: &Fmu, file: &str, args: &Args) -> Result<Vec<String>, Failure> 
     if !args.variables.is_empty() {
         return Ok(args.variables.iter().map(|n| n.trim().to_owned()).collect());
     }
-    let outputs: Vec<String> = fmu.variables_with(Causality::Output).map(|v| v.name.clone()).collect();
+    let outputs: Vec<String> =
+        fmu.variables_with(Causality::Output).filter(|v| !matches!(v.kind, VariableKind::String(_))).map(|v| v.name.clone()).collect();
     if outputs.is_empty() {
         return Err(Failure(format!("{file} has no outputs; name the variables to record with --variables")));
     }
     Ok(outputs)
 }
 
-fn probes(fmu: &Fmu, file: &str, names: &[String], plotted: &[String]) -> Result<Vec<Probe>, Failure> {
-    names
-        .iter()
-        .map(|name| {
-            let option = if plotted.contains(name) { "--plot-variables" } else { "--variables" };
-            let variable = fmu.variable(name).map_err(|_| Failure(format!("{option}: {file} has no variable \"{name}\"")))?;
-            let typed = |e: fmi_import::Error| Failure(format!("{option}: {e}"));
-            Ok(match BaseType::of(&variable.kind) {
-                BaseType::Real => Probe::Real(fmu.var(name).map_err(typed)?),
-                BaseType::Integer => Probe::Integer(fmu.var(name).map_err(typed)?),
-                BaseType::Boolean => Probe::Boolean(fmu.var(name).map_err(typed)?),
-                BaseType::String if plotted.contains(name) => {
-                    return Err(Failure(format!("--plot-variables: \"{name}\" is a String variable of {file}, which cannot be plotted")))
-                }
-                BaseType::String => Probe::String(fmu.var(name).map_err(typed)?),
-            })
-        })
-        .collect()
+/// Every recorded and plotted name is a variable of the FMU that has numbers.
+fn check_recorded(fmu: &Fmu, file: &str, names: &[String], plotted: &[String]) -> Result<(), Failure> {
+    for name in names {
+        let option = if plotted.contains(name) { "--plot-variables" } else { "--variables" };
+        let variable = fmu.variable(name).map_err(|_| Failure(format!("{option}: {file} has no variable \"{name}\"")))?;
+        if BaseType::of(&variable.kind) == BaseType::String {
+            let what = if plotted.contains(name) { "plotted" } else { "recorded" };
+            return Err(Failure(format!("{option}: \"{name}\" is a String variable of {file}, which cannot be {what}")));
+        }
+    }
+    Ok(())
 }
 
-/// A start value from `--set`, parsed for its variable's type.
-enum Start {
-    Real(Var<f64>, f64),
-    Integer(Var<i32>, i32),
-    Boolean(Var<bool>, bool),
-    String(Var<String>, String),
-}
-
-fn start_values(fmu: &Fmu, file: &str, settings: &[String]) -> Result<Vec<(String, Start)>, Failure> {
+/// The start values from `--set`: the setting as given, the variable's name, and the value
+/// parsed for the variable's type.
+fn start_values(fmu: &Fmu, file: &str, settings: &[String]) -> Result<Vec<(String, String, Value)>, Failure> {
     settings
         .iter()
         .map(|setting| {
@@ -254,11 +237,10 @@ fn start_values(fmu: &Fmu, file: &str, settings: &[String]) -> Result<Vec<(Strin
             let (name, text) = setting.split_once('=').ok_or_else(|| fail("expected NAME=VALUE".into()))?;
             let (name, text) = (name.trim(), text.trim());
             let variable = fmu.variable(name).map_err(|_| fail(format!("{file} has no variable \"{name}\"")))?;
-            let typed = |e: fmi_import::Error| fail(e.to_string());
             let not = |what: &str| fail(format!("\"{text}\" is not {what}, which \"{name}\" is"));
             let start = match &variable.kind {
-                VariableKind::Real(_) => Start::Real(fmu.var(name).map_err(typed)?, text.parse().map_err(|_| not("a Real number"))?),
-                VariableKind::Integer(_) => Start::Integer(fmu.var(name).map_err(typed)?, text.parse().map_err(|_| not("an Integer"))?),
+                VariableKind::Real(_) => Value::Real(text.parse().map_err(|_| not("a Real number"))?),
+                VariableKind::Integer(_) => Value::Integer(text.parse().map_err(|_| not("an Integer"))?),
                 VariableKind::Enumeration(e) => {
                     let items = e.declared_type.as_deref().and_then(|t| fmu.description().simple_type(t));
                     let item = items.and_then(|t| match &t.kind {
@@ -271,142 +253,43 @@ fn start_values(fmu: &Fmu, file: &str, settings: &[String]) -> Result<Vec<(Strin
                         Some(value) => value,
                         None => text.parse().map_err(|_| not("an item or Integer of the enumeration"))?,
                     };
-                    Start::Integer(fmu.var(name).map_err(typed)?, value)
+                    Value::Integer(value)
                 }
-                VariableKind::Boolean(_) => Start::Boolean(
-                    fmu.var(name).map_err(typed)?,
-                    match text {
-                        "true" | "1" => true,
-                        "false" | "0" => false,
-                        _ => return Err(not("a Boolean (true, false, 1 or 0)")),
-                    },
-                ),
-                VariableKind::String(_) => Start::String(fmu.var(name).map_err(typed)?, text.to_owned()),
+                VariableKind::Boolean(_) => Value::Boolean(match text {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => return Err(not("a Boolean (true, false, 1 or 0)")),
+                }),
+                VariableKind::String(_) => Value::String(text.to_owned()),
             };
-            Ok((setting.clone(), start))
+            Ok((setting.clone(), name.to_owned(), start))
         })
         .collect()
 }
 
-/// Runs the experiment, appending one row per communication point (time
-/// first, then one cell per probe). An error says at which time it came.
-fn simulate(
-    instance: &mut Instance,
-    experiment: &Experiment,
-    starts: &[(String, Start)],
-    inputs: Option<(&Table, &[Feed])>,
-    probes: &[Probe],
-    rows: &mut Vec<Vec<Cell>>,
-) -> Result<(), String> {
-    for (setting, start) in starts {
-        let set = match start {
-            Start::Real(var, value) => instance.set(*var, *value),
-            Start::Integer(var, value) => instance.set(*var, *value),
-            Start::Boolean(var, value) => instance.set(*var, *value),
-            Start::String(var, value) => instance.set(*var, value.clone()),
-        };
-        set.map_err(|e| format!("--set {setting}: {e}"))?;
-    }
-    let at = |t: f64| move |e: fmi_import::Error| format!("at time {}: {e}", number(t));
-    instance.setup_experiment(experiment.tolerance, experiment.start, Some(experiment.stop)).map_err(at(experiment.start))?;
-    instance.enter_initialization_mode().map_err(at(experiment.start))?;
-    apply(instance, inputs, experiment.start).map_err(at(experiment.start))?;
-    instance.exit_initialization_mode().map_err(at(experiment.start))?;
-    for (k, &t) in experiment.points.iter().enumerate() {
-        apply(instance, inputs, t).map_err(at(t))?;
-        rows.push(sample(instance, probes, t).map_err(at(t))?);
-        if let Some(&next) = experiment.points.get(k + 1) {
-            instance.do_step(t, next - t).map_err(at(t))?;
-        }
-    }
-    instance.terminate().map_err(at(experiment.stop))
-}
-
-fn apply(instance: &mut Instance, inputs: Option<(&Table, &[Feed])>, t: f64) -> Result<(), fmi_import::Error> {
-    let Some((table, feeds)) = inputs else { return Ok(()) };
-    for (c, feed) in feeds.iter().enumerate() {
-        match feed {
-            Feed::Real(var) => instance.set(*var, table.interpolate(c, t))?,
-            Feed::Integer(var) => instance.set(*var, table.hold(c, t).round() as i32)?,
-            Feed::Boolean(var) => instance.set(*var, table.hold(c, t) != 0.0)?,
-        }
-    }
-    Ok(())
-}
-
-fn sample(instance: &mut Instance, probes: &[Probe], t: f64) -> Result<Vec<Cell>, fmi_import::Error> {
-    let mut row = Vec::with_capacity(probes.len() + 1);
-    row.push(Cell::Number(t));
-    for probe in probes {
-        row.push(match probe {
-            Probe::Real(var) => Cell::Number(instance.get(*var)?),
-            Probe::Integer(var) => Cell::Number(f64::from(instance.get(*var)?)),
-            Probe::Boolean(var) => Cell::Number(if instance.get(*var)? { 1.0 } else { 0.0 }),
-            Probe::String(var) => Cell::Text(instance.get(*var)?),
-        });
-    }
-    Ok(row)
-}
-
-/// Where the results go, opened before the run so that a bad path fails early.
-enum Sink {
-    Stdout,
-    File(std::fs::File),
-}
-
-fn open_output(output: &Path) -> Result<Sink, Failure> {
-    if output == Path::new("-") {
-        return Ok(Sink::Stdout);
-    }
-    std::fs::File::create(output)
-        .map(Sink::File)
-        .map_err(|e| Failure(format!("{}: cannot write the results: {e}", output.display())))
-}
-
-fn write(sink: Sink, output: &Path, header: &[&str], rows: &[Vec<Cell>]) -> Result<(), Failure> {
-    let outcome = match sink {
-        Sink::Stdout => {
-            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            match csv::write_results(&mut out, header, rows).and_then(|()| out.flush()) {
-                // The reader stopped early (`| head`): not a failure.
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-                other => other,
-            }
-        }
-        Sink::File(file) => csv::write_results(&mut std::io::BufWriter::new(file), header, rows),
-    };
-    outcome.map_err(|e| Failure(format!("{}: cannot write the results: {e}", output.display())))
-}
-
-fn draw(fmu: &Fmu, png: &Path, names: &[String], plotted: &[String], rows: &[Vec<Cell>]) -> Result<(), Failure> {
-    let time: Vec<f64> = rows.iter().map(|row| number_of(&row[0])).collect();
+/// Draws the plotted variables, each in its display unit, into `png`.
+fn draw(fmu: &Fmu, png: &mut Pending, names: &[String], plotted: &[String], results: &Results) -> Result<(), Failure> {
+    let time = results.times();
     let values: Vec<(String, Option<String>, Vec<f64>)> = plotted
         .iter()
         .map(|name| {
             let column = 1 + names.iter().position(|n| n == name).expect("plotted variables are recorded");
-            let unit = fmu
-                .variable(name)
-                .ok()
-                .and_then(|v| crate::info::unit(fmu.description(), v));
-            (name.clone(), unit, rows.iter().map(|row| number_of(&row[column])).collect())
+            let raw: Vec<f64> = results.rows.iter().map(|row| row[column]).collect();
+            let scale = fmu.variable(name).ok().and_then(|v| units::display(fmu.description(), v));
+            match scale {
+                Some(scale) => (name.clone(), Some(scale.unit.clone()), raw.iter().map(|&v| scale.show(v)).collect()),
+                None => (name.clone(), None, raw),
+            }
         })
         .collect();
-    let series: Vec<plot::Series> = values
-        .iter()
-        .map(|(name, unit, values)| plot::Series { name, unit: unit.as_deref(), values })
-        .collect();
-    if plot::plot(png, &time, &series)? == plot::Text::Unlabelled {
-        eprintln!(
-            "note: {} has no text: no font found (install fonts-dejavu-core or set FMU_PLOT_FONT to a .ttf file)",
-            png.display()
-        );
+    let series: Vec<plot::Series> =
+        values.iter().map(|(name, unit, values)| plot::Series { name, unit: unit.as_deref(), values }).collect();
+    let shown = png.path().display().to_string();
+    let Some(path) = png.temporary_path() else {
+        return Err(Failure("--plot: a plot cannot go to standard output; give a .png file".into()));
+    };
+    if plot::plot_as(path, &shown, &time, &series)? == plot::Text::Unlabelled {
+        eprintln!("note: {shown} has no text: no font found (install fonts-dejavu-core or set FMU_PLOT_FONT to a .ttf file)");
     }
     Ok(())
-}
-
-fn number_of(cell: &Cell) -> f64 {
-    match cell {
-        Cell::Number(x) => *x,
-        Cell::Text(_) => f64::NAN,
-    }
 }

@@ -174,7 +174,7 @@ fn unknown_variables_and_bad_values_are_named() {
     fails_saying(fmu(dir.path(), &["simulate", file, "--variables", "y_d,yd"]), &["--variables: ", "has no variable \"yd\""]);
     fails_saying(fmu(dir.path(), &["simulate", file, "--set", "omgea=1"]), &["--set omgea=1: ", "has no variable \"omgea\""]);
     fails_saying(fmu(dir.path(), &["simulate", file, "--set", "omega=fast"]), &["--set omega=fast: \"fast\" is not a Real number"]);
-    fails_saying(fmu(dir.path(), &["simulate", file, "--set", "y_d=1"]), &["--set y_d=1: cannot set \"y_d\": it is a continuous output"]);
+    fails_saying(fmu(dir.path(), &["simulate", file, "--set", "y_d=1"]), &["--set y_d=1: \"y_d\" of component \"TractorEngine\" is a continuous output: only parameters and inputs can be bound"]);
     fails_saying(
         fmu(dir.path(), &["simulate", file, "--plot", "p.png", "--plot-variables", "F_x"]),
         &["--plot-variables: ", "has no variable \"F_x\""],
@@ -183,16 +183,17 @@ fn unknown_variables_and_bad_values_are_named() {
 }
 
 #[test]
-fn an_fmu_error_during_the_run_names_the_time_and_keeps_the_rows_so_far() {
+fn an_fmu_error_during_the_run_names_the_time_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     // omega jumps to a negative speed at t = 0.5, which the FMU refuses.
     std::fs::write(dir.path().join("in.csv"), "time,omega\n0,100\n0.5,100\n0.5,-3\n").unwrap();
     fails_saying(
-        fmu(dir.path(), &["simulate", fmu_path(), "--stop", "1", "--step", "0.1", "--input", "in.csv", "--output", "r.csv"]),
-        &["TractorEngine.fmu: at time 0.5: fmi2SetReal on instance \"TractorEngine\" returned fmi2Error", "\"omega\""],
+        fmu(dir.path(), &["simulate", fmu_path(), "--stop", "1", "--step", "0.1", "--input", "in.csv", "--output", "r.csv", "--plot", "r.png"]),
+        &["TractorEngine.fmu: component \"TractorEngine\" at t = 0.5 s: fmi2SetReal on instance \"TractorEngine\" returned fmi2Error", "\"omega\""],
     );
-    let (_, _, rows) = read_results(&dir.path().join("r.csv"));
-    assert_eq!(rows.len(), 5, "the rows at 0, 0.1, ..., 0.4");
+    let mut left: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    left.sort();
+    assert_eq!(left, ["in.csv"], "neither results nor plot of a failed run");
 }
 
 #[test]
@@ -202,4 +203,64 @@ fn files_that_are_not_fmus_are_named() {
     fails_saying(fmu(dir.path(), &["info", "notes.fmu"]), &["notes.fmu is not an FMU: not a readable zip archive"]);
     fails_saying(fmu(dir.path(), &["simulate", "notes.fmu"]), &["notes.fmu is not an FMU"]);
     fails_saying(fmu(dir.path(), &["info", "absent.fmu"]), &["absent.fmu: "]);
+}
+
+#[test]
+fn the_projects_own_csv_style_feeds_inputs_with_units_checked_and_converted() {
+    let dir = tempfile::tempdir().unwrap();
+    let ploughing = fmu_build::workspace_root().join("examples/field-work/ploughing.csv");
+    let out = succeeds(fmu(
+        dir.path(),
+        &["simulate", fmu_path(), "--stop", "3", "--step", "0.01", "--input", ploughing.to_str().unwrap(), "--variables", "omega,M_res,y_d", "--output", "-"],
+    ));
+    let text = stdout(&out);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("\"time\",\"omega\",\"M_res\",\"y_d\""));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 301);
+    // The table's rows, read independently of the CLI: omega [rad/s] and M_res [N.m].
+    let table = std::fs::read_to_string(&ploughing).unwrap();
+    let data: Vec<Vec<f64>> = table
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("time"))
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    let at = |t: f64, c: usize| {
+        let k = data.iter().rposition(|r| r[0] <= t).unwrap();
+        let (a, b) = (&data[k], &data[(k + 1).min(data.len() - 1)]);
+        if b[0] == a[0] { a[c] } else { a[c] + (b[c] - a[c]) * (t - a[0]) / (b[0] - a[0]) }
+    };
+    for row in &rows {
+        assert!((row[1] - at(row[0], 1)).abs() <= 1e-9 * at(row[0], 1).abs().max(1.0), "omega at {}", row[0]);
+        assert!((row[2] - at(row[0], 2)).abs() <= 1e-9 * at(row[0], 2).abs().max(1.0), "M_res at {}", row[0]);
+    }
+
+    // A display unit of the variable (rpm for omega) is converted; 955 rpm is 100 rad/s.
+    std::fs::write(dir.path().join("rpm.csv"), "time [s], omega [rpm]\n0, 954.9296585513721\n").unwrap();
+    let out = succeeds(fmu(dir.path(), &["simulate", fmu_path(), "--stop", "0.01", "--input", "rpm.csv", "--variables", "omega", "--output", "-"]));
+    let last: f64 = stdout(&out).lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!((last - 100.0).abs() < 1e-12, "{last}");
+
+    // A unit that is neither the variable's nor one of its display units, and nothing is written.
+    std::fs::write(dir.path().join("hz.csv"), "time [s], omega [Hz]\n0, 10\n").unwrap();
+    fails_saying(
+        fmu(dir.path(), &["simulate", fmu_path(), "--input", "hz.csv", "--output", "never.csv"]),
+        &["hz.csv: column \"omega [Hz]\": the unit Hz is not the unit rad/s of \"omega\" or its display units rpm"],
+    );
+    assert!(!dir.path().join("never.csv").exists());
+}
+
+#[test]
+fn info_says_when_an_optional_attribute_is_absent() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = stdout(&succeeds(fmu(dir.path(), &["info", fmu_path()])));
+    let date = out.lines().find(|l| l.trim_start().starts_with("Generation Date")).unwrap();
+    let value = date.trim_start().trim_start_matches("Generation Date").trim();
+    assert!(!value.is_empty(), "{out}");
+    let description = fmi_import::Contents::read(tractor_engine()).unwrap();
+    if description.model_description.generation_date_and_time.is_none() {
+        assert_eq!(value, "(not given)");
+    } else {
+        assert_ne!(value, "(not given)");
+    }
 }
