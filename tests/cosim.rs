@@ -1,6 +1,8 @@
 //! The field-work system (LoadProfile → TractorEngine ← SupportController) in two masters:
 //! libcosim (through libcosimpy) and the project's own `cosim`. Same system, same 1 ms step,
-//! same (Jacobi) order: the recorded outputs must agree to 1e-9 relative.
+//! same (Jacobi) order, same nanosecond clock and initialization: the recorded outputs must be
+//! identical to the last bit (libcosim's CSV is written with Python's `repr`, which reads back
+//! exactly).
 
 use std::path::Path;
 
@@ -74,7 +76,8 @@ fn libcosim_and_our_master_agree_on_the_field_work_system() {
     for (k, name) in results.names.iter().enumerate() {
         let diff = worst_difference(mine, &theirs, k + 1);
         println!("{name}: largest relative difference {diff:e}");
-        assert!(diff <= 1e-9, "{name} differs by {diff:e} relative");
+        let differing = mine.iter().zip(&theirs).filter(|(m, t)| m[k + 1].to_bits() != t[k + 1].to_bits()).count();
+        assert_eq!(differing, 0, "{name}: {differing} of {} values differ, by up to {diff:e} relative", mine.len());
     }
     // The system does something: the load surges reach the supports and the power unit.
     let c_d = results.column("SupportController.c_d").unwrap();

@@ -134,3 +134,23 @@ fn start(v: &ScalarVariable) -> String {
 }
 
 pub use crate::units::unit;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi_import::modeldesc::ModelDescription;
+
+    #[test]
+    fn absent_optional_attributes_say_so() {
+        let mut md = ModelDescription::new("M", "{g}");
+        md.generation_tool = Some("moc 0.1.0".into());
+        let contents = Contents { model_description: md, platforms: vec!["linux64".into()], has_sources: false };
+        let text = describe(&contents, false);
+        assert!(text.contains("  Generation Tool    moc 0.1.0\n"), "{text}");
+        assert!(text.contains("  Generation Date    (not given)\n"), "{text}");
+        assert!(text.contains("  Description        (not given)\n"), "{text}");
+        let mut contents = contents;
+        contents.model_description.generation_date_and_time = Some("2026-12-15T13:00:00Z".into());
+        assert!(describe(&contents, false).contains("  Generation Date    2026-12-15T13:00:00Z\n"));
+    }
+}

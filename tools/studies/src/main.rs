@@ -72,7 +72,9 @@ fn field_work(out: Option<PathBuf>, gauss_seidel: bool) -> ExitCode {
             stop: None,
             step: 1e-3,
             algorithm: if gauss_seidel { cosim::Algorithm::GaussSeidel } else { cosim::Algorithm::Jacobi },
-            record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
+            // The recorded outputs, and the speed and stiffness as the tractor sees them (in its
+            // display units rpm and kN/m in the plot).
+            record: studies::field_work::RECORDED.iter().chain(&["TractorEngine.omega", "TractorEngine.c_d"]).map(|s| s.to_string()).collect(),
             progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
             extrapolate_inputs: false,
         };
@@ -80,7 +82,7 @@ fn field_work(out: Option<PathBuf>, gauss_seidel: bool) -> ExitCode {
         let csv = out.join("field-work.csv");
         results.write_csv(&csv).map_err(|e| fmu_cli::Failure(format!("{}: {e}", csv.display())))?;
         let png = out.join("field-work.png");
-        let plotted: Vec<String> = ["LoadProfile.omega", "LoadProfile.M_res", "SupportController.c_d", "TractorEngine.y_d", "TractorEngine.F_d"]
+        let plotted: Vec<String> = ["TractorEngine.omega", "LoadProfile.M_res", "TractorEngine.c_d", "TractorEngine.y_d", "TractorEngine.F_d"]
             .map(String::from)
             .to_vec();
         fmu_cli::cosim::plot_results(&system, &results, &plotted, &png)?;
