@@ -107,7 +107,8 @@ fn impact_times_and_heights_match_the_closed_form_at_every_step_size() {
         }
         eprintln!("step {step}: {impacts} impacts, impact times within {worst_time:.1e} s, heights within {worst_height:.1e} m, up to {most_in_one_step} impacts in one step");
         assert_eq!(impacts, total, "step {step}");
-        assert!(worst_time <= 1e-9, "step {step}: impact times off by {worst_time:e} s");
+        // Measured: at most 8e-12 s; 1e-10 s leaves a margin of ten.
+        assert!(worst_time <= 1e-10, "step {step}: impact times off by {worst_time:e} s");
         assert!(worst_height <= 1e-9, "step {step}: heights off by {worst_height:e} m");
         if step >= 1e-2 {
             // The later rebounds last 14 ms, 7 ms, ...: several impacts fall into one step.

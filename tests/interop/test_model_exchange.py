@@ -45,7 +45,8 @@ def test_tractor_engine_under_cvode_matches_co_simulation(tractor_fmu, tractor_c
     amplitude = 0.5 * (tractor_cs["y_d"][steady].max() - tractor_cs["y_d"][steady].min())
     assert abs(amplitude - 0.55e-3) < 0.1 * 0.55e-3, amplitude
     worst = np.max(np.abs(result["y_d"] - tractor_cs["y_d"])) / amplitude
-    assert worst <= 1e-6, worst
+    # Measured 3.3e-8 (fmpy 0.3.32, CVode at 1e-10); 1e-7 leaves a factor 3.
+    assert worst <= 1e-7, worst
 
 
 def test_tractor_engine_under_euler_converges_to_co_simulation_at_first_order(tractor_fmu):

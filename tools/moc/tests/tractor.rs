@@ -1,7 +1,8 @@
 //! examples/TractorEngine.mo compiled by moc against the hand-written TractorEngine.fmu: the
-//! same interface names, and for the same inputs and parameters the same outputs to 1e-9
+//! same interface names, and for the same inputs and parameters the same outputs to 1e-10
 //! relative (the compiled model is integrated by Dormand–Prince at tolerance 1e-12, the
-//! hand-written one exactly).
+//! hand-written one exactly; measured: 4.4e-11 for F_u, the largest, about 1e-12 for the
+//! displacements).
 
 use fmi_import::Fmu;
 
@@ -51,6 +52,6 @@ fn the_compiled_tractor_matches_the_hand_written_fmu() {
         let scale = a.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
         let diff = a.iter().zip(&b).map(|(x, y)| (x[k] - y[k]).abs()).fold(0.0, f64::max) / scale;
         println!("{name}: largest relative difference {diff:e}");
-        assert!(diff < 1e-9, "{name}: {diff:e}");
+        assert!(diff < 1e-10, "{name}: {diff:e}");
     }
 }
