@@ -87,4 +87,16 @@ fn cosim_writes_results_and_a_plot_and_names_what_is_wrong() {
     std::fs::copy(folder.join("resources/Speed.fmu"), broken.join("resources/Speed.fmu")).unwrap();
     std::fs::copy(folder.join("resources/TractorEngine.fmu"), broken.join("resources/TractorEngine.fmu")).unwrap();
     fails(&["cosim", broken.to_str().unwrap()], &["SystemStructure.ssd", "component \"Tractor\"", "has no variable \"speed\""]);
+    // A run the FMU fails (a negative speed, which TractorEngine refuses) writes neither results
+    // nor plot.
+    std::fs::write(dir.path().join("speed.csv"), "time [s], omega [rad/s]\n0, 50\n1, 50\n1.5, -50\n").unwrap();
+    let table = dir.path().join("speed.csv");
+    fmu_build::build_table_fmu(&table, "Speed", "speed ramp", &folder.join("resources"), true).unwrap();
+    fails(
+        &["cosim", folder_arg, "--step", "0.1", "--output", "failed.csv", "--plot", "failed.png"],
+        &["component \"Tractor\" at t = 1", "fmi2SetReal", "\"omega\""],
+    );
+    assert!(!dir.path().join("failed.csv").exists() && !dir.path().join("failed.png").exists());
+    let strays: Vec<_> = std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.unwrap().file_name().into_string().ok()).filter(|n| n.starts_with(".fmu-")).collect();
+    assert!(strays.is_empty(), "temporary files left: {strays:?}");
 }
