@@ -17,6 +17,22 @@
 //! results.write_csv("out.csv".as_ref())?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! One FMU, a parameter and an input signal (what `fmu simulate` runs):
+//!
+//! ```no_run
+//! let mut system = cosim::System::single(fmi_import::Fmu::open("TractorEngine.fmu")?);
+//! system.bind(0, "c_d", cosim::ssp::Value::Real(250e3))?;
+//! let ramp = cosim::Signal::new(vec![0.0, 2.0], vec![50.0, 250.0], cosim::Interpolation::Linear)?;
+//! system.feed(0, "omega", ramp)?;
+//! let options = cosim::Options {
+//!     start: None, stop: Some(2.0), step: 1e-3,
+//!     algorithm: cosim::Algorithm::Jacobi, record: vec!["TractorEngine.y_d".into()], progress: false, extrapolate_inputs: false,
+//! };
+//! let results = cosim::run(&system, &options)?;
+//! assert!(results.ended.is_none(), "the FMU did not end the run early");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod master;
 pub mod results;

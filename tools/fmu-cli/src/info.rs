@@ -48,7 +48,7 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     field(&mut out, "Model Name", &md.model_name);
     field(&mut out, "Description", &optional(&md.description));
     field(&mut out, "GUID", &md.guid);
-    field(&mut out, "Platforms", &platforms.join(", "));
+    field(&mut out, "Platforms", &if platforms.is_empty() { "(none)".to_owned() } else { platforms.join(", ") });
     field(&mut out, "Continuous States", &md.number_of_continuous_states().to_string());
     field(&mut out, "Event Indicators", &md.number_of_event_indicators().to_string());
     field(&mut out, "Variables", &md.model_variables.len().to_string());
