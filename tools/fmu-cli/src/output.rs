@@ -28,9 +28,12 @@ impl Pending {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
-        let temporary = tempfile::Builder::new()
-            .prefix(".fmu-")
-            .suffix(suffix)
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".fmu-").suffix(suffix);
+        // A temporary file is private (0600); the result is an ordinary file.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o644));
+        let temporary = builder
             .tempfile_in(folder)
             .map_err(|e| Failure(format!("{}: cannot write the {what}: {e}", path.display())))?;
         Ok(Pending { path: path.to_owned(), temporary: Some(temporary), buffer: Vec::new() })
@@ -99,6 +102,8 @@ mod tests {
         pending.write(|out| out.write_all(b"a\n")).unwrap();
         commit(vec![pending]).unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "a\n");
+        #[cfg(unix)]
+        assert_eq!(std::os::unix::fs::PermissionsExt::mode(&std::fs::metadata(&target).unwrap().permissions()) & 0o777, 0o644);
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         assert!(Pending::new(&dir.path().join("no/such/folder/out.csv"), "results", ".csv").is_err());
     }
