@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use fmi_import::modeldesc::{Causality, ModelDescription, ScalarVariable, SimpleTypeKind, VariableKind};
+use fmi_import::modeldesc::{Causality, ScalarVariable, VariableKind};
 use fmi_import::Contents;
 
 use crate::{number, Failure};
@@ -39,7 +39,8 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     if contents.has_sources {
         platforms.insert(0, "c-code".to_owned());
     }
-    let optional = |value: &Option<String>| value.clone().unwrap_or_default();
+    // An optional attribute the model description leaves out says so.
+    let optional = |value: &Option<String>| value.clone().filter(|v| !v.trim().is_empty()).unwrap_or_else(|| "(not given)".to_owned());
 
     let mut out = String::from("\nModel Info\n\n");
     field(&mut out, "FMI Version", &md.fmi_version);
@@ -47,7 +48,7 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     field(&mut out, "Model Name", &md.model_name);
     field(&mut out, "Description", &optional(&md.description));
     field(&mut out, "GUID", &md.guid);
-    field(&mut out, "Platforms", &platforms.join(", "));
+    field(&mut out, "Platforms", &if platforms.is_empty() { "(none)".to_owned() } else { platforms.join(", ") });
     field(&mut out, "Continuous States", &md.number_of_continuous_states().to_string());
     field(&mut out, "Event Indicators", &md.number_of_event_indicators().to_string());
     field(&mut out, "Variables", &md.model_variables.len().to_string());
@@ -132,11 +133,24 @@ fn start(v: &ScalarVariable) -> String {
     .unwrap_or_default()
 }
 
-/// The unit of a Real variable, its own or its declared type's.
-pub fn unit(md: &ModelDescription, v: &ScalarVariable) -> Option<String> {
-    let real = v.as_real()?;
-    real.unit.clone().or_else(|| match &md.simple_type(real.declared_type.as_deref()?)?.kind {
-        SimpleTypeKind::Real(t) => t.unit.clone(),
-        _ => None,
-    })
+pub use crate::units::unit;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi_import::modeldesc::ModelDescription;
+
+    #[test]
+    fn absent_optional_attributes_say_so() {
+        let mut md = ModelDescription::new("M", "{g}");
+        md.generation_tool = Some("moc 0.1.0".into());
+        let contents = Contents { model_description: md, platforms: vec!["linux64".into()], has_sources: false };
+        let text = describe(&contents, false);
+        assert!(text.contains("  Generation Tool    moc 0.1.0\n"), "{text}");
+        assert!(text.contains("  Generation Date    (not given)\n"), "{text}");
+        assert!(text.contains("  Description        (not given)\n"), "{text}");
+        let mut contents = contents;
+        contents.model_description.generation_date_and_time = Some("2026-12-15T13:00:00Z".into());
+        assert!(describe(&contents, false).contains("  Generation Date    2026-12-15T13:00:00Z\n"));
+    }
 }
