@@ -70,10 +70,11 @@ pub static UNITS: [Unit; 5] = [
     unit("1", [0; 8]),
 ];
 
-pub static INFO: ModelInfo = ModelInfo {
+/// The model's interface; [`INFO`] adds the GUID derived from it.
+const INTERFACE: ModelInfo = ModelInfo {
     model_name: "BouncingMass",
     model_identifier: "BouncingMass",
-    guid: "{3b9e6c10-5a47-4f2e-8d61-b0c7a9e2f415}",
+    guid: "",
     description: "A mass dropped onto a rigid floor, rebounding with a coefficient of restitution until it rests",
     author: "fmu-runtime project",
     version: "1.0",
@@ -84,3 +85,8 @@ pub static INFO: ModelInfo = ModelInfo {
     dependencies: &[],
     event_indicators: 1,
 };
+
+/// The static description of the model, with the GUID derived from everything else in it
+/// ([`fmu_runtime::guid`]): a changed interface gets a new GUID, so a model description of
+/// an earlier build is refused by `fmi2Instantiate`.
+pub static INFO: ModelInfo = ModelInfo { guid: fmu_runtime::derived_guid!(INTERFACE), ..INTERFACE };

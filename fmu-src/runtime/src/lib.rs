@@ -14,6 +14,7 @@
 //! - [`model_exchange`]: the Model Exchange functions of an instance — time, states,
 //!   derivatives, event indicators, event iteration;
 //! - [`fmu_state`]: FMU state — snapshots of an instance, their handles and serialized form;
+//! - [`guid`]: a model's GUID derived from its interface at compile time;
 //! - [`solver`]: the integrators used inside `fmi2DoStep` (with bounded work);
 //! - [`events`]: state and time events inside `fmi2DoStep`;
 //! - `finite`: the guard that no NaN or infinite value reaches the host;
@@ -29,6 +30,7 @@ mod directional;
 pub mod events;
 pub mod ffi;
 pub mod fmu_state;
+pub mod guid;
 pub mod input_derivatives;
 pub(crate) mod finite;
 pub mod logging;

@@ -272,11 +272,11 @@ pub static DEPENDENCIES: [Dependency; 41] = [
     init(vr::M_F, &[vr::M_TR, vr::M_D], &[C, C], &[]),
 ];
 
-/// The static description of the model.
-pub static INFO: ModelInfo = ModelInfo {
+/// The model's interface; [`INFO`] adds the GUID derived from it.
+const INTERFACE: ModelInfo = ModelInfo {
     model_name: "TractorEngine",
     model_identifier: "TractorEngine",
-    guid: "{6f0c2a51-3d8e-4b7a-9e21-0d243a082f00}",
+    guid: "",
     description: "Vertical vibration of an MTZ-82 tractor with a D-243 engine on adaptive elastic-damping supports",
     author: "TractorEngine FMU project",
     version: env!("CARGO_PKG_VERSION"),
@@ -287,6 +287,11 @@ pub static INFO: ModelInfo = ModelInfo {
     dependencies: &DEPENDENCIES,
     event_indicators: 0,
 };
+
+/// The static description of the model, with the GUID derived from everything else in it
+/// ([`fmu_runtime::guid`]): a changed interface gets a new GUID, so a model description of
+/// an earlier build is refused by `fmi2Instantiate`.
+pub static INFO: ModelInfo = ModelInfo { guid: fmu_runtime::derived_guid!(INTERFACE), ..INTERFACE };
 
 #[cfg(test)]
 mod tests {
@@ -300,6 +305,15 @@ mod tests {
         let integers: Vec<u32> =
             VARIABLES.iter().filter(|v| matches!(v.ty, Type::Integer { .. })).map(|v| v.value_reference).collect();
         assert_eq!(integers, vec![vr::K]);
+    }
+
+    #[test]
+    fn the_guid_is_derived_from_the_interface() {
+        assert_eq!(INFO.guid, fmu_runtime::guid::as_str(&fmu_runtime::guid::interface_guid(&INFO)));
+        let mut changed = VARIABLES;
+        changed[vr::C_D as usize] = changed[vr::C_D as usize].with_start(250e3);
+        let other = ModelInfo { variables: Box::leak(Box::new(changed)), ..INFO };
+        assert_ne!(fmu_runtime::guid::interface_guid(&other), fmu_runtime::guid::interface_guid(&INFO));
     }
 
     #[test]
