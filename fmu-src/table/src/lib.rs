@@ -18,7 +18,7 @@ pub mod interface;
 pub mod table;
 
 use std::path::Path;
-use std::sync::OnceLock;
+use std::sync::Mutex;
 
 use fmu_runtime::{Model, ModelInfo, Store};
 
@@ -34,30 +34,58 @@ pub struct TableModel {
 
 /// Reads and checks the two resource files of a table FMU.
 pub fn load(resources: &Path) -> Result<(Table, Settings, String), String> {
+    let (table_bytes, settings_bytes) = read(resources)?;
+    let (table, settings) = parse(&table_bytes, &settings_bytes)?;
+    Ok((table, settings, interface::guid(&table_bytes, &settings_bytes)))
+}
+
+/// The bytes of the two resource files.
+fn read(resources: &Path) -> Result<(Vec<u8>, Vec<u8>), String> {
     let read = |name: &str| {
         let path = resources.join(name);
         std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
     };
-    let (table_bytes, settings_bytes) = (read(TABLE_FILE)?, read(SETTINGS_FILE)?);
-    let table_text = String::from_utf8(table_bytes.clone()).map_err(|_| format!("{TABLE_FILE} is not UTF-8"))?;
-    let settings_text = String::from_utf8(settings_bytes.clone()).map_err(|_| format!("{SETTINGS_FILE} is not UTF-8"))?;
-    let table = Table::parse(&table_text).map_err(|e| format!("{TABLE_FILE}: {e}"))?;
-    let settings = Settings::parse(&settings_text)?;
-    Ok((table, settings, interface::guid(&table_bytes, &settings_bytes)))
+    Ok((read(TABLE_FILE)?, read(SETTINGS_FILE)?))
 }
 
+/// The table and the settings from the bytes of their files.
+fn parse(table_bytes: &[u8], settings_bytes: &[u8]) -> Result<(Table, Settings), String> {
+    let table_text = std::str::from_utf8(table_bytes).map_err(|_| format!("{TABLE_FILE} is not UTF-8"))?;
+    let settings_text = std::str::from_utf8(settings_bytes).map_err(|_| format!("{SETTINGS_FILE} is not UTF-8"))?;
+    let table = Table::parse(table_text).map_err(|e| format!("{TABLE_FILE}: {e}"))?;
+    let settings = Settings::parse(settings_text)?;
+    Ok((table, settings))
+}
+
+/// A table loaded in this process: its content GUID, the table and the interface built from it.
+type Loaded = (String, &'static Table, &'static ModelInfo);
+
+/// The tables loaded so far in this process, keyed by the GUID of their resource files. Only
+/// successful loads are kept: a failed instantiation (no `file:` resource location, a missing
+/// or broken file) leaves nothing behind, and the next one loads afresh. A table and its
+/// interface are leaked once per distinct content (the `ModelInfo` must be `'static`); one
+/// library image normally serves one FMU, so that is one entry.
+static LOADED: Mutex<Vec<Loaded>> = Mutex::new(Vec::new());
+
 impl Model for TableModel {
-    /// Loads the table once per process: one library image is one FMU, whose resources are the
-    /// same for all its instances.
+    /// Reads the resource files at each instantiation and reuses the table and interface of
+    /// an earlier instance with the same content, parsing and leaking only new content.
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        static LOADED: OnceLock<Result<(&'static Table, &'static ModelInfo), String>> = OnceLock::new();
-        let loaded = LOADED.get_or_init(|| {
-            let resources = resources.ok_or("a table FMU needs its resources: fmuResourceLocation must be a file: URI")?;
-            let (table, settings, guid) = load(resources)?;
-            let info = interface::interface(&table, &settings, guid)?;
-            Ok((Box::leak(Box::new(table)), info))
-        });
-        let (table, info) = loaded.clone()?;
+        let resources = resources.ok_or("a table FMU needs its resources: fmuResourceLocation must be a file: URI")?;
+        let (table_bytes, settings_bytes) = read(resources)?;
+        let guid = interface::guid(&table_bytes, &settings_bytes);
+        // A panic elsewhere while the lock was held leaves the list itself intact.
+        let mut loaded = LOADED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let (table, info) = match loaded.iter().find(|(g, _, _)| *g == guid) {
+            Some(&(_, table, info)) => (table, info),
+            None => {
+                let (table, settings) = parse(&table_bytes, &settings_bytes)?;
+                let info = interface::interface(&table, &settings, guid.clone())?;
+                let table: &'static Table = Box::leak(Box::new(table));
+                loaded.push((guid, table, info));
+                (table, info)
+            }
+        };
         Ok(TableModel { table, info, time_table: interface::is_time_table(table) })
     }
 

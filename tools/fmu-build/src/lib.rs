@@ -2,10 +2,12 @@
 //!
 //! - [`description`]: the model's interface table → `modelDescription.xml` data;
 //! - [`documentation`]: the same table → `documentation/index.html`;
+//! - [`date`]: the `generationDateAndTime` (`SOURCE_DATE_EPOCH` for reproducible builds);
 //! - this file: compiling the model's `cdylib` with cargo and zipping the `.fmu`.
 //!
 //! An FMU is written only if its model description passes `modeldesc::validate`.
 
+pub mod date;
 pub mod description;
 pub mod documentation;
 
@@ -33,6 +35,8 @@ pub enum Error {
     Table { path: PathBuf, message: String },
     #[error("cargo built no library at {0}")]
     MissingLibrary(PathBuf),
+    #[error("the generation date: {0}")]
+    GenerationDate(String),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
@@ -79,8 +83,10 @@ pub struct Resource<'a> {
 
 /// Writes `<out_dir>/<modelIdentifier>.fmu` from the model's interface, its compiled library,
 /// the HTML introduction of its documentation and its resources. Returns the path of the FMU.
+/// The model description carries the generation date ([`date::generation_date_and_time`]).
 pub fn write_fmu(info: &ModelInfo, library: &Path, introduction: &str, resources: &[Resource], out_dir: &Path) -> Result<PathBuf, Error> {
-    let md = description::model_description(info);
+    let mut md = description::model_description(info);
+    md.generation_date_and_time = Some(date::generation_date_and_time().map_err(Error::GenerationDate)?);
     if let Err(errors) = modeldesc::validate(&md) {
         return Err(Error::Invalid { model: info.model_name.to_owned(), errors });
     }
