@@ -6,8 +6,8 @@
 //! to that.
 
 use fmu_runtime::{
-    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo, Unit, Variability::*,
-    Variable,
+    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo, Start, Type, Unit,
+    Variability::*, Variable,
 };
 
 /// Value references of the Real variables.
@@ -67,6 +67,10 @@ pub mod vr {
 
     /// Value reference of the Integer parameter `k`, the harmonic order of the excitation.
     pub const K: u32 = 0;
+
+    /// Value reference of the Boolean parameter `start_steady`: start at the periodic steady
+    /// state instead of at rest.
+    pub const START_STEADY: u32 = 0;
 }
 
 /// The continuous state vector: frame bounce and pitch, power-unit displacement, their
@@ -108,7 +112,7 @@ const fn calculated(name: &'static str, vr: u32, unit: &'static str, description
 }
 
 /// Every variable of the FMU, in model-description order.
-pub static VARIABLES: [Variable; 47] = [
+pub static VARIABLES: [Variable; 48] = [
     input("omega", vr::OMEGA, "rad/s", 200.0, "Crankshaft angular speed").with_display_unit("rpm").with_min(0.0),
     input("c_d", vr::C_D, "N/m", 300e3, "Stiffness of the power-unit support").with_display_unit("kN/m").with_min(POSITIVE),
     input("alpha_d", vr::ALPHA_D, "N.s/m", 3000.0, "Damping coefficient of the power-unit support").with_min(0.0),
@@ -159,6 +163,16 @@ pub static VARIABLES: [Variable; 47] = [
         .with_initial(Initial::Exact)
         .with_integer_start(1)
         .with_integer_range(1, 12),
+    Variable {
+        name: "start_steady",
+        value_reference: vr::START_STEADY,
+        description: "Start at the periodic steady state of the initial inputs (linear support only) instead of at rest in the static equilibrium",
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        ty: Type::Boolean,
+        start: Start::Boolean(false),
+    },
 ];
 
 const fn unit(name: &'static str, exponents: [i32; 8], display_units: &'static [DisplayUnit]) -> Unit {
@@ -209,24 +223,14 @@ const FRAME_ACCELERATION: [u32; 11] = [
 const FRAME_ACCELERATION_KINDS: [DependencyKind; 11] = [D, D, F, F, F, D, D, D, D, D, D];
 const SUPPORT_FORCE: [u32; 8] = [vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT];
 
-/// Knowns of the static equilibrium. The power unit carries no static load, so the third row
-/// of `K·q + c_d3·δ³·λ·e_d = Q_static` is `λ·(c_d·δ + c_d3·δ³) = 0`: the support is
-/// undeflected (`δ = 0`, so `y_d = y_c + d·φ` and `F_d = 0`) and the frame rests on its tyres
-/// alone. Their balance of forces and moments gives the axles `y1 = z1 + M_res/(L·c1)`,
-/// `y2 = z2 − M_res/(L·c2)`, then `φ = (y1 − y2)/L` and `y_c = (a·y1 + b·y2)/L`, with
-/// `a = L·m1/m_tr`.
-const FRONT_AXLE: [u32; 4] = [vr::M_RES, vr::Z1, vr::L, vr::C1];
-const REAR_AXLE: [u32; 4] = [vr::M_RES, vr::Z2, vr::L, vr::C2];
-const PITCH: [u32; 6] = [vr::M_RES, vr::Z1, vr::Z2, vr::L, vr::C1, vr::C2];
-const FRAME: [u32; 8] = [vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::M1, vr::C1, vr::C2];
-const POWER_UNIT: [u32; 9] = [vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::D, vr::M1, vr::C1, vr::C2];
-
 /// The model structure, from the equations in [`crate::mechanics`]: outputs and derivatives
 /// on the states and inputs (kinds: `constant` for identities, `fixed` for factors of
 /// parameters, `dependent` where an input or the state multiplies), and the initial unknowns
-/// on the inputs and exact parameters through the static equilibrium (velocities and the
-/// support force start at zero, so their initial values depend on nothing).
-pub static DEPENDENCIES: [Dependency; 41] = [
+/// that do not depend on where the state starts (see below). Without `start_steady` the
+/// state starts in the static equilibrium (docs/model.md): the support undeflected, the frame
+/// on its tyres, at rest; with it, on the periodic steady state, which every input and
+/// parameter moves.
+pub static DEPENDENCIES: [Dependency; 24] = [
     step(vr::Y1, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::Y2, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::PHI, &[vr::PHI], &[C]),
@@ -244,27 +248,12 @@ pub static DEPENDENCIES: [Dependency; 41] = [
     step(vr::DER_PHI_DOT, &FRAME_ACCELERATION, &FRAME_ACCELERATION_KINDS),
     step(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA], &[D; 10]),
     step(vr::DER_THETA, &[vr::OMEGA], &[C]),
-    // Initialization.
-    init(vr::Y1, &FRONT_AXLE, &[D; 4], &[]),
-    init(vr::Y2, &REAR_AXLE, &[D; 4], &[]),
-    init(vr::PHI, &PITCH, &[D; 6], &[]),
-    init(vr::Y_D, &POWER_UNIT, &[D; 9], &[]),
-    init(vr::Y1_DOT, &[], &[], &[]),
-    init(vr::Y2_DOT, &[], &[], &[]),
-    init(vr::PHI_DOT, &[], &[], &[]),
-    init(vr::Y_D_DOT, &[], &[], &[]),
-    init(vr::F_D, &[], &[], &[]),
+    // Initialization. With `start_steady` the states start on the periodic steady state, a
+    // function of every input and parameter; so the states, the outputs and the derivatives
+    // at initialization are left undeclared ("depends on all knowns"), except those the
+    // steady start does not change: the crank angle, its rate and the imbalance force.
     init(vr::F_U, &[vr::OMEGA, vr::U, vr::THETA_0], &[D, D, D], &[vr::K]),
-    init(vr::Y_C, &FRAME, &[D; 8], &[]),
-    init(vr::Y_C_DOT, &[], &[], &[]),
     init(vr::THETA, &[vr::THETA_0], &[C], &[]),
-    init(vr::DER_Y_C, &[], &[], &[]),
-    init(vr::DER_PHI, &[], &[], &[]),
-    init(vr::DER_Y_D, &[], &[], &[]),
-    // At the equilibrium the frame is at rest; only the imbalance accelerates the power unit.
-    init(vr::DER_Y_C_DOT, &[], &[], &[]),
-    init(vr::DER_PHI_DOT, &[], &[], &[]),
-    init(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::M_D, vr::U, vr::THETA_0], &[D, D, D, D], &[vr::K]),
     init(vr::DER_THETA, &[vr::OMEGA], &[C], &[]),
     init(vr::M2, &[vr::M_TR, vr::M1], &[C, C], &[]),
     init(vr::A, &[vr::M_TR, vr::L, vr::M1], &[D, D, D], &[]),

@@ -34,6 +34,22 @@ fn coordinates(x: &[f64]) -> (Vector3<f64>, Vector3<f64>, f64) {
     (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]), x[6])
 }
 
+impl TractorEngine {
+    /// The periodic steady state at the crank angle `x[6]`. With a non-linear support
+    /// (`c_d3 > 0`) it is refused: a hardening support can have several coexisting periodic
+    /// motions near resonance (the jump of a Duffing oscillator), so there is no one steady
+    /// state to start from, and which one a run from rest reaches depends on its history.
+    fn steady_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {
+        let mut form = LinearForm::zeros(x.len());
+        if !self.linear_form(s, &mut form) {
+            return Err(format!(
+                "start_steady = true needs a linear support: with c_d3 = {} N/m3 the periodic motion is not unique; set c_d3 = 0 or start from rest",
+                s.reals[vr::C_D3 as usize]));
+        }
+        fmu_runtime::solver::steady::periodic_steady_state(&form, x).map_err(|why| format!("start_steady = true: {why}"))
+    }
+}
+
 impl Model for TractorEngine {
     fn instantiate(_resources: Option<&std::path::Path>) -> Result<Self, String> {
         Ok(TractorEngine)
@@ -81,11 +97,17 @@ impl Model for TractorEngine {
         Ok(())
     }
 
+    /// At rest in the static equilibrium, with the crank at `theta_0`; with `start_steady`, on
+    /// the periodic steady state of the initial inputs at that crank angle (linear support
+    /// only, see [`fmu_runtime::solver::steady`]).
     fn initial_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {
         let q = Tractor::from_store(s).static_equilibrium()?;
         x[..3].copy_from_slice(q.as_slice());
         x[3..6].fill(0.0);
         x[6] = s.reals[vr::THETA_0 as usize];
+        if s.booleans[vr::START_STEADY as usize] {
+            self.steady_state(s, x)?;
+        }
         Ok(())
     }
 

@@ -8,7 +8,9 @@
 //! - [`jacobian`]: forward-difference Jacobians (and time derivatives) when the model has none;
 //! - [`exact`]: exact discretization of a model that is linear in its state over the step
 //!   (matrix exponential of the homogeneous part, closed-form particular solutions of the
-//!   constant and harmonic forcing).
+//!   constant and harmonic forcing);
+//! - [`steady`]: not an integrator — the periodic steady state of a linear form, to start a
+//!   simulation on it.
 //!
 //! All leave the state at the last time they reached, and say when that is short of the goal.
 //!
@@ -29,6 +31,7 @@ pub mod dopri5;
 pub mod exact;
 pub mod jacobian;
 pub mod rodas;
+pub mod steady;
 
 /// Why an integration stopped short of the end of the step. Each variant carries the time the
 /// state was left at, which the runtime reports as `fmi2LastSuccessfulTime`.
