@@ -39,9 +39,11 @@ pub static VARIABLES: [Variable; 11] = [
     output("v", vr::V, "m/s", "Vertical velocity of the mass (positive upward)").with_nominal(1.0),
     Variable::real("der(h)", vr::DER_H, Local, Continuous, "m/s", "").with_initial(Initial::Calculated).derivative_of(vr::H),
     Variable::real("der(v)", vr::DER_V, Local, Continuous, "m/s2", "").with_initial(Initial::Calculated).derivative_of(vr::V),
-    parameter("h0", vr::H0, "m", 1.0, "Height from which the mass is dropped at rest (positive)"),
-    parameter("e", vr::E, "1", 0.5, "Coefficient of restitution: rebound speed over impact speed, in [0, 1]"),
-    parameter("g", vr::G, "m/s2", 9.81, "Acceleration of gravity (positive)"),
+    // The declared ranges are those of the model's check: h0 and g positive (from the
+    // smallest normal double), e in [0, 1].
+    parameter("h0", vr::H0, "m", 1.0, "Height from which the mass is dropped at rest (positive)").with_min(f64::MIN_POSITIVE),
+    parameter("e", vr::E, "1", 0.5, "Coefficient of restitution: rebound speed over impact speed, in [0, 1]").with_max(1.0),
+    parameter("g", vr::G, "m/s2", 9.81, "Acceleration of gravity (positive)").with_min(f64::MIN_POSITIVE),
     parameter("v_rest", vr::V_REST, "m/s", 0.01, "Rebound speed below which the mass stays on the floor (0: it bounces for ever)"),
     Variable::real("t_impact", vr::T_IMPACT, Output, Discrete, "s", "Time of the last impact (0 before the first)")
         .with_initial(Initial::Calculated),

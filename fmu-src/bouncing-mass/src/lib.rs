@@ -71,13 +71,13 @@ impl Model for BouncingMass {
 
     fn check(&self, store: &Store) -> Result<(), String> {
         let p = Parameters::from_store(store);
-        if p.h0 <= 0.0 {
+        if p.h0.is_nan() || p.h0 < f64::MIN_POSITIVE {
             return Err(format!("h0 = {} m: the mass must start above the floor", p.h0));
         }
         if !(0.0..=1.0).contains(&p.e) {
             return Err(format!("e = {}: the coefficient of restitution must be in [0, 1]", p.e));
         }
-        if p.g <= 0.0 {
+        if p.g.is_nan() || p.g < f64::MIN_POSITIVE {
             return Err(format!("g = {} m/s2 must be positive", p.g));
         }
         if p.v_rest < 0.0 {

@@ -161,6 +161,13 @@ impl Variable {
         self
     }
 
+    pub const fn with_max(mut self, value: f64) -> Variable {
+        if let Type::Real { ref mut max, .. } = self.ty {
+            *max = Some(value);
+        }
+        self
+    }
+
     pub const fn with_nominal(mut self, value: f64) -> Variable {
         if let Type::Real { ref mut nominal, .. } = self.ty {
             *nominal = Some(value);

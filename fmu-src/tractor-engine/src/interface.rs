@@ -83,6 +83,14 @@ pub const STATES: [u32; 7] = [vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DO
 /// (below it) are rejected, as their reciprocals overflow.
 pub const POSITIVE: f64 = f64::MIN_POSITIVE;
 
+/// The smallest distance of the power unit's centre of mass (`l_g`) and of its support
+/// (`l_s`) from the rear hinge: one millimetre. At zero the lever ratio `λ = l_s/l_g` is
+/// infinite (the power unit's mass on the hinge: rigidly carried by the frame) or zero (the
+/// support on the hinge: no restoring force, the singular case `c_d = 0`), outside the
+/// model; as a double, a length near the smallest normal one makes `λ²·c_d` overflow or
+/// vanish. Declared as the `min` of both, and checked by [`crate::TractorEngine`].
+pub const MIN_LEVER_ARM: f64 = 1e-3;
+
 /// Imbalance of the power unit (kg·m) that reproduces the paper's 0.55 mm amplitude at
 /// 200 rad/s with the default parameters (see docs/model.md, "Excitation").
 pub const IMBALANCE: f64 = 0.2326;
@@ -152,8 +160,8 @@ pub static VARIABLES: [Variable; 48] = [
     parameter("alpha2", vr::ALPHA2, "N.s/m", 5000.0, "Vertical damping coefficient of the rear tyres (both wheels)").with_min(0.0),
     parameter("U", vr::U, "kg.m", IMBALANCE, "Rotating imbalance of the power unit (mass times eccentricity)").with_min(0.0),
     parameter("c_d3", vr::C_D3, "N/m3", 0.0, "Cubic coefficient of the support characteristic F = c_d*x + c_d3*x^3 (0: linear, the paper's case)").with_min(0.0),
-    parameter("l_g", vr::L_G, "m", 0.45, "Distance from the rear hinge forward to the power unit's centre of mass").with_display_unit("mm").with_min(POSITIVE),
-    parameter("l_s", vr::L_S, "m", 0.45, "Distance from the rear hinge forward to the elastic-damping support (l_s = l_g: the paper's lumped scheme)").with_display_unit("mm").with_min(POSITIVE),
+    parameter("l_g", vr::L_G, "m", 0.45, "Distance from the rear hinge forward to the power unit's centre of mass").with_display_unit("mm").with_min(MIN_LEVER_ARM),
+    parameter("l_s", vr::L_S, "m", 0.45, "Distance from the rear hinge forward to the elastic-damping support (l_s = l_g: the paper's lumped scheme)").with_display_unit("mm").with_min(MIN_LEVER_ARM),
     parameter("theta_0", vr::THETA_0, "rad", 0.0, "Crank angle at the start time"),
     calculated("m2", vr::M2, "kg", "Static load on the rear axle, as a mass: m_tr - m1"),
     calculated("a", vr::A, "m", "Distance from the centre of mass back to the rear axle: L*m1/m_tr").with_display_unit("mm"),

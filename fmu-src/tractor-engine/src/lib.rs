@@ -66,11 +66,16 @@ impl Model for TractorEngine {
         let r = |v: u32| s.reals[v as usize];
         let positive = [
             ("m_tr", vr::M_TR), ("m_d", vr::M_D), ("L", vr::L), ("m1", vr::M1), ("J0", vr::J0),
-            ("c1", vr::C1), ("c2", vr::C2), ("c_d", vr::C_D), ("l_g", vr::L_G), ("l_s", vr::L_S),
+            ("c1", vr::C1), ("c2", vr::C2), ("c_d", vr::C_D),
         ];
         for (name, v) in positive {
             if r(v).is_nan() || r(v) < interface::POSITIVE {
                 return Err(format!("{name} = {} must be positive (at least {:e})", r(v), interface::POSITIVE));
+            }
+        }
+        for (name, v) in [("l_g", vr::L_G), ("l_s", vr::L_S)] {
+            if r(v).is_nan() || r(v) < interface::MIN_LEVER_ARM {
+                return Err(format!("{name} = {} m must be at least {} m: a lever arm about the hinge", r(v), interface::MIN_LEVER_ARM));
             }
         }
         let non_negative = [
@@ -101,7 +106,7 @@ impl Model for TractorEngine {
     /// the periodic steady state of the initial inputs at that crank angle (linear support
     /// only, see [`fmu_runtime::solver::steady`]).
     fn initial_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {
-        let q = Tractor::from_store(s).static_equilibrium()?;
+        let q = Tractor::from_store(s).static_equilibrium();
         x[..3].copy_from_slice(q.as_slice());
         x[3..6].fill(0.0);
         x[6] = s.reals[vr::THETA_0 as usize];

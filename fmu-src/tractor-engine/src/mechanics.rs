@@ -185,27 +185,45 @@ impl Tractor {
         (d_q_ddot, d_force, d_imbalance)
     }
 
-    /// Static equilibrium under the constant loads: `K·q + c_d3·δ³·λ·e_d = Q_static`, by
-    /// Newton's method from the linear solution (the potential is convex for `c_d3 ≥ 0`, so the
-    /// root is unique).
-    pub fn static_equilibrium(&self) -> Result<Vector3<f64>, String> {
-        let k = self.stiffness();
-        let f = self.static_force();
-        let mut q = k.cholesky().ok_or("the stiffness matrix is not positive definite")?.solve(&f);
-        if self.c_d3 == 0.0 {
-            return Ok(q);
+    /// Static equilibrium under the constant loads, `K·q + c_d3·δ³·λ·e_d = Q_static`, in closed
+    /// form. The power unit carries no static load, so the third row is
+    /// `λ·(c_d·δ + c_d3·δ³) = 0`, whose only root for `c_d > 0, c_d3 ≥ 0` is `δ = 0`: the support
+    /// is undeflected, `y_d = y_c + d·φ`, and the frame rests on its tyres alone. Their balance of
+    /// forces and moments gives the axles `y1 = z1 + M_res/(L·c1)`, `y2 = z2 − M_res/(L·c2)`,
+    /// then `φ = (y1 − y2)/L` and `y_c = (a·y1 + b·y2)/L`. No matrix is factorized, so a tyre
+    /// stiffness many orders of magnitude below the other (inside its declared range) still
+    /// has its equilibrium, where a Cholesky factor of `K` would see a singular matrix.
+    pub fn static_equilibrium(&self) -> Vector3<f64> {
+        let l = self.a + self.b;
+        let y1 = self.z1 + self.m_res / (l * self.c1);
+        let y2 = self.z2 - self.m_res / (l * self.c2);
+        let phi = (y1 - y2) / l;
+        let y_c = (self.a * y1 + self.b * y2) / l;
+        Vector3::new(y_c, phi, y_c + self.d * phi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form solves `K·q = Q_static` (linear support), and with a cubic term the
+    /// full static balance, since the support is undeflected.
+    #[test]
+    fn the_static_equilibrium_balances_the_static_loads() {
+        let mut store = Store::with_start_values(&crate::interface::INFO);
+        for (m_res, z1, z2, c_d3) in [(0.0, 0.0, 0.0, 0.0), (2500.0, 0.01, -0.02, 0.0), (-4000.0, -0.03, 0.005, 1e12)] {
+            store.reals[vr::M_RES as usize] = m_res;
+            store.reals[vr::Z1 as usize] = z1;
+            store.reals[vr::Z2 as usize] = z2;
+            store.reals[vr::C_D3 as usize] = c_d3;
+            let t = Tractor::from_store(&store);
+            let q = t.static_equilibrium();
+            let delta = t.support_deflection(&q);
+            let residual = t.stiffness() * q + t.support_gradient() * (t.c_d3 * delta.powi(3)) - t.static_force();
+            let scale = t.static_force().norm().max(t.c1 * 1e-3);
+            assert!(residual.norm() <= 1e-12 * scale, "M_res = {m_res}: residual {residual}");
+            assert!(delta.abs() <= 1e-15, "δ = {delta}");
         }
-        let g = self.support_gradient();
-        for _ in 0..100 {
-            let delta = self.support_deflection(&q);
-            let residual = k * q + g * (self.c_d3 * delta.powi(3)) - f;
-            let jacobian = k + g * g.transpose() * (3.0 * self.c_d3 * delta * delta);
-            let step = jacobian.lu().solve(&residual).ok_or("singular Jacobian in the static equilibrium")?;
-            q -= step;
-            if step.norm() <= 1e-15 * q.norm().max(1e-12) {
-                return Ok(q);
-            }
-        }
-        Err("the static equilibrium of the non-linear support did not converge in 100 Newton steps".into())
     }
 }
