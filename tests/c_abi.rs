@@ -175,8 +175,8 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     h.expect(s, ERROR, &["\"omega\"", "outside its range"]);
     let s = call!(h, fmi2SetInteger(c, &vr::K, 1, &0));
     h.expect(s, ERROR, &["\"k\"", "outside its range [1, 12]"]);
-    let s = call!(h, fmi2SetBoolean(c, &0, 1, &1));
-    h.expect(s, ERROR, &["no Boolean variable has value reference 0"]);
+    let s = call!(h, fmi2SetBoolean(c, &1, 1, &1));
+    h.expect(s, ERROR, &["no Boolean variable has value reference 1"]);
     let text = CString::new("x").unwrap();
     let s = call!(h, fmi2SetString(c, &0, 1, &text.as_ptr()));
     h.expect(s, ERROR, &["no String variable has value reference 0"]);
@@ -259,8 +259,8 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let s = call!(h, fmi2GetInteger(c, &7, 1, &mut integer));
     h.expect(s, ERROR, &["no Integer variable has value reference 7"]);
     let mut flag: c_int = 0;
-    let s = call!(h, fmi2GetBoolean(c, &0, 1, &mut flag));
-    h.expect(s, ERROR, &["no Boolean variable has value reference 0"]);
+    let s = call!(h, fmi2GetBoolean(c, &1, 1, &mut flag));
+    h.expect(s, ERROR, &["no Boolean variable has value reference 1"]);
     let mut string: *const c_char = null();
     let s = call!(h, fmi2GetString(c, &0, 1, &mut string));
     h.expect(s, ERROR, &["no String variable has value reference 0"]);

@@ -278,9 +278,14 @@ fn declared(u: &Unknown) -> Option<BTreeMap<usize, DependencyKind>> {
 
 /// Each listed pair non-zero at some point, each pair not listed zero at all, constant and
 /// fixed pairs the same everywhere; `tables` holds the derivatives at the points tried.
-fn check_structure(list: &[Unknown], knowns: &[usize], tables: &[Table], what: &str) {
+/// With `undeclared_allowed`, an unknown without a `dependencies` list (FMI: on all knowns) is
+/// skipped instead of failing the check.
+fn check_structure(list: &[Unknown], knowns: &[usize], tables: &[Table], what: &str, undeclared_allowed: bool) {
     for u in list {
-        let Some(deps) = declared(u) else { panic!("{what}: unknown {} declares no dependencies", u.index) };
+        let Some(deps) = declared(u) else {
+            assert!(undeclared_allowed, "{what}: unknown {} declares no dependencies", u.index);
+            continue;
+        };
         for &k in knowns {
             let values: Vec<(f64, f64)> = tables.iter().map(|t| t[&(u.index, k)]).collect();
             let tiny = |&(d, s): &(f64, f64)| d.abs() <= 1e-9 * s;
@@ -328,7 +333,7 @@ fn the_model_structure_lists_exactly_the_non_zero_derivatives() {
         tables.push(table);
     }
     let known_indices: Vec<usize> = knowns.iter().map(|&k| index(k)).collect();
-    check_structure(&step_list, &known_indices, &tables, "Outputs/Derivatives");
+    check_structure(&step_list, &known_indices, &tables, "Outputs/Derivatives", false);
 
     // Initial unknowns on inputs and exact Real parameters, at initialization points.
     let init_knowns: Vec<u32> = INFO
@@ -362,8 +367,12 @@ fn the_model_structure_lists_exactly_the_non_zero_derivatives() {
     }
     let known_indices: Vec<usize> = init_knowns.iter().map(|&k| index(k)).collect();
     // The kinds of initial unknowns are only dependent or constant, and constant ones are
-    // checked at points that differ in the knowns; the structure check covers both.
-    check_structure(&structure.initial_unknowns, &known_indices, &tables, "InitialUnknowns");
+    // checked at points that differ in the knowns; the structure check covers both. The states
+    // and what is computed from them declare no list: with `start_steady` (a Boolean known)
+    // they depend on every input and parameter.
+    let declared_count = structure.initial_unknowns.iter().filter(|u| u.dependencies.is_some()).count();
+    assert!(declared_count >= 7, "only {declared_count} initial unknowns declare their dependencies");
+    check_structure(&structure.initial_unknowns, &known_indices, &tables, "InitialUnknowns", true);
 }
 
 /// A table FMU (the field-work example's support schedule, a lookup on `omega`): the slope of
