@@ -10,7 +10,7 @@ from fmpy import read_model_description
 
 def start_values(fmu):
     md = read_model_description(fmu)
-    return {v.name: float(v.start) for v in md.modelVariables if v.start is not None}
+    return {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type in ("Real", "Integer")}
 
 
 def matrices(p, c_d, alpha_d):
