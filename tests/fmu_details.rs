@@ -6,7 +6,9 @@
 //! - every model description carries a generation date in UTC;
 //! - every Real variable a host may set in initialization mode accepts its declared `min` and
 //!   `max`, and refuses the next double beyond with `fmi2Error` and a message, changing nothing
-//!   (driven by the model description, not by a list of names).
+//!   (driven by the model description, not by a list of names; table FMUs declare no ranges);
+//! - a table FMU instantiated with a resource location it cannot use is refused with a message,
+//!   and a later instantiation with its `file:` location in the same process succeeds.
 
 use std::ffi::{c_int, CString};
 use std::path::{Path, PathBuf};
@@ -52,12 +54,19 @@ struct Instance {
 
 impl Instance {
     fn new(library: &Path, guid: &str) -> Result<Instance, String> {
+        Instance::with_resources(library, guid, None)
+    }
+
+    fn with_resources(library: &Path, guid: &str, resources: Option<&str>) -> Result<Instance, String> {
         let api = Api::load(library)?;
         let log = Log::new();
         let callbacks = log.callbacks();
         let (name, guid) = (CString::new("details").unwrap(), CString::new(guid).unwrap());
-        // SAFETY: valid strings and callbacks that outlive the instance (the log is kept with it).
-        let c = unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0) };
+        let location = resources.map(|r| CString::new(r).unwrap());
+        let location_ptr = location.as_ref().map_or(null(), |l| l.as_ptr());
+        // SAFETY: valid strings (or NULL for the location) and callbacks that outlive the
+        // instance (the log is kept with it).
+        let c = unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), location_ptr, &callbacks, 0, 0) };
         if c.is_null() {
             let messages: Vec<String> = log.take().into_iter().map(|e| e.message).collect();
             return Err(messages.join("\n"));
@@ -195,4 +204,45 @@ fn every_declared_bound_is_accepted_and_the_next_double_beyond_refused() {
     // TractorEngine bounds 17 parameters and inputs from below, BouncingMass some of its own.
     assert!(bounds_checked >= 17, "only {bounds_checked} declared bounds found");
     assert!(read_back * 4 >= bounds_checked * 3, "only {read_back} of {bounds_checked} bounds could be read back");
+}
+
+/// The field-work example's support schedule as a table FMU, built and unpacked; its folder.
+fn unpacked_table_fmu() -> PathBuf {
+    let root = fmu_build::workspace_root();
+    let out = fmu_build::target_dir().join("fmu-tests").join(format!("details-table-{}", std::process::id()));
+    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, true)
+        .unwrap_or_else(|e| panic!("building the table FMU: {e}"));
+    let dir = out.join("unpacked");
+    let _ = std::fs::remove_dir_all(&dir);
+    zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap().extract(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_table_fmu_refused_for_its_resource_location_instantiates_later_in_the_same_process() {
+    let dir = unpacked_table_fmu();
+    let md = description(&dir);
+    let library = dir.join("binaries/linux64/SupportController.so");
+    let file_uri = format!("file://{}", dir.join("resources").display());
+    // Held for the whole test, so that every instantiation below meets the same library image
+    // (and its cache), whatever the dynamic loader does when an instance's handle is closed.
+    let _image = Api::load(&library).unwrap();
+    for bad in [None, Some("http://example.com/SupportController/resources"), Some("file:///no/such/folder")] {
+        let why = Instance::with_resources(&library, &md.guid, bad).err().unwrap_or_else(|| panic!("{bad:?} accepted"));
+        assert!(why.contains("fmi2Instantiate"), "{bad:?}: {why}");
+        assert!(why.contains("file: URI") || why.contains("cannot read"), "{bad:?}: {why}");
+    }
+    for _ in 0..2 {
+        let i = Instance::with_resources(&library, &md.guid, Some(&file_uri)).expect("the good location after bad ones");
+        // SAFETY: a live component.
+        unsafe {
+            assert_eq!((i.api.fmi2SetupExperiment)(i.c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!((i.api.fmi2EnterInitializationMode)(i.c), OK);
+            assert_eq!((i.api.fmi2ExitInitializationMode)(i.c), OK);
+        }
+        let (status, _, log) = i.answer(1);
+        assert_eq!(status, OK, "{log:?}");
+    }
+    // A failure after the successes is still a failure, with its message.
+    assert!(Instance::with_resources(&library, &md.guid, None).is_err());
 }
