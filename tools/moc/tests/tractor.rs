@@ -41,8 +41,13 @@ fn the_compiled_tractor_matches_the_hand_written_fmu() {
     let compiled = moc::build_fmu(&file, None, out.path()).unwrap();
     let hand = fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).unwrap();
     let (compiled, hand) = (Fmu::open(&compiled).unwrap(), Fmu::open(&hand).unwrap());
-    // The interface users script against is the same.
-    for v in hand.description().model_variables.iter().filter(|v| matches!(v.causality(), fmi_import::modeldesc::Causality::Input | fmi_import::modeldesc::Causality::Output | fmi_import::modeldesc::Causality::Parameter)) {
+    // The interface users script against is the same, but for the hand-written FMU's option of
+    // starting on the periodic steady state (`start_steady`), which is not part of the equations.
+    let scripted = |v: &&fmi_import::modeldesc::ScalarVariable| {
+        v.name != "start_steady"
+            && matches!(v.causality(), fmi_import::modeldesc::Causality::Input | fmi_import::modeldesc::Causality::Output | fmi_import::modeldesc::Causality::Parameter)
+    };
+    for v in hand.description().model_variables.iter().filter(scripted) {
         let other = compiled.variable(&v.name).unwrap_or_else(|_| panic!("the compiled FMU lacks {}", v.name));
         assert_eq!(other.causality(), v.causality(), "{}", v.name);
     }
