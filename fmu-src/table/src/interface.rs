@@ -84,7 +84,7 @@ pub fn is_time_table(table: &Table) -> bool {
 }
 
 /// Builds the interface. Its strings and slices are leaked: an FMU binary builds it once per
-/// process (see `TableModel::instantiate`).
+/// table content it loads in a process (see `TableModel::instantiate`).
 pub fn interface(table: &Table, settings: &Settings, guid: String) -> Result<&'static ModelInfo, String> {
     let mut units: Vec<Unit> = Vec::new();
     let mut unit_of = |column: &crate::table::Column| -> Result<Option<&'static str>, String> {
