@@ -39,9 +39,11 @@ pub static VARIABLES: [Variable; 11] = [
     output("v", vr::V, "m/s", "Vertical velocity of the mass (positive upward)").with_nominal(1.0),
     Variable::real("der(h)", vr::DER_H, Local, Continuous, "m/s", "").with_initial(Initial::Calculated).derivative_of(vr::H),
     Variable::real("der(v)", vr::DER_V, Local, Continuous, "m/s2", "").with_initial(Initial::Calculated).derivative_of(vr::V),
-    parameter("h0", vr::H0, "m", 1.0, "Height from which the mass is dropped at rest (positive)"),
-    parameter("e", vr::E, "1", 0.5, "Coefficient of restitution: rebound speed over impact speed, in [0, 1]"),
-    parameter("g", vr::G, "m/s2", 9.81, "Acceleration of gravity (positive)"),
+    // The declared ranges are those of the model's check: h0 and g positive (from the
+    // smallest normal double), e in [0, 1].
+    parameter("h0", vr::H0, "m", 1.0, "Height from which the mass is dropped at rest (positive)").with_min(f64::MIN_POSITIVE),
+    parameter("e", vr::E, "1", 0.5, "Coefficient of restitution: rebound speed over impact speed, in [0, 1]").with_max(1.0),
+    parameter("g", vr::G, "m/s2", 9.81, "Acceleration of gravity (positive)").with_min(f64::MIN_POSITIVE),
     parameter("v_rest", vr::V_REST, "m/s", 0.01, "Rebound speed below which the mass stays on the floor (0: it bounces for ever)"),
     Variable::real("t_impact", vr::T_IMPACT, Output, Discrete, "s", "Time of the last impact (0 before the first)")
         .with_initial(Initial::Calculated),
@@ -70,10 +72,11 @@ pub static UNITS: [Unit; 5] = [
     unit("1", [0; 8]),
 ];
 
-pub static INFO: ModelInfo = ModelInfo {
+/// The model's interface; [`INFO`] adds the GUID derived from it.
+const INTERFACE: ModelInfo = ModelInfo {
     model_name: "BouncingMass",
     model_identifier: "BouncingMass",
-    guid: "{3b9e6c10-5a47-4f2e-8d61-b0c7a9e2f415}",
+    guid: "",
     description: "A mass dropped onto a rigid floor, rebounding with a coefficient of restitution until it rests",
     author: "fmu-runtime project",
     version: "1.0",
@@ -84,3 +87,8 @@ pub static INFO: ModelInfo = ModelInfo {
     dependencies: &[],
     event_indicators: 1,
 };
+
+/// The static description of the model, with the GUID derived from everything else in it
+/// ([`fmu_runtime::guid`]): a changed interface gets a new GUID, so a model description of
+/// an earlier build is refused by `fmi2Instantiate`.
+pub static INFO: ModelInfo = ModelInfo { guid: fmu_runtime::derived_guid!(INTERFACE), ..INTERFACE };

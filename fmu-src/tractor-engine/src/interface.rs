@@ -6,8 +6,8 @@
 //! to that.
 
 use fmu_runtime::{
-    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo, Unit, Variability::*,
-    Variable,
+    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo, Start, Type, Unit,
+    Variability::*, Variable,
 };
 
 /// Value references of the Real variables.
@@ -67,6 +67,10 @@ pub mod vr {
 
     /// Value reference of the Integer parameter `k`, the harmonic order of the excitation.
     pub const K: u32 = 0;
+
+    /// Value reference of the Boolean parameter `start_steady`: start at the periodic steady
+    /// state instead of at rest.
+    pub const START_STEADY: u32 = 0;
 }
 
 /// The continuous state vector: frame bounce and pitch, power-unit displacement, their
@@ -78,6 +82,14 @@ pub const STATES: [u32; 7] = [vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DO
 /// [`crate::TractorEngine`]'s check applies, so that the two cannot disagree; denormal values
 /// (below it) are rejected, as their reciprocals overflow.
 pub const POSITIVE: f64 = f64::MIN_POSITIVE;
+
+/// The smallest distance of the power unit's centre of mass (`l_g`) and of its support
+/// (`l_s`) from the rear hinge: one millimetre. At zero the lever ratio `λ = l_s/l_g` is
+/// infinite (the power unit's mass on the hinge: rigidly carried by the frame) or zero (the
+/// support on the hinge: no restoring force, the singular case `c_d = 0`), outside the
+/// model; as a double, a length near the smallest normal one makes `λ²·c_d` overflow or
+/// vanish. Declared as the `min` of both, and checked by [`crate::TractorEngine`].
+pub const MIN_LEVER_ARM: f64 = 1e-3;
 
 /// Imbalance of the power unit (kg·m) that reproduces the paper's 0.55 mm amplitude at
 /// 200 rad/s with the default parameters (see docs/model.md, "Excitation").
@@ -108,7 +120,7 @@ const fn calculated(name: &'static str, vr: u32, unit: &'static str, description
 }
 
 /// Every variable of the FMU, in model-description order.
-pub static VARIABLES: [Variable; 47] = [
+pub static VARIABLES: [Variable; 48] = [
     input("omega", vr::OMEGA, "rad/s", 200.0, "Crankshaft angular speed").with_display_unit("rpm").with_min(0.0),
     input("c_d", vr::C_D, "N/m", 300e3, "Stiffness of the power-unit support").with_display_unit("kN/m").with_min(POSITIVE),
     input("alpha_d", vr::ALPHA_D, "N.s/m", 3000.0, "Damping coefficient of the power-unit support").with_min(0.0),
@@ -148,8 +160,8 @@ pub static VARIABLES: [Variable; 47] = [
     parameter("alpha2", vr::ALPHA2, "N.s/m", 5000.0, "Vertical damping coefficient of the rear tyres (both wheels)").with_min(0.0),
     parameter("U", vr::U, "kg.m", IMBALANCE, "Rotating imbalance of the power unit (mass times eccentricity)").with_min(0.0),
     parameter("c_d3", vr::C_D3, "N/m3", 0.0, "Cubic coefficient of the support characteristic F = c_d*x + c_d3*x^3 (0: linear, the paper's case)").with_min(0.0),
-    parameter("l_g", vr::L_G, "m", 0.45, "Distance from the rear hinge forward to the power unit's centre of mass").with_display_unit("mm").with_min(POSITIVE),
-    parameter("l_s", vr::L_S, "m", 0.45, "Distance from the rear hinge forward to the elastic-damping support (l_s = l_g: the paper's lumped scheme)").with_display_unit("mm").with_min(POSITIVE),
+    parameter("l_g", vr::L_G, "m", 0.45, "Distance from the rear hinge forward to the power unit's centre of mass").with_display_unit("mm").with_min(MIN_LEVER_ARM),
+    parameter("l_s", vr::L_S, "m", 0.45, "Distance from the rear hinge forward to the elastic-damping support (l_s = l_g: the paper's lumped scheme)").with_display_unit("mm").with_min(MIN_LEVER_ARM),
     parameter("theta_0", vr::THETA_0, "rad", 0.0, "Crank angle at the start time"),
     calculated("m2", vr::M2, "kg", "Static load on the rear axle, as a mass: m_tr - m1"),
     calculated("a", vr::A, "m", "Distance from the centre of mass back to the rear axle: L*m1/m_tr").with_display_unit("mm"),
@@ -159,6 +171,16 @@ pub static VARIABLES: [Variable; 47] = [
         .with_initial(Initial::Exact)
         .with_integer_start(1)
         .with_integer_range(1, 12),
+    Variable {
+        name: "start_steady",
+        value_reference: vr::START_STEADY,
+        description: "Start at the periodic steady state of the initial inputs (linear support only) instead of at rest in the static equilibrium",
+        causality: Parameter,
+        variability: Fixed,
+        initial: Some(Initial::Exact),
+        ty: Type::Boolean,
+        start: Start::Boolean(false),
+    },
 ];
 
 const fn unit(name: &'static str, exponents: [i32; 8], display_units: &'static [DisplayUnit]) -> Unit {
@@ -209,24 +231,14 @@ const FRAME_ACCELERATION: [u32; 11] = [
 const FRAME_ACCELERATION_KINDS: [DependencyKind; 11] = [D, D, F, F, F, D, D, D, D, D, D];
 const SUPPORT_FORCE: [u32; 8] = [vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT];
 
-/// Knowns of the static equilibrium. The power unit carries no static load, so the third row
-/// of `K·q + c_d3·δ³·λ·e_d = Q_static` is `λ·(c_d·δ + c_d3·δ³) = 0`: the support is
-/// undeflected (`δ = 0`, so `y_d = y_c + d·φ` and `F_d = 0`) and the frame rests on its tyres
-/// alone. Their balance of forces and moments gives the axles `y1 = z1 + M_res/(L·c1)`,
-/// `y2 = z2 − M_res/(L·c2)`, then `φ = (y1 − y2)/L` and `y_c = (a·y1 + b·y2)/L`, with
-/// `a = L·m1/m_tr`.
-const FRONT_AXLE: [u32; 4] = [vr::M_RES, vr::Z1, vr::L, vr::C1];
-const REAR_AXLE: [u32; 4] = [vr::M_RES, vr::Z2, vr::L, vr::C2];
-const PITCH: [u32; 6] = [vr::M_RES, vr::Z1, vr::Z2, vr::L, vr::C1, vr::C2];
-const FRAME: [u32; 8] = [vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::M1, vr::C1, vr::C2];
-const POWER_UNIT: [u32; 9] = [vr::M_RES, vr::Z1, vr::Z2, vr::M_TR, vr::L, vr::D, vr::M1, vr::C1, vr::C2];
-
 /// The model structure, from the equations in [`crate::mechanics`]: outputs and derivatives
 /// on the states and inputs (kinds: `constant` for identities, `fixed` for factors of
 /// parameters, `dependent` where an input or the state multiplies), and the initial unknowns
-/// on the inputs and exact parameters through the static equilibrium (velocities and the
-/// support force start at zero, so their initial values depend on nothing).
-pub static DEPENDENCIES: [Dependency; 41] = [
+/// that do not depend on where the state starts (see below). Without `start_steady` the
+/// state starts in the static equilibrium (docs/model.md): the support undeflected, the frame
+/// on its tyres, at rest; with it, on the periodic steady state, which every input and
+/// parameter moves.
+pub static DEPENDENCIES: [Dependency; 24] = [
     step(vr::Y1, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::Y2, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::PHI, &[vr::PHI], &[C]),
@@ -244,27 +256,12 @@ pub static DEPENDENCIES: [Dependency; 41] = [
     step(vr::DER_PHI_DOT, &FRAME_ACCELERATION, &FRAME_ACCELERATION_KINDS),
     step(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA], &[D; 10]),
     step(vr::DER_THETA, &[vr::OMEGA], &[C]),
-    // Initialization.
-    init(vr::Y1, &FRONT_AXLE, &[D; 4], &[]),
-    init(vr::Y2, &REAR_AXLE, &[D; 4], &[]),
-    init(vr::PHI, &PITCH, &[D; 6], &[]),
-    init(vr::Y_D, &POWER_UNIT, &[D; 9], &[]),
-    init(vr::Y1_DOT, &[], &[], &[]),
-    init(vr::Y2_DOT, &[], &[], &[]),
-    init(vr::PHI_DOT, &[], &[], &[]),
-    init(vr::Y_D_DOT, &[], &[], &[]),
-    init(vr::F_D, &[], &[], &[]),
+    // Initialization. With `start_steady` the states start on the periodic steady state, a
+    // function of every input and parameter; so the states, the outputs and the derivatives
+    // at initialization are left undeclared ("depends on all knowns"), except those the
+    // steady start does not change: the crank angle, its rate and the imbalance force.
     init(vr::F_U, &[vr::OMEGA, vr::U, vr::THETA_0], &[D, D, D], &[vr::K]),
-    init(vr::Y_C, &FRAME, &[D; 8], &[]),
-    init(vr::Y_C_DOT, &[], &[], &[]),
     init(vr::THETA, &[vr::THETA_0], &[C], &[]),
-    init(vr::DER_Y_C, &[], &[], &[]),
-    init(vr::DER_PHI, &[], &[], &[]),
-    init(vr::DER_Y_D, &[], &[], &[]),
-    // At the equilibrium the frame is at rest; only the imbalance accelerates the power unit.
-    init(vr::DER_Y_C_DOT, &[], &[], &[]),
-    init(vr::DER_PHI_DOT, &[], &[], &[]),
-    init(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::M_D, vr::U, vr::THETA_0], &[D, D, D, D], &[vr::K]),
     init(vr::DER_THETA, &[vr::OMEGA], &[C], &[]),
     init(vr::M2, &[vr::M_TR, vr::M1], &[C, C], &[]),
     init(vr::A, &[vr::M_TR, vr::L, vr::M1], &[D, D, D], &[]),
@@ -272,11 +269,11 @@ pub static DEPENDENCIES: [Dependency; 41] = [
     init(vr::M_F, &[vr::M_TR, vr::M_D], &[C, C], &[]),
 ];
 
-/// The static description of the model.
-pub static INFO: ModelInfo = ModelInfo {
+/// The model's interface; [`INFO`] adds the GUID derived from it.
+const INTERFACE: ModelInfo = ModelInfo {
     model_name: "TractorEngine",
     model_identifier: "TractorEngine",
-    guid: "{6f0c2a51-3d8e-4b7a-9e21-0d243a082f00}",
+    guid: "",
     description: "Vertical vibration of an MTZ-82 tractor with a D-243 engine on adaptive elastic-damping supports",
     author: "TractorEngine FMU project",
     version: env!("CARGO_PKG_VERSION"),
@@ -287,6 +284,11 @@ pub static INFO: ModelInfo = ModelInfo {
     dependencies: &DEPENDENCIES,
     event_indicators: 0,
 };
+
+/// The static description of the model, with the GUID derived from everything else in it
+/// ([`fmu_runtime::guid`]): a changed interface gets a new GUID, so a model description of
+/// an earlier build is refused by `fmi2Instantiate`.
+pub static INFO: ModelInfo = ModelInfo { guid: fmu_runtime::derived_guid!(INTERFACE), ..INTERFACE };
 
 #[cfg(test)]
 mod tests {
@@ -300,6 +302,15 @@ mod tests {
         let integers: Vec<u32> =
             VARIABLES.iter().filter(|v| matches!(v.ty, Type::Integer { .. })).map(|v| v.value_reference).collect();
         assert_eq!(integers, vec![vr::K]);
+    }
+
+    #[test]
+    fn the_guid_is_derived_from_the_interface() {
+        assert_eq!(INFO.guid, fmu_runtime::guid::as_str(&fmu_runtime::guid::interface_guid(&INFO)));
+        let mut changed = VARIABLES;
+        changed[vr::C_D as usize] = changed[vr::C_D as usize].with_start(250e3);
+        let other = ModelInfo { variables: Box::leak(Box::new(changed)), ..INFO };
+        assert_ne!(fmu_runtime::guid::interface_guid(&other), fmu_runtime::guid::interface_guid(&INFO));
     }
 
     #[test]
