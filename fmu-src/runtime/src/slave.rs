@@ -21,7 +21,9 @@
 //!    and of the run, until `fmi2Reset` or a new initialization — and says so under `logSolver`.
 //!
 //! Both error-controlled integrators use the experiment's tolerance as `rtol` and
-//! `atolᵢ = rtol · nominalᵢ` per state.
+//! `atolᵢ = rtol · sᵢ` per state, with `sᵢ` the state's declared `nominal` or, where it declares
+//! none, the largest magnitude the state has had in the run (at least [`scale::FLOOR`]); the
+//! rule and why are in [`crate::solver::scale`].
 
 use crate::ffi::Status;
 use crate::input_derivatives::{InputDerivatives, Ramp, RampedStore};
@@ -31,7 +33,7 @@ use crate::model::{LinearForm, Model};
 use crate::solver::dopri5::Dopri5;
 use crate::solver::exact::ExactStepper;
 use crate::solver::rodas::Rodas;
-use crate::solver::{SolverError, Stats};
+use crate::solver::{scale, SolverError, Stats};
 use crate::state_machine::{Call, Interface, State};
 use crate::variables::{ModelInfo, Store, Variable};
 
@@ -378,9 +380,11 @@ impl<M: Model> Slave<M> {
         self.debug(Category::Calls, || "fmi2ExitInitializationMode".into());
         let n = self.x.len();
         let rtol = self.tolerance.unwrap_or(DEFAULT_TOLERANCE);
-        let atol: Vec<f64> = self.model.info().state_nominals().iter().map(|nominal| rtol * nominal).collect();
+        let info = self.model.info();
+        let atol = scale::initial_tolerances(rtol, &scale::declared_nominals(info), &self.x);
         self.rodas = Rodas::new(rtol, atol.clone());
         self.dopri5 = Dopri5::new(rtol, atol);
+        (self.rodas.follows, self.dopri5.follows) = (scale::follows_magnitude(info), scale::follows_magnitude(info));
         self.stiff_since = None;
         self.form = LinearForm::zeros(n);
         self.form_valid = false;
@@ -492,6 +496,7 @@ impl<M: Model> Slave<M> {
             self.ramp_forcing(r, step);
         }
         let (outcome, switched) = self.integrate_with_events(t, end, step, ramp.as_ref());
+        scale::share(&mut self.dopri5, &mut self.rodas, &self.x);
         if let Some(r) = &ramp {
             let reached = outcome.as_ref().map_or_else(|e| e.time(), |_| end);
             self.end_ramp(r, reached, outcome.is_ok());

@@ -24,8 +24,8 @@
 //! | 4 per value | the store's Integers (`i32`) |
 //! | 1 per value | the store's Booleans (0 or 1) |
 //! | 8 n | the continuous state |
-//! | 8 + 8 n + 8 + 9 + 8 + 8 + 8 | Dormand–Prince: rtol, atol, step limit, optional next step, last error, stiff and non-stiff step counts |
-//! | 8 + 8 n + 8 + 9 + 1 + 16 + 1 | Rodas: rtol, atol, step limit, optional next step, optional last accepted step and its error (one presence byte, two `f64`), Jacobian-was-analytic |
+//! | 8 + 8 n + 8 + 9 + 8 + 8 + 8 | Dormand–Prince: rtol, atol (the error scale reached so far, `solver::scale`), step limit, optional next step, last error, stiff and non-stiff step counts |
+//! | 8 + 8 n + 8 + 9 + 1 + 16 + 1 | Rodas: rtol, atol (as for Dormand–Prince), step limit, optional next step, optional last accepted step and its error (one presence byte, two `f64`), Jacobian-was-analytic |
 //! | 4 + 12 per input | input derivatives for the coming step: a `u32` count, then per input its value reference (`u32`) and u̇ (`f64`) |
 //! | 8 | 64-bit FNV-1a hash of every byte before it |
 //!
@@ -377,6 +377,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
 
     let rtol = r.tolerance("the Dormand-Prince rtol")?;
     let mut dopri5 = Dopri5::new(rtol, r.atol(nx, "the Dormand-Prince atol")?);
+    dopri5.follows = crate::solver::scale::follows_magnitude(info);
     dopri5.max_steps = r.step_limit("the Dormand-Prince step limit")?;
     dopri5.next_step = r.opt("the Dormand-Prince next step size", Reader::positive)?;
     dopri5.err_old = r.positive("the Dormand-Prince last error")?;
@@ -385,6 +386,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
 
     let rtol = r.tolerance("the Rodas rtol")?;
     let mut rodas = Rodas::new(rtol, r.atol(nx, "the Rodas atol")?);
+    rodas.follows = crate::solver::scale::follows_magnitude(info);
     rodas.max_steps = r.step_limit("the Rodas step limit")?;
     rodas.next_step = r.opt("the Rodas next step size", Reader::positive)?;
     let accepted = r.flag("the presence byte of the Rodas controller memory")?;

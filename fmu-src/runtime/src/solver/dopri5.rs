@@ -81,8 +81,12 @@ const NON_STIFF_STEPS: usize = 6;
 pub struct Dopri5 {
     /// Relative tolerance.
     pub rtol: f64,
-    /// Absolute tolerance per component.
+    /// Absolute tolerance per component (`rtol` times the component's error scale, see
+    /// [`super::scale`]).
     pub atol: Vec<f64>,
+    /// Which components' absolute tolerance follows their running magnitude after every
+    /// accepted step ([`super::scale`]); empty (the default): none, the tolerances are fixed.
+    pub follows: Vec<bool>,
     /// Internal steps allowed per call of [`Dopri5::integrate`].
     pub max_steps: usize,
     /// Wall-clock time allowed per call (checked every [`super::CLOCK_CHECK_INTERVAL`] steps).
@@ -109,6 +113,7 @@ impl Dopri5 {
         Dopri5 {
             rtol,
             atol,
+            follows: Vec::new(),
             max_steps: 1_000_000,
             max_duration: super::MAX_STEP_DURATION,
             next_step: None,
@@ -121,6 +126,22 @@ impl Dopri5 {
             dense_t: 0.0,
             dense_h: 0.0,
             dense: std::array::from_fn(|_| vec![0.0; n]),
+        }
+    }
+
+    /// Raises the absolute tolerances of the components that follow their magnitude to
+    /// `rtol·|yᵢ|` where that is larger ([`super::scale`]).
+    pub fn follow_magnitude(&mut self, y: &[f64]) {
+        super::scale::follow(&mut self.atol, &self.follows, self.rtol, y);
+    }
+
+    /// Raises the absolute tolerances of the components that follow their magnitude to those
+    /// of `other` where they are larger (the other integrator's scale).
+    pub fn follow_tolerances(&mut self, other: &[f64]) {
+        for ((a, &on), &b) in self.atol.iter_mut().zip(&self.follows).zip(other) {
+            if on && b > *a {
+                *a = b;
+            }
         }
     }
 
@@ -278,6 +299,7 @@ impl Dopri5 {
                 }
                 t = if finishing { t1 } else { t + h };
                 y.copy_from_slice(&self.y_new);
+                self.follow_magnitude(y);
                 self.k.swap(0, 6); // FSAL: the last stage is f(t + h, y_new).
                 let h_next = if last_rejected { h.min(h * fac) } else { h * fac };
                 last_rejected = false;

@@ -12,6 +12,11 @@
 //!
 //! All leave the state at the last time they reached, and say when that is short of the goal.
 //!
+//! **Error scale.** The two error-controlled integrators measure a step's error against
+//! `atolᵢ + rtol·|yᵢ|`; [`scale`] sets `atolᵢ = rtol·sᵢ` from the state's declared `nominal` or,
+//! where there is none, from the largest magnitude the state has had in the run (start value
+//! included) with a floor, so that a 0.1 mm deflection is not measured against 1 m.
+//!
 //! **Bounded work.** Every call returns in bounded time, whatever the model's parameters:
 //! - the error-controlled integrators count internal steps (accepted and rejected) against
 //!   their `max_steps` and, every [`CLOCK_CHECK_INTERVAL`] internal steps, the wall-clock time
@@ -29,6 +34,7 @@ pub mod dopri5;
 pub mod exact;
 pub mod jacobian;
 pub mod rodas;
+pub mod scale;
 
 /// Why an integration stopped short of the end of the step. Each variant carries the time the
 /// state was left at, which the runtime reports as `fmi2LastSuccessfulTime`.

@@ -91,9 +91,13 @@ const ERROR_ORDER: f64 = 4.0;
 pub struct Rodas {
     /// Relative tolerance.
     pub rtol: f64,
-    /// Absolute tolerance per component. `atolᵢ / rtol` is also the typical magnitude of
-    /// component i for finite differences (under the runtime's convention it is the nominal).
+    /// Absolute tolerance per component (`rtol` times the component's error scale, see
+    /// [`super::scale`]). `atolᵢ / rtol` is also the typical magnitude of component i for
+    /// finite differences.
     pub atol: Vec<f64>,
+    /// Which components' absolute tolerance follows their running magnitude after every
+    /// accepted step ([`super::scale`]); empty (the default): none, the tolerances are fixed.
+    pub follows: Vec<bool>,
     /// Internal steps (accepted and rejected) allowed per call of [`Rodas::integrate`].
     pub max_steps: usize,
     /// Wall-clock time allowed per call (checked every [`super::CLOCK_CHECK_INTERVAL`] steps).
@@ -126,6 +130,7 @@ impl Rodas {
         Rodas {
             rtol,
             atol,
+            follows: Vec::new(),
             max_steps: 100_000,
             max_duration: super::MAX_STEP_DURATION,
             next_step: None,
@@ -142,6 +147,33 @@ impl Rodas {
             dense_t: 0.0,
             dense_h: 0.0,
             dense: std::array::from_fn(|_| vec![0.0; n]),
+        }
+    }
+
+    /// Raises the absolute tolerances of the components that follow their magnitude to
+    /// `rtol·|yᵢ|` where that is larger ([`super::scale`]), and their typical magnitudes with them.
+    pub fn follow_magnitude(&mut self, y: &[f64]) {
+        if super::scale::follow(&mut self.atol, &self.follows, self.rtol, y) {
+            self.retype();
+        }
+    }
+
+    /// Raises the absolute tolerances of the components that follow their magnitude to those
+    /// of `other` where they are larger (the other integrator's scale).
+    pub fn follow_tolerances(&mut self, other: &[f64]) {
+        for ((a, &on), &b) in self.atol.iter_mut().zip(&self.follows).zip(other) {
+            if on && b > *a {
+                *a = b;
+            }
+        }
+        self.retype();
+    }
+
+    /// The typical magnitudes of the finite differences from the tolerances, as [`Rodas::new`]
+    /// computes them (so that a restored integrator has the same bits).
+    fn retype(&mut self) {
+        for (typical, a) in self.typical.iter_mut().zip(&self.atol) {
+            *typical = a / self.rtol;
         }
     }
 
@@ -292,6 +324,7 @@ impl Rodas {
                 }
                 t = if finishing { t1 } else { t + h };
                 y.copy_from_slice(&self.y_new);
+                self.follow_magnitude(y);
                 let observed = observe.as_mut().is_some_and(|observe| observe(t, y));
                 if finishing || observed {
                     // A last step clipped to the end says little about the step size the
