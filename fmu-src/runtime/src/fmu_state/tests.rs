@@ -170,6 +170,32 @@ fn the_integrators_memory_is_part_of_the_state() {
 }
 
 #[test]
+fn the_error_scale_reached_is_part_of_the_state() {
+    // Neither state declares a nominal: x starts at 2, v at 0 (the floor), and both scales
+    // follow the limit cycle's swings (|x| up to about 2, |v| up to about 2.7).
+    let rtol = 1e-6;
+    let mut s = initialized(1.0);
+    let start = s.dopri5.atol.clone();
+    assert_eq!(start, vec![rtol * 2.0, rtol * crate::solver::scale::FLOOR]);
+    run(&mut s, 100, 0.05);
+    let state = s.get_fmu_state().unwrap();
+    assert!(state.dopri5.atol[1] > rtol * 2.0, "the scale of v followed its swings: {:?}", state.dopri5.atol);
+    assert_eq!(state.rodas.atol, state.dopri5.atol, "one scale for both integrators");
+    let bytes = s.serialize_fmu_state(&state).unwrap();
+    let mut fresh = initialized(1.0);
+    let restored = fresh.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!((&restored.dopri5.atol, &restored.dopri5.follows), (&state.dopri5.atol, &vec![true, true]));
+    assert_eq!((&restored.rodas.atol, &restored.rodas.follows), (&state.rodas.atol, &vec![true, true]));
+    let original = run(&mut s, 20, 0.5);
+    fresh.set_fmu_state(&restored).unwrap();
+    assert_eq!(run(&mut fresh, 20, 0.5), original);
+    // The scale matters: continuing with the scale of the start gives other bits.
+    s.set_fmu_state(&state).unwrap();
+    s.dopri5.atol = start;
+    assert_ne!(run(&mut s, 20, 0.5), original, "the error scale must matter");
+}
+
+#[test]
 fn a_state_restores_the_state_machine_and_the_settings() {
     let mut s = Slave::<VanDerPol>::new("vdp", None, false);
     let instantiated = s.get_fmu_state().unwrap();
