@@ -1,7 +1,19 @@
 //! The FMU interface of a sorted model, as the runtime's [`ModelInfo`]: value references,
-//! causality, variability, `initial`, start values, units. The code generator writes this very
-//! value into the generated crate, and the packager writes `modelDescription.xml` from it, so
-//! the binary and its description cannot disagree.
+//! causality, variability, `initial`, start values, units, display units and nominals. The code
+//! generator writes this very value into the generated crate, and the packager writes
+//! `modelDescription.xml` from it, so the binary and its description cannot disagree.
+//!
+//! **Nominals.** A Real's `nominal` is the model's `nominal` modifier where it gives one;
+//! otherwise moc infers it from the units ([`inferred_nominal`]): one display unit expressed in
+//! the variable's unit, when the `displayUnit` is a multiple of the `unit` other than 1 — a
+//! length in `m` shown in `mm` has nominal 1e-3, a pressure in `Pa` shown in `bar` 1e5. The
+//! runtime measures the integration error of a state against `tolerance × nominal`
+//! (`fmu_runtime::solver::scale`), and importers do the same from modelDescription.xml, so the
+//! modeller's choice of display unit, the usual statement of a quantity's magnitude, becomes
+//! the state's error scale. A prefixed `unit` (`unit = "mm"`) needs no nominal: the numbers are
+//! already in millimetres, and one of that unit is the default nominal 1. Display units that are
+//! not a pure multiple (`degC`) or not of the unit's dimension give no nominal, and neither does
+//! `quantity`, which names a kind of quantity and no magnitude.
 
 use fmu_runtime::{self as rt, DefaultExperiment, ModelInfo};
 
@@ -44,6 +56,8 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
     let vrs = value_references(sorted);
     let constant_value = |e: &Option<crate::expr::Expr>| e.as_ref().and_then(|e| e.constant());
     let mut units: Vec<rt::Unit> = Vec::new();
+    // The display units of each entry of `units`, leaked into it at the end.
+    let mut display_units: Vec<Vec<rt::DisplayUnit>> = Vec::new();
     let mut variables = Vec::with_capacity(model.variables.len());
     // Unknowns of non-linear blocks: their start values are Newton's first guesses.
     let newton_unknowns: Vec<usize> = sorted
@@ -106,17 +120,30 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
                         })?;
                         if !units.iter().any(|x| x.name == u) {
                             units.push(rt::Unit { name: leak(u.clone()), exponents: si.exponents, factor: si.factor, offset: 0.0, display_units: &[] });
+                            display_units.push(Vec::new());
                         }
                         Some(leak(u.clone()))
                     }
                     _ => None,
                 };
+                // A display unit moc can convert to is declared with its unit; others are left out.
+                let display_unit = match (unit, display_factor(v)) {
+                    (Some(u), Some(factor)) => {
+                        let name = v.display_unit.as_deref().unwrap_or_default();
+                        let k = units.iter().position(|x| x.name == u).expect("the unit was declared above");
+                        if !display_units[k].iter().any(|d| d.name == name) {
+                            display_units[k].push(rt::DisplayUnit { name: leak(name), factor, offset: 0.0 });
+                        }
+                        Some(leak(name))
+                    }
+                    _ => None,
+                };
                 rt::Type::Real {
                     unit,
-                    display_unit: None,
+                    display_unit,
                     min: v.min,
                     max: v.max,
-                    nominal: v.nominal,
+                    nominal: v.nominal.or_else(|| inferred_nominal(v)),
                     derivative_of: v.derivative_of.map(|x| vrs[x]),
                 }
             }
@@ -133,6 +160,9 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
             ty,
             start,
         });
+    }
+    for (unit, display) in units.iter_mut().zip(display_units) {
+        unit.display_units = Box::leak(display.into_boxed_slice());
     }
     let e = model.experiment;
     let start_time = e.start_time.unwrap_or(0.0);
@@ -263,4 +293,25 @@ fn variability_of(v: Variability) -> rt::Variability {
         Variability::Discrete => rt::Variability::Discrete,
         Variability::Continuous => rt::Variability::Continuous,
     }
+}
+
+/// The SI factors of a Real's unit and display unit (`value_SI = factor · value`), when both are
+/// units moc knows, of one dimension, and differ.
+fn unit_factors(v: &crate::flat::Variable) -> Option<(f64, f64)> {
+    let unit = crate::units::parse(v.unit.as_deref().filter(|u| !u.is_empty())?)?;
+    let display = crate::units::parse(v.display_unit.as_deref().filter(|u| !u.is_empty())?)?;
+    let usable = |f: f64| f.is_finite() && f > 0.0;
+    (unit.exponents == display.exponents && unit.factor != display.factor && usable(unit.factor) && usable(display.factor))
+        .then_some((unit.factor, display.factor))
+}
+
+/// The factor from a Real's unit to its display unit (`value_display = factor · value`).
+fn display_factor(v: &crate::flat::Variable) -> Option<f64> {
+    unit_factors(v).map(|(unit, display)| unit / display)
+}
+
+/// The nominal inferred from a Real's units where the model gives none: one display unit in
+/// the variable's unit (see the module documentation).
+pub fn inferred_nominal(v: &crate::flat::Variable) -> Option<f64> {
+    unit_factors(v).map(|(unit, display)| display / unit)
 }
