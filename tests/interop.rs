@@ -8,7 +8,7 @@ fn fmpy_suite() {
     let fmu = fmu_tests::tractor_fmu();
     let field_work = studies::field_work::assemble(&fmu_build::target_dir().join("fmu-tests/interop")).unwrap();
     let moc_fmus = fmu_build::target_dir().join("fmu-tests/interop/moc");
-    for example in ["TractorEngine.mo", "RubberMount.mo"] {
+    for example in ["TractorEngine.mo", "RubberMount.mo", "PadIsolator.mo"] {
         let path = fmu_build::workspace_root().join("examples").join(example);
         let file = moc::syntax::SourceFile::new(example, std::fs::read_to_string(&path).unwrap());
         moc::build_fmu(&file, None, &moc_fmus).unwrap_or_else(|e| panic!("moc build {example}: {e}"));
