@@ -161,12 +161,16 @@ impl Rodas {
     /// Raises the absolute tolerances of the components that follow their magnitude to those
     /// of `other` where they are larger (the other integrator's scale).
     pub fn follow_tolerances(&mut self, other: &[f64]) {
+        let mut changed = false;
         for ((a, &on), &b) in self.atol.iter_mut().zip(&self.follows).zip(other) {
             if on && b > *a {
                 *a = b;
+                changed = true;
             }
         }
-        self.retype();
+        if changed {
+            self.retype();
+        }
     }
 
     /// The typical magnitudes of the finite differences from the tolerances, as [`Rodas::new`]

@@ -88,12 +88,16 @@ pub(crate) fn follow(atol: &mut [f64], follows: &[bool], rtol: f64, y: &[f64]) -
 
 /// Brings the two integrators of an instance to the larger of their scales and that of the
 /// state `x` (after a communication step, whichever integrator — or the exact stepper — took it).
+/// Allocates nothing, and returns at once when no state follows its magnitude (every state
+/// declares a nominal), so the exact stepper's hot path pays a scan of `n` flags.
 pub(crate) fn share(dopri5: &mut super::dopri5::Dopri5, rodas: &mut super::rodas::Rodas, x: &[f64]) {
+    if !dopri5.follows.contains(&true) && !rodas.follows.contains(&true) {
+        return;
+    }
     dopri5.follow_magnitude(x);
     rodas.follow_magnitude(x);
-    let (d, r) = (dopri5.atol.clone(), rodas.atol.clone());
-    dopri5.follow_tolerances(&r);
-    rodas.follow_tolerances(&d);
+    dopri5.follow_tolerances(&rodas.atol);
+    rodas.follow_tolerances(&dopri5.atol);
 }
 
 #[cfg(test)]
