@@ -181,6 +181,34 @@ mod tests {
     }
 
     #[test]
+    fn rodas_follows_the_same_scale() {
+        // The oscillator through Rodas with finite-difference Jacobians, whose increments follow
+        // the scale too.
+        let (rtol, a) = (1e-6, 1e-4);
+        let run = |mut rodas: Rodas| {
+            let f = oscillator(a);
+            let no_jacobian = |_: f64, _: &[f64], _: &mut nalgebra::DMatrix<f64>| false;
+            let mut y = [0.0, 0.0];
+            let (mut error, mut lo, mut hi) = (0.0_f64, 0.0_f64, 0.0_f64);
+            for k in 0..100 {
+                let (t0, t1) = (k as f64 * 0.02, (k + 1) as f64 * 0.02);
+                rodas.integrate(&f, no_jacobian, t0, t1, &mut y).unwrap();
+                let reference = exact(a, t1);
+                error = error.max((y[0] - reference).abs());
+                (lo, hi) = (lo.min(reference), hi.max(reference));
+            }
+            error / (hi - lo)
+        };
+        let mut rodas = Rodas::new(rtol, initial_tolerances(rtol, &[None, None], &[0.0, 0.0]));
+        rodas.follows = vec![true; 2];
+        let scaled = run(rodas);
+        let unscaled = run(Rodas::new(rtol, vec![rtol; 2]));
+        println!("0.1 mm oscillator through Rodas at rtol 1e-6: error / range {scaled:.3e} (running scale), {unscaled:.3e} (nominal 1)");
+        assert!(scaled <= 1e-5, "running scale: error {scaled:e} of the range");
+        assert!(unscaled > 30.0 * scaled, "nominal 1: error {unscaled:e}, running scale {scaled:e}");
+    }
+
+    #[test]
     fn the_error_is_independent_of_the_unit_the_state_is_written_in() {
         // The same oscillator in metres and in micrometres: with the running scale the relative
         // errors agree closely, as they would with a nominal declared in each unit.
