@@ -31,10 +31,10 @@
 //!   terms are below 1e3 in SI units.
 //!
 //! The other codes a reader may know do this differently: CVODE and DASSL take a user's
-//! absolute tolerance vector; FMI importers (fmpy, OpenModelica, Dymola) build it from the
-//! `nominal` attributes with 1 for an undeclared one; Hairer's DOPRI5 and RADAU5 and MATLAB's
-//! `ode45` use `atol + rtol·max(|y₀|, |y₁|)` over one step only, which is what the relative term
-//! here is. The running magnitude is the part the FMU adds, because its importer cannot know
+//! absolute tolerance vector; fmpy (Model Exchange with CVode) builds it as the relative
+//! tolerance times `fmi2GetNominalsOfContinuousStates`, 1 for an undeclared nominal, and
+//! Modelica tools scale by `nominal` likewise; Hairer's DOPRI5 and RADAU5 and MATLAB's `ode45`
+//! use `atol + rtol·max(|y₀|, |y₁|)` over one step only, which is what the relative term here is. The running magnitude is the part the FMU adds, because its importer cannot know
 //! the scale of a state the model does not declare.
 //!
 //! **Determinism.** The scale is held in the integrators' `atol` vectors, which are part of
