@@ -6,7 +6,8 @@
 //! step of 10 µs (its error, about `(h·ω)⁴` of the amplitude with `h·ω < 1e-3`, is far below
 //! what is asserted; halving the step changes it by less than 1e-12 of the range, checked
 //! below). The claim: the largest error of each state over the run is at most 1e-5 of the
-//! state's range, with and without a declared `nominal`.
+//! state's range, with and without a declared `nominal`; with a nominal of 1 (the scale an
+//! undeclared state used to get) it is above 1e-4 on steps of 20 ms and more.
 
 use std::collections::BTreeMap;
 use std::ffi::{c_int, CString};
@@ -18,10 +19,10 @@ use fmu_tests::host::{Api, Component, Log};
 const OK: c_int = 0;
 const TOLERANCE: f64 = 1e-6;
 const STOP: f64 = 2.0;
-/// Communication grids: fmpy's default (stop time / 500) and a coarse one on which the
-/// integrator takes several internal steps per communication step.
-const GRIDS: [usize; 2] = [500, 100];
-/// RK4 steps of the reference per communication step of the coarse grid (10 µs).
+/// Communication grids: fmpy's default (stop time / 500), and 20 ms and 100 ms steps in which the
+/// integrator chooses its internal steps.
+const GRIDS: [usize; 3] = [500, 100, 20];
+/// RK4 steps of the reference per 20 ms communication step (10 µs each).
 const REFERENCE_SUBSTEPS: usize = 2000;
 
 /// The parameters of examples/PadIsolator.mo (their start values in the model).
@@ -164,15 +165,29 @@ fn a_tenth_of_a_millimetre_without_nominal_is_integrated_to_its_own_scale() {
     assert!(errors.iter().flatten().all(|&e| e <= 1e-5), "errors {errors:?} of the ranges exceed 1e-5");
 }
 
+/// The example with `nominal` declared on x and v, as a model of another name (the shared
+/// libraries of the variants are loaded into one process).
+fn with_nominals(x: &str, v: &str, name: &str) -> String {
+    model_source()
+        .replace("output Real x(unit = \"m\",", &format!("output Real x(unit = \"m\", nominal = {x},"))
+        .replace("output Real v(unit = \"m/s\",", &format!("output Real v(unit = \"m/s\", nominal = {v},"))
+        .replace("PadIsolator", name)
+}
+
 #[test]
 fn a_declared_nominal_is_the_error_scale() {
-    let source = model_source()
-        .replace("output Real x(unit = \"m\",", "output Real x(unit = \"m\", nominal = 1e-4,")
-        .replace("output Real v(unit = \"m/s\",", "output Real v(unit = \"m/s\", nominal = 1e-2,")
-        // Another model identifier: the two shared libraries are loaded into one process.
-        .replace("PadIsolator", "PadIsolatorNominal");
-    let dir = compile(&source, "pad-isolator-nominal");
+    let dir = compile(&with_nominals("1e-4", "1e-2", "PadIsolatorNominal"), "pad-isolator-nominal");
     assert_eq!(simulate(&dir, 1).1, [Some(1e-4), Some(1e-2)], "the nominals reach modelDescription.xml");
     let errors = errors_on_the_grids(&dir, "nominal 1e-4 m, 1e-2 m/s");
     assert!(errors.iter().flatten().all(|&e| e <= 1e-5), "errors {errors:?} of the ranges exceed 1e-5");
+}
+
+#[test]
+fn nominal_one_is_the_wrong_scale_for_this_state() {
+    // A declared nominal of 1 is the scale an undeclared state had before the running
+    // magnitude (and the one importers assume): on the longer steps the error is hundreds of
+    // times larger, which is what the running scale repairs.
+    let dir = compile(&with_nominals("1", "1", "PadIsolatorUnit"), "pad-isolator-unit");
+    let errors = errors_on_the_grids(&dir, "nominal 1 m, 1 m/s");
+    assert!(errors[1].iter().chain(&errors[2]).all(|&e| e > 1e-4), "errors {errors:?}: nominal 1 was expected to be too coarse");
 }
