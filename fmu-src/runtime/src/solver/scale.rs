@@ -41,7 +41,7 @@
 //! an FMU state (`fmu_state::format` writes them), and which components follow their
 //! magnitude is a function of the model's interface ([`follows_magnitude`]), so a restored state
 //! continues bitwise. The two integrators of an instance are brought to the same scale after
-//! every communication step ([`share`]), so a switch from one to the other changes nothing.
+//! every communication step (`share`), so a switch from one to the other changes nothing.
 
 use crate::variables::{ModelInfo, Type};
 
