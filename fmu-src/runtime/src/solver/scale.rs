@@ -18,8 +18,8 @@
 //! - The *running magnitude* gives an oscillating or growing state its scale once it has
 //!   moved: a deflection of 0.1 mm gets `atol = rtol · 1e-4 m` after its first swing, where the
 //!   FMI default nominal 1 would give `rtol · 1 m`, ten thousand times its amplitude — and
-//!   errors of 1e-4 to 1e-3 of its range at `rtol = 1e-6`. Measured on the pad isolator of
-//!   `examples/PadIsolator.mo` in `tests/nominal.rs` and docs/numerics.md.
+//!   errors of up to 4e-4 of its range at `rtol = 1e-6`, against 2e-6 with the running scale
+//!   (the pad isolator of `examples/PadIsolator.mo`: `tests/nominal.rs`, docs/numerics.md).
 //! - The scale never shrinks, so a state that swings through zero keeps the scale of its
 //!   swing, and the control of a step depends on nothing that comes after it.
 //! - The *floor* ([`FLOOR`]) keeps a state that starts at zero from being measured purely
@@ -34,8 +34,9 @@
 //! absolute tolerance vector; fmpy (Model Exchange with CVode) builds it as the relative
 //! tolerance times `fmi2GetNominalsOfContinuousStates`, 1 for an undeclared nominal, and
 //! Modelica tools scale by `nominal` likewise; Hairer's DOPRI5 and RADAU5 and MATLAB's `ode45`
-//! use `atol + rtol·max(|y₀|, |y₁|)` over one step only, which is what the relative term here is. The running magnitude is the part the FMU adds, because its importer cannot know
-//! the scale of a state the model does not declare.
+//! use `atol + rtol·max(|y₀|, |y₁|)` over one step only, which is what the relative term here
+//! is. The running magnitude is the part the FMU adds, because its importer cannot know the
+//! scale of a state the model does not declare.
 //!
 //! **Determinism.** The scale is held in the integrators' `atol` vectors, which are part of
 //! an FMU state (`fmu_state::format` writes them), and which components follow their
