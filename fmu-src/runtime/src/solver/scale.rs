@@ -264,6 +264,39 @@ mod tests {
     }
 
     #[test]
+    fn rounding_noise_at_zero_is_below_the_floor() {
+        // A third state whose derivative is zero up to rounding (terms of 1e3 that cancel): with
+        // the floor it costs no extra steps; with a scale of almost nothing its noise would be
+        // controlled.
+        let rtol = 1e-6;
+        let g = |t: f64, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+            if let Some(d) = dy.get_mut(2) {
+                let big = 1e3 * (7.0 * t).sin();
+                *d = (y[0] + big) - big - y[0];
+            }
+        };
+        // Steps to t = 10 with the noisy state's scale at `floor`; an error stops the count.
+        let steps = |n: usize, floor: f64| {
+            let mut atol = initial_tolerances(rtol, &vec![None; n], &[1.0, 0.0, 0.0][..n]);
+            if n == 3 {
+                atol[2] = rtol * floor;
+            }
+            let mut d = Dopri5::new(rtol, atol);
+            d.follows = vec![true; n];
+            d.max_steps = 100_000;
+            let mut y = [1.0, 0.0, 0.0];
+            d.integrate(g, 0.0, 10.0, &mut y[..n]).map(|s| s.accepted + s.rejected)
+        };
+        let (clean, noisy) = (steps(2, FLOOR).unwrap(), steps(3, FLOOR).unwrap());
+        let tiny = steps(3, 1e-30);
+        println!("oscillator: {clean} steps; with a noisy zero state: {noisy} (floor {FLOOR:e}), {tiny:?} (floor 1e-30)");
+        assert!(noisy <= clean + 2, "{noisy} steps with the noisy state, {clean} without");
+        assert!(tiny.is_err() || tiny.unwrap() > 2 * clean, "a scale of 1e-30 was expected to control the noise: {tiny:?}");
+    }
+
+    #[test]
     fn a_declared_nominal_is_kept_and_the_scale_never_shrinks() {
         let rtol = 1e-6;
         let nominals = [Some(1e-3), None];
