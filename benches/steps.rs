@@ -2,7 +2,10 @@
 //!
 //! - `tractor_engine_step`: TractorEngine.fmu alone through `fmi-import`, as a master drives it:
 //!   each iteration sets the four inputs a coupled system feeds (omega, c_d, alpha_d, M_res),
-//!   makes one 1 ms step and reads four outputs (y_d, phi, F_d, y1).
+//!   makes one 1 ms step and reads four outputs (y_d, phi, F_d, y1). `step_1ms_through_fmi_import`
+//!   steps with a constant `h = 1e-3`; `grid_step_1ms_through_fmi_import` as a master on a
+//!   nanosecond clock does (libcosim, `cosim`): `t_k = k·10⁶ ns / 10⁹`, `h = t_{k+1} − t_k`, an
+//!   `h` that differs from `1e-3` in its last bits in most steps.
 //! - `field_work_10s`: the three-FMU field-work system through `cosim` (Jacobi, 1 ms), 10 s
 //!   = 10 000 communication steps per iteration, recording seven variables.
 //!
@@ -29,6 +32,22 @@ fn tractor_engine_step(c: &mut Criterion) {
             instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
             instance.do_step(k as f64 * h, h).unwrap();
             instance.get_real(&outputs, &mut values).unwrap();
+            k += 1;
+            values[0]
+        })
+    });
+    let mut k: u64 = 0;
+    let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
+    let mut grid = fmu.instantiate("bench-grid", false).unwrap();
+    grid.setup_experiment(None, 0.0, None).unwrap();
+    grid.enter_initialization_mode().unwrap();
+    grid.exit_initialization_mode().unwrap();
+    group.bench_function("grid_step_1ms_through_fmi_import", |b| {
+        b.iter(|| {
+            let (t, next) = (clock(k), clock(k + 1));
+            grid.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
+            grid.do_step(t, next - t).unwrap();
+            grid.get_real(&outputs, &mut values).unwrap();
             k += 1;
             values[0]
         })

@@ -1,0 +1,40 @@
+//! A plain loop of TractorEngine's set + step + get through `fmi-import`, for profilers
+//! (`perf record`): the iteration of `tractor_engine/*step_1ms_through_fmi_import` in
+//! benches/steps.rs without criterion's statistics around it.
+//!
+//! Run: `cargo run --release -p benchmarks --example hot_loop -- [constant|grid] [iterations]`;
+//! prints the mean time per iteration (a rough figure; the benchmark is the measurement).
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let grid = match args.next().as_deref() {
+        None | Some("constant") => false,
+        Some("grid") => true,
+        Some(other) => panic!("unknown mode {other:?}: constant or grid"),
+    };
+    let iterations: u64 = args.next().map_or(10_000_000, |n| n.parse().expect("a number of iterations"));
+    let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
+    let reference = |name: &str| fmu.variable(name).unwrap().value_reference;
+    let inputs = ["omega", "c_d", "alpha_d", "M_res"].map(reference);
+    let outputs = ["y_d", "phi", "F_d", "y1"].map(reference);
+    let mut instance = fmu.instantiate("hot-loop", false).unwrap();
+    instance.setup_experiment(None, 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
+    let mut values = [0.0; 4];
+    let mut sum = 0.0;
+    let start = std::time::Instant::now();
+    let mut t = 0.0;
+    for k in 0..iterations {
+        let h = if grid { clock(k + 1) - clock(k) } else { 1e-3 };
+        instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
+        instance.do_step(t, h).unwrap();
+        instance.get_real(&outputs, &mut values).unwrap();
+        t = if grid { clock(k + 1) } else { t + h };
+        sum += values[0];
+    }
+    let elapsed = start.elapsed();
+    println!("{} iterations ({}), {:.1} ns per iteration (checksum {sum:e})",
+        iterations, if grid { "grid h" } else { "constant h" }, elapsed.as_nanos() as f64 / iterations as f64);
+}
