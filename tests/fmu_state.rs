@@ -99,6 +99,13 @@ impl Fmu {
     /// Steps `from` → `to` in 1 ms steps with input changes at fixed step numbers, and returns
     /// the bits of every output after every step.
     fn run(&self, c: Component, from: usize, to: usize) -> Vec<u64> {
+        self.run_on(c, from, to, false)
+    }
+
+    /// [`Fmu::run`] with a constant step (`grid` false) or as a master on a nanosecond clock
+    /// steps (`grid` true): `t_i = i·10⁶ ns / 10⁹`, `h = t_{i+1} − t_i`.
+    fn run_on(&self, c: Component, from: usize, to: usize, grid: bool) -> Vec<u64> {
+        let clock = |i: usize| (i as u64 * 1_000_000) as f64 / 1e9;
         let mut bits = Vec::with_capacity((to - from) * OUTPUTS.len());
         for i in from..to {
             match i {
@@ -109,8 +116,9 @@ impl Fmu {
                 8000 => self.set(c, vr::C_D, 280e3),
                 _ => {}
             }
+            let (t, h) = if grid { (clock(i), clock(i + 1) - clock(i)) } else { (i as f64 * STEP, STEP) };
             // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-            let s = unsafe { (self.api.fmi2DoStep)(c, i as f64 * STEP, STEP, 1) };
+            let s = unsafe { (self.api.fmi2DoStep)(c, t, h, 1) };
             assert_eq!(s, OK, "step {i}: {:?}", self.log.take());
             bits.extend(self.outputs(c).map(f64::to_bits));
         }
@@ -172,16 +180,16 @@ impl Fmu {
 
 /// Runs 0 → 5 s, takes the state, records 5 → 10 s, then replays 5 → 10 s from the state in
 /// the same instance and in a fresh one through the serialized bytes.
-fn replay_is_bitwise_identical(parameters: &[(u32, f64)]) {
+fn replay_is_bitwise_identical(parameters: &[(u32, f64)], grid: bool) {
     let fmu = Fmu::tractor();
     let c = fmu.initialized(parameters);
-    fmu.run(c, 0, 5000);
+    fmu.run_on(c, 0, 5000, grid);
     let state = fmu.get_state(c);
-    let original = fmu.run(c, 5000, 10000);
+    let original = fmu.run_on(c, 5000, 10000, grid);
     assert_eq!(original.len(), 5000 * OUTPUTS.len());
 
     fmu.set_state(c, state);
-    assert_eq!(fmu.run(c, 5000, 10000), original, "same instance, parameters {parameters:?}");
+    assert_eq!(fmu.run_on(c, 5000, 10000, grid), original, "same instance, parameters {parameters:?}");
 
     let bytes = fmu.serialize(c, state);
     fmu.free_state(c, state);
@@ -189,7 +197,7 @@ fn replay_is_bitwise_identical(parameters: &[(u32, f64)]) {
     let mut restored: State = null_mut();
     assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
     fmu.set_state(fresh, restored);
-    assert_eq!(fmu.run(fresh, 5000, 10000), original, "fresh instance from bytes, parameters {parameters:?}");
+    assert_eq!(fmu.run_on(fresh, 5000, 10000, grid), original, "fresh instance from bytes, parameters {parameters:?}");
     // The bytes of a state of the fresh instance taken now equal those of the original now.
     let (a, b) = (fmu.get_state(c), fmu.get_state(fresh));
     assert_eq!(fmu.serialize(c, a), fmu.serialize(fresh, b));
@@ -203,12 +211,20 @@ fn replay_is_bitwise_identical(parameters: &[(u32, f64)]) {
 
 #[test]
 fn replay_from_a_state_is_bitwise_identical_with_a_linear_support() {
-    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0)]);
+    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0)], false);
+}
+
+/// On a host's nanosecond clock the exact stepper reuses its exponential for steps that differ
+/// in their last bits; the choice of step it integrates is part of the state, so a replay
+/// still gives the same bits.
+#[test]
+fn replay_from_a_state_is_bitwise_identical_on_a_nanosecond_clock() {
+    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0)], true);
 }
 
 #[test]
 fn replay_from_a_state_is_bitwise_identical_with_a_non_linear_support() {
-    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0), (vr::C_D3, 1e12)]);
+    replay_is_bitwise_identical(&[(vr::OMEGA, 200.0), (vr::C_D3, 1e12)], false);
 }
 
 /// A seeded xorshift64* generator.

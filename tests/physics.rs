@@ -257,6 +257,47 @@ fn exponentials_are_reused_while_supports_and_step_are_unchanged() {
     assert_eq!(s.exponentials_computed(), 2);
 }
 
+/// 60 s of 1 ms steps as masters on a clock make them — `h = t_{k+1} − t_k` from a nanosecond
+/// clock (libcosim, `cosim`) and from a float grid `t_k = k·10⁻³` (fmpy) — against a run with a
+/// constant `h = 10⁻³`: the FMU's time after each step is the host's `t_k + h` to the bit, the
+/// exponential is computed once, and y_d and F_d agree with the constant-`h` run to 1e-12 of
+/// their amplitude (the exact stepper reuses `e^{A·h}` for steps within rounding of its
+/// reference, `solver::exact`, "Steps on a host's clock").
+#[test]
+fn steps_on_a_host_clock_reuse_the_exponential() {
+    let values = [(vr::OMEGA, 200.0)];
+    let mut constant = slave(&values, Integrator::Automatic, None);
+    let mut expected = Vec::with_capacity(60_000);
+    for _ in 0..60_000 {
+        let t = constant.time();
+        constant.do_step(t, 1e-3).unwrap();
+        expected.push([get(&mut constant, vr::Y_D), get(&mut constant, vr::F_D)]);
+    }
+    assert_eq!(constant.exponentials_computed(), 1);
+    let amplitude = |i: usize| expected.iter().map(|v| v[i].abs()).fold(0.0, f64::max);
+    let (y_max, f_max) = (amplitude(0), amplitude(1));
+    let nanoseconds = |k: u64| (k * 1_000_000) as f64 / 1e9;
+    let float_grid = |k: u64| k as f64 * 1e-3;
+    for (name, clock) in [("nanosecond clock", &nanoseconds as &dyn Fn(u64) -> f64), ("float grid", &float_grid)] {
+        let mut s = slave(&values, Integrator::Automatic, None);
+        let mut off_nominal = 0;
+        let (mut dy, mut df): (f64, f64) = (0.0, 0.0);
+        for (k, reference) in expected.iter().enumerate() {
+            let (t0, t1) = (clock(k as u64), clock(k as u64 + 1));
+            let h = t1 - t0;
+            off_nominal += usize::from(h != 1e-3);
+            s.do_step(t0, h).unwrap();
+            assert_eq!(s.time().to_bits(), (t0 + h).to_bits(), "{name}: step {k}");
+            assert_eq!(s.last_successful_time().unwrap().to_bits(), (t0 + h).to_bits());
+            dy = dy.max((get(&mut s, vr::Y_D) - reference[0]).abs());
+            df = df.max((get(&mut s, vr::F_D) - reference[1]).abs());
+        }
+        assert!(off_nominal > 20_000, "{name}: only {off_nominal} steps differ from 1e-3");
+        assert_eq!(s.exponentials_computed(), 1, "{name}: {off_nominal} steps off 1e-3 must reuse e^(Ah)");
+        assert!(dy <= 1e-12 * y_max && df <= 1e-12 * f_max, "{name}: y_d off by {dy:e} of {y_max:e}, F_d by {df:e} of {f_max:e}");
+    }
+}
+
 /// Steady-state amplitude of y_d at `omega` over the last 2 s of a 25 s run.
 fn amplitude(values: &[(u32, f64)], omega: f64) -> (f64, TractorSlave) {
     let mut all = values.to_vec();

@@ -13,7 +13,8 @@
 //! [`Integrator`], the time stiffness was detected, and the memory of the error-controlled
 //! integrators (Dormand–Prince: settings, the next step size, the controller's last error and
 //! the stiffness test's counts; Rodas: settings, the next step size, Gustafsson's controller
-//! memory). Not in it: the instance name and the logger with its debug switches (they belong to
+//! memory; the exact stepper: its step clock, which decides the step length it integrates on a
+//! host's clock). Not in it: the instance name and the logger with its debug switches (they belong to
 //! the instance, not to the simulation), and caches — the linear form and the exact stepper's
 //! `Φ`, `Γ` and harmonic solution. Restoring marks the linear form stale, so the next step asks
 //! the model for it again and the exact stepper recomputes (or finds in its cache) the same
@@ -40,6 +41,7 @@ use crate::logging::Category;
 use crate::model::Model;
 use crate::slave::{FmiResult, Integrator, Slave};
 use crate::solver::dopri5::Dopri5;
+use crate::solver::exact::StepClock;
 use crate::solver::rodas::Rodas;
 use crate::model_exchange::EventIteration;
 use crate::state_machine::{Call, Interface, State};
@@ -77,6 +79,8 @@ pub struct FmuState {
     pub(crate) event_iteration: EventIteration,
     /// Input derivatives set for the coming step: `(value reference, u̇)`.
     pub(crate) input_slopes: Vec<(u32, f64)>,
+    /// The exact stepper's reference step and lag (`solver::exact`, "Steps on a host's clock").
+    pub(crate) exact_clock: StepClock,
 }
 
 impl FmuState {
@@ -208,6 +212,7 @@ impl<M: Model> Slave<M> {
             terminated: self.events.terminated,
             event_iteration: self.event_iteration,
             input_slopes: self.input_derivatives.slopes.clone(),
+            exact_clock: self.exact.clock(),
         }
     }
 
@@ -231,6 +236,7 @@ impl<M: Model> Slave<M> {
         self.events.terminated = s.terminated;
         self.event_iteration = s.event_iteration;
         self.input_derivatives.slopes.clone_from(&s.input_slopes);
+        self.exact.set_clock(s.exact_clock);
         // Caches: asked for again on the next step, from the restored store.
         self.form_valid = false;
     }

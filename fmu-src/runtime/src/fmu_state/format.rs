@@ -1,7 +1,7 @@
 //! The serialized form of an [`FmuState`] (`fmi2SerializeFMUstate`, `fmi2DeSerializeFMUstate`),
 //! and its checks.
 //!
-//! # Format, version 2
+//! # Format, version 3
 //! All numbers little-endian; `f64` as its IEEE 754 bits; an optional number is a presence byte
 //! (0 or 1) followed by 8 bytes (all zero when absent); a text is a `u32` byte count and UTF-8.
 //!
@@ -27,6 +27,7 @@
 //! | 8 + 8 n + 8 + 9 + 8 + 8 + 8 | Dormand–Prince: rtol, atol, step limit, optional next step, last error, stiff and non-stiff step counts |
 //! | 8 + 8 n + 8 + 9 + 1 + 16 + 1 | Rodas: rtol, atol, step limit, optional next step, optional last accepted step and its error (one presence byte, two `f64`), Jacobian-was-analytic |
 //! | 4 + 12 per input | input derivatives for the coming step: a `u32` count, then per input its value reference (`u32`) and u̇ (`f64`) |
+//! | 9 + 8 + 8 | the exact stepper's step clock: optional reference step, lag, steps integrated with the reference (`u64`) |
 //! | 8 | 64-bit FNV-1a hash of every byte before it |
 //!
 //! # Checks
@@ -42,6 +43,7 @@
 use crate::fmu_state::FmuState;
 use crate::slave::Integrator;
 use crate::solver::dopri5::Dopri5;
+use crate::solver::exact::StepClock;
 use crate::solver::rodas::Rodas;
 use crate::model_exchange::EventIteration;
 use crate::state_machine::{Call, Interface, State};
@@ -50,7 +52,7 @@ use crate::variables::{Causality, ModelInfo, Store, Type};
 /// The first bytes of every serialized state of this runtime.
 pub const MAGIC: [u8; 8] = *b"FMU-RTS\0";
 /// The format this runtime writes and reads.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 /// Magic, version and length.
 const HEADER: usize = 8 + 4 + 8;
 const CHECKSUM: usize = 8;
@@ -187,6 +189,9 @@ pub fn encode(state: &FmuState) -> Vec<u8> {
         w.bytes(&vr.to_le_bytes());
         w.f64(slope);
     }
+    w.opt(state.exact_clock.reference);
+    w.f64(state.exact_clock.lag);
+    w.u64(state.exact_clock.reused);
     let length = (w.0.len() + CHECKSUM) as u64;
     w.0[12..20].copy_from_slice(&length.to_le_bytes());
     let sum = fnv1a(&w.0);
@@ -406,6 +411,11 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         }
         input_slopes.push((vr, r.finite(&format!("input derivative {i}"))?));
     }
+    let exact_clock = StepClock {
+        reference: r.opt("the exact stepper's reference step", Reader::positive)?,
+        lag: r.finite("the exact stepper's lag")?,
+        reused: r.u64("the exact stepper's step count")?,
+    };
     if r.at != body.len() {
         return Err(format!("{} unexpected bytes follow the last field of the serialized state", body.len() - r.at));
     }
@@ -430,6 +440,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         terminated: flags & 4 != 0,
         event_iteration: EventIteration { updates: event_updates, pending: flags & 8 != 0 },
         input_slopes,
+        exact_clock,
     })
 }
 
