@@ -10,6 +10,7 @@
 use crate::model::Model;
 use crate::slave::{FmiResult, Kind, Slave};
 use crate::state_machine::{Call, State};
+use crate::variables::{Type, Variable};
 
 impl<M: Model> Slave<M> {
 
@@ -48,16 +49,20 @@ impl<M: Model> Slave<M> {
         Ok(())
     }
 
+    /// Whether variable `v` may be set in the current state.
+    fn settable_now(&self, v: &Variable) -> bool {
+        match self.state {
+            State::StepComplete | State::EventMode => v.settable_while_stepping(),
+            State::ContinuousTimeMode => crate::model_exchange::settable_in_continuous_time_mode(v),
+            _ => v.settable_during_initialization(),
+        }
+    }
+
     /// Checks that every variable may be set in the current state.
     pub(crate) fn check_settable(&mut self, call: Call, kind: Kind, vrs: &[u32]) -> FmiResult {
         for &vr in vrs {
             let v = self.index.variable(kind, vr).expect("references checked first");
-            let allowed = match self.state {
-                State::StepComplete | State::EventMode => v.settable_while_stepping(),
-                State::ContinuousTimeMode => crate::model_exchange::settable_in_continuous_time_mode(v),
-                _ => v.settable_during_initialization(),
-            };
-            if !allowed {
+            if !self.settable_now(v) {
                 let state = self.state.name();
                 return Err(self.error(call, format!(
                     "variable \"{}\" (causality {:?}, variability {:?}) cannot be set in state {state}",
@@ -86,23 +91,26 @@ impl<M: Model> Slave<M> {
         Ok(())
     }
 
-    /// `fmi2SetReal`. NaN, infinite and out-of-range values reject the whole call.
+    /// Every check of `fmi2SetReal` in one pass, without a message: the call is acceptable.
+    fn real_values_acceptable(&self, vrs: &[u32], values: &[f64]) -> bool {
+        Call::SetReal.allowed_in(self.interface, self.state)
+            && vrs.len() == values.len()
+            && vrs.iter().zip(values).all(|(&vr, &value)| {
+                self.index.variable(Kind::Real, vr).is_some_and(|v| {
+                    self.settable_now(v) && value.is_finite() && match v.ty {
+                        Type::Real { min, max, .. } => !(min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi)),
+                        _ => true,
+                    }
+                })
+            })
+    }
+
+    /// `fmi2SetReal`. NaN, infinite and out-of-range values reject the whole call. Setting the
+    /// values a variable already has changes nothing and costs one comparison each.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         let call = Call::SetReal;
-        self.check_references(call, Kind::Real, vrs, values.len())?;
-        self.check_settable(call, Kind::Real, vrs)?;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.index.variable(Kind::Real, vr).expect("references checked first");
-            if !value.is_finite() {
-                return Err(self.error(call, format!("value {value} for \"{}\" is not a finite number", v.name)));
-            }
-            if let crate::variables::Type::Real { min, max, unit, .. } = v.ty {
-                if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                    return Err(self.error(call, format!(
-                        "value {value} {} for \"{}\" is outside its range [{}, {}]",
-                        unit.unwrap_or(""), v.name, min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))));
-                }
-            }
+        if !self.real_values_acceptable(vrs, values) {
+            self.reject_real_values(call, vrs, values)?;
         }
         if vrs.iter().zip(values).all(|(&vr, &value)| self.store.reals[vr as usize] == value) {
             return Ok(());
@@ -113,6 +121,27 @@ impl<M: Model> Slave<M> {
         }
         self.values_set();
         self.check_values_after_set(call)
+    }
+
+    /// The checks of `fmi2SetReal` one by one, failing with the message of the first that
+    /// fails (the call was found not acceptable).
+    fn reject_real_values(&mut self, call: Call, vrs: &[u32], values: &[f64]) -> FmiResult {
+        self.check_references(call, Kind::Real, vrs, values.len())?;
+        self.check_settable(call, Kind::Real, vrs)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.index.variable(Kind::Real, vr).expect("references checked first");
+            if !value.is_finite() {
+                return Err(self.error(call, format!("value {value} for \"{}\" is not a finite number", v.name)));
+            }
+            if let Type::Real { min, max, unit, .. } = v.ty {
+                if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                    return Err(self.error(call, format!(
+                        "value {value} {} for \"{}\" is outside its range [{}, {}]",
+                        unit.unwrap_or(""), v.name, min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// `fmi2GetInteger`.
@@ -133,7 +162,7 @@ impl<M: Model> Slave<M> {
         self.check_settable(call, Kind::Integer, vrs)?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.index.variable(Kind::Integer, vr).expect("references checked first");
-            if let crate::variables::Type::Integer { min, max } = v.ty {
+            if let Type::Integer { min, max } = v.ty {
                 if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
                     return Err(self.error(call, format!(
                         "value {value} for \"{}\" is outside its range [{}, {}]",

@@ -16,7 +16,9 @@
 //! (`fmi2LastSuccessfulTime` is the step's start).
 //!
 //! Cost on the hot path: one copy of the Reals (`Set*`) or of the state vector (`fmi2DoStep`)
-//! into buffers the instance keeps, and one scan of the Reals; nothing is allocated.
+//! into buffers the instance keeps, and one branch-free scan of the Reals (a sum of `v − v`,
+//! NaN exactly when a value is not finite; the variable is looked for only then); nothing is
+//! allocated.
 
 use crate::model::Model;
 use crate::slave::{FmiResult, Kind, Slave};
@@ -35,9 +37,26 @@ pub(crate) struct Snapshot {
     form_valid: bool,
 }
 
+/// Whether every value is finite, by a scan without branches the compiler vectorizes:
+/// `v − v` is 0 for a finite `v` and NaN for NaN and ±∞, and NaN propagates through the sum.
+fn all_finite(values: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = values.chunks_exact(4);
+    for chunk in &mut chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane += v - v;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|&v| v - v).sum();
+    (lanes[0] + lanes[1] + lanes[2] + lanes[3] + rest) == 0.0
+}
+
 impl<M: Model> Slave<M> {
     /// The first Real variable whose value is NaN or infinite, with that value.
     pub(crate) fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        if all_finite(&self.store.reals) {
+            return None;
+        }
         let (vr, &value) = self.store.reals.iter().enumerate().find(|(_, v)| !v.is_finite())?;
         let name = self.index.variable(Kind::Real, vr as u32).map_or("<no variable>", |v| v.name);
         Some((name, value))
@@ -88,6 +107,9 @@ impl<M: Model> Slave<M> {
         if self.model.check(&self.store).is_err() {
             return Ok(()); // reported by the call that needs consistent values
         }
+        if self.state == State::StepComplete {
+            self.inputs_changed = false; // checked: the next step need not check them again
+        }
         if self.state == State::InitializationMode {
             // Outputs during initialization follow the initial state of the current values.
             let mut x = vec![0.0; self.x.len()];
@@ -111,5 +133,28 @@ impl<M: Model> Slave<M> {
             self.values_stale = false;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn the_scan_finds_every_non_finite_value_at_every_position() {
+        for n in 0..11 {
+            let mut values: Vec<f64> = (0..n).map(|i| f64::MAX * if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+            assert!(all_finite(&values), "{n} finite values, the largest magnitudes included");
+            for i in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let keep = values[i];
+                    values[i] = bad;
+                    assert!(!all_finite(&values), "{bad} at {i} of {n}");
+                    values[i] = keep;
+                }
+            }
+        }
+        // +∞ and −∞ together must not cancel.
+        assert!(!all_finite(&[f64::INFINITY, f64::NEG_INFINITY]));
     }
 }

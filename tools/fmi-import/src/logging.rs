@@ -48,7 +48,9 @@ impl Log {
     /// and returns them. `call_status` is the status of the call they were
     /// logged in: after an `fmi2Warning` every message goes out as a warning.
     pub fn drain(&self, function: &str, call_status: Status) -> Vec<Message> {
-        if !self.pending.swap(false, Ordering::Acquire) {
+        // A plain load first: the swap is a locked read-modify-write, which the hot path (two
+        // drains per call, no messages) need not pay.
+        if !self.pending.load(Ordering::Acquire) || !self.pending.swap(false, Ordering::Acquire) {
             return Vec::new();
         }
         let messages = std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()));

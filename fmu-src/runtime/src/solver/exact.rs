@@ -372,8 +372,9 @@ impl ExactStepper {
     /// An amplitude that is not finite (forcing or frequency too large) is an error, and the
     /// cache is left empty.
     fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64, time: f64) -> Result<(), SolverError> {
+        // An unchanged form has the frequency and forcing it had: compare only after a change.
         let fresh = matches!(&self.harmonic,
-            Some(c) if c.frequency == frequency && c.g == *g && (!self.form_changed || c.a == *a));
+            Some(c) if !self.form_changed || (c.frequency == frequency && c.g == *g && c.a == *a));
         if fresh {
             return Ok(());
         }
