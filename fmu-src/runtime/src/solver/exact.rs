@@ -10,7 +10,9 @@
 //! (C. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans. Automat.
 //! Control 23 (1978) 395–404), computed by nalgebra's scaling-and-squaring Padé algorithm; they
 //! are recomputed only when `A` or `h` change. `X` is recomputed only when `A`, `Ω` or `g`
-//! change. When `iΩ` is (numerically) an eigenvalue of `A` — undamped resonance, where the
+//! change. `sin` and `cos` of the forcing's phase at the step's end come from those at its start
+//! by the rotation through `Ω·h` (whose `sin` and `cos` are cached with it): one `sin_cos` per
+//! step, and the phase `ψ₀ + Ω·h` is never rounded. When `iΩ` is (numerically) an eigenvalue of `A` — undamped resonance, where the
 //! particular solution above does not exist — the step falls back to the exponential of the
 //! system augmented with the oscillator `ṡ = Ω·c, ċ = −Ω·s` driving the forcing, which is exact
 //! in every case.
@@ -165,6 +167,8 @@ pub struct ExactStepper {
     pub exponentials: usize,
     /// The step length integrated, and the state's lag behind the FMU's time.
     clock: StepClock,
+    /// `(Ωh, sin Ωh, cos Ωh)` of the last harmonic step.
+    rotation: Option<(f64, f64, f64)>,
 }
 
 #[derive(Debug, Clone)]
@@ -296,7 +300,18 @@ impl ExactStepper {
             if let Some(hm) = harmonic {
                 let (p, q) = self.harmonic.as_ref().and_then(|c| c.amplitude.as_ref()).expect("not resonant");
                 let (s0, c0) = phase.sin_cos();
-                let (s1, c1) = (phase + hm.frequency * h).sin_cos();
+                // sin/cos at the step's end by rotating those at its start through Ωh (cached
+                // with Ωh): one sin_cos per step, and no rounding of ψ + Ωh at a large phase.
+                let angle = hm.frequency * h;
+                let (sw, cw) = match self.rotation {
+                    Some((cached, sw, cw)) if cached == angle => (sw, cw),
+                    _ => {
+                        let (sw, cw) = angle.sin_cos();
+                        self.rotation = Some((angle, sw, cw));
+                        (sw, cw)
+                    }
+                };
+                let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
                 for i in 0..n {
                     particular[i] -= p[i] * s0 + q[i] * c0;
                     x1[i] += p[i] * s1 + q[i] * c1;
