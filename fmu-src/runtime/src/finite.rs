@@ -16,7 +16,7 @@
 //! (`fmi2LastSuccessfulTime` is the step's start).
 //!
 //! Cost on the hot path: one copy of the Reals (`Set*`) or of the state vector (`fmi2DoStep`)
-//! into buffers the instance keeps, and one branch-free scan of the Reals (a sum of `v − v`,
+//! into buffers the instance keeps, and one branch-free scan of the Reals (a sum of `v·0`,
 //! NaN exactly when a value is not finite; the variable is looked for only then); nothing is
 //! allocated.
 
@@ -38,16 +38,16 @@ pub(crate) struct Snapshot {
 }
 
 /// Whether every value is finite, by a scan without branches the compiler vectorizes:
-/// `v − v` is 0 for a finite `v` and NaN for NaN and ±∞, and NaN propagates through the sum.
+/// `v·0` is ±0 for a finite `v` and NaN for NaN and ±∞, and NaN propagates through the sum.
 fn all_finite(values: &[f64]) -> bool {
     let mut lanes = [0.0f64; 4];
     let mut chunks = values.chunks_exact(4);
     for chunk in &mut chunks {
         for (lane, &v) in lanes.iter_mut().zip(chunk) {
-            *lane += v - v;
+            *lane += v * 0.0;
         }
     }
-    let rest: f64 = chunks.remainder().iter().map(|&v| v - v).sum();
+    let rest: f64 = chunks.remainder().iter().map(|&v| v * 0.0).sum();
     (lanes[0] + lanes[1] + lanes[2] + lanes[3] + rest) == 0.0
 }
 
