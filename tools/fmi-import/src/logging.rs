@@ -47,10 +47,19 @@ impl Log {
     /// Removes the messages logged so far, sends each to the `log` crate,
     /// and returns them. `call_status` is the status of the call they were
     /// logged in: after an `fmi2Warning` every message goes out as a warning.
+    #[inline]
     pub fn drain(&self, function: &str, call_status: Status) -> Vec<Message> {
         // A plain load first: the swap is a locked read-modify-write, which the hot path (two
-        // drains per call, no messages) need not pay.
-        if !self.pending.load(Ordering::Acquire) || !self.pending.swap(false, Ordering::Acquire) {
+        // drains per call, no messages) need not pay, nor a call.
+        if !self.pending.load(Ordering::Acquire) {
+            return Vec::new();
+        }
+        self.drain_pending(function, call_status)
+    }
+
+    #[cold]
+    fn drain_pending(&self, function: &str, call_status: Status) -> Vec<Message> {
+        if !self.pending.swap(false, Ordering::Acquire) {
             return Vec::new();
         }
         let messages = std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()));
