@@ -312,14 +312,15 @@ impl ExactStepper {
                     }
                 };
                 let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
-                for i in 0..n {
-                    particular[i] -= p[i] * s0 + q[i] * c0;
-                    x1[i] += p[i] * s1 + q[i] * c1;
+                let (start, end) = (particular.as_mut_slice(), x1.as_mut_slice());
+                for (((x_start, x_end), &pi), &qi) in start.iter_mut().zip(end.iter_mut()).zip(p.as_slice()).zip(q.as_slice()) {
+                    *x_start -= pi * s0 + qi * c0;
+                    *x_end += pi * s1 + qi * c1;
                 }
             }
             mat_vec_add(x1, &c.phi, particular);
         }
-        if x1.iter().any(|v| !v.is_finite()) {
+        if x1.as_slice().iter().any(|v| !v.is_finite()) {
             return Err(SolverError::NonFinite { time: t0 });
         }
         x.copy_from_slice(x1.as_slice());
