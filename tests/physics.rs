@@ -262,7 +262,7 @@ fn exponentials_are_reused_while_supports_and_step_are_unchanged() {
 /// constant `h = 10⁻³`: the FMU's time after each step is the host's `t_k + h` to the bit, the
 /// exponential is computed once, and y_d and F_d agree with the constant-`h` run to 1e-12 of
 /// their amplitude (the exact stepper reuses `e^{A·h}` for steps within rounding of its
-/// reference, `solver::exact`, "Steps on a host's clock").
+/// reference, `solver::step_clock`).
 #[test]
 fn steps_on_a_host_clock_reuse_the_exponential() {
     let values = [(vr::OMEGA, 200.0)];

@@ -41,7 +41,7 @@ use crate::logging::Category;
 use crate::model::Model;
 use crate::slave::{FmiResult, Integrator, Slave};
 use crate::solver::dopri5::Dopri5;
-use crate::solver::exact::StepClock;
+use crate::solver::step_clock::StepClock;
 use crate::solver::rodas::Rodas;
 use crate::model_exchange::EventIteration;
 use crate::state_machine::{Call, Interface, State};
@@ -79,7 +79,7 @@ pub struct FmuState {
     pub(crate) event_iteration: EventIteration,
     /// Input derivatives set for the coming step: `(value reference, u̇)`.
     pub(crate) input_slopes: Vec<(u32, f64)>,
-    /// The exact stepper's reference step and lag (`solver::exact`, "Steps on a host's clock").
+    /// The exact stepper's reference step and lag (`solver::step_clock`).
     pub(crate) exact_clock: StepClock,
 }
 

@@ -43,7 +43,7 @@
 use crate::fmu_state::FmuState;
 use crate::slave::Integrator;
 use crate::solver::dopri5::Dopri5;
-use crate::solver::exact::StepClock;
+use crate::solver::step_clock::StepClock;
 use crate::solver::rodas::Rodas;
 use crate::model_exchange::EventIteration;
 use crate::state_machine::{Call, Interface, State};

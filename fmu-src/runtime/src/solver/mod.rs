@@ -29,6 +29,7 @@ pub mod dopri5;
 pub mod exact;
 pub mod jacobian;
 pub mod rodas;
+pub mod step_clock;
 
 /// Why an integration stopped short of the end of the step. Each variant carries the time the
 /// state was left at, which the runtime reports as `fmi2LastSuccessfulTime`.
