@@ -10,7 +10,9 @@
 //! (C. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans. Automat.
 //! Control 23 (1978) 395–404), computed by nalgebra's scaling-and-squaring Padé algorithm; they
 //! are recomputed only when `A` or `h` change. `X` is recomputed only when `A`, `Ω` or `g`
-//! change. When `iΩ` is (numerically) an eigenvalue of `A` — undamped resonance, where the
+//! change. `sin` and `cos` of the forcing's phase at the step's end come from those at its start
+//! by the rotation through `Ω·h` (whose `sin` and `cos` are cached with it): one `sin_cos` per
+//! step, and the phase `ψ₀ + Ω·h` is never rounded. When `iΩ` is (numerically) an eigenvalue of `A` — undamped resonance, where the
 //! particular solution above does not exist — the step falls back to the exponential of the
 //! system augmented with the oscillator `ṡ = Ω·c, ċ = −Ω·s` driving the forcing, which is exact
 //! in every case.
@@ -20,6 +22,10 @@
 //! `x(h)` is `Γ₂·b₁` with `Γ₂ = ∫₀ʰ e^{A·(h−s)}·s ds`, the top-right block of the exponential of
 //! `[[A, I, 0], [0, 0, I], [0, 0, 0]]·h` (Van Loan, the same paper); cached with `A` and `h`.
 //!
+//! Steps on a host's clock — `h = t_{k+1} − t_k` that differs from the reference step by the
+//! rounding of the times — reuse the exponentials; the step length integrated is chosen by
+//! [`StepClock`] (`super::step_clock`, with the bound and why it does not change the result).
+//!
 //! Guards (see [`super`], "Bounded work"): an exponential is computed only of a finite matrix
 //! whose 1-norm is at most [`MAX_EXPONENT_NORM`], and the harmonic amplitude is used only when
 //! finite; otherwise the step fails with the state unchanged, before nalgebra's panicking or
@@ -27,6 +33,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use super::step_clock::StepClock;
 use super::SolverError;
 use crate::model::LinearForm;
 
@@ -80,6 +87,10 @@ pub struct ExactStepper {
     ramp: Option<(DMatrix<f64>, f64, DMatrix<f64>)>,
     /// Matrix exponentials computed so far (for the solver log and the caching tests).
     pub exponentials: usize,
+    /// The step length integrated, and the state's lag behind the FMU's time.
+    clock: StepClock,
+    /// `(Ωh, sin Ωh, cos Ωh)` of the last harmonic step.
+    rotation: Option<(f64, f64, f64)>,
 }
 
 #[derive(Debug, Clone)]
@@ -140,8 +151,26 @@ impl ExactStepper {
         self.form_changed = true;
     }
 
-    /// Advances `x` by `h` under `form`. On error `x` is unchanged.
+    /// The step clock ([`StepClock`]).
+    pub fn clock(&self) -> StepClock {
+        self.clock
+    }
+
+    /// Continues with `clock` (restoring an FMU state).
+    pub fn set_clock(&mut self, clock: StepClock) {
+        self.clock = clock;
+    }
+
+    /// Advances `x` over the host's step `h` from `t0` under `form` (integrating the length
+    /// [`StepClock`] chooses, within rounding of the times of `h`). On error `x` and the clock
+    /// are unchanged.
     pub fn step(&mut self, form: &LinearForm, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
+        self.advance(form, x, h, t0).map(|_| ())
+    }
+
+    /// [`ExactStepper::step`], returning the length integrated.
+    fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64) -> Result<f64, SolverError> {
+        let (h, clock) = self.clock.plan(host_step, t0);
         let n = x.len();
         if self.work.x0.len() != n {
             self.work = Work {
@@ -193,26 +222,40 @@ impl ExactStepper {
             if let Some(hm) = harmonic {
                 let (p, q) = self.harmonic.as_ref().and_then(|c| c.amplitude.as_ref()).expect("not resonant");
                 let (s0, c0) = phase.sin_cos();
-                let (s1, c1) = (phase + hm.frequency * h).sin_cos();
-                for i in 0..n {
-                    particular[i] -= p[i] * s0 + q[i] * c0;
-                    x1[i] += p[i] * s1 + q[i] * c1;
+                // sin/cos at the step's end by rotating those at its start through Ωh (cached
+                // with Ωh): one sin_cos per step, and no rounding of ψ + Ωh at a large phase.
+                let angle = hm.frequency * h;
+                let (sw, cw) = match self.rotation {
+                    Some((cached, sw, cw)) if cached == angle => (sw, cw),
+                    _ => {
+                        let (sw, cw) = angle.sin_cos();
+                        self.rotation = Some((angle, sw, cw));
+                        (sw, cw)
+                    }
+                };
+                let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
+                let (start, end) = (particular.as_mut_slice(), x1.as_mut_slice());
+                for (((x_start, x_end), &pi), &qi) in start.iter_mut().zip(end.iter_mut()).zip(p.as_slice()).zip(q.as_slice()) {
+                    *x_start -= pi * s0 + qi * c0;
+                    *x_end += pi * s1 + qi * c1;
                 }
             }
             mat_vec_add(x1, &c.phi, particular);
         }
-        if x1.iter().any(|v| !v.is_finite()) {
+        if x1.as_slice().iter().any(|v| !v.is_finite()) {
             return Err(SolverError::NonFinite { time: t0 });
         }
         x.copy_from_slice(x1.as_slice());
-        Ok(())
+        self.clock = clock;
+        Ok(h)
     }
 
     /// Advances `x` by `h` under `form` plus the ramp forcing `b₁·τ` (τ the time since `t0`).
     /// On error `x` is unchanged.
     pub fn step_with_ramp(&mut self, form: &LinearForm, b1: &DVector<f64>, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
         let x0 = x.to_vec();
-        self.step(form, x, h, t0)?;
+        let clock = self.clock;
+        let h = self.advance(form, x, h, t0)?;
         let fresh = matches!(&self.ramp, Some((a, hh, _)) if *hh == h && *a == form.a);
         if !fresh {
             let n = form.a.nrows();
@@ -232,6 +275,7 @@ impl ExactStepper {
         }
         if x.iter().any(|v| !v.is_finite()) {
             x.copy_from_slice(&x0);
+            self.clock = clock;
             return Err(SolverError::NonFinite { time: t0 });
         }
         Ok(())
@@ -266,8 +310,9 @@ impl ExactStepper {
     /// An amplitude that is not finite (forcing or frequency too large) is an error, and the
     /// cache is left empty.
     fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64, time: f64) -> Result<(), SolverError> {
+        // An unchanged form has the frequency and forcing it had: compare only after a change.
         let fresh = matches!(&self.harmonic,
-            Some(c) if c.frequency == frequency && c.g == *g && (!self.form_changed || c.a == *a));
+            Some(c) if !self.form_changed || (c.frequency == frequency && c.g == *g && c.a == *a));
         if fresh {
             return Ok(());
         }
