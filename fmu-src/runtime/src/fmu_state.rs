@@ -9,7 +9,8 @@
 //! # What a state contains
 //! Every field of [`Slave`] that decides what the instance does next: the state-machine state,
 //! the variable store, the continuous state, the time, start and stop time, tolerance, the last
-//! successful time, the change flags (`inputs_changed`, `values_stale`), the chosen
+//! successful time, the change flags (`inputs_changed`, `values_stale`, whether the exact
+//! stepper's next step continues its last form), the chosen
 //! [`Integrator`], the time stiffness was detected, and the memory of the error-controlled
 //! integrators (Dormand–Prince: settings, the next step size, the controller's last error and
 //! the stiffness test's counts; Rodas: settings, the next step size, Gustafsson's controller
@@ -65,6 +66,10 @@ pub struct FmuState {
     pub(crate) last_successful_time: f64,
     pub(crate) inputs_changed: bool,
     pub(crate) values_stale: bool,
+    /// The exact stepper's next step continues the form of its last step
+    /// ([`crate::solver::exact::ExactStepper::continues_with`]): it decides between the cached
+    /// exponential and its action, so a restored instance must decide the same.
+    pub(crate) exact_continues: bool,
     pub(crate) integrator: Integrator,
     pub(crate) stiff_since: Option<f64>,
     /// The integrators with their memory (their scratch vectors are rewritten before they are
@@ -201,6 +206,7 @@ impl<M: Model> Slave<M> {
             last_successful_time: self.last_successful_time,
             inputs_changed: self.inputs_changed,
             values_stale: self.values_stale,
+            exact_continues: self.exact_continues(),
             integrator: self.integrator,
             stiff_since: self.stiff_since,
             dopri5: self.dopri5.clone(),
@@ -233,6 +239,19 @@ impl<M: Model> Slave<M> {
         self.input_derivatives.slopes.clone_from(&s.input_slopes);
         // Caches: asked for again on the next step, from the restored store.
         self.form_valid = false;
+        self.exact.restore_continuity(s.exact_continues);
+    }
+
+    /// Whether the exact stepper's next step would continue the form of its last step, for the
+    /// form the current values give.
+    fn exact_continues(&self) -> bool {
+        if self.form_valid {
+            return self.form_is_linear && self.exact.continues_with(&self.form);
+        }
+        let mut form = crate::model::LinearForm::zeros(self.x.len());
+        self.integrator == Integrator::Automatic
+            && self.model.linear_form(&self.store, &mut form)
+            && self.exact.continues_with(&form)
     }
 }
 

@@ -16,7 +16,7 @@
 //! | 1 | interface: 0 Model Exchange, 1 Co-Simulation |
 //! | 1 | state-machine state (code of [`state_code`]) |
 //! | 1 | integrator: 0 automatic, 1 Runge–Kutta, 2 implicit |
-//! | 1 | flags: bit 0 parameters/inputs changed since checked, bit 1 calculated values stale, bit 2 the model asked to terminate, bit 3 an event iteration asks for another update |
+//! | 1 | flags: bit 0 parameters/inputs changed since checked, bit 1 calculated values stale, bit 2 the model asked to terminate, bit 3 an event iteration asks for another update, bit 4 the exact stepper's next step continues its last form |
 //! | 8 | consecutive event updates at the current instant, `u64` |
 //! | 3 × 8 | time, start time, last successful time |
 //! | 3 × 9 | optional: stop time, tolerance, time stiffness was detected |
@@ -152,7 +152,8 @@ pub fn encode(state: &FmuState) -> Vec<u8> {
     w.u8(state.inputs_changed as u8
         | (state.values_stale as u8) << 1
         | (state.terminated as u8) << 2
-        | (state.event_iteration.pending as u8) << 3);
+        | (state.event_iteration.pending as u8) << 3
+        | (state.exact_continues as u8) << 4);
     w.u64(state.event_iteration.updates as u64);
     for t in [state.time, state.start_time, state.last_successful_time] {
         w.f64(t);
@@ -354,8 +355,8 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         other => return Err(format!("the integrator code {other} is not 0, 1 or 2")),
     };
     let flags = r.u8("the flags")?;
-    if flags > 0b1111 {
-        return Err(format!("the flags byte {flags:#04x} has bits other than 0 to 3 set"));
+    if flags > 0b1_1111 {
+        return Err(format!("the flags byte {flags:#04x} has bits other than 0 to 4 set"));
     }
     let event_updates = r.count("the event update count")?;
     let time = r.finite("the time")?;
@@ -423,6 +424,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         last_successful_time,
         inputs_changed: flags & 1 != 0,
         values_stale: flags & 2 != 0,
+        exact_continues: flags & 16 != 0,
         integrator,
         stiff_since,
         dopri5,

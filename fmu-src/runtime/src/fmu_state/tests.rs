@@ -268,7 +268,7 @@ fn decoding_names_what_is_wrong() {
     rechecksum(&mut b);
     reject(&b, "integrator code 3");
     let mut b = good.clone();
-    b[machine_at + 2] = 16;
+    b[machine_at + 2] = 32;
     rechecksum(&mut b);
     reject(&b, "flags");
     let time_at = machine_at + 3 + 8;

@@ -20,6 +20,19 @@
 //! `x(h)` is `Γ₂·b₁` with `Γ₂ = ∫₀ʰ e^{A·(h−s)}·s ds`, the top-right block of the exponential of
 //! `[[A, I, 0], [0, 0, I], [0, 0, 0]]·h` (Van Loan, the same paper); cached with `A` and `h`.
 //!
+//! **When the form changes.** A co-simulation that moves the support's stiffness, damping or the
+//! engine speed at every step would pay the exponential (and the harmonic solve) at every step
+//! and use it once. So a step whose `A` or harmonic forcing differs from the previous step's
+//! does not form `Φ`, `Γ` or `X`: it applies `e^{M·h}` to one vector ([`super::action`], Taylor
+//! series with scaling, matrix–vector products only), with `M` the system augmented with the
+//! constant forcing and the oscillator `[sin ψ, cos ψ]` of the harmonic — the same augmented
+//! system as at resonance, so no particular solution is needed. A step with the same `A` and
+//! harmonic as the previous one (only `b` may differ) takes the cached path above, computing
+//! `Φ` and `Γ` if they are missing. The choice depends only on the last step's form, which an
+//! FMU state records as one flag ([`ExactStepper::continues_with`],
+//! [`ExactStepper::restore_continuity`]), so a restored instance chooses as the original did.
+//! Both paths are exact to rounding; they differ by a few ulps.
+//!
 //! Guards (see [`super`], "Bounded work"): an exponential is computed only of a finite matrix
 //! whose 1-norm is at most [`MAX_EXPONENT_NORM`], and the harmonic amplitude is used only when
 //! finite; otherwise the step fails with the state unchanged, before nalgebra's panicking or
@@ -27,8 +40,9 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use super::action::{Declined, ExpAction};
 use super::SolverError;
-use crate::model::LinearForm;
+use crate::model::{Harmonic, LinearForm};
 
 /// Largest 1-norm of a matrix whose exponential the stepper computes. nalgebra's Padé
 /// approximation forms powers up to the tenth of its argument before scaling, so the norm must
@@ -73,13 +87,62 @@ const RESONANCE_PIVOT_RATIO: f64 = 1e-10;
 pub struct ExactStepper {
     homogeneous: Option<Homogeneous>,
     harmonic: Option<HarmonicSolution>,
-    /// The form may have changed since the caches were filled: compare before reuse.
+    /// The form may have changed since the last step: compare it with `last`.
     form_changed: bool,
+    /// The form may have changed since the caches were filled: compare before reuse.
+    verify_caches: bool,
+    /// `A` and the harmonic forcing of the last step, to tell whether the next step's differ.
+    last: Option<LastForm>,
+    /// Set by [`ExactStepper::restore_continuity`]: the answer for the next comparison.
+    restored: Option<bool>,
+    action: ExpAction,
     work: Work,
     /// `Γ₂` for a ramp forcing, with the `A` and `h` it belongs to.
     ramp: Option<(DMatrix<f64>, f64, DMatrix<f64>)>,
     /// Matrix exponentials computed so far (for the solver log and the caching tests).
     pub exponentials: usize,
+    /// Steps taken by the action of the exponential so far.
+    pub actions: usize,
+}
+
+/// What decides whether a step can use the cached `Φ`, `Γ` and `X`: the system matrix and the
+/// harmonic forcing (not `b`, whose part `Γ·b` is cheap to recompute).
+#[derive(Debug, Clone)]
+struct LastForm {
+    a: DMatrix<f64>,
+    /// `(g, Ω)` of a non-zero harmonic forcing.
+    harmonic: Option<(DVector<f64>, f64)>,
+}
+
+impl LastForm {
+    fn matches(&self, a: &DMatrix<f64>, harmonic: Option<&Harmonic>) -> bool {
+        self.a == *a
+            && match (&self.harmonic, harmonic) {
+                (None, None) => true,
+                (Some((g, w)), Some(hm)) => *w == hm.frequency && *g == hm.g,
+                _ => false,
+            }
+    }
+
+    fn record(&mut self, a: &DMatrix<f64>, harmonic: Option<&Harmonic>) {
+        if self.a.shape() == a.shape() {
+            self.a.copy_from(a);
+        } else {
+            self.a = a.clone();
+        }
+        match (&mut self.harmonic, harmonic) {
+            (Some((g, w)), Some(hm)) if g.len() == hm.g.len() => {
+                g.copy_from(&hm.g);
+                *w = hm.frequency;
+            }
+            (slot, hm) => *slot = hm.map(|hm| (hm.g.clone(), hm.frequency)),
+        }
+    }
+}
+
+/// The harmonic forcing that needs the oscillator: present, non-zero and at a non-zero frequency.
+fn oscillating(form: &LinearForm) -> Option<&Harmonic> {
+    form.harmonic.as_ref().filter(|hm| hm.frequency != 0.0 && hm.g.iter().any(|&v| v != 0.0))
 }
 
 #[derive(Debug, Clone)]
@@ -109,6 +172,8 @@ struct Work {
     /// `Γ·b` for the cached `Γ` and the current form.
     gamma_b: DVector<f64>,
     gamma_b_valid: bool,
+    /// The augmented state of an action step.
+    z: Vec<f64>,
 }
 
 /// `out = m·v` for a square column-major matrix (small: a plain loop beats the general gemv).
@@ -138,6 +203,42 @@ impl ExactStepper {
     /// its caches without comparing matrices.
     pub fn form_changed(&mut self) {
         self.form_changed = true;
+        self.verify_caches = true;
+    }
+
+    /// Whether a step under `next` would find the `A` and harmonic forcing of the last step
+    /// (and so take the cached path). An FMU state records this for the form its store gives.
+    pub fn continues_with(&self, next: &LinearForm) -> bool {
+        match self.restored {
+            Some(answer) => answer,
+            None => self.last.as_ref().is_some_and(|l| l.matches(&next.a, oscillating(next))),
+        }
+    }
+
+    /// After an FMU state was restored: the next step continues the form of the last one (from
+    /// [`ExactStepper::continues_with`] when the state was taken) or not. The caches are checked
+    /// against the next form before any reuse.
+    pub fn restore_continuity(&mut self, continues: bool) {
+        self.restored = Some(continues);
+        self.form_changed();
+    }
+
+    /// Whether this step continues the last step's `A` and harmonic forcing; records them.
+    fn continues(&mut self, form: &LinearForm) -> bool {
+        let harmonic = oscillating(form);
+        let same = match self.restored.take() {
+            Some(answer) => answer,
+            None if !self.form_changed => self.last.is_some(),
+            None => self.last.as_ref().is_some_and(|l| l.matches(&form.a, harmonic)),
+        };
+        if self.form_changed || self.last.is_none() {
+            match &mut self.last {
+                Some(l) => l.record(&form.a, harmonic),
+                None => self.last = Some(LastForm { a: form.a.clone(), harmonic: harmonic.map(|hm| (hm.g.clone(), hm.frequency)) }),
+            }
+        }
+        self.form_changed = false;
+        same
     }
 
     /// Advances `x` by `h` under `form`. On error `x` is unchanged.
@@ -151,6 +252,7 @@ impl ExactStepper {
                 particular: DVector::zeros(n),
                 gamma_b: DVector::zeros(n),
                 gamma_b_valid: false,
+                z: Vec::with_capacity(n + 3),
             };
         }
         self.work.x0.copy_from_slice(x);
@@ -163,6 +265,10 @@ impl ExactStepper {
                 harmonic = None;
             }
         }
+        if !self.continues(form) && self.action_step(form, harmonic, phase, h) {
+            self.actions += 1;
+            return self.finish(x, t0);
+        }
         self.refresh_homogeneous(&form.a, h, t0)?;
         let resonant = match harmonic {
             Some(hm) => {
@@ -171,9 +277,9 @@ impl ExactStepper {
             }
             None => false,
         };
-        let constant_forcing_changed = self.form_changed || harmonic.is_none() && form.harmonic.is_some();
-        self.form_changed = false;
-        let Work { x0, b, x1, particular, gamma_b, gamma_b_valid } = &mut self.work;
+        let constant_forcing_changed = self.verify_caches || harmonic.is_none() && form.harmonic.is_some();
+        self.verify_caches = false;
+        let Work { x0, b, x1, particular, gamma_b, gamma_b_valid, .. } = &mut self.work;
         if resonant {
             let hm = harmonic.expect("resonance needs a harmonic");
             let z = augmented_step(&form.a, b, &hm.g, hm.frequency, x0, phase, h, t0)?;
@@ -201,11 +307,60 @@ impl ExactStepper {
             }
             mat_vec_add(x1, &c.phi, particular);
         }
+        self.finish(x, t0)
+    }
+
+    /// `x ← x₁` when finite.
+    fn finish(&self, x: &mut [f64], t0: f64) -> Result<(), SolverError> {
+        let x1 = &self.work.x1;
         if x1.iter().any(|v| !v.is_finite()) {
             return Err(SolverError::NonFinite { time: t0 });
         }
         x.copy_from_slice(x1.as_slice());
         Ok(())
+    }
+
+    /// `x₁ = e^{M·h}·[x₀; 1; sin ψ; cos ψ]` restricted to `x`, with `M` the system augmented with
+    /// the constant forcing `b` (in `work.b`) and the oscillator of the harmonic forcing (when
+    /// present). False when the action declines (too large or not finite): the caller takes
+    /// the exponential, which refuses or computes it.
+    fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
+        let n = form.a.nrows();
+        let size = n + 1 + if harmonic.is_some() { 2 } else { 0 };
+        let m = self.action.matrix(size);
+        for j in 0..n {
+            for (i, &aij) in form.a.column(j).iter().enumerate() {
+                m[j * size + i] = aij * h;
+            }
+        }
+        for (i, &bi) in self.work.b.iter().enumerate() {
+            m[n * size + i] = bi * h;
+        }
+        if let Some(hm) = harmonic {
+            let (s, c) = (n + 1, n + 2);
+            for (i, &gi) in hm.g.iter().enumerate() {
+                m[s * size + i] = gi * h;
+            }
+            // d/dt sin ψ = Ω·cos ψ, d/dt cos ψ = −Ω·sin ψ.
+            m[c * size + s] = hm.frequency * h;
+            m[s * size + c] = -hm.frequency * h;
+        }
+        let z = &mut self.work.z;
+        z.clear();
+        z.extend_from_slice(self.work.x0.as_slice());
+        z.push(1.0);
+        if harmonic.is_some() {
+            let (s, c) = phase.sin_cos();
+            z.push(s);
+            z.push(c);
+        }
+        match self.action.apply(z) {
+            Ok(()) => {
+                self.work.x1.copy_from_slice(&z[..n]);
+                true
+            }
+            Err(Declined::NonFinite | Declined::TooLarge { .. }) => false,
+        }
     }
 
     /// Advances `x` by `h` under `form` plus the ramp forcing `b₁·τ` (τ the time since `t0`).
@@ -240,7 +395,7 @@ impl ExactStepper {
     /// Fills `Φ = e^{A·h}` and `Γ = ∫₀ʰ e^{A·s} ds` unless the cache holds them for `A` and `h`.
     /// On error (see [`checked_exp`]) the cache is left empty.
     fn refresh_homogeneous(&mut self, a: &DMatrix<f64>, h: f64, time: f64) -> Result<(), SolverError> {
-        let fresh = matches!(&self.homogeneous, Some(c) if c.h == h && (!self.form_changed || c.a == *a));
+        let fresh = matches!(&self.homogeneous, Some(c) if c.h == h && (!self.verify_caches || c.a == *a));
         if fresh {
             return Ok(());
         }
@@ -267,7 +422,7 @@ impl ExactStepper {
     /// cache is left empty.
     fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64, time: f64) -> Result<(), SolverError> {
         let fresh = matches!(&self.harmonic,
-            Some(c) if c.frequency == frequency && c.g == *g && (!self.form_changed || c.a == *a));
+            Some(c) if c.frequency == frequency && c.g == *g && (!self.verify_caches || c.a == *a));
         if fresh {
             return Ok(());
         }
@@ -429,10 +584,52 @@ mod tests {
         assert_eq!(stepper.exponentials, 1);
         stepper.step(&form, &mut x, 0.2, 0.2).unwrap();
         assert_eq!(stepper.exponentials, 2);
+        // A new A: the step applies the exponential to the state instead of forming it...
         let stiffer = oscillator(0.1, 3.0, 0.0, 0.0, 1.0);
         stepper.form_changed();
         stepper.step(&stiffer, &mut x, 0.2, 0.4).unwrap();
-        assert_eq!(stepper.exponentials, 3);
+        assert_eq!((stepper.exponentials, stepper.actions), (2, 2));
+        // ... and the next step under the same A forms it, to reuse it.
+        stepper.form_changed();
+        stepper.step(&stiffer, &mut x, 0.2, 0.6).unwrap();
+        stepper.step(&stiffer, &mut x, 0.2, 0.8).unwrap();
+        assert_eq!((stepper.exponentials, stepper.actions), (3, 2));
+        // A new b alone keeps Φ and Γ.
+        let mut pushed = stiffer.clone();
+        pushed.b[1] = 4.0;
+        stepper.form_changed();
+        stepper.step(&pushed, &mut x, 0.2, 1.0).unwrap();
+        assert_eq!((stepper.exponentials, stepper.actions), (3, 2));
+    }
+
+    /// Stiffness, damping, forcing and its frequency change at every step: the steps by the
+    /// action of the exponential agree with the cached-matrix path (forced by declaring every
+    /// step a continuation) to 1e-12 of the response, and both with the closed form of the
+    /// constant-coefficient case at the end of a last stretch without changes.
+    #[test]
+    fn action_steps_agree_with_the_matrix_path_when_the_form_changes_every_step() {
+        let h = 1e-3;
+        let form_at = |k: usize| {
+            let s = (k as f64 * 0.013).sin();
+            oscillator(0.05 + 0.02 * s, 40.0 + 8.0 * s, 300.0 + 50.0 * s, 20.0, 120.0 + 30.0 * s)
+        };
+        let (mut by_action, mut by_matrix) = (ExactStepper::new(), ExactStepper::new());
+        let (mut xa, mut xm) = ([1e-3, 0.0, 0.0], [1e-3, 0.0, 0.0]);
+        let (mut largest, mut worst): (f64, f64) = (0.0, 0.0);
+        for k in 0..3000 {
+            let form = form_at(k);
+            let t = k as f64 * h;
+            by_action.form_changed();
+            by_action.step(&form, &mut xa, h, t).unwrap();
+            by_matrix.restore_continuity(true);
+            by_matrix.step(&form, &mut xm, h, t).unwrap();
+            largest = largest.max(xm[0].abs());
+            worst = worst.max((xa[0] - xm[0]).abs());
+            assert!((xa[1] - xm[1]).abs() <= 1e-12 * 40.0 * largest.max(1e-3), "step {k}: {xa:?} vs {xm:?}");
+        }
+        assert_eq!((by_action.actions, by_action.exponentials), (3000, 0));
+        assert_eq!((by_matrix.actions, by_matrix.exponentials), (0, 3000));
+        assert!(worst <= 1e-12 * largest, "largest difference {worst:e} of a response of {largest:e}");
     }
 
     /// A stiffness of 1e100 (ω₀ = 1e50 rad/s): nalgebra's exponential would never return; the
@@ -491,13 +688,20 @@ mod tests {
         assert!((x[0] - (-20.0f64).exp()).abs() < 1e-12 * (-20.0f64).exp(), "{}", x[0]);
     }
 
-    /// A harmonic forcing so large that its particular solution overflows fails the step.
+    /// A harmonic forcing so large that its particular solution overflows fails a step on the
+    /// cached path; the action of the exponential needs no particular solution and gives the
+    /// (finite) response of the first 0.1 s, `y ≈ F·Ω·t³/6` from rest.
     #[test]
     fn refuses_an_overflowing_harmonic_amplitude() {
         let form = oscillator(0.01, 0.5, f64::MAX, 0.0, 1.0);
         let mut x = [0.0, 0.0, 0.0];
-        let err = ExactStepper::new().step(&form, &mut x, 0.1, 0.0).unwrap_err();
+        let mut cached = ExactStepper::new();
+        cached.restore_continuity(true);
+        let err = cached.step(&form, &mut x, 0.1, 0.0).unwrap_err();
         assert!(matches!(err, SolverError::NonFinite { .. }), "{err:?}");
         assert_eq!(x, [0.0, 0.0, 0.0]);
+        ExactStepper::new().step(&form, &mut x, 0.1, 0.0).unwrap();
+        let y = f64::MAX * 1e-3 / 6.0;
+        assert!((x[0] - y).abs() < 1e-2 * y, "{} vs {y}", x[0]);
     }
 }

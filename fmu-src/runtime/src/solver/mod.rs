@@ -8,7 +8,9 @@
 //! - [`jacobian`]: forward-difference Jacobians (and time derivatives) when the model has none;
 //! - [`exact`]: exact discretization of a model that is linear in its state over the step
 //!   (matrix exponential of the homogeneous part, closed-form particular solutions of the
-//!   constant and harmonic forcing).
+//!   constant and harmonic forcing), or, when the form changed since the last step,
+//! - [`action`]: the action of the matrix exponential on one vector (Taylor series with
+//!   scaling), so that a step under a new form costs matrix–vector products only.
 //!
 //! All leave the state at the last time they reached, and say when that is short of the goal.
 //!
@@ -25,6 +27,7 @@
 //!   the step), and a NaN in the Padé denominator makes its LU solve fail, which nalgebra
 //!   unwraps (a panic).
 
+pub mod action;
 pub mod dopri5;
 pub mod exact;
 pub mod jacobian;

@@ -1,0 +1,274 @@
+//! The action of the matrix exponential on one vector, `e^{M}·z`, without forming `e^{M}`.
+//!
+//! The exact stepper needs `e^{A·h}` itself only when it can use it for many steps. When the
+//! form changes at every step (a co-simulation whose inputs move the support stiffness, damping
+//! or engine speed each step), one step needs only the exponential's action on one vector: the
+//! state augmented with the constant forcing and the oscillator of the harmonic forcing
+//! ([`super::exact`]). This module computes that action with matrix–vector products only.
+//!
+//! Algorithm: the truncated Taylor series with scaling of A. H. Al-Mohy and N. J. Higham,
+//! "Computing the action of the matrix exponential, with an application to exponential
+//! integrators", SIAM J. Sci. Comput. 33(2) (2011) 488–511, with a diagonal balancing in place
+//! of their norm estimates of the matrix powers, and without their shift by `trace(M)/N` (it
+//! would multiply the states that only integrate — a crank angle of 10⁴ rad, the constant 1 —
+//! by `e^{μ}` and back, costing their last bits, for no gain on a lightly damped system):
+//!
+//! 1. balance: `X = D⁻¹·M·D` with `D` diagonal powers of two (exact in floating point),
+//!    chosen by Parlett–Reinsch sweeps that equalise each state's off-diagonal row and column
+//!    sums. A mechanical system `[[0, I], [−K, −C]]` has `‖·‖₁ ≈ ‖K‖`, its balanced form
+//!    `≈ √‖K‖ + ‖C‖`, the size of its frequencies;
+//! 2. with `s` stages and `θ = ‖X‖₁/s ≤ 1`, apply the Taylor polynomial `T_m(X/s)` of degree
+//!    `m` to `D⁻¹·z` `s` times, then multiply by `D`.
+//!
+//! Degree: for `‖Y‖ ≤ θ`, `‖e^{Y} − T_m(Y)‖ ≤ Σ_{j>m} θ^j/j! ≤ e^{θ}·θ^{m+1}/(m+1)!` and
+//! `‖e^{Y}‖ ≥ e^{−θ}` (from `1 = ‖e^{Y}e^{−Y}‖`), so a stage's relative truncation error is
+//! at most `e^{2θ}·θ^{m+1}/(m+1)!`; `m` is the least degree that makes this at most
+//! `2⁻⁵³` (unit roundoff). At `θ = 0.5` that is `m = 14`, at `θ = 1` `m = 18`: about 15
+//! products of a 10×10 matrix with a vector for a tractor step, against the 14×14 Padé
+//! exponential and the complex 7×7 solve that the cached path needs when the form changed.
+//!
+//! Work is bounded: more than [`MAX_STAGES`] stages (a balanced `‖X‖₁ > 8`) is refused, and
+//! the caller takes the scaling-and-squaring exponential, whose cost grows with the logarithm
+//! of the norm only. Nothing here allocates once the scratch vectors have the size `N`.
+
+/// Most stages of the Taylor polynomial one action takes; beyond, [`ExpAction::apply`] declines.
+pub const MAX_STAGES: usize = 8;
+
+/// Largest `θ` of one stage.
+const STAGE_NORM: f64 = 1.0;
+
+/// Unit roundoff of `f64`.
+const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
+
+/// Balancing sweeps at most (they usually settle after two or three).
+const BALANCING_SWEEPS: usize = 6;
+
+/// Scratch space and the matrix of one action.
+#[derive(Debug, Clone, Default)]
+pub struct ExpAction {
+    n: usize,
+    /// `M`, column-major (`(i, j)` at `j·n + i`); shifted, balanced and scaled in place.
+    m: Vec<f64>,
+    /// The balancing `D`.
+    scale: Vec<f64>,
+    term: Vec<f64>,
+    next: Vec<f64>,
+    /// Matrix–vector products of the last action (for tests and the solver log).
+    pub products: usize,
+}
+
+/// Why an action was not computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Declined {
+    /// `M` has an entry that is not finite.
+    NonFinite,
+    /// More than [`MAX_STAGES`] stages would be needed: take the exponential.
+    TooLarge { norm: f64 },
+}
+
+/// The least degree `m` with `e^{2θ}·θ^{m+1}/(m+1)! ≤ u` (module documentation).
+fn degree(theta: f64) -> usize {
+    if theta == 0.0 {
+        return 0;
+    }
+    let bound = UNIT_ROUNDOFF * (-2.0 * theta).exp();
+    // term = θ^{m+1}/(m+1)!
+    let mut m = 0;
+    let mut term = theta;
+    while term > bound {
+        m += 1;
+        term *= theta / (m + 1) as f64;
+    }
+    m
+}
+
+impl ExpAction {
+    /// The `n × n` matrix `M` to fill, column-major (`(i, j)` at `j·n + i`), set to zero.
+    pub fn matrix(&mut self, n: usize) -> &mut [f64] {
+        if self.n != n {
+            self.n = n;
+            self.m = vec![0.0; n * n];
+            self.scale = vec![1.0; n];
+            self.term = vec![0.0; n];
+            self.next = vec![0.0; n];
+        } else {
+            self.m.fill(0.0);
+        }
+        &mut self.m
+    }
+
+    /// `z ← e^{M}·z` for the matrix filled through [`ExpAction::matrix`] (which this
+    /// overwrites). On `Err`, `z` is unchanged.
+    pub fn apply(&mut self, z: &mut [f64]) -> Result<(), Declined> {
+        let n = self.n;
+        assert_eq!(z.len(), n, "the vector has the matrix's dimension");
+        self.products = 0;
+        if !self.m.iter().all(|v| v.is_finite()) {
+            return Err(Declined::NonFinite);
+        }
+        self.balance();
+        let norm = self.one_norm();
+        let stages = (norm / STAGE_NORM).ceil().max(1.0);
+        if stages > MAX_STAGES as f64 {
+            return Err(Declined::TooLarge { norm });
+        }
+        let stages = stages as usize;
+        let theta = norm / stages as f64;
+        let m = degree(theta);
+        let inverse_stages = 1.0 / stages as f64;
+        for v in self.m.iter_mut() {
+            *v *= inverse_stages;
+        }
+        for (zi, d) in z.iter_mut().zip(&self.scale) {
+            *zi /= d;
+        }
+        for _ in 0..stages {
+            // z ← Σ_{j=0}^{m} X^j z / j!, each term from the last.
+            self.term.copy_from_slice(z);
+            for j in 1..=m {
+                self.next.fill(0.0);
+                let factor = 1.0 / j as f64;
+                for (k, &tk) in self.term.iter().enumerate() {
+                    let tk = tk * factor;
+                    if tk == 0.0 {
+                        continue;
+                    }
+                    let column = &self.m[k * n..(k + 1) * n];
+                    for (o, &x) in self.next.iter_mut().zip(column) {
+                        *o += x * tk;
+                    }
+                }
+                self.products += 1;
+                std::mem::swap(&mut self.term, &mut self.next);
+                for (zi, t) in z.iter_mut().zip(&self.term) {
+                    *zi += t;
+                }
+            }
+        }
+        for (zi, d) in z.iter_mut().zip(&self.scale) {
+            *zi *= d;
+        }
+        Ok(())
+    }
+
+    /// Parlett–Reinsch balancing with powers of two: for each state, scale its column up and
+    /// its row down (or the other way) by 2 while that brings the two off-diagonal 1-norms
+    /// closer, until a sweep changes nothing. Records `D` in `scale`.
+    fn balance(&mut self) {
+        let n = self.n;
+        self.scale.fill(1.0);
+        for _ in 0..BALANCING_SWEEPS {
+            let mut changed = false;
+            for i in 0..n {
+                let (mut column, mut row) = (0.0, 0.0);
+                for j in (0..n).filter(|&j| j != i) {
+                    column += self.m[i * n + j].abs();
+                    row += self.m[j * n + i].abs();
+                }
+                if column == 0.0 || row == 0.0 {
+                    continue;
+                }
+                let (c0, r0) = (column, row);
+                let mut f = 1.0;
+                while column < row / 2.0 {
+                    column *= 2.0;
+                    row /= 2.0;
+                    f *= 2.0;
+                }
+                while column >= row * 2.0 {
+                    column /= 2.0;
+                    row *= 2.0;
+                    f /= 2.0;
+                }
+                if f == 1.0 || column + row >= 0.95 * (c0 + r0) {
+                    continue;
+                }
+                changed = true;
+                self.scale[i] *= f;
+                for j in (0..n).filter(|&j| j != i) {
+                    self.m[i * n + j] *= f; // column i
+                    self.m[j * n + i] /= f; // row i
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+
+    fn one_norm(&self) -> f64 {
+        let n = self.n;
+        (0..n).map(|j| self.m[j * n..(j + 1) * n].iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    fn action(m: &DMatrix<f64>, z: &[f64]) -> (Vec<f64>, usize) {
+        let mut a = ExpAction::default();
+        a.matrix(m.nrows()).copy_from_slice(m.as_slice());
+        let mut z = z.to_vec();
+        a.apply(&mut z).unwrap();
+        (z, a.products)
+    }
+
+    #[test]
+    fn degrees_follow_the_bound() {
+        assert_eq!(degree(0.0), 0);
+        assert_eq!(degree(0.5), 14);
+        assert_eq!(degree(1.0), 18);
+        // The bound holds at the chosen degree and fails one below.
+        for theta in [0.01, 0.1, 0.3, 0.7, 1.0] {
+            let m = degree(theta);
+            let bound = |m: usize| (2.0 * theta).exp() * theta.powi(m as i32 + 1) / (1..=m + 1).map(|k| k as f64).product::<f64>();
+            assert!(bound(m) <= UNIT_ROUNDOFF && bound(m - 1) > UNIT_ROUNDOFF, "θ = {theta}: m = {m}");
+        }
+    }
+
+    /// A rotation: e^{[[0, ω], [−ω, 0]]·t}·(0, 1) = (sin ωt, cos ωt), here over several stages.
+    #[test]
+    fn rotates_as_the_oscillator_does() {
+        let (w, t) = (400.0, 0.01);
+        let m = DMatrix::from_row_slice(2, 2, &[0.0, w * t, -w * t, 0.0]);
+        let (z, products) = action(&m, &[0.0, 1.0]);
+        assert!((z[0] - (w * t).sin()).abs() < 1e-15 && (z[1] - (w * t).cos()).abs() < 1e-15, "{z:?}");
+        assert!(products > 18, "4 rad need several stages: {products} products");
+    }
+
+    /// A stiff, strongly non-normal mechanical matrix `[[0, I], [−K, −C]]·h` against
+    /// nalgebra's scaling-and-squaring Padé exponential.
+    #[test]
+    fn agrees_with_the_exponential_of_a_stiff_non_normal_matrix() {
+        let (k1, k2, k12, c) = (2.0e6, 8.0e5, -3.0e5, 40.0);
+        let h = 1e-3;
+        let a = DMatrix::from_row_slice(4, 4, &[
+            0.0, 0.0, 1.0, 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            -k1, -k12, -c, 0.0,
+            -k12, -k2, 0.0, -c,
+        ]) * h;
+        let z0 = [1e-3, -2e-3, 0.3, 0.1];
+        let expected = a.exp() * DVector::from_row_slice(&z0);
+        let (z, products) = action(&a, &z0);
+        for i in 0..4 {
+            let scale = expected.amax();
+            assert!((z[i] - expected[i]).abs() <= 1e-14 * scale, "{i}: {} vs {}", z[i], expected[i]);
+        }
+        // ‖A·h‖₁ ≈ 2300 (more stages than allowed); balanced, below 3.
+        assert!(products <= 3 * 18, "{products} products");
+    }
+
+    #[test]
+    fn declines_what_it_should_not_do() {
+        let mut a = ExpAction::default();
+        a.matrix(2).copy_from_slice(&[0.0, -100.0, 100.0, 0.0]);
+        let mut z = [1.0, 2.0];
+        assert!(matches!(a.apply(&mut z), Err(Declined::TooLarge { norm }) if norm == 100.0));
+        a.matrix(2)[0] = f64::NAN;
+        assert_eq!(a.apply(&mut z), Err(Declined::NonFinite));
+        assert_eq!(z, [1.0, 2.0]);
+    }
+}
