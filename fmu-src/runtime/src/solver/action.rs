@@ -27,9 +27,11 @@
 //! products of a 10×10 matrix with a vector for a tractor step, against the 14×14 Padé
 //! exponential and the complex 7×7 solve that the cached path needs when the form changed.
 //!
-//! Work is bounded: more than [`MAX_STAGES`] stages (a balanced `‖X‖₁ > 8`) is refused, and
-//! the caller takes the scaling-and-squaring exponential, whose cost grows with the logarithm
-//! of the norm only. Nothing here allocates once the scratch vectors have the size `N`.
+//! Work is bounded: more than [`MAX_STAGES`] stages (a balanced `‖X‖₁ > 8`) or a matrix larger
+//! than [`MAX_DIMENSION`] is declined, and the caller takes the scaling-and-squaring
+//! exponential, whose cost grows with the logarithm of the norm only. The matrix is copied into
+//! fixed-size arrays (one instance of the kernel per dimension), so the compiler unrolls and
+//! vectorizes the products; nothing allocates once the matrix buffer has its size.
 
 /// Most stages of the Taylor polynomial one action takes; beyond, [`ExpAction::apply`] declines.
 pub const MAX_STAGES: usize = 8;
@@ -43,16 +45,16 @@ const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
 /// Balancing sweeps at most (they usually settle after two or three).
 const BALANCING_SWEEPS: usize = 6;
 
-/// Scratch space and the matrix of one action.
+/// Largest dimension `N` of `M` the action handles (the model's states plus three); larger
+/// systems are declined and take the exponential.
+pub const MAX_DIMENSION: usize = 16;
+
+/// The matrix of one action.
 #[derive(Debug, Clone, Default)]
 pub struct ExpAction {
     n: usize,
-    /// `M`, column-major (`(i, j)` at `j·n + i`); shifted, balanced and scaled in place.
+    /// `M`, column-major (`(i, j)` at `j·n + i`), as the caller filled it.
     m: Vec<f64>,
-    /// The balancing `D`.
-    scale: Vec<f64>,
-    term: Vec<f64>,
-    next: Vec<f64>,
     /// Matrix–vector products of the last action (for tests and the solver log).
     pub products: usize,
 }
@@ -64,6 +66,8 @@ pub enum Declined {
     NonFinite,
     /// More than [`MAX_STAGES`] stages would be needed: take the exponential.
     TooLarge { norm: f64 },
+    /// `M` is larger than [`MAX_DIMENSION`].
+    TooManyStates,
 }
 
 /// The least degree `m` with `e^{2θ}·θ^{m+1}/(m+1)! ≤ u` (module documentation).
@@ -88,83 +92,110 @@ impl ExpAction {
         if self.n != n {
             self.n = n;
             self.m = vec![0.0; n * n];
-            self.scale = vec![1.0; n];
-            self.term = vec![0.0; n];
-            self.next = vec![0.0; n];
         } else {
             self.m.fill(0.0);
         }
         &mut self.m
     }
 
-    /// `z ← e^{M}·z` for the matrix filled through [`ExpAction::matrix`] (which this
-    /// overwrites). On `Err`, `z` is unchanged.
+    /// `z ← e^{M}·z` for the matrix filled through [`ExpAction::matrix`]. On `Err`, `z` is
+    /// unchanged.
     pub fn apply(&mut self, z: &mut [f64]) -> Result<(), Declined> {
-        let n = self.n;
-        assert_eq!(z.len(), n, "the vector has the matrix's dimension");
+        assert_eq!(z.len(), self.n, "the vector has the matrix's dimension");
         self.products = 0;
         if !self.m.iter().all(|v| v.is_finite()) {
             return Err(Declined::NonFinite);
         }
-        self.balance();
-        let norm = self.one_norm();
+        macro_rules! dispatch {
+            ($($n:literal)*) => {
+                match self.n {
+                    0 => Ok(0),
+                    $($n => Kernel::<$n>::new(&self.m).apply(z),)*
+                    _ => Err(Declined::TooManyStates),
+                }
+            };
+        }
+        self.products = dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)?;
+        Ok(())
+    }
+}
+
+/// One action on an `N × N` matrix held in arrays, so that the compiler unrolls and vectorizes
+/// the products of the small systems this is for.
+struct Kernel<const N: usize> {
+    /// Columns of `M`.
+    columns: [[f64; N]; N],
+}
+
+impl<const N: usize> Kernel<N> {
+    fn new(m: &[f64]) -> Self {
+        let mut columns = [[0.0; N]; N];
+        for (j, column) in columns.iter_mut().enumerate() {
+            column.copy_from_slice(&m[j * N..(j + 1) * N]);
+        }
+        Kernel { columns }
+    }
+
+    /// The action; returns the number of matrix–vector products.
+    ///
+    /// The balancing `D` only decides the degree and the stages: since its entries are powers
+    /// of two, the series evaluated for `D⁻¹·M·D` on `D⁻¹·z` and scaled back by `D` rounds
+    /// exactly as the series for `M` on `z` (every product and sum of a row is scaled by the
+    /// same power of two), so the series runs on `M` itself.
+    fn apply(&self, z: &mut [f64]) -> Result<usize, Declined> {
+        let (scale, inverse) = self.balance();
+        let norm = self.balanced_norm(&scale, &inverse);
         let stages = (norm / STAGE_NORM).ceil().max(1.0);
         if stages > MAX_STAGES as f64 {
             return Err(Declined::TooLarge { norm });
         }
         let stages = stages as usize;
-        let theta = norm / stages as f64;
-        let m = degree(theta);
+        let m = degree(norm / stages as f64);
         let inverse_stages = 1.0 / stages as f64;
-        for v in self.m.iter_mut() {
-            *v *= inverse_stages;
-        }
-        for (zi, d) in z.iter_mut().zip(&self.scale) {
-            *zi /= d;
-        }
+        let mut sum = [0.0; N];
+        sum.copy_from_slice(z);
         for _ in 0..stages {
-            // z ← Σ_{j=0}^{m} X^j z / j!, each term from the last.
-            self.term.copy_from_slice(z);
+            // sum ← Σ_{j=0}^{m} (M/s)^j sum / j!, each term from the last.
+            let mut term = sum;
             for j in 1..=m {
-                self.next.fill(0.0);
-                let factor = 1.0 / j as f64;
-                for (k, &tk) in self.term.iter().enumerate() {
+                let factor = inverse_stages / j as f64;
+                let mut next = [0.0; N];
+                for (column, &tk) in self.columns.iter().zip(&term) {
                     let tk = tk * factor;
-                    if tk == 0.0 {
-                        continue;
-                    }
-                    let column = &self.m[k * n..(k + 1) * n];
-                    for (o, &x) in self.next.iter_mut().zip(column) {
+                    for (o, &x) in next.iter_mut().zip(column) {
                         *o += x * tk;
                     }
                 }
-                self.products += 1;
-                std::mem::swap(&mut self.term, &mut self.next);
-                for (zi, t) in z.iter_mut().zip(&self.term) {
-                    *zi += t;
+                term = next;
+                for (s, t) in sum.iter_mut().zip(&term) {
+                    *s += t;
                 }
             }
         }
-        for (zi, d) in z.iter_mut().zip(&self.scale) {
-            *zi *= d;
-        }
-        Ok(())
+        z.copy_from_slice(&sum);
+        Ok(stages * m)
     }
 
     /// Parlett–Reinsch balancing with powers of two: for each state, scale its column up and
-    /// its row down (or the other way) by 2 while that brings the two off-diagonal 1-norms
-    /// closer, until a sweep changes nothing. Records `D` in `scale`.
-    fn balance(&mut self) {
-        let n = self.n;
-        self.scale.fill(1.0);
+    /// its row down (or the other way) by 2 while that brings the two off-diagonal 1-norms of
+    /// `D⁻¹·M·D` closer, until a sweep changes nothing. Returns `D` and `D⁻¹`.
+    fn balance(&self) -> ([f64; N], [f64; N]) {
+        let mut columns = [[0.0; N]; N];
+        let mut rows = [[0.0; N]; N];
+        for (j, column) in self.columns.iter().enumerate() {
+            for (i, &v) in column.iter().enumerate() {
+                let v = if i == j { 0.0 } else { v.abs() };
+                columns[j][i] = v;
+                rows[i][j] = v;
+            }
+        }
+        let (mut scale, mut inverse) = ([1.0; N], [1.0; N]);
         for _ in 0..BALANCING_SWEEPS {
             let mut changed = false;
-            for i in 0..n {
-                let (mut column, mut row) = (0.0, 0.0);
-                for j in (0..n).filter(|&j| j != i) {
-                    column += self.m[i * n + j].abs();
-                    row += self.m[j * n + i].abs();
-                }
+            for i in 0..N {
+                // Column i of D⁻¹|M|D: |m_ri|·d_i/d_r; row i: |m_ic|·d_c/d_i.
+                let mut column = scale[i] * columns[i].iter().zip(&inverse).map(|(v, d)| v * d).sum::<f64>();
+                let mut row = inverse[i] * rows[i].iter().zip(&scale).map(|(v, d)| v * d).sum::<f64>();
                 if column == 0.0 || row == 0.0 {
                     continue;
                 }
@@ -184,21 +215,24 @@ impl ExpAction {
                     continue;
                 }
                 changed = true;
-                self.scale[i] *= f;
-                for j in (0..n).filter(|&j| j != i) {
-                    self.m[i * n + j] *= f; // column i
-                    self.m[j * n + i] /= f; // row i
-                }
+                scale[i] *= f;
+                inverse[i] = 1.0 / scale[i];
             }
             if !changed {
                 break;
             }
         }
+        (scale, inverse)
     }
 
-    fn one_norm(&self) -> f64 {
-        let n = self.n;
-        (0..n).map(|j| self.m[j * n..(j + 1) * n].iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
+    /// `‖D⁻¹·M·D‖₁`.
+    fn balanced_norm(&self, scale: &[f64; N], inverse: &[f64; N]) -> f64 {
+        let mut largest: f64 = 0.0;
+        for (column, &dj) in self.columns.iter().zip(scale) {
+            let sum: f64 = column.iter().zip(inverse).map(|(v, di)| v.abs() * di).sum();
+            largest = largest.max(dj * sum);
+        }
+        largest
     }
 }
 
@@ -269,6 +303,10 @@ mod tests {
         assert!(matches!(a.apply(&mut z), Err(Declined::TooLarge { norm }) if norm == 100.0));
         a.matrix(2)[0] = f64::NAN;
         assert_eq!(a.apply(&mut z), Err(Declined::NonFinite));
+        a.matrix(2)[0] = 1.0; // the scratch is reused: a sane matrix works again
+        a.apply(&mut z).unwrap();
+        assert!((z[0] - std::f64::consts::E).abs() < 1e-15 && z[1] == 2.0, "{z:?}");
+        z = [1.0, 2.0];
         assert_eq!(z, [1.0, 2.0]);
     }
 }

@@ -116,10 +116,11 @@ struct LastForm {
 
 impl LastForm {
     fn matches(&self, a: &DMatrix<f64>, harmonic: Option<&Harmonic>) -> bool {
-        self.a == *a
+        self.a.shape() == a.shape()
+            && self.a.as_slice() == a.as_slice()
             && match (&self.harmonic, harmonic) {
                 (None, None) => true,
-                (Some((g, w)), Some(hm)) => *w == hm.frequency && *g == hm.g,
+                (Some((g, w)), Some(hm)) => *w == hm.frequency && g.as_slice() == hm.g.as_slice(),
                 _ => false,
             }
     }
@@ -359,7 +360,7 @@ impl ExactStepper {
                 self.work.x1.copy_from_slice(&z[..n]);
                 true
             }
-            Err(Declined::NonFinite | Declined::TooLarge { .. }) => false,
+            Err(Declined::NonFinite | Declined::TooLarge { .. } | Declined::TooManyStates) => false,
         }
     }
 
