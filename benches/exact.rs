@@ -47,7 +47,7 @@ fn exact_step(c: &mut Criterion) {
                 store.reals[vr::OMEGA as usize] = 150.0 + 40.0 * s;
                 model.linear_form(&store, &mut form);
                 if by_exponential {
-                    stepper.restore_continuity(true); // take the cached path, which recomputes
+                    stepper.set_last_form(&form); // take the cached path, which recomputes
                 } else {
                     stepper.form_changed();
                 }

@@ -117,6 +117,26 @@ impl Fmu {
         bits
     }
 
+    /// Steps `from` → `to` in 1 ms steps, setting a new support stiffness, damping and engine
+    /// speed before every step below `steady_from` (each step then applies the action of the
+    /// exponential) and holding them after (the cached exponential). Returns the output bits.
+    fn changing_run(&self, c: Component, from: usize, to: usize, steady_from: usize) -> Vec<u64> {
+        let mut bits = Vec::with_capacity((to - from) * OUTPUTS.len());
+        for i in from..to {
+            if i < steady_from {
+                let w = (i as f64 * 0.01).sin();
+                self.set(c, vr::C_D, 300e3 + 50e3 * w);
+                self.set(c, vr::ALPHA_D, 3000.0 - 500.0 * w);
+                self.set(c, vr::OMEGA, 150.0 + 40.0 * w);
+            }
+            // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
+            let s = unsafe { (self.api.fmi2DoStep)(c, i as f64 * STEP, STEP, 1) };
+            assert_eq!(s, OK, "step {i}: {:?}", self.log.take());
+            bits.extend(self.outputs(c).map(f64::to_bits));
+        }
+        bits
+    }
+
     fn get_state(&self, c: Component) -> State {
         let mut state: State = null_mut();
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
@@ -198,6 +218,39 @@ fn replay_is_bitwise_identical(parameters: &[(u32, f64)]) {
     }
     fmu.free(c);
     fmu.free(fresh);
+    assert!(fmu.log.take().is_empty());
+}
+
+/// Supports and speed changing at every step, then held: states taken in the changing stretch,
+/// after a change was set but before its step, and in the held stretch. Continuing from each —
+/// in the same instance, whose stepper has run ahead, and in a fresh one from the bytes — gives
+/// bitwise the original's continuation, although the two exact paths (the action of the
+/// exponential, the cached exponential) differ in their last bits.
+#[test]
+fn replay_is_bitwise_identical_where_the_form_changes_every_step() {
+    let fmu = Fmu::tractor();
+    for (take_at, set_before_taking) in [(300, false), (300, true), (600, false), (700, false)] {
+        let c = fmu.initialized(&[(vr::OMEGA, 150.0)]);
+        fmu.changing_run(c, 0, take_at, 600);
+        if set_before_taking {
+            fmu.set(c, vr::C_D, 280e3);
+        }
+        let state = fmu.get_state(c);
+        let original = fmu.changing_run(c, take_at, 1000, 600);
+        fmu.set_state(c, state);
+        assert!(fmu.changing_run(c, take_at, 1000, 600) == original, "same instance, state at step {take_at}");
+        let bytes = fmu.serialize(c, state);
+        let fresh = fmu.initialized(&[(vr::OMEGA, 150.0)]);
+        let mut restored: State = null_mut();
+        assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
+        fmu.set_state(fresh, restored);
+        assert!(fmu.changing_run(fresh, take_at, 1000, 600) == original, "fresh instance, state at step {take_at}");
+        for (instance, s) in [(c, state), (fresh, restored)] {
+            fmu.free_state(instance, s);
+        }
+        fmu.free(c);
+        fmu.free(fresh);
+    }
     assert!(fmu.log.take().is_empty());
 }
 

@@ -247,14 +247,91 @@ fn large_and_small_communication_steps_agree() {
 }
 
 #[test]
-fn exponentials_are_reused_while_supports_and_step_are_unchanged() {
+fn exponentials_are_formed_only_for_forms_that_last() {
     let mut s = slave(&[], Integrator::Automatic, None);
     run(&mut s, 1e-3, 1.0, |s, t| s.set_real(&[vr::OMEGA], &[100.0 + 50.0 * t]).unwrap());
-    assert_eq!(s.exponentials_computed(), 1, "speed changes must not recompute e^(Ah)");
+    assert_eq!(s.exponentials_computed(), 0, "a new speed at every step: the action of e^(Ah), no e^(Ah)");
     let t = s.time();
     s.set_real(&[vr::C_D], &[250e3]).unwrap();
     s.do_step(t, 1e-3).unwrap();
-    assert_eq!(s.exponentials_computed(), 2);
+    assert_eq!(s.exponentials_computed(), 0);
+    for k in 0..100 {
+        if k == 50 {
+            s.set_real(&[vr::M_RES], &[900.0]).unwrap(); // b alone: Φ and Γ stay
+        }
+        let t = s.time();
+        s.do_step(t, 1e-3).unwrap();
+    }
+    assert_eq!(s.exponentials_computed(), 1, "the same supports and speed for 100 steps: one e^(Ah), reused");
+}
+
+/// The field-work situation: support stiffness, damping and engine speed change at every step.
+/// The tractor's linear form, stepped by the exact stepper through the action of the
+/// exponential (what it does when the form changed) and through the cached-matrix path with
+/// `e^{A·h}` and the harmonic solution recomputed at every step: the same to 1e-12 of each
+/// signal's range.
+#[test]
+fn action_and_matrix_paths_agree_when_supports_and_speed_change_every_step() {
+    use fmu_runtime::solver::exact::ExactStepper;
+    use fmu_runtime::{LinearForm, Model, Store};
+    let model = TractorEngine;
+    let mut store = Store::with_start_values(model.info());
+    store.reals[vr::OMEGA as usize] = 150.0;
+    let n = model.info().states.len();
+    let mut x0 = vec![0.0; n];
+    model.initial_state(&store, &mut x0).unwrap();
+    let mut form = LinearForm::zeros(n);
+    let (mut by_action, mut by_matrix) = (ExactStepper::new(), ExactStepper::new());
+    let (mut xa, mut xm) = (x0.clone(), x0);
+    let h = 1e-3;
+    let (mut range, mut difference) = (vec![0.0f64; 6], vec![0.0f64; 6]);
+    for k in 0..5000 {
+        let t = k as f64 * h;
+        let s = (2.0 * t).sin();
+        store.reals[vr::C_D as usize] = 300e3 + 50e3 * s;
+        store.reals[vr::ALPHA_D as usize] = 3000.0 - 500.0 * s;
+        store.reals[vr::OMEGA as usize] = 150.0 + 40.0 * (1.3 * t).sin();
+        assert!(model.linear_form(&store, &mut form));
+        by_action.form_changed();
+        by_action.step(&form, &mut xa, h, t).unwrap();
+        by_matrix.set_last_form(&form);
+        by_matrix.step(&form, &mut xm, h, t).unwrap();
+        for i in 0..6 {
+            range[i] = range[i].max(xm[i].abs());
+            difference[i] = difference[i].max((xa[i] - xm[i]).abs());
+        }
+    }
+    assert_eq!((by_action.actions, by_action.exponentials), (5000, 0));
+    assert_eq!((by_matrix.actions, by_matrix.exponentials), (0, 5000));
+    for i in 0..6 {
+        let relative = difference[i] / range[i];
+        eprintln!("state {i}: action vs matrix path {relative:.1e} of its range");
+        assert!(relative <= 1e-12, "state {i}: largest difference {:e} of {:e} ({relative:e})", difference[i], range[i]);
+    }
+}
+
+/// The same situation through the runtime (the action of the exponential at every step),
+/// against an independent reference: the model's right-hand side integrated by
+/// Dormand–Prince at rtol 1e-12.
+#[test]
+fn changing_supports_and_speed_match_a_tight_runge_kutta_run() {
+    let changing = |integrator: Integrator, tolerance: Option<f64>| {
+        let mut s = slave(&[(vr::OMEGA, 150.0)], integrator, tolerance);
+        let mut out = Vec::new();
+        run(&mut s, 1e-3, 3.0, |s, t| {
+            let w = (2.0 * t).sin();
+            let values = [300e3 + 50e3 * w, 3000.0 - 500.0 * w, 150.0 + 40.0 * (1.3 * t).sin()];
+            s.set_real(&[vr::C_D, vr::ALPHA_D, vr::OMEGA], &values).unwrap();
+            out.push([get(s, vr::Y_D), get(s, vr::PHI), get(s, vr::Y1), get(s, vr::F_D)]);
+        });
+        (out, s.exponentials_computed())
+    };
+    let (exact, exponentials) = changing(Integrator::Automatic, None);
+    assert_eq!(exponentials, 0, "every step by the action of the exponential");
+    let (reference, _) = changing(Integrator::RungeKutta, Some(1e-12));
+    let diff = max_relative_difference(&exact, &reference);
+    eprintln!("action steps vs Dormand-Prince at rtol 1e-12: {diff:.1e} of the range");
+    assert!(diff < 1e-9, "max relative difference {diff:e}");
 }
 
 /// Steady-state amplitude of y_d at `omega` over the last 2 s of a 25 s run.

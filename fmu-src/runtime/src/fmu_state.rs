@@ -66,9 +66,9 @@ pub struct FmuState {
     pub(crate) last_successful_time: f64,
     pub(crate) inputs_changed: bool,
     pub(crate) values_stale: bool,
-    /// The exact stepper's next step continues the form of its last step
+    /// The form of the values is the exact stepper's last form
     /// ([`crate::solver::exact::ExactStepper::continues_with`]): it decides between the cached
-    /// exponential and its action, so a restored instance must decide the same.
+    /// exponential and its action at the next step, so a restored instance must know it.
     pub(crate) exact_continues: bool,
     pub(crate) integrator: Integrator,
     pub(crate) stiff_since: Option<f64>,
@@ -190,7 +190,8 @@ impl<M: Model> Slave<M> {
         Ok(())
     }
 
-    fn snapshot(&self) -> FmuState {
+    fn snapshot(&mut self) -> FmuState {
+        let exact_continues = self.exact_continues();
         let info = self.model.info();
         FmuState {
             guid: info.guid,
@@ -206,7 +207,7 @@ impl<M: Model> Slave<M> {
             last_successful_time: self.last_successful_time,
             inputs_changed: self.inputs_changed,
             values_stale: self.values_stale,
-            exact_continues: self.exact_continues(),
+            exact_continues,
             integrator: self.integrator,
             stiff_since: self.stiff_since,
             dopri5: self.dopri5.clone(),
@@ -239,19 +240,32 @@ impl<M: Model> Slave<M> {
         self.input_derivatives.slopes.clone_from(&s.input_slopes);
         // Caches: asked for again on the next step, from the restored store.
         self.form_valid = false;
-        self.exact.restore_continuity(s.exact_continues);
+        match self.linear_form_of_store() {
+            Some(form) if s.exact_continues => self.exact.set_last_form(&form),
+            _ => self.exact.forget_last_form(),
+        }
     }
 
-    /// Whether the exact stepper's next step would continue the form of its last step, for the
-    /// form the current values give.
-    fn exact_continues(&self) -> bool {
-        if self.form_valid {
-            return self.form_is_linear && self.exact.continues_with(&self.form);
+    /// Whether the form the current values give is the exact stepper's last form (then its next
+    /// step, under that form, takes the cached path). When it is not, the stepper forgets its
+    /// last form, so that the original takes the action of the exponential at its next step as
+    /// a restored copy will, whatever values are set before it.
+    fn exact_continues(&mut self) -> bool {
+        let continues = if self.form_valid {
+            self.form_is_linear && self.exact.continues_with(&self.form)
+        } else {
+            self.linear_form_of_store().is_some_and(|form| self.exact.continues_with(&form))
+        };
+        if !continues {
+            self.exact.forget_last_form();
         }
+        continues
+    }
+
+    /// The model's linear form for the current values, under `Automatic`.
+    fn linear_form_of_store(&self) -> Option<crate::model::LinearForm> {
         let mut form = crate::model::LinearForm::zeros(self.x.len());
-        self.integrator == Integrator::Automatic
-            && self.model.linear_form(&self.store, &mut form)
-            && self.exact.continues_with(&form)
+        (self.integrator == Integrator::Automatic && self.model.linear_form(&self.store, &mut form)).then_some(form)
     }
 }
 

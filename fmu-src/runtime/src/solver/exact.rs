@@ -28,9 +28,10 @@
 //! constant forcing and the oscillator `[sin ψ, cos ψ]` of the harmonic — the same augmented
 //! system as at resonance, so no particular solution is needed. A step with the same `A` and
 //! harmonic as the previous one (only `b` may differ) takes the cached path above, computing
-//! `Φ` and `Γ` if they are missing. The choice depends only on the last step's form, which an
-//! FMU state records as one flag ([`ExactStepper::continues_with`],
-//! [`ExactStepper::restore_continuity`]), so a restored instance chooses as the original did.
+//! `Φ` and `Γ` if they are missing. The choice depends only on the last step's form; an FMU
+//! state records whether the form its values give is that form ([`ExactStepper::continues_with`];
+//! when it is not, taking the state makes the original forget its last form too,
+//! [`ExactStepper::forget_last_form`]), so a restored instance chooses as the original does.
 //! Both paths are exact to rounding; they differ by a few ulps.
 //!
 //! Guards (see [`super`], "Bounded work"): an exponential is computed only of a finite matrix
@@ -93,8 +94,6 @@ pub struct ExactStepper {
     verify_caches: bool,
     /// `A` and the harmonic forcing of the last step, to tell whether the next step's differ.
     last: Option<LastForm>,
-    /// Set by [`ExactStepper::restore_continuity`]: the answer for the next comparison.
-    restored: Option<bool>,
     action: ExpAction,
     work: Work,
     /// `Γ₂` for a ramp forcing, with the `A` and `h` it belongs to.
@@ -208,29 +207,32 @@ impl ExactStepper {
     }
 
     /// Whether a step under `next` would find the `A` and harmonic forcing of the last step
-    /// (and so take the cached path). An FMU state records this for the form its store gives.
+    /// (and so take the cached path).
     pub fn continues_with(&self, next: &LinearForm) -> bool {
-        match self.restored {
-            Some(answer) => answer,
-            None => self.last.as_ref().is_some_and(|l| l.matches(&next.a, oscillating(next))),
-        }
+        self.last.as_ref().is_some_and(|l| l.matches(&next.a, oscillating(next)))
     }
 
-    /// After an FMU state was restored: the next step continues the form of the last one (from
-    /// [`ExactStepper::continues_with`] when the state was taken) or not. The caches are checked
-    /// against the next form before any reuse.
-    pub fn restore_continuity(&mut self, continues: bool) {
-        self.restored = Some(continues);
+    /// Forgets the last step's form: the next step takes the action of the exponential.
+    pub fn forget_last_form(&mut self) {
+        self.last = None;
+        self.form_changed();
+    }
+
+    /// Takes `form` as the last step's form: a next step under the same `A` and harmonic
+    /// forcing takes the cached path (after checking the caches against it).
+    pub fn set_last_form(&mut self, form: &LinearForm) {
+        self.form_changed();
+        self.continues(form);
         self.form_changed();
     }
 
     /// Whether this step continues the last step's `A` and harmonic forcing; records them.
     fn continues(&mut self, form: &LinearForm) -> bool {
         let harmonic = oscillating(form);
-        let same = match self.restored.take() {
-            Some(answer) => answer,
-            None if !self.form_changed => self.last.is_some(),
-            None => self.last.as_ref().is_some_and(|l| l.matches(&form.a, harmonic)),
+        let same = match &self.last {
+            Some(_) if !self.form_changed => true,
+            Some(l) => l.matches(&form.a, harmonic),
+            None => false,
         };
         if self.form_changed || self.last.is_none() {
             match &mut self.last {
@@ -605,8 +607,7 @@ mod tests {
 
     /// Stiffness, damping, forcing and its frequency change at every step: the steps by the
     /// action of the exponential agree with the cached-matrix path (forced by declaring every
-    /// step a continuation) to 1e-12 of the response, and both with the closed form of the
-    /// constant-coefficient case at the end of a last stretch without changes.
+    /// form the last one) to 1e-12 of the response.
     #[test]
     fn action_steps_agree_with_the_matrix_path_when_the_form_changes_every_step() {
         let h = 1e-3;
@@ -622,7 +623,7 @@ mod tests {
             let t = k as f64 * h;
             by_action.form_changed();
             by_action.step(&form, &mut xa, h, t).unwrap();
-            by_matrix.restore_continuity(true);
+            by_matrix.set_last_form(&form);
             by_matrix.step(&form, &mut xm, h, t).unwrap();
             largest = largest.max(xm[0].abs());
             worst = worst.max((xa[0] - xm[0]).abs());
@@ -697,7 +698,7 @@ mod tests {
         let form = oscillator(0.01, 0.5, f64::MAX, 0.0, 1.0);
         let mut x = [0.0, 0.0, 0.0];
         let mut cached = ExactStepper::new();
-        cached.restore_continuity(true);
+        cached.set_last_form(&form);
         let err = cached.step(&form, &mut x, 0.1, 0.0).unwrap_err();
         assert!(matches!(err, SolverError::NonFinite { .. }), "{err:?}");
         assert_eq!(x, [0.0, 0.0, 0.0]);
