@@ -17,6 +17,7 @@
 pub mod interface;
 pub mod table;
 
+use std::cell::Cell;
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -30,6 +31,8 @@ pub struct TableModel {
     table: &'static Table,
     info: &'static ModelInfo,
     time_table: bool,
+    /// The table row of the last lookup, where the next one starts ([`Table::locate`]).
+    last_row: Cell<usize>,
 }
 
 /// Reads and checks the two resource files of a table FMU.
@@ -58,7 +61,7 @@ impl Model for TableModel {
             Ok((Box::leak(Box::new(table)), info))
         });
         let (table, info) = loaded.clone()?;
-        Ok(TableModel { table, info, time_table: interface::is_time_table(table) })
+        Ok(TableModel { table, info, time_table: interface::is_time_table(table), last_row: Cell::new(0) })
     }
 
     fn info(&self) -> &'static ModelInfo {
@@ -77,8 +80,12 @@ impl Model for TableModel {
 
     fn calculate_values(&self, store: &mut Store, t: f64, _x: &[f64]) {
         let (at, first_output) = if self.time_table { (t, 0) } else { (store.reals[0], 1) };
+        let place = self.table.locate(at, self.last_row.get());
+        if let table::Place::Within(row) = place {
+            self.last_row.set(row);
+        }
         for column in 0..self.table.columns.len() {
-            store.reals[first_output + column] = self.table.interpolate(column, at);
+            store.reals[first_output + column] = self.table.value(column, at, place);
         }
     }
 

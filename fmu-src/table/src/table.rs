@@ -18,6 +18,17 @@ pub struct Column {
     pub unit: Option<String>,
 }
 
+/// Where an abscissa value lies in a table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Place {
+    /// At or before the first row (or NaN): the first row holds.
+    Before,
+    /// In row `i`'s segment: `x[i] < at < x[i + 1]`, or `at == x[i]`.
+    Within(usize),
+    /// At or after the last row: the last row holds.
+    After,
+}
+
 /// A parsed table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
@@ -99,18 +110,43 @@ impl Table {
 
     /// Column `column` at abscissa `at`: linear between rows, held beyond the ends.
     pub fn interpolate(&self, column: usize, at: f64) -> f64 {
+        self.value(column, at, self.locate(at, 0))
+    }
+
+    /// Where `at` lies. The search starts at row `near`: a caller that passes the row of its
+    /// last lookup finds the row of the next one in O(1) when the abscissa moves by less than a
+    /// row (a time table read at successive communication points), and in O(log n) otherwise.
+    pub fn locate(&self, at: f64, near: usize) -> Place {
         let n = self.x.len();
-        if at <= self.x[0] {
-            return self.values[0][column];
+        if !(at > self.x[0]) {
+            return Place::Before;
         }
         if at >= self.x[n - 1] {
-            return self.values[n - 1][column];
+            return Place::After;
         }
-        // The row i with x[i] <= at < x[i + 1].
-        let i = self.x.partition_point(|&xi| xi <= at) - 1;
-        let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let (y0, y1) = (self.values[i][column], self.values[i + 1][column]);
-        y0 + (y1 - y0) * (at - x0) / (x1 - x0)
+        let i = near.min(n - 2);
+        if self.x[i] <= at {
+            if at < self.x[i + 1] {
+                return Place::Within(i);
+            }
+            if at < self.x[i + 2] {
+                return Place::Within(i + 1); // x[n - 1] > at, so i + 2 < n here
+            }
+        }
+        Place::Within(self.x.partition_point(|&xi| xi <= at) - 1)
+    }
+
+    /// Column `column` at `at`, which lies at `place` (from [`Table::locate`]).
+    pub fn value(&self, column: usize, at: f64, place: Place) -> f64 {
+        match place {
+            Place::Before => self.values[0][column],
+            Place::After => self.values[self.x.len() - 1][column],
+            Place::Within(i) => {
+                let (x0, x1) = (self.x[i], self.x[i + 1]);
+                let (y0, y1) = (self.values[i][column], self.values[i + 1][column]);
+                y0 + (y1 - y0) * (at - x0) / (x1 - x0)
+            }
+        }
     }
 
     /// The derivative of [`Table::interpolate`] with respect to `at`, right-handed at the
@@ -148,6 +184,35 @@ mod tests {
         assert_eq!(t.interpolate(1, 1.0), 1000.0);
         assert_eq!(t.interpolate(0, -5.0), 100.0);
         assert_eq!(t.interpolate(1, 99.0), -1000.0);
+    }
+
+    /// A lookup started from any row finds the same row as a search from the start, so the
+    /// remembered row changes no value.
+    #[test]
+    fn a_lookup_from_a_remembered_row_finds_the_same_row() {
+        let text: String = std::iter::once("time [s], v [m]\n".to_owned())
+            .chain((0..50).map(|i| format!("{}, {}\n", i as f64 * 0.5, (i * i) as f64)))
+            .collect();
+        let t = Table::parse(&text).unwrap();
+        let mut near = 0;
+        for k in -10..2600 {
+            let at = k as f64 * 0.01;
+            let expected = if at <= 0.0 {
+                Place::Before
+            } else if at >= 24.5 {
+                Place::After
+            } else {
+                Place::Within(t.x.partition_point(|&xi| xi <= at) - 1)
+            };
+            for start in [near, 0, 13, 48, 49, 1000] {
+                assert_eq!(t.locate(at, start), expected, "at {at} from row {start}");
+            }
+            if let Place::Within(i) = expected {
+                near = i;
+            }
+            assert_eq!(t.value(0, at, expected).to_bits(), t.interpolate(0, at).to_bits());
+        }
+        assert_eq!(t.locate(f64::NAN, 3), Place::Before);
     }
 
     #[test]

@@ -97,6 +97,8 @@ struct Node {
     rate_slots: Vec<usize>,
     rate_vrs: Vec<u32>,
     rate_values: Vec<f64>,
+    /// The derivative orders passed with `rate_vrs` and `ramped_vrs` (all 1).
+    orders: Vec<i32>,
     /// Indices into `real_in` whose derivatives are set (fed by a source with derivatives).
     ramped_inputs: Vec<usize>,
     ramped_vrs: Vec<u32>,
@@ -176,8 +178,8 @@ impl<'a> Runner<'a> {
                 instance.set_real(&node.real_in.vrs, &node.real_in.values)?;
             }
             if !node.ramped_vrs.is_empty() {
-                let orders = vec![1; node.ramped_vrs.len()];
-                instance.set_real_input_derivatives(&node.ramped_vrs, &orders, &node.ramped_values)?;
+                let orders = &node.orders[..node.ramped_vrs.len()];
+                instance.set_real_input_derivatives(&node.ramped_vrs, orders, &node.ramped_values)?;
             }
             if !node.integer_in.vrs.is_empty() {
                 instance.set_integer(&node.integer_in.vrs, &node.integer_in.values)?;
@@ -214,8 +216,8 @@ impl<'a> Runner<'a> {
         if node.rate_vrs.is_empty() {
             return Ok(());
         }
-        let orders = vec![1; node.rate_vrs.len()];
-        let result = self.instances[c].get_real_output_derivatives(&node.rate_vrs, &orders, &mut node.rate_values);
+        let orders = &node.orders[..node.rate_vrs.len()];
+        let result = self.instances[c].get_real_output_derivatives(&node.rate_vrs, orders, &mut node.rate_values);
         for (&slot, &rate) in node.rate_slots.iter().zip(&node.rate_values) {
             node.real_out_rate[slot] = rate;
         }
@@ -348,6 +350,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
     }
     for node in &mut nodes {
         node.real_out_rate = vec![0.0; node.real_out.vrs.len()];
+        node.orders = vec![1; node.rate_vrs.len().max(node.ramped_vrs.len())];
     }
     let gauss_seidel = options.algorithm == Algorithm::GaussSeidel;
     let mut r = Runner { system, instances, nodes, gauss_seidel };
