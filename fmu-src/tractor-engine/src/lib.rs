@@ -98,11 +98,12 @@ impl Model for TractorEngine {
         dx[6] = tractor.omega;
     }
 
-    fn calculate_values(&self, s: &mut Store, t: f64, x: &[f64]) {
+    fn calculate_values(&self, s: &mut Store, _t: f64, x: &[f64]) {
         let tractor = Tractor::from_store(s);
         let (q, q_dot, theta) = coordinates(x);
-        let mut dx = [0.0; 7];
-        self.derivatives(s, t, x, &mut dx);
+        let imbalance = tractor.imbalance_amplitude() * (tractor.order * theta).sin();
+        let q_ddot = tractor.accelerations_with_excitation(&q, &q_dot, imbalance);
+        let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
         let r = &mut s.reals;
         for (i, &state) in interface::STATES.iter().enumerate() {
             r[state as usize] = x[i];
@@ -116,7 +117,7 @@ impl Model for TractorEngine {
         r[vr::Y1_DOT as usize] = q_dot[0] + tractor.b * q_dot[1];
         r[vr::Y2_DOT as usize] = q_dot[0] - tractor.a * q_dot[1];
         r[vr::F_D as usize] = tractor.support_force(&q, &q_dot);
-        r[vr::F_U as usize] = tractor.imbalance_amplitude() * (tractor.order * theta).sin();
+        r[vr::F_U as usize] = imbalance;
         r[vr::M2 as usize] = tractor.m_f + tractor.m_d - r[vr::M1 as usize];
         r[vr::A as usize] = tractor.a;
         r[vr::B as usize] = tractor.b;

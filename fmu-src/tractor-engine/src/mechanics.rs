@@ -158,11 +158,31 @@ impl Tractor {
 
     /// Generalized accelerations `q̈` at crank angle `theta`.
     pub fn accelerations(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, theta: f64) -> Vector3<f64> {
-        let delta = self.support_deflection(q);
-        let excitation = Vector3::new(0.0, 0.0, self.imbalance_amplitude() * (self.order * theta).sin());
-        let nonlinear = self.support_gradient() * (self.c_d3 * delta.powi(3));
-        let rhs = self.static_force() + excitation - nonlinear - self.stiffness() * q - self.damping() * q_dot;
-        self.mass().cholesky().expect("mass matrix checked positive definite").solve(&rhs)
+        self.accelerations_with_excitation(q, q_dot, self.imbalance_amplitude() * (self.order * theta).sin())
+    }
+
+    /// [`Tractor::accelerations`] with the imbalance force `F_u` given. The support, tyre and
+    /// damper forces as sums over the three springs and dampers (`e·c·(e·q)`), without forming
+    /// the matrices, and the mass matrix solved by its block structure.
+    pub fn accelerations_with_excitation(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> Vector3<f64> {
+        let (e1, e2, g) = (self.e1(), self.e2(), self.support_gradient());
+        let (delta, rate) = (g.dot(q), g.dot(q_dot));
+        let support = self.c_d * delta + self.alpha_d * rate + self.c_d3 * delta.powi(3);
+        let front = self.c1 * e1.dot(q) + self.alpha1 * e1.dot(q_dot);
+        let rear = self.c2 * e2.dot(q) + self.alpha2 * e2.dot(q_dot);
+        let rhs = self.static_force() + Vector3::new(0.0, 0.0, imbalance) - e1 * front - e2 * rear - g * support;
+        self.solve_mass(&rhs)
+    }
+
+    /// `M⁻¹·r` for the mass matrix `[[m_f, m_f·x_f, 0], [m_f·x_f, J0, 0], [0, 0, m_d]]`: the
+    /// frame's 2×2 block by `LDLᵀ` (its Schur complement `J0 − m_f·x_f²` is positive, checked
+    /// with the parameters), the power unit alone.
+    pub fn solve_mass(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        let coupling = self.m_f * self.x_f;
+        let l = coupling / self.m_f;
+        let schur = self.j0 - coupling * l;
+        let phi = (r[1] - l * r[0]) / schur;
+        Vector3::new((r[0] - coupling * phi) / self.m_f, phi, r[2] / self.m_d)
     }
 
     /// The exact first-order change `(∂q̈, ∂F_d, ∂F_u)` at `(q, q̇, θ)` for a change `(dq, dq̇,
@@ -207,5 +227,32 @@ impl Tractor {
             }
         }
         Err("the static equilibrium of the non-linear support did not converge in 100 Newton steps".into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interface::INFO;
+
+    /// The accelerations by springs and dampers and the block solve equal the textbook
+    /// `M⁻¹·(f − K·q − C·q̇)` with the matrices formed and a Cholesky solve, to rounding.
+    #[test]
+    fn accelerations_equal_the_matrix_formula() {
+        let mut store = Store::with_start_values(&INFO);
+        store.reals[vr::OMEGA as usize] = 180.0;
+        store.reals[vr::M_RES as usize] = 2500.0;
+        store.reals[vr::Z1 as usize] = 0.01;
+        store.reals[vr::C_D3 as usize] = 1e9;
+        let t = Tractor::from_store(&store);
+        let (q, q_dot, theta) = (Vector3::new(2e-3, -1e-3, 4e-3), Vector3::new(0.05, -0.2, 0.3), 1.1);
+        let delta = t.support_deflection(&q);
+        let excitation = Vector3::new(0.0, 0.0, t.imbalance_amplitude() * (t.order * theta).sin());
+        let rhs = t.static_force() + excitation - t.support_gradient() * (t.c_d3 * delta.powi(3)) - t.stiffness() * q - t.damping() * q_dot;
+        let expected = t.mass().cholesky().unwrap().solve(&rhs);
+        let got = t.accelerations(&q, &q_dot, theta);
+        for i in 0..3 {
+            assert!((got[i] - expected[i]).abs() <= 1e-13 * expected.amax(), "{i}: {} vs {}", got[i], expected[i]);
+        }
     }
 }
