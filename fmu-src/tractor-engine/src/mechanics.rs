@@ -174,13 +174,20 @@ impl Tractor {
         self.solve_mass(&rhs)
     }
 
+    /// `J0 − m_f·x_f²` as [`Tractor::solve_mass`] computes it: with `m_f > 0` and `m_d > 0`,
+    /// the mass matrix is positive definite exactly when this is positive.
+    pub fn frame_schur_complement(&self) -> f64 {
+        let coupling = self.m_f * self.x_f;
+        self.j0 - coupling * (coupling / self.m_f)
+    }
+
     /// `M⁻¹·r` for the mass matrix `[[m_f, m_f·x_f, 0], [m_f·x_f, J0, 0], [0, 0, m_d]]`: the
     /// frame's 2×2 block by `LDLᵀ` (its Schur complement `J0 − m_f·x_f²` is positive, checked
     /// with the parameters), the power unit alone.
     pub fn solve_mass(&self, r: &Vector3<f64>) -> Vector3<f64> {
         let coupling = self.m_f * self.x_f;
         let l = coupling / self.m_f;
-        let schur = self.j0 - coupling * l;
+        let schur = self.frame_schur_complement();
         let phi = (r[1] - l * r[0]) / schur;
         Vector3::new((r[0] - coupling * phi) / self.m_f, phi, r[2] / self.m_d)
     }
@@ -200,7 +207,7 @@ impl Tractor {
         let d_load = self.e1() * (self.c1 * du.z1) + self.e2() * (self.c2 * du.z2) + Vector3::new(0.0, du.m_res, d_imbalance);
         let d_support = 3.0 * self.c_d3 * delta * delta * d_delta + delta * du.c_d + rate * du.alpha_d;
         let d_rhs = d_load - g * d_support - self.stiffness() * dq - self.damping() * dq_dot;
-        let d_q_ddot = self.mass().cholesky().expect("mass matrix checked positive definite").solve(&d_rhs);
+        let d_q_ddot = self.solve_mass(&d_rhs);
         let d_force = (self.c_d + 3.0 * self.c_d3 * delta * delta) * d_delta + self.alpha_d * d_rate + delta * du.c_d + rate * du.alpha_d;
         (d_q_ddot, d_force, d_imbalance)
     }

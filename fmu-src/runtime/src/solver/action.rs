@@ -110,7 +110,7 @@ impl ExpAction {
             ($($n:literal)*) => {
                 match self.n {
                     0 => Ok(0),
-                    $($n => Kernel::<$n>::new(&self.m).apply(z),)*
+                    $($n => Kernel::<$n>::new(&self.m).apply_fastest(z),)*
                     _ => Err(Declined::TooManyStates),
                 }
             };
@@ -136,12 +136,34 @@ impl<const N: usize> Kernel<N> {
         Kernel { columns }
     }
 
+    /// [`Kernel::apply`] compiled for AVX where the processor has it (four products per
+    /// instruction instead of two). The compiler neither reorders nor fuses floating-point
+    /// operations for it, so the results are bitwise those of the plain build (a test checks).
+    fn apply_fastest(&self, z: &mut [f64]) -> Result<usize, Declined> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the processor supports AVX (detected just above), the one requirement of
+            // `apply_avx`.
+            return unsafe { self.apply_avx(z) };
+        }
+        self.apply(z)
+    }
+
+    /// # Safety
+    /// The processor must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn apply_avx(&self, z: &mut [f64]) -> Result<usize, Declined> {
+        self.apply(z)
+    }
+
     /// The action; returns the number of matrix–vector products.
     ///
     /// The balancing `D` only decides the degree and the stages: since its entries are powers
     /// of two, the series evaluated for `D⁻¹·M·D` on `D⁻¹·z` and scaled back by `D` rounds
     /// exactly as the series for `M` on `z` (every product and sum of a row is scaled by the
     /// same power of two), so the series runs on `M` itself.
+    #[inline(always)]
     fn apply(&self, z: &mut [f64]) -> Result<usize, Declined> {
         let (scale, inverse) = self.balance();
         let norm = self.balanced_norm(&scale, &inverse);
@@ -179,6 +201,7 @@ impl<const N: usize> Kernel<N> {
     /// Parlett–Reinsch balancing with powers of two: for each state, scale its column up and
     /// its row down (or the other way) by 2 while that brings the two off-diagonal 1-norms of
     /// `D⁻¹·M·D` closer, until a sweep changes nothing. Returns `D` and `D⁻¹`.
+    #[inline(always)]
     fn balance(&self) -> ([f64; N], [f64; N]) {
         let mut columns = [[0.0; N]; N];
         let mut rows = [[0.0; N]; N];
@@ -226,6 +249,7 @@ impl<const N: usize> Kernel<N> {
     }
 
     /// `‖D⁻¹·M·D‖₁`.
+    #[inline(always)]
     fn balanced_norm(&self, scale: &[f64; N], inverse: &[f64; N]) -> f64 {
         let mut largest: f64 = 0.0;
         for (column, &dj) in self.columns.iter().zip(scale) {
@@ -293,6 +317,22 @@ mod tests {
         }
         // ‖A·h‖₁ ≈ 2300 (more stages than allowed); balanced, below 3.
         assert!(products <= 3 * 18, "{products} products");
+    }
+
+    /// The AVX build of the kernel gives the bits of the plain one.
+    #[test]
+    fn the_avx_kernel_rounds_as_the_plain_one() {
+        let mut m = [0.0; 100];
+        for (k, v) in m.iter_mut().enumerate() {
+            *v = ((k * 7919 % 101) as f64 - 50.0) * 1e-3 * if k % 3 == 0 { 40.0 } else { 0.3 };
+        }
+        let z0: Vec<f64> = (0..10).map(|i| (i as f64 - 4.5) * 0.37).collect();
+        let kernel = Kernel::<10>::new(&m);
+        let (mut plain, mut fastest) = (z0.clone(), z0);
+        let products = kernel.apply(&mut plain).unwrap();
+        assert_eq!(kernel.apply_fastest(&mut fastest).unwrap(), products);
+        assert!(products > 0);
+        assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
     }
 
     #[test]

@@ -126,13 +126,13 @@ impl LastForm {
 
     fn record(&mut self, a: &DMatrix<f64>, harmonic: Option<&Harmonic>) {
         if self.a.shape() == a.shape() {
-            self.a.copy_from(a);
+            self.a.as_mut_slice().copy_from_slice(a.as_slice());
         } else {
             self.a = a.clone();
         }
         match (&mut self.harmonic, harmonic) {
             (Some((g, w)), Some(hm)) if g.len() == hm.g.len() => {
-                g.copy_from(&hm.g);
+                g.as_mut_slice().copy_from_slice(hm.g.as_slice());
                 *w = hm.frequency;
             }
             (slot, hm) => *slot = hm.map(|hm| (hm.g.clone(), hm.frequency)),
@@ -331,9 +331,9 @@ impl ExactStepper {
         let n = form.a.nrows();
         let size = n + 1 + if harmonic.is_some() { 2 } else { 0 };
         let m = self.action.matrix(size);
-        for j in 0..n {
-            for (i, &aij) in form.a.column(j).iter().enumerate() {
-                m[j * size + i] = aij * h;
+        for (j, column) in form.a.as_slice().chunks_exact(n).enumerate() {
+            for (mij, &aij) in m[j * size..j * size + n].iter_mut().zip(column) {
+                *mij = aij * h;
             }
         }
         for (i, &bi) in self.work.b.iter().enumerate() {
