@@ -14,8 +14,8 @@
 //! by `e^{μ}` and back, costing their last bits, for no gain on a lightly damped system):
 //!
 //! 1. balance: `X = D⁻¹·M·D` with `D` diagonal powers of two (exact in floating point),
-//!    chosen by Parlett–Reinsch sweeps that equalise each state's off-diagonal row and column
-//!    sums. A mechanical system `[[0, I], [−K, −C]]` has `‖·‖₁ ≈ ‖K‖`, its balanced form
+//!    chosen by sweeps after Parlett and Reinsch that equalise each state's off-diagonal row
+//!    and column sums. A mechanical system `[[0, I], [−K, −C]]` has `‖·‖₁ ≈ ‖K‖`, its balanced form
 //!    `≈ √‖K‖ + ‖C‖`, the size of its frequencies;
 //! 2. with `s` stages and `θ = ‖X‖₁/s ≤ 1`, apply the Taylor polynomial `T_m(X/s)` of degree
 //!    `m` to `D⁻¹·z` `s` times, then multiply by `D`.
@@ -200,9 +200,12 @@ impl<const N: usize> Kernel<N> {
 
     /// Parlett–Reinsch balancing with powers of two: for each state, scale its column up and
     /// its row down (or the other way) by 2 while that brings the two off-diagonal 1-norms of
-    /// `D⁻¹·M·D` closer, until a sweep changes nothing. Returns `D` and `D⁻¹`.
+    /// `D⁻¹·M·D` closer, until a sweep changes nothing. The sums of all states are kept up to
+    /// date by vector updates when one state's scale changes (recomputing one state's sums
+    /// would be chains of dependent additions). Returns `D` and `D⁻¹`.
     #[inline(always)]
     fn balance(&self) -> ([f64; N], [f64; N]) {
+        // |m_ij| off the diagonal, by columns and by rows.
         let mut columns = [[0.0; N]; N];
         let mut rows = [[0.0; N]; N];
         for (j, column) in self.columns.iter().enumerate() {
@@ -213,13 +216,22 @@ impl<const N: usize> Kernel<N> {
             }
         }
         let (mut scale, mut inverse) = ([1.0; N], [1.0; N]);
+        // column_sum[i] = Σ_r |m_ri|/d_r, row_sum[i] = Σ_c |m_ic|·d_c (so that state i's column
+        // of D⁻¹·M·D sums d_i·column_sum[i] and its row row_sum[i]/d_i).
+        let (mut column_sum, mut row_sum) = ([0.0; N], [0.0; N]);
+        for r in 0..N {
+            for (s, &v) in column_sum.iter_mut().zip(&rows[r]) {
+                *s += v;
+            }
+            for (s, &v) in row_sum.iter_mut().zip(&columns[r]) {
+                *s += v;
+            }
+        }
         for _ in 0..BALANCING_SWEEPS {
             let mut changed = false;
             for i in 0..N {
-                // Column i of D⁻¹|M|D: |m_ri|·d_i/d_r; row i: |m_ic|·d_c/d_i.
-                let mut column = scale[i] * columns[i].iter().zip(&inverse).map(|(v, d)| v * d).sum::<f64>();
-                let mut row = inverse[i] * rows[i].iter().zip(&scale).map(|(v, d)| v * d).sum::<f64>();
-                if column == 0.0 || row == 0.0 {
+                let (mut column, mut row) = (scale[i] * column_sum[i], inverse[i] * row_sum[i]);
+                if !(column > 0.0 && row > 0.0) {
                     continue;
                 }
                 let (c0, r0) = (column, row);
@@ -238,8 +250,18 @@ impl<const N: usize> Kernel<N> {
                     continue;
                 }
                 changed = true;
+                let (old_scale, old_inverse) = (scale[i], inverse[i]);
                 scale[i] *= f;
                 inverse[i] = 1.0 / scale[i];
+                // State i's entries in the other states' sums: row i of |M| in the column sums,
+                // column i in the row sums.
+                let (d_inverse, d_scale) = (inverse[i] - old_inverse, scale[i] - old_scale);
+                for (s, &v) in column_sum.iter_mut().zip(&rows[i]) {
+                    *s += v * d_inverse;
+                }
+                for (s, &v) in row_sum.iter_mut().zip(&columns[i]) {
+                    *s += v * d_scale;
+                }
             }
             if !changed {
                 break;
@@ -248,15 +270,18 @@ impl<const N: usize> Kernel<N> {
         (scale, inverse)
     }
 
-    /// `‖D⁻¹·M·D‖₁`.
+    /// `‖D⁻¹·M·D‖₁`: column `j` sums `|m_ij|·d_j/d_i`.
     #[inline(always)]
     fn balanced_norm(&self, scale: &[f64; N], inverse: &[f64; N]) -> f64 {
-        let mut largest: f64 = 0.0;
-        for (column, &dj) in self.columns.iter().zip(scale) {
-            let sum: f64 = column.iter().zip(inverse).map(|(v, di)| v.abs() * di).sum();
-            largest = largest.max(dj * sum);
+        let mut sums = [0.0; N];
+        for (column, sum) in self.columns.iter().zip(sums.iter_mut()) {
+            let mut partial = [0.0; 4];
+            for (k, (v, di)) in column.iter().zip(inverse).enumerate() {
+                partial[k % 4] += v.abs() * di;
+            }
+            *sum = partial.iter().sum();
         }
-        largest
+        sums.iter().zip(scale).map(|(s, d)| s * d).fold(0.0, f64::max)
     }
 }
 
