@@ -172,8 +172,9 @@ struct Work {
     /// `Γ·b` for the cached `Γ` and the current form.
     gamma_b: DVector<f64>,
     gamma_b_valid: bool,
-    /// The augmented state of an action step.
+    /// The augmented state of an action step, and the states it keeps.
     z: Vec<f64>,
+    kept: Vec<usize>,
 }
 
 /// `out = m·v` for a square column-major matrix (small: a plain loop beats the general gemv).
@@ -256,6 +257,7 @@ impl ExactStepper {
                 gamma_b: DVector::zeros(n),
                 gamma_b_valid: false,
                 z: Vec::with_capacity(n + 3),
+                kept: Vec::with_capacity(n),
             };
         }
         self.work.x0.copy_from_slice(x);
@@ -325,32 +327,45 @@ impl ExactStepper {
 
     /// `x₁ = e^{M·h}·[x₀; 1; sin ψ; cos ψ]` restricted to `x`, with `M` the system augmented with
     /// the constant forcing `b` (in `work.b`) and the oscillator of the harmonic forcing (when
-    /// present). False when the action declines (too large or not finite): the caller takes
+    /// present). A state that only integrates its constant rate — its row and column of `A` and
+    /// its harmonic forcing zero, such as a crank angle — is left out of `M` and advanced as
+    /// `x + b·h`. False when the action declines (too large or not finite): the caller takes
     /// the exponential, which refuses or computes it.
     fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
-        let size = n + 1 + if harmonic.is_some() { 2 } else { 0 };
+        let a = form.a.as_slice();
+        let clock = |k: usize| {
+            (0..n).all(|i| a[k * n + i] == 0.0 && a[i * n + k] == 0.0) && harmonic.map_or(true, |hm| hm.g[k] == 0.0)
+        };
+        let kept = &mut self.work.kept;
+        kept.clear();
+        kept.extend((0..n).filter(|&k| !clock(k)));
+        let nk = kept.len();
+        let size = nk + 1 + if harmonic.is_some() { 2 } else { 0 };
         let m = self.action.matrix(size);
-        for (j, column) in form.a.as_slice().chunks_exact(n).enumerate() {
-            for (mij, &aij) in m[j * size..j * size + n].iter_mut().zip(column) {
-                *mij = aij * h;
+        for (jj, &j) in kept.iter().enumerate() {
+            let column = &a[j * n..(j + 1) * n];
+            for (ii, &i) in kept.iter().enumerate() {
+                m[jj * size + ii] = column[i] * h;
             }
         }
-        for (i, &bi) in self.work.b.iter().enumerate() {
-            m[n * size + i] = bi * h;
+        let b = self.work.b.as_slice();
+        for (ii, &i) in kept.iter().enumerate() {
+            m[nk * size + ii] = b[i] * h;
         }
         if let Some(hm) = harmonic {
-            let (s, c) = (n + 1, n + 2);
-            for (i, &gi) in hm.g.iter().enumerate() {
-                m[s * size + i] = gi * h;
+            let (s, c) = (nk + 1, nk + 2);
+            for (ii, &i) in kept.iter().enumerate() {
+                m[s * size + ii] = hm.g[i] * h;
             }
             // d/dt sin ψ = Ω·cos ψ, d/dt cos ψ = −Ω·sin ψ.
             m[c * size + s] = hm.frequency * h;
             m[s * size + c] = -hm.frequency * h;
         }
+        let x0 = self.work.x0.as_slice();
         let z = &mut self.work.z;
         z.clear();
-        z.extend_from_slice(self.work.x0.as_slice());
+        z.extend(kept.iter().map(|&i| x0[i]));
         z.push(1.0);
         if harmonic.is_some() {
             let (s, c) = phase.sin_cos();
@@ -359,7 +374,13 @@ impl ExactStepper {
         }
         match self.action.apply(z) {
             Ok(()) => {
-                self.work.x1.copy_from_slice(&z[..n]);
+                let x1 = self.work.x1.as_mut_slice();
+                for k in 0..n {
+                    x1[k] = x0[k] + b[k] * h; // the clocks; the others are overwritten next
+                }
+                for (ii, &i) in kept.iter().enumerate() {
+                    x1[i] = z[ii];
+                }
                 true
             }
             Err(Declined::NonFinite | Declined::TooLarge { .. } | Declined::TooManyStates) => false,
