@@ -118,7 +118,7 @@ impl Table {
     /// row (a time table read at successive communication points), and in O(log n) otherwise.
     pub fn locate(&self, at: f64, near: usize) -> Place {
         let n = self.x.len();
-        if !(at > self.x[0]) {
+        if at <= self.x[0] || at.is_nan() {
             return Place::Before;
         }
         if at >= self.x[n - 1] {

@@ -73,7 +73,8 @@ impl Model for TractorEngine {
             return Err(format!("m1 = {} kg must be less than the tractor's mass m_tr = {} kg", r(vr::M1), r(vr::M_TR)));
         }
         let t = Tractor::from_store(s);
-        if !(t.frame_schur_complement() > 0.0) {
+        let schur = t.frame_schur_complement();
+        if schur <= 0.0 || schur.is_nan() {
             return Err(format!(
                 "J0 = {} kg.m2 is too small: the frame's mass {} kg sits {} m from the centre of mass, so J0 must exceed {} kg.m2",
                 t.j0, t.m_f, -t.x_f, t.m_f * t.x_f * t.x_f));

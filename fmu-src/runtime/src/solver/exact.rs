@@ -335,7 +335,7 @@ impl ExactStepper {
         let n = form.a.nrows();
         let a = form.a.as_slice();
         let clock = |k: usize| {
-            (0..n).all(|i| a[k * n + i] == 0.0 && a[i * n + k] == 0.0) && harmonic.map_or(true, |hm| hm.g[k] == 0.0)
+            (0..n).all(|i| a[k * n + i] == 0.0 && a[i * n + k] == 0.0) && harmonic.iter().all(|hm| hm.g[k] == 0.0)
         };
         let kept = &mut self.work.kept;
         kept.clear();
