@@ -231,7 +231,9 @@ impl<const N: usize> Kernel<N> {
             let mut changed = false;
             for i in 0..N {
                 let (mut column, mut row) = (scale[i] * column_sum[i], inverse[i] * row_sum[i]);
-                if !(column > 0.0 && row > 0.0) {
+                // Positive and finite, or the loops below would not end (a sum of large entries
+                // can overflow; halving infinity leaves it infinite).
+                if !(column > 0.0 && row > 0.0 && column.is_finite() && row.is_finite()) {
                     continue;
                 }
                 let (c0, r0) = (column, row);
@@ -342,6 +344,17 @@ mod tests {
         }
         // ‖A·h‖₁ ≈ 2300 (more stages than allowed); balanced, below 3.
         assert!(products <= 3 * 18, "{products} products");
+    }
+
+    /// Entries whose sums overflow (found by the call fuzzer: the balancing's halving loop
+    /// never ended on an infinite sum): the action declines, in bounded time.
+    #[test]
+    fn overflowing_sums_are_declined() {
+        let mut a = ExpAction::default();
+        a.matrix(3).copy_from_slice(&[0.0, f64::MAX, f64::MAX, 1e-300, 0.0, f64::MAX, 1.0, 1.0, 0.0]);
+        let mut z = [1.0, 2.0, 3.0];
+        assert!(matches!(a.apply(&mut z), Err(Declined::TooLarge { .. })));
+        assert_eq!(z, [1.0, 2.0, 3.0]);
     }
 
     /// The AVX build of the kernel gives the bits of the plain one.
