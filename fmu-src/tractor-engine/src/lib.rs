@@ -94,7 +94,8 @@ impl Model for TractorEngine {
             return Err(format!("m1 = {} kg must be less than the tractor's mass m_tr = {} kg", r(vr::M1), r(vr::M_TR)));
         }
         let t = Tractor::from_store(s);
-        if t.mass().cholesky().is_none() {
+        let schur = t.frame_schur_complement();
+        if schur <= 0.0 || schur.is_nan() {
             return Err(format!(
                 "J0 = {} kg.m2 is too small: the frame's mass {} kg sits {} m from the centre of mass, so J0 must exceed {} kg.m2",
                 t.j0, t.m_f, -t.x_f, t.m_f * t.x_f * t.x_f));
@@ -125,11 +126,12 @@ impl Model for TractorEngine {
         dx[6] = tractor.omega;
     }
 
-    fn calculate_values(&self, s: &mut Store, t: f64, x: &[f64]) {
+    fn calculate_values(&self, s: &mut Store, _t: f64, x: &[f64]) {
         let tractor = Tractor::from_store(s);
         let (q, q_dot, theta) = coordinates(x);
-        let mut dx = [0.0; 7];
-        self.derivatives(s, t, x, &mut dx);
+        let imbalance = tractor.imbalance_amplitude() * (tractor.order * theta).sin();
+        let q_ddot = tractor.accelerations_with_excitation(&q, &q_dot, imbalance);
+        let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
         let r = &mut s.reals;
         for (i, &state) in interface::STATES.iter().enumerate() {
             r[state as usize] = x[i];
@@ -143,7 +145,7 @@ impl Model for TractorEngine {
         r[vr::Y1_DOT as usize] = q_dot[0] + tractor.b * q_dot[1];
         r[vr::Y2_DOT as usize] = q_dot[0] - tractor.a * q_dot[1];
         r[vr::F_D as usize] = tractor.support_force(&q, &q_dot);
-        r[vr::F_U as usize] = tractor.imbalance_amplitude() * (tractor.order * theta).sin();
+        r[vr::F_U as usize] = imbalance;
         r[vr::M2 as usize] = tractor.m_f + tractor.m_d - r[vr::M1 as usize];
         r[vr::A as usize] = tractor.a;
         r[vr::B as usize] = tractor.b;

@@ -10,9 +10,7 @@
 //! (C. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans. Automat.
 //! Control 23 (1978) 395–404), computed by nalgebra's scaling-and-squaring Padé algorithm; they
 //! are recomputed only when `A` or `h` change. `X` is recomputed only when `A`, `Ω` or `g`
-//! change. `sin` and `cos` of the forcing's phase at the step's end come from those at its start
-//! by the rotation through `Ω·h` (whose `sin` and `cos` are cached with it): one `sin_cos` per
-//! step, and the phase `ψ₀ + Ω·h` is never rounded. When `iΩ` is (numerically) an eigenvalue of `A` — undamped resonance, where the
+//! change. When `iΩ` is (numerically) an eigenvalue of `A` — undamped resonance, where the
 //! particular solution above does not exist — the step falls back to the exponential of the
 //! system augmented with the oscillator `ṡ = Ω·c, ċ = −Ω·s` driving the forcing, which is exact
 //! in every case.
@@ -21,6 +19,20 @@
 //! `ẋ = A·x + b + b₁·τ + …` ([`ExactStepper::step_with_ramp`]). By superposition its part of
 //! `x(h)` is `Γ₂·b₁` with `Γ₂ = ∫₀ʰ e^{A·(h−s)}·s ds`, the top-right block of the exponential of
 //! `[[A, I, 0], [0, 0, I], [0, 0, 0]]·h` (Van Loan, the same paper); cached with `A` and `h`.
+//!
+//! **When the form changes.** A co-simulation that moves the support's stiffness, damping or the
+//! engine speed at every step would pay the exponential (and the harmonic solve) at every step
+//! and use it once. So a step whose `A` or harmonic forcing differs from the previous step's
+//! does not form `Φ`, `Γ` or `X`: it applies `e^{M·h}` to one vector ([`super::action`], Taylor
+//! series with scaling, matrix–vector products only), with `M` the system augmented with the
+//! constant forcing and the oscillator `[sin ψ, cos ψ]` of the harmonic — the same augmented
+//! system as at resonance, so no particular solution is needed. A step with the same `A` and
+//! harmonic as the previous one (only `b` may differ) takes the cached path above, computing
+//! `Φ` and `Γ` if they are missing. The choice depends only on the last step's form; an FMU
+//! state records whether the form its values give is that form ([`ExactStepper::continues_with`];
+//! when it is not, taking the state makes the original forget its last form too,
+//! [`ExactStepper::forget_last_form`]), so a restored instance chooses as the original does.
+//! Both paths are exact to rounding; they differ by a few ulps.
 //!
 //! Steps on a host's clock — `h = t_{k+1} − t_k` that differs from the reference step by the
 //! rounding of the times — reuse the exponentials; the step length integrated is chosen by
@@ -33,9 +45,10 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use super::action::{Declined, ExpAction};
 use super::step_clock::StepClock;
 use super::SolverError;
-use crate::model::LinearForm;
+use crate::model::{Harmonic, LinearForm};
 
 /// Largest 1-norm of a matrix whose exponential the stepper computes. nalgebra's Padé
 /// approximation forms powers up to the tenth of its argument before scaling, so the norm must
@@ -80,17 +93,65 @@ const RESONANCE_PIVOT_RATIO: f64 = 1e-10;
 pub struct ExactStepper {
     homogeneous: Option<Homogeneous>,
     harmonic: Option<HarmonicSolution>,
-    /// The form may have changed since the caches were filled: compare before reuse.
+    /// The form may have changed since the last step: compare it with `last`.
     form_changed: bool,
+    /// The form may have changed since the caches were filled: compare before reuse.
+    verify_caches: bool,
+    /// `A` and the harmonic forcing of the last step, to tell whether the next step's differ.
+    last: Option<LastForm>,
+    action: ExpAction,
     work: Work,
     /// `Γ₂` for a ramp forcing, with the `A` and `h` it belongs to.
     ramp: Option<(DMatrix<f64>, f64, DMatrix<f64>)>,
     /// Matrix exponentials computed so far (for the solver log and the caching tests).
     pub exponentials: usize,
+    /// Steps taken by the action of the exponential so far.
+    pub actions: usize,
     /// The step length integrated, and the state's lag behind the FMU's time.
     clock: StepClock,
     /// `(Ωh, sin Ωh, cos Ωh)` of the last harmonic step.
     rotation: Option<(f64, f64, f64)>,
+}
+
+/// What decides whether a step can use the cached `Φ`, `Γ` and `X`: the system matrix and the
+/// harmonic forcing (not `b`, whose part `Γ·b` is cheap to recompute).
+#[derive(Debug, Clone)]
+struct LastForm {
+    a: DMatrix<f64>,
+    /// `(g, Ω)` of a non-zero harmonic forcing.
+    harmonic: Option<(DVector<f64>, f64)>,
+}
+
+impl LastForm {
+    fn matches(&self, a: &DMatrix<f64>, harmonic: Option<&Harmonic>) -> bool {
+        self.a.shape() == a.shape()
+            && self.a.as_slice() == a.as_slice()
+            && match (&self.harmonic, harmonic) {
+                (None, None) => true,
+                (Some((g, w)), Some(hm)) => *w == hm.frequency && g.as_slice() == hm.g.as_slice(),
+                _ => false,
+            }
+    }
+
+    fn record(&mut self, a: &DMatrix<f64>, harmonic: Option<&Harmonic>) {
+        if self.a.shape() == a.shape() {
+            self.a.as_mut_slice().copy_from_slice(a.as_slice());
+        } else {
+            self.a = a.clone();
+        }
+        match (&mut self.harmonic, harmonic) {
+            (Some((g, w)), Some(hm)) if g.len() == hm.g.len() => {
+                g.as_mut_slice().copy_from_slice(hm.g.as_slice());
+                *w = hm.frequency;
+            }
+            (slot, hm) => *slot = hm.map(|hm| (hm.g.clone(), hm.frequency)),
+        }
+    }
+}
+
+/// The harmonic forcing that needs the oscillator: present, non-zero and at a non-zero frequency.
+fn oscillating(form: &LinearForm) -> Option<&Harmonic> {
+    form.harmonic.as_ref().filter(|hm| hm.frequency != 0.0 && hm.g.iter().any(|&v| v != 0.0))
 }
 
 #[derive(Debug, Clone)]
@@ -120,6 +181,9 @@ struct Work {
     /// `Γ·b` for the cached `Γ` and the current form.
     gamma_b: DVector<f64>,
     gamma_b_valid: bool,
+    /// The augmented state of an action step, and the states it keeps.
+    z: Vec<f64>,
+    kept: Vec<usize>,
 }
 
 /// `out = m·v` for a square column-major matrix (small: a plain loop beats the general gemv).
@@ -149,6 +213,45 @@ impl ExactStepper {
     /// its caches without comparing matrices.
     pub fn form_changed(&mut self) {
         self.form_changed = true;
+        self.verify_caches = true;
+    }
+
+    /// Whether a step under `next` would find the `A` and harmonic forcing of the last step
+    /// (and so take the cached path).
+    pub fn continues_with(&self, next: &LinearForm) -> bool {
+        self.last.as_ref().is_some_and(|l| l.matches(&next.a, oscillating(next)))
+    }
+
+    /// Forgets the last step's form: the next step takes the action of the exponential.
+    pub fn forget_last_form(&mut self) {
+        self.last = None;
+        self.form_changed();
+    }
+
+    /// Takes `form` as the last step's form: a next step under the same `A` and harmonic
+    /// forcing takes the cached path (after checking the caches against it).
+    pub fn set_last_form(&mut self, form: &LinearForm) {
+        self.form_changed();
+        self.continues(form);
+        self.form_changed();
+    }
+
+    /// Whether this step continues the last step's `A` and harmonic forcing; records them.
+    fn continues(&mut self, form: &LinearForm) -> bool {
+        let harmonic = oscillating(form);
+        let same = match &self.last {
+            Some(_) if !self.form_changed => true,
+            Some(l) => l.matches(&form.a, harmonic),
+            None => false,
+        };
+        if self.form_changed || self.last.is_none() {
+            match &mut self.last {
+                Some(l) => l.record(&form.a, harmonic),
+                None => self.last = Some(LastForm { a: form.a.clone(), harmonic: harmonic.map(|hm| (hm.g.clone(), hm.frequency)) }),
+            }
+        }
+        self.form_changed = false;
+        same
     }
 
     /// The step clock ([`StepClock`]).
@@ -180,6 +283,8 @@ impl ExactStepper {
                 particular: DVector::zeros(n),
                 gamma_b: DVector::zeros(n),
                 gamma_b_valid: false,
+                z: Vec::with_capacity(n + 3),
+                kept: Vec::with_capacity(n),
             };
         }
         self.work.x0.copy_from_slice(x);
@@ -192,6 +297,10 @@ impl ExactStepper {
                 harmonic = None;
             }
         }
+        if !self.continues(form) && self.action_step(form, harmonic, phase, h) {
+            self.actions += 1;
+            return self.finish(x, t0, h, clock);
+        }
         self.refresh_homogeneous(&form.a, h, t0)?;
         let resonant = match harmonic {
             Some(hm) => {
@@ -200,9 +309,9 @@ impl ExactStepper {
             }
             None => false,
         };
-        let constant_forcing_changed = self.form_changed || harmonic.is_none() && form.harmonic.is_some();
-        self.form_changed = false;
-        let Work { x0, b, x1, particular, gamma_b, gamma_b_valid } = &mut self.work;
+        let constant_forcing_changed = self.verify_caches || harmonic.is_none() && form.harmonic.is_some();
+        self.verify_caches = false;
+        let Work { x0, b, x1, particular, gamma_b, gamma_b_valid, .. } = &mut self.work;
         if resonant {
             let hm = harmonic.expect("resonance needs a harmonic");
             let z = augmented_step(&form.a, b, &hm.g, hm.frequency, x0, phase, h, t0)?;
@@ -242,12 +351,80 @@ impl ExactStepper {
             }
             mat_vec_add(x1, &c.phi, particular);
         }
+        self.finish(x, t0, h, clock)
+    }
+
+    /// `x ← x₁` when finite, and the clock moves on; returns the length integrated.
+    fn finish(&mut self, x: &mut [f64], t0: f64, h: f64, clock: StepClock) -> Result<f64, SolverError> {
+        let x1 = &self.work.x1;
         if x1.as_slice().iter().any(|v| !v.is_finite()) {
             return Err(SolverError::NonFinite { time: t0 });
         }
         x.copy_from_slice(x1.as_slice());
         self.clock = clock;
         Ok(h)
+    }
+
+    /// `x₁ = e^{M·h}·[x₀; 1; sin ψ; cos ψ]` restricted to `x`, with `M` the system augmented with
+    /// the constant forcing `b` (in `work.b`) and the oscillator of the harmonic forcing (when
+    /// present). A state that only integrates its constant rate — its row and column of `A` and
+    /// its harmonic forcing zero, such as a crank angle — is left out of `M` and advanced as
+    /// `x + b·h`. False when the action declines (too large or not finite): the caller takes
+    /// the exponential, which refuses or computes it.
+    fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
+        let n = form.a.nrows();
+        let a = form.a.as_slice();
+        let clock = |k: usize| {
+            (0..n).all(|i| a[k * n + i] == 0.0 && a[i * n + k] == 0.0) && harmonic.iter().all(|hm| hm.g[k] == 0.0)
+        };
+        let kept = &mut self.work.kept;
+        kept.clear();
+        kept.extend((0..n).filter(|&k| !clock(k)));
+        let nk = kept.len();
+        let size = nk + 1 + if harmonic.is_some() { 2 } else { 0 };
+        let m = self.action.matrix(size);
+        for (jj, &j) in kept.iter().enumerate() {
+            let column = &a[j * n..(j + 1) * n];
+            for (ii, &i) in kept.iter().enumerate() {
+                m[jj * size + ii] = column[i] * h;
+            }
+        }
+        let b = self.work.b.as_slice();
+        for (ii, &i) in kept.iter().enumerate() {
+            m[nk * size + ii] = b[i] * h;
+        }
+        if let Some(hm) = harmonic {
+            let (s, c) = (nk + 1, nk + 2);
+            for (ii, &i) in kept.iter().enumerate() {
+                m[s * size + ii] = hm.g[i] * h;
+            }
+            // d/dt sin ψ = Ω·cos ψ, d/dt cos ψ = −Ω·sin ψ.
+            m[c * size + s] = hm.frequency * h;
+            m[s * size + c] = -hm.frequency * h;
+        }
+        let x0 = self.work.x0.as_slice();
+        let z = &mut self.work.z;
+        z.clear();
+        z.extend(kept.iter().map(|&i| x0[i]));
+        z.push(1.0);
+        if harmonic.is_some() {
+            let (s, c) = phase.sin_cos();
+            z.push(s);
+            z.push(c);
+        }
+        match self.action.apply(z) {
+            Ok(()) => {
+                let x1 = self.work.x1.as_mut_slice();
+                for k in 0..n {
+                    x1[k] = x0[k] + b[k] * h; // the clocks; the others are overwritten next
+                }
+                for (ii, &i) in kept.iter().enumerate() {
+                    x1[i] = z[ii];
+                }
+                true
+            }
+            Err(Declined::NonFinite | Declined::TooLarge { .. } | Declined::TooManyStates) => false,
+        }
     }
 
     /// Advances `x` by `h` under `form` plus the ramp forcing `b₁·τ` (τ the time since `t0`).
@@ -284,7 +461,7 @@ impl ExactStepper {
     /// Fills `Φ = e^{A·h}` and `Γ = ∫₀ʰ e^{A·s} ds` unless the cache holds them for `A` and `h`.
     /// On error (see [`checked_exp`]) the cache is left empty.
     fn refresh_homogeneous(&mut self, a: &DMatrix<f64>, h: f64, time: f64) -> Result<(), SolverError> {
-        let fresh = matches!(&self.homogeneous, Some(c) if c.h == h && (!self.form_changed || c.a == *a));
+        let fresh = matches!(&self.homogeneous, Some(c) if c.h == h && (!self.verify_caches || c.a == *a));
         if fresh {
             return Ok(());
         }
@@ -312,7 +489,7 @@ impl ExactStepper {
     fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64, time: f64) -> Result<(), SolverError> {
         // An unchanged form has the frequency and forcing it had: compare only after a change.
         let fresh = matches!(&self.harmonic,
-            Some(c) if !self.form_changed || (c.frequency == frequency && c.g == *g && c.a == *a));
+            Some(c) if !self.verify_caches || (c.frequency == frequency && c.g == *g && c.a == *a));
         if fresh {
             return Ok(());
         }
@@ -474,10 +651,51 @@ mod tests {
         assert_eq!(stepper.exponentials, 1);
         stepper.step(&form, &mut x, 0.2, 0.2).unwrap();
         assert_eq!(stepper.exponentials, 2);
+        // A new A: the step applies the exponential to the state instead of forming it...
         let stiffer = oscillator(0.1, 3.0, 0.0, 0.0, 1.0);
         stepper.form_changed();
         stepper.step(&stiffer, &mut x, 0.2, 0.4).unwrap();
-        assert_eq!(stepper.exponentials, 3);
+        assert_eq!((stepper.exponentials, stepper.actions), (2, 2));
+        // ... and the next step under the same A forms it, to reuse it.
+        stepper.form_changed();
+        stepper.step(&stiffer, &mut x, 0.2, 0.6).unwrap();
+        stepper.step(&stiffer, &mut x, 0.2, 0.8).unwrap();
+        assert_eq!((stepper.exponentials, stepper.actions), (3, 2));
+        // A new b alone keeps Φ and Γ.
+        let mut pushed = stiffer.clone();
+        pushed.b[1] = 4.0;
+        stepper.form_changed();
+        stepper.step(&pushed, &mut x, 0.2, 1.0).unwrap();
+        assert_eq!((stepper.exponentials, stepper.actions), (3, 2));
+    }
+
+    /// Stiffness, damping, forcing and its frequency change at every step: the steps by the
+    /// action of the exponential agree with the cached-matrix path (forced by declaring every
+    /// form the last one) to 1e-12 of the response.
+    #[test]
+    fn action_steps_agree_with_the_matrix_path_when_the_form_changes_every_step() {
+        let h = 1e-3;
+        let form_at = |k: usize| {
+            let s = (k as f64 * 0.013).sin();
+            oscillator(0.05 + 0.02 * s, 40.0 + 8.0 * s, 300.0 + 50.0 * s, 20.0, 120.0 + 30.0 * s)
+        };
+        let (mut by_action, mut by_matrix) = (ExactStepper::new(), ExactStepper::new());
+        let (mut xa, mut xm) = ([1e-3, 0.0, 0.0], [1e-3, 0.0, 0.0]);
+        let (mut largest, mut worst): (f64, f64) = (0.0, 0.0);
+        for k in 0..3000 {
+            let form = form_at(k);
+            let t = k as f64 * h;
+            by_action.form_changed();
+            by_action.step(&form, &mut xa, h, t).unwrap();
+            by_matrix.set_last_form(&form);
+            by_matrix.step(&form, &mut xm, h, t).unwrap();
+            largest = largest.max(xm[0].abs());
+            worst = worst.max((xa[0] - xm[0]).abs());
+            assert!((xa[1] - xm[1]).abs() <= 1e-12 * 40.0 * largest.max(1e-3), "step {k}: {xa:?} vs {xm:?}");
+        }
+        assert_eq!((by_action.actions, by_action.exponentials), (3000, 0));
+        assert_eq!((by_matrix.actions, by_matrix.exponentials), (0, 3000));
+        assert!(worst <= 1e-12 * largest, "largest difference {worst:e} of a response of {largest:e}");
     }
 
     /// A stiffness of 1e100 (ω₀ = 1e50 rad/s): nalgebra's exponential would never return; the
@@ -536,13 +754,28 @@ mod tests {
         assert!((x[0] - (-20.0f64).exp()).abs() < 1e-12 * (-20.0f64).exp(), "{}", x[0]);
     }
 
-    /// A harmonic forcing so large that its particular solution overflows fails the step.
+    /// A harmonic forcing so large that its particular solution overflows fails a step on the
+    /// cached path. The action of the exponential needs no particular solution: it gives the
+    /// (finite) response of the first 0.1 s, `y ≈ F·Ω·t³/6` from rest, or, where its balancing
+    /// overflows, refuses the step too; never a wrong state.
     #[test]
     fn refuses_an_overflowing_harmonic_amplitude() {
         let form = oscillator(0.01, 0.5, f64::MAX, 0.0, 1.0);
         let mut x = [0.0, 0.0, 0.0];
-        let err = ExactStepper::new().step(&form, &mut x, 0.1, 0.0).unwrap_err();
+        let mut cached = ExactStepper::new();
+        cached.set_last_form(&form);
+        let err = cached.step(&form, &mut x, 0.1, 0.0).unwrap_err();
         assert!(matches!(err, SolverError::NonFinite { .. }), "{err:?}");
         assert_eq!(x, [0.0, 0.0, 0.0]);
+        match ExactStepper::new().step(&form, &mut x, 0.1, 0.0) {
+            Ok(()) => {
+                let y = f64::MAX * 1e-3 / 6.0;
+                assert!((x[0] - y).abs() < 1e-2 * y, "{} vs {y}", x[0]);
+            }
+            Err(err) => {
+                assert!(matches!(err, SolverError::NonFinite { .. }), "{err:?}");
+                assert_eq!(x, [0.0, 0.0, 0.0]);
+            }
+        }
     }
 }

@@ -193,7 +193,9 @@ mod tests {
         stepper.step(&form, &mut x, 1e-15, 5.0).unwrap();
         assert_eq!(stepper.clock(), lagging, "too short to correct in: the lag is kept");
         let mut y = [1.0, 0.0, 0.0];
-        ExactStepper::new().step(&form, &mut y, 1e-15, 5.0).unwrap();
+        let mut fresh = ExactStepper::new();
+        fresh.set_last_form(&form); // the same (cached-matrix) path as `stepper`'s second step
+        fresh.step(&form, &mut y, 1e-15, 5.0).unwrap();
         assert_eq!(x, y);
         // A failed step leaves the clock alone.
         let mut x = [f64::MAX, f64::MAX, 0.0];
