@@ -136,8 +136,8 @@ impl<M: Model> Slave<M> {
             if let Type::Real { min, max, unit, .. } = v.ty {
                 if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
                     return Err(self.error(call, format!(
-                        "value {value} {} for \"{}\" is outside its range [{}, {}]",
-                        unit.unwrap_or(""), v.name, min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))));
+                        "value {} {} for \"{}\" is outside its range [{}, {}]", number(value),
+                        unit.unwrap_or(""), v.name, number(min.unwrap_or(f64::NEG_INFINITY)), number(max.unwrap_or(f64::INFINITY)))));
                 }
             }
         }
@@ -220,5 +220,27 @@ impl<M: Model> Slave<M> {
             None => Ok(()),
             Some(vr) => Err(self.error(call, format!("no String variable has value reference {vr}"))),
         }
+    }
+}
+
+/// `x` as a message shows it: plain where that is short, in exponent form for very small and
+/// very large magnitudes (Rust's `{}` writes `f64::MIN_POSITIVE` with 300 zeros).
+fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(super::number(f64::MIN_POSITIVE), "2.2250738585072014e-308");
+        assert_eq!(super::number(300e3), "300000");
+        assert_eq!(super::number(0.0), "0");
+        assert_eq!(super::number(f64::INFINITY), "inf");
+        assert_eq!(super::number(-2.5e20), "-2.5e20");
     }
 }
