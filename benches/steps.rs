@@ -57,15 +57,7 @@ fn tractor_engine_step(c: &mut Criterion) {
 
 fn field_work_10s(c: &mut Criterion) {
     let system = cosim::System::load(&benchmarks::field_work()).unwrap();
-    let options = cosim::Options {
-        start: Some(0.0),
-        stop: Some(10.0),
-        step: 1e-3,
-        algorithm: cosim::Algorithm::Jacobi,
-        record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
-        progress: false,
-        extrapolate_inputs: false,
-    };
+    let options = benchmarks::field_work_options();
     let mut group = c.benchmark_group("field_work");
     group.sample_size(10);
     group.throughput(Throughput::Elements(10_000));

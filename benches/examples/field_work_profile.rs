@@ -11,15 +11,7 @@
 fn main() {
     let runs: usize = std::env::args().nth(1).map_or(10, |a| a.parse().expect("a number of runs"));
     let system = cosim::System::load(&benchmarks::field_work()).expect("loading the field-work system");
-    let options = cosim::Options {
-        start: Some(0.0),
-        stop: Some(10.0),
-        step: 1e-3,
-        algorithm: cosim::Algorithm::Jacobi,
-        record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
-        progress: false,
-        extrapolate_inputs: false,
-    };
+    let options = benchmarks::field_work_options();
     for _ in 0..runs {
         let started = std::time::Instant::now();
         let rows = cosim::run(&system, &options).expect("running the field-work system").rows.len();

@@ -11,3 +11,17 @@ pub fn tractor_fmu() -> PathBuf {
 pub fn field_work() -> PathBuf {
     studies::field_work::assemble(&fmu_build::target_dir().join("benchmarks")).expect("assembling field-work").folder
 }
+
+/// The field-work run every benchmark times: 10 s in 1 ms Jacobi steps, the variables of the
+/// field-work plot recorded.
+pub fn field_work_options() -> cosim::Options {
+    cosim::Options {
+        start: Some(0.0),
+        stop: Some(10.0),
+        step: 1e-3,
+        algorithm: cosim::Algorithm::Jacobi,
+        record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
+        progress: false,
+        extrapolate_inputs: false,
+    }
+}
