@@ -16,9 +16,8 @@
 //! (`fmi2LastSuccessfulTime` is the step's start).
 //!
 //! Cost on the hot path: one copy of the Reals (`Set*`) or of the state vector (`fmi2DoStep`)
-//! into buffers the instance keeps, and one branch-free scan of the Reals (a sum of `v·0`,
-//! NaN exactly when a value is not finite; the variable is looked for only then); nothing is
-//! allocated.
+//! into buffers the instance keeps, and one branch-free scan of the Reals' exponent bits (the
+//! variable is looked for only when one is not finite); nothing is allocated.
 
 use crate::model::Model;
 use crate::slave::{FmiResult, Kind, Slave};
@@ -37,18 +36,15 @@ pub(crate) struct Snapshot {
     form_valid: bool,
 }
 
-/// Whether every value is finite, by a scan without branches the compiler vectorizes:
-/// `v·0` is ±0 for a finite `v` and NaN for NaN and ±∞, and NaN propagates through the sum.
+/// Whether every value is finite, by a scan without branches the compiler vectorizes: a value
+/// is NaN or infinite exactly when its exponent bits are all ones, and then adding one to the
+/// exponent field carries into the sign bit, which an OR of all values keeps (integer
+/// operations of one cycle each, no chain of floating-point additions).
 fn all_finite(values: &[f64]) -> bool {
-    let mut lanes = [0.0f64; 4];
-    let mut chunks = values.chunks_exact(4);
-    for chunk in &mut chunks {
-        for (lane, &v) in lanes.iter_mut().zip(chunk) {
-            *lane += v * 0.0;
-        }
-    }
-    let rest: f64 = chunks.remainder().iter().map(|&v| v * 0.0).sum();
-    (lanes[0] + lanes[1] + lanes[2] + lanes[3] + rest) == 0.0
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    const EXPONENT_ONE: u64 = 1 << 52;
+    let carried = values.iter().fold(0u64, |acc, v| acc | ((v.to_bits() & EXPONENT) + EXPONENT_ONE));
+    carried >> 63 == 0
 }
 
 impl<M: Model> Slave<M> {

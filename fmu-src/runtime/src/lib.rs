@@ -52,7 +52,7 @@ pub use slave::{FmiError, FmiResult, Integrator, Slave};
 pub use state_machine::Interface;
 pub use variables::{
     content_guid,
-    Causality, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, LogCategory, ModelInfo, Start, Store, Type, Unit,
+    Causality, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, LogCategory, ModelInfo, SinCosMemo, Start, Store, Type, Unit,
     Variability, Variable,
 };
 

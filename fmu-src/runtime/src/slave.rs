@@ -574,7 +574,10 @@ impl<M: Model> Slave<M> {
         }
         if self.form_is_linear {
             match ramp {
-                None => return (self.exact.step(&self.form, &mut self.x, step, t).map(|()| StepWork::Exact), None),
+                None => {
+                    let stepped = self.exact.step_sharing(&self.form, &mut self.x, step, t, &self.store.trig);
+                    return (stepped.map(|()| StepWork::Exact), None);
+                }
                 Some(Ramp { slope_of_b: Some(b1), .. }) => {
                     return (self.exact.step_with_ramp(&self.form, b1, &mut self.x, step, t).map(|()| StepWork::Exact), None)
                 }

@@ -364,13 +364,42 @@ pub struct Store {
     pub reals: Vec<f64>,
     pub integers: Vec<i32>,
     pub booleans: Vec<bool>,
+    /// The last sine and cosine evaluated through [`Store::sin_cos`].
+    pub trig: SinCosMemo,
+}
+
+/// `(sin x, cos x)` of the last argument asked for, so that a phase used by the exact stepper
+/// at the start of a step and by the model's `calculate_values` at the end of the step before
+/// (a crank angle, the same value in both) is evaluated once. A memo of a pure function: the
+/// values are those of `f64::sin_cos` for the argument's exact bits, whatever was asked
+/// before; it is not part of an instance's state (copies start from it, comparisons ignore it).
+#[derive(Debug, Clone, Default)]
+pub struct SinCosMemo(std::cell::Cell<Option<(u64, f64, f64)>>);
+
+impl SinCosMemo {
+    pub fn sin_cos(&self, x: f64) -> (f64, f64) {
+        match self.0.get() {
+            Some((bits, s, c)) if bits == x.to_bits() => (s, c),
+            _ => {
+                let (s, c) = x.sin_cos();
+                self.0.set(Some((x.to_bits(), s, c)));
+                (s, c)
+            }
+        }
+    }
+}
+
+impl PartialEq for SinCosMemo {
+    fn eq(&self, _: &SinCosMemo) -> bool {
+        true
+    }
 }
 
 impl Store {
     /// A store holding the start values of `info` (zero where a variable has none).
     pub fn with_start_values(info: &ModelInfo) -> Store {
         let (nr, ni, nb) = info.store_sizes();
-        let mut store = Store { reals: vec![0.0; nr], integers: vec![0; ni], booleans: vec![false; nb] };
+        let mut store = Store { reals: vec![0.0; nr], integers: vec![0; ni], booleans: vec![false; nb], trig: SinCosMemo::default() };
         for v in info.variables {
             let i = v.value_reference as usize;
             match v.start {
@@ -381,6 +410,11 @@ impl Store {
             }
         }
         store
+    }
+
+    /// `(sin x, cos x)` through the store's memo ([`SinCosMemo`]).
+    pub fn sin_cos(&self, x: f64) -> (f64, f64) {
+        self.trig.sin_cos(x)
     }
 }
 

@@ -129,7 +129,8 @@ impl Model for TractorEngine {
     fn calculate_values(&self, s: &mut Store, _t: f64, x: &[f64]) {
         let tractor = Tractor::from_store(s);
         let (q, q_dot, theta) = coordinates(x);
-        let imbalance = tractor.imbalance_amplitude() * (tractor.order * theta).sin();
+        // Through the store's memo: the exact stepper starts the next step from this phase.
+        let imbalance = tractor.imbalance_amplitude() * s.sin_cos(tractor.order * theta).0;
         let q_ddot = tractor.accelerations_with_excitation(&q, &q_dot, imbalance);
         let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
         let r = &mut s.reals;

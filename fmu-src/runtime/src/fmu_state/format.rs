@@ -377,6 +377,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         reals: (0..nr).map(|i| r.f64(&format!("Real value {i}"))).collect::<Check<_>>()?,
         integers: (0..ni).map(|i| Ok(i32::from_le_bytes(r.array(&format!("Integer value {i}"))?))).collect::<Check<_>>()?,
         booleans: (0..nb).map(|i| r.flag(&format!("Boolean value {i}"))).collect::<Check<_>>()?,
+        trig: Default::default(),
     };
     check_settable_values(&store, info)?;
     let x = (0..nx).map(|i| r.finite(&format!("continuous state x[{i}]"))).collect::<Check<Vec<f64>>>()?;

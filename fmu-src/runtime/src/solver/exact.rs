@@ -47,8 +47,10 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use super::action::{Declined, ExpAction};
 use super::step_clock::StepClock;
+use super::step_map::{Parts, StepMap};
 use super::SolverError;
 use crate::model::{Harmonic, LinearForm};
+use crate::variables::SinCosMemo;
 
 /// Largest 1-norm of a matrix whose exponential the stepper computes. nalgebra's Padé
 /// approximation forms powers up to the tenth of its argument before scaling, so the norm must
@@ -109,8 +111,9 @@ pub struct ExactStepper {
     pub actions: usize,
     /// The step length integrated, and the state's lag behind the FMU's time.
     clock: StepClock,
-    /// `(Ωh, sin Ωh, cos Ωh)` of the last harmonic step.
-    rotation: Option<(f64, f64, f64)>,
+    /// The cached path as one affine map ([`StepMap`]), for the form of the last step and the
+    /// length in it; `None` after the form may have changed.
+    map: Option<StepMap>,
 }
 
 /// What decides whether a step can use the cached `Φ`, `Γ` and `X`: the system matrix and the
@@ -177,10 +180,8 @@ struct Work {
     x0: DVector<f64>,
     b: DVector<f64>,
     x1: DVector<f64>,
-    particular: DVector<f64>,
-    /// `Γ·b` for the cached `Γ` and the current form.
+    /// `Γ·b`, while the step map is formed.
     gamma_b: DVector<f64>,
-    gamma_b_valid: bool,
     /// The augmented state of an action step, and the states it keeps.
     z: Vec<f64>,
     kept: Vec<usize>,
@@ -214,6 +215,7 @@ impl ExactStepper {
     pub fn form_changed(&mut self) {
         self.form_changed = true;
         self.verify_caches = true;
+        self.map = None;
     }
 
     /// Whether a step under `next` would find the `A` and harmonic forcing of the last step
@@ -268,21 +270,33 @@ impl ExactStepper {
     /// [`StepClock`] chooses, within rounding of the times of `h`). On error `x` and the clock
     /// are unchanged.
     pub fn step(&mut self, form: &LinearForm, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
-        self.advance(form, x, h, t0).map(|_| ())
+        self.step_sharing(form, x, h, t0, &SinCosMemo::default())
+    }
+
+    /// [`ExactStepper::step`], taking the sine and cosine of the starting phase through `trig`
+    /// (the instance store's memo, where the model's `calculate_values` at the end of the last
+    /// step may have left them).
+    pub fn step_sharing(&mut self, form: &LinearForm, x: &mut [f64], h: f64, t0: f64, trig: &SinCosMemo) -> Result<(), SolverError> {
+        self.advance(form, x, h, t0, trig).map(|_| ())
     }
 
     /// [`ExactStepper::step`], returning the length integrated.
-    fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64) -> Result<f64, SolverError> {
+    fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
         let (h, clock) = self.clock.plan(host_step, t0);
+        // The same form as the last step, whose map is formed for this length: one product.
+        if !self.form_changed && self.map.as_ref().is_some_and(|m| m.h == h && self.work.x1.len() == x.len()) {
+            let map = self.map.as_ref().expect("checked just above");
+            let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
+            map.apply(x, s0, c0, self.work.x1.as_mut_slice());
+            return self.finish(x, t0, h, clock);
+        }
         let n = x.len();
         if self.work.x0.len() != n {
             self.work = Work {
                 x0: DVector::zeros(n),
                 b: DVector::zeros(n),
                 x1: DVector::zeros(n),
-                particular: DVector::zeros(n),
                 gamma_b: DVector::zeros(n),
-                gamma_b_valid: false,
                 z: Vec::with_capacity(n + 3),
                 kept: Vec::with_capacity(n),
             };
@@ -291,10 +305,13 @@ impl ExactStepper {
         self.work.b.copy_from(&form.b);
         let mut harmonic = form.harmonic.as_ref().filter(|hm| hm.g.iter().any(|&v| v != 0.0));
         let phase = harmonic.map_or(0.0, |hm| hm.phase(x));
+        // A harmonic at zero frequency is the constant forcing g·sin ψ₀ of this step alone.
+        let mut folded = false;
         if let Some(hm) = harmonic {
             if hm.frequency == 0.0 {
                 self.work.b.axpy(phase.sin(), &hm.g, 1.0);
                 harmonic = None;
+                folded = true;
             }
         }
         if !self.continues(form) && self.action_step(form, harmonic, phase, h) {
@@ -309,48 +326,32 @@ impl ExactStepper {
             }
             None => false,
         };
-        let constant_forcing_changed = self.verify_caches || harmonic.is_none() && form.harmonic.is_some();
         self.verify_caches = false;
-        let Work { x0, b, x1, particular, gamma_b, gamma_b_valid, .. } = &mut self.work;
         if resonant {
             let hm = harmonic.expect("resonance needs a harmonic");
+            let Work { x0, b, .. } = &self.work;
             let z = augmented_step(&form.a, b, &hm.g, hm.frequency, x0, phase, h, t0)?;
             self.exponentials += 1;
-            x1.copy_from(&z);
-        } else {
-            let c = self.homogeneous.as_ref().expect("refreshed above");
-            // Γ·b changes only with the form or the step.
-            if !*gamma_b_valid || constant_forcing_changed {
-                mat_vec(gamma_b, &c.gamma, b);
-                *gamma_b_valid = true;
-            }
-            // x(h) = Φ·(x₀ − x_p(0)) + Γ·b + x_p(h), with x_p(τ) = P·sin(ψ + Ωτ) + Q·cos(ψ + Ωτ),
-            // (P + iQ) = X.
-            particular.copy_from(x0);
-            x1.copy_from(gamma_b);
-            if let Some(hm) = harmonic {
-                let (p, q) = self.harmonic.as_ref().and_then(|c| c.amplitude.as_ref()).expect("not resonant");
-                let (s0, c0) = phase.sin_cos();
-                // sin/cos at the step's end by rotating those at its start through Ωh (cached
-                // with Ωh): one sin_cos per step, and no rounding of ψ + Ωh at a large phase.
-                let angle = hm.frequency * h;
-                let (sw, cw) = match self.rotation {
-                    Some((cached, sw, cw)) if cached == angle => (sw, cw),
-                    _ => {
-                        let (sw, cw) = angle.sin_cos();
-                        self.rotation = Some((angle, sw, cw));
-                        (sw, cw)
-                    }
-                };
-                let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
-                let (start, end) = (particular.as_mut_slice(), x1.as_mut_slice());
-                for (((x_start, x_end), &pi), &qi) in start.iter_mut().zip(end.iter_mut()).zip(p.as_slice()).zip(q.as_slice()) {
-                    *x_start -= pi * s0 + qi * c0;
-                    *x_end += pi * s1 + qi * c1;
-                }
-            }
-            mat_vec_add(x1, &c.phi, particular);
+            self.work.x1.copy_from(&z);
+            return self.finish(x, t0, h, clock);
         }
+        let c = self.homogeneous.as_ref().expect("refreshed above");
+        let Work { b, gamma_b, x1, .. } = &mut self.work;
+        mat_vec(gamma_b, &c.gamma, b);
+        let amplitude = self.harmonic.as_ref().and_then(|c| c.amplitude.as_ref());
+        let parts = Parts {
+            phi: c.phi.as_slice(),
+            gamma_b: gamma_b.as_slice(),
+            harmonic: harmonic.zip(amplitude).map(|(hm, (p, q))| {
+                let (sw, cw) = (hm.frequency * h).sin_cos();
+                (p.as_slice(), q.as_slice(), sw, cw, hm.phase_state, hm.phase_factor)
+            }),
+        };
+        let map = StepMap::new(h, n, parts);
+        let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
+        map.apply(x, s0, c0, x1.as_mut_slice());
+        // A folded harmonic makes `b` depend on the phase: the map holds for this step only.
+        self.map = (!folded).then_some(map);
         self.finish(x, t0, h, clock)
     }
 
@@ -432,7 +433,7 @@ impl ExactStepper {
     pub fn step_with_ramp(&mut self, form: &LinearForm, b1: &DVector<f64>, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
         let x0 = x.to_vec();
         let clock = self.clock;
-        let h = self.advance(form, x, h, t0)?;
+        let h = self.advance(form, x, h, t0, &SinCosMemo::default())?;
         let fresh = matches!(&self.ramp, Some((a, hh, _)) if *hh == h && *a == form.a);
         if !fresh {
             let n = form.a.nrows();
@@ -473,7 +474,6 @@ impl ExactStepper {
         block.view_mut((0, n), (n, n)).scale_mut(h);
         let e = checked_exp(&block, time)?;
         self.exponentials += 1;
-        self.work.gamma_b_valid = false;
         self.homogeneous = Some(Homogeneous {
             a: a.clone(),
             h,

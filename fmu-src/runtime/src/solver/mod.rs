@@ -42,6 +42,7 @@ pub mod rodas;
 pub mod scale;
 pub mod steady;
 pub mod step_clock;
+mod step_map;
 
 /// Why an integration stopped short of the end of the step. Each variant carries the time the
 /// state was left at, which the runtime reports as `fmi2LastSuccessfulTime`.

@@ -1,0 +1,221 @@
+//! The exact stepper's cached step as one affine map of the step's start.
+//!
+//! With `Φ`, `Γ` and the harmonic amplitude `X = P + iQ` fixed (the form and the step length
+//! unchanged), the exact step of [`super::exact`]
+//!
+//! `x₁ = Φ·(x₀ − P·sin ψ₀ − Q·cos ψ₀) + Γ·b + P·sin(ψ₀ + Ωh) + Q·cos(ψ₀ + Ωh)`
+//!
+//! is, with `sin(ψ₀ + Ωh) = s₀·cos Ωh + c₀·sin Ωh` and `cos(ψ₀ + Ωh) = c₀·cos Ωh − s₀·sin Ωh`
+//! (`s₀ = sin ψ₀`, `c₀ = cos ψ₀`), linear in `z = [x₀; s₀; c₀; 1]`:
+//!
+//! `x₁ = T·z`, `T = [Φ | u | v | w]`, `u = P·cos Ωh − Q·sin Ωh − Φ·P`,
+//! `v = P·sin Ωh + Q·cos Ωh − Φ·Q`, `w = Γ·b`.
+//!
+//! `T` is formed once per form and step length; a step is then one `n × (n + 3)` product and
+//! one `sin_cos` of the phase, which is what a step of a linear model must cost. The columns
+//! are stored with their length rounded up to a multiple of four (zero rows below `n`), so the
+//! product runs on whole blocks of four rows — two SSE2 or one AVX instruction per column and
+//! block — with two partial sums per block (even and odd columns) to halve the chain of
+//! dependent additions. AVX is used where the processor has it; the compiler neither reorders
+//! nor fuses the operations for it, so both builds give the same bits (a test checks).
+
+/// Rows per block of the product.
+const BLOCK: usize = 4;
+
+/// The most states the kernels with blocks in registers take (four blocks); larger maps take a
+/// loop over blocks.
+const MAX_FIXED_STATES: usize = 4 * BLOCK;
+
+/// `T` of one form and step length.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct StepMap {
+    /// The step length integrated (the step clock's choice) the map belongs to.
+    pub(crate) h: f64,
+    /// State dimension.
+    n: usize,
+    /// Column length: `n` rounded up to a multiple of [`BLOCK`].
+    stride: usize,
+    /// The `n + 3` columns of `T`, each `stride / BLOCK` blocks of rows.
+    columns: Vec<[f64; BLOCK]>,
+    /// The harmonic's phase `ψ = factor · x[state]`, or `None` without a harmonic (then the
+    /// columns `u` and `v` are zero and `s₀`, `c₀` are not computed).
+    phase: Option<(usize, f64)>,
+}
+
+/// What the map is formed from (all of length `n` or `n × n`, column-major).
+pub(crate) struct Parts<'a> {
+    pub phi: &'a [f64],
+    pub gamma_b: &'a [f64],
+    /// `(P, Q, sin Ωh, cos Ωh, phase state, phase factor)` of the harmonic forcing.
+    pub harmonic: Option<(&'a [f64], &'a [f64], f64, f64, usize, f64)>,
+}
+
+impl StepMap {
+    /// Forms `T` for step length `h` from `parts` (module documentation).
+    pub(crate) fn new(h: f64, n: usize, parts: Parts<'_>) -> StepMap {
+        let stride = n.div_ceil(BLOCK) * BLOCK;
+        let mut columns = vec![0.0; stride * (n + 3)];
+        for j in 0..n {
+            columns[j * stride..j * stride + n].copy_from_slice(&parts.phi[j * n..(j + 1) * n]);
+        }
+        let mut phase = None;
+        if let Some((p, q, sw, cw, state, factor)) = parts.harmonic {
+            let (u, v) = columns[n * stride..(n + 2) * stride].split_at_mut(stride);
+            for i in 0..n {
+                let (mut phi_p, mut phi_q) = (0.0, 0.0);
+                for j in 0..n {
+                    phi_p += parts.phi[j * n + i] * p[j];
+                    phi_q += parts.phi[j * n + i] * q[j];
+                }
+                u[i] = p[i] * cw - q[i] * sw - phi_p;
+                v[i] = p[i] * sw + q[i] * cw - phi_q;
+            }
+            phase = Some((state, factor));
+        }
+        columns[(n + 2) * stride..(n + 2) * stride + n].copy_from_slice(parts.gamma_b);
+        let columns = columns.chunks_exact(BLOCK).map(|b| [b[0], b[1], b[2], b[3]]).collect();
+        StepMap { h, n, stride, columns, phase }
+    }
+
+    /// The harmonic's phase at `x`, when the map has a harmonic.
+    pub(crate) fn phase(&self, x: &[f64]) -> Option<f64> {
+        self.phase.map(|(state, factor)| factor * x[state])
+    }
+
+    /// `x₁ = T·[x₀; sin ψ₀; cos ψ₀; 1]` into `x1` (length `n`), with `(s0, c0)` the sine and
+    /// cosine of the phase at `x0` (ignored without a harmonic).
+    pub(crate) fn apply(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+        debug_assert!(x0.len() == self.n && x1.len() == self.n);
+        let mut z = [0.0; MAX_FIXED_STATES + 3];
+        if self.n > MAX_FIXED_STATES {
+            return self.apply_any(x0, s0, c0, x1);
+        }
+        let z = &mut z[..self.n + 3];
+        z[..self.n].copy_from_slice(x0);
+        z[self.n..].copy_from_slice(&[s0, c0, 1.0]);
+        match self.stride / BLOCK {
+            1 => self.apply_fastest::<1>(z, x1),
+            2 => self.apply_fastest::<2>(z, x1),
+            3 => self.apply_fastest::<3>(z, x1),
+            _ => self.apply_fastest::<4>(z, x1),
+        }
+    }
+
+    /// [`StepMap::apply_blocks`] compiled for AVX where the processor has it.
+    fn apply_fastest<const B: usize>(&self, z: &[f64], x1: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the processor supports AVX (detected just above), the one requirement of
+            // `apply_avx`.
+            return unsafe { self.apply_avx::<B>(z, x1) };
+        }
+        self.apply_blocks::<B>(z, x1)
+    }
+
+    /// # Safety
+    /// The processor must support AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn apply_avx<const B: usize>(&self, z: &[f64], x1: &mut [f64]) {
+        self.apply_blocks::<B>(z, x1)
+    }
+
+    /// `x₁ = T·z` on `B` blocks of rows held in registers, even and odd columns summed apart.
+    #[inline(always)]
+    fn apply_blocks<const B: usize>(&self, z: &[f64], x1: &mut [f64]) {
+        let mut even = [[0.0; BLOCK]; B];
+        let mut odd = [[0.0; BLOCK]; B];
+        let mut pairs = self.columns.chunks_exact(2 * B);
+        let mut factors = z.chunks_exact(2);
+        for (pair, f) in pairs.by_ref().zip(factors.by_ref()) {
+            for b in 0..B {
+                for k in 0..BLOCK {
+                    even[b][k] += pair[b][k] * f[0];
+                    odd[b][k] += pair[B + b][k] * f[1];
+                }
+            }
+        }
+        if let (Some(&f), last) = (factors.remainder().first(), pairs.remainder()) {
+            for b in 0..B {
+                for k in 0..BLOCK {
+                    even[b][k] += last[b][k] * f;
+                }
+            }
+        }
+        for (out, (e, o)) in x1.chunks_mut(BLOCK).zip(even.iter().zip(&odd)) {
+            for (x, (e, o)) in out.iter_mut().zip(e.iter().zip(o)) {
+                *x = e + o;
+            }
+        }
+    }
+
+    /// The same product for more states than the fixed kernels cover, one block of rows at a
+    /// time (the same sums in the same order).
+    fn apply_any(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+        let n = self.n;
+        let blocks = self.stride / BLOCK;
+        for (b, out) in x1.chunks_mut(BLOCK).enumerate() {
+            let (mut even, mut odd) = ([0.0; BLOCK], [0.0; BLOCK]);
+            for (j, column) in self.columns.chunks_exact(blocks).enumerate() {
+                let zj = if j < n { x0[j] } else { [s0, c0, 1.0][j - n] };
+                let sums = if j % 2 == 0 { &mut even } else { &mut odd };
+                for (s, &t) in sums.iter_mut().zip(&column[b]) {
+                    *s += t * zj;
+                }
+            }
+            for (o, (e, d)) in out.iter_mut().zip(even.iter().zip(&odd)) {
+                *o = e + d;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A map with every kind of column, against `T·z` written out.
+    fn map(n: usize) -> (StepMap, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, f64, f64) {
+        let phi: Vec<f64> = (0..n * n).map(|k| ((k * 7919 % 101) as f64 - 50.0) * 1e-2).collect();
+        let gamma_b: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
+        let p: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let q: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
+        let (sw, cw) = 0.4f64.sin_cos();
+        let parts = Parts { phi: &phi, gamma_b: &gamma_b, harmonic: Some((&p, &q, sw, cw, n - 1, 2.0)) };
+        (StepMap::new(1e-3, n, parts), phi, gamma_b, p, q, sw, cw)
+    }
+
+    #[test]
+    fn the_map_is_the_exact_step_formula() {
+        for n in [1, 3, 4, 7, 8, 13, 20] {
+            let (m, phi, gamma_b, p, q, sw, cw) = map(n);
+            let x0: Vec<f64> = (0..n).map(|i| 1.0 / (i as f64 + 1.5)).collect();
+            let (s0, c0) = m.phase(&x0).expect("a harmonic").sin_cos();
+            let mut x1 = vec![f64::NAN; n];
+            m.apply(&x0, s0, c0, &mut x1);
+            // Φ·(x₀ − P s₀ − Q c₀) + Γb + P s₁ + Q c₁.
+            let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
+            for i in 0..n {
+                let mut expected = gamma_b[i] + p[i] * s1 + q[i] * c1;
+                for j in 0..n {
+                    expected += phi[j * n + i] * (x0[j] - p[j] * s0 - q[j] * c0);
+                }
+                assert!((x1[i] - expected).abs() <= 1e-14 * (1.0 + expected.abs()), "n = {n}, row {i}: {} vs {expected}", x1[i]);
+            }
+        }
+    }
+
+    /// The AVX build gives the bits of the plain one.
+    #[test]
+    fn the_avx_product_rounds_as_the_plain_one() {
+        let (m, ..) = map(7);
+        let x0: Vec<f64> = (0..7).map(|i| (i as f64 - 3.1) * 0.37).collect();
+        let z: Vec<f64> = x0.iter().copied().chain([0.3, -0.9, 1.0]).collect();
+        let (mut plain, mut fastest, mut any) = (vec![0.0; 7], vec![0.0; 7], vec![0.0; 7]);
+        m.apply_blocks::<2>(&z, &mut plain);
+        m.apply_fastest::<2>(&z, &mut fastest);
+        m.apply_any(&x0, 0.3, -0.9, &mut any);
+        assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), any.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    }
+}
