@@ -15,7 +15,7 @@ use tractor_engine::interface::vr;
 use tractor_engine::TractorEngine;
 
 fn exact_step(c: &mut Criterion) {
-    let model = TractorEngine;
+    let model = TractorEngine::default();
     let mut store = Store::with_start_values(model.info());
     store.reals[vr::OMEGA as usize] = 200.0;
     let n = model.info().states.len();

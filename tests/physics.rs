@@ -274,7 +274,7 @@ fn exponentials_are_formed_only_for_forms_that_last() {
 fn action_and_matrix_paths_agree_when_supports_and_speed_change_every_step() {
     use fmu_runtime::solver::exact::ExactStepper;
     use fmu_runtime::{LinearForm, Model, Store};
-    let model = TractorEngine;
+    let model = TractorEngine::default();
     let mut store = Store::with_start_values(model.info());
     store.reals[vr::OMEGA as usize] = 150.0;
     let n = model.info().states.len();

@@ -64,6 +64,8 @@ pub mod vr {
     pub const A: u32 = 43;
     pub const B: u32 = 44;
     pub const M_F: u32 = 45;
+    /// Number of Real variables (their value references are `0..REAL_COUNT`).
+    pub const REAL_COUNT: usize = M_F as usize + 1;
 
     /// Value reference of the Integer parameter `k`, the harmonic order of the excitation.
     pub const K: u32 = 0;
@@ -299,6 +301,7 @@ mod tests {
     fn value_references_are_dense() {
         let reals: Vec<u32> = VARIABLES.iter().filter(|v| v.is_real()).map(|v| v.value_reference).collect();
         assert_eq!(reals, (0..reals.len() as u32).collect::<Vec<_>>());
+        assert_eq!(reals.len(), vr::REAL_COUNT);
         let integers: Vec<u32> =
             VARIABLES.iter().filter(|v| matches!(v.ty, Type::Integer { .. })).map(|v| v.value_reference).collect();
         assert_eq!(integers, vec![vr::K]);

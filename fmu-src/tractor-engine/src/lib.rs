@@ -26,11 +26,15 @@ use nalgebra::Vector3;
 use interface::vr;
 use mechanics::{InputChange, Tractor};
 
-/// The TractorEngine model (it needs no resources and carries no data).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct TractorEngine;
+/// The TractorEngine model. It needs no resources; it keeps a memo of the quantities its
+/// parameters give ([`mechanics::FrameMemo`]), nothing of an instance's state.
+#[derive(Debug, Clone, Default)]
+pub struct TractorEngine {
+    frame: mechanics::FrameMemo,
+}
 
 fn coordinates(x: &[f64]) -> (Vector3<f64>, Vector3<f64>, f64) {
+    let x: &[f64; 7] = x.try_into().expect("TractorEngine has seven states");
     (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]), x[6])
 }
 
@@ -52,7 +56,7 @@ impl TractorEngine {
 
 impl Model for TractorEngine {
     fn instantiate(_resources: Option<&std::path::Path>) -> Result<Self, String> {
-        Ok(TractorEngine)
+        Ok(TractorEngine::default())
     }
 
     fn info(&self) -> &'static ModelInfo {
@@ -118,7 +122,7 @@ impl Model for TractorEngine {
     }
 
     fn derivatives(&self, s: &Store, _t: f64, x: &[f64], dx: &mut [f64]) {
-        let tractor = Tractor::from_store(s);
+        let tractor = Tractor::from_store_with(s, &self.frame);
         let (q, q_dot, theta) = coordinates(x);
         let q_ddot = tractor.accelerations(&q, &q_dot, theta);
         dx[..3].copy_from_slice(q_dot.as_slice());
@@ -127,19 +131,19 @@ impl Model for TractorEngine {
     }
 
     fn calculate_values(&self, s: &mut Store, _t: f64, x: &[f64]) {
-        let tractor = Tractor::from_store(s);
+        let tractor = Tractor::from_store_with(s, &self.frame);
         let (q, q_dot, theta) = coordinates(x);
         // Through the store's memo: the exact stepper starts the next step from this phase.
         let imbalance = tractor.imbalance_amplitude() * s.sin_cos(tractor.order * theta).0;
         let q_ddot = tractor.accelerations_with_excitation(&q, &q_dot, imbalance);
         let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
-        let r = &mut s.reals;
-        for (i, &state) in interface::STATES.iter().enumerate() {
-            r[state as usize] = x[i];
+        let r: &mut [f64; vr::REAL_COUNT] = s.reals.as_mut_slice().try_into().expect("the store holds TractorEngine's Reals");
+        for (&state, &value) in interface::STATES.iter().zip(x) {
+            r[state as usize] = value;
         }
         let derivatives = [vr::DER_Y_C, vr::DER_PHI, vr::DER_Y_D, vr::DER_Y_C_DOT, vr::DER_PHI_DOT, vr::DER_Y_D_DOT, vr::DER_THETA];
-        for (i, &der) in derivatives.iter().enumerate() {
-            r[der as usize] = dx[i];
+        for (&der, &value) in derivatives.iter().zip(&dx) {
+            r[der as usize] = value;
         }
         r[vr::Y1 as usize] = q[0] + tractor.b * q[1];
         r[vr::Y2 as usize] = q[0] - tractor.a * q[1];

@@ -30,6 +30,8 @@
 //! `∂Q = c1·∂z1·e1 + c2·∂z2·e2 + (0, ∂M_res, 0)`, and for the support force
 //! `∂F_d = (c_d + 3·c_d3·δ²)·∂δ + α_d·∂δ̇ + δ·∂c_d + δ̇·∂α_d`.
 
+use std::cell::Cell;
+
 use nalgebra::{Matrix3, Vector3};
 
 use crate::interface::vr;
@@ -74,20 +76,71 @@ pub struct InputChange {
     pub z2: f64,
 }
 
-impl Tractor {
-    pub fn from_store(s: &Store) -> Tractor {
-        let r = |v: u32| s.reals[v as usize];
-        let (m_tr, m_d, l, m1, d) = (r(vr::M_TR), r(vr::M_D), r(vr::L), r(vr::M1), r(vr::D));
+/// The frame's geometry and mass as the parameters `m_tr, m_d, L, m1, d, l_s, l_g` give them:
+/// the divisions of [`Tractor::from_store`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Frame {
+    m_f: f64,
+    a: f64,
+    b: f64,
+    x_f: f64,
+    lambda: f64,
+}
+
+/// The parameters a [`Frame`] is derived from.
+const FRAME_PARAMETERS: [u32; 7] = [vr::M_TR, vr::M_D, vr::L, vr::M1, vr::D, vr::L_S, vr::L_G];
+
+impl Frame {
+    fn of(p: [f64; 7]) -> Frame {
+        let [m_tr, m_d, l, m1, d, l_s, l_g] = p;
         let m_f = m_tr - m_d;
         let a = l * m1 / m_tr;
+        Frame { m_f, a, b: l - a, x_f: -m_d * d / m_f, lambda: l_s / l_g }
+    }
+}
+
+/// The last [`Frame`] derived, with the bits of the parameter values it was derived from: a
+/// memo for [`Tractor::from_store_with`], so that the evaluations of a run whose frame does not
+/// change (every step after the parameters are set) skip its divisions. The values are those
+/// [`Tractor::from_store`] computes, whatever was derived before.
+#[derive(Debug, Clone, Default)]
+pub struct FrameMemo(Cell<Option<([u64; 7], Frame)>>);
+
+impl FrameMemo {
+    fn frame(&self, r: &[f64; vr::REAL_COUNT]) -> Frame {
+        let p = FRAME_PARAMETERS.map(|v| r[v as usize]);
+        let bits = p.map(f64::to_bits);
+        // Compared as one OR of differences: no call to `bcmp`.
+        let same = |key: &[u64; 7]| key.iter().zip(&bits).fold(0, |acc, (k, b)| acc | (k ^ b)) == 0;
+        match self.0.get() {
+            Some((key, frame)) if same(&key) => frame,
+            _ => {
+                let frame = Frame::of(p);
+                self.0.set(Some((bits, frame)));
+                frame
+            }
+        }
+    }
+}
+
+impl Tractor {
+    pub fn from_store(s: &Store) -> Tractor {
+        Tractor::from_store_with(s, &FrameMemo::default())
+    }
+
+    /// [`Tractor::from_store`], the frame's part through `memo`.
+    pub fn from_store_with(s: &Store, memo: &FrameMemo) -> Tractor {
+        let reals: &[f64; vr::REAL_COUNT] = s.reals.as_slice().try_into().expect("the store holds TractorEngine's Reals");
+        let r = |v: u32| reals[v as usize];
+        let Frame { m_f, a, b, x_f, lambda } = memo.frame(reals);
         Tractor {
             m_f,
-            m_d,
+            m_d: r(vr::M_D),
             j0: r(vr::J0),
-            x_f: -m_d * d / m_f,
+            x_f,
             a,
-            b: l - a,
-            d,
+            b,
+            d: r(vr::D),
             c1: r(vr::C1),
             c2: r(vr::C2),
             alpha1: r(vr::ALPHA1),
@@ -95,7 +148,7 @@ impl Tractor {
             c_d: r(vr::C_D),
             alpha_d: r(vr::ALPHA_D),
             c_d3: r(vr::C_D3),
-            lambda: r(vr::L_S) / r(vr::L_G),
+            lambda,
             imbalance: r(vr::U),
             order: s.integers[vr::K as usize] as f64,
             omega: r(vr::OMEGA),
@@ -177,19 +230,16 @@ impl Tractor {
     /// `J0 − m_f·x_f²` as [`Tractor::solve_mass`] computes it: with `m_f > 0` and `m_d > 0`,
     /// the mass matrix is positive definite exactly when this is positive.
     pub fn frame_schur_complement(&self) -> f64 {
-        let coupling = self.m_f * self.x_f;
-        self.j0 - coupling * (coupling / self.m_f)
+        self.j0 - (self.m_f * self.x_f) * self.x_f
     }
 
     /// `M⁻¹·r` for the mass matrix `[[m_f, m_f·x_f, 0], [m_f·x_f, J0, 0], [0, 0, m_d]]`: the
-    /// frame's 2×2 block by `LDLᵀ` (its Schur complement `J0 − m_f·x_f²` is positive, checked
-    /// with the parameters), the power unit alone.
+    /// frame's 2×2 block by `LDLᵀ` with `L = [[1, 0], [x_f, 1]]` and `D = diag(m_f, J0 − m_f·x_f²)`
+    /// (the Schur complement is positive, checked with the parameters), the power unit alone.
+    /// Two divisions depend on each other (`x_f`, then the pitch), the others run beside them.
     pub fn solve_mass(&self, r: &Vector3<f64>) -> Vector3<f64> {
-        let coupling = self.m_f * self.x_f;
-        let l = coupling / self.m_f;
-        let schur = self.frame_schur_complement();
-        let phi = (r[1] - l * r[0]) / schur;
-        Vector3::new((r[0] - coupling * phi) / self.m_f, phi, r[2] / self.m_d)
+        let phi = (r[1] - self.x_f * r[0]) / self.frame_schur_complement();
+        Vector3::new(r[0] / self.m_f - self.x_f * phi, phi, r[2] / self.m_d)
     }
 
     /// The exact first-order change `(∂q̈, ∂F_d, ∂F_u)` at `(q, q̇, θ)` for a change `(dq, dq̇,

@@ -79,7 +79,7 @@ proptest! {
         let mut store = Store::with_start_values(&INFO);
         store.reals[v.value_reference as usize] = value;
         if cross_rules_hold(&store) {
-            let check = TractorEngine.check(&store);
+            let check = TractorEngine::default().check(&store);
             prop_assert!(check.is_ok(), "{} = {value} inside [{lo}, {hi}] fails the check: {check:?}", v.name);
         }
     }
@@ -115,10 +115,10 @@ fn the_bounds_of_positive_quantities_agree() {
         let (lo, _) = range(v);
         let mut store = Store::with_start_values(&INFO);
         store.reals[v.value_reference as usize] = next_down(lo);
-        assert!(TractorEngine.check(&store).is_err(), "{} = {:e} below its min passes the check", v.name, next_down(lo));
+        assert!(TractorEngine::default().check(&store).is_err(), "{} = {:e} below its min passes the check", v.name, next_down(lo));
         store.reals[v.value_reference as usize] = lo;
         if cross_rules_hold(&store) {
-            assert!(TractorEngine.check(&store).is_ok(), "{} = {lo:e} (its min) fails the check", v.name);
+            assert!(TractorEngine::default().check(&store).is_ok(), "{} = {lo:e} (its min) fails the check", v.name);
         }
     }
 }
