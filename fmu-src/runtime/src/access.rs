@@ -91,29 +91,42 @@ impl<M: Model> Slave<M> {
         Ok(())
     }
 
-    /// Every check of `fmi2SetReal` in one pass, without a message: the call is acceptable.
-    fn real_values_acceptable(&self, vrs: &[u32], values: &[f64]) -> bool {
-        Call::SetReal.allowed_in(self.interface, self.state)
-            && vrs.len() == values.len()
-            && vrs.iter().zip(values).all(|(&vr, &value)| {
-                self.index.variable(Kind::Real, vr).is_some_and(|v| {
-                    self.settable_now(v) && value.is_finite() && match v.ty {
-                        Type::Real { min, max, .. } => !(min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi)),
-                        _ => true,
-                    }
-                })
-            })
+    /// Every check of `fmi2SetReal` in one pass, without a message: `Some(unchanged)` when the
+    /// call is acceptable, `unchanged` when every value is the one the variable has (then
+    /// nothing is to be done: a value the store holds passed these checks when it was set).
+    fn real_values_acceptable(&self, vrs: &[u32], values: &[f64]) -> Option<bool> {
+        if !Call::SetReal.allowed_in(self.interface, self.state) || vrs.len() != values.len() {
+            return None;
+        }
+        let mut unchanged = true;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.index.variable(Kind::Real, vr)?;
+            if !self.settable_now(v) {
+                return None;
+            }
+            if self.store.reals[vr as usize] == value {
+                continue;
+            }
+            unchanged = false;
+            let in_range = match v.ty {
+                Type::Real { min, max, .. } => !(min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi)),
+                _ => true,
+            };
+            if !(value.is_finite() && in_range) {
+                return None;
+            }
+        }
+        Some(unchanged)
     }
 
     /// `fmi2SetReal`. NaN, infinite and out-of-range values reject the whole call. Setting the
     /// values a variable already has changes nothing and costs one comparison each.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         let call = Call::SetReal;
-        if !self.real_values_acceptable(vrs, values) {
-            self.reject_real_values(call, vrs, values)?;
-        }
-        if vrs.iter().zip(values).all(|(&vr, &value)| self.store.reals[vr as usize] == value) {
-            return Ok(());
+        match self.real_values_acceptable(vrs, values) {
+            Some(true) => return Ok(()),
+            Some(false) => {}
+            None => self.reject_real_values(call, vrs, values)?,
         }
         self.save_snapshot();
         for (&vr, &value) in vrs.iter().zip(values) {
