@@ -16,8 +16,8 @@
 //! (`fmi2LastSuccessfulTime` is the step's start).
 //!
 //! Cost on the hot path: one copy of the Reals (`Set*`) or of the state vector (`fmi2DoStep`)
-//! into buffers the instance keeps, and one branch-free scan of the Reals' exponent bits (the
-//! variable is looked for only when one is not finite); nothing is allocated.
+//! into buffers the instance keeps, and one branch-free scan of the Reals (an OR of the bits of
+//! `v − v`; the variable is looked for only when one is not finite); nothing is allocated.
 
 use crate::model::Model;
 use crate::slave::{FmiResult, Kind, Slave};
@@ -36,15 +36,48 @@ pub(crate) struct Snapshot {
     form_valid: bool,
 }
 
-/// Whether every value is finite, by a scan without branches the compiler vectorizes: a value
-/// is NaN or infinite exactly when its exponent bits are all ones, and then adding one to the
-/// exponent field carries into the sign bit, which an OR of all values keeps (integer
-/// operations of one cycle each, no chain of floating-point additions).
+/// Whether every value is finite, by a scan without branches the compiler vectorizes: `v − v`
+/// is `+0` (all bits zero) for a finite `v` and NaN for NaN and ±∞, so the OR of the bits of
+/// all differences is zero exactly when every value is finite. Compiled for AVX where the
+/// processor has it (four values per instruction instead of two).
 fn all_finite(values: &[f64]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    const EXPONENT_ONE: u64 = 1 << 52;
-    let carried = values.iter().fold(0u64, |acc, v| acc | ((v.to_bits() & EXPONENT) + EXPONENT_ONE));
-    carried >> 63 == 0
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor supports AVX (detected just above), the one requirement of
+        // `all_finite_avx`.
+        return unsafe { all_finite_avx(values) };
+    }
+    all_finite_scan(values)
+}
+
+/// # Safety
+/// The processor must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn all_finite_avx(values: &[f64]) -> bool {
+    use std::arch::x86_64::{_mm256_loadu_pd, _mm256_or_pd, _mm256_setzero_pd, _mm256_sub_pd};
+    let mut chunks = values.chunks_exact(4);
+    let mut bits = _mm256_setzero_pd();
+    for chunk in &mut chunks {
+        // SAFETY: `chunk` holds four f64, the 32 bytes the unaligned load reads.
+        let v = unsafe { _mm256_loadu_pd(chunk.as_ptr()) };
+        bits = _mm256_or_pd(bits, _mm256_sub_pd(v, v));
+    }
+    // The four lanes' bit patterns OR-ed together (a NaN's sign bit may be clear, so a test of
+    // the sign bits alone would not do).
+    // SAFETY: `__m256d` is 32 bytes of four f64 lanes, the layout of `[u64; 4]`.
+    let lanes: [u64; 4] = unsafe { std::mem::transmute(bits) };
+    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | (v - v).to_bits());
+    (lanes[0] | lanes[1] | lanes[2] | lanes[3] | rest) == 0
+}
+
+fn all_finite_scan(values: &[f64]) -> bool {
+    let mut chunks = values.chunks_exact(2);
+    let lanes = chunks.by_ref().fold([0u64; 2], |lanes, chunk| {
+        [lanes[0] | (chunk[0] - chunk[0]).to_bits(), lanes[1] | (chunk[1] - chunk[1]).to_bits()]
+    });
+    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | (v - v).to_bits());
+    (lanes[0] | lanes[1] | rest) == 0
 }
 
 impl<M: Model> Slave<M> {
@@ -134,23 +167,27 @@ impl<M: Model> Slave<M> {
 
 #[cfg(test)]
 mod tests {
-    use super::all_finite;
+    use super::{all_finite, all_finite_scan};
 
+    /// Both builds of the scan (AVX where the processor has it, and the plain one), with NaNs of
+    /// either sign.
     #[test]
     fn the_scan_finds_every_non_finite_value_at_every_position() {
-        for n in 0..11 {
-            let mut values: Vec<f64> = (0..n).map(|i| f64::MAX * if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
-            assert!(all_finite(&values), "{n} finite values, the largest magnitudes included");
-            for i in 0..n {
-                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                    let keep = values[i];
-                    values[i] = bad;
-                    assert!(!all_finite(&values), "{bad} at {i} of {n}");
-                    values[i] = keep;
+        for scan in [all_finite as fn(&[f64]) -> bool, all_finite_scan] {
+            for n in 0..19 {
+                let mut values: Vec<f64> = (0..n).map(|i| f64::MAX * if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+                assert!(scan(&values), "{n} finite values, the largest magnitudes included");
+                for i in 0..n {
+                    for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                        let keep = values[i];
+                        values[i] = bad;
+                        assert!(!scan(&values), "{bad} at {i} of {n}");
+                        values[i] = keep;
+                    }
                 }
             }
+            // +∞ and −∞ together must not cancel.
+            assert!(!scan(&[f64::INFINITY, f64::NEG_INFINITY]));
         }
-        // +∞ and −∞ together must not cancel.
-        assert!(!all_finite(&[f64::INFINITY, f64::NEG_INFINITY]));
     }
 }
