@@ -281,15 +281,24 @@ impl ExactStepper {
     }
 
     /// [`ExactStepper::step`], returning the length integrated.
+    #[inline]
     fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
         let (h, clock) = self.clock.plan(host_step, t0);
         // The same form as the last step, whose map is formed for this length: one product.
-        if !self.form_changed && self.map.as_ref().is_some_and(|m| m.h == h && self.work.x1.len() == x.len()) {
-            let map = self.map.as_ref().expect("checked just above");
-            let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
-            map.apply(x, s0, c0, self.work.x1.as_mut_slice());
-            return self.finish(x, t0, h, clock);
+        match &self.map {
+            Some(map) if !self.form_changed && map.h == h && self.work.x1.len() == x.len() => {
+                let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
+                map.apply(x, s0, c0, self.work.x1.as_mut_slice());
+                self.finish(x, t0, h, clock)
+            }
+            _ => self.advance_anew(form, x, h, clock, t0, trig),
         }
+    }
+
+    /// [`ExactStepper::advance`] when the step map does not apply: the action of the
+    /// exponential, the resonant step, or the cached path forming the map.
+    #[inline(never)]
+    fn advance_anew(&mut self, form: &LinearForm, x: &mut [f64], h: f64, clock: StepClock, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
         let n = x.len();
         if self.work.x0.len() != n {
             self.work = Work {
@@ -356,12 +365,15 @@ impl ExactStepper {
     }
 
     /// `x ← x₁` when finite, and the clock moves on; returns the length integrated.
+    #[inline]
     fn finish(&mut self, x: &mut [f64], t0: f64, h: f64, clock: StepClock) -> Result<f64, SolverError> {
-        let x1 = &self.work.x1;
-        if x1.as_slice().iter().any(|v| !v.is_finite()) {
+        let x1 = self.work.x1.as_slice();
+        if !x1.iter().fold(true, |finite, v| finite & v.is_finite()) {
             return Err(SolverError::NonFinite { time: t0 });
         }
-        x.copy_from_slice(x1.as_slice());
+        for (xi, &v) in x.iter_mut().zip(x1) {
+            *xi = v;
+        }
         self.clock = clock;
         Ok(h)
     }

@@ -22,10 +22,6 @@
 /// Rows per block of the product.
 const BLOCK: usize = 4;
 
-/// The most states the kernels with blocks in registers take (four blocks); larger maps take a
-/// loop over blocks.
-const MAX_FIXED_STATES: usize = 4 * BLOCK;
-
 /// `T` of one form and step length.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct StepMap {
@@ -84,68 +80,67 @@ impl StepMap {
 
     /// `x₁ = T·[x₀; sin ψ₀; cos ψ₀; 1]` into `x1` (length `n`), with `(s0, c0)` the sine and
     /// cosine of the phase at `x0` (ignored without a harmonic).
+    #[inline]
     pub(crate) fn apply(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
         debug_assert!(x0.len() == self.n && x1.len() == self.n);
-        let mut z = [0.0; MAX_FIXED_STATES + 3];
-        if self.n > MAX_FIXED_STATES {
-            return self.apply_any(x0, s0, c0, x1);
+        macro_rules! dispatch {
+            ($(($n:literal, $blocks:literal, $columns:literal))*) => {
+                match self.n {
+                    $($n => self.apply_fastest::<$blocks, $columns>(x0, s0, c0, x1),)*
+                    _ => self.apply_any(x0, s0, c0, x1),
+                }
+            };
         }
-        let z = &mut z[..self.n + 3];
-        z[..self.n].copy_from_slice(x0);
-        z[self.n..].copy_from_slice(&[s0, c0, 1.0]);
-        match self.stride / BLOCK {
-            1 => self.apply_fastest::<1>(z, x1),
-            2 => self.apply_fastest::<2>(z, x1),
-            3 => self.apply_fastest::<3>(z, x1),
-            _ => self.apply_fastest::<4>(z, x1),
-        }
+        dispatch!((1, 1, 4) (2, 1, 5) (3, 1, 6) (4, 1, 7) (5, 2, 8) (6, 2, 9) (7, 2, 10) (8, 2, 11)
+            (9, 3, 12) (10, 3, 13) (11, 3, 14) (12, 3, 15) (13, 4, 16) (14, 4, 17) (15, 4, 18) (16, 4, 19))
     }
 
-    /// [`StepMap::apply_blocks`] compiled for AVX where the processor has it.
-    fn apply_fastest<const B: usize>(&self, z: &[f64], x1: &mut [f64]) {
+    /// [`StepMap::apply_fixed`] compiled for AVX where the processor has it.
+    fn apply_fastest<const B: usize, const C: usize>(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the processor supports AVX (detected just above), the one requirement of
             // `apply_avx`.
-            return unsafe { self.apply_avx::<B>(z, x1) };
+            return unsafe { self.apply_avx::<B, C>(x0, s0, c0, x1) };
         }
-        self.apply_blocks::<B>(z, x1)
+        self.apply_fixed::<B, C>(x0, s0, c0, x1)
     }
 
     /// # Safety
     /// The processor must support AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn apply_avx<const B: usize>(&self, z: &[f64], x1: &mut [f64]) {
-        self.apply_blocks::<B>(z, x1)
+    unsafe fn apply_avx<const B: usize, const C: usize>(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+        self.apply_fixed::<B, C>(x0, s0, c0, x1)
     }
 
-    /// `x₁ = T·z` on `B` blocks of rows held in registers, even and odd columns summed apart.
+    /// `x₁ = T·z` for `C = n + 3` columns of `B` blocks of rows, unrolled, with the rows held in
+    /// registers and the even and odd columns summed apart.
     #[inline(always)]
-    fn apply_blocks<const B: usize>(&self, z: &[f64], x1: &mut [f64]) {
+    fn apply_fixed<const B: usize, const C: usize>(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+        let n = C - 3;
+        let (columns, x1) = (&self.columns[..B * C], &mut x1[..n]);
+        let mut z = [1.0; C];
+        z[..n].copy_from_slice(&x0[..n]);
+        z[n] = s0;
+        z[n + 1] = c0;
         let mut even = [[0.0; BLOCK]; B];
         let mut odd = [[0.0; BLOCK]; B];
-        let mut pairs = self.columns.chunks_exact(2 * B);
-        let mut factors = z.chunks_exact(2);
-        for (pair, f) in pairs.by_ref().zip(factors.by_ref()) {
-            for b in 0..B {
-                for k in 0..BLOCK {
-                    even[b][k] += pair[b][k] * f[0];
-                    odd[b][k] += pair[B + b][k] * f[1];
+        let add = |sums: &mut [[f64; BLOCK]; B], j: usize| {
+            for (sum, rows) in sums.iter_mut().zip(&columns[j * B..(j + 1) * B]) {
+                for (s, &t) in sum.iter_mut().zip(rows) {
+                    *s += t * z[j];
                 }
             }
-        }
-        if let (Some(&f), last) = (factors.remainder().first(), pairs.remainder()) {
-            for b in 0..B {
-                for k in 0..BLOCK {
-                    even[b][k] += last[b][k] * f;
-                }
+        };
+        for j in (0..C).step_by(2) {
+            add(&mut even, j);
+            if j + 1 < C {
+                add(&mut odd, j + 1);
             }
         }
-        for (out, (e, o)) in x1.chunks_mut(BLOCK).zip(even.iter().zip(&odd)) {
-            for (x, (e, o)) in out.iter_mut().zip(e.iter().zip(o)) {
-                *x = e + o;
-            }
+        for (i, x) in x1.iter_mut().enumerate() {
+            *x = even[i / BLOCK][i % BLOCK] + odd[i / BLOCK][i % BLOCK];
         }
     }
 
@@ -210,10 +205,9 @@ mod tests {
     fn the_avx_product_rounds_as_the_plain_one() {
         let (m, ..) = map(7);
         let x0: Vec<f64> = (0..7).map(|i| (i as f64 - 3.1) * 0.37).collect();
-        let z: Vec<f64> = x0.iter().copied().chain([0.3, -0.9, 1.0]).collect();
         let (mut plain, mut fastest, mut any) = (vec![0.0; 7], vec![0.0; 7], vec![0.0; 7]);
-        m.apply_blocks::<2>(&z, &mut plain);
-        m.apply_fastest::<2>(&z, &mut fastest);
+        m.apply_fixed::<2, 10>(&x0, 0.3, -0.9, &mut plain);
+        m.apply_fastest::<2, 10>(&x0, 0.3, -0.9, &mut fastest);
         m.apply_any(&x0, 0.3, -0.9, &mut any);
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), any.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
