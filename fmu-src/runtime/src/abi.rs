@@ -47,6 +47,7 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
+#[inline]
 fn status_of(result: FmiResult) -> fmi2Status {
     match result {
         Ok(()) => Status::Ok as fmi2Status,

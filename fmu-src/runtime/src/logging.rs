@@ -73,6 +73,7 @@ impl Logger {
         Logger { sink, enabled }
     }
 
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
         self.sink.is_some() && self.enabled[category as usize]
     }

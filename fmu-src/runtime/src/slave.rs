@@ -273,6 +273,7 @@ impl<M: Model> Slave<M> {
 
     // ----- logging and errors -------------------------------------------------------------
 
+    #[inline]
     pub(crate) fn debug(&mut self, category: Category, message: impl FnOnce() -> String) {
         if self.logger.is_enabled(category) {
             let text = message();
@@ -291,15 +292,24 @@ impl<M: Model> Slave<M> {
         self.fail(call, Status::Error, message)
     }
 
+    #[inline]
     pub(crate) fn check_state(&mut self, call: Call) -> FmiResult {
         if call.allowed_in(self.interface, self.state) {
             Ok(())
-        } else if call.allowed_states(self.interface) == 0 {
+        } else {
+            Err(self.wrong_state(call))
+        }
+    }
+
+    /// The error of a call not allowed in the instance's state or interface.
+    #[cold]
+    fn wrong_state(&mut self, call: Call) -> FmiError {
+        if call.allowed_states(self.interface) == 0 {
             let (own, other) = (self.interface.name(), call.interface().map_or("other", |i| i.name()));
-            Err(self.error(call, format!("a {other} function, not available to an instance instantiated for {own}")))
+            self.error(call, format!("a {other} function, not available to an instance instantiated for {own}"))
         } else {
             let state = self.state.name();
-            Err(self.error(call, format!("not allowed in state {state}")))
+            self.error(call, format!("not allowed in state {state}"))
         }
     }
 

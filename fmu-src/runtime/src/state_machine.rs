@@ -196,6 +196,7 @@ impl Call {
 
     /// The states in which the standard allows the call on an instance of `interface`; empty
     /// for a function of the other interface.
+    #[inline]
     pub fn allowed_states(self, interface: Interface) -> u16 {
         match interface {
             Interface::CoSimulation => self.co_simulation_states(),
@@ -285,6 +286,7 @@ impl Call {
     }
 
     /// Whether the standard allows the call in `state` of an instance of `interface`.
+    #[inline]
     pub fn allowed_in(self, interface: Interface, state: State) -> bool {
         self.allowed_states(interface) & state as u16 != 0
     }

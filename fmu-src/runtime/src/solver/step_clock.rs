@@ -67,7 +67,13 @@ pub struct StepClock {
 
 impl StepClock {
     /// The length to integrate for a host step `h` from `t0`, and the clock after that step.
+    #[inline]
     pub(crate) fn plan(&self, h: f64, t0: f64) -> (f64, StepClock) {
+        // The reference step itself with no lag (a host stepping with a constant `h`): what the
+        // first case below gives, without computing its bound.
+        if self.reference == Some(h) && self.lag == 0.0 {
+            return (h, StepClock { reused: self.reused + 1, ..*self });
+        }
         let bound = reuse_bound(t0, h);
         match self.reference {
             Some(r) if (self.lag + (h - r)).abs() <= bound => {
