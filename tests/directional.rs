@@ -136,7 +136,7 @@ fn scale(v: u32, value: f64) -> f64 {
 /// Central differences of `unknowns` with respect to `known`, in process: at the state `x`
 /// (outside initialization) or through the initial state (`initializing`).
 fn reference(store: &Store, x: &[f64], t: f64, unknowns: &[u32], known: u32, initializing: bool) -> Vec<f64> {
-    let model = TractorEngine;
+    let model = TractorEngine::default();
     let h = 1e-5 * scale(known, if let Some(i) = STATES.iter().position(|&s| s == known) { x[i] } else { store.reals[known as usize] });
     let at = |sign: f64| -> Vec<f64> {
         let (mut s, mut x) = (store.clone(), x.to_vec());

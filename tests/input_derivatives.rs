@@ -53,7 +53,7 @@ fn run(u: u32, u0: f64, r: f64, h: f64, ramp: bool) -> Vec<Vec<f64>> {
 /// The independent reference at the same 10 ms points.
 fn reference(u: u32, u0: f64, r: f64) -> Vec<Vec<f64>> {
     let s = started(u, u0);
-    let model = TractorEngine;
+    let model = TractorEngine::default();
     let base: Store = {
         let mut store = Store::with_start_values(model.info());
         store.reals[u as usize] = u0;
