@@ -67,16 +67,23 @@ unsafe fn all_finite_avx(values: &[f64]) -> bool {
     // the sign bits alone would not do).
     // SAFETY: `__m256d` is 32 bytes of four f64 lanes, the layout of `[u64; 4]`.
     let lanes: [u64; 4] = unsafe { std::mem::transmute(bits) };
-    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | (v - v).to_bits());
+    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | residue(v));
     (lanes[0] | lanes[1] | lanes[2] | lanes[3] | rest) == 0
+}
+
+/// The bits of `v − v`: zero exactly when `v` is finite.
+#[inline(always)]
+#[allow(clippy::eq_op)] // the difference of a value with itself is the point
+fn residue(v: f64) -> u64 {
+    (v - v).to_bits()
 }
 
 fn all_finite_scan(values: &[f64]) -> bool {
     let mut chunks = values.chunks_exact(2);
     let lanes = chunks.by_ref().fold([0u64; 2], |lanes, chunk| {
-        [lanes[0] | (chunk[0] - chunk[0]).to_bits(), lanes[1] | (chunk[1] - chunk[1]).to_bits()]
+        [lanes[0] | residue(chunk[0]), lanes[1] | residue(chunk[1])]
     });
-    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | (v - v).to_bits());
+    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | residue(v));
     (lanes[0] | lanes[1] | rest) == 0
 }
 

@@ -47,7 +47,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use super::action::{Declined, ExpAction};
 use super::step_clock::StepClock;
-use super::step_map::{Parts, StepMap};
+use super::step_map::{HarmonicParts, Parts, StepMap};
 use super::SolverError;
 use crate::model::{Harmonic, LinearForm};
 use crate::variables::SinCosMemo;
@@ -352,8 +352,8 @@ impl ExactStepper {
             phi: c.phi.as_slice(),
             gamma_b: gamma_b.as_slice(),
             harmonic: harmonic.zip(amplitude).map(|(hm, (p, q))| {
-                let (sw, cw) = (hm.frequency * h).sin_cos();
-                (p.as_slice(), q.as_slice(), sw, cw, hm.phase_state, hm.phase_factor)
+                let (sin_wh, cos_wh) = (hm.frequency * h).sin_cos();
+                HarmonicParts { p: p.as_slice(), q: q.as_slice(), sin_wh, cos_wh, phase_state: hm.phase_state, phase_factor: hm.phase_factor }
             }),
         };
         let map = StepMap::new(h, n, parts);

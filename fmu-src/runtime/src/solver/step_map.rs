@@ -42,8 +42,18 @@ pub(crate) struct StepMap {
 pub(crate) struct Parts<'a> {
     pub phi: &'a [f64],
     pub gamma_b: &'a [f64],
-    /// `(P, Q, sin Ωh, cos Ωh, phase state, phase factor)` of the harmonic forcing.
-    pub harmonic: Option<(&'a [f64], &'a [f64], f64, f64, usize, f64)>,
+    pub harmonic: Option<HarmonicParts<'a>>,
+}
+
+/// The harmonic forcing's part of a [`StepMap`]: its amplitude `X = P + iQ`, the rotation of
+/// its phase over the step, and the phase `ψ = phase_factor · x[phase_state]`.
+pub(crate) struct HarmonicParts<'a> {
+    pub p: &'a [f64],
+    pub q: &'a [f64],
+    pub sin_wh: f64,
+    pub cos_wh: f64,
+    pub phase_state: usize,
+    pub phase_factor: f64,
 }
 
 impl StepMap {
@@ -55,7 +65,7 @@ impl StepMap {
             columns[j * stride..j * stride + n].copy_from_slice(&parts.phi[j * n..(j + 1) * n]);
         }
         let mut phase = None;
-        if let Some((p, q, sw, cw, state, factor)) = parts.harmonic {
+        if let Some(HarmonicParts { p, q, sin_wh: sw, cos_wh: cw, phase_state: state, phase_factor: factor }) = parts.harmonic {
             let (u, v) = columns[n * stride..(n + 2) * stride].split_at_mut(stride);
             for i in 0..n {
                 let (mut phi_p, mut phi_q) = (0.0, 0.0);
@@ -169,14 +179,18 @@ impl StepMap {
 mod tests {
     use super::*;
 
+    /// A map, with what it was formed from: `Φ`, `Γ·b`, `P`, `Q`, `sin Ωh`, `cos Ωh`.
+    type Formed = (StepMap, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, f64, f64);
+
     /// A map with every kind of column, against `T·z` written out.
-    fn map(n: usize) -> (StepMap, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, f64, f64) {
+    fn map(n: usize) -> Formed {
         let phi: Vec<f64> = (0..n * n).map(|k| ((k * 7919 % 101) as f64 - 50.0) * 1e-2).collect();
         let gamma_b: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
         let p: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
         let q: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
         let (sw, cw) = 0.4f64.sin_cos();
-        let parts = Parts { phi: &phi, gamma_b: &gamma_b, harmonic: Some((&p, &q, sw, cw, n - 1, 2.0)) };
+        let harmonic = HarmonicParts { p: &p, q: &q, sin_wh: sw, cos_wh: cw, phase_state: n - 1, phase_factor: 2.0 };
+        let parts = Parts { phi: &phi, gamma_b: &gamma_b, harmonic: Some(harmonic) };
         (StepMap::new(1e-3, n, parts), phi, gamma_b, p, q, sw, cw)
     }
 
