@@ -535,8 +535,9 @@ impl<M: Model> Slave<M> {
                 self.time = end;
                 self.last_successful_time = end;
                 self.values_stale = false;
-                let jacobian = if self.rodas.jacobian_is_analytic() { "the model's" } else { "finite differences" };
+                let analytic = self.rodas.jacobian_is_analytic();
                 self.debug(Category::Solver, || {
+                    let jacobian = if analytic { "the model's" } else { "finite differences" };
                     let rodas = |s: &Stats| format!(
                         "Rodas, {} accepted, {} rejected, {} evaluations, {} Jacobians ({jacobian}), {} LU decompositions",
                         s.accepted, s.rejected, s.evaluations, s.jacobians, s.decompositions);
