@@ -18,20 +18,35 @@
 //!    and column sums. A mechanical system `[[0, I], [−K, −C]]` has `‖·‖₁ ≈ ‖K‖`, its balanced form
 //!    `≈ √‖K‖ + ‖C‖`, the size of its frequencies;
 //! 2. with `s` stages and `θ = ‖X‖₁/s ≤ 1`, apply the Taylor polynomial `T_m(X/s)` of degree
-//!    `m` to `D⁻¹·z` `s` times, then multiply by `D`.
+//!    `m` to `D⁻¹·z` `s` times, then multiply by `D`; the fewest stages are also the fewest
+//!    products `s·m`.
 //!
-//! Degree: for `‖Y‖ ≤ θ`, `‖e^{Y} − T_m(Y)‖ ≤ Σ_{j>m} θ^j/j! ≤ e^{θ}·θ^{m+1}/(m+1)!` and
-//! `‖e^{Y}‖ ≥ e^{−θ}` (from `1 = ‖e^{Y}e^{−Y}‖`), so a stage's relative truncation error is
-//! at most `e^{2θ}·θ^{m+1}/(m+1)!`; `m` is the least degree that makes this at most
-//! `2⁻⁵³` (unit roundoff). At `θ = 0.5` that is `m = 14`, at `θ = 1` `m = 18`: about 15
-//! products of a 10×10 matrix with a vector for a tractor step, against the 14×14 Padé
-//! exponential and the complex 7×7 solve that the cached path needs when the form changed.
+//! Degree: for `‖Y‖ ≤ θ`, `‖e^{Y} − T_m(Y)‖ ≤ Σ_{j>m} θ^j/j! ≤ θ^{m+1}/(m+1)!·(m+2)/(m+2−θ)`
+//! (the tail against a geometric series of ratio `θ/(m+2)`) and `‖e^{Y}‖ ≥ e^{−θ}` (from
+//! `1 = ‖e^{Y}e^{−Y}‖`), so a stage's relative truncation error is at most
+//! `e^{θ}·(m+2)/(m+2−θ)·θ^{m+1}/(m+1)!`; `m` is the least degree that makes this at most
+//! `2⁻⁵³` (unit roundoff), read from the table [`THETA`] of the largest `θ` each degree
+//! allows. At `θ = 0.2` that is `m = 11`, at `θ = 1` `m = 18`: eleven products of a 9×9
+//! matrix with a vector for a tractor step, against the 14×14 Padé exponential and the complex
+//! 7×7 solve that the cached path needs when the form changed.
+//!
+//! Balancing once per pattern: `D` only decides `s` and `m` (module [`Kernel::series`]); any
+//! `D` gives a valid bound, with the norm of the current `M` under it. So `D` is computed from
+//! the binary exponents of `M`'s entries (each `|m_ij|` rounded down to a power of two) and
+//! kept while those exponents stay the same: a form that changes a little at each step
+//! (support stiffness, engine speed) is balanced once per change of an exponent, and each
+//! step pays one pass comparing the exponents and one computing the norm. Since `D` is a
+//! function of the exponents alone, the same `M` gets the same `D`, `s` and `m` — the same
+//! bits — whatever was balanced before (a restored FMU state continues bitwise).
 //!
 //! Work is bounded: more than [`MAX_STAGES`] stages (a balanced `‖X‖₁ > 8`) or a matrix larger
 //! than [`MAX_DIMENSION`] is declined, and the caller takes the scaling-and-squaring
-//! exponential, whose cost grows with the logarithm of the norm only. The matrix is copied into
-//! fixed-size arrays (one instance of the kernel per dimension), so the compiler unrolls and
-//! vectorizes the products; nothing allocates once the matrix buffer has its size.
+//! exponential, whose cost grows with the logarithm of the norm only. The matrix is held by
+//! columns padded with zeros to a multiple of four rows, and viewed as fixed-size arrays (one
+//! instance of the kernel per dimension), so the compiler unrolls the products into whole
+//! vector instructions; nothing allocates once the matrix buffer has its size.
+
+use std::ops::{Index, IndexMut};
 
 /// Most stages of the Taylor polynomial one action takes; beyond, [`ExpAction::apply`] declines.
 pub const MAX_STAGES: usize = 8;
@@ -40,7 +55,21 @@ pub const MAX_STAGES: usize = 8;
 const STAGE_NORM: f64 = 1.0;
 
 /// Unit roundoff of `f64`.
+#[cfg(test)]
 const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
+
+/// Highest degree of a stage: the least with `THETA[m] ≥ STAGE_NORM`.
+const MAX_DEGREE: usize = 18;
+
+/// `THETA[m]`: the largest `θ` (rounded down) with `e^{θ}·(m+2)/(m+2−θ)·θ^{m+1}/(m+1)! ≤ 2⁻⁵³`,
+/// the stage norm degree `m` truncates to unit roundoff (module documentation; a test checks
+/// each entry against the bound).
+const THETA: [f64; MAX_DEGREE + 1] = [
+    1.110222e-16, 1.490115e-08, 8.733436e-06, 2.271827e-04, 1.677830e-03, 6.555126e-03,
+    1.771961e-02, 3.793823e-02, 6.939594e-02, 1.135365e-01, 1.711094e-01, 2.423046e-01,
+    3.269033e-01, 4.244120e-01, 5.341682e-01, 6.554188e-01, 7.873756e-01, 9.292513e-01,
+    1.080284,
+];
 
 /// Balancing sweeps at most (they usually settle after two or three).
 const BALANCING_SWEEPS: usize = 6;
@@ -49,14 +78,59 @@ const BALANCING_SWEEPS: usize = 6;
 /// systems are declined and take the exponential.
 pub const MAX_DIMENSION: usize = 16;
 
-/// The matrix of one action.
+/// The exponent field of an `f64`.
+const EXPONENT: u64 = 0x7FF0_0000_0000_0000;
+
+/// Rows of a column in the buffer: `n` rounded up to a multiple of four (one AVX register).
+fn padded(n: usize) -> usize {
+    n.div_ceil(4) * 4
+}
+
+/// The matrix of one action, and the balancing of the last pattern of exponents.
 #[derive(Debug, Clone, Default)]
 pub struct ExpAction {
     n: usize,
-    /// `M`, column-major (`(i, j)` at `j·n + i`), as the caller filled it.
+    /// `M` by columns of [`padded`]`(n)` rows, `(i, j)` at `j·rows + i`; the padding is zero.
     m: Vec<f64>,
+    /// The exponent fields of `m` when `scale` was computed.
+    exponents: Vec<u64>,
+    /// `D` for `exponents` (the first `n` entries).
+    scale: [f64; MAX_DIMENSION],
     /// Matrix–vector products of the last action (for tests and the solver log).
     pub products: usize,
+    /// Balancings computed so far (for tests and benchmarks).
+    pub balancings: usize,
+}
+
+/// The `n × n` matrix of an [`ExpAction`] being filled: `m[(i, j)] = v`, or a column at once.
+pub struct Matrix<'a> {
+    n: usize,
+    /// Rows of a column in `m` ([`padded`]).
+    rows: usize,
+    m: &'a mut [f64],
+}
+
+impl Matrix<'_> {
+    /// Column `j` (its `n` entries).
+    pub fn column(&mut self, j: usize) -> &mut [f64] {
+        assert!(j < self.n, "column {j} is inside the {0}×{0} matrix", self.n);
+        &mut self.m[j * self.rows..j * self.rows + self.n]
+    }
+}
+
+impl Index<(usize, usize)> for Matrix<'_> {
+    type Output = f64;
+    fn index(&self, (i, j): (usize, usize)) -> &f64 {
+        assert!(i < self.n && j < self.n, "({i}, {j}) is inside the {0}×{0} matrix", self.n);
+        &self.m[j * self.rows + i]
+    }
+}
+
+impl IndexMut<(usize, usize)> for Matrix<'_> {
+    fn index_mut(&mut self, (i, j): (usize, usize)) -> &mut f64 {
+        assert!(i < self.n && j < self.n, "({i}, {j}) is inside the {0}×{0} matrix", self.n);
+        &mut self.m[j * self.rows + i]
+    }
 }
 
 /// Why an action was not computed.
@@ -70,32 +144,33 @@ pub enum Declined {
     TooManyStates,
 }
 
-/// The least degree `m` with `e^{2θ}·θ^{m+1}/(m+1)! ≤ u` (module documentation).
+/// The least degree `m` with `THETA[m] ≥ θ`, for `θ ≤ STAGE_NORM`.
 fn degree(theta: f64) -> usize {
-    if theta == 0.0 {
-        return 0;
+    THETA.iter().position(|&limit| theta <= limit).unwrap_or(MAX_DEGREE)
+}
+
+/// Stages `s` and degree `m` for the balanced norm `norm`: the fewest stages with
+/// `norm/s ≤ STAGE_NORM`, which for this table are also the fewest products `s·m` (a test
+/// compares every admissible `s`), or `None` when more than [`MAX_STAGES`] would be needed.
+fn plan(norm: f64) -> Option<(usize, usize)> {
+    if !(norm <= MAX_STAGES as f64 * STAGE_NORM) {
+        return None; // also NaN
     }
-    let bound = UNIT_ROUNDOFF * (-2.0 * theta).exp();
-    // term = θ^{m+1}/(m+1)!
-    let mut m = 0;
-    let mut term = theta;
-    while term > bound {
-        m += 1;
-        term *= theta / (m + 1) as f64;
-    }
-    m
+    let stages = ((norm / STAGE_NORM).ceil() as usize).max(1);
+    Some((stages, degree(norm / stages as f64)))
 }
 
 impl ExpAction {
-    /// The `n × n` matrix `M` to fill, column-major (`(i, j)` at `j·n + i`), set to zero.
-    pub fn matrix(&mut self, n: usize) -> &mut [f64] {
+    /// The `n × n` matrix `M` to fill, set to zero.
+    pub fn matrix(&mut self, n: usize) -> Matrix<'_> {
         if self.n != n {
             self.n = n;
-            self.m = vec![0.0; n * n];
+            self.m = vec![0.0; n * padded(n)];
+            self.exponents = vec![u64::MAX; n * padded(n)]; // no pattern balanced yet
         } else {
             self.m.fill(0.0);
         }
-        &mut self.m
+        Matrix { n, rows: padded(n), m: &mut self.m }
     }
 
     /// `z ← e^{M}·z` for the matrix filled through [`ExpAction::matrix`]. On `Err`, `z` is
@@ -103,114 +178,152 @@ impl ExpAction {
     pub fn apply(&mut self, z: &mut [f64]) -> Result<(), Declined> {
         assert_eq!(z.len(), self.n, "the vector has the matrix's dimension");
         self.products = 0;
-        if !self.m.iter().all(|v| v.is_finite()) {
+        // One pass: has an exponent changed since the last balancing, is an entry not finite?
+        let (mut changed, mut non_finite) = (0u64, 0u64);
+        for (v, &e) in self.m.iter().zip(&self.exponents) {
+            let exponent = v.to_bits() & EXPONENT;
+            changed |= exponent ^ e;
+            non_finite |= u64::from(exponent == EXPONENT);
+        }
+        if non_finite != 0 {
             return Err(Declined::NonFinite);
         }
+        let rebalance = changed != 0;
+        if rebalance {
+            for (e, v) in self.exponents.iter_mut().zip(&self.m) {
+                *e = v.to_bits() & EXPONENT;
+            }
+            self.balancings += 1;
+        }
         macro_rules! dispatch {
-            ($($n:literal)*) => {
+            ($($n:literal $rows:literal)*) => {
                 match self.n {
                     0 => Ok(0),
-                    $($n => Kernel::<$n>::new(&self.m).apply_fastest(z),)*
+                    $($n => {
+                        let scale = (&mut self.scale[..$n]).try_into().expect("n entries");
+                        Kernel::<$n, $rows>::new(&self.m).apply_fastest(z, scale, rebalance)
+                    })*
                     _ => Err(Declined::TooManyStates),
                 }
             };
         }
-        self.products = dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)?;
+        let result = dispatch!(1 4 2 4 3 4 4 4 5 8 6 8 7 8 8 8 9 12 10 12 11 12 12 12 13 16 14 16 15 16 16 16);
+        if result.is_err() && rebalance {
+            self.exponents.fill(u64::MAX); // the scale was not computed for them
+        }
+        self.products = result?;
         Ok(())
     }
 }
 
-/// One action on an `N × N` matrix held in arrays, so that the compiler unrolls and vectorizes
-/// the products of the small systems this is for.
-struct Kernel<const N: usize> {
+/// One action on an `N × N` matrix whose columns are padded to `P` rows, viewed as arrays so
+/// that the compiler unrolls and vectorizes the products of the small systems this is for.
+struct Kernel<'a, const N: usize, const P: usize> {
     /// Columns of `M`.
-    columns: [[f64; N]; N],
+    columns: &'a [[f64; P]; N],
 }
 
-impl<const N: usize> Kernel<N> {
-    fn new(m: &[f64]) -> Self {
-        let mut columns = [[0.0; N]; N];
-        for (j, column) in columns.iter_mut().enumerate() {
-            column.copy_from_slice(&m[j * N..(j + 1) * N]);
-        }
-        Kernel { columns }
+impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
+    fn new(m: &'a [f64]) -> Self {
+        let (columns, _) = m.as_chunks::<P>();
+        Kernel { columns: columns.try_into().expect("N columns of P rows") }
     }
 
-    /// [`Kernel::apply`] compiled for AVX where the processor has it (four products per
-    /// instruction instead of two). The compiler neither reorders nor fuses floating-point
-    /// operations for it, so the results are bitwise those of the plain build (a test checks).
-    fn apply_fastest(&self, z: &mut [f64]) -> Result<usize, Declined> {
+    /// [`Kernel::apply`] compiled for AVX and FMA where the processor has them (four products
+    /// per instruction, and a fused multiply–add instead of two roundings). The series rounds
+    /// through explicit fused multiply–adds in both builds, and the compiler neither reorders
+    /// nor fuses floating-point operations on its own, so the results are bitwise those of
+    /// the plain build (a test checks).
+    fn apply_fastest(&self, z: &mut [f64], scale: &mut [f64; N], rebalance: bool) -> Result<usize, Declined> {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the processor supports AVX (detected just above), the one requirement of
-            // `apply_avx`.
-            return unsafe { self.apply_avx(z) };
+        if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the processor supports AVX and FMA (detected just above), the one
+            // requirement of `apply_avx`.
+            return unsafe { self.apply_avx(z, scale, rebalance) };
         }
-        self.apply(z)
+        self.apply(z, scale, rebalance)
     }
 
     /// # Safety
-    /// The processor must support AVX.
+    /// The processor must support AVX and FMA.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn apply_avx(&self, z: &mut [f64]) -> Result<usize, Declined> {
-        self.apply(z)
+    #[target_feature(enable = "avx,fma")]
+    unsafe fn apply_avx(&self, z: &mut [f64], scale: &mut [f64; N], rebalance: bool) -> Result<usize, Declined> {
+        self.apply(z, scale, rebalance)
     }
 
-    /// The action; returns the number of matrix–vector products.
+    /// The action, balancing first when `rebalance` (else `scale` holds `D` of this pattern);
+    /// returns the number of matrix–vector products.
+    #[inline(always)]
+    fn apply(&self, z: &mut [f64], scale: &mut [f64; N], rebalance: bool) -> Result<usize, Declined> {
+        if rebalance {
+            *scale = self.balance();
+        }
+        let norm = self.balanced_norm(scale);
+        let (stages, degree) = plan(norm).ok_or(Declined::TooLarge { norm })?;
+        let mut v = [0.0; P];
+        v[..N].copy_from_slice(z);
+        self.series(&mut v, stages, degree);
+        z.copy_from_slice(&v[..N]);
+        Ok(stages * degree)
+    }
+
+    /// `v ← T_m(M/s)^s·v`, each term from the last: `t_j = (M/s)·t_{j−1}/j`.
     ///
     /// The balancing `D` only decides the degree and the stages: since its entries are powers
     /// of two, the series evaluated for `D⁻¹·M·D` on `D⁻¹·z` and scaled back by `D` rounds
     /// exactly as the series for `M` on `z` (every product and sum of a row is scaled by the
-    /// same power of two), so the series runs on `M` itself.
+    /// same power of two), so the series runs on `M` itself. A product sums the even and the
+    /// odd columns in two accumulators (two chains of fused multiply–adds half as long).
     #[inline(always)]
-    fn apply(&self, z: &mut [f64]) -> Result<usize, Declined> {
-        let (scale, inverse) = self.balance();
-        let norm = self.balanced_norm(&scale, &inverse);
-        let stages = (norm / STAGE_NORM).ceil().max(1.0);
-        if stages > MAX_STAGES as f64 {
-            return Err(Declined::TooLarge { norm });
-        }
-        let stages = stages as usize;
-        let m = degree(norm / stages as f64);
+    fn series(&self, v: &mut [f64; P], stages: usize, degree: usize) {
         let inverse_stages = 1.0 / stages as f64;
-        let mut sum = [0.0; N];
-        sum.copy_from_slice(z);
+        let mut sum = *v;
         for _ in 0..stages {
-            // sum ← Σ_{j=0}^{m} (M/s)^j sum / j!, each term from the last.
             let mut term = sum;
-            for j in 1..=m {
+            for j in 1..=degree {
                 let factor = inverse_stages / j as f64;
-                let mut next = [0.0; N];
-                for (column, &tk) in self.columns.iter().zip(&term) {
-                    let tk = tk * factor;
-                    for (o, &x) in next.iter_mut().zip(column) {
-                        *o += x * tk;
+                let (mut even, mut odd) = ([0.0; P], [0.0; P]);
+                let mut k = 0;
+                while k + 1 < N {
+                    let (a, b) = (term[k], term[k + 1]);
+                    let (first, second) = (&self.columns[k], &self.columns[k + 1]);
+                    for i in 0..P {
+                        even[i] = first[i].mul_add(a, even[i]);
+                        odd[i] = second[i].mul_add(b, odd[i]);
+                    }
+                    k += 2;
+                }
+                if k < N {
+                    let (a, last) = (term[k], &self.columns[k]);
+                    for i in 0..P {
+                        even[i] = last[i].mul_add(a, even[i]);
                     }
                 }
-                term = next;
-                for (s, t) in sum.iter_mut().zip(&term) {
-                    *s += t;
+                for i in 0..P {
+                    term[i] = (even[i] + odd[i]) * factor;
+                    sum[i] += term[i];
                 }
             }
         }
-        z.copy_from_slice(&sum);
-        Ok(stages * m)
+        *v = sum;
     }
 
-    /// Parlett–Reinsch balancing with powers of two: for each state, scale its column up and
-    /// its row down (or the other way) by 2 while that brings the two off-diagonal 1-norms of
-    /// `D⁻¹·M·D` closer, until a sweep changes nothing. The sums of all states are kept up to
-    /// date by vector updates when one state's scale changes (recomputing one state's sums
-    /// would be chains of dependent additions). Returns `D` and `D⁻¹`.
+    /// Parlett–Reinsch balancing with powers of two of the matrix `|M|` with each entry rounded
+    /// down to a power of two (so that `D` depends on the exponents alone, module
+    /// documentation): for each state, scale its column up and its row down (or the other way)
+    /// by 2 while that brings the two off-diagonal 1-norms of `D⁻¹·|M|·D` closer, until a sweep
+    /// changes nothing. The sums of all states are kept up to date by vector updates when one
+    /// state's scale changes (recomputing one state's sums would be chains of dependent
+    /// additions). Returns `D`.
     #[inline(always)]
-    fn balance(&self) -> ([f64; N], [f64; N]) {
-        // |m_ij| off the diagonal, by columns and by rows.
+    fn balance(&self) -> [f64; N] {
+        // The rounded |m_ij| off the diagonal, by columns and by rows.
         let mut columns = [[0.0; N]; N];
         let mut rows = [[0.0; N]; N];
         for (j, column) in self.columns.iter().enumerate() {
-            for (i, &v) in column.iter().enumerate() {
-                let v = if i == j { 0.0 } else { v.abs() };
+            for (i, &v) in column[..N].iter().enumerate() {
+                let v = if i == j { 0.0 } else { f64::from_bits(v.to_bits() & EXPONENT) };
                 columns[j][i] = v;
                 rows[i][j] = v;
             }
@@ -269,21 +382,27 @@ impl<const N: usize> Kernel<N> {
                 break;
             }
         }
-        (scale, inverse)
+        scale
     }
 
-    /// `‖D⁻¹·M·D‖₁`: column `j` sums `|m_ij|·d_j/d_i`.
+    /// `‖D⁻¹·M·D‖₁`: column `j` sums `|m_ij|·d_j/d_i` (the padding rows are zero). NaN when an
+    /// entry is NaN.
     #[inline(always)]
-    fn balanced_norm(&self, scale: &[f64; N], inverse: &[f64; N]) -> f64 {
-        let mut sums = [0.0; N];
-        for (column, sum) in self.columns.iter().zip(sums.iter_mut()) {
+    fn balanced_norm(&self, scale: &[f64; N]) -> f64 {
+        let mut inverse = [1.0; P];
+        for (di, d) in inverse.iter_mut().zip(scale) {
+            *di = 1.0 / d;
+        }
+        let mut norm: f64 = 0.0;
+        for (column, d) in self.columns.iter().zip(scale) {
             let mut partial = [0.0; 4];
-            for (k, (v, di)) in column.iter().zip(inverse).enumerate() {
+            for (k, (v, di)) in column.iter().zip(&inverse).enumerate() {
                 partial[k % 4] += v.abs() * di;
             }
-            *sum = partial.iter().sum();
+            let sum = ((partial[0] + partial[1]) + (partial[2] + partial[3])) * d;
+            norm = if sum > norm || sum.is_nan() { sum } else { norm };
         }
-        sums.iter().zip(scale).map(|(s, d)| s * d).fold(0.0, f64::max)
+        norm
     }
 }
 
@@ -292,24 +411,64 @@ mod tests {
     use super::*;
     use nalgebra::{DMatrix, DVector};
 
+    fn fill(a: &mut ExpAction, m: &DMatrix<f64>) {
+        let n = m.nrows();
+        let mut matrix = a.matrix(n);
+        for j in 0..n {
+            for i in 0..n {
+                matrix[(i, j)] = m[(i, j)];
+            }
+        }
+    }
+
     fn action(m: &DMatrix<f64>, z: &[f64]) -> (Vec<f64>, usize) {
         let mut a = ExpAction::default();
-        a.matrix(m.nrows()).copy_from_slice(m.as_slice());
+        fill(&mut a, m);
         let mut z = z.to_vec();
         a.apply(&mut z).unwrap();
         (z, a.products)
     }
 
+    /// The relative truncation bound of one stage (module documentation).
+    fn bound(theta: f64, m: usize) -> f64 {
+        let factorial: f64 = (1..=m + 1).map(|k| k as f64).product();
+        theta.exp() * (m + 2) as f64 / ((m + 2) as f64 - theta) * theta.powi(m as i32 + 1) / factorial
+    }
+
     #[test]
-    fn degrees_follow_the_bound() {
-        assert_eq!(degree(0.0), 0);
-        assert_eq!(degree(0.5), 14);
-        assert_eq!(degree(1.0), 18);
+    fn the_degree_table_is_the_bound() {
+        for (m, &theta) in THETA.iter().enumerate() {
+            assert!(bound(theta, m) <= UNIT_ROUNDOFF, "θ_{m} = {theta} is within the bound");
+            assert!(bound(theta * (1.0 + 1e-5), m) > UNIT_ROUNDOFF, "θ_{m} = {theta} is the largest to 1e-5");
+        }
+        assert!(THETA[MAX_DEGREE] >= STAGE_NORM && THETA[MAX_DEGREE - 1] < STAGE_NORM);
+        assert_eq!((degree(0.0), degree(0.2), degree(1.0)), (0, 11, 18));
         // The bound holds at the chosen degree and fails one below.
         for theta in [0.01, 0.1, 0.3, 0.7, 1.0] {
             let m = degree(theta);
-            let bound = |m: usize| (2.0 * theta).exp() * theta.powi(m as i32 + 1) / (1..=m + 1).map(|k| k as f64).product::<f64>();
-            assert!(bound(m) <= UNIT_ROUNDOFF && bound(m - 1) > UNIT_ROUNDOFF, "θ = {theta}: m = {m}");
+            assert!(bound(theta, m) <= UNIT_ROUNDOFF && bound(theta, m - 1) > UNIT_ROUNDOFF, "θ = {theta}: m = {m}");
+        }
+    }
+
+    /// Stages and degree: admissible (`θ ≤ 1` per stage, the bound met) and no admissible
+    /// choice takes fewer products.
+    #[test]
+    fn the_plan_takes_the_fewest_products() {
+        assert_eq!(plan(0.0), Some((1, 0)));
+        assert_eq!(plan(0.2), Some((1, 11)));
+        assert_eq!(plan(8.5), None);
+        assert_eq!(plan(f64::NAN), None);
+        for k in 1..=800 {
+            let norm = k as f64 * 0.01;
+            let (s, m) = plan(norm).unwrap();
+            assert!(norm / s as f64 <= STAGE_NORM && bound(norm / s as f64, m) <= UNIT_ROUNDOFF, "{norm}: {s}·{m}");
+            for other in 1..=MAX_STAGES {
+                let theta = norm / other as f64;
+                if theta <= STAGE_NORM {
+                    let fewest = (0..=MAX_DEGREE).find(|&d| bound(theta, d) <= UNIT_ROUNDOFF).unwrap();
+                    assert!(s * m <= other * fewest, "{norm}: {s}·{m} against {other}·{fewest}");
+                }
+            }
         }
     }
 
@@ -351,37 +510,75 @@ mod tests {
     #[test]
     fn overflowing_sums_are_declined() {
         let mut a = ExpAction::default();
-        a.matrix(3).copy_from_slice(&[0.0, f64::MAX, f64::MAX, 1e-300, 0.0, f64::MAX, 1.0, 1.0, 0.0]);
+        fill(&mut a, &DMatrix::from_column_slice(3, 3, &[0.0, f64::MAX, f64::MAX, 1e-300, 0.0, f64::MAX, 1.0, 1.0, 0.0]));
         let mut z = [1.0, 2.0, 3.0];
         assert!(matches!(a.apply(&mut z), Err(Declined::TooLarge { .. })));
         assert_eq!(z, [1.0, 2.0, 3.0]);
     }
 
-    /// The AVX build of the kernel gives the bits of the plain one.
+    /// The AVX build of the kernel gives the bits of the plain one (odd and even dimensions).
     #[test]
     fn the_avx_kernel_rounds_as_the_plain_one() {
-        let mut m = [0.0; 100];
-        for (k, v) in m.iter_mut().enumerate() {
-            *v = ((k * 7919 % 101) as f64 - 50.0) * 1e-3 * if k % 3 == 0 { 40.0 } else { 0.3 };
+        fn compare<const N: usize, const P: usize>() {
+            let m = DMatrix::from_fn(N, N, |i, j| {
+                let k = j * N + i;
+                ((k * 7919 % 101) as f64 - 50.0) * 1e-3 * if k % 3 == 0 { 40.0 } else { 0.3 }
+            });
+            let mut a = ExpAction::default();
+            fill(&mut a, &m);
+            let z0: Vec<f64> = (0..N).map(|i| (i as f64 - 4.5) * 0.37).collect();
+            let kernel = Kernel::<N, P>::new(&a.m);
+            let (mut plain, mut fastest) = (z0.clone(), z0);
+            let (mut d_plain, mut d_fastest) = ([1.0; N], [1.0; N]);
+            let products = kernel.apply(&mut plain, &mut d_plain, true).unwrap();
+            assert_eq!(kernel.apply_fastest(&mut fastest, &mut d_fastest, true).unwrap(), products);
+            assert!(products > 0);
+            assert_eq!(d_plain, d_fastest);
+            assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         }
-        let z0: Vec<f64> = (0..10).map(|i| (i as f64 - 4.5) * 0.37).collect();
-        let kernel = Kernel::<10>::new(&m);
-        let (mut plain, mut fastest) = (z0.clone(), z0);
-        let products = kernel.apply(&mut plain).unwrap();
-        assert_eq!(kernel.apply_fastest(&mut fastest).unwrap(), products);
-        assert!(products > 0);
-        assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        compare::<10, 12>();
+        compare::<9, 12>();
+        compare::<16, 16>();
+    }
+
+    /// A matrix whose entries keep their binary exponents reuses the balancing, and gets the
+    /// bits a fresh action computes for it (the balancing depends on the exponents alone); an
+    /// exponent that changes balances again.
+    #[test]
+    fn the_balancing_is_kept_while_the_exponents_are() {
+        let base = DMatrix::from_row_slice(4, 4, &[
+            0.0, 0.0, 1e-3, 0.0,
+            0.0, 0.0, 0.0, 1e-3,
+            -1.5, 0.2, -0.03, 0.0,
+            0.3, -0.7, 0.0, -0.03,
+        ]);
+        let z0 = [1e-3, -2e-3, 0.3, 0.1];
+        let mut kept = ExpAction::default();
+        for k in 0..20 {
+            let m = base.map(|v| v * (1.0 + 1e-3 * k as f64));
+            fill(&mut kept, &m);
+            let mut z = z0;
+            kept.apply(&mut z).unwrap();
+            let (fresh, _) = action(&m, &z0);
+            assert_eq!(z.map(f64::to_bits).to_vec(), fresh.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "step {k}");
+        }
+        assert_eq!(kept.balancings, 1);
+        let mut m = base.clone();
+        m[(2, 0)] = -2.5; // the exponent of 1.5 is 0, of 2.5 it is 1
+        fill(&mut kept, &m);
+        kept.apply(&mut z0.clone()).unwrap();
+        assert_eq!(kept.balancings, 2);
     }
 
     #[test]
     fn declines_what_it_should_not_do() {
         let mut a = ExpAction::default();
-        a.matrix(2).copy_from_slice(&[0.0, -100.0, 100.0, 0.0]);
+        fill(&mut a, &DMatrix::from_column_slice(2, 2, &[0.0, -100.0, 100.0, 0.0]));
         let mut z = [1.0, 2.0];
         assert!(matches!(a.apply(&mut z), Err(Declined::TooLarge { norm }) if norm == 100.0));
-        a.matrix(2)[0] = f64::NAN;
+        a.matrix(2)[(0, 0)] = f64::NAN;
         assert_eq!(a.apply(&mut z), Err(Declined::NonFinite));
-        a.matrix(2)[0] = 1.0; // the scratch is reused: a sane matrix works again
+        a.matrix(2)[(0, 0)] = 1.0; // the scratch is reused: a sane matrix works again
         a.apply(&mut z).unwrap();
         assert!((z[0] - std::f64::consts::E).abs() < 1e-15 && z[1] == 2.0, "{z:?}");
         z = [1.0, 2.0];

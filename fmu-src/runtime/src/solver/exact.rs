@@ -374,33 +374,48 @@ impl ExactStepper {
     fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
         let a = form.a.as_slice();
-        let clock = |k: usize| {
-            (0..n).all(|i| a[k * n + i] == 0.0 && a[i * n + k] == 0.0) && harmonic.iter().all(|hm| hm.g[k] == 0.0)
-        };
+        // The states in M: those with a non-zero entry in their row or column of A, or forced
+        // (bit k of `coupled`). More than 64 states are left to the exponential.
+        if n > 64 {
+            return false;
+        }
+        let mut coupled = 0u64;
+        for (j, column) in a.chunks_exact(n.max(1)).enumerate() {
+            let mut rows = 0u64;
+            for (i, &v) in column.iter().enumerate() {
+                rows |= u64::from(v != 0.0) << i;
+            }
+            coupled |= rows | u64::from(rows != 0) << j;
+        }
+        if let Some(hm) = harmonic {
+            for (k, &g) in hm.g.iter().enumerate().take(n) {
+                coupled |= u64::from(g != 0.0) << k;
+            }
+        }
         let kept = &mut self.work.kept;
         kept.clear();
-        kept.extend((0..n).filter(|&k| !clock(k)));
+        kept.extend((0..n).filter(|&k| coupled >> k & 1 != 0));
         let nk = kept.len();
         let size = nk + 1 + if harmonic.is_some() { 2 } else { 0 };
-        let m = self.action.matrix(size);
+        let mut m = self.action.matrix(size);
         for (jj, &j) in kept.iter().enumerate() {
             let column = &a[j * n..(j + 1) * n];
-            for (ii, &i) in kept.iter().enumerate() {
-                m[jj * size + ii] = column[i] * h;
+            for (out, &i) in m.column(jj).iter_mut().zip(kept.iter()) {
+                *out = column[i] * h;
             }
         }
         let b = self.work.b.as_slice();
-        for (ii, &i) in kept.iter().enumerate() {
-            m[nk * size + ii] = b[i] * h;
+        for (out, &i) in m.column(nk).iter_mut().zip(kept.iter()) {
+            *out = b[i] * h;
         }
         if let Some(hm) = harmonic {
             let (s, c) = (nk + 1, nk + 2);
-            for (ii, &i) in kept.iter().enumerate() {
-                m[s * size + ii] = hm.g[i] * h;
+            for (out, &i) in m.column(s).iter_mut().zip(kept.iter()) {
+                *out = hm.g[i] * h;
             }
             // d/dt sin ψ = Ω·cos ψ, d/dt cos ψ = −Ω·sin ψ.
-            m[c * size + s] = hm.frequency * h;
-            m[s * size + c] = -hm.frequency * h;
+            m[(s, c)] = hm.frequency * h;
+            m[(c, s)] = -hm.frequency * h;
         }
         let x0 = self.work.x0.as_slice();
         let z = &mut self.work.z;
