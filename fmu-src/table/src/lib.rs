@@ -112,9 +112,8 @@ impl Model for TableModel {
         if let table::Place::Within(row) = place {
             self.last_row.set(row);
         }
-        for column in 0..self.table.columns.len() {
-            store.reals[first_output + column] = self.table.value(column, at, place);
-        }
+        let outputs = first_output..first_output + self.table.columns.len();
+        self.table.values_at(at, place, &mut store.reals[outputs]);
     }
 
     /// The outputs' change is the table's slope times the change of the lookup input (nothing

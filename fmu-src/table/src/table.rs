@@ -142,11 +142,30 @@ impl Table {
             Place::Before => self.values[0][column],
             Place::After => self.values[self.x.len() - 1][column],
             Place::Within(i) => {
-                let (x0, x1) = (self.x[i], self.x[i + 1]);
                 let (y0, y1) = (self.values[i][column], self.values[i + 1][column]);
-                y0 + (y1 - y0) * (at - x0) / (x1 - x0)
+                y0 + (y1 - y0) * self.weight(i, at)
             }
         }
+    }
+
+    /// Every column at `at`, which lies at `place`, into `out` (one entry per column): what
+    /// [`Table::value`] gives for each, with the segment found and its weight computed once.
+    pub fn values_at(&self, at: f64, place: Place, out: &mut [f64]) {
+        match place {
+            Place::Before => out.copy_from_slice(&self.values[0]),
+            Place::After => out.copy_from_slice(&self.values[self.x.len() - 1]),
+            Place::Within(i) => {
+                let w = self.weight(i, at);
+                for ((o, &y0), &y1) in out.iter_mut().zip(&self.values[i]).zip(&self.values[i + 1]) {
+                    *o = y0 + (y1 - y0) * w;
+                }
+            }
+        }
+    }
+
+    /// How far `at` lies along row `i`'s segment, `(at − x_i)/(x_{i+1} − x_i)`.
+    fn weight(&self, i: usize, at: f64) -> f64 {
+        (at - self.x[i]) / (self.x[i + 1] - self.x[i])
     }
 
     /// The derivative of [`Table::interpolate`] with respect to `at`, right-handed at the
@@ -184,6 +203,11 @@ mod tests {
         assert_eq!(t.interpolate(1, 1.0), 1000.0);
         assert_eq!(t.interpolate(0, -5.0), 100.0);
         assert_eq!(t.interpolate(1, 99.0), -1000.0);
+        let mut row = [0.0; 2];
+        t.values_at(0.25, t.locate(0.25, 0), &mut row);
+        assert_eq!(row, [125.0, 250.0]);
+        t.values_at(99.0, t.locate(99.0, 1), &mut row);
+        assert_eq!(row, [200.0, -1000.0]);
     }
 
     /// A lookup started from any row finds the same row as a search from the start, so the
@@ -211,6 +235,9 @@ mod tests {
                 near = i;
             }
             assert_eq!(t.value(0, at, expected).to_bits(), t.interpolate(0, at).to_bits());
+            let mut all = [f64::NAN];
+            t.values_at(at, expected, &mut all);
+            assert_eq!(all[0].to_bits(), t.interpolate(0, at).to_bits());
         }
         assert_eq!(t.locate(f64::NAN, 3), Place::Before);
     }

@@ -23,6 +23,7 @@ pub const DOCUMENTATION_HTML: &str = include_str!("documentation.html");
 use fmu_runtime::{Harmonic, LinearForm, Model, ModelInfo, Store};
 use nalgebra::Vector3;
 
+
 use interface::vr;
 use mechanics::{InputChange, Tractor};
 
@@ -183,37 +184,51 @@ impl Model for TractorEngine {
         true
     }
 
+    /// `ẋ = A·x + b + g·sin(kθ)` with `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`. `K` and `C` are sums of
+    /// three rank-one terms (`K = c1·e1·e1ᵀ + c2·e2·e2ᵀ + c_d·g·gᵀ`, [`mechanics`]), so
+    /// `M⁻¹K = Σ c·(M⁻¹e)·eᵀ` from three solves with the mass matrix by its block structure
+    /// ([`Tractor::solve_mass`]), which also give `M⁻¹C`: no matrix is inverted or multiplied.
     fn linear_form(&self, s: &Store, form: &mut LinearForm) -> bool {
-        let tractor = Tractor::from_store(s);
-        if tractor.c_d3 != 0.0 {
+        let t = Tractor::from_store(s);
+        if t.c_d3 != 0.0 {
             return false;
         }
-        let Some(mass) = tractor.mass().try_inverse() else { return false };
-        let minus_k = -(mass * tractor.stiffness());
-        let minus_c = -(mass * tractor.damping());
-        form.a.fill(0.0);
-        form.b.fill(0.0);
+        // The mass matrix is invertible exactly when its determinant m_d·m_f·(J0 − m_f·x_f²)
+        // is not zero (check() requires it positive definite).
+        if t.m_d == 0.0 || t.m_f == 0.0 || t.frame_schur_complement() == 0.0 {
+            return false;
+        }
+        let springs = t.springs();
+        let solved = springs.map(|(e, _, _)| t.solve_mass(&e));
+        let a = form.a.as_mut_slice(); // 7×7, column-major
+        a.fill(0.0);
         for i in 0..3 {
-            form.a[(i, i + 3)] = 1.0;
+            a[(i + 3) * 7 + i] = 1.0; // d/dt q = q̇
             for j in 0..3 {
-                form.a[(3 + i, j)] = minus_k[(i, j)];
-                form.a[(3 + i, 3 + j)] = minus_c[(i, j)];
+                let (mut stiffness, mut damping) = (0.0, 0.0);
+                for (&(e, c, alpha), u) in springs.iter().zip(&solved) {
+                    let ue = u[i] * e[j];
+                    stiffness += c * ue;
+                    damping += alpha * ue;
+                }
+                a[j * 7 + 3 + i] = -stiffness;
+                a[(3 + j) * 7 + 3 + i] = -damping;
             }
         }
-        let static_acceleration = mass * tractor.static_force();
-        form.b.rows_mut(3, 3).copy_from(&static_acceleration);
-        form.b[6] = tractor.omega;
-        let forcing = mass * Vector3::new(0.0, 0.0, tractor.imbalance_amplitude());
+        form.b.fill(0.0);
+        form.b.rows_mut(3, 3).copy_from(&t.solve_mass(&t.static_force()));
+        form.b[6] = t.omega;
         let harmonic = form.harmonic.get_or_insert_with(|| Harmonic {
             g: nalgebra::DVector::zeros(7),
             frequency: 0.0,
             phase_state: 6,
             phase_factor: 1.0,
         });
+        // M⁻¹·(0, 0, F_u): the power unit's row of the block-diagonal mass matrix alone.
         harmonic.g.fill(0.0);
-        harmonic.g.rows_mut(3, 3).copy_from(&forcing);
-        harmonic.frequency = tractor.order * tractor.omega;
-        harmonic.phase_factor = tractor.order;
+        harmonic.g[5] = t.imbalance_amplitude() / t.m_d;
+        harmonic.frequency = t.order * t.omega;
+        harmonic.phase_factor = t.order;
         true
     }
 }

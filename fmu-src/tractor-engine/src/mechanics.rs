@@ -118,6 +118,12 @@ impl Tractor {
         Vector3::new(-1.0, -self.d, 1.0) * self.lambda
     }
 
+    /// The three springs and dampers as `(e, c, α)`: the front and rear tyres and the support,
+    /// each contributing `c·e·eᵀ` to `K` and `α·e·eᵀ` to `C`.
+    pub fn springs(&self) -> [(Vector3<f64>, f64, f64); 3] {
+        [(self.e1(), self.c1, self.alpha1), (self.e2(), self.c2, self.alpha2), (self.support_gradient(), self.c_d, self.alpha_d)]
+    }
+
     pub fn mass(&self) -> Matrix3<f64> {
         let coupling = self.m_f * self.x_f;
         Matrix3::new(self.m_f, coupling, 0.0, coupling, self.j0, 0.0, 0.0, 0.0, self.m_d)
@@ -273,5 +279,44 @@ mod tests {
         for i in 0..3 {
             assert!((got[i] - expected[i]).abs() <= 1e-13 * expected.amax(), "{i}: {} vs {}", got[i], expected[i]);
         }
+    }
+
+    /// The linear form (built from three mass solves) against the textbook blocks `−M⁻¹K`,
+    /// `−M⁻¹C`, `M⁻¹·Q_static` and `M⁻¹·e3·U(kω)²` with `M⁻¹` the inverse of the formed mass
+    /// matrix, to rounding.
+    #[test]
+    fn the_linear_form_is_the_textbook_one() {
+        use fmu_runtime::{LinearForm, Model};
+        let mut store = Store::with_start_values(&crate::interface::INFO);
+        store.reals[vr::OMEGA as usize] = 180.0;
+        store.reals[vr::M_RES as usize] = 2500.0;
+        store.reals[vr::Z1 as usize] = 0.01;
+        store.reals[vr::Z2 as usize] = -0.004;
+        store.reals[vr::C_D as usize] = 2.1e5;
+        store.reals[vr::ALPHA_D as usize] = 900.0;
+        let t = Tractor::from_store(&store);
+        let mut form = LinearForm::zeros(7);
+        assert!(crate::TractorEngine.linear_form(&store, &mut form));
+        let inverse = t.mass().try_inverse().unwrap();
+        let (k, c) = (-(inverse * t.stiffness()), -(inverse * t.damping()));
+        let close = |got: f64, expected: f64, scale: f64, what: &str| {
+            assert!((got - expected).abs() <= 1e-13 * scale, "{what}: {got} vs {expected}");
+        };
+        for i in 0..3 {
+            for j in 0..3 {
+                close(form.a[(3 + i, j)], k[(i, j)], k.amax(), "−M⁻¹K");
+                close(form.a[(3 + i, 3 + j)], c[(i, j)], c.amax(), "−M⁻¹C");
+                assert_eq!(form.a[(i, j)], 0.0);
+                assert_eq!(form.a[(i, 3 + j)], if i == j { 1.0 } else { 0.0 });
+            }
+        }
+        let b = inverse * t.static_force();
+        let g = inverse * Vector3::new(0.0, 0.0, t.imbalance_amplitude());
+        for i in 0..3 {
+            close(form.b[3 + i], b[i], b.amax(), "M⁻¹·Q");
+            close(form.harmonic.as_ref().unwrap().g[3 + i], g[i], g.amax(), "M⁻¹·e3·F");
+        }
+        assert_eq!((form.b[6], form.harmonic.as_ref().unwrap().frequency), (t.omega, t.order * t.omega));
+        assert!(form.a.row(6).iter().all(|&v| v == 0.0));
     }
 }

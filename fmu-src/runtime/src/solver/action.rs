@@ -385,24 +385,25 @@ impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
         scale
     }
 
-    /// `‖D⁻¹·M·D‖₁`: column `j` sums `|m_ij|·d_j/d_i` (the padding rows are zero). NaN when an
-    /// entry is NaN.
+    /// `‖D⁻¹·M·D‖₁`: column `j` sums `|m_ij|·d_j/d_i` (the padding rows are zero). The entries
+    /// are finite (checked before), so the sums are finite or `+∞`, never NaN.
     #[inline(always)]
     fn balanced_norm(&self, scale: &[f64; N]) -> f64 {
         let mut inverse = [1.0; P];
         for (di, d) in inverse.iter_mut().zip(scale) {
             *di = 1.0 / d;
         }
-        let mut norm: f64 = 0.0;
-        for (column, d) in self.columns.iter().zip(scale) {
-            let mut partial = [0.0; 4];
-            for (k, (v, di)) in column.iter().zip(&inverse).enumerate() {
-                partial[k % 4] += v.abs() * di;
+        let mut sums = [0.0; N];
+        for ((column, d), sum) in self.columns.iter().zip(scale).zip(sums.iter_mut()) {
+            let mut lanes = [0.0; 4];
+            for (rows, inverse) in column.chunks_exact(4).zip(inverse.chunks_exact(4)) {
+                for l in 0..4 {
+                    lanes[l] += rows[l].abs() * inverse[l];
+                }
             }
-            let sum = ((partial[0] + partial[1]) + (partial[2] + partial[3])) * d;
-            norm = if sum > norm || sum.is_nan() { sum } else { norm };
+            *sum = ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) * d;
         }
-        norm
+        sums.iter().fold(0.0, |norm: f64, &sum| norm.max(sum))
     }
 }
 

@@ -374,34 +374,46 @@ impl ExactStepper {
     fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
         let a = form.a.as_slice();
-        // The states in M: those with a non-zero entry in their row or column of A, or forced
-        // (bit k of `coupled`). More than 64 states are left to the exponential.
-        if n > 64 {
+        // The states in M: those with a non-zero entry in their row or column of A, or forced.
+        // More than 64 states are left to the exponential.
+        const MOST: usize = 64;
+        if n > MOST {
             return false;
         }
-        let mut coupled = 0u64;
+        let (mut in_row, mut in_column) = ([false; MOST], [false; MOST]);
         for (j, column) in a.chunks_exact(n.max(1)).enumerate() {
-            let mut rows = 0u64;
-            for (i, &v) in column.iter().enumerate() {
-                rows |= u64::from(v != 0.0) << i;
+            let mut any = false;
+            for (row, &v) in in_row.iter_mut().zip(column) {
+                *row |= v != 0.0;
+                any |= v != 0.0;
             }
-            coupled |= rows | u64::from(rows != 0) << j;
+            in_column[j] = any;
         }
         if let Some(hm) = harmonic {
-            for (k, &g) in hm.g.iter().enumerate().take(n) {
-                coupled |= u64::from(g != 0.0) << k;
+            for (row, &g) in in_row.iter_mut().zip(hm.g.iter()) {
+                *row |= g != 0.0;
             }
         }
         let kept = &mut self.work.kept;
         kept.clear();
-        kept.extend((0..n).filter(|&k| coupled >> k & 1 != 0));
+        kept.extend((0..n).filter(|&k| in_row[k] || in_column[k]));
         let nk = kept.len();
+        // The kept states are the first nk (a clock such as the crank angle comes last): copy
+        // column prefixes.
+        let leading = kept.last().is_none_or(|&last| last + 1 == nk);
         let size = nk + 1 + if harmonic.is_some() { 2 } else { 0 };
         let mut m = self.action.matrix(size);
         for (jj, &j) in kept.iter().enumerate() {
             let column = &a[j * n..(j + 1) * n];
-            for (out, &i) in m.column(jj).iter_mut().zip(kept.iter()) {
-                *out = column[i] * h;
+            let out = &mut m.column(jj)[..nk];
+            if leading {
+                for (o, &v) in out.iter_mut().zip(&column[..nk]) {
+                    *o = v * h;
+                }
+            } else {
+                for (o, &i) in out.iter_mut().zip(kept.iter()) {
+                    *o = column[i] * h;
+                }
             }
         }
         let b = self.work.b.as_slice();
