@@ -61,7 +61,7 @@ fn field_work_10s(c: &mut Criterion) {
     let mut group = c.benchmark_group("field_work");
     group.sample_size(10);
     group.throughput(Throughput::Elements(10_000));
-    group.bench_function("three_fmus_10s_1ms_jacobi", |b| b.iter(|| cosim::run(&system, &options).unwrap().rows.len()));
+    group.bench_function("three_fmus_10s_1ms_jacobi", |b| b.iter(|| cosim::run(&system, &options).unwrap().len()));
     group.finish();
 }
 

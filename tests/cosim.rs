@@ -35,9 +35,9 @@ fn ours(system: &Path, algorithm: Algorithm) -> Results {
 }
 
 /// Largest difference over the run, relative to the column's largest magnitude.
-fn worst_difference(a: &[Vec<f64>], b: &[Vec<f64>], column: usize) -> f64 {
-    let scale = a.iter().map(|r| r[column].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-    a.iter().zip(b).map(|(x, y)| (x[column] - y[column]).abs()).fold(0.0, f64::max) / scale
+fn worst_difference<A: AsRef<[f64]>, B: AsRef<[f64]>>(a: &[A], b: &[B], column: usize) -> f64 {
+    let scale = a.iter().map(|r| r.as_ref()[column].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    a.iter().zip(b).map(|(x, y)| (x.as_ref()[column] - y.as_ref()[column]).abs()).fold(0.0, f64::max) / scale
 }
 
 #[test]
@@ -68,7 +68,8 @@ fn libcosim_and_our_master_agree_on_the_field_work_system() {
     expected_header.extend(results.names.iter().cloned());
     assert_eq!(header, expected_header);
     // libcosim records after each step; our first row is the initial point.
-    let mine = &results.rows[1..];
+    let rows: Vec<&[f64]> = results.rows().collect();
+    let mine = &rows[1..];
     assert_eq!(mine.len(), theirs.len());
     for (m, t) in mine.iter().zip(&theirs) {
         assert_eq!(m[0], t[0], "communication points differ");
@@ -88,7 +89,8 @@ fn libcosim_and_our_master_agree_on_the_field_work_system() {
     // Gauss–Seidel: a different order, so not the same numbers, but the same motion.
     let gs = ours(&assembled.folder, Algorithm::GaussSeidel);
     let y = results.names.iter().position(|n| n == "TractorEngine.y_d").unwrap() + 1;
-    let diff = worst_difference(&results.rows, &gs.rows, y);
+    let gs_rows: Vec<&[f64]> = gs.rows().collect();
+    let diff = worst_difference(&rows, &gs_rows, y);
     assert!(diff > 0.0 && diff < 0.05, "Gauss-Seidel vs Jacobi on y_d: {diff:e}");
     std::fs::remove_dir_all(&out).ok();
 }

@@ -14,7 +14,7 @@ fn main() {
     let options = benchmarks::field_work_options();
     for _ in 0..runs {
         let started = std::time::Instant::now();
-        let rows = cosim::run(&system, &options).expect("running the field-work system").rows.len();
+        let rows = cosim::run(&system, &options).expect("running the field-work system").len();
         let seconds = started.elapsed().as_secs_f64();
         println!("{rows} rows, {:.3} µs per communication step", seconds / (rows - 1) as f64 * 1e6);
     }

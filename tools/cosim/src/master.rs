@@ -266,18 +266,19 @@ impl<'a> Runner<'a> {
         result.map_err(self.fail(c, time))
     }
 
-    fn row(&self, time: f64, columns: &[Column]) -> Vec<f64> {
-        let mut row = Vec::with_capacity(columns.len() + 1);
-        row.push(time);
-        for col in columns {
-            let node = &self.nodes[col.component];
-            row.push(match col.base {
-                BaseType::Real => node.real_out.values[col.slot],
-                BaseType::Integer => node.integer_out.values[col.slot] as f64,
-                _ => node.boolean_out.values[col.slot] as u8 as f64,
-            });
-        }
-        row
+    /// Appends the row of the recorded variables at `time` to `results`.
+    fn record(&self, results: &mut Results, time: f64, columns: &[Column]) {
+        results.push_with(|row| {
+            row[0] = time;
+            for (value, col) in row[1..].iter_mut().zip(columns) {
+                let node = &self.nodes[col.component];
+                *value = match col.base {
+                    BaseType::Real => node.real_out.values[col.slot],
+                    BaseType::Integer => node.integer_out.values[col.slot] as f64,
+                    _ => node.boolean_out.values[col.slot] as u8 as f64,
+                };
+            }
+        });
     }
 }
 
@@ -458,7 +459,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
 
     let steps = ((stop_ns - start_ns) + step_ns - 1) / step_ns;
     let mut results = Results::new(names, steps as usize + 1);
-    results.push(r.row(start, &columns));
+    r.record(&mut results, start, &columns);
     let progress = if options.progress {
         indicatif::ProgressBar::new(steps as u64)
     } else {
@@ -496,11 +497,11 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
             for c in 0..n {
                 r.read_outputs(c, reached)?;
             }
-            results.push(r.row(reached, &columns));
+            r.record(&mut results, reached, &columns);
             results.ended = Some(Ending { component: system.components[ended_by].name.clone(), time: reached });
             break;
         }
-        results.push(r.row(t_next, &columns));
+        r.record(&mut results, t_next, &columns);
         if k % 1000 == 0 {
             progress.set_position(k as u64);
         }

@@ -6,12 +6,15 @@ use std::io::Write;
 use std::path::Path;
 
 /// Values of the recorded variables at each communication point.
+///
+/// The rows `[time, values...]` lie one after the other in one vector ([`Results::width`]
+/// numbers each), so recording a row writes into reserved memory and allocates nothing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Results {
     /// Qualified names (`Component.variable`), without `time`.
     pub names: Vec<String>,
-    /// Rows of `[time, values...]`.
-    pub rows: Vec<Vec<f64>>,
+    /// The rows, flat.
+    values: Vec<f64>,
     /// Set when a component ended the run before the stop time.
     pub ended: Option<Ending>,
 }
@@ -26,23 +29,67 @@ pub struct Ending {
 }
 
 impl Results {
+    /// No rows yet, with room for `capacity` rows.
     pub fn new(names: Vec<String>, capacity: usize) -> Results {
-        Results { names, rows: Vec::with_capacity(capacity), ended: None }
+        let values = Vec::with_capacity(capacity * (names.len() + 1));
+        Results { names, values, ended: None }
     }
 
-    pub fn push(&mut self, row: Vec<f64>) {
-        debug_assert_eq!(row.len(), self.names.len() + 1);
-        self.rows.push(row);
+    /// The given rows (each `[time, values...]`, one more number than `names`).
+    pub fn from_rows<'r>(names: Vec<String>, rows: impl IntoIterator<Item = &'r [f64]>) -> Results {
+        let mut results = Results::new(names, 0);
+        for row in rows {
+            results.push(row);
+        }
+        results
+    }
+
+    /// Numbers in a row: the time and one per name.
+    pub fn width(&self) -> usize {
+        self.names.len() + 1
+    }
+
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        self.values.len() / self.width()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// Appends the row `[time, values...]`.
+    pub fn push(&mut self, row: &[f64]) {
+        assert_eq!(row.len(), self.width(), "a row has the time and one value per name");
+        self.values.extend_from_slice(row);
+    }
+
+    /// Appends a row that `fill` writes (given [`Results::width`] zeros): no temporary.
+    pub fn push_with(&mut self, fill: impl FnOnce(&mut [f64])) {
+        let start = self.values.len();
+        self.values.resize(start + self.width(), 0.0);
+        fill(&mut self.values[start..]);
+    }
+
+    /// Row `k`, `[time, values...]`.
+    pub fn row(&self, k: usize) -> &[f64] {
+        let width = self.width();
+        &self.values[k * width..(k + 1) * width]
+    }
+
+    /// The rows in order.
+    pub fn rows(&self) -> std::slice::ChunksExact<'_, f64> {
+        self.values.chunks_exact(self.width())
     }
 
     /// The column of `name`, if recorded.
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.names.iter().position(|n| n == name)? + 1;
-        Some(self.rows.iter().map(|r| r[i]).collect())
+        Some(self.rows().map(|r| r[i]).collect())
     }
 
     pub fn times(&self) -> Vec<f64> {
-        self.rows.iter().map(|r| r[0]).collect()
+        self.rows().map(|r| r[0]).collect()
     }
 
     /// The CSV text; numbers as [`number`] writes them.
@@ -60,7 +107,7 @@ impl Results {
             line.push_str(&format!(",\"{}\"", name.replace('"', "\"\"")));
         }
         writeln!(out, "{line}")?;
-        for row in &self.rows {
+        for row in self.rows() {
             line.clear();
             for (i, &v) in row.iter().enumerate() {
                 if i > 0 {
@@ -92,7 +139,23 @@ pub fn number(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::number;
+    use super::{number, Results};
+
+    /// Rows go in and come out as they were, through both ways of appending them.
+    #[test]
+    fn rows_are_kept_in_order() {
+        let mut r = Results::new(vec!["a".into(), "b".into()], 1);
+        assert!(r.is_empty());
+        r.push(&[0.0, 1.0, 2.0]);
+        r.push_with(|row| row.copy_from_slice(&[0.5, 3.0, 4.0]));
+        assert_eq!((r.len(), r.width()), (2, 3));
+        assert_eq!(r.row(1), [0.5, 3.0, 4.0]);
+        assert_eq!(r.rows().collect::<Vec<_>>(), [[0.0, 1.0, 2.0], [0.5, 3.0, 4.0]]);
+        assert_eq!(r.column("b"), Some(vec![2.0, 4.0]));
+        assert_eq!(r.times(), [0.0, 0.5]);
+        assert_eq!(Results::from_rows(r.names.clone(), r.rows()), r);
+        assert_eq!(r.to_csv(), "\"time\",\"a\",\"b\"\n0,1,2\n0.5,3,4\n");
+    }
 
     #[test]
     fn numbers_are_short_and_exact() {

@@ -90,7 +90,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         say(format!("component \"{}\" ended the simulation at t = {} s (fmi2Terminated)", ended.component, number(ended.time)));
     }
     if output != Path::new("-") {
-        say(format!("{} communication points of {} variables written to {}", results.rows.len(), results.names.len(), output.display()));
+        say(format!("{} communication points of {} variables written to {}", results.len(), results.names.len(), output.display()));
     }
     if let Some(png) = &args.plot {
         if unlabelled {

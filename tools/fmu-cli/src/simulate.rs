@@ -120,11 +120,8 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
     };
     let results = ::cosim::run(&system, &options).map_err(|e| Failure(format!("{file}: {e}")))?;
 
-    let written = Results {
-        names: columns.clone(),
-        rows: results.rows.iter().map(|row| row[..=columns.len()].to_vec()).collect(),
-        ended: results.ended.clone(),
-    };
+    let mut written = Results::from_rows(columns.clone(), results.rows().map(|row| &row[..=columns.len()]));
+    written.ended = results.ended.clone();
     csv.write(|out| written.write_csv_to(out, &columns))?;
     let mut files = vec![csv];
     if let Some(mut png) = png.take() {
@@ -136,7 +133,7 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
         eprintln!("{file}: the FMU ended the simulation at t = {} s (fmi2Terminated)", number(ended.time));
     }
     if verbose && output != Path::new("-") {
-        eprintln!("{} rows written to {}", written.rows.len(), output.display());
+        eprintln!("{} rows written to {}", written.len(), output.display());
     }
     Ok(())
 }
@@ -274,7 +271,7 @@ fn draw(fmu: &Fmu, png: &mut Pending, names: &[String], plotted: &[String], resu
         .iter()
         .map(|name| {
             let column = 1 + names.iter().position(|n| n == name).expect("plotted variables are recorded");
-            let raw: Vec<f64> = results.rows.iter().map(|row| row[column]).collect();
+            let raw: Vec<f64> = results.rows().map(|row| row[column]).collect();
             let scale = fmu.variable(name).ok().and_then(|v| units::display(fmu.description(), v));
             match scale {
                 Some(scale) => (name.clone(), Some(scale.unit.clone()), raw.iter().map(|&v| scale.show(v)).collect()),

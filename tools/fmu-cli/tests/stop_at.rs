@@ -129,8 +129,8 @@ fn the_cosim_api_ends_a_one_component_system_when_its_fmu_asks() {
     let system = cosim::System::single(fmi_import::Fmu::open(stop_at()).unwrap());
     let results = cosim::run(&system, &options).unwrap();
     assert_eq!(results.ended, None);
-    assert_eq!(results.rows.len(), 21);
-    assert_eq!(results.rows.last().unwrap()[0], 10.0);
+    assert_eq!(results.len(), 21);
+    assert_eq!(results.row(20)[0], 10.0);
 
     // A Discard without Terminated is the error it is.
     let mut system = cosim::System::single(fmi_import::Fmu::open(stop_at()).unwrap());

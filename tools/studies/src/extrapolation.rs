@@ -54,14 +54,14 @@ fn errors(run: &Results, reference: &Results, ratio: usize) -> Vec<SignalError> 
     (0..SIGNALS.len())
         .map(|j| {
             let (mut max_abs, mut sum, mut reference_max) = (0.0f64, 0.0, 0.0f64);
-            for (k, row) in run.rows.iter().enumerate() {
-                let r = reference.rows[k * ratio][j + 1];
+            for (k, row) in run.rows().enumerate() {
+                let r = reference.row(k * ratio)[j + 1];
                 let e = row[j + 1] - r;
                 max_abs = max_abs.max(e.abs());
                 sum += e * e;
                 reference_max = reference_max.max(r.abs());
             }
-            SignalError { signal: SIGNALS[j].to_owned(), max_abs, rms: (sum / run.rows.len() as f64).sqrt(), reference_max }
+            SignalError { signal: SIGNALS[j].to_owned(), max_abs, rms: (sum / run.len() as f64).sqrt(), reference_max }
         })
         .collect()
 }
