@@ -371,32 +371,20 @@ impl ExactStepper {
     /// its harmonic forcing zero, such as a crank angle — is left out of `M` and advanced as
     /// `x + b·h`. False when the action declines (too large or not finite): the caller takes
     /// the exponential, which refuses or computes it.
+    #[inline(never)] // its own entry in a profile
     fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
         let a = form.a.as_slice();
-        // The states in M: those with a non-zero entry in their row or column of A, or forced.
-        // More than 64 states are left to the exponential.
-        const MOST: usize = 64;
-        if n > MOST {
-            return false;
-        }
-        let (mut in_row, mut in_column) = ([false; MOST], [false; MOST]);
-        for (j, column) in a.chunks_exact(n.max(1)).enumerate() {
-            let mut any = false;
-            for (row, &v) in in_row.iter_mut().zip(column) {
-                *row |= v != 0.0;
-                any |= v != 0.0;
-            }
-            in_column[j] = any;
-        }
-        if let Some(hm) = harmonic {
-            for (row, &g) in in_row.iter_mut().zip(hm.g.iter()) {
-                *row |= g != 0.0;
-            }
-        }
+        // The states in M: those with a non-zero entry in their column or row of A, or forced
+        // (the column's first entries usually decide).
+        let uncoupled = |k: usize| {
+            a[k * n..(k + 1) * n].iter().all(|&v| v == 0.0)
+                && (0..n).all(|j| a[j * n + k] == 0.0)
+                && harmonic.is_none_or(|hm| hm.g[k] == 0.0)
+        };
         let kept = &mut self.work.kept;
         kept.clear();
-        kept.extend((0..n).filter(|&k| in_row[k] || in_column[k]));
+        kept.extend((0..n).filter(|&k| !uncoupled(k)));
         let nk = kept.len();
         // The kept states are the first nk (a clock such as the crank angle comes last): copy
         // column prefixes.
