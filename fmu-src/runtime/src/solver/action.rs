@@ -153,8 +153,8 @@ fn degree(theta: f64) -> usize {
 /// `norm/s ≤ STAGE_NORM`, which for this table are also the fewest products `s·m` (a test
 /// compares every admissible `s`), or `None` when more than [`MAX_STAGES`] would be needed.
 fn plan(norm: f64) -> Option<(usize, usize)> {
-    if !(norm <= MAX_STAGES as f64 * STAGE_NORM) {
-        return None; // also NaN
+    if norm.is_nan() || norm > MAX_STAGES as f64 * STAGE_NORM {
+        return None;
     }
     let stages = ((norm / STAGE_NORM).ceil() as usize).max(1);
     Some((stages, degree(norm / stages as f64)))
@@ -442,7 +442,7 @@ mod tests {
             assert!(bound(theta, m) <= UNIT_ROUNDOFF, "θ_{m} = {theta} is within the bound");
             assert!(bound(theta * (1.0 + 1e-5), m) > UNIT_ROUNDOFF, "θ_{m} = {theta} is the largest to 1e-5");
         }
-        assert!(THETA[MAX_DEGREE] >= STAGE_NORM && THETA[MAX_DEGREE - 1] < STAGE_NORM);
+        const { assert!(THETA[MAX_DEGREE] >= STAGE_NORM && THETA[MAX_DEGREE - 1] < STAGE_NORM) };
         assert_eq!((degree(0.0), degree(0.2), degree(1.0)), (0, 11, 18));
         // The bound holds at the chosen degree and fails one below.
         for theta in [0.01, 0.1, 0.3, 0.7, 1.0] {
@@ -523,7 +523,7 @@ mod tests {
         fn compare<const N: usize, const P: usize>() {
             let m = DMatrix::from_fn(N, N, |i, j| {
                 let k = j * N + i;
-                ((k * 7919 % 101) as f64 - 50.0) * 1e-3 * if k % 3 == 0 { 40.0 } else { 0.3 }
+                ((k * 7919 % 101) as f64 - 50.0) * 1e-3 * if k.is_multiple_of(3) { 40.0 } else { 0.3 }
             });
             let mut a = ExpAction::default();
             fill(&mut a, &m);
