@@ -94,12 +94,12 @@ impl Model for TractorEngine {
         if r(vr::M1) >= r(vr::M_TR) {
             return Err(format!("m1 = {} kg must be less than the tractor's mass m_tr = {} kg", r(vr::M1), r(vr::M_TR)));
         }
-        let t = Tractor::from_store(s);
-        let schur = t.frame_schur_complement();
+        let ((m_f, x_f), j0) = (Tractor::frame(s), r(vr::J0));
+        let schur = mechanics::schur_complement(m_f, x_f, j0);
         if schur <= 0.0 || schur.is_nan() {
             return Err(format!(
-                "J0 = {} kg.m2 is too small: the frame's mass {} kg sits {} m from the centre of mass, so J0 must exceed {} kg.m2",
-                t.j0, t.m_f, -t.x_f, t.m_f * t.x_f * t.x_f));
+                "J0 = {j0} kg.m2 is too small: the frame's mass {m_f} kg sits {} m from the centre of mass, so J0 must exceed {} kg.m2",
+                -x_f, m_f * x_f * x_f));
         }
         Ok(())
     }

@@ -35,6 +35,12 @@ use nalgebra::{Matrix3, Vector3};
 use crate::interface::vr;
 use fmu_runtime::Store;
 
+/// `J0 − m_f·x_f²`, computed as the block solve of the mass matrix uses it.
+pub fn schur_complement(m_f: f64, x_f: f64, j0: f64) -> f64 {
+    let coupling = m_f * x_f;
+    j0 - coupling * (coupling / m_f)
+}
+
 /// Parameters and inputs of one evaluation, read from the store.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tractor {
@@ -78,13 +84,13 @@ impl Tractor {
     pub fn from_store(s: &Store) -> Tractor {
         let r = |v: u32| s.reals[v as usize];
         let (m_tr, m_d, l, m1, d) = (r(vr::M_TR), r(vr::M_D), r(vr::L), r(vr::M1), r(vr::D));
-        let m_f = m_tr - m_d;
+        let (m_f, x_f) = Tractor::frame(s);
         let a = l * m1 / m_tr;
         Tractor {
             m_f,
             m_d,
             j0: r(vr::J0),
-            x_f: -m_d * d / m_f,
+            x_f,
             a,
             b: l - a,
             d,
@@ -103,6 +109,14 @@ impl Tractor {
             z1: r(vr::Z1),
             z2: r(vr::Z2),
         }
+    }
+
+    /// The frame's mass `m_f = m_tr − m_d` and the position `x_f = −m_d·d/m_f` of its centre
+    /// of mass, as [`Tractor::from_store`] sets them.
+    pub fn frame(s: &Store) -> (f64, f64) {
+        let r = |v: u32| s.reals[v as usize];
+        let m_f = r(vr::M_TR) - r(vr::M_D);
+        (m_f, -r(vr::M_D) * r(vr::D) / m_f)
     }
 
     fn e1(&self) -> Vector3<f64> {
@@ -183,8 +197,7 @@ impl Tractor {
     /// `J0 − m_f·x_f²` as [`Tractor::solve_mass`] computes it: with `m_f > 0` and `m_d > 0`,
     /// the mass matrix is positive definite exactly when this is positive.
     pub fn frame_schur_complement(&self) -> f64 {
-        let coupling = self.m_f * self.x_f;
-        self.j0 - coupling * (coupling / self.m_f)
+        schur_complement(self.m_f, self.x_f, self.j0)
     }
 
     /// `M⁻¹·r` for the mass matrix `[[m_f, m_f·x_f, 0], [m_f·x_f, J0, 0], [0, 0, m_d]]`: the
