@@ -273,8 +273,8 @@ impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
     /// The balancing `D` only decides the degree and the stages: since its entries are powers
     /// of two, the series evaluated for `D⁻¹·M·D` on `D⁻¹·z` and scaled back by `D` rounds
     /// exactly as the series for `M` on `z` (every product and sum of a row is scaled by the
-    /// same power of two), so the series runs on `M` itself. A product sums the even and the
-    /// odd columns in two accumulators (two chains of fused multiply–adds half as long).
+    /// same power of two), so the series runs on `M` itself. A product sums its columns in four
+    /// accumulators (four chains of fused multiply–adds a quarter as long).
     #[inline(always)]
     fn series(&self, v: &mut [f64; P], stages: usize, degree: usize) {
         let inverse_stages = 1.0 / stages as f64;
@@ -283,25 +283,16 @@ impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
             let mut term = sum;
             for j in 1..=degree {
                 let factor = inverse_stages / j as f64;
-                let (mut even, mut odd) = ([0.0; P], [0.0; P]);
-                let mut k = 0;
-                while k + 1 < N {
-                    let (a, b) = (term[k], term[k + 1]);
-                    let (first, second) = (&self.columns[k], &self.columns[k + 1]);
+                // Four accumulators, column k in accumulator k mod 4.
+                let mut acc = [[0.0; P]; 4];
+                for (k, column) in self.columns.iter().enumerate() {
+                    let (a, out) = (term[k], &mut acc[k % 4]);
                     for i in 0..P {
-                        even[i] = first[i].mul_add(a, even[i]);
-                        odd[i] = second[i].mul_add(b, odd[i]);
-                    }
-                    k += 2;
-                }
-                if k < N {
-                    let (a, last) = (term[k], &self.columns[k]);
-                    for i in 0..P {
-                        even[i] = last[i].mul_add(a, even[i]);
+                        out[i] = column[i].mul_add(a, out[i]);
                     }
                 }
                 for i in 0..P {
-                    term[i] = (even[i] + odd[i]) * factor;
+                    term[i] = ((acc[0][i] + acc[1][i]) + (acc[2][i] + acc[3][i])) * factor;
                     sum[i] += term[i];
                 }
             }
