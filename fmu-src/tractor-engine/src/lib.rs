@@ -199,7 +199,7 @@ impl Model for TractorEngine {
             return false;
         }
         let springs = t.springs();
-        let solved = springs.map(|(e, _, _)| t.solve_mass(&e));
+        let solved = [t.solve_mass(&springs[0].0), t.solve_mass(&springs[1].0), t.solve_mass(&springs[2].0)];
         let a = form.a.as_mut_slice(); // 7×7, column-major
         a.fill(0.0);
         for i in 0..3 {

@@ -367,29 +367,31 @@ impl ExactStepper {
 
     /// `x₁ = e^{M·h}·[x₀; 1; sin ψ; cos ψ]` restricted to `x`, with `M` the system augmented with
     /// the constant forcing `b` (in `work.b`) and the oscillator of the harmonic forcing (when
-    /// present). When `M` would exceed [`MAX_DIMENSION`], a state that only integrates its
-    /// constant rate — its row and column of `A` and its harmonic forcing zero, such as a crank
-    /// angle — is left out of `M` and advanced as `x + b·h`; otherwise it stays in `M`, where
-    /// its zero column adds nothing to the other states and its row adds `b·h` (in one stage
-    /// the bits of `x + b·h`). False when the action declines (too large or not finite): the
-    /// caller takes the exponential, which refuses or computes it.
+    /// present). A state that only integrates its constant rate — its row and column of `A` and
+    /// its harmonic forcing zero, such as a crank angle — is left out of `M` and advanced as
+    /// `x + b·h`: the phase state of the harmonic forcing when it is one, and when `M` would
+    /// exceed [`MAX_DIMENSION`] every such state. Another such state stays in `M`, where its
+    /// zero column adds nothing to the other states and its row adds `b·h` (in one stage the
+    /// bits of `x + b·h`). False when the action declines (too large or not finite): the caller
+    /// takes the exponential, which refuses or computes it.
     #[inline(never)] // its own entry in a profile
     fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
         let a = form.a.as_slice();
-        // The states in M: all of them when they fit (a clock's zero column costs less than
-        // finding it); otherwise those with a non-zero entry in their column or row of A, or
-        // forced (the column's first entries usually decide).
+        // The states in M: when they fit, all but the phase state of the harmonic forcing if it
+        // only integrates its rate (one state to look at); otherwise those with a non-zero entry
+        // in their column or row of A, or forced (the column's first entries usually decide).
+        let uncoupled = |k: usize| {
+            a[k * n..(k + 1) * n].iter().all(|&v| v == 0.0)
+                && (0..n).all(|j| a[j * n + k] == 0.0)
+                && harmonic.is_none_or(|hm| hm.g[k] == 0.0)
+        };
         let kept = &mut self.work.kept;
         kept.clear();
         if n + 3 <= MAX_DIMENSION {
-            kept.extend(0..n);
+            let phase = form.harmonic.as_ref().map(|hm| hm.phase_state).filter(|&k| k < n && uncoupled(k));
+            kept.extend((0..n).filter(|&k| Some(k) != phase));
         } else {
-            let uncoupled = |k: usize| {
-                a[k * n..(k + 1) * n].iter().all(|&v| v == 0.0)
-                    && (0..n).all(|j| a[j * n + k] == 0.0)
-                    && harmonic.is_none_or(|hm| hm.g[k] == 0.0)
-            };
             kept.extend((0..n).filter(|&k| !uncoupled(k)));
         }
         let nk = kept.len();
