@@ -25,12 +25,12 @@
 //! (the tail against a geometric series of ratio `θ/(m+2)`) and `‖e^{Y}‖ ≥ e^{−θ}` (from
 //! `1 = ‖e^{Y}e^{−Y}‖`), so a stage's relative truncation error is at most
 //! `e^{θ}·(m+2)/(m+2−θ)·θ^{m+1}/(m+1)!`; `m` is the least degree that makes this at most
-//! `2⁻⁵³` (unit roundoff), read from the table [`THETA`] of the largest `θ` each degree
+//! `2⁻⁵³` (unit roundoff), read from the table `THETA` of the largest `θ` each degree
 //! allows. At `θ = 0.2` that is `m = 11`, at `θ = 1` `m = 18`: eleven products of a 9×9
 //! matrix with a vector for a tractor step, against the 14×14 Padé exponential and the complex
 //! 7×7 solve that the cached path needs when the form changed.
 //!
-//! Balancing once per pattern: `D` only decides `s` and `m` (module [`Kernel::series`]); any
+//! Balancing once per pattern: `D` only decides `s` and `m` (see `Kernel::series`); any
 //! `D` gives a valid bound, with the norm of the current `M` under it. So `D` is computed from
 //! the binary exponents of `M`'s entries (each `|m_ij|` rounded down to a power of two) and
 //! kept while those exponents stay the same: a form that changes a little at each step
