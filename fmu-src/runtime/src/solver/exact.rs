@@ -45,7 +45,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use super::action::{Declined, ExpAction};
+use super::action::{Declined, ExpAction, MAX_DIMENSION};
 use super::step_clock::StepClock;
 use super::step_map::{HarmonicParts, Parts, StepMap};
 use super::SolverError;
@@ -382,38 +382,62 @@ impl ExactStepper {
     /// the constant forcing `b` (in `work.b`) and the oscillator of the harmonic forcing (when
     /// present). A state that only integrates its constant rate — its row and column of `A` and
     /// its harmonic forcing zero, such as a crank angle — is left out of `M` and advanced as
-    /// `x + b·h`. False when the action declines (too large or not finite): the caller takes
-    /// the exponential, which refuses or computes it.
+    /// `x + b·h`: the phase state of the harmonic forcing when it is one, and when `M` would
+    /// exceed [`MAX_DIMENSION`] every such state. Another such state stays in `M`, where its
+    /// zero column adds nothing to the other states and its row adds `b·h` (in one stage the
+    /// bits of `x + b·h`). False when the action declines (too large or not finite): the caller
+    /// takes the exponential, which refuses or computes it.
+    #[inline(never)] // its own entry in a profile
     fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
         let a = form.a.as_slice();
-        let clock = |k: usize| {
-            (0..n).all(|i| a[k * n + i] == 0.0 && a[i * n + k] == 0.0) && harmonic.iter().all(|hm| hm.g[k] == 0.0)
+        // The states in M: when they fit, all but the phase state of the harmonic forcing if it
+        // only integrates its rate (one state to look at); otherwise those with a non-zero entry
+        // in their column or row of A, or forced (the column's first entries usually decide).
+        let uncoupled = |k: usize| {
+            a[k * n..(k + 1) * n].iter().all(|&v| v == 0.0)
+                && (0..n).all(|j| a[j * n + k] == 0.0)
+                && harmonic.is_none_or(|hm| hm.g[k] == 0.0)
         };
         let kept = &mut self.work.kept;
         kept.clear();
-        kept.extend((0..n).filter(|&k| !clock(k)));
+        if n + 3 <= MAX_DIMENSION {
+            let phase = form.harmonic.as_ref().map(|hm| hm.phase_state).filter(|&k| k < n && uncoupled(k));
+            kept.extend((0..n).filter(|&k| Some(k) != phase));
+        } else {
+            kept.extend((0..n).filter(|&k| !uncoupled(k)));
+        }
         let nk = kept.len();
+        // The kept states are the first nk (a clock such as the crank angle comes last): copy
+        // column prefixes.
+        let leading = kept.last().is_none_or(|&last| last + 1 == nk);
         let size = nk + 1 + if harmonic.is_some() { 2 } else { 0 };
-        let m = self.action.matrix(size);
+        let mut m = self.action.matrix(size);
         for (jj, &j) in kept.iter().enumerate() {
             let column = &a[j * n..(j + 1) * n];
-            for (ii, &i) in kept.iter().enumerate() {
-                m[jj * size + ii] = column[i] * h;
+            let out = &mut m.column(jj)[..nk];
+            if leading {
+                for (o, &v) in out.iter_mut().zip(&column[..nk]) {
+                    *o = v * h;
+                }
+            } else {
+                for (o, &i) in out.iter_mut().zip(kept.iter()) {
+                    *o = column[i] * h;
+                }
             }
         }
         let b = self.work.b.as_slice();
-        for (ii, &i) in kept.iter().enumerate() {
-            m[nk * size + ii] = b[i] * h;
+        for (out, &i) in m.column(nk).iter_mut().zip(kept.iter()) {
+            *out = b[i] * h;
         }
         if let Some(hm) = harmonic {
             let (s, c) = (nk + 1, nk + 2);
-            for (ii, &i) in kept.iter().enumerate() {
-                m[s * size + ii] = hm.g[i] * h;
+            for (out, &i) in m.column(s).iter_mut().zip(kept.iter()) {
+                *out = hm.g[i] * h;
             }
             // d/dt sin ψ = Ω·cos ψ, d/dt cos ψ = −Ω·sin ψ.
-            m[c * size + s] = hm.frequency * h;
-            m[s * size + c] = -hm.frequency * h;
+            m[(s, c)] = hm.frequency * h;
+            m[(c, s)] = -hm.frequency * h;
         }
         let x0 = self.work.x0.as_slice();
         let z = &mut self.work.z;
