@@ -68,7 +68,8 @@ impl Model for TractorEngine {
     /// property test holds the two together). Across variables: `m_d < m_tr`, `m1 < m_tr`, and a
     /// positive-definite mass matrix (`J0 > m_f·x_f²`).
     fn check(&self, s: &Store) -> Result<(), String> {
-        let r = |v: u32| s.reals[v as usize];
+        let reals: &[f64; vr::REAL_COUNT] = s.reals.as_slice().try_into().expect("the store holds TractorEngine's Reals");
+        let r = |v: u32| reals[v as usize];
         let positive = [
             ("m_tr", vr::M_TR), ("m_d", vr::M_D), ("L", vr::L), ("m1", vr::M1), ("J0", vr::J0),
             ("c1", vr::C1), ("c2", vr::C2), ("c_d", vr::C_D),

@@ -154,7 +154,7 @@ impl LastForm {
 
 /// The harmonic forcing that needs the oscillator: present, non-zero and at a non-zero frequency.
 fn oscillating(form: &LinearForm) -> Option<&Harmonic> {
-    form.harmonic.as_ref().filter(|hm| hm.frequency != 0.0 && hm.g.iter().any(|&v| v != 0.0))
+    form.harmonic.as_ref().filter(|hm| hm.frequency != 0.0 && hm.g.as_slice().iter().any(|&v| v != 0.0))
 }
 
 #[derive(Debug, Clone)]
@@ -312,7 +312,7 @@ impl ExactStepper {
         }
         self.work.x0.copy_from_slice(x);
         self.work.b.copy_from(&form.b);
-        let mut harmonic = form.harmonic.as_ref().filter(|hm| hm.g.iter().any(|&v| v != 0.0));
+        let mut harmonic = form.harmonic.as_ref().filter(|hm| hm.g.as_slice().iter().any(|&v| v != 0.0));
         let phase = harmonic.map_or(0.0, |hm| hm.phase(x));
         // A harmonic at zero frequency is the constant forcing g·sin ψ₀ of this step alone.
         let mut folded = false;
