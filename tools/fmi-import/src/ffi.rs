@@ -19,6 +19,7 @@ pub type FmiString = sys::fmi2String;
 pub type Status = sys::fmi2Status;
 
 pub const TRUE: Boolean = sys::fmi2True;
+pub const OK: Status = sys::fmi2OK;
 
 /// `fmi2Type` `fmi2CoSimulation`.
 pub const CO_SIMULATION: sys::fmi2Type = sys::fmi2CoSimulation;

@@ -128,14 +128,30 @@ impl Instance {
         unsafe { &self.host.as_ref().log }
     }
 
-    /// Makes one FMI call and maps its status.
+    /// Makes one FMI call and maps its status. The common case — no earlier fatal status,
+    /// nothing logged before or during the call, `fmi2OK` — is three loads and a comparison
+    /// around the call; everything else goes through [`Instance::finish_call`].
+    #[inline]
     fn call(&mut self, function: &'static str, c_call: impl FnOnce(&Api, ffi::Component) -> c_int) -> Result<Status, Error> {
         if self.shared.fatal.load(Ordering::SeqCst) {
             return Err(Error::AfterFatal { function, instance: self.name().to_owned() });
         }
         // Anything logged outside a call (by a thread of the FMU) goes out first.
-        self.log().drain("between calls", Status::Ok);
-        let status = Status::from_code(c_call(&self.shared.api, self.component));
+        if self.log().pending() {
+            self.log().drain("between calls", Status::Ok);
+        }
+        let code = c_call(&self.shared.api, self.component);
+        if code == ffi::OK && !self.log().pending() {
+            return Ok(Status::Ok);
+        }
+        self.finish_call(function, code)
+    }
+
+    /// The status of a call that logged something or did not return `fmi2OK`: its messages
+    /// drained, an error made of them.
+    #[cold]
+    fn finish_call(&mut self, function: &'static str, code: c_int) -> Result<Status, Error> {
+        let status = Status::from_code(code);
         let messages = self.log().drain(function, status);
         match status {
             Status::Ok | Status::Warning => Ok(status),

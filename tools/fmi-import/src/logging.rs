@@ -44,6 +44,12 @@ impl Log {
         Route { deliver, owner }
     }
 
+    /// Whether messages may be waiting (a plain load, for the hot path of a call).
+    #[inline]
+    pub fn pending(&self) -> bool {
+        self.pending.load(Ordering::Acquire)
+    }
+
     /// Removes the messages logged so far, sends each to the `log` crate,
     /// and returns them. `call_status` is the status of the call they were
     /// logged in: after an `fmi2Warning` every message goes out as a warning.
