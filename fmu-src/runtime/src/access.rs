@@ -8,7 +8,7 @@
 //! recomputes them and is refused when one would be NaN or infinite (`crate::finite`).
 
 use crate::model::Model;
-use crate::slave::{FmiResult, Kind, Slave};
+use crate::slave::{FmiResult, Kind, RealAccess, Slave};
 use crate::state_machine::{Call, State};
 use crate::variables::{Type, Variable};
 
@@ -42,6 +42,10 @@ impl<M: Model> Slave<M> {
         self.check_state(call)?;
         if vrs.len() != n_values {
             return Err(self.error(call, format!("{} value references but {} values", vrs.len(), n_values)));
+        }
+        let real = |vr: u32| self.index.real_access.get(vr as usize).is_some_and(|a| a.0 & RealAccess::EXISTS != 0);
+        if kind == Kind::Real && vrs.iter().all(|&vr| real(vr)) {
+            return Ok(());
         }
         if let Some(&vr) = vrs.iter().find(|&&vr| self.index.variable(kind, vr).is_none()) {
             return Err(self.error(call, format!("no {} variable has value reference {vr}", kind.name())));
@@ -94,25 +98,29 @@ impl<M: Model> Slave<M> {
     /// Every check of `fmi2SetReal` in one pass, without a message: `Some(unchanged)` when the
     /// call is acceptable, `unchanged` when every value is the one the variable has (then
     /// nothing is to be done: a value the store holds passed these checks when it was set).
+    /// The rules are those of [`Slave::check_settable`] and [`Slave::reject_real_values`], read
+    /// from the index's table of flags and ranges.
     fn real_values_acceptable(&self, vrs: &[u32], values: &[f64]) -> Option<bool> {
         if !Call::SetReal.allowed_in(self.interface, self.state) || vrs.len() != values.len() {
             return None;
         }
+        let settable = match self.state {
+            State::StepComplete | State::EventMode => RealAccess::SETTABLE_STEPPING,
+            State::ContinuousTimeMode => RealAccess::SETTABLE_CONTINUOUS_TIME,
+            _ => RealAccess::SETTABLE_INITIALIZING,
+        };
         let mut unchanged = true;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.index.variable(Kind::Real, vr)?;
-            if !self.settable_now(v) {
+            let &(flags, min, max) = self.index.real_access.get(vr as usize)?;
+            if flags & settable == 0 {
                 return None;
             }
             if self.store.reals[vr as usize] == value {
                 continue;
             }
             unchanged = false;
-            let in_range = match v.ty {
-                Type::Real { min, max, .. } => !(min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi)),
-                _ => true,
-            };
-            if !(value.is_finite() && in_range) {
+            // False for NaN; ±∞ pass the range but not `is_finite`.
+            if !(value >= min && value <= max && value.is_finite()) {
                 return None;
             }
         }

@@ -113,12 +113,32 @@ pub(crate) struct VariableIndex {
     real: Vec<Option<&'static Variable>>,
     integer: Vec<Option<&'static Variable>>,
     boolean: Vec<Option<&'static Variable>>,
+    /// For each Real value reference, what `fmi2GetReal`/`fmi2SetReal` check, in one place:
+    /// which [`RealAccess`] flags it has and its declared range (`±∞` where none is declared).
+    pub(crate) real_access: Vec<(u8, f64, f64)>,
+}
+
+/// Flags of [`VariableIndex::real_access`]: a Real variable has this value reference, and in
+/// which states it may be set (the rules of [`Variable::settable_while_stepping`],
+/// [`Variable::settable_during_initialization`] and Model Exchange's continuous-time mode).
+pub(crate) struct RealAccess;
+
+impl RealAccess {
+    pub(crate) const EXISTS: u8 = 1;
+    pub(crate) const SETTABLE_STEPPING: u8 = 2;
+    pub(crate) const SETTABLE_INITIALIZING: u8 = 4;
+    pub(crate) const SETTABLE_CONTINUOUS_TIME: u8 = 8;
 }
 
 impl VariableIndex {
     fn new(info: &'static ModelInfo) -> VariableIndex {
         let (nr, ni, nb) = info.store_sizes();
-        let mut index = VariableIndex { real: vec![None; nr], integer: vec![None; ni], boolean: vec![None; nb] };
+        let mut index = VariableIndex {
+            real: vec![None; nr],
+            integer: vec![None; ni],
+            boolean: vec![None; nb],
+            real_access: vec![(0, f64::NEG_INFINITY, f64::INFINITY); nr],
+        };
         for v in info.variables {
             let slot = match v.ty {
                 crate::variables::Type::Real { .. } => &mut index.real,
@@ -126,6 +146,19 @@ impl VariableIndex {
                 crate::variables::Type::Boolean => &mut index.boolean,
             };
             slot[v.value_reference as usize].get_or_insert(v);
+        }
+        for (access, v) in index.real_access.iter_mut().zip(&index.real) {
+            let Some(v) = v else { continue };
+            let flag = |on: bool, bit: u8| if on { bit } else { 0 };
+            let flags = RealAccess::EXISTS
+                | flag(v.settable_while_stepping(), RealAccess::SETTABLE_STEPPING)
+                | flag(v.settable_during_initialization(), RealAccess::SETTABLE_INITIALIZING)
+                | flag(crate::model_exchange::settable_in_continuous_time_mode(v), RealAccess::SETTABLE_CONTINUOUS_TIME);
+            let (min, max) = match v.ty {
+                crate::variables::Type::Real { min, max, .. } => (min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY)),
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            };
+            *access = (flags, min, max);
         }
         index
     }
