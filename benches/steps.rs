@@ -15,13 +15,8 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn tractor_engine_step(c: &mut Criterion) {
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
-    let reference = |name: &str| fmu.variable(name).unwrap().value_reference;
-    let inputs = ["omega", "c_d", "alpha_d", "M_res"].map(reference);
-    let outputs = ["y_d", "phi", "F_d", "y1"].map(reference);
-    let mut instance = fmu.instantiate("bench", false).unwrap();
-    instance.setup_experiment(None, 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
+    let (inputs, outputs) = benchmarks::tractor_references(&fmu);
+    let mut instance = benchmarks::stepping_instance(&fmu, "bench");
     let h = 1e-3;
     let mut k: u64 = 0;
     let mut values = [0.0; 4];
@@ -38,10 +33,7 @@ fn tractor_engine_step(c: &mut Criterion) {
     });
     let mut k: u64 = 0;
     let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
-    let mut grid = fmu.instantiate("bench-grid", false).unwrap();
-    grid.setup_experiment(None, 0.0, None).unwrap();
-    grid.enter_initialization_mode().unwrap();
-    grid.exit_initialization_mode().unwrap();
+    let mut grid = benchmarks::stepping_instance(&fmu, "bench-grid");
     group.bench_function("grid_step_1ms_through_fmi_import", |b| {
         b.iter(|| {
             let (t, next) = (clock(k), clock(k + 1));

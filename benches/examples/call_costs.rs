@@ -9,13 +9,8 @@ fn main() {
     let only = std::env::args().nth(2);
     let runs = |name: &str| only.as_deref().is_none_or(|o| o == name);
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
-    let reference = |name: &str| fmu.variable(name).unwrap().value_reference;
-    let inputs = ["omega", "c_d", "alpha_d", "M_res"].map(reference);
-    let outputs = ["y_d", "phi", "F_d", "y1"].map(reference);
-    let mut instance = fmu.instantiate("call-costs", false).unwrap();
-    instance.setup_experiment(None, 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
+    let (inputs, outputs) = benchmarks::tractor_references(&fmu);
+    let mut instance = benchmarks::stepping_instance(&fmu, "call-costs");
     let per_call = |started: std::time::Instant| started.elapsed().as_nanos() as f64 / iterations as f64;
     instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
     let started = std::time::Instant::now();

@@ -14,13 +14,8 @@ fn main() {
     };
     let iterations: u64 = args.next().map_or(10_000_000, |n| n.parse().expect("a number of iterations"));
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
-    let reference = |name: &str| fmu.variable(name).unwrap().value_reference;
-    let inputs = ["omega", "c_d", "alpha_d", "M_res"].map(reference);
-    let outputs = ["y_d", "phi", "F_d", "y1"].map(reference);
-    let mut instance = fmu.instantiate("hot-loop", false).unwrap();
-    instance.setup_experiment(None, 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
+    let (inputs, outputs) = benchmarks::tractor_references(&fmu);
+    let mut instance = benchmarks::stepping_instance(&fmu, "hot-loop");
     let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
     let mut values = [0.0; 4];
     let mut sum = 0.0;

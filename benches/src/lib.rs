@@ -7,6 +7,22 @@ pub fn tractor_fmu() -> PathBuf {
     fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).expect("building TractorEngine.fmu")
 }
 
+/// The four inputs a coupled system feeds TractorEngine (omega, c_d, alpha_d, M_res) and the
+/// four outputs it reads (y_d, phi, F_d, y1): value references of the set + step + get loop.
+pub fn tractor_references(fmu: &fmi_import::Fmu) -> ([u32; 4], [u32; 4]) {
+    let reference = |name: &str| fmu.variable(name).expect("a TractorEngine variable").value_reference;
+    (["omega", "c_d", "alpha_d", "M_res"].map(reference), ["y_d", "phi", "F_d", "y1"].map(reference))
+}
+
+/// An instance of `fmu` initialized at t = 0 with its start values, ready to step.
+pub fn stepping_instance(fmu: &fmi_import::Fmu, name: &str) -> fmi_import::Instance {
+    let mut instance = fmu.instantiate(name, false).expect("instantiating");
+    instance.setup_experiment(None, 0.0, None).expect("fmi2SetupExperiment");
+    instance.enter_initialization_mode().expect("fmi2EnterInitializationMode");
+    instance.exit_initialization_mode().expect("fmi2ExitInitializationMode");
+    instance
+}
+
 /// Assembles the field-work system and returns its SSP folder.
 pub fn field_work() -> PathBuf {
     studies::field_work::assemble(&fmu_build::target_dir().join("benchmarks")).expect("assembling field-work").folder
