@@ -196,6 +196,7 @@ impl<M: Model> Slave<M> {
     }
 
     fn step_with_events(&mut self, t: f64, end: f64, step: f64, switched: &mut Option<f64>) -> Result<StepWork, StepFailure> {
+        self.settle_scale();
         let n_z = self.model.info().event_indicators;
         let n = self.x.len();
         let ev = &mut self.events;

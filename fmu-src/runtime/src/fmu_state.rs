@@ -195,6 +195,7 @@ impl<M: Model> Slave<M> {
     }
 
     fn snapshot(&mut self) -> FmuState {
+        self.settle_scale();
         let exact_continues = self.exact_continues();
         let info = self.model.info();
         FmuState {
@@ -240,6 +241,7 @@ impl<M: Model> Slave<M> {
         self.stiff_since = s.stiff_since;
         self.dopri5.clone_from(&s.dopri5);
         self.rodas.clone_from(&s.rodas);
+        self.peak.clear();
         self.events.terminated = s.terminated;
         self.event_iteration = s.event_iteration;
         self.input_derivatives.slopes.clone_from(&s.input_slopes);

@@ -204,6 +204,8 @@ pub struct Slave<M: Model> {
     pub(crate) dopri5: Dopri5,
     pub(crate) rodas: Rodas,
     pub(crate) exact: ExactStepper,
+    /// The states' magnitudes not yet in the integrators' error scales ([`scale::Peak`]).
+    pub(crate) peak: scale::Peak,
     pub(crate) form: LinearForm,
     /// Input derivatives set for the coming step (`fmi2SetRealInputDerivatives`).
     pub(crate) input_derivatives: InputDerivatives,
@@ -251,6 +253,7 @@ impl<M: Model> Slave<M> {
             dopri5: Dopri5::new(DEFAULT_TOLERANCE, vec![DEFAULT_TOLERANCE; n]),
             rodas: Rodas::new(DEFAULT_TOLERANCE, vec![DEFAULT_TOLERANCE; n]),
             exact: ExactStepper::new(),
+            peak: scale::Peak::default(),
             form: LinearForm::zeros(n),
             input_derivatives: InputDerivatives::default(),
             logger: Logger::new(sink, logging_on),
@@ -428,6 +431,7 @@ impl<M: Model> Slave<M> {
         self.rodas = Rodas::new(rtol, atol.clone());
         self.dopri5 = Dopri5::new(rtol, atol);
         (self.rodas.follows, self.dopri5.follows) = (scale::follows_magnitude(info), scale::follows_magnitude(info));
+        self.peak.clear();
         self.stiff_since = None;
         self.form = LinearForm::zeros(n);
         self.form_valid = false;
@@ -539,7 +543,7 @@ impl<M: Model> Slave<M> {
             self.ramp_forcing(r, step);
         }
         let (outcome, switched) = self.integrate_with_events(t, end, step, ramp.as_ref());
-        scale::share(&mut self.dopri5, &mut self.rodas, &self.x);
+        self.peak.observe(&self.x);
         if let Some(r) = &ramp {
             let reached = outcome.as_ref().map_or_else(|e| e.time(), |_| end);
             self.end_ramp(r, reached, outcome.is_ok());
@@ -628,6 +632,7 @@ impl<M: Model> Slave<M> {
                 Some(_) => {} // the ramp changes A or the harmonic: integrate it as a non-linear model
             }
         }
+        self.settle_scale();
         let model = &self.model;
         let store = RampedStore::new(&self.store, ramp, &self.input_derivatives);
         let f = |t: f64, x: &[f64], dx: &mut [f64]| store.with(t, |s| model.derivatives(s, t, x, dx));
@@ -654,6 +659,12 @@ impl<M: Model> Slave<M> {
                 (implicit.map(|implicit| StepWork::Switched { explicit, at, implicit }), Some(at))
             }
         }
+    }
+
+    /// Brings both integrators' error scales up to the states' magnitudes so far (before one
+    /// of them integrates, and before an FMU state copies them).
+    pub(crate) fn settle_scale(&mut self) {
+        self.peak.settle(&mut self.dopri5, &mut self.rodas);
     }
 
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.

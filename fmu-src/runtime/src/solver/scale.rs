@@ -101,6 +101,50 @@ pub(crate) fn share(dopri5: &mut super::dopri5::Dopri5, rodas: &mut super::rodas
     rodas.follow_tolerances(&dopri5.atol);
 }
 
+/// The largest magnitude of each state at the communication points since the integrators'
+/// scales were last raised by [`share`]. A run of exact steps needs no error scale, so the
+/// instance keeps only this maximum per state after each of them and raises both integrators'
+/// scales by it when one of them is about to integrate or an FMU state is taken
+/// ([`Peak::settle`]). The bits are those of raising them after every step:
+/// `rtol·max|xᵢ| = max(rtol·|xᵢ|)`, since rounding is monotone.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Peak {
+    magnitude: Vec<f64>,
+    pending: bool,
+}
+
+impl Peak {
+    /// Records the state at a communication point.
+    #[inline]
+    pub(crate) fn observe(&mut self, x: &[f64]) {
+        if self.magnitude.len() != x.len() {
+            self.magnitude = vec![0.0; x.len()];
+        }
+        let peak = &mut self.magnitude[..x.len()];
+        for i in 0..x.len() {
+            let a = x[i].abs();
+            // A select the compiler makes one `maxpd` per two states; false for NaN, as in `follow`.
+            peak[i] = if a > peak[i] { a } else { peak[i] };
+        }
+        self.pending = true;
+    }
+
+    /// Raises both integrators' scales by the magnitudes recorded, and forgets them.
+    pub(crate) fn settle(&mut self, dopri5: &mut super::dopri5::Dopri5, rodas: &mut super::rodas::Rodas) {
+        if self.pending {
+            share(dopri5, rodas, &self.magnitude);
+            self.clear();
+        }
+    }
+
+    /// Forgets the magnitudes recorded (new integrators, or integrators restored from an FMU
+    /// state, whose scales already hold their history).
+    pub(crate) fn clear(&mut self) {
+        self.magnitude.fill(0.0);
+        self.pending = false;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -321,5 +365,40 @@ mod tests {
         share(&mut d, &mut r, &[1.0, 9.0]);
         assert_eq!(d.atol, vec![rtol * 4.0, rtol * FLOOR]);
         assert_eq!(r.atol, d.atol);
+    }
+
+    #[test]
+    fn a_settled_peak_gives_the_scales_of_sharing_every_step() {
+        let rtol = 1.3e-7; // not a power of two: products round
+        let states: Vec<[f64; 3]> = (0..50).map(|k| {
+            let t = k as f64 * 0.37;
+            [t.sin() * 1e-3, -t * 7.1, (3.0 * t).cos() + 0.1]
+        }).collect();
+        let new = || {
+            let mut d = Dopri5::new(rtol, vec![rtol * FLOOR; 3]);
+            let mut r = Rodas::new(rtol, vec![rtol * FLOOR; 3]);
+            d.follows = vec![true, true, false];
+            r.follows = d.follows.clone();
+            (d, r)
+        };
+        let (mut d_each, mut r_each) = new();
+        let (mut d_peak, mut r_peak) = new();
+        let mut peak = Peak::default();
+        for x in &states {
+            share(&mut d_each, &mut r_each, x);
+            peak.observe(x);
+        }
+        assert_eq!(d_peak.atol, vec![rtol * FLOOR; 3], "nothing raised before settling");
+        peak.settle(&mut d_peak, &mut r_peak);
+        assert_eq!(d_peak.atol, d_each.atol);
+        assert_eq!(r_peak.atol, r_each.atol);
+        assert_eq!(d_peak.atol[1], rtol * states[49][1].abs(), "the largest magnitude");
+        // Settled: a second settle changes nothing, and a cleared peak raises nothing.
+        peak.settle(&mut d_peak, &mut r_peak);
+        assert_eq!(d_peak.atol, d_each.atol);
+        peak.observe(&[1e3, 1e3, 1e3]);
+        peak.clear();
+        peak.settle(&mut d_peak, &mut r_peak);
+        assert_eq!(d_peak.atol, d_each.atol);
     }
 }
