@@ -27,6 +27,7 @@
 
 use crate::ffi::Status;
 use crate::input_derivatives::{InputDerivatives, Ramp, RampedStore};
+use crate::events::StepFailure;
 use crate::finite::Snapshot;
 use crate::logging::{Category, LogSink, Logger};
 use crate::model::{LinearForm, Model};
@@ -509,6 +510,45 @@ impl<M: Model> Slave<M> {
     /// time) over `step`. A step the integrator cannot complete to tolerance returns
     /// `fmi2Discard`, with the state and [`Slave::last_successful_time`] at the time reached.
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> FmiResult {
+        match self.mapped_step(current_communication_point, step) {
+            Some(result) => result,
+            None => self.any_step(current_communication_point, step),
+        }
+    }
+
+    /// The common step of a run, taken without the general path's machinery: from the FMU's
+    /// own time, the inputs as checked before the last step, a linear form whose exact step map
+    /// is formed for this length ([`ExactStepper::advance_mapped`]), no input ramps, no events
+    /// and no solver log. `None` (and nothing changed) for any other step, which
+    /// [`Slave::any_step`] takes with the same results.
+    #[inline]
+    fn mapped_step(&mut self, t: f64, step: f64) -> Option<FmiResult> {
+        let end = t + step;
+        let usual = Call::DoStep.allowed_in(self.interface, self.state)
+            && t == self.time
+            && step > 0.0
+            && end.is_finite()
+            && self.stop_time.is_none_or(|stop| end <= stop)
+            && !self.inputs_changed
+            && self.form_valid
+            && self.form_is_linear
+            && self.input_derivatives.slopes.is_empty()
+            && self.model.info().event_indicators == 0
+            && !self.logger.is_enabled(Category::Solver);
+        if !usual || self.model.next_time_event(&self.store, t).is_some_and(|te| te <= end) {
+            return None;
+        }
+        self.save_state();
+        let stepped = self.exact.advance_mapped(&mut self.x, step, t, &self.store.trig)?;
+        self.peak.observe(&self.x);
+        Some(match stepped {
+            Ok(_) => self.complete_step(t, end, StepWork::Exact),
+            Err(e) => self.step_not_completed(t, end, StepFailure::Solver(e)),
+        })
+    }
+
+    /// Any step: [`Slave::do_step`] when [`Slave::mapped_step`] does not apply.
+    fn any_step(&mut self, current_communication_point: f64, step: f64) -> FmiResult {
         let call = Call::DoStep;
         self.check_state(call)?;
         let t = current_communication_point;
@@ -555,51 +595,67 @@ impl<M: Model> Slave<M> {
                  boundary; integrating with the implicit method Rodas for the rest of the run"));
         }
         match outcome {
-            Ok(work) => {
-                self.model.calculate_values(&mut self.store, end, &self.x);
-                if let Some((name, value)) = self.first_non_finite() {
-                    self.restore_state();
-                    self.model.calculate_values(&mut self.store, t, &self.x);
-                    self.time = t;
-                    self.last_successful_time = t;
-                    self.values_stale = self.first_non_finite().is_some();
-                    self.form_valid = false;
-                    self.state = State::StepFailed;
-                    return Err(self.fail(call, Status::Discard, format!(
-                        "step {t} -> {end} not completed: the variable \"{name}\" would be {value} at its end; \
-                         the FMU stays at t = {t}")));
-                }
-                self.time = end;
-                self.last_successful_time = end;
-                self.values_stale = false;
-                let analytic = self.rodas.jacobian_is_analytic();
-                self.debug(Category::Solver, || {
-                    let jacobian = if analytic { "the model's" } else { "finite differences" };
-                    let rodas = |s: &Stats| format!(
-                        "Rodas, {} accepted, {} rejected, {} evaluations, {} Jacobians ({jacobian}), {} LU decompositions",
-                        s.accepted, s.rejected, s.evaluations, s.jacobians, s.decompositions);
-                    let dopri = |s: &Stats| format!("Dormand-Prince, {} accepted, {} rejected, {} evaluations",
-                        s.accepted, s.rejected, s.evaluations);
-                    match work {
-                        StepWork::Nothing | StepWork::Exact => format!("step {t} -> {end}: exact discretization"),
-                        StepWork::Explicit(s) => format!("step {t} -> {end}: {}", dopri(&s)),
-                        StepWork::Implicit(s) => format!("step {t} -> {end}: {}", rodas(&s)),
-                        StepWork::Switched { explicit, at, implicit } => format!(
-                            "step {t} -> {end}: {} to t = {at}, then {}", dopri(&explicit), rodas(&implicit)),
-                    }
-                });
-                Ok(())
-            }
-            Err(e) => {
-                self.time = e.time();
-                self.last_successful_time = e.time();
-                self.values_stale = true;
-                self.form_valid = false;
-                self.state = State::StepFailed;
-                Err(self.fail(call, Status::Discard, format!(
-                    "step {t} -> {end} not completed: {e}; the FMU stopped at the last successful time {}", self.time)))
-            }
+            Ok(work) => self.complete_step(t, end, work),
+            Err(e) => self.step_not_completed(t, end, e),
         }
+    }
+
+    /// After the state was integrated from `t` to `end`: the calculated variables at `end`,
+    /// or the step undone (`fmi2Discard`) when one of them is not finite.
+    fn complete_step(&mut self, t: f64, end: f64, work: StepWork) -> FmiResult {
+        let call = Call::DoStep;
+        self.model.calculate_values(&mut self.store, end, &self.x);
+        if let Some((name, value)) = self.first_non_finite() {
+            self.restore_state();
+            self.model.calculate_values(&mut self.store, t, &self.x);
+            self.time = t;
+            self.last_successful_time = t;
+            self.values_stale = self.first_non_finite().is_some();
+            self.form_valid = false;
+            self.state = State::StepFailed;
+            return Err(self.fail(call, Status::Discard, format!(
+                "step {t} -> {end} not completed: the variable \"{name}\" would be {value} at its end; \
+                 the FMU stays at t = {t}")));
+        }
+        self.time = end;
+        self.last_successful_time = end;
+        self.values_stale = false;
+        if self.logger.is_enabled(Category::Solver) {
+            self.log_step_work(t, end, work);
+        }
+        Ok(())
+    }
+
+    #[cold]
+    fn log_step_work(&mut self, t: f64, end: f64, work: StepWork) {
+        let analytic = self.rodas.jacobian_is_analytic();
+        self.debug(Category::Solver, || {
+            let jacobian = if analytic { "the model's" } else { "finite differences" };
+            let rodas = |s: &Stats| format!(
+                "Rodas, {} accepted, {} rejected, {} evaluations, {} Jacobians ({jacobian}), {} LU decompositions",
+                s.accepted, s.rejected, s.evaluations, s.jacobians, s.decompositions);
+            let dopri = |s: &Stats| format!("Dormand-Prince, {} accepted, {} rejected, {} evaluations",
+                s.accepted, s.rejected, s.evaluations);
+            match work {
+                StepWork::Nothing | StepWork::Exact => format!("step {t} -> {end}: exact discretization"),
+                StepWork::Explicit(s) => format!("step {t} -> {end}: {}", dopri(&s)),
+                StepWork::Implicit(s) => format!("step {t} -> {end}: {}", rodas(&s)),
+                StepWork::Switched { explicit, at, implicit } => format!(
+                    "step {t} -> {end}: {} to t = {at}, then {}", dopri(&explicit), rodas(&implicit)),
+            }
+        });
+    }
+
+    /// A step that stopped at the time `e` names: `fmi2Discard`, the FMU at that time.
+    #[cold]
+    fn step_not_completed(&mut self, t: f64, end: f64, e: StepFailure) -> FmiResult {
+        self.time = e.time();
+        self.last_successful_time = e.time();
+        self.values_stale = true;
+        self.form_valid = false;
+        self.state = State::StepFailed;
+        Err(self.fail(Call::DoStep, Status::Discard, format!(
+            "step {t} -> {end} not completed: {e}; the FMU stopped at the last successful time {}", self.time)))
     }
 
     /// Asks the model for its linear form and stiffness hint for the current values (they

@@ -283,16 +283,25 @@ impl ExactStepper {
     /// [`ExactStepper::step`], returning the length integrated.
     #[inline]
     fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
-        let (h, clock) = self.clock.plan(host_step, t0);
-        // The same form as the last step, whose map is formed for this length: one product.
-        match &self.map {
-            Some(map) if !self.form_changed && map.h == h && self.work.x1.len() == x.len() => {
-                let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
-                map.apply(x, s0, c0, self.work.x1.as_mut_slice());
-                self.finish(x, t0, h, clock)
+        match self.advance_mapped(x, host_step, t0, trig) {
+            Some(stepped) => stepped,
+            None => {
+                let (h, clock) = self.clock.plan(host_step, t0);
+                self.advance_anew(form, x, h, clock, t0, trig)
             }
-            _ => self.advance_anew(form, x, h, clock, t0, trig),
         }
+    }
+
+    /// [`ExactStepper::advance`] when the form is the last step's and its step map is formed
+    /// for the length this step integrates: one product. `None`, and nothing changed, when the
+    /// map does not apply.
+    #[inline]
+    pub fn advance_mapped(&mut self, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Option<Result<f64, SolverError>> {
+        let (h, clock) = self.clock.plan(host_step, t0);
+        let map = self.map.as_ref().filter(|map| !self.form_changed && map.h == h && self.work.x1.len() == x.len())?;
+        let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
+        map.apply(x, s0, c0, self.work.x1.as_mut_slice());
+        Some(self.finish(x, t0, h, clock))
     }
 
     /// [`ExactStepper::advance`] when the step map does not apply: the action of the
