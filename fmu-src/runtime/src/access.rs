@@ -86,6 +86,15 @@ impl<M: Model> Slave<M> {
 
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+        // The usual read: current values, known references. Checked whole, then copied.
+        let access = &self.index.real_access;
+        let known = |vr: &u32| access.get(*vr as usize).is_some_and(|a| a.0 & RealAccess::EXISTS != 0);
+        if !self.values_stale && Call::GetReal.allowed_in(self.interface, self.state) && vrs.len() == values.len() && vrs.iter().all(known) {
+            for (value, &vr) in values.iter_mut().zip(vrs) {
+                *value = self.store.reals[vr as usize];
+            }
+            return Ok(());
+        }
         let call = Call::GetReal;
         self.check_references(call, Kind::Real, vrs, values.len())?;
         self.refresh(call)?;

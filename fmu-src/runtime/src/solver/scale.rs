@@ -117,7 +117,7 @@ pub(crate) struct Peak {
 
 impl Peak {
     /// Records the state at a communication point.
-    #[inline]
+    #[inline(always)] // on every step's path
     pub(crate) fn observe(&mut self, x: &[f64]) {
         if self.magnitude.len() != x.len() {
             self.magnitude = vec![0.0; x.len()];
