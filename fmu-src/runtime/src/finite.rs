@@ -74,7 +74,7 @@ unsafe fn all_finite_avx(values: &[f64]) -> bool {
 /// The bits of `v − v`: zero exactly when `v` is finite.
 #[inline(always)]
 #[allow(clippy::eq_op)] // the difference of a value with itself is the point
-fn residue(v: f64) -> u64 {
+pub(crate) fn residue(v: f64) -> u64 {
     (v - v).to_bits()
 }
 

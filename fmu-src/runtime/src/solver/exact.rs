@@ -300,8 +300,8 @@ impl ExactStepper {
         let (h, clock) = self.clock.plan(host_step, t0);
         let map = self.map.as_ref().filter(|map| !self.form_changed && map.h == h && self.work.x1.len() == x.len())?;
         let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
-        map.apply(x, s0, c0, self.work.x1.as_mut_slice());
-        Some(self.finish(x, t0, h, clock))
+        let finite = map.apply(x, s0, c0, self.work.x1.as_mut_slice());
+        Some(self.mapped(finite, t0, h, clock))
     }
 
     /// [`ExactStepper::advance`] when the step map does not apply: the action of the
@@ -367,10 +367,21 @@ impl ExactStepper {
         };
         let map = StepMap::new(h, n, parts);
         let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
-        map.apply(x, s0, c0, x1.as_mut_slice());
+        let finite = map.apply(x, s0, c0, x1.as_mut_slice());
         // A folded harmonic makes `b` depend on the phase: the map holds for this step only.
         self.map = (!folded).then_some(map);
-        self.finish(x, t0, h, clock)
+        self.mapped(finite, t0, h, clock)
+    }
+
+    /// After a [`StepMap::apply`]: the clock moves on when the step's end was finite (and
+    /// stored); the length integrated, or the error.
+    #[inline]
+    fn mapped(&mut self, finite: bool, t0: f64, h: f64, clock: StepClock) -> Result<f64, SolverError> {
+        if !finite {
+            return Err(SolverError::NonFinite { time: t0 });
+        }
+        self.clock = clock;
+        Ok(h)
     }
 
     /// `x ← x₁` when finite, and the clock moves on; returns the length integrated.

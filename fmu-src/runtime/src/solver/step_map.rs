@@ -88,16 +88,17 @@ impl StepMap {
         self.phase.map(|(state, factor)| factor * x[state])
     }
 
-    /// `x₁ = T·[x₀; sin ψ₀; cos ψ₀; 1]` into `x1` (length `n`), with `(s0, c0)` the sine and
-    /// cosine of the phase at `x0` (ignored without a harmonic).
+    /// `x ← x₁ = T·[x; sin ψ₀; cos ψ₀; 1]` when every entry of `x₁` is finite, with `(s0, c0)`
+    /// the sine and cosine of the phase at `x` (ignored without a harmonic); false, and `x`
+    /// unchanged, otherwise. `scratch` (length `n`) holds `x₁` where no fixed kernel applies.
     #[inline]
-    pub(crate) fn apply(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
-        debug_assert!(x0.len() == self.n && x1.len() == self.n);
+    pub(crate) fn apply(&self, x: &mut [f64], s0: f64, c0: f64, scratch: &mut [f64]) -> bool {
+        debug_assert!(x.len() == self.n);
         macro_rules! dispatch {
             ($(($n:literal, $blocks:literal, $columns:literal))*) => {
                 match self.n {
-                    $($n => self.apply_fastest::<$blocks, $columns>(x0, s0, c0, x1),)*
-                    _ => self.apply_any(x0, s0, c0, x1),
+                    $($n => self.apply_fastest::<$blocks, $columns>(x, s0, c0),)*
+                    _ => self.apply_any(x, s0, c0, scratch),
                 }
             };
         }
@@ -106,32 +107,34 @@ impl StepMap {
     }
 
     /// [`StepMap::apply_fixed`] compiled for AVX where the processor has it.
-    fn apply_fastest<const B: usize, const C: usize>(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+    fn apply_fastest<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64) -> bool {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the processor supports AVX (detected just above), the one requirement of
             // `apply_avx`.
-            return unsafe { self.apply_avx::<B, C>(x0, s0, c0, x1) };
+            return unsafe { self.apply_avx::<B, C>(x, s0, c0) };
         }
-        self.apply_fixed::<B, C>(x0, s0, c0, x1)
+        self.apply_fixed::<B, C>(x, s0, c0)
     }
 
     /// # Safety
     /// The processor must support AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn apply_avx<const B: usize, const C: usize>(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
-        self.apply_fixed::<B, C>(x0, s0, c0, x1)
+    unsafe fn apply_avx<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64) -> bool {
+        self.apply_fixed::<B, C>(x, s0, c0)
     }
 
-    /// `x₁ = T·z` for `C = n + 3` columns of `B` blocks of rows, unrolled, with the rows held in
-    /// registers and the even and odd columns summed apart.
+    /// [`StepMap::apply`] for `C = n + 3` columns of `B` blocks of rows, unrolled, with the rows
+    /// held in registers and the even and odd columns summed apart; `x₁` is checked for NaN and
+    /// infinity in registers (the OR of the bits of `v − v`, as in `crate::finite`) before it is
+    /// stored.
     #[inline(always)]
-    fn apply_fixed<const B: usize, const C: usize>(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+    fn apply_fixed<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64) -> bool {
         let n = C - 3;
-        let (columns, x1) = (&self.columns[..B * C], &mut x1[..n]);
+        let (columns, x) = (&self.columns[..B * C], &mut x[..n]);
         let mut z = [1.0; C];
-        z[..n].copy_from_slice(&x0[..n]);
+        z[..n].copy_from_slice(x);
         z[n] = s0;
         z[n + 1] = c0;
         let mut even = [[0.0; BLOCK]; B];
@@ -149,20 +152,28 @@ impl StepMap {
                 add(&mut odd, j + 1);
             }
         }
-        for (i, x) in x1.iter_mut().enumerate() {
-            *x = even[i / BLOCK][i % BLOCK] + odd[i / BLOCK][i % BLOCK];
+        let mut x1 = [0.0; C];
+        let mut bits = 0;
+        for i in 0..n {
+            x1[i] = even[i / BLOCK][i % BLOCK] + odd[i / BLOCK][i % BLOCK];
+            bits |= crate::finite::residue(x1[i]);
         }
+        if bits != 0 {
+            return false;
+        }
+        x.copy_from_slice(&x1[..n]);
+        true
     }
 
     /// The same product for more states than the fixed kernels cover, one block of rows at a
-    /// time (the same sums in the same order).
-    fn apply_any(&self, x0: &[f64], s0: f64, c0: f64, x1: &mut [f64]) {
+    /// time (the same sums in the same order), into `x1` before it is checked and stored.
+    fn apply_any(&self, x: &mut [f64], s0: f64, c0: f64, x1: &mut [f64]) -> bool {
         let n = self.n;
         let blocks = self.stride / BLOCK;
-        for (b, out) in x1.chunks_mut(BLOCK).enumerate() {
+        for (b, out) in x1[..n].chunks_mut(BLOCK).enumerate() {
             let (mut even, mut odd) = ([0.0; BLOCK], [0.0; BLOCK]);
             for (j, column) in self.columns.chunks_exact(blocks).enumerate() {
-                let zj = if j < n { x0[j] } else { [s0, c0, 1.0][j - n] };
+                let zj = if j < n { x[j] } else { [s0, c0, 1.0][j - n] };
                 let sums = if j % 2 == 0 { &mut even } else { &mut odd };
                 for (s, &t) in sums.iter_mut().zip(&column[b]) {
                     *s += t * zj;
@@ -172,6 +183,11 @@ impl StepMap {
                 *o = e + d;
             }
         }
+        if !x1[..n].iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        x.copy_from_slice(&x1[..n]);
+        true
     }
 }
 
@@ -200,8 +216,8 @@ mod tests {
             let (m, phi, gamma_b, p, q, sw, cw) = map(n);
             let x0: Vec<f64> = (0..n).map(|i| 1.0 / (i as f64 + 1.5)).collect();
             let (s0, c0) = m.phase(&x0).expect("a harmonic").sin_cos();
-            let mut x1 = vec![f64::NAN; n];
-            m.apply(&x0, s0, c0, &mut x1);
+            let mut x1 = x0.clone();
+            assert!(m.apply(&mut x1, s0, c0, &mut vec![0.0; n]));
             // Φ·(x₀ − P s₀ − Q c₀) + Γb + P s₁ + Q c₁.
             let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
             for i in 0..n {
@@ -219,11 +235,26 @@ mod tests {
     fn the_avx_product_rounds_as_the_plain_one() {
         let (m, ..) = map(7);
         let x0: Vec<f64> = (0..7).map(|i| (i as f64 - 3.1) * 0.37).collect();
-        let (mut plain, mut fastest, mut any) = (vec![0.0; 7], vec![0.0; 7], vec![0.0; 7]);
-        m.apply_fixed::<2, 10>(&x0, 0.3, -0.9, &mut plain);
-        m.apply_fastest::<2, 10>(&x0, 0.3, -0.9, &mut fastest);
-        m.apply_any(&x0, 0.3, -0.9, &mut any);
+        let (mut plain, mut fastest, mut any) = (x0.clone(), x0.clone(), x0.clone());
+        assert!(m.apply_fixed::<2, 10>(&mut plain, 0.3, -0.9));
+        assert!(m.apply_fastest::<2, 10>(&mut fastest, 0.3, -0.9));
+        assert!(m.apply_any(&mut any, 0.3, -0.9, &mut [0.0; 7]));
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), any.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    }
+
+    /// A step whose end is not finite leaves the state as it was, on every kernel.
+    #[test]
+    fn a_non_finite_end_is_not_stored() {
+        for n in [7, 20] {
+            let (m, ..) = map(n);
+            let mut x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+            x[2] = f64::INFINITY;
+            let before = x.clone();
+            assert!(!m.apply(&mut x, 0.3, -0.9, &mut vec![0.0; n]), "n = {n}");
+            assert_eq!(x, before);
+            assert!(!m.apply(&mut x, f64::NAN, -0.9, &mut vec![0.0; n]));
+            assert_eq!(x, before);
+        }
     }
 }
