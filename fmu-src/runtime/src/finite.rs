@@ -55,20 +55,39 @@ fn all_finite(values: &[f64]) -> bool {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn all_finite_avx(values: &[f64]) -> bool {
-    use std::arch::x86_64::{_mm256_loadu_pd, _mm256_or_pd, _mm256_setzero_pd, _mm256_sub_pd};
-    let mut chunks = values.chunks_exact(4);
-    let mut bits = _mm256_setzero_pd();
-    for chunk in &mut chunks {
-        // SAFETY: `chunk` holds four f64, the 32 bytes the unaligned load reads.
-        let v = unsafe { _mm256_loadu_pd(chunk.as_ptr()) };
-        bits = _mm256_or_pd(bits, _mm256_sub_pd(v, v));
+    use std::arch::x86_64::{
+        __m256i, _mm256_castpd_si256, _mm256_loadu_pd, _mm256_loadu_si256, _mm256_maskload_pd, _mm256_or_pd,
+        _mm256_setzero_pd, _mm256_sub_pd, _mm256_testz_si256,
+    };
+    // Lane masks for a tail of 0 to 3 values: the sign bit of each lane read.
+    const TAIL: [[i64; 4]; 4] = [[0, 0, 0, 0], [-1, 0, 0, 0], [-1, -1, 0, 0], [-1, -1, -1, 0]];
+    let (mut even, mut odd) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let mut eights = values.chunks_exact(8);
+    for eight in &mut eights {
+        // SAFETY: `eight` holds eight f64, the 64 bytes the two unaligned loads read.
+        let (v, w) = unsafe { (_mm256_loadu_pd(eight.as_ptr()), _mm256_loadu_pd(eight.as_ptr().add(4))) };
+        even = _mm256_or_pd(even, _mm256_sub_pd(v, v));
+        odd = _mm256_or_pd(odd, _mm256_sub_pd(w, w));
     }
-    // The four lanes' bit patterns OR-ed together (a NaN's sign bit may be clear, so a test of
-    // the sign bits alone would not do).
-    // SAFETY: `__m256d` is 32 bytes of four f64 lanes, the layout of `[u64; 4]`.
-    let lanes: [u64; 4] = unsafe { std::mem::transmute(bits) };
-    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | residue(v));
-    (lanes[0] | lanes[1] | lanes[2] | lanes[3] | rest) == 0
+    let rest = eights.remainder();
+    let (four, tail) = rest.split_at(rest.len() & !3);
+    if !four.is_empty() {
+        // SAFETY: `four` holds four f64.
+        let v = unsafe { _mm256_loadu_pd(four.as_ptr()) };
+        even = _mm256_or_pd(even, _mm256_sub_pd(v, v));
+    }
+    if !tail.is_empty() {
+        // SAFETY: the mask has its sign bit set in the first `tail.len()` lanes only, so the
+        // masked load reads those values of `tail` and nothing past it (the other lanes are 0).
+        let v = unsafe {
+            let mask = _mm256_loadu_si256(TAIL[tail.len()].as_ptr() as *const __m256i);
+            _mm256_maskload_pd(tail.as_ptr(), mask)
+        };
+        odd = _mm256_or_pd(odd, _mm256_sub_pd(v, v));
+    }
+    // Every bit of every lane (a NaN's sign bit may be clear, so the sign bits would not do).
+    let bits = _mm256_castpd_si256(_mm256_or_pd(even, odd));
+    _mm256_testz_si256(bits, bits) == 1
 }
 
 /// The bits of `v − v`: zero exactly when `v` is finite.
@@ -195,6 +214,12 @@ mod tests {
             }
             // +∞ and −∞ together must not cancel.
             assert!(!scan(&[f64::INFINITY, f64::NEG_INFINITY]));
+            // Nothing past the end is read: a NaN right behind the slice does not count.
+            for n in 0..19 {
+                let mut values = vec![1.0; n + 4];
+                values[n..].fill(f64::NAN);
+                assert!(scan(&values[..n]), "{n} values before NaNs");
+            }
         }
     }
 }
