@@ -142,8 +142,12 @@ impl<M: Model> Slave<M> {
     }
 
     /// Copies the state vector at the start of a step.
+    #[inline]
     pub(crate) fn save_state(&mut self) {
-        self.snapshot.x.clone_from(&self.x);
+        match self.snapshot.x.len() == self.x.len() {
+            true => self.snapshot.x.copy_from_slice(&self.x),
+            false => self.snapshot.x.clone_from(&self.x),
+        }
     }
 
     /// Puts back the state vector saved by [`Slave::save_state`].

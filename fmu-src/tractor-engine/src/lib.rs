@@ -137,7 +137,7 @@ impl Model for TractorEngine {
         let (q, q_dot, theta) = coordinates(x);
         // Through the store's memo: the exact stepper starts the next step from this phase.
         let imbalance = tractor.imbalance_amplitude() * s.sin_cos(tractor.order * theta).0;
-        let q_ddot = tractor.accelerations_with_excitation(&q, &q_dot, imbalance);
+        let (q_ddot, support_force) = tractor.accelerations_and_support_force(&q, &q_dot, imbalance);
         let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
         let r: &mut [f64; vr::REAL_COUNT] = s.reals.as_mut_slice().try_into().expect("the store holds TractorEngine's Reals");
         for (&state, &value) in interface::STATES.iter().zip(x) {
@@ -151,7 +151,7 @@ impl Model for TractorEngine {
         r[vr::Y2 as usize] = q[0] - tractor.a * q[1];
         r[vr::Y1_DOT as usize] = q_dot[0] + tractor.b * q_dot[1];
         r[vr::Y2_DOT as usize] = q_dot[0] - tractor.a * q_dot[1];
-        r[vr::F_D as usize] = tractor.support_force(&q, &q_dot);
+        r[vr::F_D as usize] = support_force;
         r[vr::F_U as usize] = imbalance;
         r[vr::M2 as usize] = tractor.m_f + tractor.m_d - r[vr::M1 as usize];
         r[vr::A as usize] = tractor.a;

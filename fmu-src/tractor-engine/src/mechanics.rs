@@ -237,13 +237,19 @@ impl Tractor {
     /// damper forces as sums over the three springs and dampers (`e·c·(e·q)`), without forming
     /// the matrices, and the mass matrix solved by its block structure.
     pub fn accelerations_with_excitation(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> Vector3<f64> {
+        self.accelerations_and_support_force(q, q_dot, imbalance).0
+    }
+
+    /// [`Tractor::accelerations_with_excitation`] and the [`Tractor::support_force`] it
+    /// includes, computed once.
+    pub fn accelerations_and_support_force(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> (Vector3<f64>, f64) {
         let (e1, e2, g) = (self.e1(), self.e2(), self.support_gradient());
         let (delta, rate) = (g.dot(q), g.dot(q_dot));
         let support = self.c_d * delta + self.alpha_d * rate + self.c_d3 * delta.powi(3);
         let front = self.c1 * e1.dot(q) + self.alpha1 * e1.dot(q_dot);
         let rear = self.c2 * e2.dot(q) + self.alpha2 * e2.dot(q_dot);
         let rhs = self.static_force() + Vector3::new(0.0, 0.0, imbalance) - e1 * front - e2 * rear - g * support;
-        self.solve_mass(&rhs)
+        (self.solve_mass(&rhs), support)
     }
 
     /// `J0 − m_f·x_f²` as [`Tractor::solve_mass`] computes it: with `m_f > 0` and `m_d > 0`,
