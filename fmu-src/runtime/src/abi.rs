@@ -310,7 +310,25 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     with_slave::<M>(c, Call::Reset, |s| s.reset())
 }
 
+/// The instance behind `c` for a call whose usual case is answered without [`with_slave`]
+/// (by code that cannot panic), when `c` is one and the arrays are there.
+unsafe fn usual<'a, M: Model>(c: fmi2Component, n: usize, vr: *const fmi2ValueReference, value: *const f64) -> Option<(&'a mut Slave<M>, &'a [u32])> {
+    let slave = registry::lookup::<Slave<M>>(c)?;
+    if n == 0 || vr.is_null() || value.is_null() {
+        return None;
+    }
+    // SAFETY: as in `with_slave`: a live instance, calls on it serialised by the host; `vr`
+    // holds `n` references, as FMI 2.0 requires of `nvr`.
+    Some((&mut *slave, std::slice::from_raw_parts(vr, n)))
+}
+
 pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
+    if let Some((slave, vrs)) = usual::<M>(c, n, vr, value) {
+        // SAFETY: `value` is not NULL and holds `n` values (FMI 2.0).
+        if slave.read_reals(vrs, std::slice::from_raw_parts_mut(value, n)) {
+            return Status::Ok as fmi2Status;
+        }
+    }
     let call = Call::GetReal;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -320,6 +338,12 @@ pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference
 }
 
 pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+    if let Some((slave, vrs)) = usual::<M>(c, n, vr, value) {
+        // SAFETY: `value` is not NULL and holds `n` values (FMI 2.0).
+        if slave.reals_unchanged(vrs, std::slice::from_raw_parts(value, n)) {
+            return Status::Ok as fmi2Status;
+        }
+    }
     let call = Call::SetReal;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;

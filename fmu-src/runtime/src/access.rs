@@ -84,15 +84,26 @@ impl<M: Model> Slave<M> {
         self.form_valid = false;
     }
 
+    /// The usual `fmi2GetReal`: current values of known references, checked whole, then
+    /// copied. False, and nothing written, for any other call ([`Slave::get_real`] takes it).
+    /// Cannot panic, so the C ABI runs it without its unwinding guard.
+    #[inline]
+    pub(crate) fn read_reals(&self, vrs: &[u32], values: &mut [f64]) -> bool {
+        let reals = self.store.reals.as_slice();
+        let access = &self.index.real_access[..reals.len().min(self.index.real_access.len())];
+        let known = |vr: &u32| access.get(*vr as usize).is_some_and(|a| a.0 & RealAccess::EXISTS != 0);
+        if self.values_stale || !Call::GetReal.allowed_in(self.interface, self.state) || vrs.len() != values.len() || !vrs.iter().all(known) {
+            return false;
+        }
+        for (value, &vr) in values.iter_mut().zip(vrs) {
+            *value = reals.get(vr as usize).copied().unwrap_or(f64::NAN); // always there: `access` is no longer
+        }
+        true
+    }
+
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
-        // The usual read: current values, known references. Checked whole, then copied.
-        let access = &self.index.real_access;
-        let known = |vr: &u32| access.get(*vr as usize).is_some_and(|a| a.0 & RealAccess::EXISTS != 0);
-        if !self.values_stale && Call::GetReal.allowed_in(self.interface, self.state) && vrs.len() == values.len() && vrs.iter().all(known) {
-            for (value, &vr) in values.iter_mut().zip(vrs) {
-                *value = self.store.reals[vr as usize];
-            }
+        if self.read_reals(vrs, values) {
             return Ok(());
         }
         let call = Call::GetReal;
@@ -124,7 +135,7 @@ impl<M: Model> Slave<M> {
             if flags & settable == 0 {
                 return None;
             }
-            if self.store.reals[vr as usize] == value {
+            if self.store.reals.get(vr as usize) == Some(&value) {
                 continue;
             }
             unchanged = false;
@@ -134,6 +145,14 @@ impl<M: Model> Slave<M> {
             }
         }
         Some(unchanged)
+    }
+
+    /// Whether `fmi2SetReal` would accept the call and change nothing: every variable may be set
+    /// now and already has its value. Cannot panic, so the C ABI runs it without its unwinding
+    /// guard and returns at once when it holds.
+    #[inline]
+    pub(crate) fn reals_unchanged(&self, vrs: &[u32], values: &[f64]) -> bool {
+        self.real_values_acceptable(vrs, values) == Some(true)
     }
 
     /// `fmi2SetReal`. NaN, infinite and out-of-range values reject the whole call. Setting the
