@@ -432,7 +432,7 @@ impl<M: Model> Slave<M> {
         self.rodas = Rodas::new(rtol, atol.clone());
         self.dopri5 = Dopri5::new(rtol, atol);
         (self.rodas.follows, self.dopri5.follows) = (scale::follows_magnitude(info), scale::follows_magnitude(info));
-        self.peak.clear();
+        self.peak = scale::Peak::new(&self.dopri5.follows);
         self.stiff_since = None;
         self.form = LinearForm::zeros(n);
         self.form_valid = false;

@@ -113,12 +113,22 @@ pub(crate) fn share(dopri5: &mut super::dopri5::Dopri5, rodas: &mut super::rodas
 pub(crate) struct Peak {
     magnitude: Vec<f64>,
     pending: bool,
+    /// No state follows its magnitude (every one declares a `nominal`): nothing to record.
+    fixed: bool,
 }
 
 impl Peak {
+    /// A peak for integrators whose components follow their magnitude where `follows` says.
+    pub(crate) fn new(follows: &[bool]) -> Peak {
+        Peak { magnitude: vec![0.0; follows.len()], pending: false, fixed: !follows.contains(&true) }
+    }
+
     /// Records the state at a communication point.
     #[inline(always)] // on every step's path
     pub(crate) fn observe(&mut self, x: &[f64]) {
+        if self.fixed {
+            return;
+        }
         if self.magnitude.len() != x.len() {
             self.magnitude = vec![0.0; x.len()];
         }
@@ -401,6 +411,11 @@ mod tests {
         peak.observe(&[1e3, 1e3, 1e3]);
         peak.clear();
         peak.settle(&mut d_peak, &mut r_peak);
+        assert_eq!(d_peak.atol, d_each.atol);
+        // Every state with a nominal: nothing is recorded, nothing raised.
+        let mut fixed = Peak::new(&[false, false, false]);
+        fixed.observe(&[1e3, 1e3, 1e3]);
+        fixed.settle(&mut d_peak, &mut r_peak);
         assert_eq!(d_peak.atol, d_each.atol);
     }
 }
