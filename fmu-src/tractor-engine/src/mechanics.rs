@@ -134,6 +134,7 @@ impl Tractor {
     }
 
     /// [`Tractor::from_store`], the frame's part through `memo`.
+    #[inline]
     pub fn from_store_with(s: &Store, memo: &FrameMemo) -> Tractor {
         let reals: &[f64; vr::REAL_COUNT] = s.reals.as_slice().try_into().expect("the store holds TractorEngine's Reals");
         let r = |v: u32| reals[v as usize];
@@ -242,6 +243,7 @@ impl Tractor {
 
     /// [`Tractor::accelerations_with_excitation`] and the [`Tractor::support_force`] it
     /// includes, computed once.
+    #[inline]
     pub fn accelerations_and_support_force(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> (Vector3<f64>, f64) {
         let (e1, e2, g) = (self.e1(), self.e2(), self.support_gradient());
         let (delta, rate) = (g.dot(q), g.dot(q_dot));
