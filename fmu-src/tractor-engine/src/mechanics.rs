@@ -244,13 +244,24 @@ impl Tractor {
     /// [`Tractor::accelerations_with_excitation`] and the [`Tractor::support_force`] it
     /// includes, computed once.
     #[inline]
+    ///
+    /// Written out per coordinate: the vectors' zero entries (`e₁ = (1, b, 0)`, `e₂ = (1, −a, 0)`,
+    /// the loads' third entry) are left out instead of multiplied, which gives the values of the
+    /// vector form (the same products and sums in the same order; only the sign of a zero
+    /// result can differ) in about half the instructions.
     pub fn accelerations_and_support_force(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> (Vector3<f64>, f64) {
-        let (e1, e2, g) = (self.e1(), self.e2(), self.support_gradient());
-        let (delta, rate) = (g.dot(q), g.dot(q_dot));
+        let (a, b) = (self.a, self.b);
+        let g = [-self.lambda, -self.d * self.lambda, self.lambda];
+        let (delta, rate) = (g[0] * q[0] + g[1] * q[1] + g[2] * q[2], g[0] * q_dot[0] + g[1] * q_dot[1] + g[2] * q_dot[2]);
         let support = self.c_d * delta + self.alpha_d * rate + self.c_d3 * delta.powi(3);
-        let front = self.c1 * e1.dot(q) + self.alpha1 * e1.dot(q_dot);
-        let rear = self.c2 * e2.dot(q) + self.alpha2 * e2.dot(q_dot);
-        let rhs = self.static_force() + Vector3::new(0.0, 0.0, imbalance) - e1 * front - e2 * rear - g * support;
+        let front = self.c1 * (q[0] + b * q[1]) + self.alpha1 * (q_dot[0] + b * q_dot[1]);
+        let rear = self.c2 * (q[0] + -a * q[1]) + self.alpha2 * (q_dot[0] + -a * q_dot[1]);
+        let (tyre1, tyre2) = (self.c1 * self.z1, self.c2 * self.z2);
+        let rhs = Vector3::new(
+            tyre1 + tyre2 - front - rear - g[0] * support,
+            b * tyre1 + -a * tyre2 + self.m_res - b * front - -a * rear - g[1] * support,
+            imbalance - g[2] * support,
+        );
         (self.solve_mass(&rhs), support)
     }
 
