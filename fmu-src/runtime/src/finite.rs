@@ -36,10 +36,19 @@ pub(crate) struct Snapshot {
     form_valid: bool,
 }
 
+impl Snapshot {
+    /// Where [`Slave::save_state`] keeps the state vector, for a step that copies it there
+    /// itself.
+    pub(crate) fn x_mut(&mut self) -> &mut [f64] {
+        &mut self.x
+    }
+}
+
 /// Whether every value is finite, by a scan without branches the compiler vectorizes: `v − v`
 /// is `+0` (all bits zero) for a finite `v` and NaN for NaN and ±∞, so the OR of the bits of
 /// all differences is zero exactly when every value is finite. Compiled for AVX where the
 /// processor has it (four values per instruction instead of two).
+#[inline]
 fn all_finite(values: &[f64]) -> bool {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
@@ -150,6 +159,7 @@ impl<M: Model> Slave<M> {
         }
     }
 
+    /// Where [`Slave::save_state`] keeps the state vector (for a step that saves it itself).
     /// Puts back the state vector saved by [`Slave::save_state`].
     pub(crate) fn restore_state(&mut self) {
         self.x.clone_from(&self.snapshot.x);

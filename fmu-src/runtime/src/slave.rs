@@ -538,8 +538,10 @@ impl<M: Model> Slave<M> {
         if !usual || self.model.next_time_event(&self.store, t).is_some_and(|te| te <= end) {
             return None;
         }
-        self.save_state();
-        let stepped = self.exact.advance_mapped(&mut self.x, step, t, &self.store.trig)?;
+        if self.snapshot.x_mut().len() != self.x.len() {
+            self.save_state(); // sized once; the product hands back the start state below
+        }
+        let stepped = self.exact.advance_mapped(&mut self.x, step, t, &self.store.trig, self.snapshot.x_mut())?;
         self.peak.observe(&self.x);
         Some(match stepped {
             Ok(_) => self.complete_step(t, end, StepWork::Exact),

@@ -283,7 +283,10 @@ impl ExactStepper {
     /// [`ExactStepper::step`], returning the length integrated.
     #[inline]
     fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
-        match self.advance_mapped(x, host_step, t0, trig) {
+        let mut x0 = std::mem::take(&mut self.work.x1);
+        let mapped = self.advance_mapped(x, host_step, t0, trig, x0.as_mut_slice());
+        self.work.x1 = x0;
+        match mapped {
             Some(stepped) => stepped,
             None => {
                 let (h, clock) = self.clock.plan(host_step, t0);
@@ -293,14 +296,14 @@ impl ExactStepper {
     }
 
     /// [`ExactStepper::advance`] when the form is the last step's and its step map is formed
-    /// for the length this step integrates: one product. `None`, and nothing changed, when the
-    /// map does not apply.
+    /// for the length this step integrates: one product, the start state copied to `x0` (of the
+    /// length of `x`). `None`, and nothing changed, when the map does not apply.
     #[inline]
-    pub fn advance_mapped(&mut self, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Option<Result<f64, SolverError>> {
+    pub fn advance_mapped(&mut self, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo, x0: &mut [f64]) -> Option<Result<f64, SolverError>> {
         let (h, clock) = self.clock.plan(host_step, t0);
-        let map = self.map.as_ref().filter(|map| !self.form_changed && map.h == h && self.work.x1.len() == x.len())?;
+        let map = self.map.as_ref().filter(|map| !self.form_changed && map.h == h && x0.len() == x.len())?;
         let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
-        let finite = map.apply(x, s0, c0, self.work.x1.as_mut_slice());
+        let finite = map.apply(x, s0, c0, x0);
         Some(self.mapped(finite, t0, h, clock))
     }
 

@@ -90,15 +90,15 @@ impl StepMap {
 
     /// `x ← x₁ = T·[x; sin ψ₀; cos ψ₀; 1]` when every entry of `x₁` is finite, with `(s0, c0)`
     /// the sine and cosine of the phase at `x` (ignored without a harmonic); false, and `x`
-    /// unchanged, otherwise. `scratch` (length `n`) holds `x₁` where no fixed kernel applies.
+    /// unchanged, otherwise. `x0` (length `n`) receives the state the step started from.
     #[inline]
-    pub(crate) fn apply(&self, x: &mut [f64], s0: f64, c0: f64, scratch: &mut [f64]) -> bool {
-        debug_assert!(x.len() == self.n);
+    pub(crate) fn apply(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
+        debug_assert!(x.len() == self.n && x0.len() == self.n);
         macro_rules! dispatch {
             ($(($n:literal, $blocks:literal, $columns:literal))*) => {
                 match self.n {
-                    $($n => self.apply_fastest::<$blocks, $columns>(x, s0, c0),)*
-                    _ => self.apply_any(x, s0, c0, scratch),
+                    $($n => self.apply_fastest::<$blocks, $columns>(x, s0, c0, x0),)*
+                    _ => self.apply_any(x, s0, c0, x0),
                 }
             };
         }
@@ -107,22 +107,23 @@ impl StepMap {
     }
 
     /// [`StepMap::apply_fixed`] compiled for AVX where the processor has it.
-    fn apply_fastest<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64) -> bool {
+    #[inline(always)]
+    fn apply_fastest<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the processor supports AVX (detected just above), the one requirement of
             // `apply_avx`.
-            return unsafe { self.apply_avx::<B, C>(x, s0, c0) };
+            return unsafe { self.apply_avx::<B, C>(x, s0, c0, x0) };
         }
-        self.apply_fixed::<B, C>(x, s0, c0)
+        self.apply_fixed::<B, C>(x, s0, c0, x0)
     }
 
     /// # Safety
     /// The processor must support AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn apply_avx<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64) -> bool {
-        self.apply_fixed::<B, C>(x, s0, c0)
+    unsafe fn apply_avx<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
+        self.apply_fixed::<B, C>(x, s0, c0, x0)
     }
 
     /// [`StepMap::apply`] for `C = n + 3` columns of `B` blocks of rows, unrolled, with the rows
@@ -130,11 +131,12 @@ impl StepMap {
     /// infinity in registers (the OR of the bits of `v − v`, as in `crate::finite`) before it is
     /// stored.
     #[inline(always)]
-    fn apply_fixed<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64) -> bool {
+    fn apply_fixed<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
         let n = C - 3;
-        let (columns, x) = (&self.columns[..B * C], &mut x[..n]);
+        let (columns, x, x0) = (&self.columns[..B * C], &mut x[..n], &mut x0[..n]);
         let mut z = [1.0; C];
         z[..n].copy_from_slice(x);
+        x0.copy_from_slice(x);
         z[n] = s0;
         z[n + 1] = c0;
         let mut even = [[0.0; BLOCK]; B];
@@ -166,14 +168,15 @@ impl StepMap {
     }
 
     /// The same product for more states than the fixed kernels cover, one block of rows at a
-    /// time (the same sums in the same order), into `x1` before it is checked and stored.
-    fn apply_any(&self, x: &mut [f64], s0: f64, c0: f64, x1: &mut [f64]) -> bool {
+    /// time (the same sums in the same order), from the start state copied to `x0`.
+    fn apply_any(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
         let n = self.n;
         let blocks = self.stride / BLOCK;
-        for (b, out) in x1[..n].chunks_mut(BLOCK).enumerate() {
+        x0.copy_from_slice(x);
+        for (b, out) in x.chunks_mut(BLOCK).enumerate() {
             let (mut even, mut odd) = ([0.0; BLOCK], [0.0; BLOCK]);
             for (j, column) in self.columns.chunks_exact(blocks).enumerate() {
-                let zj = if j < n { x[j] } else { [s0, c0, 1.0][j - n] };
+                let zj = if j < n { x0[j] } else { [s0, c0, 1.0][j - n] };
                 let sums = if j % 2 == 0 { &mut even } else { &mut odd };
                 for (s, &t) in sums.iter_mut().zip(&column[b]) {
                     *s += t * zj;
@@ -183,10 +186,10 @@ impl StepMap {
                 *o = e + d;
             }
         }
-        if !x1[..n].iter().all(|v| v.is_finite()) {
+        if !x.iter().all(|v| v.is_finite()) {
+            x.copy_from_slice(x0);
             return false;
         }
-        x.copy_from_slice(&x1[..n]);
         true
     }
 }
@@ -217,7 +220,9 @@ mod tests {
             let x0: Vec<f64> = (0..n).map(|i| 1.0 / (i as f64 + 1.5)).collect();
             let (s0, c0) = m.phase(&x0).expect("a harmonic").sin_cos();
             let mut x1 = x0.clone();
-            assert!(m.apply(&mut x1, s0, c0, &mut vec![0.0; n]));
+            let mut start = vec![0.0; n];
+            assert!(m.apply(&mut x1, s0, c0, &mut start));
+            assert_eq!(start, x0, "the start state is handed back");
             // Φ·(x₀ − P s₀ − Q c₀) + Γb + P s₁ + Q c₁.
             let (s1, c1) = (s0 * cw + c0 * sw, c0 * cw - s0 * sw);
             for i in 0..n {
@@ -236,8 +241,8 @@ mod tests {
         let (m, ..) = map(7);
         let x0: Vec<f64> = (0..7).map(|i| (i as f64 - 3.1) * 0.37).collect();
         let (mut plain, mut fastest, mut any) = (x0.clone(), x0.clone(), x0.clone());
-        assert!(m.apply_fixed::<2, 10>(&mut plain, 0.3, -0.9));
-        assert!(m.apply_fastest::<2, 10>(&mut fastest, 0.3, -0.9));
+        assert!(m.apply_fixed::<2, 10>(&mut plain, 0.3, -0.9, &mut [0.0; 7]));
+        assert!(m.apply_fastest::<2, 10>(&mut fastest, 0.3, -0.9, &mut [0.0; 7]));
         assert!(m.apply_any(&mut any, 0.3, -0.9, &mut [0.0; 7]));
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), any.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
