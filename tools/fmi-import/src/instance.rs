@@ -233,6 +233,7 @@ impl Instance {
     /// importer never rolls back, so `noSetFMUStatePriorToCurrentPoint` is
     /// true. An `fmi2Discard` is an [`Error::Fmu`] whose status says so;
     /// [`Instance::last_successful_time`] then says how far the FMU got.
+    #[inline]
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Result<(), Error> {
         // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2DoStep", |api, c| unsafe { (api.do_step)(c, current_communication_point, step, ffi::TRUE) })?;
@@ -258,6 +259,7 @@ impl Instance {
 
     // Access by value reference: the C API, one slice of references and one of values.
 
+    #[inline]
     pub fn get_real(&mut self, value_references: &[u32], values: &mut [f64]) -> Result<(), Error> {
         same_length("fmi2GetReal", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
@@ -267,6 +269,7 @@ impl Instance {
         Ok(())
     }
 
+    #[inline]
     pub fn set_real(&mut self, value_references: &[u32], values: &[f64]) -> Result<(), Error> {
         same_length("fmi2SetReal", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
