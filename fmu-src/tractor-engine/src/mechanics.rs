@@ -83,7 +83,7 @@ pub struct InputChange {
 
 /// The frame's geometry and mass as the parameters `m_tr, m_d, L, m1, d, l_s, l_g` give them:
 /// the divisions of [`Tractor::from_store`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Frame {
     m_f: f64,
     a: f64,
@@ -109,22 +109,26 @@ impl Frame {
 /// change (every step after the parameters are set) skip its divisions. The values are those
 /// [`Tractor::from_store`] computes, whatever was derived before.
 #[derive(Debug, Clone, Default)]
-pub struct FrameMemo(Cell<Option<([u64; 7], Frame)>>);
+pub struct FrameMemo {
+    /// The bits of the parameters of `frame`; `None` before the first.
+    key: Cell<Option<[u64; 7]>>,
+    frame: Cell<Frame>,
+}
 
 impl FrameMemo {
+    #[inline]
     fn frame(&self, r: &[f64; vr::REAL_COUNT]) -> Frame {
         let p = FRAME_PARAMETERS.map(|v| r[v as usize]);
         let bits = p.map(f64::to_bits);
         // Compared as one OR of differences: no call to `bcmp`.
-        let same = |key: &[u64; 7]| key.iter().zip(&bits).fold(0, |acc, (k, b)| acc | (k ^ b)) == 0;
-        match self.0.get() {
-            Some((key, frame)) if same(&key) => frame,
-            _ => {
-                let frame = Frame::of(p);
-                self.0.set(Some((bits, frame)));
-                frame
-            }
+        let same = |key: [u64; 7]| key.iter().zip(&bits).fold(0, |acc, (k, b)| acc | (k ^ b)) == 0;
+        if self.key.get().is_some_and(same) {
+            return self.frame.get();
         }
+        let frame = Frame::of(p);
+        self.key.set(Some(bits));
+        self.frame.set(frame);
+        frame
     }
 }
 
