@@ -22,8 +22,11 @@
 /// Rows per block of the product.
 const BLOCK: usize = 4;
 
+/// The product of one map for one state count: [`StepMap::apply`]'s contract.
+type Kernel = fn(&StepMap, &mut [f64], f64, f64, &mut [f64]) -> bool;
+
 /// `T` of one form and step length.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub(crate) struct StepMap {
     /// The step length integrated (the step clock's choice) the map belongs to.
     pub(crate) h: f64,
@@ -36,6 +39,8 @@ pub(crate) struct StepMap {
     /// The harmonic's phase `ψ = factor · x[state]`, or `None` without a harmonic (then the
     /// columns `u` and `v` are zero and `s₀`, `c₀` are not computed).
     phase: Option<(usize, f64)>,
+    /// The product for `n` states on this processor, chosen when the map is formed.
+    kernel: Kernel,
 }
 
 /// What the map is formed from (all of length `n` or `n × n`, column-major).
@@ -80,7 +85,7 @@ impl StepMap {
         }
         columns[(n + 2) * stride..(n + 2) * stride + n].copy_from_slice(parts.gamma_b);
         let columns = columns.chunks_exact(BLOCK).map(|b| [b[0], b[1], b[2], b[3]]).collect();
-        StepMap { h, n, stride, columns, phase }
+        StepMap { h, n, stride, columns, phase, kernel: kernel_for(n) }
     }
 
     /// The harmonic's phase at `x`, when the map has a harmonic.
@@ -94,28 +99,7 @@ impl StepMap {
     #[inline]
     pub(crate) fn apply(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
         debug_assert!(x.len() == self.n && x0.len() == self.n);
-        macro_rules! dispatch {
-            ($(($n:literal, $blocks:literal, $columns:literal))*) => {
-                match self.n {
-                    $($n => self.apply_fastest::<$blocks, $columns>(x, s0, c0, x0),)*
-                    _ => self.apply_any(x, s0, c0, x0),
-                }
-            };
-        }
-        dispatch!((1, 1, 4) (2, 1, 5) (3, 1, 6) (4, 1, 7) (5, 2, 8) (6, 2, 9) (7, 2, 10) (8, 2, 11)
-            (9, 3, 12) (10, 3, 13) (11, 3, 14) (12, 3, 15) (13, 4, 16) (14, 4, 17) (15, 4, 18) (16, 4, 19))
-    }
-
-    /// [`StepMap::apply_fixed`] compiled for AVX where the processor has it.
-    #[inline(always)]
-    fn apply_fastest<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the processor supports AVX (detected just above), the one requirement of
-            // `apply_avx`.
-            return unsafe { self.apply_avx::<B, C>(x, s0, c0, x0) };
-        }
-        self.apply_fixed::<B, C>(x, s0, c0, x0)
+        (self.kernel)(self, x, s0, c0, x0)
     }
 
     /// # Safety
@@ -194,6 +178,38 @@ impl StepMap {
     }
 }
 
+/// The kernel for `n` states: unrolled for up to 16 (AVX where the processor has it), the
+/// general loop beyond.
+fn kernel_for(n: usize) -> Kernel {
+    #[cfg(target_arch = "x86_64")]
+    let avx = std::arch::is_x86_feature_detected!("avx");
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx = false;
+    macro_rules! choose {
+        ($(($n:literal, $blocks:literal, $columns:literal))*) => {
+            match n {
+                $($n => fixed::<$blocks, $columns>(avx),)*
+                _ => |m, x, s0, c0, x0| m.apply_any(x, s0, c0, x0),
+            }
+        };
+    }
+    choose!((1, 1, 4) (2, 1, 5) (3, 1, 6) (4, 1, 7) (5, 2, 8) (6, 2, 9) (7, 2, 10) (8, 2, 11)
+        (9, 3, 12) (10, 3, 13) (11, 3, 14) (12, 3, 15) (13, 4, 16) (14, 4, 17) (15, 4, 18) (16, 4, 19))
+}
+
+/// The unrolled kernel of `B` blocks and `C` columns, compiled for AVX when `avx` (the
+/// processor has it).
+fn fixed<const B: usize, const C: usize>(avx: bool) -> Kernel {
+    #[cfg(target_arch = "x86_64")]
+    if avx {
+        // SAFETY (of the call inside): chosen only where the processor supports AVX, the one
+        // requirement of `apply_avx`.
+        return |m, x, s0, c0, x0| unsafe { m.apply_avx::<B, C>(x, s0, c0, x0) };
+    }
+    let _ = avx;
+    |m, x, s0, c0, x0| m.apply_fixed::<B, C>(x, s0, c0, x0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -242,7 +258,8 @@ mod tests {
         let x0: Vec<f64> = (0..7).map(|i| (i as f64 - 3.1) * 0.37).collect();
         let (mut plain, mut fastest, mut any) = (x0.clone(), x0.clone(), x0.clone());
         assert!(m.apply_fixed::<2, 10>(&mut plain, 0.3, -0.9, &mut [0.0; 7]));
-        assert!(m.apply_fastest::<2, 10>(&mut fastest, 0.3, -0.9, &mut [0.0; 7]));
+        let avx = std::arch::is_x86_feature_detected!("avx");
+        assert!(fixed::<2, 10>(avx)(&m, &mut fastest, 0.3, -0.9, &mut [0.0; 7]));
         assert!(m.apply_any(&mut any, 0.3, -0.9, &mut [0.0; 7]));
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), any.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
