@@ -96,7 +96,8 @@ impl<M: Model> Slave<M> {
             return false;
         }
         for (value, &vr) in values.iter_mut().zip(vrs) {
-            *value = reals.get(vr as usize).copied().unwrap_or(f64::NAN); // always there: `access` is no longer
+            // SAFETY: `known(vr)` held, so `vr < access.len() ≤ reals.len()`.
+            *value = unsafe { *reals.get_unchecked(vr as usize) };
         }
         true
     }
@@ -130,12 +131,15 @@ impl<M: Model> Slave<M> {
             _ => RealAccess::SETTABLE_INITIALIZING,
         };
         let mut unchanged = true;
+        let reals = self.store.reals.as_slice();
+        let access = &self.index.real_access[..reals.len().min(self.index.real_access.len())];
         for (&vr, &value) in vrs.iter().zip(values) {
-            let &(flags, min, max) = self.index.real_access.get(vr as usize)?;
+            let &(flags, min, max) = access.get(vr as usize)?;
             if flags & settable == 0 {
                 return None;
             }
-            if self.store.reals.get(vr as usize) == Some(&value) {
+            // SAFETY: `access.get(vr)` is `Some`, so `vr < access.len() ≤ reals.len()`.
+            if unsafe { *reals.get_unchecked(vr as usize) } == value {
                 continue;
             }
             unchanged = false;
