@@ -517,7 +517,7 @@ impl<M: Model> Slave<M> {
     }
 
     /// The common step of a run, taken without the general path's machinery: from the FMU's
-    /// own time, the inputs as checked before the last step, a linear form whose exact step map
+    /// own time (up to the slack the general path allows), the inputs as checked before the last step, a linear form whose exact step map
     /// is formed for this length ([`ExactStepper::advance_mapped`]), no input ramps, no events
     /// and no solver log. `None` (and nothing changed) for any other step, which
     /// [`Slave::any_step`] takes with the same results.
@@ -525,7 +525,7 @@ impl<M: Model> Slave<M> {
     fn mapped_step(&mut self, t: f64, step: f64) -> Option<FmiResult> {
         let end = t + step;
         let usual = Call::DoStep.allowed_in(self.interface, self.state)
-            && t == self.time
+            && (t == self.time || (t - self.time).abs() <= TIME_SLACK * self.time.abs().max(t.abs()))
             && step > 0.0
             && end.is_finite()
             && self.stop_time.is_none_or(|stop| end <= stop)

@@ -18,6 +18,13 @@ fn initialized(s: &mut Slave<TractorEngine>) {
 
 #[test]
 fn the_short_path_gives_the_bits_of_the_general_one() {
+    // A host's nanosecond grid, and a host computing `t = k·h` in floating point (whose `t`
+    // differs from the FMU's `t + h` in the last bit now and then).
+    compare_paths(|k| (k * 1_000_000) as f64 / 1e9);
+    compare_paths(|k| k as f64 * 1e-3);
+}
+
+fn compare_paths(clock: impl Fn(u64) -> f64) {
     let mut quiet: Slave<TractorEngine> = Slave::new("quiet", None, false);
     let messages = Arc::new(Mutex::new(Vec::<String>::new()));
     let sink = {
@@ -33,7 +40,6 @@ fn the_short_path_gives_the_bits_of_the_general_one() {
     initialized(&mut quiet);
     initialized(&mut logging);
     let outputs = [vr::Y_D, vr::PHI, vr::F_D, vr::Y1, vr::DER_Y_D_DOT];
-    let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
     let steps = 350;
     for k in 0..steps {
         // New inputs now and then: the form changes, the map is formed again.
