@@ -31,7 +31,7 @@ use crate::fmu_state;
 use crate::logging::LogSink;
 use crate::model::Model;
 use crate::registry;
-use crate::slave::{FmiError, FmiResult, Slave};
+use crate::slave::{FmiResult, Slave};
 use crate::state_machine::{Call, Interface};
 
 mod model_exchange;
@@ -51,7 +51,7 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 fn status_of(result: FmiResult) -> fmi2Status {
     match result {
         Ok(()) => Status::Ok as fmi2Status,
-        Err(FmiError { status, .. }) => status as fmi2Status,
+        Err(e) => e.status as fmi2Status,
     }
 }
 

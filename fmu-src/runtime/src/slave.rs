@@ -64,7 +64,15 @@ impl std::fmt::Display for FmiError {
 
 impl std::error::Error for FmiError {}
 
-pub type FmiResult<T = ()> = Result<T, FmiError>;
+/// The result of an FMI call: the error boxed, so that a result is one word (the success of a
+/// call, the common case, is a NULL pointer returned in a register).
+pub type FmiResult<T = ()> = Result<T, Box<FmiError>>;
+
+impl From<Box<FmiError>> for FmiError {
+    fn from(error: Box<FmiError>) -> FmiError {
+        *error
+    }
+}
 
 /// Which integrator a step uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -319,13 +327,13 @@ impl<M: Model> Slave<M> {
     }
 
     /// Logs `message` under the category of `status` and returns the error.
-    pub(crate) fn fail(&mut self, call: Call, status: Status, message: impl Into<String>) -> FmiError {
+    pub(crate) fn fail(&mut self, call: Call, status: Status, message: impl Into<String>) -> Box<FmiError> {
         let message = format!("{}: {}", call.name(), message.into());
         self.logger.log(status, Category::for_status(status), &message);
-        FmiError { status, message }
+        Box::new(FmiError { status, message })
     }
 
-    pub(crate) fn error(&mut self, call: Call, message: impl Into<String>) -> FmiError {
+    pub(crate) fn error(&mut self, call: Call, message: impl Into<String>) -> Box<FmiError> {
         self.fail(call, Status::Error, message)
     }
 
@@ -340,7 +348,7 @@ impl<M: Model> Slave<M> {
 
     /// The error of a call not allowed in the instance's state or interface.
     #[cold]
-    fn wrong_state(&mut self, call: Call) -> FmiError {
+    fn wrong_state(&mut self, call: Call) -> Box<FmiError> {
         if call.allowed_states(self.interface) == 0 {
             let (own, other) = (self.interface.name(), call.interface().map_or("other", |i| i.name()));
             self.error(call, format!("a {other} function, not available to an instance instantiated for {own}"))
@@ -351,18 +359,18 @@ impl<M: Model> Slave<M> {
     }
 
     /// The answer to a call this FMU does not support (yet): `fmi2Error` with a message.
-    pub fn unsupported(&mut self, call: Call, why: &str) -> FmiError {
+    pub fn unsupported(&mut self, call: Call, why: &str) -> Box<FmiError> {
         self.error(call, format!("not supported by this FMU ({why})"))
     }
 
     /// The answer to any call on an instance already `Fatal`: the message says so (the status
     /// is `fmi2Fatal` again); only `fmi2FreeInstance` is left to the host.
-    pub fn still_fatal(&mut self, call: Call) -> FmiError {
+    pub fn still_fatal(&mut self, call: Call) -> Box<FmiError> {
         self.fail(call, Status::Fatal, "the instance is unusable after an earlier internal error; only fmi2FreeInstance is possible")
     }
 
     /// Marks the instance `Fatal` after an internal failure (a caught panic).
-    pub fn enter_fatal(&mut self, call: Call, what: &str) -> FmiError {
+    pub fn enter_fatal(&mut self, call: Call, what: &str) -> Box<FmiError> {
         self.state = State::Fatal;
         self.fail(call, Status::Fatal, format!("internal error, the instance is unusable: {what}"))
     }
@@ -740,7 +748,7 @@ impl<M: Model> Slave<M> {
 
     /// A status query whose kind carries no information here (asynchronous steps are not
     /// supported): `fmi2Discard` with a message, as the standard specifies.
-    pub fn status_not_available(&mut self, call: Call, what: &str) -> FmiError {
+    pub fn status_not_available(&mut self, call: Call, what: &str) -> Box<FmiError> {
         match self.check_state(call) {
             Err(e) => e,
             Ok(()) => self.fail(call, Status::Discard, format!("{what} is not available: this FMU does not run asynchronous steps")),
@@ -754,7 +762,7 @@ impl<M: Model> Slave<M> {
     }
 
     /// The log sink receives `message` under `category`; used by the ABI for its own checks.
-    pub fn reject(&mut self, call: Call, message: impl Into<String>) -> FmiError {
+    pub fn reject(&mut self, call: Call, message: impl Into<String>) -> Box<FmiError> {
         self.error(call, message)
     }
 }

@@ -131,7 +131,7 @@ impl Instance {
     /// Makes one FMI call and maps its status. The common case — no earlier fatal status,
     /// nothing logged before or during the call, `fmi2OK` — is three loads and a comparison
     /// around the call; everything else goes through [`Instance::finish_call`].
-    #[inline]
+    #[inline(always)] // the hot path of every host loop
     fn call(&mut self, function: &'static str, c_call: impl FnOnce(&Api, ffi::Component) -> c_int) -> Result<Status, Error> {
         if self.shared.fatal.load(Ordering::SeqCst) {
             return Err(Error::AfterFatal { function, instance: self.name().to_owned() });
@@ -233,7 +233,7 @@ impl Instance {
     /// importer never rolls back, so `noSetFMUStatePriorToCurrentPoint` is
     /// true. An `fmi2Discard` is an [`Error::Fmu`] whose status says so;
     /// [`Instance::last_successful_time`] then says how far the FMU got.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Result<(), Error> {
         // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2DoStep", |api, c| unsafe { (api.do_step)(c, current_communication_point, step, ffi::TRUE) })?;
@@ -259,7 +259,7 @@ impl Instance {
 
     // Access by value reference: the C API, one slice of references and one of values.
 
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, value_references: &[u32], values: &mut [f64]) -> Result<(), Error> {
         same_length("fmi2GetReal", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
@@ -269,7 +269,7 @@ impl Instance {
         Ok(())
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, value_references: &[u32], values: &[f64]) -> Result<(), Error> {
         same_length("fmi2SetReal", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
