@@ -8,10 +8,10 @@
 //! foreign pointer gets `fmi2Error` instead of undefined behaviour), NULL arrays and strings are
 //! rejected, and the body runs under `catch_unwind`, so no panic ever crosses into the host.
 //!
-//! An `fmi2Component` is the address of the instance's slot in [`registry`], not of the
+//! An `fmi2Component` is the address of the instance's slot in `registry`, not of the
 //! instance: the check reads one slot of a static table with one atomic load and takes no lock,
 //! so calls on different instances from different threads never contend. Only `instantiate`
-//! and `free_instance` write the registry. The design and its limits are in [`registry`]'s
+//! and `free_instance` write the registry. The design and its limits are in `registry`'s
 //! documentation. Code here reaches an instance only through `with_slave` (never by casting
 //! the component).
 //!

@@ -16,8 +16,10 @@
 //! (`fmi2LastSuccessfulTime` is the step's start).
 //!
 //! Cost on the hot path: one copy of the Reals (`Set*`) or of the state vector (`fmi2DoStep`)
-//! into buffers the instance keeps, and one branch-free scan of the Reals (an OR of the bits of
-//! `v − v`; the variable is looked for only when one is not finite); nothing is allocated.
+//! into buffers the instance keeps — on the short exact step, not even that: the step map's
+//! product leaves the start state in the snapshot's buffer (`Snapshot::x_mut`) — and one
+//! branch-free scan of the Reals (an OR of the bits of `v − v`; the variable is looked for only
+//! when one is not finite); nothing is allocated.
 
 use crate::model::Model;
 use crate::slave::{FmiResult, Kind, Slave};

@@ -3,7 +3,7 @@
 //! serialization functions of FMI 2.0, section 2.1.8).
 //!
 //! This module owns [`FmuState`], the snapshot, the [`Slave`] methods that take and restore it,
-//! the registry of live state handles that the C boundary checks, and (in [`format`]) the
+//! the registry of live state handles that the C boundary checks, and (in `format`) the
 //! serialized form.
 //!
 //! # What a state contains
@@ -49,8 +49,8 @@ use crate::state_machine::{Call, Interface, State};
 use crate::variables::Store;
 
 /// A snapshot of an instance. Plain data: a new [`Slave`] field that decides what the instance
-/// does next gets a field here, a line in [`Slave::snapshot`] and [`Slave::restore`], and its
-/// bytes in [`format`] (with a new format version).
+/// does next gets a field here, a line in `Slave::snapshot` and `Slave::restore`, and its
+/// bytes in `format` (with a new format version).
 #[derive(Debug, Clone)]
 pub struct FmuState {
     /// Whose state this is: the model's GUID and identifier.
@@ -148,7 +148,7 @@ impl<M: Model> Slave<M> {
         Ok(format::encode(state).len())
     }
 
-    /// `fmi2SerializeFMUstate`: the bytes of `state` in the format of [`format`].
+    /// `fmi2SerializeFMUstate`: the bytes of `state` in the format of `format`.
     pub fn serialize_fmu_state(&mut self, state: &FmuState) -> FmiResult<Vec<u8>> {
         let call = Call::SerializeFmuState;
         self.check_state(call)?;

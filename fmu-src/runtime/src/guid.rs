@@ -266,7 +266,7 @@ const fn guid_text(a: u64, b: u64) -> [u8; GUID_LEN] {
     out
 }
 
-/// `&str` of the bytes [`interface_guid`] wrote (always ASCII); for [`derived_guid!`].
+/// `&str` of the bytes [`interface_guid`] wrote (always ASCII); for `derived_guid!`.
 pub const fn as_str(bytes: &[u8; GUID_LEN]) -> &str {
     match core::str::from_utf8(bytes) {
         Ok(s) => s,

@@ -24,6 +24,14 @@
 //! `atolᵢ = rtol · sᵢ` per state, with `sᵢ` the state's declared `nominal` or, where it declares
 //! none, the largest magnitude the state has had in the run (at least [`scale::FLOOR`]); the
 //! rule and why are in [`crate::solver::scale`].
+//!
+//! `fmi2DoStep` of a Co-Simulation instance takes a short path (`mapped_step`) when only the
+//! state moves: the host's time is the instance's (within `TIME_SLACK`), the end is finite and
+//! not past the stop time, no input changed since the last step, the linear form is valid, and
+//! there are no input ramps, event indicators, time events or solver log. The step is then the
+//! exact stepper's cached product ([`ExactStepper::advance_mapped`]); anything else, and a map
+//! that does not apply, takes the general path (`any_step`). Both end in the same
+//! `complete_step`, so they give the same bits and refuse the same steps.
 
 use crate::ffi::Status;
 use crate::input_derivatives::{InputDerivatives, Ramp, RampedStore};

@@ -63,7 +63,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The code of a state-machine state in the serialized form. Exhaustive, so a new state must be
-/// given a code here (and in [`state_of_code`]).
+/// given a code here (and in `state_of_code`).
 pub fn state_code(state: State) -> u8 {
     match state {
         State::Instantiated => 0,

@@ -295,7 +295,7 @@ impl ExactStepper {
         }
     }
 
-    /// [`ExactStepper::advance`] when the form is the last step's and its step map is formed
+    /// `ExactStepper::advance` when the form is the last step's and its step map is formed
     /// for the length this step integrates: one product, the start state copied to `x0` (of the
     /// length of `x`). `None`, and nothing changed, when the map does not apply.
     #[inline]

@@ -43,7 +43,7 @@
 //! magnitude is a function of the model's interface ([`follows_magnitude`]), so a restored state
 //! continues bitwise. The two integrators of an instance are brought to the same scale, and to
 //! the magnitudes of the states at the communication points passed since (`share`), whenever
-//! one of them is about to integrate and whenever an FMU state is taken ([`Peak`]), so a switch
+//! one of them is about to integrate and whenever an FMU state is taken (`Peak`), so a switch
 //! from one to the other changes nothing.
 
 use crate::variables::{ModelInfo, Type};
