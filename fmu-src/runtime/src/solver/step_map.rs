@@ -202,9 +202,11 @@ fn kernel_for(n: usize) -> Kernel {
 fn fixed<const B: usize, const C: usize>(avx: bool) -> Kernel {
     #[cfg(target_arch = "x86_64")]
     if avx {
-        // SAFETY (of the call inside): chosen only where the processor supports AVX, the one
-        // requirement of `apply_avx`.
-        return |m, x, s0, c0, x0| unsafe { m.apply_avx::<B, C>(x, s0, c0, x0) };
+        return |m, x, s0, c0, x0| {
+            // SAFETY: this kernel is chosen only where the processor supports AVX, the one
+            // requirement of `apply_avx`.
+            unsafe { m.apply_avx::<B, C>(x, s0, c0, x0) }
+        };
     }
     let _ = avx;
     |m, x, s0, c0, x0| m.apply_fixed::<B, C>(x, s0, c0, x0)
