@@ -329,6 +329,13 @@ pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference
             return Status::Ok as fmi2Status;
         }
     }
+    get_real_any::<M>(c, vr, n, value)
+}
+
+/// `fmi2GetReal` through the general entry: everything [`get_real`]'s usual case does not
+/// answer. A function of its own, so that the usual case saves no registers for it.
+#[inline(never)]
+unsafe fn get_real_any<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
     let call = Call::GetReal;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -344,6 +351,12 @@ pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference
             return Status::Ok as fmi2Status;
         }
     }
+    set_real_any::<M>(c, vr, n, value)
+}
+
+/// `fmi2SetReal` through the general entry (see [`get_real_any`]).
+#[inline(never)]
+unsafe fn set_real_any<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
     let call = Call::SetReal;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
