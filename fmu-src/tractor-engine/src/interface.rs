@@ -64,8 +64,10 @@ pub mod vr {
     pub const A: u32 = 43;
     pub const B: u32 = 44;
     pub const M_F: u32 = 45;
+    // Outputs added later, after every earlier value reference (which hosts store).
+    pub const DELTA: u32 = 46;
     /// Number of Real variables (their value references are `0..REAL_COUNT`).
-    pub const REAL_COUNT: usize = M_F as usize + 1;
+    pub const REAL_COUNT: usize = DELTA as usize + 1;
 
     /// Value reference of the Integer parameter `k`, the harmonic order of the excitation.
     pub const K: u32 = 0;
@@ -122,7 +124,7 @@ const fn calculated(name: &'static str, vr: u32, unit: &'static str, description
 }
 
 /// Every variable of the FMU, in model-description order.
-pub static VARIABLES: [Variable; 48] = [
+pub static VARIABLES: [Variable; 49] = [
     input("omega", vr::OMEGA, "rad/s", 200.0, "Crankshaft angular speed").with_display_unit("rpm").with_min(0.0),
     input("c_d", vr::C_D, "N/m", 300e3, "Stiffness of the power-unit support").with_display_unit("kN/m").with_min(POSITIVE),
     input("alpha_d", vr::ALPHA_D, "N.s/m", 3000.0, "Damping coefficient of the power-unit support").with_min(0.0),
@@ -169,6 +171,10 @@ pub static VARIABLES: [Variable; 48] = [
     calculated("a", vr::A, "m", "Distance from the centre of mass back to the rear axle: L*m1/m_tr").with_display_unit("mm"),
     calculated("b", vr::B, "m", "Distance from the centre of mass forward to the front axle: L - a").with_display_unit("mm"),
     calculated("m_f", vr::M_F, "kg", "Mass of the frame (tractor without power unit): m_tr - m_d"),
+    // After the others: the table is in value-reference order (`tests::value_references_are_dense`).
+    output("delta", vr::DELTA, "m", "Support stroke: extension of the power-unit support from its static length, l_s*beta = (l_s/l_g)*(y_d - y_c - d*phi), its power-unit end minus its frame end (positive: extended); F_d = c_d*delta + alpha_d*der(delta) + c_d3*delta^3")
+        .with_display_unit("mm")
+        .with_nominal(1e-3),
     Variable::integer("k", vr::K, Parameter, Fixed, "Harmonic order of the excitation: force U*(k*omega)^2*sin(k*theta)")
         .with_initial(Initial::Exact)
         .with_integer_start(1)
@@ -240,7 +246,7 @@ const SUPPORT_FORCE: [u32; 8] = [vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D
 /// state starts in the static equilibrium (docs/model.md): the support undeflected, the frame
 /// on its tyres, at rest; with it, on the periodic steady state, which every input and
 /// parameter moves.
-pub static DEPENDENCIES: [Dependency; 24] = [
+pub static DEPENDENCIES: [Dependency; 25] = [
     step(vr::Y1, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::Y2, &[vr::Y_C, vr::PHI], &[C, F]),
     step(vr::PHI, &[vr::PHI], &[C]),
@@ -251,6 +257,8 @@ pub static DEPENDENCIES: [Dependency; 24] = [
     step(vr::Y_D_DOT, &[vr::Y_D_DOT], &[C]),
     step(vr::F_D, &SUPPORT_FORCE, &[D; 8]),
     step(vr::F_U, &[vr::OMEGA, vr::THETA], &[D, D]),
+    // δ = λ·(y_d − y_c − d·φ): every factor a parameter.
+    step(vr::DELTA, &[vr::Y_C, vr::PHI, vr::Y_D], &[F, F, F]),
     step(vr::DER_Y_C, &[vr::Y_C_DOT], &[C]),
     step(vr::DER_PHI, &[vr::PHI_DOT], &[C]),
     step(vr::DER_Y_D, &[vr::Y_D_DOT], &[C]),

@@ -137,7 +137,7 @@ impl Model for TractorEngine {
         let (q, q_dot, theta) = coordinates(x);
         // Through the store's memo: the exact stepper starts the next step from this phase.
         let imbalance = tractor.imbalance_amplitude() * s.sin_cos(tractor.order * theta).0;
-        let (q_ddot, support_force) = tractor.accelerations_and_support_force(&q, &q_dot, imbalance);
+        let (q_ddot, support_force, support_deflection) = tractor.accelerations_and_support_force(&q, &q_dot, imbalance);
         let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
         let r: &mut [f64; vr::REAL_COUNT] = s.reals.as_mut_slice().try_into().expect("the store holds TractorEngine's Reals");
         for (&state, &value) in interface::STATES.iter().zip(x) {
@@ -153,6 +153,7 @@ impl Model for TractorEngine {
         r[vr::Y2_DOT as usize] = q_dot[0] - tractor.a * q_dot[1];
         r[vr::F_D as usize] = support_force;
         r[vr::F_U as usize] = imbalance;
+        r[vr::DELTA as usize] = support_deflection;
         r[vr::M2 as usize] = tractor.m_f + tractor.m_d - r[vr::M1 as usize];
         r[vr::A as usize] = tractor.a;
         r[vr::B as usize] = tractor.b;
@@ -187,6 +188,8 @@ impl Model for TractorEngine {
         d_out[vr::Y2_DOT as usize] = dq_dot[0] - tractor.a * dq_dot[1];
         d_out[vr::F_D as usize] = d_force;
         d_out[vr::F_U as usize] = d_imbalance;
+        // δ is linear in q: its change is the deflection of the change.
+        d_out[vr::DELTA as usize] = tractor.support_deflection(&dq);
         true
     }
 

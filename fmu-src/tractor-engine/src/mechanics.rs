@@ -245,15 +245,16 @@ impl Tractor {
         self.accelerations_and_support_force(q, q_dot, imbalance).0
     }
 
-    /// [`Tractor::accelerations_with_excitation`] and the [`Tractor::support_force`] it
-    /// includes, computed once.
+    /// [`Tractor::accelerations_with_excitation`], the [`Tractor::support_force`] it includes
+    /// and the [`Tractor::support_deflection`] that force is computed from, each computed once:
+    /// `(q̈, F_d, δ)`.
     #[inline]
     ///
     /// Written out per coordinate: the vectors' zero entries (`e₁ = (1, b, 0)`, `e₂ = (1, −a, 0)`,
     /// the loads' third entry) are left out instead of multiplied, which gives the values of the
     /// vector form (the same products and sums in the same order; only the sign of a zero
     /// result can differ) in about half the instructions.
-    pub fn accelerations_and_support_force(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> (Vector3<f64>, f64) {
+    pub fn accelerations_and_support_force(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> (Vector3<f64>, f64, f64) {
         let (a, b) = (self.a, self.b);
         let g = [-self.lambda, -self.d * self.lambda, self.lambda];
         let (delta, rate) = (g[0] * q[0] + g[1] * q[1] + g[2] * q[2], g[0] * q_dot[0] + g[1] * q_dot[1] + g[2] * q_dot[2]);
@@ -266,7 +267,7 @@ impl Tractor {
             b * tyre1 + -a * tyre2 + self.m_res - b * front - -a * rear - g[1] * support,
             imbalance - g[2] * support,
         );
-        (self.solve_mass(&rhs), support)
+        (self.solve_mass(&rhs), support, delta)
     }
 
     /// `J0 − m_f·x_f²` as [`Tractor::solve_mass`] computes it: with `m_f > 0` and `m_d > 0`,
@@ -365,6 +366,24 @@ mod tests {
         for i in 0..3 {
             assert!((got[i] - expected[i]).abs() <= 1e-13 * expected.amax(), "{i}: {} vs {}", got[i], expected[i]);
         }
+    }
+
+    /// The deflection the written-out evaluation returns (the FMU's `delta`) is the one its
+    /// support force is computed from, and equals [`Tractor::support_deflection`]: bitwise,
+    /// as the two are the same products and sums in the same order.
+    #[test]
+    fn the_support_deflection_is_the_one_the_force_uses() {
+        let mut store = Store::with_start_values(&crate::interface::INFO);
+        store.reals[vr::C_D3 as usize] = 1e12;
+        store.reals[vr::L_S as usize] = 0.7;
+        store.reals[vr::D as usize] = 0.8;
+        let t = Tractor::from_store(&store);
+        let (q, q_dot) = (Vector3::new(2e-3, -1e-3, 4e-3), Vector3::new(0.05, -0.2, 0.3));
+        let (_, force, delta) = t.accelerations_and_support_force(&q, &q_dot, 123.0);
+        assert_eq!(delta.to_bits(), t.support_deflection(&q).to_bits());
+        assert_eq!(force.to_bits(), t.support_force(&q, &q_dot).to_bits());
+        let lambda = 0.7 / 0.45;
+        assert!((delta - lambda * (q[2] - q[0] - 0.8 * q[1])).abs() <= 1e-15, "δ = {delta}");
     }
 
     /// The linear form (built from three mass solves) against the textbook blocks `−M⁻¹K`,
