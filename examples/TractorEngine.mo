@@ -73,6 +73,7 @@ package TractorEngineModels "The MTZ-82 tractor with a D-243 engine on elastic-d
     output Velocity y2_dot;
     output Force F_d "Force of the support on the frame";
     output Force F_u "Imbalance force on the power unit";
+    output Length delta "Support stroke: extension of the power-unit support, its power-unit end minus its frame end (positive: extended)";
     Mount mount(c3 = c_d3);
   initial equation
     theta = theta_0;
@@ -87,7 +88,8 @@ package TractorEngineModels "The MTZ-82 tractor with a D-243 engine on elastic-d
     y2_dot = y_c_dot - a * phi_dot;
     mount.c = c_d;
     mount.alpha = alpha_d;
-    mount.delta = lambda * (y_d - y_c - d * phi);
+    delta = lambda * (y_d - y_c - d * phi);
+    mount.delta = delta;
     mount.delta_dot = lambda * (y_d_dot - y_c_dot - d * phi_dot);
     F_d = mount.F;
     F_u = U * (k * omega) ^ 2 * sin(k * theta);

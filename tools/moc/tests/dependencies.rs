@@ -31,6 +31,8 @@ fn kinds_follow_the_equations() {
     let f_d = kinds(info, "F_d");
     assert!(f_d.contains(&("c_d", Dependent)) && f_d.contains(&("alpha_d", Dependent)) && f_d.contains(&("y_d", Dependent)), "{f_d:?}");
     assert!(!f_d.iter().any(|(n, _)| *n == "omega" || *n == "theta" || *n == "z1"), "{f_d:?}");
+    // delta = lambda·(y_d − y_c − d·phi), lambda and d parameters.
+    assert_eq!(sorted(kinds(info, "delta")), vec![("phi", Fixed), ("y_c", Fixed), ("y_d", Fixed)]);
     // F_u = U·(k·omega)²·sin(k·theta).
     assert_eq!(sorted(kinds(info, "F_u")), vec![("omega", Dependent), ("theta", Dependent)]);
     assert!(compiled.source.contains("kinds: &[DependencyKind::"), "the generated table carries the kinds");

@@ -6,9 +6,9 @@
 
 use fmi_import::Fmu;
 
-const OUTPUTS: [&str; 10] = ["y1", "y2", "phi", "y_d", "y1_dot", "y2_dot", "phi_dot", "y_d_dot", "F_d", "F_u"];
+const OUTPUTS: [&str; 11] = ["y1", "y2", "phi", "y_d", "y1_dot", "y2_dot", "phi_dot", "y_d_dot", "F_d", "F_u", "delta"];
 
-fn run(fmu: &Fmu, tolerance: Option<f64>) -> Vec<[f64; 10]> {
+fn run(fmu: &Fmu, tolerance: Option<f64>) -> Vec<[f64; 11]> {
     let mut instance = fmu.instantiate("compare", false).unwrap();
     instance.setup_experiment(tolerance, 0.0, None).unwrap();
     instance.enter_initialization_mode().unwrap();
@@ -24,7 +24,7 @@ fn run(fmu: &Fmu, tolerance: Option<f64>) -> Vec<[f64; 10]> {
         instance.set_real_by_name("M_res", 2000.0 * t.sin()).unwrap();
         instance.set_real_by_name("z1", if (1.0..1.2).contains(&t) { 0.01 } else { 0.0 }).unwrap();
         instance.do_step(t, h).unwrap();
-        let mut row = [0.0; 10];
+        let mut row = [0.0; OUTPUTS.len()];
         for (k, name) in OUTPUTS.iter().enumerate() {
             row[k] = instance.get_real_by_name(name).unwrap();
         }
