@@ -35,7 +35,7 @@ pub const FONT_FILES: &[&str] = &[
 ];
 
 /// Curve colours, dark enough to read on white.
-const COLORS: [RGBColor; 7] = [
+pub const COLORS: [RGBColor; 7] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -61,7 +61,7 @@ pub enum Text {
 }
 
 /// Registers the font as plotters' "sans-serif" once; the file it came from.
-fn font() -> Option<&'static Path> {
+pub fn font() -> Option<&'static Path> {
     static FONT: OnceLock<Option<PathBuf>> = OnceLock::new();
     FONT.get_or_init(|| {
         let candidates: Vec<PathBuf> = match std::env::var_os("FMU_PLOT_FONT") {
@@ -188,7 +188,7 @@ pub fn envelope(time: &[f64], values: &[f64], t0: f64, t1: f64, columns: usize) 
 /// Decimals for tick labels `labels` to a `span`: those of the finest tick step plotters can
 /// choose (steps of 1, 2 or 5 times a power of ten, at most `labels` over the span), so that
 /// neighbouring labels differ.
-fn decimals(span: f64, labels: usize) -> usize {
+pub fn decimals(span: f64, labels: usize) -> usize {
     if !(span.is_finite() && span > 0.0) {
         return 0;
     }
@@ -209,7 +209,8 @@ pub fn tick_label(value: f64, decimals: usize) -> String {
 
 /// The value range of a curve, widened a little so that it fills the
 /// panel without touching its edges, and to a unit when it is flat.
-fn range(values: &[f64]) -> (f64, f64) {
+/// The axis range of `values`: their span with 5 % margins (a flat or empty set gets one).
+pub fn range(values: &[f64]) -> (f64, f64) {
     let finite = values.iter().copied().filter(|v| v.is_finite());
     let (low, high) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
     if low > high {

@@ -9,7 +9,11 @@
 //! the state instead of from sampled peaks, which would underestimate it by up to
 //! `1 − cos(Ω·h/2)`.
 
+pub mod doe;
+pub mod chart;
 pub mod extrapolation;
+pub mod figures;
+pub mod frequency;
 pub mod field_work;
 
 use fmu_runtime::{FmiError, Slave};
@@ -74,12 +78,17 @@ fn wrap(angle: f64) -> f64 {
 }
 
 /// The paper's scenario: speeds 50, 60, …, 200 rad/s, supports of 250, 300 and 350 kN/m with
-/// 3000 N·s/m damping.
-pub fn paper_sweep(settings: SteadyState) -> Result<Vec<Response>, FmiError> {
+/// 3000 N·s/m damping; amplitude and phase of y_d from the frequency response
+/// ([`frequency::frequency_response`], which a test checks against the FMU's time-domain steady
+/// state).
+pub fn paper_sweep() -> Result<Vec<Response>, frequency::FrequencyError> {
+    let omegas: Vec<f64> = (5..=20).map(|i| 10.0 * i as f64).collect();
     let mut responses = Vec::new();
-    for c_d in [250e3, 300e3, 350e3] {
-        for omega in (5..=20).map(|i| 10.0 * i as f64) {
-            responses.push(steady_state_response(omega, c_d, 3000.0, settings)?);
+    for case in figures::stiffness_cases() {
+        let r = frequency::frequency_response(&TractorEngine::default(), &[("c_d", case.c_d), ("alpha_d", case.alpha_d)], "omega", &omegas)?;
+        let y_d = r.output("y_d").expect("TractorEngine has y_d");
+        for p in &r.points {
+            responses.push(Response { omega: p.speed, c_d: case.c_d, alpha_d: case.alpha_d, amplitude: p.amplitude[y_d], phase: p.phase[y_d] });
         }
     }
     Ok(responses)

@@ -21,6 +21,9 @@ enum Study {
         /// Where to write the CSV (default: <target>/studies/paper-sweep.csv).
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Folder for the figures (default: <target>/studies/figures).
+        #[arg(long)]
+        figures: Option<PathBuf>,
     },
     /// Build the three FMUs of examples/field-work (load profile, tractor, support controller),
     /// assemble the SSP system and run it 60 s with 1 ms steps; write CSV and a PNG plot.
@@ -45,13 +48,35 @@ enum Study {
         #[arg(long, default_value_t = 60.0)]
         stop: f64,
     },
+    /// Run a study (design of experiments, Monte Carlo) on TractorEngine.fmu through the
+    /// importer, the points in parallel: each CSV row sets the named variables, runs from rest
+    /// at constant inputs with t_k = k*h and reads the steady-state amplitude and phase of y_d
+    /// and F_d (docs/studies.md).
+    Doe {
+        /// Points CSV: header = FMU variable names, one row per point, `#` comment lines.
+        #[arg(long)]
+        points: PathBuf,
+        /// Where to write the results CSV (input columns + amplitude/phase columns).
+        #[arg(long)]
+        out: PathBuf,
+        /// Time simulated before the response is read (s).
+        #[arg(long, default_value_t = 30.0)]
+        settle: f64,
+        /// Communication step h (s).
+        #[arg(long, default_value_t = 1e-3)]
+        step: f64,
+        /// The FMU (default: build target/fmu/TractorEngine.fmu).
+        #[arg(long)]
+        fmu: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
     match Args::parse().study {
-        Study::PaperSweep { csv } => paper_sweep(csv),
+        Study::PaperSweep { csv, figures } => paper_sweep(csv, figures),
         Study::FieldWork { out, gauss_seidel } => field_work(out, gauss_seidel),
         Study::Extrapolation { step, reference_step, stop } => extrapolation(step, reference_step, stop),
+        Study::Doe { points, out, settle, step, fmu } => doe(&points, &out, settle, step, fmu),
     }
 }
 
@@ -121,7 +146,7 @@ fn extrapolation(step: f64, reference_step: f64, stop: f64) -> ExitCode {
     }
 }
 
-fn paper_sweep(csv: Option<PathBuf>) -> ExitCode {
+fn paper_sweep(csv: Option<PathBuf>, figures: Option<PathBuf>) -> ExitCode {
     let fmu = match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true) {
         Ok(path) => path,
         Err(e) => {
@@ -130,7 +155,7 @@ fn paper_sweep(csv: Option<PathBuf>) -> ExitCode {
         }
     };
     println!("FMU: {}", fmu.display());
-    let responses = match studies::paper_sweep(SteadyState::default()) {
+    let responses = match studies::paper_sweep() {
         Ok(r) => r,
         Err(e) => {
             eprintln!("studies: {e}");
@@ -148,5 +173,42 @@ fn paper_sweep(csv: Option<PathBuf>) -> ExitCode {
         return ExitCode::FAILURE;
     }
     println!("\nCSV: {}", path.display());
-    ExitCode::SUCCESS
+    let dir = figures.unwrap_or_else(|| fmu_build::target_dir().join("studies/figures"));
+    match studies::figures::write_figures(&dir) {
+        Ok(written) => {
+            println!("Figures (PNG, SVG, CSV) in {}:", dir.display());
+            for file in written.files.iter().filter(|f| f.extension().is_some_and(|e| e == "png")) {
+                println!("  {}", file.file_name().unwrap_or_default().to_string_lossy());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("studies: the figures: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn doe(points: &std::path::Path, out: &std::path::Path, settle: f64, step: f64, fmu: Option<PathBuf>) -> ExitCode {
+    let fmu = match fmu {
+        Some(path) => path,
+        None => match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true) {
+            Ok(path) => path,
+            Err(e) => {
+                eprintln!("studies: building the FMU: {e}");
+                return ExitCode::FAILURE;
+            }
+        },
+    };
+    let settings = SteadyState { settle_time: settle, step };
+    match studies::doe::run_file(points, out, &fmu, settings, std::io::IsTerminal::is_terminal(&std::io::stderr())) {
+        Ok(summary) => {
+            println!("{} points, {} steps each, in {:.2} s: {}", summary.points, summary.steps_per_point, summary.seconds, out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("studies: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -32,8 +32,42 @@ const MAX_SCHUR_ITERATIONS: usize = 10_000;
 /// `Err` says why there is no steady state to start from; `x` is then unchanged.
 pub fn periodic_steady_state(form: &LinearForm, x: &mut [f64]) -> Result<(), String> {
     let n = form.a.nrows();
-    if form.a.ncols() != n || form.b.len() != n || x.len() != n {
-        return Err(format!("the linear form has {}×{} A and {} b entries for {} states", n, form.a.ncols(), form.b.len(), x.len()));
+    if x.len() != n {
+        return Err(format!("the linear form has {n} states, the state vector {}", x.len()));
+    }
+    let Reduced { rest, a, b } = reduced(form)?;
+    check_stable(&a)?;
+    let constant = a.clone().lu().solve(&(-&b)).ok_or("the state matrix is singular: the constant forcing has no unique equilibrium")?;
+    let mut steady = constant;
+    if let Some(h) = &form.harmonic {
+        let (sin, cos) = h.phase(x).sin_cos();
+        let (u, v) = harmonic_amplitudes(&a, h, &rest)?;
+        steady += u * sin + v * cos;
+    }
+    if !steady.iter().all(|v| v.is_finite()) {
+        return Err("the periodic steady state is not finite".into());
+    }
+    for (k, &i) in rest.iter().enumerate() {
+        x[i] = steady[k];
+    }
+    Ok(())
+}
+
+/// A linear form without its clock: the states other than the harmonic's phase state
+/// (`rest`, in order) and their rows and columns of `A` and entries of `b`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reduced {
+    pub rest: Vec<usize>,
+    pub a: DMatrix<f64>,
+    pub b: DVector<f64>,
+}
+
+/// `form` without its clock, after checking that the phase state is one (its row and column of
+/// `A` zero, the forcing not driving it) and that the form is finite and square.
+pub fn reduced(form: &LinearForm) -> Result<Reduced, String> {
+    let n = form.a.nrows();
+    if form.a.ncols() != n || form.b.len() != n || form.harmonic.as_ref().is_some_and(|h| h.g.len() != n) {
+        return Err(format!("the linear form has {}×{} A and {} b entries", n, form.a.ncols(), form.b.len()));
     }
     let clock = form.harmonic.as_ref().map(|h| h.phase_state);
     if let Some(p) = clock {
@@ -52,21 +86,7 @@ pub fn periodic_steady_state(form: &LinearForm, x: &mut [f64]) -> Result<(), Str
     if !a.iter().chain(b.iter()).all(|v| v.is_finite()) {
         return Err("the linear form is not finite".into());
     }
-    check_stable(&a)?;
-    let constant = a.clone().lu().solve(&(-&b)).ok_or("the state matrix is singular: the constant forcing has no unique equilibrium")?;
-    let mut steady = constant;
-    if let Some(h) = &form.harmonic {
-        let (sin, cos) = h.phase(x).sin_cos();
-        let (u, v) = harmonic_amplitudes(&a, h, &rest)?;
-        steady += u * sin + v * cos;
-    }
-    if !steady.iter().all(|v| v.is_finite()) {
-        return Err("the periodic steady state is not finite".into());
-    }
-    for (k, &i) in rest.iter().enumerate() {
-        x[i] = steady[k];
-    }
-    Ok(())
+    Ok(Reduced { rest, a, b })
 }
 
 /// `(u, v)` of the harmonic part `u·sin ψ + v·cos ψ` for the reduced matrix `a`.
@@ -92,7 +112,7 @@ fn harmonic_amplitudes(a: &DMatrix<f64>, h: &Harmonic, rest: &[usize]) -> Result
 }
 
 /// `Ok` when every eigenvalue of `a` has a negative real part.
-fn check_stable(a: &DMatrix<f64>) -> Result<(), String> {
+pub fn check_stable(a: &DMatrix<f64>) -> Result<(), String> {
     if a.nrows() == 0 {
         return Ok(());
     }
