@@ -60,10 +60,10 @@ enum Study {
         #[arg(long)]
         out: PathBuf,
         /// Time simulated before the response is read (s).
-        #[arg(long, default_value_t = 30.0)]
+        #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
         settle: f64,
         /// Communication step h (s).
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
         step: f64,
         /// The FMU (default: build target/fmu/TractorEngine.fmu).
         #[arg(long)]
