@@ -11,8 +11,10 @@
 
 pub mod doe;
 pub mod chart;
+pub mod design;
 pub mod extrapolation;
 pub mod figures;
+pub mod schedule;
 pub mod frequency;
 pub mod field_work;
 

@@ -15,6 +15,39 @@ struct Args {
 
 #[derive(Subcommand)]
 enum Study {
+    /// The optimal adaptive support schedule: c_d(omega) and alpha_d(omega) within the
+    /// support's range minimising w*A/A_ref + (1-w)*F/F_ref at each speed (docs/support-design.md);
+    /// writes the schedule as a table-FMU CSV, its plots and the amplitude/force trade-off.
+    Schedule {
+        /// Lowest speed of the working range (rad/s).
+        #[arg(long, default_value_t = 50.0)]
+        from: f64,
+        /// Highest speed of the working range (rad/s).
+        #[arg(long, default_value_t = 220.0)]
+        to: f64,
+        /// Number of speeds, evenly spaced.
+        #[arg(long, default_value_t = 35)]
+        speeds: usize,
+        /// Support stiffness range (N/m).
+        #[arg(long, default_value_t = 150e3)]
+        c_d_min: f64,
+        #[arg(long, default_value_t = 450e3)]
+        c_d_max: f64,
+        /// Support damping range (N.s/m).
+        #[arg(long, default_value_t = 1000.0)]
+        alpha_d_min: f64,
+        #[arg(long, default_value_t = 8000.0)]
+        alpha_d_max: f64,
+        /// Weight of the power unit's amplitude, in [0, 1]; the transmitted force gets 1 - w.
+        #[arg(long, default_value_t = 0.5)]
+        weight: f64,
+        /// Largest stroke amplitude of the support (m).
+        #[arg(long)]
+        stroke_limit: Option<f64>,
+        /// Output folder (default: <target>/studies/schedule).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Build TractorEngine.fmu, then sweep the crank speed 50–200 rad/s for supports of 250,
     /// 300 and 350 kN/m and report the power unit's steady-state amplitude.
     PaperSweep {
@@ -74,6 +107,11 @@ enum Study {
 fn main() -> ExitCode {
     match Args::parse().study {
         Study::PaperSweep { csv, figures } => paper_sweep(csv, figures),
+        Study::Schedule { from, to, speeds, c_d_min, c_d_max, alpha_d_min, alpha_d_max, weight, stroke_limit, out } => {
+            let bounds = studies::schedule::Bounds { c_d: (c_d_min, c_d_max), alpha_d: (alpha_d_min, alpha_d_max) };
+            let objective = studies::schedule::Objective { weight, stroke_limit, ..Default::default() };
+            schedule(from, to, speeds, bounds, objective, out)
+        }
         Study::FieldWork { out, gauss_seidel } => field_work(out, gauss_seidel),
         Study::Extrapolation { step, reference_step, stop } => extrapolation(step, reference_step, stop),
         Study::Doe { points, out, settle, step, fmu } => doe(&points, &out, settle, step, fmu),
@@ -211,4 +249,46 @@ fn doe(points: &std::path::Path, out: &std::path::Path, settle: f64, step: f64, 
             ExitCode::FAILURE
         }
     }
+}
+
+fn schedule(from: f64, to: f64, count: usize, bounds: studies::schedule::Bounds, objective: studies::schedule::Objective, out: Option<PathBuf>) -> ExitCode {
+    let request = match studies::schedule::Request::over(from, to, count, bounds, objective) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("studies schedule: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let dir = out.unwrap_or_else(|| fmu_build::target_dir().join("studies/schedule"));
+    let started = std::time::Instant::now();
+    let written = match studies::design::write_schedule(&request, &dir) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("studies schedule: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    println!("{:>14}{:>14}{:>18}{:>10}{:>14}{:>14}{:>14}", "omega [rad/s]", "c_d [kN/m]", "alpha_d [N.s/m]", "cost", "y_d [mm]", "F_d [N]", "stroke [mm]");
+    for s in &written.settings {
+        println!(
+            "{:>14}{:>14.1}{:>18.0}{:>10.4}{:>14.4}{:>14.1}{:>14.4}",
+            s.omega, s.c_d / 1e3, s.alpha_d, s.cost, s.optimum.amplitude * 1e3, s.optimum.force, s.optimum.stroke * 1e3
+        );
+        if let Some(limit) = objective.stroke_limit {
+            if s.optimum.stroke > limit * 1.001 {
+                println!("{:>14}  warning: no support in the range keeps the stroke within {} mm here", "", limit * 1e3);
+            }
+        }
+    }
+    let n = written.settings.len() as f64;
+    println!(
+        "\nmean cost {:.4} (the reference support {} N/m, {} N.s/m: 1), {:.2} s",
+        written.settings.iter().map(|s| s.cost).sum::<f64>() / n,
+        objective.reference.0,
+        objective.reference.1,
+        started.elapsed().as_secs_f64()
+    );
+    println!("schedule: {}", written.schedule_csv.display());
+    println!("figures and CSVs in {}", dir.display());
+    ExitCode::SUCCESS
 }
