@@ -16,9 +16,9 @@ const ERROR: c_int = 3;
 const CO_SIMULATION: c_int = 1;
 const STEP: f64 = 1e-3;
 
-/// Every output of TractorEngine: y1, y2, phi, y_d, their velocities, F_d, F_u.
-const OUTPUTS: [u32; 10] = [
-    vr::Y1, vr::Y2, vr::PHI, vr::Y_D, vr::Y1_DOT, vr::Y2_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::F_D, vr::F_U,
+/// Every output of TractorEngine: y1, y2, phi, y_d, their velocities, F_d, F_u, delta.
+const OUTPUTS: [u32; 11] = [
+    vr::Y1, vr::Y2, vr::PHI, vr::Y_D, vr::Y1_DOT, vr::Y2_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::F_D, vr::F_U, vr::DELTA,
 ];
 
 type State = *mut c_void;
@@ -89,8 +89,8 @@ impl Fmu {
         assert_eq!(unsafe { (self.api.fmi2SetReal)(c, &v, 1, &value) }, OK);
     }
 
-    fn outputs(&self, c: Component) -> [f64; 10] {
-        let mut y = [0.0; 10];
+    fn outputs(&self, c: Component) -> [f64; OUTPUTS.len()] {
+        let mut y = [0.0; OUTPUTS.len()];
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         assert_eq!(unsafe { (self.api.fmi2GetReal)(c, OUTPUTS.as_ptr(), OUTPUTS.len(), y.as_mut_ptr()) }, OK);
         y

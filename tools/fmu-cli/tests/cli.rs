@@ -76,10 +76,11 @@ fn info_lists_inputs_and_outputs_with_units() {
     };
     assert_eq!(row("omega")[..5], ["omega", "input", "continuous", "200", "rad/s"]);
     assert_eq!(row("y_d")[..4], ["y_d", "output", "continuous", "m"]);
+    assert_eq!(row("delta")[..4], ["delta", "output", "continuous", "m"]);
     assert_eq!(row("c_d")[..5], ["c_d", "input", "continuous", "300000", "N/m"]);
     assert_eq!(row("m_d")[..5], ["m_d", "parameter", "fixed", "430", "kg"]);
-    // Locals only with --all.
-    assert!(!out.contains("y_c "), "{out}");
+    // Locals only with --all (a row of its own: descriptions may name them).
+    assert!(!out.lines().any(|line| line.trim_start().starts_with("y_c ")), "{out}");
     let all = stdout(&succeeds(fmu(dir.path(), &["info", "--all", fmu_path()])));
     assert!(all.lines().any(|line| line.trim_start().starts_with("y_c ") && line.contains("local")), "{all}");
 }
@@ -115,8 +116,8 @@ fn simulate_writes_all_outputs_by_default_and_applies_start_values() {
     succeeds(fmu(dir.path(), &["simulate", fmu_path(), "--stop", "0.05", "--set", "omega=120"]));
     // fmpy's default file name.
     let (header, names, rows) = read_results(&dir.path().join("TractorEngine_out.csv"));
-    assert_eq!(header, "\"time\",\"y1\",\"y2\",\"phi\",\"y_d\",\"y1_dot\",\"y2_dot\",\"phi_dot\",\"y_d_dot\",\"F_d\",\"F_u\"");
-    assert_eq!(names.len(), 11);
+    assert_eq!(header, "\"time\",\"y1\",\"y2\",\"phi\",\"y_d\",\"y1_dot\",\"y2_dot\",\"phi_dot\",\"y_d_dot\",\"F_d\",\"F_u\",\"delta\"");
+    assert_eq!(names.len(), 12);
     // The default experiment's step of 1 ms.
     assert_eq!(rows.len(), 51);
     assert!((rows[1][0] - 0.001).abs() < 1e-15);
