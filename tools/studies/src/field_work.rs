@@ -25,14 +25,21 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> fmu_build::Error + '_ {
 
 /// Builds the FMUs and writes `<out>/field-work/` and `<out>/field-work.ssp`.
 pub fn assemble(out: &Path) -> Result<Assembled, fmu_build::Error> {
+    assemble_with(out, "field-work", &sources().join("support-schedule.csv"))
+}
+
+/// [`assemble`] with the support controller's table from `schedule` (a CSV in the table-FMU
+/// format `omega [rad/s], c_d [N/m], alpha_d [N.s/m]`), into `<out>/<name>/` and
+/// `<out>/<name>.ssp`.
+pub fn assemble_with(out: &Path, name: &str, schedule: &Path) -> Result<Assembled, fmu_build::Error> {
     let src = sources();
-    let folder = out.join("field-work");
+    let folder = out.join(name);
     let resources = folder.join("resources");
     std::fs::create_dir_all(&resources).map_err(io(&resources))?;
     fmu_build::build_tractor_engine(&resources, true)?;
     fmu_build::build_table_fmu(&src.join("ploughing.csv"), "LoadProfile", "Ploughing cycle with load surges: engine speed and resistance moment", &resources, true)?;
     fmu_build::build_table_fmu(
-        &src.join("support-schedule.csv"),
+        schedule,
         "SupportController",
         "Adaptive power-unit support: stiffness and damping scheduled on engine speed",
         &resources,
@@ -40,7 +47,7 @@ pub fn assemble(out: &Path) -> Result<Assembled, fmu_build::Error> {
     )?;
     let ssd = folder.join("SystemStructure.ssd");
     std::fs::copy(src.join("SystemStructure.ssd"), &ssd).map_err(io(&ssd))?;
-    let archive = out.join("field-work.ssp");
+    let archive = out.join(format!("{name}.ssp"));
     let file = std::fs::File::create(&archive).map_err(io(&archive))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);

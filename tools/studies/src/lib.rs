@@ -11,6 +11,7 @@
 
 pub mod doe;
 pub mod chart;
+pub mod comparison;
 pub mod design;
 pub mod extrapolation;
 pub mod figures;

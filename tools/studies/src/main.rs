@@ -15,6 +15,20 @@ struct Args {
 
 #[derive(Subcommand)]
 enum Study {
+    /// The field-work cycle through cosim three ways: a passive 300 kN/m, 3000 N.s/m support,
+    /// the hand-written schedule of examples/field-work, and the optimised schedule; prints
+    /// and writes RMS and peaks of y_d and F_d (cycle and surges) and overlay plots.
+    Compare {
+        /// The optimised schedule (table-FMU CSV); default: optimise now with --weight.
+        #[arg(long)]
+        schedule: Option<PathBuf>,
+        /// Weight of the power unit's amplitude in the objective, in [0, 1].
+        #[arg(long, default_value_t = 0.5)]
+        weight: f64,
+        /// Output folder (default: <target>/studies/compare).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// The optimal adaptive support schedule: c_d(omega) and alpha_d(omega) within the
     /// support's range minimising w*A/A_ref + (1-w)*F/F_ref at each speed (docs/support-design.md);
     /// writes the schedule as a table-FMU CSV, its plots and the amplitude/force trade-off.
@@ -107,6 +121,7 @@ enum Study {
 fn main() -> ExitCode {
     match Args::parse().study {
         Study::PaperSweep { csv, figures } => paper_sweep(csv, figures),
+        Study::Compare { schedule, weight, out } => compare(schedule, weight, out),
         Study::Schedule { from, to, speeds, c_d_min, c_d_max, alpha_d_min, alpha_d_max, weight, stroke_limit, out } => {
             let bounds = studies::schedule::Bounds { c_d: (c_d_min, c_d_max), alpha_d: (alpha_d_min, alpha_d_max) };
             let objective = studies::schedule::Objective { weight, stroke_limit, ..Default::default() };
@@ -291,4 +306,54 @@ fn schedule(from: f64, to: f64, count: usize, bounds: studies::schedule::Bounds,
     println!("schedule: {}", written.schedule_csv.display());
     println!("figures and CSVs in {}", dir.display());
     ExitCode::SUCCESS
+}
+
+fn compare(schedule: Option<PathBuf>, weight: f64, out: Option<PathBuf>) -> ExitCode {
+    let out = out.unwrap_or_else(|| fmu_build::target_dir().join("studies/compare"));
+    let outcome = (|| -> Result<studies::comparison::Comparison, String> {
+        if !(0.0..=1.0).contains(&weight) {
+            return Err(format!("--weight: the weight {weight} is outside [0, 1]"));
+        }
+        if let Some(path) = &schedule {
+            if !path.is_file() {
+                return Err(format!("--schedule: {} is not a file", path.display()));
+            }
+        }
+        std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+        let passive = out.join("passive-schedule.csv");
+        std::fs::write(&passive, studies::comparison::passive_schedule(300e3, 3000.0)).map_err(|e| format!("{}: {e}", passive.display()))?;
+        let optimised = match schedule {
+            Some(path) => path,
+            None => {
+                let objective = studies::schedule::Objective { weight, ..Default::default() };
+                let request = studies::schedule::Request::over(50.0, 220.0, 35, Default::default(), objective).map_err(|e| e.to_string())?;
+                let settings = studies::schedule::optimise(&request).map_err(|e| e.to_string())?;
+                let path = out.join("support-schedule-optimal.csv");
+                std::fs::write(&path, studies::schedule::to_table_csv(&settings, &request)).map_err(|e| format!("{}: {e}", path.display()))?;
+                path
+            }
+        };
+        let variant = |name: &str, schedule: PathBuf| studies::comparison::Variant { name: name.into(), schedule };
+        let variants = [
+            variant("passive", passive),
+            variant("hand-written", studies::field_work::sources().join("support-schedule.csv")),
+            variant("optimised", optimised),
+        ];
+        studies::comparison::compare(&variants, weight, &out)
+    })();
+    match outcome {
+        Ok(c) => {
+            println!("Field-work cycle, 60 s, 1 ms Jacobi; objective w*V(y_d)/V_passive + (1-w)*V(F_d)/V_passive with w = {weight}:\n");
+            print!("{}", studies::comparison::to_table(&c.outcomes));
+            if let (Some(first), Some(last)) = (c.outcomes.first(), c.outcomes.last()) {
+                println!("\n{} against {}: objective {:.4} vs {:.4} ({:+.1} %)", last.name, first.name, last.objective, first.objective, 100.0 * (last.objective / first.objective - 1.0));
+            }
+            println!("files in {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("studies compare: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
