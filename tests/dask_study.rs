@@ -39,9 +39,11 @@ fn script() -> PathBuf {
     fmu_build::workspace_root().join("examples/dask-study/study.py")
 }
 
-/// Runs study.py with a LocalCluster; returns (success, stdout, stderr).
+/// Runs study.py with a LocalCluster; returns (success, stdout, stderr). Its temporary files
+/// (the workers' unpacked FMU, Dask's scratch space) go to the folder of `out`.
 fn dask(python: &Path, points: &Path, out: &Path, fmu: &Path) -> (bool, String, String) {
     let output = Command::new(python)
+        .env("TMPDIR", out.parent().expect("a folder"))
         .arg(script())
         .args(["--points".as_ref(), points.as_os_str()])
         .args(["--out".as_ref(), out.as_os_str()])
