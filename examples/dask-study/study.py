@@ -19,7 +19,8 @@ with Omega = k*omega (the FMU's Integer k and Real omega):
 
     amplitude = sqrt(x*x + v*v),  phase = wrap(atan2(x, v) - k*theta),  v = xdot/Omega
 
-for x = y_d (xdot = y_d_dot) and x = F_d (xdot from getRealOutputDerivatives, order 1), wrap
+for x = -y_d_ddot/(Omega*Omega) (the oscillating part of y_d, from the FMU's der(y_d_dot), without
+the static deflection of a reaction moment M_res; xdot = y_d_dot) and x = F_d (xdot from getRealOutputDerivatives, order 1), wrap
 into (-pi, pi] as Rust's rem_euclid does. Same FMU binary, same calls: the same bits, and the
 CSV is written as Rust's `{}` writes numbers (shortest round-trip digits, no exponent), so the
 two result files are the same text.
@@ -284,7 +285,7 @@ def run_point(index, file, line, values, job, fmu_bytes):
                 fmu.doStep(k * h, h)
             omega = fmu.getReal([job["omega"]])[0]
             k = fmu.getInteger([job["k"]])[0]
-            y_d, y_d_dot, theta, f_d = fmu.getReal(job["state"])
+            y_d_ddot, y_d_dot, theta, f_d = fmu.getReal(job["state"])
             f_d_dot = fmu.getRealOutputDerivatives([job["F_d"]], [1])[0]
             fmu.terminate()
         finally:
@@ -293,7 +294,7 @@ def run_point(index, file, line, values, job, fmu_bytes):
         raise RuntimeError(f"{file}:{line}: the point failed: {e}") from e
     k = float(k)
     frequency = k * omega
-    amplitude_y_d, phase_y_d = _harmonic(y_d, y_d_dot, frequency, k * theta)
+    amplitude_y_d, phase_y_d = _harmonic(-y_d_ddot / (frequency * frequency), y_d_dot, frequency, k * theta)
     amplitude_f_d, phase_f_d = _harmonic(f_d, f_d_dot, frequency, k * theta)
     return amplitude_y_d, phase_y_d, amplitude_f_d, phase_f_d
 
@@ -331,7 +332,7 @@ def prepare(points_path, fmu_path, settle, step):
         "steps": steps,
         "omega": vr["omega"],
         "k": vr["k"],
-        "state": [vr["y_d"], vr["y_d_dot"], vr["theta"], vr["F_d"]],
+        "state": [vr["der(y_d_dot)"], vr["y_d_dot"], vr["theta"], vr["F_d"]],
         "F_d": vr["F_d"],
     }
     return variables, points, job, fmu_bytes

@@ -201,10 +201,7 @@ pub fn to_csv(outcomes: &[Outcome]) -> String {
 
 /// The outcomes as a text table in display units (mm, N).
 pub fn to_table(outcomes: &[Outcome]) -> String {
-    let mut t = format!(
-        "{:<14}{:>10} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9}\n",
-        "", "", "y_d [mm]", "", "", "F_d [N]", "", "", "surges:", "y_d [mm]", "", "F_d [N]", "", ""
-    );
+    let mut t = format!("{:<24} | {:^27} | {:^27} | {:^27} | {:^27}\n", "", "y_d [mm]", "F_d [N]", "y_d in surges [mm]", "F_d in surges [N]");
     t.push_str(&format!(
         "{:<14}{:>10} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9}\n",
         "variant", "objective", "rms", "peak", "vib rms", "rms", "peak", "vib rms", "rms", "peak", "vib rms", "rms", "peak", "vib rms"

@@ -19,7 +19,9 @@
 //! 4. at `t_n` the steady-state response is read from the state, as
 //!    [`crate::steady_state_response`] does: with `Ω = k·omega` (`k` the FMU's Integer `k`,
 //!    `omega` read back from the FMU) and `θ` the crank angle,
-//!    `amplitude_y_d = √(y_d² + (ẏ_d/Ω)²)`, `phase_y_d = wrap(atan2(y_d, ẏ_d/Ω) − k·θ)`; and the
+//!    `amplitude_y_d = √(x² + (ẏ_d/Ω)²)`, `phase_y_d = wrap(atan2(x, ẏ_d/Ω) − k·θ)` with
+//!    `x = −ÿ_d/Ω²` (`ÿ_d` the FMU's `der(y_d_dot)`): the oscillating part of `y_d` alone, without
+//!    the static deflection a reaction moment `M_res` adds to `y_d`; and the
 //!    same for the support force from `F_d` and its time derivative `Ḟ_d`
 //!    (`fmi2GetRealOutputDerivatives`, order 1): `amplitude_F_d = √(F_d² + (Ḟ_d/Ω)²)`,
 //!    `phase_F_d = wrap(atan2(F_d, Ḟ_d/Ω) − k·θ)`. Phases are relative to the imbalance force
@@ -251,7 +253,7 @@ pub fn step_count(settings: SteadyState) -> Result<usize, DoeError> {
 struct Readout {
     omega: u32,
     k: u32,
-    /// `y_d`, `y_d_dot`, `theta`, `F_d`.
+    /// `der(y_d_dot)`, `y_d_dot`, `theta`, `F_d`.
     state: [u32; 4],
     f_d: u32,
 }
@@ -262,7 +264,7 @@ impl Readout {
         Ok(Readout {
             omega: real("omega")?,
             k: fmu.var::<i32>("k")?.value_reference(),
-            state: [real("y_d")?, real("y_d_dot")?, real("theta")?, real("F_d")?],
+            state: [real("der(y_d_dot)")?, real("y_d_dot")?, real("theta")?, real("F_d")?],
             f_d: real("F_d")?,
         })
     }
@@ -325,10 +327,11 @@ fn run_point(
     let mut f_d_dot = [0.0];
     instance.get_real_output_derivatives(&[readout.f_d], &[1], &mut f_d_dot)?;
     instance.terminate()?;
-    let [y_d, y_d_dot, theta, f_d] = state;
+    let [y_d_ddot, y_d_dot, theta, f_d] = state;
     let k = k[0] as f64;
     let frequency = k * omega[0];
-    let (amplitude_y_d, phase_y_d) = harmonic(y_d, y_d_dot, frequency, k * theta);
+    // The oscillating part of y_d from the acceleration: ÿ_d = −Ω²·(y_d − static part).
+    let (amplitude_y_d, phase_y_d) = harmonic(-y_d_ddot / (frequency * frequency), y_d_dot, frequency, k * theta);
     let (amplitude_f_d, phase_f_d) = harmonic(f_d, f_d_dot[0], frequency, k * theta);
     Ok(Outcome { amplitude_y_d, phase_y_d, amplitude_f_d, phase_f_d })
 }

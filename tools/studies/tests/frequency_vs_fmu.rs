@@ -11,6 +11,12 @@ use fmu_runtime::nalgebra::{Matrix3, Vector3};
 use studies::frequency::{frequency_response, FrequencyError};
 use tractor_engine::TractorEngine;
 
+/// TractorEngine.fmu, built once for the tests of this file (which run in parallel).
+fn tractor_fmu() -> std::path::PathBuf {
+    static FMU: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).unwrap()).clone()
+}
+
 const OUTPUTS: [&str; 6] = ["y_d", "phi", "y1", "y2", "F_d", "delta"];
 
 /// Amplitude and phase of each of [`OUTPUTS`] in the FMU's steady state at `omega`.
@@ -58,7 +64,7 @@ fn time_domain(fmu: &fmi_import::Fmu, parameters: &[(&str, f64)], omega: f64) ->
 
 #[test]
 fn amplitudes_and_phases_equal_the_fmus_steady_state() {
-    let fmu = fmi_import::Fmu::open(fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).unwrap()).unwrap();
+    let fmu = fmi_import::Fmu::open(tractor_fmu()).unwrap();
     let cases: [(&[(&str, f64)], &[f64]); 2] = [
         (&[("c_d", 300e3), ("alpha_d", 3000.0)], &[50.0, 80.0, 110.0, 140.0, 170.0, 200.0]),
         (&[("c_d", 250e3), ("alpha_d", 6000.0), ("M_res", 2000.0)], &[60.0, 125.0, 190.0]),
@@ -87,4 +93,32 @@ fn amplitudes_and_phases_equal_the_fmus_steady_state() {
 fn a_non_linear_support_is_refused() {
     let e = frequency_response(&TractorEngine::default(), &[("c_d3", 1e10)], "omega", &[100.0]).unwrap_err();
     assert_eq!(e, FrequencyError::NotLinear);
+}
+
+/// The study runner (`studies doe`: the FMU through `fmi-import`, the response read from the
+/// state at the end of the run) gives the frequency response's amplitudes and phases, also
+/// under a constant reaction moment, whose static deflection is no part of the vibration.
+#[test]
+fn the_study_runner_reads_the_frequency_response() {
+    let fmu = fmi_import::Fmu::open(tractor_fmu()).unwrap();
+    let points = "omega, c_d, alpha_d, M_res\n60, 250e3, 3000, 0\n150, 300e3, 3000, 2000\n190, 350e3, 6000, 5000\n";
+    let study = studies::doe::parse_points(points, std::path::Path::new("points.csv")).unwrap();
+    let outcomes = studies::doe::run(&fmu, &study, studies::SteadyState::default(), false).unwrap();
+    for (row, outcome) in points.lines().skip(1).zip(&outcomes) {
+        let v: Vec<f64> = row.split(',').map(|x| x.trim().parse().unwrap()).collect();
+        let parameters = [("c_d", v[1]), ("alpha_d", v[2]), ("M_res", v[3])];
+        let r = frequency_response(&TractorEngine::default(), &parameters, "omega", &[v[0]]).unwrap();
+        let (y_d, f_d) = (r.output("y_d").unwrap(), r.output("F_d").unwrap());
+        let p = &r.points[0];
+        for (what, measured, expected) in [
+            ("y_d amplitude", outcome.amplitude_y_d, p.amplitude[y_d]),
+            ("F_d amplitude", outcome.amplitude_f_d, p.amplitude[f_d]),
+        ] {
+            assert!((measured - expected).abs() <= 1e-6 * expected, "{row}: {what} {measured} vs {expected}");
+        }
+        for (what, measured, expected) in [("y_d phase", outcome.phase_y_d, p.phase[y_d]), ("F_d phase", outcome.phase_f_d, p.phase[f_d])] {
+            let turned = (measured - expected + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            assert!(turned.abs() <= 1e-6, "{row}: {what} {measured} vs {expected}");
+        }
+    }
 }
