@@ -151,6 +151,25 @@ pub fn frequency_response<M: Model>(model: &M, parameters: &[(&str, f64)], speed
     Ok(Response { outputs: outputs.iter().map(|v| v.name).collect(), units, points })
 }
 
+/// The response as CSV: the speed in rad/s and rpm, then the amplitude (SI unit) and the phase
+/// (rad) of every output, every number in full (shortest round trip).
+pub fn to_csv(response: &Response) -> String {
+    let mut csv = String::from("omega [rad/s],omega [rpm]");
+    for (name, unit) in response.outputs.iter().zip(&response.units) {
+        let unit = if unit.is_empty() { "1" } else { unit };
+        csv.push_str(&format!(",amplitude {name} [{unit}],phase {name} [rad]"));
+    }
+    csv.push('\n');
+    for p in &response.points {
+        csv.push_str(&format!("{},{}", p.speed, p.speed * 60.0 / std::f64::consts::TAU));
+        for (a, f) in p.amplitude.iter().zip(&p.phase) {
+            csv.push_str(&format!(",{a},{f}"));
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
 /// `count` speeds evenly spaced from `from` to `to` (both included).
 pub fn speeds(from: f64, to: f64, count: usize) -> Vec<f64> {
     match count {

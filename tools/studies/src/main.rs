@@ -15,6 +15,26 @@ struct Args {
 
 #[derive(Subcommand)]
 enum Study {
+    /// The steady-state frequency response of TractorEngine: amplitude and phase (relative to
+    /// the imbalance force) of every output against the crank speed, for any parameter values
+    /// (docs/support-design.md). Writes a CSV; prints y_d, F_d and delta.
+    Frequency {
+        /// Lowest crank speed (rad/s).
+        #[arg(long, default_value_t = 50.0)]
+        from: f64,
+        /// Highest crank speed (rad/s).
+        #[arg(long, default_value_t = 200.0)]
+        to: f64,
+        /// Number of speeds, evenly spaced.
+        #[arg(long, default_value_t = 16)]
+        speeds: usize,
+        /// A parameter or input value, NAME=VALUE in SI units (repeatable), e.g. --set c_d=250e3.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Where to write the CSV (default: <target>/studies/frequency-response.csv).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// The field-work cycle through cosim three ways: a passive 300 kN/m, 3000 N.s/m support,
     /// the hand-written schedule of examples/field-work, and the optimised schedule; prints
     /// and writes RMS and peaks of y_d and F_d (cycle and surges) and overlay plots.
@@ -121,6 +141,7 @@ enum Study {
 fn main() -> ExitCode {
     match Args::parse().study {
         Study::PaperSweep { csv, figures } => paper_sweep(csv, figures),
+        Study::Frequency { from, to, speeds, set, out } => frequency(from, to, speeds, &set, out),
         Study::Compare { schedule, weight, out } => compare(schedule, weight, out),
         Study::Schedule { from, to, speeds, c_d_min, c_d_max, alpha_d_min, alpha_d_max, weight, stroke_limit, out } => {
             let bounds = studies::schedule::Bounds { c_d: (c_d_min, c_d_max), alpha_d: (alpha_d_min, alpha_d_max) };
@@ -353,6 +374,50 @@ fn compare(schedule: Option<PathBuf>, weight: f64, out: Option<PathBuf>) -> Exit
         }
         Err(e) => {
             eprintln!("studies compare: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn frequency(from: f64, to: f64, count: usize, set: &[String], out: Option<PathBuf>) -> ExitCode {
+    let outcome = (|| -> Result<(studies::frequency::Response, PathBuf), String> {
+        if count == 0 {
+            return Err("--speeds: the speed range is empty: give at least one speed".into());
+        }
+        if !(from <= to) || (from == to && count > 1) {
+            return Err(format!("--from/--to: the speed range {from}–{to} rad/s is empty (--from must be below --to)"));
+        }
+        let mut parameters = Vec::new();
+        for item in set {
+            let (name, value) = item.split_once('=').ok_or_else(|| format!("--set {item}: expected NAME=VALUE"))?;
+            let value: f64 = value.trim().parse().map_err(|_| format!("--set {item}: {:?} is not a number", value.trim()))?;
+            parameters.push((name.trim(), value));
+        }
+        let omegas = studies::frequency::speeds(from, to, count);
+        let response = studies::frequency::frequency_response(&tractor_engine::TractorEngine::default(), &parameters, "omega", &omegas).map_err(|e| format!("--set: {e}"))?;
+        let path = out.unwrap_or_else(|| fmu_build::target_dir().join("studies/frequency-response.csv"));
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        std::fs::write(&path, studies::frequency::to_csv(&response)).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok((response, path))
+    })();
+    match outcome {
+        Ok((r, path)) => {
+            let column = |name: &str| r.output(name).expect("a TractorEngine output");
+            let (y_d, f_d, delta) = (column("y_d"), column("F_d"), column("delta"));
+            println!("{:>14}{:>14}{:>14}{:>14}{:>14}{:>14}", "omega [rad/s]", "y_d [mm]", "phase [deg]", "F_d [N]", "phase [deg]", "delta [mm]");
+            for p in &r.points {
+                println!(
+                    "{:>14}{:>14.4}{:>14.2}{:>14.1}{:>14.2}{:>14.4}",
+                    p.speed, p.amplitude[y_d] * 1e3, p.phase[y_d].to_degrees(), p.amplitude[f_d], p.phase[f_d].to_degrees(), p.amplitude[delta] * 1e3
+                );
+            }
+            println!("\nCSV (every output): {}", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("studies frequency: {e}");
             ExitCode::FAILURE
         }
     }

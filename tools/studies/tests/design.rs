@@ -105,3 +105,24 @@ fn paper_sweep_writes_the_figures() {
         assert_eq!(data.lines().count(), 1 + 601, "{name}.csv: a header and 601 speeds");
     }
 }
+
+/// `studies frequency` writes the library's response for the values set, and refuses a
+/// variable the model does not have.
+#[test]
+fn the_frequency_command_writes_every_output() {
+    let out = scratch("frequency");
+    let csv = out.join("response.csv");
+    let run = studies(&["frequency", "--set", "c_d=250e3", "--set", "alpha_d=1500", "--from", "60", "--to", "180", "--speeds", "5", "--out", csv.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let expected = studies::frequency::frequency_response(&tractor_engine::TractorEngine::default(), &[("c_d", 250e3), ("alpha_d", 1500.0)], "omega", &[60.0, 90.0, 120.0, 150.0, 180.0]).unwrap();
+    assert_eq!(header.len(), 2 + 2 * expected.outputs.len());
+    let delta = header.iter().position(|h| *h == "amplitude delta [m]").expect("the stroke's column");
+    let i = expected.output("delta").unwrap();
+    for (line, point) in text.lines().skip(1).zip(&expected.points) {
+        let value: f64 = line.split(',').nth(delta).unwrap().parse().unwrap();
+        assert_eq!(value, point.amplitude[i]);
+    }
+    refused(&["frequency", "--set", "c_x=1", "--out", out.join("x.csv").to_str().unwrap()], &out.join("x.csv"), "\"c_x\" is not a variable");
+}
