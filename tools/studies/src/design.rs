@@ -47,7 +47,7 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
                 title: format!("Optimal support stiffness against crank speed (w = {w})"),
                 x_label: "crank speed ω [rad/s]".into(),
                 y_label: "support stiffness c_d [kN/m]".into(),
-                curves: vec![line("optimal c_d", settings.iter().map(|s| (s.omega, s.c_d / 1e3)).collect())],
+                curves: with_range(line("optimal c_d", settings.iter().map(|s| (s.omega, s.c_d / 1e3)).collect()), &request.speeds, request.bounds.c_d, 1e-3),
                 top_axis: Some(("crank speed [rpm]".into(), rpm)),
                 note: Some(format!("adjustable range {}–{} kN/m", request.bounds.c_d.0 / 1e3, request.bounds.c_d.1 / 1e3)),
             },
@@ -58,7 +58,7 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
                 title: format!("Optimal support damping against crank speed (w = {w})"),
                 x_label: "crank speed ω [rad/s]".into(),
                 y_label: "support damping α_d [N·s/m]".into(),
-                curves: vec![line("optimal α_d", settings.iter().map(|s| (s.omega, s.alpha_d)).collect())],
+                curves: with_range(line("optimal α_d", settings.iter().map(|s| (s.omega, s.alpha_d)).collect()), &request.speeds, request.bounds.alpha_d, 1.0),
                 top_axis: Some(("crank speed [rpm]".into(), rpm)),
                 note: Some(format!("adjustable range {}–{} N·s/m", request.bounds.alpha_d.0, request.bounds.alpha_d.1)),
             },
@@ -81,6 +81,14 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
     write(&tradeoff_csv, &csv)?;
     files.push(tradeoff_csv);
     Ok(Written { settings, schedule_csv, files })
+}
+
+/// `curve` with the adjustable range's two limits (scaled by `scale`) as lines, so that the
+/// axis spans the range and a schedule at a limit shows as one.
+fn with_range(curve: Curve, speeds: &[f64], (low, high): (f64, f64), scale: f64) -> Vec<Curve> {
+    let (first, last) = (speeds[0], speeds[speeds.len() - 1]);
+    let limit = |label: &str, v: f64| Curve { label: label.into(), style: Style::Line, points: vec![(first, v * scale), (last, v * scale)] };
+    vec![limit("range maximum", high), limit("range minimum", low), curve]
 }
 
 fn rpm(omega: f64) -> f64 {
