@@ -31,6 +31,9 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A linear map from the bottom axis's values to the top axis's (rad/s to rpm, say).
+pub type AxisMap = fn(f64) -> f64;
+
 /// A chart to draw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chart {
@@ -39,7 +42,7 @@ pub struct Chart {
     pub y_label: String,
     pub curves: Vec<Curve>,
     /// A secondary x axis on top: its label and the map from the bottom axis to it.
-    pub top_axis: Option<(String, fn(f64) -> f64)>,
+    pub top_axis: Option<(String, AxisMap)>,
     /// A line of text under the title (a sign convention, the fixed parameters).
     pub note: Option<String>,
 }

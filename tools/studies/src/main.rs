@@ -381,12 +381,7 @@ fn compare(schedule: Option<PathBuf>, weight: f64, out: Option<PathBuf>) -> Exit
 
 fn frequency(from: f64, to: f64, count: usize, set: &[String], out: Option<PathBuf>) -> ExitCode {
     let outcome = (|| -> Result<(studies::frequency::Response, PathBuf), String> {
-        if count == 0 {
-            return Err("--speeds: the speed range is empty: give at least one speed".into());
-        }
-        if !(from <= to) || (from == to && count > 1) {
-            return Err(format!("--from/--to: the speed range {from}–{to} rad/s is empty (--from must be below --to)"));
-        }
+        studies::schedule::check_speed_range(from, to, count).map_err(|e| e.to_string())?;
         let mut parameters = Vec::new();
         for item in set {
             let (name, value) = item.split_once('=').ok_or_else(|| format!("--set {item}: expected NAME=VALUE"))?;

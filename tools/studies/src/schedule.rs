@@ -84,15 +84,22 @@ fn refuse(option: &'static str, message: String) -> ScheduleError {
     ScheduleError::Option { option, message }
 }
 
+/// `count` speeds over `[from, to]` make a range: at least one speed, and `from < to` (or one
+/// speed at `from = to`).
+pub fn check_speed_range(from: f64, to: f64, count: usize) -> Result<(), ScheduleError> {
+    if count == 0 {
+        return Err(refuse("--speeds", "the speed range is empty: give at least one speed".into()));
+    }
+    if from.is_nan() || to.is_nan() || from > to || (from == to && count > 1) {
+        return Err(refuse("--from/--to", format!("the speed range {from}–{to} rad/s is empty (--from must be below --to)")));
+    }
+    Ok(())
+}
+
 impl Request {
     /// `count` speeds evenly spaced over `[from, to]` (rad/s), checked.
     pub fn over(from: f64, to: f64, count: usize, bounds: Bounds, objective: Objective) -> Result<Request, ScheduleError> {
-        if count == 0 {
-            return Err(refuse("--speeds", "the speed range is empty: give at least one speed".into()));
-        }
-        if !(from <= to) || (from == to && count > 1) {
-            return Err(refuse("--from/--to", format!("the speed range {from}–{to} rad/s is empty (--from must be below --to)")));
-        }
+        check_speed_range(from, to, count)?;
         let request = Request { speeds: crate::frequency::speeds(from, to, count), bounds, objective };
         request.validate()?;
         Ok(request)

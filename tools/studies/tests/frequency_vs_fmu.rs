@@ -65,7 +65,8 @@ fn time_domain(fmu: &fmi_import::Fmu, parameters: &[(&str, f64)], omega: f64) ->
 #[test]
 fn amplitudes_and_phases_equal_the_fmus_steady_state() {
     let fmu = fmi_import::Fmu::open(tractor_fmu()).unwrap();
-    let cases: [(&[(&str, f64)], &[f64]); 2] = [
+    type Case<'a> = (&'a [(&'a str, f64)], &'a [f64]);
+    let cases: [Case; 2] = [
         (&[("c_d", 300e3), ("alpha_d", 3000.0)], &[50.0, 80.0, 110.0, 140.0, 170.0, 200.0]),
         (&[("c_d", 250e3), ("alpha_d", 6000.0), ("M_res", 2000.0)], &[60.0, 125.0, 190.0]),
     ];
