@@ -215,7 +215,14 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
         author: Some(info.author.to_owned()),
         version: Some(info.version.to_owned()),
         generation_tool: Some(format!("fmu-build {}", env!("CARGO_PKG_VERSION"))),
-        variable_naming_convention: Some(modeldesc::VariableNamingConvention::Structured),
+        // Structured when every name follows that grammar (FMI 2.0, 2.2.9), so hosts may read
+        // the names' structure; flat otherwise (a Modelica quoted name with a `"` or a
+        // non-ASCII letter), which keeps every name as the model spells it.
+        variable_naming_convention: Some(if info.variables.iter().all(|v| modeldesc::is_structured_name(v.name)) {
+            modeldesc::VariableNamingConvention::Structured
+        } else {
+            modeldesc::VariableNamingConvention::Flat
+        }),
         number_of_event_indicators: Some(info.event_indicators as u32),
         model_exchange: Some(model_exchange),
         co_simulation: Some(co_simulation),

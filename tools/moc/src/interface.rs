@@ -169,7 +169,7 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
     let stop_time = e.stop_time.unwrap_or(start_time + 1.0);
     let info = ModelInfo {
         model_name: leak(model.name.clone()),
-        model_identifier: leak(model.name.replace('.', "_")),
+        model_identifier: leak(model_identifier(&model.name)),
         guid: leak(guid),
         description: leak(model.description.clone()),
         author: "",
@@ -314,4 +314,17 @@ fn display_factor(v: &crate::flat::Variable) -> Option<f64> {
 /// the variable's unit (see the module documentation).
 pub fn inferred_nominal(v: &crate::flat::Variable) -> Option<f64> {
     unit_factors(v).map(|(unit, display)| display / unit)
+}
+
+/// The FMI `modelIdentifier` of the model `name` (a dotted Modelica name, its parts possibly
+/// quoted identifiers such as `'Engine mount #2'`): a C identifier, since it names the shared
+/// library and prefixes its symbols — letters, digits and `_`, the dots and every other
+/// character `_`, quotes dropped, `_` first where a digit would start it. The `modelName` keeps
+/// the Modelica spelling.
+pub fn model_identifier(name: &str) -> String {
+    let mut id: String = name.chars().filter(|&c| c != '\'').map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    if id.is_empty() || id.starts_with(|c: char| c.is_ascii_digit()) {
+        id.insert(0, '_');
+    }
+    id
 }
