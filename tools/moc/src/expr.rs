@@ -102,6 +102,21 @@ impl Builtin {
         }
     }
 
+    /// Where the function is defined for arguments `(a, b)`, when it is not everywhere: the
+    /// domain as text, and whether the arguments are in it. `None` for arguments in the domain.
+    /// (`mod`, `rem`, `div` by zero are undefined too: Modelica 3.5, 3.7.2.)
+    pub fn outside_domain(self, a: f64, b: f64) -> Option<&'static str> {
+        use Builtin::*;
+        let (inside, domain) = match self {
+            Sqrt => (a >= 0.0, "x ≥ 0"),
+            Log | Log10 => (a > 0.0, "x > 0"),
+            Asin | Acos => ((-1.0..=1.0).contains(&a), "−1 ≤ x ≤ 1"),
+            Mod | Rem | Div => (b != 0.0, "y ≠ 0"),
+            _ => (true, ""),
+        };
+        (!inside).then_some(domain)
+    }
+
     /// The value for numeric arguments (Modelica semantics: `mod(x, y) = x − floor(x/y)·y`,
     /// `rem(x, y) = x − div(x, y)·y`, `div` truncates toward zero).
     pub fn apply(self, a: f64, b: f64) -> f64 {

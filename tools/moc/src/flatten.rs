@@ -606,6 +606,16 @@ impl<'a> Flattener<'a> {
                 return Err(err(format!("{fname}() takes {} argument(s), not {}", b.arity(), args.len()), e.span));
             }
             let values = positional(self)?;
+            // A constant argument outside the function's domain is an error now, not a NaN at
+            // run time.
+            let constants: Option<Vec<f64>> = values.iter().map(Expr::constant).collect();
+            if let Some(v) = constants {
+                let (x, y) = (v[0], v.get(1).copied().unwrap_or(0.0));
+                if let Some(domain) = b.outside_domain(x, y) {
+                    let shown = v.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ");
+                    return Err(err(format!("{fname}({shown}) is undefined: the function is defined for {domain} (Modelica 3.5, section 3.7)"), e.span));
+                }
+            }
             return Ok(Expr::call(b, values));
         }
         let class = self.lookup.class(function, Some(scope)).ok_or_else(|| err(format!("unknown function `{fname}`"), function.span))?;
