@@ -29,7 +29,7 @@ impl<M: Model> Slave<M> {
         } else {
             self.model.calculate_values(&mut self.store, self.time, &self.x);
             if let Some((name, value)) = self.first_non_finite() {
-                return Err(self.error(call, format!("the variable \"{name}\" is {value}: no finite value at t = {}", self.time)));
+                return Err(self.error(call, format!("the variable {name} is {value}: no finite value at t = {}", self.time)));
             }
         }
         self.values_stale = false;

@@ -119,13 +119,18 @@ fn all_finite_scan(values: &[f64]) -> bool {
 
 impl<M: Model> Slave<M> {
     /// The first Real variable whose value is NaN or infinite, with that value.
-    pub(crate) fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+    /// The first Real without a finite value: the variable as the messages name it (quoted, and
+    /// with the equation computing it where the model tells, [`Model::origin`]) and the value.
+    pub(crate) fn first_non_finite(&self) -> Option<(String, f64)> {
         if all_finite(&self.store.reals) {
             return None;
         }
         let (vr, &value) = self.store.reals.iter().enumerate().find(|(_, v)| !v.is_finite())?;
         let name = self.index.variable(Kind::Real, vr as u32).map_or("<no variable>", |v| v.name);
-        Some((name, value))
+        Some(match self.model.origin(vr as u32) {
+            Some(origin) => (format!("\"{name}\" (computed by the equation at {origin})"), value),
+            None => (format!("\"{name}\""), value),
+        })
     }
 
     /// Copies what a `Set*` may change (see [`Snapshot`]).
@@ -194,7 +199,7 @@ impl<M: Model> Slave<M> {
         if let Some((name, value)) = self.first_non_finite() {
             self.restore_snapshot();
             return Err(self.error(call, format!(
-                "rejected: with these values the variable \"{name}\" would be {value}; nothing was changed")));
+                "rejected: with these values the variable {name} would be {value}; nothing was changed")));
         }
         if self.state == State::StepComplete {
             self.values_stale = false;

@@ -100,6 +100,13 @@ pub trait Model: Sized + 'static {
     /// `store` from the time and state; called after initialization and after each step.
     fn calculate_values(&self, store: &mut Store, t: f64, x: &[f64]);
 
+    /// Where the model computes the Real of value reference `vr`, for the message that names a
+    /// variable without a finite value: for a compiled model the source location and text of
+    /// its equation (`Mount.mo:12:3: y = 1000*sqrt(0.015 - time)`). The default says nothing.
+    fn origin(&self, _vr: u32) -> Option<&'static str> {
+        None
+    }
+
     /// When the equations are linear in the state for the current parameters and inputs, fills
     /// `form` (already sized to the state dimension) and returns `true`, which lets the runtime
     /// integrate steps exactly. The runtime asks again only after parameters or inputs change,

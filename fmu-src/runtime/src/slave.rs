@@ -478,7 +478,7 @@ impl<M: Model> Slave<M> {
             (self.x, self.time, self.last_successful_time) = previous;
             self.values_stale = true;
             return Err(self.error(call, format!(
-                "the variable \"{name}\" is {value} at the initial state: the parameters or inputs are out of the model's numerical range")));
+                "the variable {name} is {value} at the initial state: the parameters or inputs are out of the model's numerical range")));
         }
         self.inputs_changed = false;
         self.values_stale = false;
@@ -632,7 +632,7 @@ impl<M: Model> Slave<M> {
             self.form_valid = false;
             self.state = State::StepFailed;
             return Err(self.fail(call, Status::Discard, format!(
-                "step {t} -> {end} not completed: the variable \"{name}\" would be {value} at its end; \
+                "step {t} -> {end} not completed: the variable {name} would be {value} at its end; \
                  the FMU stays at t = {t}")));
         }
         self.time = end;

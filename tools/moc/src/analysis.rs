@@ -39,6 +39,12 @@ pub struct SortedModel {
     pub blocks: Vec<Solution>,
     /// Initial values of states given by `initial equation state = expression;`.
     pub initial_assignments: Vec<(usize, Expr)>,
+    /// Per variable, the equations of the block that computes it (none for states, parameters
+    /// and inputs), for messages.
+    pub equation_origins: Vec<Vec<Origin>>,
+    /// Per variable, where it is computed as the generated code names it
+    /// (`file:line:column: equation`); filled by [`crate::compile`] from `equation_origins`.
+    pub sites: Vec<Option<String>>,
 }
 
 impl SortedModel {
@@ -133,8 +139,12 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
         }
     })?;
     let mut solved = Vec::with_capacity(blocks.len());
+    let mut equation_origins = vec![Vec::new(); model.variables.len()];
     for b in blocks {
         let vars: Vec<usize> = b.unknowns.iter().map(|&u| unknowns[u]).collect();
+        for &v in &vars {
+            equation_origins[v] = b.equations.iter().map(|&e| model.equations[e].origin).collect();
+        }
         let residuals: Vec<Expr> = b.equations.iter().map(|&e| model.equations[e].residual.clone()).collect();
         solved.push(solve_block(vars, residuals));
     }
@@ -156,7 +166,7 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
         let value = solve_linear(&e.residual, *x).ok_or_else(unsupported)?;
         initial_assignments.push((*x, value));
     }
-    Ok(SortedModel { model, states, derivatives, calculated_parameters, blocks: solved, initial_assignments })
+    Ok(SortedModel { model, states, derivatives, calculated_parameters, blocks: solved, initial_assignments, equation_origins, sites: Vec::new() })
 }
 
 fn solve_block(unknowns: Vec<usize>, residuals: Vec<Expr>) -> Solution {

@@ -447,6 +447,13 @@ pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
     writeln!(out, "    fn instantiate(_resources: Option<&std::path::Path>) -> Result<Self, String> {{ Ok(Generated) }}").unwrap();
     writeln!(out, "    fn info(&self) -> &'static ModelInfo {{ &INFO }}").unwrap();
     writeln!(out, "    fn check(&self, _s: &Store) -> Result<(), String> {{ Ok(()) }}").unwrap();
+    writeln!(out, "    fn origin(&self, vr: u32) -> Option<&'static str> {{\n        match vr {{").unwrap();
+    for (i, site) in sorted.sites.iter().enumerate() {
+        if let (Some(site), FlatType::Real) = (site, sorted.model.variables[i].ty) {
+            writeln!(out, "            {} => Some({site:?}),", names.vrs[i]).unwrap();
+        }
+    }
+    writeln!(out, "            _ => None,\n        }}\n    }}").unwrap();
     writeln!(out, "    fn initial_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {{").unwrap();
     writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans); let t = 0.0f64;").unwrap();
     writeln!(out, "        parameters(&mut v, ints, bools);").unwrap();

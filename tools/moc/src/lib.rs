@@ -49,7 +49,7 @@ pub fn flat(file: &SourceFile, model: Option<&str>) -> Result<flat::FlatModel, D
 /// Parses, flattens, analyses and generates code; everything but compiling the Rust.
 pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagnostic> {
     let flat = flat(file, model)?;
-    let sorted = analysis::analyse(flat).map_err(|e| {
+    let mut sorted = analysis::analyse(flat).map_err(|e| {
         let mut d = Diagnostic::error(e.message, e.origins.first().copied().map(span).unwrap_or_default());
         for other in e.origins.iter().skip(1).take(5) {
             let l = file.location(span(*other).start);
@@ -57,6 +57,7 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
         }
         d
     })?;
+    sorted.sites = sorted.equation_origins.iter().map(|origins| origins.first().map(|&o| site(file, o))).collect();
     let interface_error = |e: interface::InterfaceError, sorted: &analysis::SortedModel| {
         Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin))
     };
@@ -67,6 +68,17 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
     let info = interface::interface(&sorted, &guid).map_err(|e| interface_error(e, &sorted))?;
     let source = codegen::generate(&sorted, info);
     Ok(Compiled { sorted, info, source })
+}
+
+/// `file:line:column: equation` of an equation, its text on one line (at most 120 characters).
+fn site(file: &SourceFile, origin: flat::Origin) -> String {
+    let at = file.location(origin.start);
+    let text = file.text.get(origin.start as usize..origin.end as usize).unwrap_or("");
+    let mut text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    if text.chars().count() > 120 {
+        text = text.chars().take(117).collect::<String>() + "...";
+    }
+    format!("{}:{at}: {text}", file.path.display())
 }
 
 /// Compiles `file` to `<out_dir>/<modelIdentifier>.fmu`.
