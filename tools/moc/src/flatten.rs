@@ -420,7 +420,21 @@ impl<'a> Flattener<'a> {
         // Bindings of constants first, in declaration order, so that they fold.
         for (i, attribute, e, prefix, scope) in &pending {
             let textual = matches!(*attribute, "unit" | "displayUnit" | "quantity");
-            let value = if textual { Expr::Const(0.0) } else { self.expression(e, prefix, scope, None)? };
+            let (value, ty) = if textual { (Expr::Const(0.0), Ty::Any) } else { self.typed_expression(e, prefix, scope)? };
+            let declared = self.variables[*i].ty;
+            if matches!(*attribute, "binding" | "start") {
+                let fits = match (declared, ty) {
+                    (_, Ty::Any) | (Type::Real, Ty::Real | Ty::Integer) | (Type::Integer, Ty::Integer) | (Type::Boolean, Ty::Boolean) => true,
+                    _ => false,
+                };
+                if !fits {
+                    let what = if *attribute == "binding" { "bound to" } else { "given the start value of" };
+                    let rule = if declared == Type::Integer && ty == Ty::Real { " (Modelica converts an Integer to Real, never a Real to Integer: use integer() or round the value)" } else { "" };
+                    return Err(err(format!("the {} `{}` cannot be {what} a {}{rule}", Ty::of(declared).name(), self.variables[*i].name, ty.name()), e.span));
+                }
+            } else if !textual && *attribute != "fixed" {
+                ty.numeric(&format!("the {attribute} of `{}`", self.variables[*i].name), e.span)?;
+            }
             let v_name = self.variables[*i].name.clone();
             let number = |x: &Expr| x.constant().ok_or_else(|| err(format!("the {attribute} of `{v_name}` must be a constant number"), e.span));
             let text = |e: &ast::Expr| match &e.kind {
@@ -464,6 +478,70 @@ const UNSUPPORTED_CALLS: &[&str] = &[
     "matrix", "ndims", "homotopy", "semiLinear", "inStream", "actualStream", "spatialDistribution", "getInstanceName",
 ];
 
+/// The type of an expression, for the checks of [`Flattener::typed`]; `Any` where it is not
+/// tracked (a function's locals and results).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ty {
+    Real,
+    Integer,
+    Boolean,
+    Any,
+}
+
+impl Ty {
+    fn of(t: Type) -> Ty {
+        match t {
+            Type::Real => Ty::Real,
+            Type::Integer => Ty::Integer,
+            Type::Boolean => Ty::Boolean,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Ty::Real => "Real",
+            Ty::Integer => "Integer",
+            Ty::Boolean => "Boolean",
+            Ty::Any => "value",
+        }
+    }
+
+    /// This type, when it is a number; an error naming `what` otherwise.
+    fn numeric(self, what: &str, span: ast::Span) -> Result<Ty, Diagnostic> {
+        match self {
+            Ty::Boolean => Err(err(format!("{what} is a Boolean, where a number is needed (Modelica has no arithmetic on Booleans)"), span)),
+            t => Ok(t),
+        }
+    }
+
+    fn boolean(self, what: &str, span: ast::Span) -> Result<(), Diagnostic> {
+        match self {
+            Ty::Boolean | Ty::Any => Ok(()),
+            t => Err(err(format!("{what} is a {}, where a Boolean is needed", t.name()), span)),
+        }
+    }
+
+    /// The type of arithmetic on two numbers: Integer only when both are.
+    fn join(self, other: Ty) -> Ty {
+        match (self, other) {
+            (Ty::Integer, Ty::Integer) => Ty::Integer,
+            (Ty::Any, t) | (t, Ty::Any) if t != Ty::Real => Ty::Any,
+            _ => Ty::Real,
+        }
+    }
+
+    /// The common type of two branches or the two sides of an equation: numbers together
+    /// (Integer converted to Real), Booleans together; `None` for a number and a Boolean.
+    fn unite(self, other: Ty) -> Option<Ty> {
+        match (self, other) {
+            (Ty::Any, t) | (t, Ty::Any) => Some(t),
+            (Ty::Boolean, Ty::Boolean) => Some(Ty::Boolean),
+            (Ty::Boolean, _) | (_, Ty::Boolean) => None,
+            (a, b) => Some(a.join(b)),
+        }
+    }
+}
+
 /// How names resolve in an expression: the variables of an instance, or a function's locals.
 enum Names<'n> {
     Instance(&'n str),
@@ -479,53 +557,95 @@ impl<'a> Flattener<'a> {
         self.expr(e, &names, scope)
     }
 
+    /// [`Flattener::expression`] with its type.
+    fn typed_expression(&mut self, e: &'a ast::Expr, prefix: &str, scope: &Scoped<'a>) -> Result<(Expr, Ty), Diagnostic> {
+        self.typed(e, &Names::Instance(prefix), scope)
+    }
+
     fn expr(&mut self, e: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<Expr, Diagnostic> {
+        self.typed(e, names, scope).map(|(x, _)| x)
+    }
+
+    /// The expression and its type (Modelica 3.5, 3.4 and 10.6: arithmetic on Integer and Real
+    /// with Integer converted to Real, logic on Boolean, relations of two numbers or two
+    /// Booleans, an `if` with a Boolean condition and branches of one kind).
+    fn typed(&mut self, e: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<(Expr, Ty), Diagnostic> {
         use ast::BinaryOp as B;
         Ok(match &e.kind {
-            ExprKind::Real(x) => Expr::Const(*x),
-            ExprKind::Integer(x) => Expr::Const(*x as f64),
-            ExprKind::Boolean(b) => Expr::Const(if *b { 1.0 } else { 0.0 }),
+            ExprKind::Real(x) => (Expr::Const(*x), Ty::Real),
+            ExprKind::Integer(x) => (Expr::Const(*x as f64), Ty::Integer),
+            ExprKind::Boolean(b) => (Expr::Const(if *b { 1.0 } else { 0.0 }), Ty::Boolean),
             ExprKind::String(_) => return Err(Diagnostic::unsupported("String expressions", e.span)),
             ExprKind::Array(_) | ExprKind::Matrix(_) => return Err(Diagnostic::unsupported("arrays", e.span)),
             ExprKind::Time => match names {
                 Names::Function(_) => return Err(err("`time` cannot be used in a function", e.span)),
-                Names::Instance(_) => Expr::Time,
+                Names::Instance(_) => (Expr::Time, Ty::Real),
             },
-            ExprKind::Ref(name) => self.reference(name, names)?,
+            ExprKind::Ref(name) => {
+                let x = self.reference(name, names)?;
+                let ty = match (names, &x) {
+                    (Names::Instance(prefix), _) => self.index.get(&format!("{prefix}{name}")).map_or(Ty::Any, |&i| Ty::of(self.variables[i].ty)),
+                    _ => Ty::Any,
+                };
+                (x, ty)
+            }
             ExprKind::Unary { op, operand } => {
-                let a = self.expr(operand, names, scope)?;
+                let (a, t) = self.typed(operand, names, scope)?;
                 match op {
-                    ast::UnaryOp::Neg => Expr::neg(a),
-                    ast::UnaryOp::Plus => a,
-                    ast::UnaryOp::Not => Expr::Not(Box::new(a)),
+                    ast::UnaryOp::Neg => (Expr::neg(a), t.numeric("the operand of unary minus", operand.span)?),
+                    ast::UnaryOp::Plus => (a, t.numeric("the operand of unary plus", operand.span)?),
+                    ast::UnaryOp::Not => {
+                        t.boolean("the operand of `not`", operand.span)?;
+                        (Expr::Not(Box::new(a)), Ty::Boolean)
+                    }
                 }
             }
             ExprKind::Binary { op, lhs, rhs } => {
-                let (a, b) = (self.expr(lhs, names, scope)?, self.expr(rhs, names, scope)?);
+                let ((a, ta), (b, tb)) = (self.typed(lhs, names, scope)?, self.typed(rhs, names, scope)?);
                 let compare = |r: Relation| Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone()));
+                let arithmetic = |what: &str| -> Result<Ty, Diagnostic> {
+                    let l = ta.numeric(&format!("the left operand of {what}"), lhs.span)?;
+                    let r = tb.numeric(&format!("the right operand of {what}"), rhs.span)?;
+                    Ok(l.join(r))
+                };
+                let relation = || -> Result<Ty, Diagnostic> {
+                    match (ta, tb) {
+                        (Ty::Boolean, Ty::Boolean) | (Ty::Any, _) | (_, Ty::Any) => Ok(Ty::Boolean),
+                        (Ty::Boolean, _) | (_, Ty::Boolean) => Err(err(format!("a relation compares two numbers or two Booleans, not a {} with a {}", ta.name(), tb.name()), e.span)),
+                        _ => Ok(Ty::Boolean),
+                    }
+                };
+                let logic = |what: &str| -> Result<Ty, Diagnostic> {
+                    ta.boolean(&format!("the left operand of `{what}`"), lhs.span)?;
+                    tb.boolean(&format!("the right operand of `{what}`"), rhs.span)?;
+                    Ok(Ty::Boolean)
+                };
                 match op {
-                    B::Add => Expr::add(a, b),
-                    B::Sub => Expr::sub(a, b),
-                    B::Mul => Expr::mul(a, b),
-                    B::Div => Expr::div(a, b),
-                    B::Pow => Expr::pow(a, b),
-                    B::Lt => compare(Relation::Less),
-                    B::Le => compare(Relation::LessEqual),
-                    B::Gt => compare(Relation::Greater),
-                    B::Ge => compare(Relation::GreaterEqual),
-                    B::Eq => compare(Relation::Equal),
-                    B::Ne => compare(Relation::NotEqual),
-                    B::And => Expr::And(Box::new(a), Box::new(b)),
-                    B::Or => Expr::Or(Box::new(a), Box::new(b)),
+                    B::Add => (Expr::add(a, b), arithmetic("`+`")?),
+                    B::Sub => (Expr::sub(a, b), arithmetic("`-`")?),
+                    B::Mul => (Expr::mul(a, b), arithmetic("`*`")?),
+                    // `/` and `^` of Integers are Real (Modelica 3.5, 3.4).
+                    B::Div => (Expr::div(a, b), arithmetic("`/`")?.join(Ty::Real)),
+                    B::Pow => (Expr::pow(a, b), arithmetic("`^`")?.join(Ty::Real)),
+                    B::Lt => (compare(Relation::Less), relation()?),
+                    B::Le => (compare(Relation::LessEqual), relation()?),
+                    B::Gt => (compare(Relation::Greater), relation()?),
+                    B::Ge => (compare(Relation::GreaterEqual), relation()?),
+                    B::Eq => (compare(Relation::Equal), relation()?),
+                    B::Ne => (compare(Relation::NotEqual), relation()?),
+                    B::And => (Expr::And(Box::new(a), Box::new(b)), logic("and")?),
+                    B::Or => (Expr::Or(Box::new(a), Box::new(b)), logic("or")?),
                 }
             }
             ExprKind::If { branches, otherwise } => {
-                let mut result = self.expr(otherwise, names, scope)?;
+                let (mut result, mut ty) = self.typed(otherwise, names, scope)?;
                 for (c, v) in branches.iter().rev() {
-                    let (c, v) = (self.expr(c, names, scope)?, self.expr(v, names, scope)?);
-                    result = Expr::if_then_else(c, v, result);
+                    let ((c_expr, c_ty), (v_expr, v_ty)) = (self.typed(c, names, scope)?, self.typed(v, names, scope)?);
+                    c_ty.boolean("the condition of an if-expression", c.span)?;
+                    ty = v_ty.unite(ty).ok_or_else(|| err(format!("the branches of an if-expression are a {} and a {}", v_ty.name(), ty.name()), e.span))?;
+                    result = Expr::if_then_else(c_expr, v_expr, result);
                 }
-                result
+                (result, ty)
             }
             ExprKind::Call { function, args, named } => self.call(e, function, args, named, names, scope)?,
         })
@@ -557,7 +677,7 @@ impl<'a> Flattener<'a> {
         named: &'a [(ast::Ident, ast::Expr)],
         names: &Names,
         scope: &Scoped<'a>,
-    ) -> Result<Expr, Diagnostic> {
+    ) -> Result<(Expr, Ty), Diagnostic> {
         let fname = function.to_string();
         let positional = |this: &mut Self| -> Result<Vec<Expr>, Diagnostic> { args.iter().map(|a| this.expr(a, names, scope)).collect() };
         match fname.as_str() {
@@ -583,15 +703,15 @@ impl<'a> Flattener<'a> {
                         self.variables.len() - 1
                     }
                 };
-                return Ok(Expr::Var(i));
+                return Ok((Expr::Var(i), Ty::Real));
             }
             "noEvent" => {
                 let [arg] = args else { return Err(err("noEvent() takes one argument", e.span)) };
-                return self.expr(arg, names, scope);
+                return self.typed(arg, names, scope);
             }
             "smooth" => {
                 let [_, arg] = args else { return Err(err("smooth() takes two arguments", e.span)) };
-                return self.expr(arg, names, scope);
+                return self.typed(arg, names, scope);
             }
             _ => {}
         }
@@ -605,7 +725,16 @@ impl<'a> Flattener<'a> {
             if args.len() != b.arity() {
                 return Err(err(format!("{fname}() takes {} argument(s), not {}", b.arity(), args.len()), e.span));
             }
-            let values = positional(self)?;
+            let mut values = Vec::with_capacity(args.len());
+            let mut all_integer = true;
+            for a in args {
+                let (x, t) = self.typed(a, names, scope)?;
+                all_integer &= t.numeric(&format!("an argument of {fname}()"), a.span)? == Ty::Integer;
+                values.push(x);
+            }
+            // abs, sign, min, max, mod, rem, div of Integers are Integers; the rest is Real.
+            let integer_valued = matches!(b, Builtin::Abs | Builtin::Sign | Builtin::Min | Builtin::Max | Builtin::Mod | Builtin::Rem | Builtin::Div);
+            let ty = if all_integer && integer_valued { Ty::Integer } else { Ty::Real };
             // A constant argument outside the function's domain is an error now, not a NaN at
             // run time.
             let constants: Option<Vec<f64>> = values.iter().map(Expr::constant).collect();
@@ -616,7 +745,7 @@ impl<'a> Flattener<'a> {
                     return Err(err(format!("{fname}({shown}) is undefined: the function is defined for {domain} (Modelica 3.5, section 3.7)"), e.span));
                 }
             }
-            return Ok(Expr::call(b, values));
+            return Ok((Expr::call(b, values), ty));
         }
         let class = self.lookup.class(function, Some(scope)).ok_or_else(|| err(format!("unknown function `{fname}`"), function.span))?;
         if class.class.kind != ClassKind::Function {
@@ -643,7 +772,7 @@ impl<'a> Flattener<'a> {
                 None => return Err(err(format!("{fname}(): no value for input `{}`", f.inputs[k]), e.span)),
             }
         }
-        Ok(Expr::Function(index, out))
+        Ok((Expr::Function(index, out), Ty::Any))
     }
 
     /// Flattens a function class once; returns its index.
@@ -776,13 +905,21 @@ impl<'a> Flattener<'a> {
     fn equation(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         match eq {
             ast::Equation::Simple { lhs, rhs, span, .. } => {
-                let (l, r) = (self.expression(lhs, prefix, scope, None)?, self.expression(rhs, prefix, scope, None)?);
+                let ((l, lt), (r, rt)) = (self.typed_expression(lhs, prefix, scope)?, self.typed_expression(rhs, prefix, scope)?);
+                if lt.unite(rt).is_none() {
+                    return Err(err(format!("the two sides of the equation are a {} and a {} (Modelica 3.5, 8.3.1: both sides of one type)", lt.name(), rt.name()), *span));
+                }
                 out.push(Equation { residual: Expr::sub(l, r), origin: origin(*span) });
             }
             ast::Equation::If { branches, otherwise, span, .. } => {
                 let mut lists = Vec::new();
                 for (c, body) in branches {
-                    let c = self.expression(c, prefix, scope, None)?;
+                    let (c, c_ty) = {
+                        let span = c.span;
+                        let (x, t) = self.typed_expression(c, prefix, scope)?;
+                        (x, (t, span))
+                    };
+                    c_ty.0.boolean("the condition of an if-equation", c_ty.1)?;
                     let mut residuals = Vec::new();
                     for e in body {
                         self.equation(e, prefix, scope, &mut residuals)?;
