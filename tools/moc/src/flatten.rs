@@ -679,7 +679,6 @@ impl<'a> Flattener<'a> {
         scope: &Scoped<'a>,
     ) -> Result<(Expr, Ty), Diagnostic> {
         let fname = function.to_string();
-        let positional = |this: &mut Self| -> Result<Vec<Expr>, Diagnostic> { args.iter().map(|a| this.expr(a, names, scope)).collect() };
         match fname.as_str() {
             "der" => {
                 let Names::Instance(prefix) = names else { return Err(err("`der` cannot be used in a function", e.span)) };

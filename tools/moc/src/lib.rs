@@ -21,6 +21,7 @@ pub mod expr;
 pub mod flat;
 pub mod flatten;
 pub mod interface;
+pub mod rules;
 pub mod symbolic;
 pub mod syntax;
 pub mod units;
@@ -43,6 +44,7 @@ fn span(origin: flat::Origin) -> Span {
 /// Parses and flattens model `model` of `file` (the file's last model when `None`).
 pub fn flat(file: &SourceFile, model: Option<&str>) -> Result<flat::FlatModel, Diagnostic> {
     let definition = syntax::parse(file)?;
+    rules::check(&definition)?;
     flatten::flatten(&definition, model)
 }
 

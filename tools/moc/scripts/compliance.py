@@ -1,0 +1,96 @@
+"""Runs `moc check` on every test model of the Modelica Association's compliance suite
+(github: modelica/Modelica-Compliance) and counts, per folder, what moc does with the models
+that should pass and with those that should fail.
+
+Each test file holds one model `within ModelicaCompliance.<folder>...;` that extends
+`Icons.TestCase` and says `__ModelicaAssociation(TestCase(shouldPass = true|false))`. The script
+checks it as one file: the suite's `Icons` package (two empty classes) followed by the model,
+its `within` line dropped, `--model <file name>`. Outcomes:
+
+- accepted: `moc check` exits 0;
+- unsupported: exits 1 with `error: unsupported: ...` (outside moc's subset);
+- rejected: exits 1 with any other error;
+- crash: any other exit (a panic is 101), or no answer within the timeout.
+
+Usage (not part of the tests; the figures are recorded in docs/benchmarks.md):
+
+    cargo build --release -p moc
+    python3 tools/moc/scripts/compliance.py /path/to/Modelica-Compliance target/release/moc [--list wrongly-accepted]
+"""
+import argparse
+import collections
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ICONS = "package Icons\n  model TestCase\n  end TestCase;\n  package TestPackage\n  end TestPackage;\nend Icons;\n"
+SHOULD_PASS = re.compile(r"shouldPass\s*=\s*(true|false)")
+
+
+def cases(root):
+    for folder, _, files in os.walk(os.path.join(root, "ModelicaCompliance")):
+        for name in sorted(files):
+            if not name.endswith(".mo") or name == "package.mo":
+                continue
+            path = os.path.join(folder, name)
+            with open(path, encoding="utf-8", errors="replace") as f:
+                text = f.read()
+            match = SHOULD_PASS.search(text)
+            if match:
+                area = os.path.relpath(path, os.path.join(root, "ModelicaCompliance")).split(os.sep)[0]
+                yield area, path, name[:-3], text, match.group(1) == "true"
+
+
+def check(moc, model, text, timeout):
+    body = re.sub(r"^\s*within[^;]*;", "", text, count=1, flags=re.M)
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, model + ".mo")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(ICONS + body)
+        try:
+            run = subprocess.run([moc, "check", path, "--model", model], capture_output=True, text=True, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            return "crash", "timeout"
+    if run.returncode == 0:
+        return "accepted", ""
+    message = run.stderr.strip().splitlines()[0] if run.stderr.strip() else ""
+    if run.returncode == 1:
+        return ("unsupported" if message.startswith("error: unsupported") else "rejected"), message
+    return "crash", f"exit {run.returncode}: {message}"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("suite")
+    parser.add_argument("moc")
+    parser.add_argument("--timeout", type=float, default=20.0)
+    parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "crash"])
+    args = parser.parse_args()
+    table = collections.defaultdict(collections.Counter)
+    listed = []
+    for area, path, model, text, should_pass in cases(args.suite):
+        outcome, message = check(args.moc, model, text, args.timeout)
+        table[area][(should_pass, outcome)] += 1
+        wrong = {"wrongly-accepted": not should_pass and outcome == "accepted",
+                 "wrongly-rejected": should_pass and outcome == "rejected",
+                 "crash": outcome == "crash"}
+        if args.list and wrong[args.list]:
+            listed.append(f"{os.path.relpath(path, args.suite)}: {message}")
+    columns = [(True, "accepted"), (True, "unsupported"), (True, "rejected"), (False, "accepted"), (False, "unsupported"), (False, "rejected"), (None, "crash")]
+    print(f"{'folder':<14}" + "".join(f"{('pass:' if p else 'fail:' if p is False else '') + o:>18}" for p, o in columns))
+    total = collections.Counter()
+    for area in sorted(table):
+        row = table[area]
+        crash = row[(True, "crash")] + row[(False, "crash")]
+        values = [row[(p, o)] for p, o in columns[:-1]] + [crash]
+        total.update(dict(zip(range(len(values)), values)))
+        print(f"{area:<14}" + "".join(f"{v:>18}" for v in values))
+    print(f"{'all':<14}" + "".join(f"{total[i]:>18}" for i in range(len(columns))))
+    for line in listed:
+        print(line)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
