@@ -125,6 +125,9 @@ struct Flattener<'a> {
     pending_binding_equations: Vec<Equation>,
     /// Default values of each function's inputs.
     function_defaults: HashMap<usize, Vec<Option<Expr>>>,
+    /// Full names of the components declared protected inside an instance (`a.b` for a
+    /// protected `b` of the class of `a`): not to be reached by dot notation from outside.
+    protected: std::collections::HashSet<String>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -178,6 +181,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         pending: Pending { equations: Vec::new(), initial_equations: Vec::new(), attributes: Vec::new() },
         pending_binding_equations: Vec::new(),
         function_defaults: HashMap::new(),
+        protected: std::collections::HashSet::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -256,6 +260,16 @@ impl<'a> Flattener<'a> {
             match element {
                 Element::Extends { base, modification, span, .. } => {
                     let b = self.lookup.class(base, Some(class)).ok_or_else(|| err(format!("unknown class `{base}` in extends"), base.span))?;
+                    if !may_extend(class.class.kind, b.class.kind) {
+                        return Err(err(
+                            format!(
+                                "a {} cannot extend the {} `{base}` (Modelica specification, section 7.1.3: a model extends models, blocks and records, a block blocks and records, any other class its own kind)",
+                                class.class.kind.keyword(),
+                                b.class.kind.keyword()
+                            ),
+                            base.span,
+                        ));
+                    }
                     if b.class.kind == ClassKind::Type {
                         return Err(Diagnostic::unsupported("extends of a type", *span));
                     }
@@ -299,8 +313,11 @@ impl<'a> Flattener<'a> {
                 if a.path.parts.len() > 1 {
                     return Err(Diagnostic::unsupported("a dotted modification (write `c(x = ...)` instead of `c.x = ...`)", a.path.span));
                 }
-                if !contents.components.iter().any(|(d, _, _)| a.path.is(&d.name.text)) {
+                let Some((d, _, _)) = contents.components.iter().find(|(d, _, _)| a.path.is(&d.name.text)) else {
                     return Err(err(format!("`{}` is not an element of `{}`", a.path, class.class.name.text), a.path.span));
+                };
+                if d.prefixes.visibility == ast::Visibility::Protected {
+                    return Err(err(format!("`{}` is a protected element of `{}` and cannot be modified from outside it (Modelica specification, section 4.1)", a.path, class.class.name.text), a.path.span));
                 }
             }
         }
@@ -315,6 +332,9 @@ impl<'a> Flattener<'a> {
                 mods.push(Modifier { modification: m, scope: prefix.to_owned() });
             }
             let name = format!("{prefix}{}", decl.name.text);
+            if !prefix.is_empty() && decl.prefixes.visibility == ast::Visibility::Protected {
+                self.protected.insert(name.clone());
+            }
             match self.resolve_type(&decl.type_name, &scope)? {
                 Resolved::Builtin(ty, type_mods) => {
                     mods.extend(type_mods);
@@ -323,6 +343,25 @@ impl<'a> Flattener<'a> {
                 Resolved::Class(inner, type_mods) => {
                     if matches!(inner.class.kind, ClassKind::Function | ClassKind::Package) {
                         return Err(err(format!("`{}` is a {} and cannot be the type of a component", decl.type_name, inner.class.kind.keyword()), decl.type_name.span));
+                    }
+                    if inner.class.partial {
+                        return Err(err(format!("`{}` is partial and cannot be the type of a component (Modelica specification, section 4.4.2)", decl.type_name), decl.type_name.span));
+                    }
+                    if matches!(inner.class.kind, ClassKind::Model | ClassKind::Block) {
+                        let prefix_word = match (decl.prefixes.variability, decl.prefixes.causality) {
+                            (Some(ast::Variability::Constant), _) => Some("constant"),
+                            (Some(ast::Variability::Parameter), _) => Some("parameter"),
+                            (Some(ast::Variability::Discrete), _) => Some("discrete"),
+                            (None, Some(ast::Causality::Input)) => Some("input"),
+                            (None, Some(ast::Causality::Output)) => Some("output"),
+                            (None, None) => None,
+                        };
+                        if let Some(word) = prefix_word {
+                            return Err(err(
+                                format!("`{}` is a {}, and a component of a {} cannot be {word} (Modelica specification, section 4.4.2.2)", decl.type_name, inner.class.kind.keyword(), inner.class.kind.keyword()),
+                                decl.name.span,
+                            ));
+                        }
                     }
                     if let Some(m) = mods.iter().find_map(|m| m.modification.binding.as_ref()) {
                         return Err(Diagnostic::unsupported("a binding equation for a component of a class type", m.span));
@@ -411,6 +450,8 @@ impl<'a> Flattener<'a> {
         }
         if let Some((e, m)) = mods.iter().find_map(|m| m.modification.binding.as_ref().map(|e| (e, m))) {
             self.pending.attributes.push((i, "binding", e, m.scope.clone(), scope.clone()));
+        } else if variability == Variability::Constant {
+            return Err(err(format!("the constant `{name}` has no value: a constant needs a declaration equation (Modelica specification, section 3.8.1)"), decl.name.span));
         }
         Ok(())
     }
@@ -542,6 +583,15 @@ impl Ty {
     }
 }
 
+/// Whether a class of kind `derived` may extend one of kind `base` (section 7.1.3).
+fn may_extend(derived: ClassKind, base: ClassKind) -> bool {
+    match derived {
+        ClassKind::Model => matches!(base, ClassKind::Model | ClassKind::Block | ClassKind::Record),
+        ClassKind::Block => matches!(base, ClassKind::Block | ClassKind::Record),
+        other => base == other,
+    }
+}
+
 /// How names resolve in an expression: the variables of an instance, or a function's locals.
 enum Names<'n> {
     Instance(&'n str),
@@ -659,6 +709,13 @@ impl<'a> Flattener<'a> {
                 .map(|&i| Expr::Var(i))
                 .ok_or_else(|| err(format!("unknown variable `{text}` in the function"), name.span)),
             Names::Instance(prefix) => {
+                // Dot notation reaches no protected element of another instance (section 4.1).
+                for k in 2..=name.parts.len() {
+                    let reached = format!("{prefix}{}", name.parts[..k].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join("."));
+                    if self.protected.contains(&reached) {
+                        return Err(err(format!("`{}` is protected in its class and cannot be reached as `{text}` from outside it (Modelica specification, section 4.1)", name.parts[k - 1].text), name.span));
+                    }
+                }
                 let full = format!("{prefix}{text}");
                 let i = *self.index.get(&full).ok_or_else(|| err(format!("unknown variable `{text}`"), name.span))?;
                 Ok(match self.constants.get(&i) {
@@ -741,7 +798,7 @@ impl<'a> Flattener<'a> {
                 let (x, y) = (v[0], v.get(1).copied().unwrap_or(0.0));
                 if let Some(domain) = b.outside_domain(x, y) {
                     let shown = v.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ");
-                    return Err(err(format!("{fname}({shown}) is undefined: the function is defined for {domain} (Modelica 3.5, section 3.7)"), e.span));
+                    return Err(err(format!("{fname}({shown}) is undefined: the function is defined for {domain} (Modelica specification, section 3.7)"), e.span));
                 }
             }
             return Ok((Expr::call(b, values), ty));
@@ -906,7 +963,7 @@ impl<'a> Flattener<'a> {
             ast::Equation::Simple { lhs, rhs, span, .. } => {
                 let ((l, lt), (r, rt)) = (self.typed_expression(lhs, prefix, scope)?, self.typed_expression(rhs, prefix, scope)?);
                 if lt.unite(rt).is_none() {
-                    return Err(err(format!("the two sides of the equation are a {} and a {} (Modelica 3.5, 8.3.1: both sides of one type)", lt.name(), rt.name()), *span));
+                    return Err(err(format!("the two sides of the equation are a {} and a {} (Modelica specification, section 8.3.1: both sides of one type)", lt.name(), rt.name()), *span));
                 }
                 out.push(Equation { residual: Expr::sub(l, r), origin: origin(*span) });
             }

@@ -1,0 +1,4 @@
+model M
+  constant Real c;
+  Real x = 1;
+end M;

@@ -1,0 +1,6 @@
+model M
+  parameter Boolean on = true;
+  Real x;
+equation
+  on = x;
+end M;

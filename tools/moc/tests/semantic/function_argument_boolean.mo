@@ -1,0 +1,4 @@
+model M
+  parameter Boolean on = true;
+  Real y = sin(on);
+end M;
