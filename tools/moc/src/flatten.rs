@@ -279,6 +279,14 @@ impl<'a> Flattener<'a> {
                         mods.insert(0, Modifier { modification: m, scope: String::new() });
                     }
                     let inner = self.contents(&b, mods, depth + 1)?;
+                    // Every name the extends-modification modifies is a component of the base.
+                    for a in modification.iter().flat_map(|m| &m.arguments) {
+                        let first = &a.path.parts[0].text;
+                        if !inner.components.iter().any(|(d, _, _)| &d.name.text == first) {
+                            let what = if nested(b.class).any(|c| &c.name.text == first) { "is a class of" } else { "is not an element of" };
+                            return Err(err(format!("`{}` {what} `{base}`: an extends-modification modifies the base's components (Modelica specification, section 7.2)", a.path), a.path.span));
+                        }
+                    }
                     out.components.extend(inner.components);
                     out.equations.extend(inner.equations);
                     out.initial_equations.extend(inner.initial_equations);
