@@ -128,7 +128,7 @@ impl<M: Model> Slave<M> {
         let (vr, &value) = self.store.reals.iter().enumerate().find(|(_, v)| !v.is_finite())?;
         let name = self.index.variable(Kind::Real, vr as u32).map_or("<no variable>", |v| v.name);
         Some(match self.model.origin(vr as u32) {
-            Some(origin) => (format!("\"{name}\" (computed by the equation at {origin})"), value),
+            Some(origin) => (format!("\"{name}\" (computed by {origin})"), value),
             None => (format!("\"{name}\""), value),
         })
     }

@@ -101,8 +101,10 @@ pub trait Model: Sized + 'static {
     fn calculate_values(&self, store: &mut Store, t: f64, x: &[f64]);
 
     /// Where the model computes the Real of value reference `vr`, for the message that names a
-    /// variable without a finite value: for a compiled model the source location and text of
-    /// its equation (`Mount.mo:12:3: y = 1000*sqrt(0.015 - time)`). The default says nothing.
+    /// variable without a finite value, read as "computed by …": for a compiled model the
+    /// source location and text of its equation (`the equation at Mount.mo:12:3: y =
+    /// 1000*sqrt(0.015 - time)`) or of the equations of its algebraic loop. The default says
+    /// nothing.
     fn origin(&self, _vr: u32) -> Option<&'static str> {
         None
     }

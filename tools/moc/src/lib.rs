@@ -59,7 +59,19 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
         }
         d
     })?;
-    sorted.sites = sorted.equation_origins.iter().map(|origins| origins.first().map(|&o| site(file, o))).collect();
+    sorted.sites = sorted
+        .equation_origins
+        .iter()
+        .map(|origins| match origins.as_slice() {
+            [] => None,
+            [one] => Some(format!("the equation at {}", site(file, *one))),
+            many => {
+                let shown: Vec<String> = many.iter().take(4).map(|&o| site(file, o)).collect();
+                let more = if many.len() > 4 { format!("; and {} more", many.len() - 4) } else { String::new() };
+                Some(format!("the {} equations of one algebraic loop, at {}{more}", many.len(), shown.join("; ")))
+            }
+        })
+        .collect();
     let interface_error = |e: interface::InterfaceError, sorted: &analysis::SortedModel| {
         Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin))
     };

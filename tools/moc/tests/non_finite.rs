@@ -32,3 +32,21 @@ fn a_nan_output_is_refused_naming_its_equation() {
     instance.get_real(&[y], &mut value).unwrap();
     assert!((value[0] - 1000.0 * 0.005f64.sqrt()).abs() < 1e-9);
 }
+
+/// A linear loop without a solution (two parallel lines) fails `fmi2ExitInitializationMode`,
+/// and the message names the loop's equations.
+#[test]
+fn an_unsolvable_loop_fails_initialization_naming_its_equations() {
+    let text = "model Parallel\n  Real a;\n  Real b;\n  output Real y;\nequation\n  a + b = 1;\n  2*a + 2*b = 3;\n  y = a;\nend Parallel;\n";
+    let file = SourceFile::new("Parallel.mo", text.to_owned());
+    let out = tempfile::tempdir().unwrap();
+    let path = moc::build_fmu(&file, None, out.path()).unwrap_or_else(|e| panic!("{e}"));
+    let fmu = fmi_import::Fmu::open(&path).unwrap();
+    let mut instance = fmu.instantiate("parallel", true).unwrap();
+    instance.setup_experiment(None, 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    let refused = instance.exit_initialization_mode().unwrap_err();
+    assert_eq!(refused.status(), Some(fmi_import::Status::Error), "{refused}");
+    let message = refused.to_string();
+    assert!(message.contains("the 2 equations of one algebraic loop, at Parallel.mo:6:3: a + b = 1; Parallel.mo:7:3: 2*a + 2*b = 3"), "{message}");
+}
