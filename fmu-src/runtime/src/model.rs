@@ -109,6 +109,20 @@ pub trait Model: Sized + 'static {
         None
     }
 
+    /// The model's assertions (Modelica's `assert`) at the values just computed into `store`
+    /// (after [`Model::calculate_values`]): `Err(message)` for the first violated one of error
+    /// level, which fails the call (`fmi2Error`); a violated one of warning level is handed to
+    /// `warn` and logged, and the call goes on. The default has none.
+    fn check_assertions(&self, _store: &Store, _t: f64, _warn: &mut dyn FnMut(&str)) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Whether [`Model::check_assertions`] checks anything (so that a Model Exchange step need
+    /// not compute the variables for it otherwise).
+    fn has_assertions(&self) -> bool {
+        false
+    }
+
     /// When the equations are linear in the state for the current parameters and inputs, fills
     /// `form` (already sized to the state dimension) and returns `true`, which lets the runtime
     /// integrate steps exactly. The runtime asks again only after parameters or inputs change,

@@ -192,10 +192,19 @@ impl<M: Model> Slave<M> {
     /// `fmi2CompletedIntegratorStep`: models on this runtime have no step events and never ask
     /// to terminate between events.
     pub fn completed_integrator_step(&mut self, no_set_fmu_state_prior: bool) -> FmiResult<IntegratorStepOutcome> {
-        self.check_state(Call::CompletedIntegratorStep)?;
+        let call = Call::CompletedIntegratorStep;
+        self.check_state(call)?;
         let t = self.time;
         self.debug(Category::Calls, || format!(
             "fmi2CompletedIntegratorStep(noSetFMUStatePriorToCurrentPoint={no_set_fmu_state_prior}) at t = {t}"));
+        // The model's assertions at each accepted integrator step.
+        if self.model.has_assertions() {
+            self.refresh(call)?;
+            if let Err(message) = self.assertions(call, t) {
+                self.state = State::Error;
+                return Err(self.error(call, format!("at t = {t}, {message}")));
+            }
+        }
         Ok(IntegratorStepOutcome::default())
     }
 

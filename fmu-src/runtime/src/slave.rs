@@ -480,6 +480,11 @@ impl<M: Model> Slave<M> {
             return Err(self.error(call, format!(
                 "the variable {name} is {value} at the initial state: the parameters or inputs are out of the model's numerical range")));
         }
+        if let Err(message) = self.assertions(call, self.time) {
+            (self.x, self.time, self.last_successful_time) = previous;
+            self.values_stale = true;
+            return Err(self.error(call, format!("at the initial state, {message}")));
+        }
         self.inputs_changed = false;
         self.values_stale = false;
         Ok(())
@@ -635,6 +640,15 @@ impl<M: Model> Slave<M> {
                 "step {t} -> {end} not completed: the variable {name} would be {value} at its end; \
                  the FMU stays at t = {t}")));
         }
+        if let Err(message) = self.assertions(call, end) {
+            self.restore_state();
+            self.model.calculate_values(&mut self.store, t, &self.x);
+            self.time = t;
+            self.last_successful_time = t;
+            self.form_valid = false;
+            self.state = State::Error;
+            return Err(self.error(call, format!("step {t} -> {end} not completed: {message}")));
+        }
         self.time = end;
         self.last_successful_time = end;
         self.values_stale = false;
@@ -642,6 +656,15 @@ impl<M: Model> Slave<M> {
             self.log_step_work(t, end, work);
         }
         Ok(())
+    }
+
+    /// The model's assertions at the values just computed, at time `t`: violated warnings
+    /// logged, the first violated error returned ([`Model::check_assertions`]).
+    #[inline]
+    pub(crate) fn assertions(&mut self, call: Call, t: f64) -> Result<(), String> {
+        let logger = &mut self.logger;
+        let mut warn = |message: &str| logger.log(Status::Warning, Category::StatusWarning, &format!("{}: {message}", call.name()));
+        self.model.check_assertions(&self.store, t, &mut warn)
     }
 
     #[cold]

@@ -4,8 +4,9 @@ that should pass and with those that should fail.
 
 Each test file holds one model `within ModelicaCompliance.<folder>...;` that extends
 `Icons.TestCase` and says `__ModelicaAssociation(TestCase(shouldPass = true|false))`. The script
-checks it as one file: the suite's `Icons` package (two empty classes) followed by the model,
-its `within` line dropped, `--model <file name>`. Outcomes:
+checks it as one file: the suite's `Icons` package (two empty classes) and its `Util` package
+(the `compareReal` the tests' assertions call) followed by the model, `within` lines dropped,
+`--model <file name>`. Outcomes:
 
 - accepted: `moc check` exits 0;
 - unsupported: exits 1 with `error: unsupported: ...` (outside moc's subset);
@@ -43,12 +44,19 @@ def cases(root):
                 yield area, path, name[:-3], text, match.group(1) == "true"
 
 
+def without_within(text):
+    return re.sub(r"^\s*within[^;]*;", "", text, count=1, flags=re.M)
+
+
+UTIL = None
+
+
 def check(moc, model, text, timeout):
-    body = re.sub(r"^\s*within[^;]*;", "", text, count=1, flags=re.M)
+    body = without_within(text)
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, model + ".mo")
         with open(path, "w", encoding="utf-8") as f:
-            f.write(ICONS + body)
+            f.write(ICONS + UTIL + body)
         try:
             run = subprocess.run([moc, "check", path, "--model", model], capture_output=True, text=True, timeout=timeout)
         except subprocess.TimeoutExpired:
@@ -68,6 +76,9 @@ def main():
     parser.add_argument("--timeout", type=float, default=20.0)
     parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "crash"])
     args = parser.parse_args()
+    global UTIL
+    with open(os.path.join(args.suite, "ModelicaCompliance", "Util.mo"), encoding="utf-8") as f:
+        UTIL = without_within(f.read())
     table = collections.defaultdict(collections.Counter)
     listed = []
     for area, path, model, text, should_pass in cases(args.suite):

@@ -45,6 +45,8 @@ pub struct SortedModel {
     /// Per variable, where it is computed as the generated code names it
     /// (`file:line:column: equation`); filled by [`crate::compile`] from `equation_origins`.
     pub sites: Vec<Option<String>>,
+    /// Per assertion of the model, where it is (`file:line:column`); filled by [`crate::compile`].
+    pub assertion_sites: Vec<String>,
 }
 
 impl SortedModel {
@@ -166,7 +168,7 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
         let value = solve_linear(&e.residual, *x).ok_or_else(unsupported)?;
         initial_assignments.push((*x, value));
     }
-    Ok(SortedModel { model, states, derivatives, calculated_parameters, blocks: solved, initial_assignments, equation_origins, sites: Vec::new() })
+    Ok(SortedModel { model, states, derivatives, calculated_parameters, blocks: solved, initial_assignments, equation_origins, sites: Vec::new(), assertion_sites: Vec::new() })
 }
 
 fn solve_block(unknowns: Vec<usize>, residuals: Vec<Expr>) -> Solution {

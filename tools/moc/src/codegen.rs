@@ -447,6 +447,22 @@ pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
     writeln!(out, "    fn instantiate(_resources: Option<&std::path::Path>) -> Result<Self, String> {{ Ok(Generated) }}").unwrap();
     writeln!(out, "    fn info(&self) -> &'static ModelInfo {{ &INFO }}").unwrap();
     writeln!(out, "    fn check(&self, _s: &Store) -> Result<(), String> {{ Ok(()) }}").unwrap();
+    if !sorted.model.assertions.is_empty() {
+        writeln!(out, "    fn check_assertions(&self, s: &Store, t: f64, warn: &mut dyn FnMut(&str)) -> Result<(), String> {{").unwrap();
+        writeln!(out, "        let v = &s.reals; let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
+        for (a, site) in sorted.model.assertions.iter().zip(&sorted.assertion_sites) {
+            let condition = rust(&a.condition, &var);
+            if a.warning {
+                let text = format!("assertion (a warning) at {site} not met: {}", a.message);
+                writeln!(out, "        if !(({condition}) != 0.0) {{ warn({text:?}); }}").unwrap();
+            } else {
+                let text = format!("the assertion at {site} is violated: {}", a.message);
+                writeln!(out, "        if !(({condition}) != 0.0) {{ return Err(format!(\"{{}} (t = {{t}})\", {text:?})); }}").unwrap();
+            }
+        }
+        writeln!(out, "        Ok(())\n    }}").unwrap();
+        writeln!(out, "    fn has_assertions(&self) -> bool {{ true }}").unwrap();
+    }
     writeln!(out, "    fn origin(&self, vr: u32) -> Option<&'static str> {{\n        match vr {{").unwrap();
     for (i, site) in sorted.sites.iter().enumerate() {
         if let (Some(site), FlatType::Real) = (site, sorted.model.variables[i].ty) {

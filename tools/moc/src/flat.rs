@@ -92,6 +92,16 @@ pub struct Equation {
     pub origin: Origin,
 }
 
+/// An `assert(condition, message, level)` equation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assertion {
+    pub condition: Expr,
+    pub message: String,
+    /// `level = AssertionLevel.warning`: a violation is logged, the simulation goes on.
+    pub warning: bool,
+    pub origin: Origin,
+}
+
 /// A statement of a user function's algorithm.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Statement {
@@ -135,6 +145,9 @@ pub struct FlatModel {
     pub variables: Vec<Variable>,
     pub equations: Vec<Equation>,
     pub initial_equations: Vec<Equation>,
+    /// `assert(…)` equations: checked after the variables are computed, at initialization
+    /// and after every step.
+    pub assertions: Vec<Assertion>,
     pub functions: Vec<Function>,
     pub experiment: Experiment,
 }

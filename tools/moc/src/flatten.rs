@@ -128,6 +128,8 @@ struct Flattener<'a> {
     /// Full names of the components declared protected inside an instance (`a.b` for a
     /// protected `b` of the class of `a`): not to be reached by dot notation from outside.
     protected: std::collections::HashSet<String>,
+    /// The `assert` equations met so far.
+    assertions: Vec<crate::flat::Assertion>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -182,6 +184,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         pending_binding_equations: Vec::new(),
         function_defaults: HashMap::new(),
         protected: std::collections::HashSet::new(),
+        assertions: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -193,6 +196,9 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
     }
     let pending = std::mem::take(&mut f.pending.initial_equations);
     for (eq, prefix, scope) in &pending {
+        if let ast::Equation::Assert { span, .. } = eq {
+            return Err(Diagnostic::unsupported("assert in an initial equation section", *span));
+        }
         f.equation(eq, prefix, scope, &mut initial_equations)?;
     }
     let experiment = experiment(root.class)?;
@@ -203,6 +209,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         variables: f.variables,
         equations,
         initial_equations,
+        assertions: f.assertions,
         functions: f.functions,
         experiment,
     })
@@ -654,13 +661,26 @@ impl<'a> Flattener<'a> {
                     ast::UnaryOp::Plus => (a, t.numeric("the operand of unary plus", operand.span)?),
                     ast::UnaryOp::Not => {
                         t.boolean("the operand of `not`", operand.span)?;
-                        (Expr::Not(Box::new(a)), Ty::Boolean)
+                        let negated = match a.constant() {
+                            Some(x) => Expr::Const(if x == 0.0 { 1.0 } else { 0.0 }),
+                            None => Expr::Not(Box::new(a)),
+                        };
+                        (negated, Ty::Boolean)
                     }
                 }
             }
             ExprKind::Binary { op, lhs, rhs } => {
                 let ((a, ta), (b, tb)) = (self.typed(lhs, names, scope)?, self.typed(rhs, names, scope)?);
-                let compare = |r: Relation| Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone()));
+                // Constant operands fold, so that constants of Boolean expressions are constants.
+                let truth = |v: bool| Expr::Const(if v { 1.0 } else { 0.0 });
+                let compare = |r: Relation| match (a.constant(), b.constant()) {
+                    (Some(x), Some(y)) => truth(r.apply(x, y)),
+                    _ => Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone())),
+                };
+                let both = |f: fn(bool, bool) -> bool, make: fn(Box<Expr>, Box<Expr>) -> Expr| match (a.constant(), b.constant()) {
+                    (Some(x), Some(y)) => truth(f(x != 0.0, y != 0.0)),
+                    _ => make(Box::new(a.clone()), Box::new(b.clone())),
+                };
                 let arithmetic = |what: &str| -> Result<Ty, Diagnostic> {
                     let l = ta.numeric(&format!("the left operand of {what}"), lhs.span)?;
                     let r = tb.numeric(&format!("the right operand of {what}"), rhs.span)?;
@@ -691,8 +711,8 @@ impl<'a> Flattener<'a> {
                     B::Ge => (compare(Relation::GreaterEqual), relation()?),
                     B::Eq => (compare(Relation::Equal), relation()?),
                     B::Ne => (compare(Relation::NotEqual), relation()?),
-                    B::And => (Expr::And(Box::new(a), Box::new(b)), logic("and")?),
-                    B::Or => (Expr::Or(Box::new(a), Box::new(b)), logic("or")?),
+                    B::And => (both(|x, y| x && y, Expr::And), logic("and")?),
+                    B::Or => (both(|x, y| x || y, Expr::Or), logic("or")?),
                 }
             }
             ExprKind::If { branches, otherwise } => {
@@ -965,6 +985,45 @@ impl<'a> Flattener<'a> {
         })
     }
 
+    /// `assert(condition, message, level)`: the condition a Boolean, the message a string
+    /// literal, the level `AssertionLevel.error` (the default) or `AssertionLevel.warning`
+    /// (Modelica specification, section 8.3.7).
+    fn assertion(&mut self, call: &'a ast::Expr, prefix: &str, scope: &Scoped<'a>, span: ast::Span) -> Result<crate::flat::Assertion, Diagnostic> {
+        let ExprKind::Call { args, named, .. } = &call.kind else { unreachable!("the parser makes an assert equation of a call") };
+        let mut condition = args.first();
+        let mut message = args.get(1);
+        let mut level = args.get(2);
+        if args.len() > 3 {
+            return Err(err(format!("assert() takes at most 3 arguments, not {}", args.len()), span));
+        }
+        for (name, value) in named {
+            match name.text.as_str() {
+                "condition" => condition = Some(value),
+                "message" => message = Some(value),
+                "level" => level = Some(value),
+                other => return Err(err(format!("assert() has no argument `{other}` (condition, message, level)"), name.span)),
+            }
+        }
+        let (Some(condition), Some(message)) = (condition, message) else {
+            return Err(err("assert() needs a condition and a message", span));
+        };
+        let (condition_expr, ty) = self.typed_expression(condition, prefix, scope)?;
+        ty.boolean("the condition of assert()", condition.span)?;
+        let ExprKind::String(text) = &message.kind else {
+            return Err(Diagnostic::unsupported("an assert message that is not a string literal", message.span));
+        };
+        let warning = match level.map(|l| &l.kind) {
+            None => false,
+            Some(ExprKind::Ref(n)) if n.to_string().ends_with("AssertionLevel.warning") => true,
+            Some(ExprKind::Ref(n)) if n.to_string().ends_with("AssertionLevel.error") => false,
+            Some(_) => return Err(err("the level of assert() is AssertionLevel.error or AssertionLevel.warning", level.map_or(span, |l| l.span))),
+        };
+        if !warning && condition_expr.constant() == Some(0.0) {
+            return Err(err(format!("this assertion is violated whatever the values: {text:?} (Modelica specification, section 8.3.7)"), condition.span));
+        }
+        Ok(crate::flat::Assertion { condition: condition_expr, message: text.clone(), warning, origin: origin(span) })
+    }
+
     /// Residuals of one equation (an if-equation gives one per equation of its branches).
     fn equation(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         match eq {
@@ -975,7 +1034,14 @@ impl<'a> Flattener<'a> {
                 }
                 out.push(Equation { residual: Expr::sub(l, r), origin: origin(*span) });
             }
+            ast::Equation::Assert { call, span } => {
+                let assertion = self.assertion(call, prefix, scope, *span)?;
+                self.assertions.push(assertion);
+            }
             ast::Equation::If { branches, otherwise, span, .. } => {
+                if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::Assert { .. })) {
+                    return Err(Diagnostic::unsupported("assert inside an if-equation", a.span()));
+                }
                 let mut lists = Vec::new();
                 for (c, body) in branches {
                     let (c, c_ty) = {

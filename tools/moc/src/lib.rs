@@ -72,6 +72,7 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
             }
         })
         .collect();
+    sorted.assertion_sites = sorted.model.assertions.iter().map(|a| format!("{}:{}", file.path.display(), file.location(a.origin.start))).collect();
     let interface_error = |e: interface::InterfaceError, sorted: &analysis::SortedModel| {
         Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin))
     };

@@ -54,6 +54,7 @@ fn oscillator() -> FlatModel {
         variables: vars,
         equations,
         initial_equations: vec![],
+        assertions: vec![],
         functions: vec![],
         experiment: Experiment { start_time: Some(0.0), stop_time: Some(2.0), tolerance: Some(1e-10), interval: Some(1e-3) },
     }

@@ -254,6 +254,13 @@ pub enum Equation {
         annotation: Option<Modification>,
         span: Span,
     },
+    /// `assert(condition, message, level);` — a function-call equation (the only one read);
+    /// the span covers the call.
+    Assert {
+        /// The call, an [`ExprKind::Call`] of `assert`.
+        call: Expr,
+        span: Span,
+    },
     /// `if c1 then … elseif c2 then … else … end if;` — the span runs from `if` to `end if`.
     If {
         branches: Vec<(Expr, Vec<Equation>)>,
@@ -267,7 +274,7 @@ pub enum Equation {
 impl Equation {
     pub fn span(&self) -> Span {
         match self {
-            Equation::Simple { span, .. } | Equation::If { span, .. } => *span,
+            Equation::Simple { span, .. } | Equation::If { span, .. } | Equation::Assert { span, .. } => *span,
         }
     }
 }

@@ -10,8 +10,9 @@
 //!           | "while" expression "loop" { statement } "end" "while"      (then comment ";")
 //! ```
 //!
-//! `connect`, `when`, for-equations, function-call equations and statements (`assert`,
-//! `terminate`, …) and multiple-output assignments are reported as unsupported.
+//! `assert(…)` as an equation is read; `connect`, `when`, for-equations, other function-call
+//! equations, function-call statements (`assert` and `terminate` in algorithms) and
+//! multiple-output assignments are reported as unsupported.
 
 use super::{PResult, Parser};
 use crate::syntax::ast::*;
@@ -95,6 +96,12 @@ impl Parser<'_> {
         let lhs = self.simple_expression()?;
         if !self.at(&TokenKind::Equals) {
             if let ExprKind::Call { function, .. } = &lhs.kind {
+                if function.is("assert") {
+                    let span = lhs.span;
+                    self.comment()?;
+                    self.expect(&TokenKind::Semicolon, "after the equation")?;
+                    return Ok(Equation::Assert { call: lhs, span });
+                }
                 return Err(call_as_equation(function, lhs.span, "equation"));
             }
             let d = self.expected("`=` in the equation");

@@ -1,0 +1,5 @@
+model M
+  Real x = 1;
+equation
+  terminate("done");
+end M;
