@@ -52,7 +52,7 @@ UTIL = None
 
 
 def check(moc, model, text, timeout):
-    body = without_within(text)
+    body = without_within(text.lstrip("\ufeff"))
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, model + ".mo")
         with open(path, "w", encoding="utf-8") as f:

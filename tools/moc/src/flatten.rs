@@ -54,8 +54,25 @@ fn nested(class: &ClassDef) -> impl Iterator<Item = &ClassDef> {
 }
 
 impl<'a> Lookup<'a> {
-    /// Resolves `name` as seen from inside `from` (or from the top when `None`).
+    /// Resolves `name` as seen from inside `from` (or from the top when `None`); dot notation
+    /// reaches no protected class (section 4.1).
     fn class(&self, name: &Name, from: Option<&Scoped<'a>>) -> Option<Scoped<'a>> {
+        self.find(name, from, false)
+    }
+
+    /// The message for a `name` that [`Lookup::class`] did not find: the protected class it
+    /// names through dot notation, or that it names no class.
+    fn missing(&self, name: &Name, from: Option<&Scoped<'a>>, unknown: String) -> Diagnostic {
+        match self.find(name, from, true) {
+            Some(found) => err(
+                format!("`{}` is a protected class of `{}` and cannot be reached as `{name}` (Modelica specification, section 4.1)", found.class.name.text, found.parents.last().map_or("", |p| p.name.text.as_str())),
+                name.span,
+            ),
+            None => err(unknown, name.span),
+        }
+    }
+
+    fn find(&self, name: &Name, from: Option<&Scoped<'a>>, protected_ok: bool) -> Option<Scoped<'a>> {
         let first = &name.parts[0].text;
         // Candidate scopes, innermost first: the class itself, its parents, the top level.
         let mut chains: Vec<(Vec<&'a ClassDef>, Option<&'a ClassDef>)> = Vec::new();
@@ -81,6 +98,9 @@ impl<'a> Lookup<'a> {
             if let Some((mut class, mut parents)) = found {
                 for part in &name.parts[1..] {
                     let next = nested(class).find(|k| k.name.text == part.text)?;
+                    if next.visibility == ast::Visibility::Protected && !protected_ok {
+                        return None;
+                    }
                     parents.push(class);
                     class = next;
                 }
@@ -130,6 +150,8 @@ struct Flattener<'a> {
     protected: std::collections::HashSet<String>,
     /// The `assert` equations met so far.
     assertions: Vec<crate::flat::Assertion>,
+    /// `stateSelect = StateSelect.never` / `.always` modifiers: (variable, always, where).
+    state_selects: Vec<(usize, bool, ast::Span)>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -185,6 +207,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         function_defaults: HashMap::new(),
         protected: std::collections::HashSet::new(),
         assertions: Vec::new(),
+        state_selects: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -200,6 +223,17 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
             return Err(Diagnostic::unsupported("assert in an initial equation section", *span));
         }
         f.equation(eq, prefix, scope, &mut initial_equations)?;
+    }
+    // moc selects no states: a state is a variable under der(), so `never` and `always` must
+    // agree with that (section 4.8.7.1).
+    let states: std::collections::HashSet<usize> = f.variables.iter().filter_map(|v| v.derivative_of).collect();
+    for &(i, always, span) in &f.state_selects {
+        let name = &f.variables[i].name;
+        match (always, states.contains(&i)) {
+            (false, true) => return Err(err(format!("`{name}` has stateSelect = StateSelect.never but is a state (its derivative is used) (Modelica specification, section 4.8.7.1)"), span)),
+            (true, false) => return Err(err(format!("`{name}` has stateSelect = StateSelect.always but is not a state (its derivative is not used) (Modelica specification, section 4.8.7.1)"), span)),
+            _ => {}
+        }
     }
     let experiment = experiment(root.class)?;
     let description = root.class.description.clone().unwrap_or_default();
@@ -266,7 +300,7 @@ impl<'a> Flattener<'a> {
         for element in elements {
             match element {
                 Element::Extends { base, modification, span, .. } => {
-                    let b = self.lookup.class(base, Some(class)).ok_or_else(|| err(format!("unknown class `{base}` in extends"), base.span))?;
+                    let b = self.lookup.class(base, Some(class)).ok_or_else(|| self.lookup.missing(base, Some(class), format!("unknown class `{base}` in extends")))?;
                     if !may_extend(class.class.kind, b.class.kind) {
                         return Err(err(
                             format!(
@@ -331,6 +365,9 @@ impl<'a> Flattener<'a> {
                 let Some((d, _, _)) = contents.components.iter().find(|(d, _, _)| a.path.is(&d.name.text)) else {
                     return Err(err(format!("`{}` is not an element of `{}`", a.path, class.class.name.text), a.path.span));
                 };
+                if d.prefixes.is_final {
+                    return Err(err(format!("`{}` is final in `{}` and cannot be modified (Modelica specification, section 7.2.6)", a.path, class.class.name.text), a.path.span));
+                }
                 if d.prefixes.visibility == ast::Visibility::Protected {
                     return Err(err(format!("`{}` is a protected element of `{}` and cannot be modified from outside it (Modelica specification, section 4.1)", a.path, class.class.name.text), a.path.span));
                 }
@@ -410,7 +447,7 @@ impl<'a> Flattener<'a> {
             "String" => return Err(Diagnostic::unsupported("String variables", name.span)),
             _ => {}
         }
-        let class = self.lookup.class(name, Some(scope)).ok_or_else(|| err(format!("unknown type `{name}`"), name.span))?;
+        let class = self.lookup.class(name, Some(scope)).ok_or_else(|| self.lookup.missing(name, Some(scope), format!("unknown type `{name}`")))?;
         if let ClassBody::Short { base, modification, .. } = &class.class.body {
             let mut resolved = self.resolve_type_at(base, &class, depth + 1)?;
             if let Some(m) = modification {
@@ -449,6 +486,15 @@ impl<'a> Flattener<'a> {
         let i = self.variables.len();
         self.index.insert(name.to_owned(), i);
         self.variables.push(v);
+        // A final attribute is not set again by a modifier outside it (section 7.2.6).
+        for attribute in ATTRIBUTES {
+            let setting: Vec<&ast::Argument> = mods.iter().filter_map(|m| m.modification.argument(attribute)).collect();
+            if let Some(k) = setting.iter().position(|a| a.is_final) {
+                if k > 0 {
+                    return Err(err(format!("the {attribute} of `{name}` is final and cannot be modified (Modelica specification, section 7.2.6)"), setting[0].path.span));
+                }
+            }
+        }
         // Attributes and binding: the first modifier that sets each wins (outermost first).
         for attribute in ATTRIBUTES {
             if let Some((e, m)) = mods.iter().find_map(|m| m.modification.argument(attribute).and_then(|a| a.binding()).map(|e| (e, m))) {
@@ -457,7 +503,22 @@ impl<'a> Flattener<'a> {
         }
         for m in mods {
             for a in &m.modification.arguments {
-                let known = ATTRIBUTES.contains(&a.path.to_string().as_str());
+                let attribute = a.path.to_string();
+                if attribute == "stateSelect" {
+                    // Read and ignored: the runtime chooses no states (section 4.8.7.1).
+                    let value = a.binding().map(|b| b.to_string());
+                    let valid = matches!(a.binding().map(|b| &b.kind), Some(ExprKind::Ref(n)) if ["never", "avoid", "default", "prefer", "always"].iter().any(|k| n.to_string() == format!("StateSelect.{k}")));
+                    if !valid {
+                        return Err(err(format!("stateSelect is one of StateSelect.never, .avoid, .default, .prefer, .always, not {}", value.unwrap_or_default()), a.path.span));
+                    }
+                    match value.as_deref() {
+                        Some("StateSelect.never") => self.state_selects.push((i, false, a.path.span)),
+                        Some("StateSelect.always") => self.state_selects.push((i, true, a.path.span)),
+                        _ => {}
+                    }
+                    continue;
+                }
+                let known = ATTRIBUTES.contains(&attribute.as_str());
                 if !known {
                     return Err(err(format!("`{}` is not an attribute of {:?} (attributes: {})", a.path, ty, ATTRIBUTES.join(", ")), a.path.span));
                 }
@@ -506,6 +567,8 @@ impl<'a> Flattener<'a> {
                     }
                     if v.is_parameter() {
                         v.binding = Some(value);
+                    } else if v.variability == Variability::Discrete && v.ty == Type::Real {
+                        return Err(err(format!("the discrete Real `{}` has a binding equation, but a discrete Real is assigned in a when-clause only (Modelica specification, section 4.4.4)", v.name), e.span));
                     } else {
                         // `Real x = e` outside parameters is an equation.
                         let residual = Expr::sub(Expr::Var(*i), value);
@@ -644,6 +707,9 @@ impl<'a> Flattener<'a> {
             ExprKind::Array(_) | ExprKind::Matrix(_) => return Err(Diagnostic::unsupported("arrays", e.span)),
             ExprKind::Time => match names {
                 Names::Function(_) => return Err(err("`time` cannot be used in a function", e.span)),
+                Names::Instance(_) if scope.class.kind == ClassKind::Record => {
+                    return Err(err("`time` is not available in a record, only in models and blocks (Modelica specification, section 3.6.7)", e.span))
+                }
                 Names::Instance(_) => (Expr::Time, Ty::Real),
             },
             ExprKind::Ref(name) => {
@@ -788,6 +854,13 @@ impl<'a> Flattener<'a> {
                     }
                 };
                 return Ok((Expr::Var(i), Ty::Real));
+            }
+            "integer" => {
+                // The largest Integer not greater than the argument (section 3.7.1).
+                let [arg] = args else { return Err(err("integer() takes one argument", e.span)) };
+                let (x, t) = self.typed(arg, names, scope)?;
+                t.numeric("the argument of integer()", arg.span)?;
+                return Ok((Expr::call(Builtin::Floor, vec![x]), Ty::Integer));
             }
             "noEvent" => {
                 let [arg] = args else { return Err(err("noEvent() takes one argument", e.span)) };

@@ -1,0 +1,5 @@
+model M
+  Real x = time;
+equation
+  assert(false, "never met");
+end M;

@@ -1,0 +1,3 @@
+model M
+  Real v(stateSelect = StateSelect.always) = 2 * time;
+end M;

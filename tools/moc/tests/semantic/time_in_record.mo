@@ -1,0 +1,6 @@
+record R
+  Real x = time;
+end R;
+model M
+  R r;
+end M;
