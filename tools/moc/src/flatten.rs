@@ -540,10 +540,7 @@ impl<'a> Flattener<'a> {
             let (value, ty) = if textual { (Expr::Const(0.0), Ty::Any) } else { self.typed_expression(e, prefix, scope)? };
             let declared = self.variables[*i].ty;
             if matches!(*attribute, "binding" | "start") {
-                let fits = match (declared, ty) {
-                    (_, Ty::Any) | (Type::Real, Ty::Real | Ty::Integer) | (Type::Integer, Ty::Integer) | (Type::Boolean, Ty::Boolean) => true,
-                    _ => false,
-                };
+                let fits = matches!((declared, ty), (_, Ty::Any) | (Type::Real, Ty::Real | Ty::Integer) | (Type::Integer, Ty::Integer) | (Type::Boolean, Ty::Boolean));
                 if !fits {
                     let what = if *attribute == "binding" { "bound to" } else { "given the start value of" };
                     let rule = if declared == Type::Integer && ty == Ty::Real { " (Modelica converts an Integer to Real, never a Real to Integer: use integer() or round the value)" } else { "" };
