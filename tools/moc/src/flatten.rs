@@ -278,7 +278,9 @@ fn experiment(class: &ClassDef) -> Result<Experiment, Diagnostic> {
 
 /// The elements, equations of a class after applying its `extends` (base classes first).
 struct Contents<'a> {
-    components: Vec<(&'a ast::ComponentDecl, Scoped<'a>, Vec<Modifier<'a>>)>,
+    /// Each component with its class scope, the extends-modifiers that reach it, and whether
+    /// it is protected here (declared so, or inherited through a protected `extends`).
+    components: Vec<(&'a ast::ComponentDecl, Scoped<'a>, Vec<Modifier<'a>>, bool)>,
     equations: Vec<(&'a ast::Equation, Scoped<'a>)>,
     initial_equations: Vec<(&'a ast::Equation, Scoped<'a>)>,
 }
@@ -299,7 +301,7 @@ impl<'a> Flattener<'a> {
         }
         for element in elements {
             match element {
-                Element::Extends { base, modification, span, .. } => {
+                Element::Extends { base, modification, span, visibility, .. } => {
                     let b = self.lookup.class(base, Some(class)).ok_or_else(|| self.lookup.missing(base, Some(class), format!("unknown class `{base}` in extends")))?;
                     if !may_extend(class.class.kind, b.class.kind) {
                         return Err(err(
@@ -323,12 +325,14 @@ impl<'a> Flattener<'a> {
                     // Every name the extends-modification modifies is a component of the base.
                     for a in modification.iter().flat_map(|m| &m.arguments) {
                         let first = &a.path.parts[0].text;
-                        if !inner.components.iter().any(|(d, _, _)| &d.name.text == first) {
+                        if !inner.components.iter().any(|(d, _, _, _)| &d.name.text == first) {
                             let what = if nested(b.class).any(|c| &c.name.text == first) { "is a class of" } else { "is not an element of" };
                             return Err(err(format!("`{}` {what} `{base}`: an extends-modification modifies the base's components (Modelica specification, section 7.2)", a.path), a.path.span));
                         }
                     }
-                    out.components.extend(inner.components);
+                    // Elements inherited through a protected extends are protected (section 7.1.2).
+                    let hidden = *visibility == ast::Visibility::Protected;
+                    out.components.extend(inner.components.into_iter().map(|(d, c, m, p)| (d, c, m, p || hidden)));
                     out.equations.extend(inner.equations);
                     out.initial_equations.extend(inner.initial_equations);
                 }
@@ -337,7 +341,7 @@ impl<'a> Flattener<'a> {
                         .iter()
                         .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone() }))
                         .collect();
-                    out.components.push((decl, class.clone(), mods));
+                    out.components.push((decl, class.clone(), mods, decl.prefixes.visibility == ast::Visibility::Protected));
                 }
                 Element::Class(_) => {}
             }
@@ -362,18 +366,18 @@ impl<'a> Flattener<'a> {
                 if a.path.parts.len() > 1 {
                     return Err(Diagnostic::unsupported("a dotted modification (write `c(x = ...)` instead of `c.x = ...`)", a.path.span));
                 }
-                let Some((d, _, _)) = contents.components.iter().find(|(d, _, _)| a.path.is(&d.name.text)) else {
+                let Some((d, _, _, protected)) = contents.components.iter().find(|(d, _, _, _)| a.path.is(&d.name.text)) else {
                     return Err(err(format!("`{}` is not an element of `{}`", a.path, class.class.name.text), a.path.span));
                 };
                 if d.prefixes.is_final {
                     return Err(err(format!("`{}` is final in `{}` and cannot be modified (Modelica specification, section 7.2.6)", a.path, class.class.name.text), a.path.span));
                 }
-                if d.prefixes.visibility == ast::Visibility::Protected {
+                if *protected {
                     return Err(err(format!("`{}` is a protected element of `{}` and cannot be modified from outside it (Modelica specification, section 4.1)", a.path, class.class.name.text), a.path.span));
                 }
             }
         }
-        for (decl, scope, extends_mods) in contents.components {
+        for (decl, scope, extends_mods, protected) in contents.components {
             // Outer modifiers of this component, outermost first.
             let mut mods: Vec<Modifier<'a>> = outer
                 .iter()
@@ -384,7 +388,7 @@ impl<'a> Flattener<'a> {
                 mods.push(Modifier { modification: m, scope: prefix.to_owned() });
             }
             let name = format!("{prefix}{}", decl.name.text);
-            if !prefix.is_empty() && decl.prefixes.visibility == ast::Visibility::Protected {
+            if !prefix.is_empty() && protected {
                 self.protected.insert(name.clone());
             }
             match self.resolve_type(&decl.type_name, &scope)? {
