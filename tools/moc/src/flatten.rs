@@ -15,6 +15,12 @@
 //! - `constant`s are folded into expressions; parameters stay variables (they are tunable
 //!   before initialization).
 //! - `der(x)` becomes the variable `der(x)`; `noEvent(e)` and `smooth(n, e)` become `e`.
+//! - Every expression is typed as it is flattened (`Ty`: Modelica's Real, Integer, Boolean
+//!   with the one implicit Integer-to-Real conversion), and the rules of the instance tree are
+//!   checked where they are met: base-class kinds, partial and prefixed component types,
+//!   `final` and protected elements, constants with values (the class-local rules are
+//!   `rules.rs`; docs/language.md lists them all with their sections).
+//! - `assert(…)` equations become the model's [`crate::flat::Assertion`]s.
 
 use std::collections::HashMap;
 
