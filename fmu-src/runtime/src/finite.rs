@@ -121,10 +121,18 @@ impl<M: Model> Slave<M> {
     /// The first Real variable whose value is NaN or infinite, with that value.
     /// The first Real without a finite value: the variable as the messages name it (quoted, and
     /// with the equation computing it where the model tells, [`Model::origin`]) and the value.
+    #[inline]
     pub(crate) fn first_non_finite(&self) -> Option<(String, f64)> {
         if all_finite(&self.store.reals) {
             return None;
         }
+        self.describe_non_finite()
+    }
+
+    /// [`Slave::first_non_finite`] once a Real is known not to be finite: which, and named how.
+    #[cold]
+    #[inline(never)]
+    fn describe_non_finite(&self) -> Option<(String, f64)> {
         let (vr, &value) = self.store.reals.iter().enumerate().find(|(_, v)| !v.is_finite())?;
         let name = self.index.variable(Kind::Real, vr as u32).map_or("<no variable>", |v| v.name);
         Some(match self.model.origin(vr as u32) {
