@@ -11,6 +11,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::chart::{Chart, Curve, Style};
+use crate::frequency::rpm;
 use crate::schedule::{mean_performance, optimise, to_detail_csv, to_table_csv, Objective, Request, Setting};
 
 /// The schedule and the files written.
@@ -89,10 +90,6 @@ fn with_range(curve: Curve, speeds: &[f64], (low, high): (f64, f64), scale: f64)
     let (first, last) = (speeds[0], speeds[speeds.len() - 1]);
     let limit = |label: &str, v: f64| Curve { label: label.into(), style: Style::Line, points: vec![(first, v * scale), (last, v * scale)] };
     vec![limit("range maximum", high), limit("range minimum", low), curve]
-}
-
-fn rpm(omega: f64) -> f64 {
-    omega * 60.0 / std::f64::consts::TAU
 }
 
 /// `(c_d, α_d, mean amplitude, mean force)` of each passive support of a grid over the range.

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use tractor_engine::TractorEngine;
 
 use crate::chart::{Chart, Curve, Style};
-use crate::frequency::{frequency_response, speeds, FrequencyError, Response};
+use crate::frequency::{frequency_response, rpm, speeds, FrequencyError, Response};
 
 /// One case of a figure: a legend label and the parameter values it sets.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,8 +56,7 @@ fn phase_deg(r: &Response, i: usize) -> f64 {
     let k = r.output("y_d").expect("y_d");
     let mut phase = r.points[0].phase[k];
     for p in &r.points[1..=i] {
-        let step = (p.phase[k] - phase + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-        phase += step;
+        phase += crate::wrap(p.phase[k] - phase);
     }
     phase.to_degrees()
 }
@@ -65,10 +64,6 @@ fn phase_deg(r: &Response, i: usize) -> f64 {
 fn transmissibility(r: &Response, i: usize) -> f64 {
     let p = &r.points[i];
     p.amplitude[r.output("F_d").expect("F_d")] / p.amplitude[r.output("F_u").expect("F_u")]
-}
-
-fn rpm(omega: f64) -> f64 {
-    omega * 60.0 / std::f64::consts::TAU
 }
 
 /// What [`write_figures`] wrote.

@@ -161,13 +161,18 @@ pub fn to_csv(response: &Response) -> String {
     }
     csv.push('\n');
     for p in &response.points {
-        csv.push_str(&format!("{},{}", p.speed, p.speed * 60.0 / std::f64::consts::TAU));
+        csv.push_str(&format!("{},{}", p.speed, rpm(p.speed)));
         for (a, f) in p.amplitude.iter().zip(&p.phase) {
             csv.push_str(&format!(",{a},{f}"));
         }
         csv.push('\n');
     }
     csv
+}
+
+/// A crank speed in rad/s as revolutions per minute.
+pub fn rpm(omega: f64) -> f64 {
+    omega * 60.0 / std::f64::consts::TAU
 }
 
 /// `count` speeds evenly spaced from `from` to `to` (both included).
