@@ -86,6 +86,7 @@ const INTERFACE: ModelInfo = ModelInfo {
     states: &STATES,
     dependencies: &[],
     event_indicators: 1,
+    internal_slots: (0, 0, 0),
 };
 
 /// The static description of the model, with the GUID derived from everything else in it

@@ -421,6 +421,7 @@ mod tests {
         states: &[0, 1],
         dependencies: &[],
         event_indicators: 0,
+        internal_slots: (0, 0, 0),
     };
 
     impl Model for Test {

@@ -413,7 +413,7 @@ impl<M: Model> Slave<M> {
     }
 
     /// The event iteration at `t` and the restart after it.
-    fn handle_event(&mut self, t: f64) -> Result<(), StepFailure> {
+    pub(crate) fn handle_event(&mut self, t: f64) -> Result<(), StepFailure> {
         let (store, x) = (self.store.clone(), self.x.clone());
         let mut iterations = 0;
         loop {
@@ -424,6 +424,9 @@ impl<M: Model> Slave<M> {
                     return Err(StepFailure::Model { time: t, message });
                 }
                 Ok(update) if update.terminate => {
+                    if let Some(reason) = update.reason {
+                        self.logger.log(crate::Status::Warning, Category::StatusWarning, &format!("fmi2DoStep: at t = {t} the model terminates the simulation: {reason}"));
+                    }
                     self.events.terminated = true;
                     self.form_valid = false;
                     return Err(StepFailure::Terminated { time: t });

@@ -240,6 +240,8 @@ pub const fn interface_guid(info: &ModelInfo) -> [u8; GUID_LEN] {
         i += 1;
     }
     h = h.u64(info.event_indicators as u64);
+    let (ir, ii, ib) = info.internal_slots;
+    h = h.u64(ir as u64).u64(ii as u64).u64(ib as u64);
     guid_text(h.a, h.b)
 }
 
@@ -310,6 +312,7 @@ mod tests {
         states: &[],
         dependencies: &[],
         event_indicators: 0,
+        internal_slots: (0, 0, 0),
     };
     static DERIVED: ModelInfo = ModelInfo { guid: derived_guid!(BASE), ..BASE };
 

@@ -63,6 +63,8 @@ pub struct EventUpdate {
     pub iterate: bool,
     /// The model asks the simulation to end here.
     pub terminate: bool,
+    /// Why, for the log (a compiled model's `terminate` message).
+    pub reason: Option<&'static str>,
 }
 
 impl LinearForm {
@@ -179,6 +181,25 @@ pub trait Model: Sized + 'static {
     /// value to [`Model::event_update`].
     fn next_time_event(&self, _store: &Store, _t: f64) -> Option<f64> {
         None
+    }
+
+    /// Computes the discrete variables at the end of initialization, at the start time `t` and
+    /// the initial state `x` (after [`Model::initial_state`], before the first
+    /// [`Model::calculate_values`]): for a compiled hybrid model, the initialization of its
+    /// `pre` values, relations and `when initial()` clauses, then the event iteration at `t`
+    /// (`sample` at the start time). It must give the same result from the same parameters and
+    /// start values however often it is called, and leave the model where another
+    /// [`Model::event_update`] at `t` changes nothing. `Err` fails the initialization. The
+    /// default does nothing.
+    fn initial_update(&self, _store: &mut Store, _t: f64, _x: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Whether the model has discrete variables that may depend on parameters and inputs
+    /// directly, so that a co-simulation step after new values begins with an event
+    /// ([`Model::event_update`] at the step's start). The default is `false`.
+    fn has_discrete_states(&self) -> bool {
+        false
     }
 
     /// Handles an event at time `t` (a sign change of an event indicator, a time event, or the

@@ -153,6 +153,9 @@ impl<M: Model> Slave<M> {
             let (name, value) = (self.state_name(i), x[i]);
             return Err(self.error(call, format!("the event update at t = {t} set state \"{name}\" to {value}")));
         }
+        if let (true, Some(reason)) = (update.terminate, update.reason) {
+            self.logger.log(Status::Warning, Category::StatusWarning, &format!("fmi2NewDiscreteStates: at t = {t} the model terminates the simulation: {reason}"));
+        }
         let next_event_time = self.model.next_time_event(&store, t);
         if let Some(next) = next_event_time {
             if !(next.is_finite() && next > t) {

@@ -473,6 +473,11 @@ impl<M: Model> Slave<M> {
         let previous = (std::mem::replace(&mut self.x, x), self.time, self.last_successful_time);
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
+        if let Err(why) = self.model.initial_update(&mut self.store, self.time, &mut self.x) {
+            (self.x, self.time, self.last_successful_time) = previous;
+            self.values_stale = true;
+            return Err(self.error(call, format!("at the initial state, {why}")));
+        }
         self.model.calculate_values(&mut self.store, self.time, &self.x);
         if let Some((name, value)) = self.first_non_finite() {
             (self.x, self.time, self.last_successful_time) = previous;
@@ -590,7 +595,8 @@ impl<M: Model> Slave<M> {
                 return Err(self.error(call, format!("a step to {} goes past the stopTime {stop} set in fmi2SetupExperiment", t + step)));
             }
         }
-        if self.inputs_changed {
+        let inputs_changed = self.inputs_changed;
+        if inputs_changed {
             if let Err(why) = self.model.check(&self.store) {
                 return Err(self.error(call, why));
             }
@@ -602,6 +608,12 @@ impl<M: Model> Slave<M> {
             self.ask_for_form();
         }
         self.save_state();
+        // New inputs or parameters may switch discrete variables: an event at the step's start.
+        if inputs_changed && self.model.has_discrete_states() {
+            if let Err(e) = self.handle_event(t) {
+                return self.step_not_completed(t, end, e);
+            }
+        }
         if let Some(r) = ramp.as_mut() {
             self.ramp_forcing(r, step);
         }

@@ -309,6 +309,11 @@ pub struct ModelInfo {
     /// Number of event indicators ([`crate::Model::event_indicators`]); 0 for a model without
     /// state events.
     pub event_indicators: usize,
+    /// Store slots (Real, Integer, Boolean) the model keeps for itself after those of its
+    /// variables: the left limits (`pre`) and relation values of a compiled hybrid model, say.
+    /// They are part of the instance's state (FMU states save them) but have no value
+    /// reference a host could use.
+    pub internal_slots: (usize, usize, usize),
 }
 
 impl ModelInfo {
@@ -332,8 +337,16 @@ impl ModelInfo {
         self.variables.iter().find(|v| v.name == name)
     }
 
-    /// Number of value slots needed for each type: (reals, integers, booleans).
+    /// Number of value slots needed for each type: (reals, integers, booleans), the variables'
+    /// and then the [internal](ModelInfo::internal_slots) ones.
     pub fn store_sizes(&self) -> (usize, usize, usize) {
+        let (r, i, b) = self.variable_slots();
+        let (ir, ii, ib) = self.internal_slots;
+        (r + ir, i + ii, b + ib)
+    }
+
+    /// The slots the variables' value references need: (reals, integers, booleans).
+    pub fn variable_slots(&self) -> (usize, usize, usize) {
         let mut sizes = (0, 0, 0);
         for v in self.variables {
             let n = v.value_reference as usize + 1;

@@ -37,6 +37,7 @@ const fn info(name: &'static str, event_indicators: usize) -> ModelInfo {
         states: &[0, 1],
         dependencies: &[],
         event_indicators,
+        internal_slots: (0, 0, 0),
     }
 }
 

@@ -46,6 +46,7 @@ const fn info(name: &'static str) -> ModelInfo {
         states: &[X],
         dependencies: &[],
         event_indicators: 0,
+        internal_slots: (0, 0, 0),
     }
 }
 

@@ -36,6 +36,7 @@ static GROWTH: ModelInfo = ModelInfo {
     states: &[X],
     dependencies: &[],
     event_indicators: 0,
+    internal_slots: (0, 0, 0),
 };
 
 #[derive(Default)]

@@ -331,6 +331,7 @@ mod kinetics {
         states: &[vr::Y1, vr::Y2, vr::Y3],
         dependencies: &[],
         event_indicators: 0,
+        internal_slots: (0, 0, 0),
     };
 
     /// The model, with switches for what the tests vary.

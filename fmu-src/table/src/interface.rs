@@ -144,6 +144,7 @@ pub fn interface(table: &Table, settings: &Settings, guid: String) -> Result<&'s
         states: &[],
         dependencies: dependencies(time_table, variables_len),
         event_indicators: 0,
+        internal_slots: (0, 0, 0),
     };
     Ok(Box::leak(Box::new(info)))
 }

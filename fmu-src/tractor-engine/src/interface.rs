@@ -293,6 +293,7 @@ const INTERFACE: ModelInfo = ModelInfo {
     states: &STATES,
     dependencies: &DEPENDENCIES,
     event_indicators: 0,
+    internal_slots: (0, 0, 0),
 };
 
 /// The static description of the model, with the GUID derived from everything else in it

@@ -12,7 +12,7 @@
 
 use crate::blt::{self, StructuralError};
 use crate::expr::Expr;
-use crate::flat::{Causality, FlatModel, Origin, Type, Variability};
+use crate::flat::{Causality, FlatModel, Origin, Role, Type, Variability};
 use crate::symbolic::{differentiate, solve_linear};
 
 /// How a block is solved.
@@ -37,6 +37,9 @@ pub struct SortedModel {
     /// Parameters computed from others, in dependency order.
     pub calculated_parameters: Vec<usize>,
     pub blocks: Vec<Solution>,
+    /// Some algebraic loop runs through discrete variables, so that one evaluation at an event
+    /// may not give consistent values: the evaluation repeats until they settle.
+    pub torn: bool,
     /// Initial values of states given by `initial equation state = expression;`.
     pub initial_assignments: Vec<(usize, Expr)>,
     /// Per variable, the equations of the block that computes it (none for states, parameters
@@ -78,7 +81,8 @@ fn error(message: String, origins: Vec<Origin>) -> AnalysisError {
 /// Whether variable `i` is computed by the equations.
 fn is_unknown(model: &FlatModel, i: usize, states: &[usize]) -> bool {
     let v = &model.variables[i];
-    matches!(v.variability, Variability::Continuous | Variability::Discrete)
+    matches!(v.role, Role::Declared | Role::Relation | Role::Condition)
+        && matches!(v.variability, Variability::Continuous | Variability::Discrete)
         && v.causality != Causality::Input
         && !states.contains(&i)
 }
@@ -88,20 +92,35 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
     let derivatives: Vec<usize> = states.iter().map(|&x| model.derivative(x).expect("a state has a derivative")).collect();
     for &x in &states {
         let v = &model.variables[x];
+        if v.ty == Type::Real && v.variability == Variability::Discrete {
+            return Err(error(format!("der({}): \"{}\" is discrete (assigned in a when-equation or declared discrete) and has no derivative; a state changes at events by reinit({}, …) (Modelica specification, section 8.3.6)", v.name, v.name, v.name), vec![v.origin]));
+        }
         if v.ty != Type::Real || v.variability != Variability::Continuous {
             return Err(error(format!("der({}): only continuous Real variables can be states", v.name), vec![v.origin]));
         }
     }
-    let unknowns: Vec<usize> = (0..model.variables.len()).filter(|&i| is_unknown(&model, i, &states)).collect();
-    for &u in &unknowns {
-        let v = &model.variables[u];
-        if v.ty != Type::Real {
-            return Err(error(format!("unsupported: the {:?} variable \"{}\" is computed by equations (only Real unknowns are)", v.ty, v.name), vec![v.origin]));
+    for r in &model.reinits {
+        if !states.contains(&r.state) {
+            let v = &model.variables[r.state];
+            return Err(error(format!("reinit({}, …): \"{}\" is not a state (its derivative is not used), and only states are re-initialized (Modelica specification, section 8.3.6)", v.name, v.name), vec![r.origin]));
         }
     }
+    let unknowns: Vec<usize> = (0..model.variables.len()).filter(|&i| is_unknown(&model, i, &states)).collect();
     let position = |i: usize| unknowns.iter().position(|&u| u == i);
     let incidence: Vec<Vec<usize>> =
         model.equations.iter().map(|e| e.residual.variables().into_iter().filter_map(position).collect()).collect();
+    // An assignment computes its variable; the other equations are solved for Reals that no
+    // assignment computes.
+    let assigned: Vec<usize> = model.equations.iter().filter_map(|e| e.assigns.as_ref().map(|(v, _)| *v)).collect();
+    let candidates: Vec<Vec<usize>> = model
+        .equations
+        .iter()
+        .zip(&incidence)
+        .map(|(e, inc)| match &e.assigns {
+            Some((v, _)) => position(*v).into_iter().collect(),
+            None => inc.iter().copied().filter(|&u| model.variables[unknowns[u]].ty == Type::Real && !assigned.contains(&unknowns[u])).collect(),
+        })
+        .collect();
     for (k, e) in model.equations.iter().enumerate() {
         if incidence[k].is_empty() {
             let message = if e.residual.variables().iter().any(|v| states.contains(v)) {
@@ -115,7 +134,7 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
             return Err(error(message, vec![e.origin]));
         }
     }
-    let blocks = blt::sort(&incidence, unknowns.len()).map_err(|e| match e {
+    let blocks = blt::sort_with(&incidence, &candidates, unknowns.len()).map_err(|e| match e {
         StructuralError::Count { equations, unknowns: n } => {
             let names: Vec<&str> = unknowns.iter().map(|&u| model.variables[u].name.as_str()).collect();
             error(
@@ -142,13 +161,26 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
     })?;
     let mut solved = Vec::with_capacity(blocks.len());
     let mut equation_origins = vec![Vec::new(); model.variables.len()];
+    let mut torn = false;
     for b in blocks {
         let vars: Vec<usize> = b.unknowns.iter().map(|&u| unknowns[u]).collect();
         for &v in &vars {
             equation_origins[v] = b.equations.iter().map(|&e| model.equations[e].origin).collect();
         }
-        let residuals: Vec<Expr> = b.equations.iter().map(|&e| model.equations[e].residual.clone()).collect();
-        solved.push(solve_block(vars, residuals));
+        // A loop through assignments (of discrete variables) is torn: its other equations are
+        // solved with the discrete values as known, then the assignments made, and the event
+        // iteration repeats this until the discrete values settle.
+        let (assignments, residuals): (Vec<(usize, usize)>, Vec<(usize, usize)>) =
+            b.equations.iter().copied().zip(vars.iter().copied()).partition(|(e, _)| model.equations[*e].assigns.is_some());
+        torn |= !assignments.is_empty() && b.equations.len() > 1;
+        if !residuals.is_empty() {
+            let (equations, vars): (Vec<usize>, Vec<usize>) = residuals.into_iter().unzip();
+            solved.push(solve_block(vars, equations.iter().map(|&e| model.equations[e].residual.clone()).collect()));
+        }
+        for (e, _) in assignments {
+            let (variable, value) = model.equations[e].assigns.clone().expect("an assignment");
+            solved.push(Solution::Explicit { variable, value });
+        }
     }
     let calculated_parameters = order_parameters(&model)?;
     let mut initial_assignments = Vec::new();
@@ -168,7 +200,7 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
         let value = solve_linear(&e.residual, *x).ok_or_else(unsupported)?;
         initial_assignments.push((*x, value));
     }
-    Ok(SortedModel { model, states, derivatives, calculated_parameters, blocks: solved, initial_assignments, equation_origins, sites: Vec::new(), assertion_sites: Vec::new() })
+    Ok(SortedModel { model, states, derivatives, calculated_parameters, blocks: solved, torn, initial_assignments, equation_origins, sites: Vec::new(), assertion_sites: Vec::new() })
 }
 
 fn solve_block(unknowns: Vec<usize>, residuals: Vec<Expr>) -> Solution {

@@ -30,11 +30,18 @@ pub enum StructuralError {
 
 /// `incidence[e]` lists the unknowns (numbered `0..n_unknowns`) equation `e` contains.
 pub fn sort(incidence: &[Vec<usize>], n_unknowns: usize) -> Result<Vec<Block>, StructuralError> {
+    sort_with(incidence, incidence, n_unknowns)
+}
+
+/// [`sort`] where equation `e` may be matched only to one of `candidates[e]` (a subset of
+/// `incidence[e]`): an assignment `v := …` only to `v`, say. The order still follows every
+/// unknown an equation contains.
+pub fn sort_with(incidence: &[Vec<usize>], candidates: &[Vec<usize>], n_unknowns: usize) -> Result<Vec<Block>, StructuralError> {
     let n = incidence.len();
     if n != n_unknowns {
         return Err(StructuralError::Count { equations: n, unknowns: n_unknowns });
     }
-    let matched = matching(incidence, n_unknowns)?;
+    let matched = matching(candidates, n_unknowns)?;
     // equation → unknown, and unknown → equation.
     let mut solver = vec![usize::MAX; n_unknowns];
     for (e, &u) in matched.iter().enumerate() {

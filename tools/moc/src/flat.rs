@@ -34,6 +34,28 @@ pub enum Causality {
     Local,
 }
 
+/// What a variable is: declared in the model, or made by moc for the model's events. The
+/// variables moc makes are not in the FMU's interface; they live in the store's internal slots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    Declared,
+    /// `pre(v)`: the left limit of variable `v` at an event, `v` itself between events; set by
+    /// the event iteration, a known of the equations.
+    Pre(usize),
+    /// The value of a relation that generates events (a Boolean unknown computed at events and
+    /// held between them); its event indicator is in [`FlatModel::indicators`].
+    Relation,
+    /// The value of one condition of a when-equation (a Boolean unknown computed at events).
+    Condition,
+    /// `sample(start, interval)`: true during the event iteration at a sample instant; set by
+    /// the event iteration, see [`FlatModel::samples`].
+    Sample,
+    /// The number of the next instant of a `sample` (a Real, so that it cannot overflow).
+    SampleCount,
+    /// `initial()`: true during the initialization.
+    Initial,
+}
+
 /// One scalar variable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
@@ -55,6 +77,7 @@ pub struct Variable {
     pub description: String,
     /// For `der(x)`: the index of `x`.
     pub derivative_of: Option<usize>,
+    pub role: Role,
     pub origin: Origin,
 }
 
@@ -76,8 +99,24 @@ impl Variable {
             nominal: None,
             description: String::new(),
             derivative_of: None,
+            role: Role::Declared,
             origin,
         }
+    }
+
+    /// A variable moc makes for the events ([`Role`]), not in the FMU's interface.
+    pub fn hidden(name: impl Into<String>, ty: Type, role: Role, origin: Origin) -> Variable {
+        Variable { role, ..Variable::new(name, ty, Variability::Discrete, Causality::Local, origin) }
+    }
+
+    pub fn is_hidden(&self) -> bool {
+        self.role != Role::Declared
+    }
+
+    /// Whether the variable changes only at events: Integers, Booleans, discrete Reals and
+    /// what moc makes for the events.
+    pub fn is_discrete(&self) -> bool {
+        self.variability == Variability::Discrete || self.ty != Type::Real || self.is_hidden()
     }
 
     pub fn is_parameter(&self) -> bool {
@@ -89,6 +128,58 @@ impl Variable {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equation {
     pub residual: Expr,
+    pub origin: Origin,
+    /// `Some((v, value))` for an equation that computes `v := value` and nothing else: the
+    /// equations of Integers and Booleans, of when-equations (`value` then keeps `pre(v)` unless
+    /// the clause fires) and of the relations and conditions moc makes. `residual` is then
+    /// `v − value`.
+    pub assigns: Option<(usize, Expr)>,
+    /// The equation comes from a when-equation.
+    pub in_when: bool,
+}
+
+impl Equation {
+    pub fn residual(residual: Expr, origin: Origin) -> Equation {
+        Equation { residual, origin, assigns: None, in_when: false }
+    }
+
+    pub fn assignment(v: usize, value: Expr, origin: Origin) -> Equation {
+        Equation { residual: Expr::sub(Expr::Var(v), value.clone()), origin, assigns: Some((v, value)), in_when: false }
+    }
+}
+
+/// An event indicator: the relation variable it belongs to and `z`, positive exactly where the
+/// relation is true (`a − b` for `a > b` and `a >= b`, `b − a` for `a < b` and `a <= b`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Indicator {
+    pub relation: usize,
+    pub z: Expr,
+}
+
+/// `sample(start, interval)`: the Boolean `active` is true at `start + k·interval`, `k` from
+/// `count`, whose instants are time events.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    pub active: usize,
+    pub count: usize,
+    pub start: Expr,
+    pub interval: Expr,
+}
+
+/// `reinit(state, value)` in a when-clause that fires when `fire` is true.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reinit {
+    pub state: usize,
+    pub value: Expr,
+    pub fire: Expr,
+    pub origin: Origin,
+}
+
+/// `terminate(message)` in a when-clause that fires when `fire` is true.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Termination {
+    pub fire: Expr,
+    pub message: String,
     pub origin: Origin,
 }
 
@@ -148,6 +239,11 @@ pub struct FlatModel {
     /// `assert(…)` equations: checked after the variables are computed, at initialization
     /// and after every step.
     pub assertions: Vec<Assertion>,
+    /// Event indicators of the relations that generate events.
+    pub indicators: Vec<Indicator>,
+    pub samples: Vec<Sample>,
+    pub reinits: Vec<Reinit>,
+    pub terminations: Vec<Termination>,
     pub functions: Vec<Function>,
     pub experiment: Experiment,
 }
@@ -155,6 +251,11 @@ pub struct FlatModel {
 impl FlatModel {
     pub fn index_of(&self, name: &str) -> Option<usize> {
         self.variables.iter().position(|v| v.name == name)
+    }
+
+    /// Whether the model has events or discrete variables: anything for the event iteration.
+    pub fn is_hybrid(&self) -> bool {
+        self.variables.iter().any(|v| v.is_hidden() || (v.is_discrete() && !v.is_parameter() && v.causality != Causality::Input))
     }
 
     /// The states: the variables some `der()` refers to, in order of their derivatives.

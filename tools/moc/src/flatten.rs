@@ -29,6 +29,12 @@ use crate::flat::{Causality, Equation, Experiment, FlatModel, Function, Origin, 
 use crate::syntax::ast::{self, ClassBody, ClassDef, ClassKind, Element, ExprKind, Modification, Name};
 use crate::syntax::Diagnostic;
 
+mod hybrid;
+
+fn span_of(o: Origin) -> ast::Span {
+    ast::Span::new(o.start, o.end)
+}
+
 fn origin(span: ast::Span) -> Origin {
     Origin { start: span.start, end: span.end }
 }
@@ -158,6 +164,25 @@ struct Flattener<'a> {
     assertions: Vec<crate::flat::Assertion>,
     /// `stateSelect = StateSelect.never` / `.always` modifiers: (variable, always, where).
     state_selects: Vec<(usize, bool, ast::Span)>,
+    /// Relations here generate events (equations, outside `noEvent`; see [`hybrid`]).
+    event_relations: bool,
+    /// The relations that generate events: (relation, a, b, its variable).
+    relations: Vec<(Relation, Expr, Expr, usize)>,
+    /// The assignments of the relation and condition variables.
+    event_equations: Vec<Equation>,
+    /// `pre(v)` of each variable `v` that has one.
+    pre_variables: HashMap<usize, usize>,
+    initial_variable: Option<usize>,
+    /// The variables assigned in when-equations.
+    when_assigned: std::collections::HashSet<usize>,
+    indicators: Vec<crate::flat::Indicator>,
+    samples: Vec<crate::flat::Sample>,
+    reinits: Vec<crate::flat::Reinit>,
+    terminations: Vec<crate::flat::Termination>,
+    /// Flattening the equations of a when-clause.
+    in_when_body: bool,
+    /// `pre(v)` outside when-clauses, checked once the variabilities are known.
+    continuous_pre: Vec<(usize, ast::Span)>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -214,6 +239,18 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         protected: std::collections::HashSet::new(),
         assertions: Vec::new(),
         state_selects: Vec::new(),
+        event_relations: false,
+        relations: Vec::new(),
+        event_equations: Vec::new(),
+        pre_variables: HashMap::new(),
+        initial_variable: None,
+        when_assigned: std::collections::HashSet::new(),
+        indicators: Vec::new(),
+        samples: Vec::new(),
+        reinits: Vec::new(),
+        terminations: Vec::new(),
+        in_when_body: false,
+        continuous_pre: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -225,8 +262,8 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
     }
     let pending = std::mem::take(&mut f.pending.initial_equations);
     for (eq, prefix, scope) in &pending {
-        if let ast::Equation::Assert { span, .. } = eq {
-            return Err(Diagnostic::unsupported("assert in an initial equation section", *span));
+        if let ast::Equation::Assert { span, .. } | ast::Equation::When { span, .. } | ast::Equation::Reinit { span, .. } | ast::Equation::Terminate { span, .. } = eq {
+            return Err(Diagnostic::unsupported("assert, when, reinit and terminate in an initial equation section", *span));
         }
         f.equation(eq, prefix, scope, &mut initial_equations)?;
     }
@@ -241,6 +278,14 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
             _ => {}
         }
     }
+    equations.append(&mut f.event_equations);
+    hybrid::check_pre(&f.variables, &f.continuous_pre)?;
+    // A discrete Real is assigned in when-equations only (section 4.4.4).
+    for (i, v) in f.variables.iter().enumerate() {
+        if v.ty == Type::Real && v.variability == Variability::Discrete && !v.is_hidden() && !f.when_assigned.contains(&i) && v.causality != Causality::Input {
+            return Err(err(format!("the discrete Real `{}` is not assigned in a when-equation, the only place it can be (Modelica specification, section 4.4.4)", v.name), span_of(v.origin)));
+        }
+    }
     let experiment = experiment(root.class)?;
     let description = root.class.description.clone().unwrap_or_default();
     Ok(FlatModel {
@@ -250,6 +295,10 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         equations,
         initial_equations,
         assertions: f.assertions,
+        indicators: f.indicators,
+        samples: f.samples,
+        reinits: f.reinits,
+        terminations: f.terminations,
         functions: f.functions,
         experiment,
     })
@@ -547,7 +596,8 @@ impl<'a> Flattener<'a> {
         // Bindings of constants first, in declaration order, so that they fold.
         for (i, attribute, e, prefix, scope) in &pending {
             let textual = matches!(*attribute, "unit" | "displayUnit" | "quantity");
-            let (value, ty) = if textual { (Expr::Const(0.0), Ty::Any) } else { self.typed_expression(e, prefix, scope)? };
+            let equation = *attribute == "binding" && !self.variables[*i].is_parameter();
+            let (value, ty) = if textual { (Expr::Const(0.0), Ty::Any) } else { self.with_events(equation, |this| this.typed_expression(e, prefix, scope))? };
             let declared = self.variables[*i].ty;
             if matches!(*attribute, "binding" | "start") {
                 let fits = matches!((declared, ty), (_, Ty::Any) | (Type::Real, Ty::Real | Ty::Integer) | (Type::Integer, Ty::Integer) | (Type::Boolean, Ty::Boolean));
@@ -578,8 +628,9 @@ impl<'a> Flattener<'a> {
                         return Err(err(format!("the discrete Real `{}` has a binding equation, but a discrete Real is assigned in a when-clause only (Modelica specification, section 4.4.4)", v.name), e.span));
                     } else {
                         // `Real x = e` outside parameters is an equation.
-                        let residual = Expr::sub(Expr::Var(*i), value);
-                        self.pending_binding_equations.push(Equation { residual, origin: origin(e.span) });
+                        let declared = Ty::of(v.ty);
+                        let equation = self.simple_equation((Expr::Var(*i), declared), (value, ty), e.span)?;
+                        self.pending_binding_equations.push(equation);
                     }
                 }
                 "start" => v.start = Some(value),
@@ -599,7 +650,7 @@ impl<'a> Flattener<'a> {
 
 /// Functions whose use is outside the subset.
 const UNSUPPORTED_CALLS: &[&str] = &[
-    "pre", "edge", "change", "sample", "initial", "terminal", "reinit", "assert", "terminate", "delay", "cardinality",
+    "reinit", "assert", "terminate", "delay", "cardinality",
     "size", "zeros", "ones", "sum", "product", "transpose", "cross", "fill", "linspace", "identity", "scalar", "vector",
     "matrix", "ndims", "homotopy", "semiLinear", "inStream", "actualStream", "spatialDistribution", "getInstanceName",
 ];
@@ -746,8 +797,10 @@ impl<'a> Flattener<'a> {
                 let ((a, ta), (b, tb)) = (self.typed(lhs, names, scope)?, self.typed(rhs, names, scope)?);
                 // Constant operands fold, so that constants of Boolean expressions are constants.
                 let truth = |v: bool| Expr::Const(if v { 1.0 } else { 0.0 });
-                let compare = |r: Relation| match (a.constant(), b.constant()) {
+                let numbers = ta != Ty::Boolean && tb != Ty::Boolean && matches!(names, Names::Instance(_));
+                let mut compare = |r: Relation| match (a.constant(), b.constant()) {
                     (Some(x), Some(y)) => truth(r.apply(x, y)),
+                    _ if numbers => self.relation(r, a.clone(), b.clone(), e.span),
                     _ => Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone())),
                 };
                 let both = |f: fn(bool, bool) -> bool, make: fn(Box<Expr>, Box<Expr>) -> Expr| match (a.constant(), b.constant()) {
@@ -869,15 +922,10 @@ impl<'a> Flattener<'a> {
                 t.numeric("the argument of integer()", arg.span)?;
                 return Ok((Expr::call(Builtin::Floor, vec![x]), Ty::Integer));
             }
-            "noEvent" => {
-                let [arg] = args else { return Err(err("noEvent() takes one argument", e.span)) };
-                return self.typed(arg, names, scope);
-            }
-            "smooth" => {
-                let [_, arg] = args else { return Err(err("smooth() takes two arguments", e.span)) };
-                return self.typed(arg, names, scope);
-            }
             _ => {}
+        }
+        if let Some(result) = self.event_operator(e, &fname, args, names, scope) {
+            return result;
         }
         if UNSUPPORTED_CALLS.contains(&fname.as_str()) {
             return Err(Diagnostic::unsupported(&fname, function.span));
@@ -1108,25 +1156,28 @@ impl<'a> Flattener<'a> {
     fn equation(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         match eq {
             ast::Equation::Simple { lhs, rhs, span, .. } => {
-                let ((l, lt), (r, rt)) = (self.typed_expression(lhs, prefix, scope)?, self.typed_expression(rhs, prefix, scope)?);
-                if lt.unite(rt).is_none() {
-                    return Err(err(format!("the two sides of the equation are a {} and a {} (Modelica specification, section 8.3.1: both sides of one type)", lt.name(), rt.name()), *span));
-                }
-                out.push(Equation { residual: Expr::sub(l, r), origin: origin(*span) });
+                let (l, r) = self.with_events(true, |this| -> Result<_, Diagnostic> {
+                    Ok((this.typed_expression(lhs, prefix, scope)?, this.typed_expression(rhs, prefix, scope)?))
+                })?;
+                out.push(self.simple_equation(l, r, *span)?);
+            }
+            ast::Equation::When { branches, span } => self.when_equation(branches, *span, prefix, scope, out)?,
+            ast::Equation::Reinit { span, .. } | ast::Equation::Terminate { span, .. } => {
+                return Err(err("reinit and terminate belong in a when-equation (Modelica specification, sections 8.3.6 and 8.3.8)", *span));
             }
             ast::Equation::Assert { call, span } => {
                 let assertion = self.assertion(call, prefix, scope, *span)?;
                 self.assertions.push(assertion);
             }
             ast::Equation::If { branches, otherwise, span, .. } => {
-                if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::Assert { .. })) {
-                    return Err(Diagnostic::unsupported("assert inside an if-equation", a.span()));
+                if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::Assert { .. } | ast::Equation::When { .. })) {
+                    return Err(Diagnostic::unsupported("assert and when inside an if-equation", a.span()));
                 }
                 let mut lists = Vec::new();
                 for (c, body) in branches {
                     let (c, c_ty) = {
                         let span = c.span;
-                        let (x, t) = self.typed_expression(c, prefix, scope)?;
+                        let (x, t) = self.with_events(true, |this| this.typed_expression(c, prefix, scope))?;
                         (x, (t, span))
                     };
                     c_ty.0.boolean("the condition of an if-equation", c_ty.1)?;
@@ -1148,11 +1199,26 @@ impl<'a> Flattener<'a> {
                     ));
                 }
                 for k in 0..n {
+                    // Assignments (of Integers and Booleans) stay assignments to one variable.
+                    if let Some((v, value)) = &otherwise_residuals[k].assigns {
+                        let mut value = value.clone();
+                        for (c, r) in lists.iter().rev() {
+                            match &r[k].assigns {
+                                Some((w, e)) if w == v => value = Expr::if_then_else(c.clone(), e.clone(), value),
+                                _ => return Err(err(format!("the branches of this if-equation compute different variables in their equation {}: an equation of Integers or Booleans computes one variable in every branch", k + 1), *span)),
+                            }
+                        }
+                        out.push(Equation::assignment(*v, value, origin(*span)));
+                        continue;
+                    }
                     let mut residual = otherwise_residuals[k].residual.clone();
                     for (c, r) in lists.iter().rev() {
+                        if r[k].assigns.is_some() {
+                            return Err(err(format!("the branches of this if-equation compute different variables in their equation {}: an equation of Integers or Booleans computes one variable in every branch", k + 1), *span));
+                        }
                         residual = Expr::if_then_else(c.clone(), r[k].residual.clone(), residual);
                     }
-                    out.push(Equation { residual, origin: origin(*span) });
+                    out.push(Equation::residual(residual, origin(*span)));
                 }
             }
         }

@@ -24,23 +24,31 @@ fn leak(s: impl Into<String>) -> &'static str {
     Box::leak(s.into().into_boxed_str())
 }
 
-/// The value reference of every flat variable (per type: Real, Integer, Boolean counted apart).
+/// The value reference of every flat variable (per type: Real, Integer, Boolean counted apart):
+/// the interface's variables first, then the hidden ones moc made for the events, which take
+/// the store's internal slots.
 pub fn value_references(sorted: &SortedModel) -> Vec<u32> {
+    let variables = &sorted.model.variables;
     let mut next = [0u32; 3];
-    sorted
-        .model
-        .variables
-        .iter()
-        .map(|v| {
+    let mut vrs = vec![0; variables.len()];
+    for hidden in [false, true] {
+        for (i, v) in variables.iter().enumerate().filter(|(_, v)| v.is_hidden() == hidden) {
             let k = match v.ty {
                 Type::Real => 0,
                 Type::Integer => 1,
                 Type::Boolean => 2,
             };
+            vrs[i] = next[k];
             next[k] += 1;
-            next[k] - 1
-        })
-        .collect()
+        }
+    }
+    vrs
+}
+
+/// The number of hidden variables of each type: the store's internal slots.
+fn internal_slots(sorted: &SortedModel) -> (usize, usize, usize) {
+    let hidden = |ty: Type| sorted.model.variables.iter().filter(|v| v.is_hidden() && v.ty == ty).count();
+    (hidden(Type::Real), hidden(Type::Integer), hidden(Type::Boolean))
 }
 
 /// Why the interface cannot be built: the variable and what is wrong.
@@ -69,6 +77,9 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
         })
         .collect();
     for (i, v) in model.variables.iter().enumerate() {
+        if v.is_hidden() {
+            continue;
+        }
         let is_state = sorted.states.contains(&i);
         let calculated_parameter = sorted.calculated_parameters.contains(&i);
         let (causality, variability, initial) = match (v.variability, v.causality) {
@@ -184,7 +195,8 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
         },
         states: Box::leak(sorted.states.iter().map(|&x| vrs[x]).collect::<Vec<_>>().into_boxed_slice()),
         dependencies: dependencies(sorted, &vrs),
-        event_indicators: 0,
+        event_indicators: model.indicators.len(),
+        internal_slots: internal_slots(sorted),
     };
     Ok(Box::leak(Box::new(info)))
 }

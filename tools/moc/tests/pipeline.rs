@@ -11,7 +11,7 @@ fn var(name: &str, variability: Variability, causality: Causality) -> Variable {
 }
 
 fn eq(lhs: Expr, rhs: Expr) -> Equation {
-    Equation { residual: Expr::sub(lhs, rhs), origin: Origin::default() }
+    Equation::residual(Expr::sub(lhs, rhs), Origin::default())
 }
 
 /// m·ẍ + c·ẋ + k·x = F, c = 2ζ√(k·m); y1 + y2 = x, y1 − y2 = v (a linear loop);
@@ -55,6 +55,10 @@ fn oscillator() -> FlatModel {
         equations,
         initial_equations: vec![],
         assertions: vec![],
+        indicators: vec![],
+        samples: vec![],
+        reinits: vec![],
+        terminations: vec![],
         functions: vec![],
         experiment: Experiment { start_time: Some(0.0), stop_time: Some(2.0), tolerance: Some(1e-10), interval: Some(1e-3) },
     }

@@ -47,6 +47,7 @@ static INFO: ModelInfo = ModelInfo {
     states: &[X, V],
     dependencies: &[],
     event_indicators: 0,
+    internal_slots: (0, 0, 0),
 };
 
 #[derive(Default)]

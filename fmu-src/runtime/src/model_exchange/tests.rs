@@ -51,6 +51,7 @@ static INFO: ModelInfo = ModelInfo {
     states: &[X, V],
     dependencies: &[],
     event_indicators: 1,
+    internal_slots: (0, 0, 0),
 };
 
 #[derive(Default)]

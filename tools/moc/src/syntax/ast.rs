@@ -261,6 +261,23 @@ pub enum Equation {
         call: Expr,
         span: Span,
     },
+    /// `reinit(x, value);` (inside a when-equation); the span covers the call.
+    Reinit {
+        /// The call, an [`ExprKind::Call`] of `reinit`.
+        call: Expr,
+        span: Span,
+    },
+    /// `terminate(message);` (inside a when-equation); the span covers the call.
+    Terminate {
+        /// The call, an [`ExprKind::Call`] of `terminate`.
+        call: Expr,
+        span: Span,
+    },
+    /// `when c1 then … elsewhen c2 then … end when;` — the span runs from `when` to `end when`.
+    When {
+        branches: Vec<(Expr, Vec<Equation>)>,
+        span: Span,
+    },
     /// `if c1 then … elseif c2 then … else … end if;` — the span runs from `if` to `end if`.
     If {
         branches: Vec<(Expr, Vec<Equation>)>,
@@ -274,7 +291,12 @@ pub enum Equation {
 impl Equation {
     pub fn span(&self) -> Span {
         match self {
-            Equation::Simple { span, .. } | Equation::If { span, .. } | Equation::Assert { span, .. } => *span,
+            Equation::Simple { span, .. }
+            | Equation::If { span, .. }
+            | Equation::Assert { span, .. }
+            | Equation::Reinit { span, .. }
+            | Equation::Terminate { span, .. }
+            | Equation::When { span, .. } => *span,
         }
     }
 }

@@ -5,13 +5,15 @@
 //! equation  = simple-expression "=" expression comment ";"
 //!           | "if" expression "then" { equation } { "elseif" … } [ "else" { equation } ]
 //!             "end" "if" comment ";"
+//!           | "when" expression "then" { equation } { "elsewhen" … } "end" "when" comment ";"
+//!           | ( "assert" | "reinit" | "terminate" ) function-call-args comment ";"
 //! statement = component-reference ":=" expression | "return" | "break"
 //!           | "if" … "end" "if" | "for" IDENT "in" range "loop" { statement } "end" "for"
 //!           | "while" expression "loop" { statement } "end" "while"      (then comment ";")
 //! ```
 //!
-//! `assert(…)` as an equation is read; `connect`, `when`, for-equations, other function-call
-//! equations, function-call statements (`assert` and `terminate` in algorithms) and
+//! `assert`, `reinit` and `terminate` calls as equations are read; `connect`, for-equations,
+//! other function-call equations, `when` statements, function-call statements (`assert` and `terminate` in algorithms) and
 //! multiple-output assignments are reported as unsupported.
 
 use super::{PResult, Parser};
@@ -85,9 +87,7 @@ impl Parser<'_> {
             TokenKind::Keyword(Keyword::For) => {
                 return Err(Diagnostic::unsupported("for-equation", start))
             }
-            TokenKind::Keyword(Keyword::When) => {
-                return Err(Diagnostic::unsupported("when", start))
-            }
+            TokenKind::Keyword(Keyword::When) => return self.when_equation(),
             TokenKind::Keyword(Keyword::Connect) => {
                 return Err(Diagnostic::unsupported("connect", start))
             }
@@ -96,11 +96,20 @@ impl Parser<'_> {
         let lhs = self.simple_expression()?;
         if !self.at(&TokenKind::Equals) {
             if let ExprKind::Call { function, .. } = &lhs.kind {
-                if function.is("assert") {
+                let make: Option<fn(Expr, Span) -> Equation> = if function.is("assert") {
+                    Some(|call, span| Equation::Assert { call, span })
+                } else if function.is("reinit") {
+                    Some(|call, span| Equation::Reinit { call, span })
+                } else if function.is("terminate") {
+                    Some(|call, span| Equation::Terminate { call, span })
+                } else {
+                    None
+                };
+                if let Some(make) = make {
                     let span = lhs.span;
                     self.comment()?;
                     self.expect(&TokenKind::Semicolon, "after the equation")?;
-                    return Ok(Equation::Assert { call: lhs, span });
+                    return Ok(make(lhs, span));
                 }
                 return Err(call_as_equation(function, lhs.span, "equation"));
             }
@@ -129,12 +138,12 @@ impl Parser<'_> {
         })
     }
 
-    /// Equations up to `elseif`, `else` or `end`.
+    /// Equations up to `elseif`, `else`, `elsewhen` or `end`.
     fn equations_until_branch_end(&mut self) -> PResult<Vec<Equation>> {
         let mut equations = Vec::new();
         while !matches!(
             self.kind(),
-            TokenKind::Keyword(Keyword::Elseif | Keyword::Else | Keyword::End)
+            TokenKind::Keyword(Keyword::Elseif | Keyword::Else | Keyword::Elsewhen | Keyword::End)
         ) && !self.at_section_start()
         {
             equations.push(self.equation()?);
@@ -171,6 +180,26 @@ impl Parser<'_> {
             annotation,
             span,
         })
+    }
+
+    fn when_equation(&mut self) -> PResult<Equation> {
+        let start = self.bump().span; // `when`
+        self.enter(start)?;
+        let mut branches = Vec::new();
+        loop {
+            let condition = self.expression()?;
+            self.expect_keyword(Keyword::Then, "after the condition of the when-equation")?;
+            branches.push((condition, self.equations_until_branch_end()?));
+            if !self.eat_keyword(Keyword::Elsewhen) {
+                break;
+            }
+        }
+        self.close(Keyword::When, "when-equation", start)?;
+        let span = start.to(Span::at(self.prev_end()));
+        self.comment()?;
+        self.expect(&TokenKind::Semicolon, "after `end when`")?;
+        self.leave();
+        Ok(Equation::When { branches, span })
     }
 
     // ----- statements --------------------------------------------------------------------

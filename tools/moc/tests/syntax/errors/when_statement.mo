@@ -1,7 +1,8 @@
 function f
+  input Real u;
   output Real y;
 algorithm
-  when y > 1 then
+  when u > 1 then
     y := 1;
   end when;
 end f;

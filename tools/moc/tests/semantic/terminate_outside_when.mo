@@ -1,5 +1,6 @@
 model M
-  Real x = 1;
+  Real x(start = 1);
 equation
+  der(x) = -x;
   terminate("done");
 end M;

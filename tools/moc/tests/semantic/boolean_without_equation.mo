@@ -1,0 +1,6 @@
+model M
+  Boolean b;
+  Real x;
+equation
+  x = time;
+end M;

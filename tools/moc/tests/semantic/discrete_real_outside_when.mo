@@ -1,0 +1,5 @@
+model M
+  discrete Real y;
+equation
+  y = time;
+end M;
