@@ -211,7 +211,9 @@ impl<M: Model> Slave<M> {
         let mut events = 0;
         while end - now > negligible(end, step) {
             work.round(now, self.dopri5.max_duration)?;
-            let time_event = self.model.next_time_event(&self.store, now).filter(|&te| te <= end);
+            // A time event due at `now` (the step before ended within rounding short of it) is
+            // handled at once.
+            let time_event = self.model.next_time_event(&self.store, now).filter(|&te| te <= end).map(|te| te.max(now));
             let segment_end = time_event.unwrap_or(end);
             let event_time = match self.advance(now, segment_end, step, &mut work, switched)? {
                 Advance::Stiff(at) => {

@@ -176,9 +176,11 @@ pub trait Model: Sized + 'static {
     /// output ([`crate::events`]). The default has none.
     fn event_indicators(&self, _store: &Store, _t: f64, _x: &[f64], _z: &mut [f64]) {}
 
-    /// The first time event strictly after `t` (a sample instant, a scheduled switch), if any.
-    /// The runtime ends an internal step exactly at the returned time and passes that very
-    /// value to [`Model::event_update`].
+    /// The first time event not yet handled (a sample instant, a scheduled switch), if any:
+    /// after `t`, or at `t` when a step ended within rounding short of it. The runtime ends an
+    /// internal step exactly at the returned time and passes that very value to
+    /// [`Model::event_update`] (or `t`, for an event due at `t`). After an event update at `t`
+    /// it must be strictly after `t` (Model Exchange's `nextEventTime`).
     fn next_time_event(&self, _store: &Store, _t: f64) -> Option<f64> {
         None
     }

@@ -170,7 +170,8 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
         // A loop through assignments (of discrete variables) is torn: its other equations are
         // solved with the discrete values as known, then the assignments made, and the event
         // iteration repeats this until the discrete values settle.
-        let (assignments, residuals): (Vec<(usize, usize)>, Vec<(usize, usize)>) =
+        type Pairs = Vec<(usize, usize)>; // (equation, unknown)
+        let (assignments, residuals): (Pairs, Pairs) =
             b.equations.iter().copied().zip(vars.iter().copied()).partition(|(e, _)| model.equations[*e].assigns.is_some());
         torn |= !assignments.is_empty() && b.equations.len() > 1;
         if !residuals.is_empty() {

@@ -224,7 +224,7 @@ pub(super) fn methods(sorted: &SortedModel, names: &Names, n_reals: usize) -> St
         writeln!(out, "        let mut next = f64::INFINITY;").unwrap();
         for sample in &model.samples {
             let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
-            writeln!(out, "        {{ let at = {start} + v[{}] * {interval}; if at > t && at < next {{ next = at; }} }}", names.vrs[sample.count]).unwrap();
+            writeln!(out, "        {{ let at = {start} + v[{}] * {interval}; if at < next {{ next = at; }} }}", names.vrs[sample.count]).unwrap();
         }
         writeln!(out, "        next.is_finite().then_some(next)").unwrap();
         writeln!(out, "    }}").unwrap();

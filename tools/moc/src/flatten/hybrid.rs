@@ -164,7 +164,7 @@ impl<'a> Flattener<'a> {
             }
             values.push(x);
         }
-        if values[1].constant().is_some_and(|i| !(i > 0.0)) {
+        if values[1].constant().is_some_and(|i| i.is_nan() || i <= 0.0) {
             return Err(err(format!("the interval of sample() must be positive, not {}", self.show(&values[1])), interval.span));
         }
         let text = format!("sample({}, {})", self.show(&values[0]), self.show(&values[1]));

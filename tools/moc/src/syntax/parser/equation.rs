@@ -5,7 +5,8 @@
 //! equation  = simple-expression "=" expression comment ";"
 //!           | "if" expression "then" { equation } { "elseif" … } [ "else" { equation } ]
 //!             "end" "if" comment ";"
-//!           | "when" expression "then" { equation } { "elsewhen" … } "end" "when" comment ";"
+//!           | "when" condition "then" { equation } { "elsewhen" … } "end" "when" comment ";"
+//!             (condition: an expression or a vector of them, `{c1, c2}`)
 //!           | ( "assert" | "reinit" | "terminate" ) function-call-args comment ";"
 //! statement = component-reference ":=" expression | "return" | "break"
 //!           | "if" … "end" "if" | "for" IDENT "in" range "loop" { statement } "end" "for"
@@ -187,7 +188,8 @@ impl Parser<'_> {
         self.enter(start)?;
         let mut branches = Vec::new();
         loop {
-            let condition = self.expression()?;
+            // A vector of conditions, `when {c1, c2} then`, is the one array moc reads.
+            let condition = if self.at(&TokenKind::LBrace) { self.array_constructor()? } else { self.expression()? };
             self.expect_keyword(Keyword::Then, "after the condition of the when-equation")?;
             branches.push((condition, self.equations_until_branch_end()?));
             if !self.eat_keyword(Keyword::Elsewhen) {

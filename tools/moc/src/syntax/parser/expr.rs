@@ -474,7 +474,7 @@ impl Parser<'_> {
     }
 
     /// `{a, b}` or `[a, b; c, d]`, inside annotations only.
-    fn array_constructor(&mut self) -> PResult<Expr> {
+    pub(super) fn array_constructor(&mut self) -> PResult<Expr> {
         let open = self.bump(); // `{` or `[`
         self.enter(open.span)?;
         let (close, kind) = if open.kind == TokenKind::LBrace {
