@@ -1,5 +1,5 @@
 //! Interop with real importers: the Python suite in `interop/` runs TractorEngine.fmu and the
-//! field-work example's table FMUs and the FMUs moc compiles from examples/*.mo and the event model BouncingMass.fmu through fmpy (validation, the FMI 2.0 XSD, simulations
+//! field-work example's table FMUs and the FMUs moc compiles from examples/*.mo and its hybrid test models, and the event model BouncingMass.fmu through fmpy (validation, the FMI 2.0 XSD, simulations
 //! against independent numpy references).
 
 #[test]
@@ -13,6 +13,12 @@ fn fmpy_suite() {
         let file = moc::syntax::SourceFile::new(example, std::fs::read_to_string(&path).unwrap());
         moc::build_fmu(&file, None, &moc_fmus).unwrap_or_else(|e| panic!("moc build {example}: {e}"));
     }
+    let hybrid = fmu_build::target_dir().join("fmu-tests/interop/moc-hybrid");
+    for model in ["BouncingBall", "BumpStop", "SampledPI", "Hysteresis", "Terminated"] {
+        let path = fmu_build::workspace_root().join("tools/moc/tests/fixtures/hybrid").join(format!("{model}.mo"));
+        let file = moc::syntax::SourceFile::new(format!("{model}.mo"), std::fs::read_to_string(&path).unwrap());
+        moc::build_fmu(&file, None, &hybrid).unwrap_or_else(|e| panic!("moc build {model}: {e}"));
+    }
     let bouncing = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu-tests/interop"), true)
         .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
     let suite = fmu_build::workspace_root().join("tests/interop");
@@ -22,6 +28,7 @@ fn fmpy_suite() {
         .env("TRACTOR_FMU", fmu)
         .env("FIELD_WORK", &field_work.folder)
         .env("MOC_FMUS", &moc_fmus)
+        .env("MOC_HYBRID", &hybrid)
         .env("BOUNCING_FMU", &bouncing)
         .output()
         .expect("running pytest");

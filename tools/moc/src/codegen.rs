@@ -219,7 +219,7 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
         match block {
             Solution::Explicit { variable, value } if sorted.model.variables[*variable].is_discrete() => {
                 if event {
-                    writeln!(out, "    {};", hybrid::assign(names, *variable, &rust(value, &var))).unwrap();
+                    writeln!(out, "    {};", hybrid::assignment(names, *variable, value)).unwrap();
                 }
             }
             Solution::Explicit { variable, value } => {

@@ -45,6 +45,10 @@ pub enum Role {
     /// The value of a relation that generates events (a Boolean unknown computed at events and
     /// held between them); its event indicator is in [`FlatModel::indicators`].
     Relation,
+    /// The value relation `r` had when the current event began, before its rounds: where the
+    /// relation's indicator is exactly zero at an event, the relation takes the other value
+    /// (the host located the crossing on that point).
+    LeftLimit(usize),
     /// The value of one condition of a when-equation (a Boolean unknown computed at events).
     Condition,
     /// `sample(start, interval)`: true during the event iteration at a sample instant; set by
@@ -153,6 +157,8 @@ impl Equation {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Indicator {
     pub relation: usize,
+    /// The relation's value when the event began ([`Role::LeftLimit`]).
+    pub left: usize,
     pub z: Expr,
 }
 

@@ -26,6 +26,7 @@ use fmu_runtime::ModelInfo;
 
 use super::{rust, Names};
 use crate::analysis::SortedModel;
+use crate::expr::Expr;
 use crate::flat::{Role, Type};
 
 /// Rounds of the event iteration at one instant before it gives up.
@@ -51,6 +52,24 @@ pub(super) fn assign(names: &Names, i: usize, value: &str) -> String {
     }
 }
 
+/// The assignment `variable := value` of a discrete variable at an event; for a relation that
+/// generates events, with its indicator `z`: the other value than at the event's start where
+/// `z` is exactly zero (outside the initialization).
+pub(super) fn assignment(names: &Names, i: usize, value: &Expr) -> String {
+    let var = |i: usize| names.var(i);
+    let model = &names.sorted.model;
+    match model.indicators.iter().find(|d| d.relation == i) {
+        Some(d) => format!(
+            "{} = {{ let z = {}; if z == 0.0 && !initial {{ !bools[{}] }} else {{ {} != 0.0 }} }}",
+            slot(names, i),
+            rust(&d.z, &var),
+            names.vrs[d.left],
+            rust(value, &var)
+        ),
+        None => assign(names, i, &rust(value, &var)),
+    }
+}
+
 /// The free functions: `evaluate_event`, `copy_pre`, `pre_differs`, `react` and `events`.
 pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &ModelInfo) -> String {
     let model = &sorted.model;
@@ -63,7 +82,7 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &ModelInfo) -
     // until they settle.
     let mut pass = String::new();
     super::blocks(&mut pass, sorted, names, true);
-    writeln!(out, "fn evaluate_event({arrays}, t: f64) {{").unwrap();
+    writeln!(out, "fn evaluate_event({arrays}, t: f64, initial: bool) {{").unwrap();
     if sorted.torn {
         let discrete_reals: Vec<String> = (0..model.variables.len())
             .filter(|&i| model.variables[i].ty == Type::Real && model.variables[i].is_discrete() && !model.variables[i].is_parameter())
@@ -160,13 +179,16 @@ fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni,
     if let Some(i) = initial {
         writeln!(out, "        bools[{}] = true;", names.vrs[i]).unwrap();
     }
-    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t);").unwrap();
+    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t, true);").unwrap();
     writeln!(out, "        react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
     if let Some(i) = initial {
         writeln!(out, "        bools[{}] = false;", names.vrs[i]).unwrap();
     }
     writeln!(out, "    }} else {{").unwrap();
     writeln!(out, "        evaluate(&mut v, &ints, &bools, t);").unwrap();
+    for d in &model.indicators {
+        writeln!(out, "        bools[{}] = bools[{}];", names.vrs[d.left], names.vrs[d.relation]).unwrap();
+    }
     writeln!(out, "    }}").unwrap();
     writeln!(out, "    copy_pre(&mut v, &mut ints, &mut bools);").unwrap();
     writeln!(out, "    let mut settled = update.terminate;").unwrap();
@@ -177,7 +199,7 @@ fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni,
         let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
         writeln!(out, "        bools[{}] = {start} + v[{}] * {interval} <= t + tolerance;", names.vrs[sample.active], names.vrs[sample.count]).unwrap();
     }
-    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t);").unwrap();
+    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t, false);").unwrap();
     writeln!(out, "        let reinit = react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
     writeln!(out, "        if update.terminate {{ settled = true; break; }}").unwrap();
     writeln!(out, "        if !reinit && !pre_differs(&mut v, &mut ints, &mut bools) {{").unwrap();

@@ -8,7 +8,9 @@
 //!
 //! - a relation `a > b` (also `>=`, `<`, `<=`) of continuous-time values in an equation, outside
 //!   `noEvent` and `smooth`, is a hidden Boolean `relation(a > b)` computed by the assignment
-//!   `relation := a > b` at events and held between them, with the event indicator `a − b`;
+//!   `relation := a > b` at events and held between them, with the event indicator `a − b`
+//!   (where the indicator is exactly zero at an event the relation takes the value other than
+//!   the one it had before the event: the host located the crossing on that point);
 //! - each condition of a when-equation is a hidden Boolean `condition(c)` assigned the
 //!   condition; the clause fires on its rising edge, `condition ∧ ¬pre(condition)` (or that of
 //!   any element of a vector condition), and during the initialization only if the condition
@@ -85,9 +87,11 @@ impl<'a> Flattener<'a> {
         }
         let compare = Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone()));
         let name = format!("relation{}", self.show(&compare));
+        let left = self.hidden_variable(format!("left limit of {name}"), Type::Boolean, Role::Relation, span);
         let k = self.hidden_variable(name, Type::Boolean, Role::Relation, span);
+        self.variables[left].role = Role::LeftLimit(k);
         self.event_equations.push(Equation::assignment(k, compare, origin(span)));
-        self.indicators.push(Indicator { relation: k, z });
+        self.indicators.push(Indicator { relation: k, left, z });
         self.relations.push((r, a, b, k));
         Expr::Var(k)
     }
