@@ -140,8 +140,9 @@ enum Resolved<'a> {
 struct Pending<'a> {
     equations: Vec<(&'a ast::Equation, String, Scoped<'a>)>,
     initial_equations: Vec<(&'a ast::Equation, String, Scoped<'a>)>,
-    /// (variable, attribute, expression, scope prefix, class scope)
-    attributes: Vec<(usize, &'static str, &'a ast::Expr, String, Scoped<'a>)>,
+    /// (variable, attribute, expression, scope prefix, class scope, written in the declaration
+    /// itself: its names are then those of the class scope)
+    attributes: Vec<(usize, &'static str, &'a ast::Expr, String, Scoped<'a>, bool)>,
 }
 
 struct Flattener<'a> {
@@ -181,6 +182,10 @@ struct Flattener<'a> {
     terminations: Vec<crate::flat::Termination>,
     /// Flattening the equations of a when-clause.
     in_when_body: bool,
+    /// The functions whose bodies are being flattened, innermost last.
+    function_stack: Vec<usize>,
+    /// The class the equation being flattened is written in: its names must be declared there.
+    written_in: Option<Scoped<'a>>,
     /// `pre(v)` outside when-clauses, checked once the variabilities are known.
     continuous_pre: Vec<(usize, ast::Span)>,
 }
@@ -250,6 +255,8 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         reinits: Vec::new(),
         terminations: Vec::new(),
         in_when_body: false,
+        function_stack: Vec::new(),
+        written_in: None,
         continuous_pre: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
@@ -504,6 +511,7 @@ impl<'a> Flattener<'a> {
             "Integer" => return Ok(Resolved::Builtin(Type::Integer, Vec::new())),
             "Boolean" => return Ok(Resolved::Builtin(Type::Boolean, Vec::new())),
             "String" => return Err(Diagnostic::unsupported("String variables", name.span)),
+            "Clock" => return Err(Diagnostic::unsupported("clocked (synchronous) constructs: Clock", name.span)),
             _ => {}
         }
         let class = self.lookup.class(name, Some(scope)).ok_or_else(|| self.lookup.missing(name, Some(scope), format!("unknown type `{name}`")))?;
@@ -557,7 +565,8 @@ impl<'a> Flattener<'a> {
         // Attributes and binding: the first modifier that sets each wins (outermost first).
         for attribute in ATTRIBUTES {
             if let Some((e, m)) = mods.iter().find_map(|m| m.modification.argument(attribute).and_then(|a| a.binding()).map(|e| (e, m))) {
-                self.pending.attributes.push((i, attribute, e, m.scope.clone(), scope.clone()));
+                let own = decl.modification.as_ref().is_some_and(|d| std::ptr::eq(d, m.modification));
+                self.pending.attributes.push((i, attribute, e, m.scope.clone(), scope.clone(), own));
             }
         }
         for m in mods {
@@ -584,7 +593,8 @@ impl<'a> Flattener<'a> {
             }
         }
         if let Some((e, m)) = mods.iter().find_map(|m| m.modification.binding.as_ref().map(|e| (e, m))) {
-            self.pending.attributes.push((i, "binding", e, m.scope.clone(), scope.clone()));
+            let own = decl.modification.as_ref().is_some_and(|d| std::ptr::eq(d, m.modification));
+            self.pending.attributes.push((i, "binding", e, m.scope.clone(), scope.clone(), own));
         } else if variability == Variability::Constant {
             return Err(err(format!("the constant `{name}` has no value: a constant needs a declaration equation (Modelica specification, section 3.8.1)"), decl.name.span));
         }
@@ -594,10 +604,15 @@ impl<'a> Flattener<'a> {
     fn resolve_attributes(&mut self) -> Result<(), Diagnostic> {
         let pending = std::mem::take(&mut self.pending.attributes);
         // Bindings of constants first, in declaration order, so that they fold.
-        for (i, attribute, e, prefix, scope) in &pending {
+        for (i, attribute, e, prefix, scope, own) in &pending {
             let textual = matches!(*attribute, "unit" | "displayUnit" | "quantity");
             let equation = *attribute == "binding" && !self.variables[*i].is_parameter();
-            let (value, ty) = if textual { (Expr::Const(0.0), Ty::Any) } else { self.with_events(equation, |this| this.typed_expression(e, prefix, scope))? };
+            // A declaration's own binding equation sees the names of its class (section 5.3).
+            let written = if *own && equation { Some(scope.clone()) } else { None };
+            let outer = std::mem::replace(&mut self.written_in, written);
+            let typed = if textual { Ok((Expr::Const(0.0), Ty::Any)) } else { self.with_events(equation, |this| this.typed_expression(e, prefix, scope)) };
+            self.written_in = outer;
+            let (value, ty) = typed?;
             let declared = self.variables[*i].ty;
             if matches!(*attribute, "binding" | "start") {
                 let fits = matches!((declared, ty), (_, Ty::Any) | (Type::Real, Ty::Real | Ty::Integer) | (Type::Integer, Ty::Integer) | (Type::Boolean, Ty::Boolean));
@@ -653,6 +668,9 @@ const UNSUPPORTED_CALLS: &[&str] = &[
     "reinit", "assert", "terminate", "delay", "cardinality",
     "size", "zeros", "ones", "sum", "product", "transpose", "cross", "fill", "linspace", "identity", "scalar", "vector",
     "matrix", "ndims", "homotopy", "semiLinear", "inStream", "actualStream", "spatialDistribution", "getInstanceName",
+    // Clocked (synchronous) Modelica, section 16, and its state machines, section 17.
+    "Clock", "hold", "previous", "subSample", "superSample", "shiftSample", "backSample", "noClock", "interval",
+    "firstTick", "transition", "initialState", "activeState", "ticksInState", "timeInState",
 ];
 
 /// The type of an expression, for the checks of [`Flattener::typed`]; `Any` where it is not
@@ -772,6 +790,15 @@ impl<'a> Flattener<'a> {
             },
             ExprKind::Ref(name) => {
                 let x = self.reference(name, names)?;
+                if let (Names::Instance(_), Some(written)) = (names, &self.written_in) {
+                    let first = &name.parts[0];
+                    if !self.declares(written, &first.text, 0) {
+                        return Err(err(
+                            format!("`{}` is not declared in `{}`, where this equation is written, nor in its base classes (Modelica specification, section 5.3: an equation sees the names of the class it is written in)", first.text, written.class.name.text),
+                            first.span,
+                        ));
+                    }
+                }
                 let ty = match (names, &x) {
                     (Names::Instance(prefix), _) => self.index.get(&format!("{prefix}{name}")).map_or(Ty::Any, |&i| Ty::of(self.variables[i].ty)),
                     _ => Ty::Any,
@@ -853,6 +880,17 @@ impl<'a> Flattener<'a> {
             }
             ExprKind::Call { function, args, named } => self.call(e, function, args, named, names, scope)?,
         })
+    }
+
+    /// Whether `class` or one of its base classes declares a component `name`.
+    fn declares(&self, class: &Scoped<'a>, name: &str, depth: usize) -> bool {
+        let ClassBody::Long { elements, .. } = &class.class.body else { return true };
+        depth > 32
+            || elements.iter().any(|e| match e {
+                Element::Component(c) => c.name.text == name,
+                Element::Extends { base, .. } => self.lookup.class(base, Some(class)).is_none_or(|b| self.declares(&b, name, depth + 1)),
+                Element::Class(_) => false,
+            })
     }
 
     fn reference(&mut self, name: &Name, names: &Names) -> Result<Expr, Diagnostic> {
@@ -993,11 +1031,21 @@ impl<'a> Flattener<'a> {
         if let Some(&i) = self.function_index.get(&qualified) {
             return Ok(i);
         }
-        let ClassBody::Long { elements, algorithms, equations, .. } = &class.class.body else {
+        let ClassBody::Long { elements, algorithms, equations, initial_equations, initial_algorithms, .. } = &class.class.body else {
             return Err(Diagnostic::unsupported("a short-form function", class.class.name.span));
         };
-        if let Some(eq) = equations.first() {
-            return Err(err("a function has no equations (use an algorithm section)", eq.span()));
+        // What a function may contain (Modelica specification, section 12.2).
+        if let Some(eq) = equations.first().or(initial_equations.first()) {
+            return Err(err("a function has no equations (use an algorithm section) (Modelica specification, section 12.2)", eq.span()));
+        }
+        if let Some(a) = initial_algorithms.first() {
+            return Err(err("a function has no initial algorithm (Modelica specification, section 12.2)", a.span));
+        }
+        if let Some(a) = algorithms.get(1) {
+            return Err(err("a function has at most one algorithm section (Modelica specification, section 12.2)", a.span));
+        }
+        if class.class.partial {
+            return Err(err(format!("the function `{}` is partial and cannot be called (Modelica specification, section 12.2)", class.class.name.text), class.class.name.span));
         }
         let (mut inputs, mut output, mut protected): (Vec<&ast::ComponentDecl>, Vec<&ast::ComponentDecl>, Vec<&ast::ComponentDecl>) = (vec![], vec![], vec![]);
         for element in elements {
@@ -1009,6 +1057,9 @@ impl<'a> Flattener<'a> {
                     match c.prefixes.causality {
                         Some(ast::Causality::Input) => inputs.push(c),
                         Some(ast::Causality::Output) => output.push(c),
+                        None if c.prefixes.visibility == ast::Visibility::Public => {
+                            return Err(err(format!("`{}` is a public component of a function that is neither input nor output (Modelica specification, section 12.2)", c.name.text), c.name.span));
+                        }
                         None => protected.push(c),
                     }
                 }
@@ -1052,11 +1103,13 @@ impl<'a> Flattener<'a> {
             }
         }
         let mut body = Vec::new();
-        for a in algorithms {
-            for s in &a.statements {
-                body.push(self.statement(s, class, &mut locals)?);
-            }
-        }
+        self.function_stack.push(index);
+        let flattened: Result<(), Diagnostic> = algorithms.iter().flat_map(|a| &a.statements).try_for_each(|s| {
+            body.push(self.statement(s, class, &mut locals)?);
+            Ok(())
+        });
+        self.function_stack.pop();
+        flattened?;
         let f = &mut self.functions[index];
         f.defaults = defaults;
         f.body = body;
@@ -1071,6 +1124,10 @@ impl<'a> Flattener<'a> {
         Ok(match s {
             ast::Statement::Assign { target, value, .. } => {
                 let i = *locals.get(&target.to_string()).ok_or_else(|| err(format!("unknown variable `{target}` in the function"), target.span))?;
+                let current = *self.function_stack.last().expect("a statement of the function being flattened");
+                if i < self.functions[current].inputs.len() {
+                    return Err(err(format!("`{target}` is an input of the function and cannot be assigned (Modelica specification, section 12.2)"), target.span));
+                }
                 Statement::Assign(i, self.expression(value, "", scope, Some(locals))?)
             }
             ast::Statement::If { branches, otherwise, .. } => {
@@ -1091,7 +1148,8 @@ impl<'a> Flattener<'a> {
                 // The loop index is a new local for the body.
                 let slot = locals.len();
                 let previous = locals.insert(index.text.clone(), slot);
-                let f = self.functions.last_mut().expect("the function being flattened");
+                let current = *self.function_stack.last().expect("a statement of the function being flattened");
+                let f = &mut self.functions[current];
                 f.locals.push(index.text.clone());
                 let body = block(self, body, locals)?;
                 match previous {
@@ -1154,6 +1212,13 @@ impl<'a> Flattener<'a> {
 
     /// Residuals of one equation (an if-equation gives one per equation of its branches).
     fn equation(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
+        let outer = self.written_in.replace(scope.clone());
+        let result = self.equation_in_scope(eq, prefix, scope, out);
+        self.written_in = outer;
+        result
+    }
+
+    fn equation_in_scope(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         match eq {
             ast::Equation::Simple { lhs, rhs, span, .. } => {
                 let (l, r) = self.with_events(true, |this| -> Result<_, Diagnostic> {

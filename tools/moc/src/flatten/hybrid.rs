@@ -203,14 +203,42 @@ impl<'a> Flattener<'a> {
             }
             return Ok(Equation::residual(Expr::sub(l, r), origin(span)));
         }
-        match (&l, &r) {
-            (Expr::Var(i), _) if self.computable(*i) => Ok(Equation::assignment(*i, r, origin(span))),
-            (_, Expr::Var(i)) if self.computable(*i) => Ok(Equation::assignment(*i, l, origin(span))),
-            _ => Err(err(
+        let (v, value) = match (&l, &r) {
+            (Expr::Var(i), _) if self.computable(*i) => (*i, r),
+            (_, Expr::Var(i)) if self.computable(*i) => (*i, l),
+            _ => return Err(err(
                 format!("an equation of {} values must have the variable it computes alone on one side (moc solves equations of Integers and Booleans only for such a variable)", ty.name()),
                 span,
             )),
+        };
+        self.discrete_time(&value, v, span)?;
+        Ok(Equation::assignment(v, value, origin(span)))
+    }
+
+    /// An Integer or Boolean `v` outside when-equations changes at events only, so its value
+    /// must be a discrete-time expression (section 3.8.3): continuous-time values enter it only
+    /// through relations, which generate events.
+    fn discrete_time(&self, value: &Expr, v: usize, span: ast::Span) -> Result<(), Diagnostic> {
+        use crate::expr::Builtin;
+        fn find<'e>(e: &'e Expr, variables: &[Variable]) -> Option<&'e Expr> {
+            match e {
+                Expr::Call(Builtin::Floor | Builtin::Ceil | Builtin::Div | Builtin::Mod | Builtin::Rem, _) | Expr::Function(..) | Expr::Compare(..)
+                    if continuous_time(e, variables) =>
+                {
+                    Some(e)
+                }
+                Expr::Time => Some(e),
+                Expr::Var(i) if !variables[*i].is_parameter() && !variables[*i].is_discrete() => Some(e),
+                other => other.children().into_iter().find_map(|c| find(c, variables)),
+            }
         }
+        let Some(culprit) = find(value, &self.variables) else { return Ok(()) };
+        let name = &self.variables[v].name;
+        let (ty, text) = (format!("{:?}", self.variables[v].ty), self.show(culprit));
+        Err(match culprit {
+            Expr::Call(..) => Diagnostic::unsupported(&format!("events of integer(), floor(), ceil(), div(), mod() and rem() of continuous-time arguments (`{text}` computing the {ty} `{name}`)"), span),
+            _ => err(format!("the {ty} `{name}` changes only at events, but `{text}` is a continuous-time expression (Modelica specification, section 3.8.3); relations outside noEvent() generate events"), span),
+        })
     }
 
     /// A when-equation: its conditions, assignments, `reinit` and `terminate` (section 8.3.5).

@@ -1,0 +1,4 @@
+model M
+  Real x = time;
+  Integer n = integer(x);
+end M;
