@@ -191,8 +191,10 @@ impl<M: Model> Slave<M> {
         if self.model.check(&self.store).is_err() {
             return Ok(()); // reported by the call that needs consistent values
         }
-        if self.state == State::StepComplete {
-            self.inputs_changed = false; // checked: the next step need not check them again
+        if self.state == State::StepComplete && !self.model.has_discrete_states() {
+            // Checked: the next step need not check them again (a model with discrete states
+            // keeps the mark, and its next step begins with an event).
+            self.inputs_changed = false;
         }
         if self.state == State::InitializationMode {
             // Outputs during initialization follow the initial state of the current values.

@@ -22,6 +22,8 @@ mod hybrid;
 struct Names<'a> {
     sorted: &'a SortedModel,
     vrs: Vec<u32>,
+    /// Per variable: whether it changes with the integration (depends on a state or time).
+    integrated: Vec<bool>,
 }
 
 impl Names<'_> {
@@ -409,7 +411,7 @@ fn directional_derivative(sorted: &SortedModel, names: &Names, n_reals: usize) -
 
 /// The generated crate's `lib.rs`.
 pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
-    let names = Names { sorted, vrs: crate::interface::value_references(sorted) };
+    let names = Names { sorted, vrs: crate::interface::value_references(sorted), integrated: hybrid::integrated(sorted) };
     let var = |i: usize| names.var(i);
     let n_reals = info.store_sizes().0;
     let mut out = String::new();

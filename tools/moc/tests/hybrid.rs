@@ -281,3 +281,27 @@ fn the_initialization_is_repeatable_and_an_event_at_the_start_time_fires_once() 
         instance.reset().unwrap();
     }
 }
+
+#[test]
+fn the_switched_mount_changes_its_setting_with_hysteresis_on_the_input_speed() {
+    // examples/SwitchedMount.mo: soft above 90 rad/s, firm again below 80 rad/s. The speed, an
+    // input, ramps 60 → 120 → 60 rad/s; a new input value is an event at the step's start.
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/SwitchedMount.mo");
+    let file = SourceFile::new("SwitchedMount.mo", std::fs::read_to_string(&path).unwrap());
+    let out = fmu_build::target_dir().join("fmu-tests/moc-hybrid");
+    let fmu = Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let mut instance = start(&fmu, 1e-8);
+    let h = 1e-3;
+    let speed = |t: f64| if t < 3.0 { 60.0 + 20.0 * t } else { 120.0 - 20.0 * (t - 3.0) };
+    let mut soft = false;
+    for k in 0..6000 {
+        let t = k as f64 * h;
+        let omega = speed(t);
+        instance.set_real_by_name("omega", omega).unwrap();
+        instance.do_step(t, h).unwrap_or_else(|e| panic!("step at {t}: {e}"));
+        soft = if soft { omega > 80.0 } else { omega > 90.0 };
+        assert_eq!(instance.get_boolean_by_name("soft").unwrap(), soft, "t = {t}, omega = {omega}");
+        assert!(instance.get_real_by_name("F").unwrap().is_finite());
+    }
+    assert_eq!(instance.get_integer_by_name("switches").unwrap(), 2);
+}

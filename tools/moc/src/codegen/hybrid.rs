@@ -52,13 +52,41 @@ pub(super) fn assign(names: &Names, i: usize, value: &str) -> String {
     }
 }
 
+/// Per variable, whether it changes with the integration: a state, or computed from one or
+/// from time (in the blocks' order, each after what it uses).
+pub(super) fn integrated(sorted: &SortedModel) -> Vec<bool> {
+    let mut integrated = vec![false; sorted.model.variables.len()];
+    for &x in &sorted.states {
+        integrated[x] = true;
+    }
+    fn uses(e: &Expr, integrated: &[bool]) -> bool {
+        matches!(e, Expr::Time) || matches!(e, Expr::Var(i) if integrated[*i]) || e.children().iter().any(|c| uses(c, integrated))
+    }
+    for block in &sorted.blocks {
+        let (unknowns, expressions): (Vec<usize>, Vec<&Expr>) = match block {
+            crate::analysis::Solution::Explicit { variable, value } => (vec![*variable], vec![value]),
+            crate::analysis::Solution::Linear { unknowns, matrix, rhs } => (unknowns.clone(), matrix.iter().flatten().chain(rhs).collect()),
+            crate::analysis::Solution::Nonlinear { unknowns, residuals, .. } => (unknowns.clone(), residuals.iter().collect()),
+        };
+        if expressions.iter().any(|e| uses(e, &integrated)) {
+            for u in unknowns {
+                integrated[u] = true;
+            }
+        }
+    }
+    integrated
+}
+
 /// The assignment `variable := value` of a discrete variable at an event; for a relation that
-/// generates events, with its indicator `z`: the other value than at the event's start where
-/// `z` is exactly zero (outside the initialization).
+/// generates events of the integration (its indicator `z` depends on a state or time): the
+/// other value than at the event's start where `z` is exactly zero, outside the
+/// initialization — the integrator (the host's, in Model Exchange) located the crossing on
+/// that point. A relation of inputs and discrete values is evaluated as written.
 pub(super) fn assignment(names: &Names, i: usize, value: &Expr) -> String {
     let var = |i: usize| names.var(i);
     let model = &names.sorted.model;
-    match model.indicators.iter().find(|d| d.relation == i) {
+    let located = |z: &Expr| matches!(z, Expr::Time) || z.variables().iter().any(|&w| names.integrated[w]) || has_time(z);
+    match model.indicators.iter().find(|d| d.relation == i && located(&d.z)) {
         Some(d) => format!(
             "{} = {{ let z = {}; if z == 0.0 && !initial {{ !bools[{}] }} else {{ {} != 0.0 }} }}",
             slot(names, i),
@@ -252,4 +280,8 @@ pub(super) fn methods(sorted: &SortedModel, names: &Names, n_reals: usize) -> St
         writeln!(out, "    }}").unwrap();
     }
     out
+}
+
+fn has_time(e: &Expr) -> bool {
+    matches!(e, Expr::Time) || e.children().iter().any(|c| has_time(c))
 }
