@@ -31,6 +31,28 @@ use crate::syntax::Diagnostic;
 
 mod hybrid;
 
+/// A class's syntax tree without its source positions (`Debug` shows a span as `start..end`),
+/// for telling whether two declarations are the same.
+fn without_spans(class: &ClassDef) -> String {
+    let text = format!("{class:?}");
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text.as_str();
+    while let Some(at) = rest.find("..") {
+        let (before, after) = (&rest[..at], &rest[at + 2..]);
+        let digits_before = before.len() - before.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+        let digits_after = after.len() - after.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        if digits_before > 0 && digits_after > 0 {
+            out.push_str(&before[..before.len() - digits_before]);
+            rest = &after[digits_after..];
+        } else {
+            out.push_str(&rest[..at + 2]);
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 fn span_of(o: Origin) -> ast::Span {
     ast::Span::new(o.start, o.end)
 }
@@ -76,6 +98,23 @@ impl<'a> Lookup<'a> {
     /// names through dot notation, or that it names no class.
     fn missing(&self, name: &Name, from: Option<&Scoped<'a>>, unknown: String) -> Diagnostic {
         match self.find(name, from, true) {
+            // Through a class that is not a package only encapsulated classes are reached
+            // (section 5.3.2).
+            Some(found)
+                if name.parts.len() > 1
+                    && found.class.visibility != ast::Visibility::Protected
+                    && found.parents.last().is_some_and(|p| p.kind != ClassKind::Package)
+                    && !found.class.encapsulated =>
+            {
+                err(
+                format!(
+                    "`{name}` names the class `{}` inside `{}`, which is not a package: a composite name reaches only encapsulated classes through a class that is not a package (Modelica specification, section 5.3.2)",
+                    found.class.name.text,
+                    found.parents.last().map_or("", |p| p.name.text.as_str())
+                ),
+                name.span,
+                )
+            }
             Some(found) => err(
                 format!("`{}` is a protected class of `{}` and cannot be reached as `{name}` (Modelica specification, section 4.1)", found.class.name.text, found.parents.last().map_or("", |p| p.name.text.as_str())),
                 name.span,
@@ -110,7 +149,7 @@ impl<'a> Lookup<'a> {
             if let Some((mut class, mut parents)) = found {
                 for part in &name.parts[1..] {
                     let next = nested(class).find(|k| k.name.text == part.text)?;
-                    if next.visibility == ast::Visibility::Protected && !protected_ok {
+                    if !protected_ok && (next.visibility == ast::Visibility::Protected || (class.kind != ClassKind::Package && !next.encapsulated)) {
                         return None;
                     }
                     parents.push(class);
@@ -377,6 +416,18 @@ impl<'a> Flattener<'a> {
                     }
                     if b.class.kind == ClassKind::Type {
                         return Err(Diagnostic::unsupported("extends of a type", *span));
+                    }
+                    // A class inherited under the name of one declared here must be the same
+                    // class (section 7.1.4).
+                    for inherited in nested(b.class) {
+                        if let Some(local) = nested(class.class).find(|k| k.name.text == inherited.name.text) {
+                            if without_spans(local) != without_spans(inherited) {
+                                return Err(err(
+                                    format!("the class `{}` inherited from `{base}` differs from the class `{}` declared here: inherited elements of one name must be identical (Modelica specification, section 7.1.4)", inherited.name.text, local.name.text),
+                                    local.name.span,
+                                ));
+                            }
+                        }
                     }
                     let mut mods = extends_mods.clone();
                     if let Some(m) = modification {
@@ -879,6 +930,23 @@ impl<'a> Flattener<'a> {
                 (result, ty)
             }
             ExprKind::Call { function, args, named } => self.call(e, function, args, named, names, scope)?,
+        })
+    }
+
+    /// The kind of the class of component `name` declared in `class` or one of its bases,
+    /// when it is of a class (not a built-in type).
+    fn component_kind(&self, class: &Scoped<'a>, name: &str, depth: usize) -> Option<ClassKind> {
+        let ClassBody::Long { elements, .. } = &class.class.body else { return None };
+        if depth > 32 {
+            return None;
+        }
+        elements.iter().find_map(|e| match e {
+            Element::Component(c) if c.name.text == name => match self.resolve_type(&c.type_name, class) {
+                Ok(Resolved::Class(k, _)) => Some(k.class.kind),
+                _ => None,
+            },
+            Element::Extends { base, .. } => self.lookup.class(base, Some(class)).and_then(|b| self.component_kind(&b, name, depth + 1)),
+            _ => None,
         })
     }
 

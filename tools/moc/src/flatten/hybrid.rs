@@ -321,6 +321,12 @@ impl<'a> Flattener<'a> {
                 let Expr::Var(v) = self.reference(name, &Names::Instance(prefix))? else {
                     return Err(err(format!("`{name}` is a constant and cannot be assigned"), lhs.span));
                 };
+                if name.parts.len() > 1 {
+                    let kind = self.component_kind(scope, &name.parts[0].text, 0);
+                    if matches!(kind, Some(ast::ClassKind::Model | ast::ClassKind::Block)) {
+                        return Err(err(format!("`{name}` is a variable of the {} component `{}`: a when-equation assigns the variables of its own class, a model or block computes its own (Modelica specification, sections 4.7 and 8.3.5.1)", kind.map_or("", |k| k.keyword()), name.parts[0].text), lhs.span));
+                    }
+                }
                 if !self.computable(v) {
                     return Err(err(format!("`{name}` cannot be assigned in a when-equation: it is a parameter, an input or a state (a state changes by reinit)"), lhs.span));
                 }
