@@ -13,10 +13,16 @@ checks it as one file: the suite's `Icons` package (two empty classes) and its `
 - rejected: exits 1 with any other error;
 - crash: any other exit (a panic is 101), or no answer within the timeout.
 
+With `--simulate <fmu>` (the project's `fmu` command) an accepted model is also built and
+simulated to its experiment's stop time (`moc build`, `fmu simulate`): one whose FMU fails
+while simulating (a violated `assert`, a step the FMU refuses) counts as `run-time` instead
+of `accepted`, and one that checks but does not build as a crash.
+
 Usage (not part of the tests; the figures are recorded in docs/benchmarks.md):
 
     cargo build --release -p moc
     python3 tools/moc/scripts/compliance.py /path/to/Modelica-Compliance target/release/moc [--list wrongly-accepted]
+        [--simulate target/release/fmu]
 """
 import argparse
 import collections
@@ -51,7 +57,23 @@ def without_within(text):
 UTIL = None
 
 
-def check(moc, model, text, timeout):
+def simulate(moc, fmu_cli, path, model, d, timeout):
+    """Builds and simulates an accepted model: ("accepted" | "run-time" | "crash", message)."""
+    fmu = os.path.join(d, model + ".fmu")
+    try:
+        build = subprocess.run([moc, "build", path, "--model", model, "-o", fmu], capture_output=True, text=True, timeout=600)
+        if build.returncode != 0:
+            return "crash", "build failed: " + (build.stderr.strip().splitlines() or [""])[0]
+        run = subprocess.run([fmu_cli, "simulate", fmu, "--output", os.path.join(d, "out.csv")], capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return "crash", "timeout"
+    if run.returncode == 0:
+        return "accepted", ""
+    lines = [l for l in run.stderr.strip().splitlines() if l.strip()]
+    return "run-time", lines[-1] if lines else f"exit {run.returncode}"
+
+
+def check(moc, model, text, timeout, fmu_cli=None):
     body = without_within(text.lstrip("\ufeff"))
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, model + ".mo")
@@ -61,6 +83,8 @@ def check(moc, model, text, timeout):
             run = subprocess.run([moc, "check", path, "--model", model], capture_output=True, text=True, timeout=timeout)
         except subprocess.TimeoutExpired:
             return "crash", "timeout"
+        if run.returncode == 0 and fmu_cli:
+            return simulate(moc, fmu_cli, path, model, d, timeout)
     if run.returncode == 0:
         return "accepted", ""
     message = run.stderr.strip().splitlines()[0] if run.stderr.strip() else ""
@@ -74,7 +98,8 @@ def main():
     parser.add_argument("suite")
     parser.add_argument("moc")
     parser.add_argument("--timeout", type=float, default=20.0)
-    parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "crash"])
+    parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "crash", "run-time"])
+    parser.add_argument("--simulate", metavar="FMU", help="the `fmu` command: build and simulate every accepted model")
     args = parser.parse_args()
     global UTIL
     with open(os.path.join(args.suite, "ModelicaCompliance", "Util.mo"), encoding="utf-8") as f:
@@ -82,14 +107,17 @@ def main():
     table = collections.defaultdict(collections.Counter)
     listed = []
     for area, path, model, text, should_pass in cases(args.suite):
-        outcome, message = check(args.moc, model, text, args.timeout)
+        outcome, message = check(args.moc, model, text, args.timeout, args.simulate)
         table[area][(should_pass, outcome)] += 1
         wrong = {"wrongly-accepted": not should_pass and outcome == "accepted",
                  "wrongly-rejected": should_pass and outcome == "rejected",
-                 "crash": outcome == "crash"}
+                 "crash": outcome == "crash",
+                 "run-time": outcome == "run-time"}
         if args.list and wrong[args.list]:
             listed.append(f"{os.path.relpath(path, args.suite)}: {message}")
     columns = [(True, "accepted"), (True, "unsupported"), (True, "rejected"), (False, "accepted"), (False, "unsupported"), (False, "rejected"), (None, "crash")]
+    if args.simulate:
+        columns = columns[:1] + [(True, "run-time")] + columns[1:4] + [(False, "run-time")] + columns[4:]
     print(f"{'folder':<14}" + "".join(f"{('pass:' if p else 'fail:' if p is False else '') + o:>18}" for p, o in columns))
     total = collections.Counter()
     for area in sorted(table):

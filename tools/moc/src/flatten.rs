@@ -31,6 +31,10 @@ use crate::syntax::Diagnostic;
 
 mod hybrid;
 
+fn has_time_or_call(e: &Expr) -> bool {
+    matches!(e, Expr::Time | Expr::Function(..)) || e.children().iter().any(|c| has_time_or_call(c))
+}
+
 /// A class's syntax tree without its source positions (`Debug` shows a span as `start..end`),
 /// for telling whether two declarations are the same.
 fn without_spans(class: &ClassDef) -> String {
@@ -933,6 +937,43 @@ impl<'a> Flattener<'a> {
         })
     }
 
+    /// The value of a parameter expression whose parameters have known values (bindings of
+    /// constants and other such parameters, or start values); `None` otherwise.
+    fn parameter_value(&self, e: &Expr) -> Option<f64> {
+        fn value(this: &Flattener, i: usize, depth: usize) -> Option<f64> {
+            let v = &this.variables[i];
+            if !v.is_parameter() || depth > 64 {
+                return None;
+            }
+            let e = v.binding.as_ref().or(v.start.as_ref());
+            match e {
+                None => Some(0.0),
+                Some(e) => {
+                    let known: Option<Vec<f64>> = e.variables().iter().map(|&w| value(this, w, depth + 1)).collect();
+                    let known = known?;
+                    let vars = e.variables();
+                    Some(e.eval(&|w| known[vars.iter().position(|&x| x == w).unwrap_or(0)], 0.0, &|_, _| f64::NAN)).filter(|x| x.is_finite())
+                }
+            }
+        }
+        if has_time_or_call(e) {
+            return None;
+        }
+        let vars = e.variables();
+        let known: Vec<f64> = vars.iter().map(|&w| value(self, w, 0)).collect::<Option<_>>()?;
+        Some(e.eval(&|w| known[vars.iter().position(|&x| x == w).unwrap_or(0)], 0.0, &|_, _| f64::NAN)).filter(|x| x.is_finite())
+    }
+
+    /// A parameter an if-equation's structure depends on: a constant of its value from here on.
+    fn make_structural(&mut self, p: usize) {
+        if let Some(value) = self.parameter_value(&Expr::Var(p)) {
+            let v = &mut self.variables[p];
+            v.variability = Variability::Constant;
+            v.binding = Some(Expr::Const(value));
+            self.constants.insert(p, value);
+        }
+    }
+
     /// The kind of the class of component `name` declared in `class` or one of its bases,
     /// when it is of a class (not a built-in type).
     fn component_kind(&self, class: &Scoped<'a>, name: &str, depth: usize) -> Option<ClassKind> {
@@ -1326,10 +1367,28 @@ impl<'a> Flattener<'a> {
                 }
                 let n = otherwise_residuals.len();
                 if lists.iter().any(|(_, r)| r.len() != n) || otherwise.is_empty() {
-                    return Err(err(
-                        "every branch of an if-equation must have the same number of equations, and an else branch is required",
-                        *span,
-                    ));
+                    // Branches of different sizes need conditions of parameters the compiler
+                    // evaluates: the branch they select is the if-equation, and the
+                    // parameters become constants (Modelica specification, section 8.3.4).
+                    let conditions: Vec<&Expr> = lists.iter().map(|(c, _)| c).collect();
+                    let Some(values) = conditions.iter().map(|c| self.parameter_value(c)).collect::<Option<Vec<f64>>>() else {
+                        return Err(err(
+                            "every branch of an if-equation must have the same number of equations, and an else branch is required, unless its conditions are parameter expressions of known values (Modelica specification, section 8.3.4)",
+                            *span,
+                        ));
+                    };
+                    for c in &conditions {
+                        for p in c.variables() {
+                            self.make_structural(p);
+                        }
+                    }
+                    let chosen = values.iter().position(|&v| v != 0.0);
+                    let selected = match chosen {
+                        Some(k) => lists.swap_remove(k).1,
+                        None => otherwise_residuals,
+                    };
+                    out.extend(selected);
+                    return Ok(());
                 }
                 for k in 0..n {
                     // Assignments (of Integers and Booleans) stay assignments to one variable.

@@ -305,3 +305,18 @@ fn the_switched_mount_changes_its_setting_with_hysteresis_on_the_input_speed() {
     }
     assert_eq!(instance.get_integer_by_name("switches").unwrap(), 2);
 }
+
+#[test]
+fn an_if_equation_without_else_under_a_parameter_condition_selects_its_branch() {
+    // The branch is chosen when compiling; the parameter it depends on becomes a constant, so
+    // that no host can change the structure the FMU was built for.
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/StructuralIf.mo");
+    let file = SourceFile::new("StructuralIf.mo", std::fs::read_to_string(&path).unwrap());
+    let out = fmu_build::target_dir().join("fmu-tests/moc-hybrid");
+    let fmu = Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let mounts = fmu.variable("mounts").unwrap();
+    assert_eq!(format!("{:?}", mounts.variability), "Some(Constant)", "{mounts:?}");
+    let mut instance = start(&fmu, 1e-8);
+    assert_eq!(instance.get_real_by_name("k").unwrap(), 600e3);
+    assert!(instance.set_integer_by_name("mounts", 1).is_err(), "a constant cannot be set");
+}
