@@ -29,6 +29,7 @@ use crate::flat::{Causality, Equation, Experiment, FlatModel, Function, Origin, 
 use crate::syntax::ast::{self, ClassBody, ClassDef, ClassKind, Element, ExprKind, Modification, Name};
 use crate::syntax::Diagnostic;
 
+mod connections;
 mod hybrid;
 
 fn has_time_or_call(e: &Expr) -> bool {
@@ -231,6 +232,12 @@ struct Flattener<'a> {
     written_in: Option<Scoped<'a>>,
     /// `pre(v)` outside when-clauses, checked once the variabilities are known.
     continuous_pre: Vec<(usize, ast::Span)>,
+    /// The `flow` variables of connectors.
+    flow_variables: std::collections::HashSet<usize>,
+    /// The paths of the connector instances.
+    connectors: std::collections::HashSet<String>,
+    /// The `connect` equations: the two elements (path, inside) and where.
+    connections: Vec<((String, bool), (String, bool), ast::Span)>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -301,6 +308,9 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         function_stack: Vec::new(),
         written_in: None,
         continuous_pre: Vec::new(),
+        flow_variables: std::collections::HashSet::new(),
+        connectors: std::collections::HashSet::new(),
+        connections: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -312,6 +322,9 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
     }
     let pending = std::mem::take(&mut f.pending.initial_equations);
     for (eq, prefix, scope) in &pending {
+        if let ast::Equation::Connect { span, .. } = eq {
+            return Err(err("connect() belongs in an equation section, not an initial one (Modelica specification, section 9.1)", *span));
+        }
         if let ast::Equation::Assert { span, .. } | ast::Equation::When { span, .. } | ast::Equation::Reinit { span, .. } | ast::Equation::Terminate { span, .. } = eq {
             return Err(Diagnostic::unsupported("assert, when, reinit and terminate in an initial equation section", *span));
         }
@@ -328,6 +341,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
             _ => {}
         }
     }
+    equations.extend(f.connection_equations()?);
     equations.append(&mut f.event_equations);
     hybrid::check_pre(&f.variables, &f.continuous_pre)?;
     // A discrete Real is assigned in when-equations only (section 4.4.4).
@@ -511,7 +525,11 @@ impl<'a> Flattener<'a> {
             match self.resolve_type(&decl.type_name, &scope)? {
                 Resolved::Builtin(ty, type_mods) => {
                     mods.extend(type_mods);
-                    self.scalar(decl, &name, ty, &mods, &scope, top)?;
+                    let (type_causality, connector) = self.short_class_traits(&decl.type_name, &scope);
+                    if connector {
+                        self.connectors.insert(name.clone());
+                    }
+                    self.scalar(decl, &name, ty, &mods, &scope, top, decl.prefixes.causality.or(type_causality))?;
                 }
                 Resolved::Class(inner, type_mods) => {
                     if matches!(inner.class.kind, ClassKind::Function | ClassKind::Package) {
@@ -540,6 +558,14 @@ impl<'a> Flattener<'a> {
                         return Err(Diagnostic::unsupported("a binding equation for a component of a class type", m.span));
                     }
                     mods.extend(type_mods);
+                    if inner.class.kind == ClassKind::Connector {
+                        if let ClassBody::Long { equations, .. } = &inner.class.body {
+                            if let Some(eq) = equations.first() {
+                                return Err(err("a connector has no equations (Modelica specification, section 4.6)", eq.span()));
+                            }
+                        }
+                        self.connectors.insert(name.clone());
+                    }
                     self.instantiate(&inner, &format!("{name}."), &mods, false)?;
                 }
             }
@@ -587,7 +613,23 @@ impl<'a> Flattener<'a> {
         Ok(Resolved::Class(class, Vec::new()))
     }
 
-    fn scalar(&mut self, decl: &'a ast::ComponentDecl, name: &str, ty: Type, mods: &[Modifier<'a>], scope: &Scoped<'a>, top: bool) -> Result<(), Diagnostic> {
+    /// The causality a chain of short classes gives its components (`connector RealInput =
+    /// input Real`), and whether a class of the chain is a connector.
+    fn short_class_traits(&self, name: &Name, scope: &Scoped<'a>) -> (Option<ast::Causality>, bool) {
+        let (mut causality, mut connector) = (None, false);
+        let mut current = self.lookup.class(name, Some(scope));
+        for _ in 0..MAX_INSTANCE_DEPTH {
+            let Some(class) = current else { break };
+            connector |= class.class.kind == ClassKind::Connector;
+            let ClassBody::Short { causality: c, base, .. } = &class.class.body else { break };
+            causality = causality.or(*c);
+            current = self.lookup.class(base, Some(&class));
+        }
+        (causality, connector)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn scalar(&mut self, decl: &'a ast::ComponentDecl, name: &str, ty: Type, mods: &[Modifier<'a>], scope: &Scoped<'a>, top: bool, declared_causality: Option<ast::Causality>) -> Result<(), Diagnostic> {
         let variability = match decl.prefixes.variability {
             Some(ast::Variability::Constant) => Variability::Constant,
             Some(ast::Variability::Parameter) => Variability::Parameter,
@@ -595,7 +637,10 @@ impl<'a> Flattener<'a> {
             None if ty == Type::Real => Variability::Continuous,
             None => Variability::Discrete,
         };
-        let causality = match (top, decl.prefixes.causality) {
+        if decl.prefixes.flow && scope.class.kind != ClassKind::Connector {
+            return Err(err(format!("`{name}` is declared flow outside a connector: flow variables belong to connectors (Modelica specification, section 9.1)"), decl.name.span));
+        }
+        let causality = match (top, declared_causality) {
             (true, Some(ast::Causality::Input)) => Causality::Input,
             (true, Some(ast::Causality::Output)) => Causality::Output,
             _ => Causality::Local,
@@ -608,6 +653,9 @@ impl<'a> Flattener<'a> {
         let i = self.variables.len();
         self.index.insert(name.to_owned(), i);
         self.variables.push(v);
+        if decl.prefixes.flow {
+            self.flow_variables.insert(i);
+        }
         // A final attribute is not set again by a modifier outside it (section 7.2.6).
         for attribute in ATTRIBUTES {
             let setting: Vec<&ast::Argument> = mods.iter().filter_map(|m| m.modification.argument(attribute)).collect();
@@ -797,6 +845,7 @@ fn may_extend(derived: ClassKind, base: ClassKind) -> bool {
     match derived {
         ClassKind::Model => matches!(base, ClassKind::Model | ClassKind::Block | ClassKind::Record),
         ClassKind::Block => matches!(base, ClassKind::Block | ClassKind::Record),
+        ClassKind::Connector => matches!(base, ClassKind::Connector | ClassKind::Record | ClassKind::Type),
         other => base == other,
     }
 }
@@ -1336,6 +1385,7 @@ impl<'a> Flattener<'a> {
                 out.push(self.simple_equation(l, r, *span)?);
             }
             ast::Equation::When { branches, span } => self.when_equation(branches, *span, prefix, scope, out)?,
+            ast::Equation::Connect { a, b, span } => self.connect(a, b, *span, prefix)?,
             ast::Equation::Reinit { span, .. } | ast::Equation::Terminate { span, .. } => {
                 return Err(err("reinit and terminate belong in a when-equation (Modelica specification, sections 8.3.6 and 8.3.8)", *span));
             }

@@ -180,6 +180,7 @@ fn short_class_definition() {
             visibility: Visibility::Public,
             description: Some("Length in metres".into()),
             body: ClassBody::Short {
+                causality: None,
                 base: name(t, "Real", 0),
                 modification: Some(Modification {
                     arguments: vec![
@@ -227,6 +228,7 @@ fn one_declaration_of_several_components() {
     };
     assert!(equations.is_empty() && annotation.is_none());
     let parameter = Prefixes {
+        flow: false,
         variability: Some(Variability::Parameter),
         causality: None,
         is_final: false,
@@ -631,12 +633,12 @@ fn rendering_matches_rustc_layout() {
 
 #[test]
 fn unsupported_constructs_render_with_a_note() {
-    let file = SourceFile::new("c.mo", "model M\nequation\n  connect(a, b);\nend M;\n");
+    let file = SourceFile::new("c.mo", "model M\n  stream Real h;\nend M;\n");
     let d = parse(&file).unwrap_err();
     assert!(d.is_unsupported());
     assert_eq!(
         d.render(&file),
-        "error: unsupported: connect\n --> c.mo:3:3\n  |\n3 |   connect(a, b);\n  |   ^^^^^^^\n  \
+        "error: unsupported: stream\n --> c.mo:2:3\n  |\n2 |   stream Real h;\n  |   ^^^^^^\n  \
          = note: moc compiles a subset of Modelica; docs/language.md lists what it accepts\n"
     );
 }

@@ -79,6 +79,7 @@ pub enum ClassKind {
     Record,
     Type,
     Package,
+    Connector,
 }
 
 impl ClassKind {
@@ -90,6 +91,7 @@ impl ClassKind {
             ClassKind::Record => "record",
             ClassKind::Type => "type",
             ClassKind::Package => "package",
+            ClassKind::Connector => "connector",
         }
     }
 }
@@ -139,8 +141,10 @@ pub enum ClassBody {
         initial_algorithms: Vec<Algorithm>,
         annotation: Option<Modification>,
     },
-    /// `type Length = Real(unit = "m") "description" annotation(...);`
+    /// `type Length = Real(unit = "m") "description" annotation(...);`, or with a causality,
+    /// `connector RealInput = input Real;`.
     Short {
+        causality: Option<Causality>,
         base: Name,
         /// A class modification only: its `binding` is always `None`.
         modification: Option<Modification>,
@@ -180,6 +184,8 @@ pub enum Causality {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Prefixes {
+    /// `flow`: a connector's through variable, summed to zero in a connection.
+    pub flow: bool,
     pub variability: Option<Variability>,
     pub causality: Option<Causality>,
     pub is_final: bool,
@@ -278,6 +284,12 @@ pub enum Equation {
         branches: Vec<(Expr, Vec<Equation>)>,
         span: Span,
     },
+    /// `connect(a, b);` of two connectors; the span covers the call.
+    Connect {
+        a: Name,
+        b: Name,
+        span: Span,
+    },
     /// `if c1 then … elseif c2 then … else … end if;` — the span runs from `if` to `end if`.
     If {
         branches: Vec<(Expr, Vec<Equation>)>,
@@ -296,6 +308,7 @@ impl Equation {
             | Equation::Assert { span, .. }
             | Equation::Reinit { span, .. }
             | Equation::Terminate { span, .. }
+            | Equation::Connect { span, .. }
             | Equation::When { span, .. } => *span,
         }
     }

@@ -21,3 +21,26 @@ equation
 equation
   0 = y - z + x;
 end Equations;
+connector Pin "A connector with a potential and a flow"
+  Real v;
+  flow Real i;
+end Pin;
+connector RealInput = input Real "A causal connector";
+model Hybrid "when-equations, reinit, terminate and connect"
+  Pin p;
+  Pin n;
+  discrete Real t_hit(start = -1);
+  Real h(start = 1);
+  Real v;
+equation
+  connect(p, n) "joins the pins";
+  der(h) = v;
+  der(v) = -9.81;
+  when {h <= 0, time > 10} then
+    reinit(v, -0.8 * pre(v));
+    t_hit = time;
+  elsewhen time > 20 then
+    t_hit = -1;
+    terminate("done");
+  end when;
+end Hybrid;

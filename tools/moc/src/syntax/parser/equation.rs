@@ -8,12 +8,13 @@
 //!           | "when" condition "then" { equation } { "elsewhen" … } "end" "when" comment ";"
 //!             (condition: an expression or a vector of them, `{c1, c2}`)
 //!           | ( "assert" | "reinit" | "terminate" ) function-call-args comment ";"
+//!           | "connect" "(" component-reference "," component-reference ")" comment ";"
 //! statement = component-reference ":=" expression | "return" | "break"
 //!           | "if" … "end" "if" | "for" IDENT "in" range "loop" { statement } "end" "for"
 //!           | "while" expression "loop" { statement } "end" "while"      (then comment ";")
 //! ```
 //!
-//! `assert`, `reinit` and `terminate` calls as equations are read; `connect`, for-equations,
+//! `assert`, `reinit` and `terminate` calls as equations are read; for-equations,
 //! other function-call equations, `when` statements, function-call statements (`assert` and `terminate` in algorithms) and
 //! multiple-output assignments are reported as unsupported.
 
@@ -89,9 +90,7 @@ impl Parser<'_> {
                 return Err(Diagnostic::unsupported("for-equation", start))
             }
             TokenKind::Keyword(Keyword::When) => return self.when_equation(),
-            TokenKind::Keyword(Keyword::Connect) => {
-                return Err(Diagnostic::unsupported("connect", start))
-            }
+            TokenKind::Keyword(Keyword::Connect) => return self.connect_equation(),
             _ => {}
         }
         let lhs = self.simple_expression()?;
@@ -181,6 +180,26 @@ impl Parser<'_> {
             annotation,
             span,
         })
+    }
+
+    /// `connect(a, b)` of two component references (without subscripts).
+    fn connect_equation(&mut self) -> PResult<Equation> {
+        let start = self.bump().span; // `connect`
+        self.expect(&TokenKind::LParen, "after `connect`")?;
+        let a = self.name("a connector")?;
+        if self.at(&TokenKind::LBracket) {
+            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
+        }
+        self.expect(&TokenKind::Comma, "between the two connectors of `connect`")?;
+        let b = self.name("a connector")?;
+        if self.at(&TokenKind::LBracket) {
+            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
+        }
+        let close = self.expect(&TokenKind::RParen, "after the connectors of `connect`")?;
+        let span = start.to(close);
+        self.comment()?;
+        self.expect(&TokenKind::Semicolon, "after the equation")?;
+        Ok(Equation::Connect { a, b, span })
     }
 
     fn when_equation(&mut self) -> PResult<Equation> {

@@ -359,9 +359,7 @@ impl<'a> Parser<'a> {
                 }
                 ClassKind::Function
             }
-            TokenKind::Keyword(Keyword::Connector) => {
-                return Err(Diagnostic::unsupported("connector", span))
-            }
+            TokenKind::Keyword(Keyword::Connector) => ClassKind::Connector,
             TokenKind::Keyword(Keyword::Operator) => {
                 return Err(Diagnostic::unsupported("operator", span))
             }
@@ -452,13 +450,15 @@ impl<'a> Parser<'a> {
                     span,
                 ))
             }
-            TokenKind::Keyword(Keyword::Input | Keyword::Output) => {
-                return Err(Diagnostic::unsupported(
-                    "causality prefix in a short class definition",
-                    span,
-                ))
-            }
             _ => {}
+        }
+        let causality = match self.kind() {
+            TokenKind::Keyword(Keyword::Input) => Some(Causality::Input),
+            TokenKind::Keyword(Keyword::Output) => Some(Causality::Output),
+            _ => None,
+        };
+        if causality.is_some() {
+            self.bump();
         }
         let base = self.name("the base class after `=`")?;
         if self.at(&TokenKind::LBracket) {
@@ -479,6 +479,7 @@ impl<'a> Parser<'a> {
         Ok((
             description,
             ClassBody::Short {
+                causality,
                 base,
                 modification,
                 annotation,
@@ -660,7 +661,6 @@ impl<'a> Parser<'a> {
         let span = self.span();
         match self.kind() {
             TokenKind::Keyword(Keyword::Import) => Err(Diagnostic::unsupported("import", span)),
-            TokenKind::Keyword(Keyword::Flow) => Err(Diagnostic::unsupported("flow", span)),
             TokenKind::Keyword(Keyword::Stream) => Err(Diagnostic::unsupported("stream", span)),
             TokenKind::Keyword(Keyword::Extends) => {
                 if is_final {
@@ -677,7 +677,8 @@ impl<'a> Parser<'a> {
                 Ok(())
             }
             TokenKind::Keyword(
-                Keyword::Parameter
+                Keyword::Flow
+                | Keyword::Parameter
                 | Keyword::Constant
                 | Keyword::Discrete
                 | Keyword::Input
@@ -749,6 +750,7 @@ impl<'a> Parser<'a> {
         visibility: Visibility,
         elements: &mut Vec<Element>,
     ) -> PResult<()> {
+        let flow = self.eat_keyword(Keyword::Flow);
         let variability = match self.kind() {
             TokenKind::Keyword(Keyword::Parameter) => Some(Variability::Parameter),
             TokenKind::Keyword(Keyword::Constant) => Some(Variability::Constant),
@@ -784,6 +786,7 @@ impl<'a> Parser<'a> {
             return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
         }
         let prefixes = Prefixes {
+            flow,
             variability,
             causality,
             is_final,

@@ -1,6 +1,5 @@
 model M
   Pin p;
-  Pin n;
 equation
-  connect(p, n);
+  connect(p);
 end M;

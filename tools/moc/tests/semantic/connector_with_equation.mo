@@ -1,0 +1,27 @@
+connector Pin
+  Real v;
+  flow Real i;
+end Pin;
+connector Node
+  Real v;
+  Real i;
+end Node;
+connector Port
+  Real v;
+end Port;
+model R
+  Pin p;
+  Pin n;
+  parameter Real r = 1;
+equation
+  p.v - n.v = r * p.i;
+  p.i + n.i = 0;
+end R;
+connector Bad
+  Real v;
+equation
+  v = 1;
+end Bad;
+model M
+  Bad b;
+end M;

@@ -1,0 +1,5 @@
+model M
+  Pin p[2];
+equation
+  connect(p[1], p[2]);
+end M;

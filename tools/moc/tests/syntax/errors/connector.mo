@@ -1,4 +1,0 @@
-connector Pin
-  Real v;
-  flow Real i;
-end Pin;

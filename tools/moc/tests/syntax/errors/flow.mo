@@ -1,3 +1,0 @@
-model M
-  flow Real i;
-end M;

@@ -1,0 +1,4 @@
+connector C
+  Real v;
+  parameter flow Real i;
+end C;
