@@ -13,16 +13,17 @@ checks it as one file: the suite's `Icons` package (two empty classes) and its `
 - rejected: exits 1 with any other error;
 - crash: any other exit (a panic is 101), or no answer within the timeout.
 
-With `--simulate <fmu>` (the project's `fmu` command) an accepted model is also built and
-simulated to its experiment's stop time (`moc build`, `fmu simulate`): one whose FMU fails
-while simulating (a violated `assert`, a step the FMU refuses) counts as `run-time` instead
-of `accepted`, and one that checks but does not build as a crash.
+With `--simulate` an accepted model is also built (`moc build`) and simulated with fmpy
+(Co-Simulation, the FMU's default experiment): one whose FMU fails while simulating (a
+violated `assert`, a step the FMU refuses) counts as `run-time` instead of `accepted`, and one
+that checks but does not build as a crash. It needs fmpy (the interop tests' environment has
+it: `.venv-interop/bin/python`).
 
 Usage (not part of the tests; the figures are recorded in docs/benchmarks.md):
 
     cargo build --release -p moc
     python3 tools/moc/scripts/compliance.py /path/to/Modelica-Compliance target/release/moc [--list wrongly-accepted]
-        [--simulate target/release/fmu]
+        [--simulate]
 """
 import argparse
 import collections
@@ -57,23 +58,24 @@ def without_within(text):
 UTIL = None
 
 
-def simulate(moc, fmu_cli, path, model, d, timeout):
+def simulate(moc, path, model, d):
     """Builds and simulates an accepted model: ("accepted" | "run-time" | "crash", message)."""
+    import fmpy
     fmu = os.path.join(d, model + ".fmu")
     try:
         build = subprocess.run([moc, "build", path, "--model", model, "-o", fmu], capture_output=True, text=True, timeout=600)
-        if build.returncode != 0:
-            return "crash", "build failed: " + (build.stderr.strip().splitlines() or [""])[0]
-        run = subprocess.run([fmu_cli, "simulate", fmu, "--output", os.path.join(d, "out.csv")], capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
-        return "crash", "timeout"
-    if run.returncode == 0:
-        return "accepted", ""
-    lines = [l for l in run.stderr.strip().splitlines() if l.strip()]
-    return "run-time", lines[-1] if lines else f"exit {run.returncode}"
+        return "crash", "build timeout"
+    if build.returncode != 0:
+        return "crash", "build failed: " + (build.stderr.strip().splitlines() or [""])[0]
+    try:
+        fmpy.simulate_fmu(fmu, fmi_type="CoSimulation", timeout=60)
+    except Exception as e:  # fmpy raises on any FMU error status
+        return "run-time", str(e).splitlines()[0] if str(e) else type(e).__name__
+    return "accepted", ""
 
 
-def check(moc, model, text, timeout, fmu_cli=None):
+def check(moc, model, text, timeout, simulated=False):
     body = without_within(text.lstrip("\ufeff"))
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, model + ".mo")
@@ -83,8 +85,8 @@ def check(moc, model, text, timeout, fmu_cli=None):
             run = subprocess.run([moc, "check", path, "--model", model], capture_output=True, text=True, timeout=timeout)
         except subprocess.TimeoutExpired:
             return "crash", "timeout"
-        if run.returncode == 0 and fmu_cli:
-            return simulate(moc, fmu_cli, path, model, d, timeout)
+        if run.returncode == 0 and simulated:
+            return simulate(moc, path, model, d)
     if run.returncode == 0:
         return "accepted", ""
     message = run.stderr.strip().splitlines()[0] if run.stderr.strip() else ""
@@ -99,7 +101,7 @@ def main():
     parser.add_argument("moc")
     parser.add_argument("--timeout", type=float, default=20.0)
     parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "crash", "run-time"])
-    parser.add_argument("--simulate", metavar="FMU", help="the `fmu` command: build and simulate every accepted model")
+    parser.add_argument("--simulate", action="store_true", help="build every accepted model and simulate it with fmpy")
     args = parser.parse_args()
     global UTIL
     with open(os.path.join(args.suite, "ModelicaCompliance", "Util.mo"), encoding="utf-8") as f:
