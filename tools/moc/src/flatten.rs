@@ -236,6 +236,8 @@ struct Flattener<'a> {
     flow_variables: std::collections::HashSet<usize>,
     /// The paths of the connector instances.
     connectors: std::collections::HashSet<String>,
+    /// `flow` components of a record type: the prefixes of their variables (`c.f.`).
+    flow_prefixes: Vec<String>,
     /// The `connect` equations: the two elements (path, inside) and where.
     connections: Vec<((String, bool), (String, bool), ast::Span)>,
 }
@@ -310,6 +312,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         continuous_pre: Vec::new(),
         flow_variables: std::collections::HashSet::new(),
         connectors: std::collections::HashSet::new(),
+        flow_prefixes: Vec::new(),
         connections: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
@@ -566,6 +569,13 @@ impl<'a> Flattener<'a> {
                         }
                         self.connectors.insert(name.clone());
                     }
+                    if decl.prefixes.flow {
+                        // `flow R f`: every variable of the record is a flow variable.
+                        if scope.class.kind != ClassKind::Connector {
+                            return Err(err(format!("`{name}` is declared flow outside a connector: flow variables belong to connectors (Modelica specification, section 9.1)"), decl.name.span));
+                        }
+                        self.flow_prefixes.push(format!("{name}."));
+                    }
                     self.instantiate(&inner, &format!("{name}."), &mods, false)?;
                 }
             }
@@ -653,7 +663,7 @@ impl<'a> Flattener<'a> {
         let i = self.variables.len();
         self.index.insert(name.to_owned(), i);
         self.variables.push(v);
-        if decl.prefixes.flow {
+        if decl.prefixes.flow || self.flow_prefixes.iter().any(|p| name.starts_with(p.as_str())) {
             self.flow_variables.insert(i);
         }
         // A final attribute is not set again by a modifier outside it (section 7.2.6).

@@ -11,9 +11,9 @@
 //! - a `flow` variable sums to zero, inside elements counted positive and outside ones
 //!   negative: `a.f + b.f − c.f = 0`.
 //!
-//! A connector of a component that no `connect` joins as an inside element forms a set of its
-//! own: its flow variables are zero (section 9.2). The connectors of the compiled class itself
-//! get no such equation.
+//! A connector that no `connect` joins — one of a component as an inside element, one of the
+//! compiled class as an outside element — forms a set of its own: its flow variables are zero
+//! (section 9.2). Constants and parameters of connectors are not connected.
 
 use std::collections::HashMap;
 
@@ -119,6 +119,9 @@ impl<'a> Flattener<'a> {
             let span = first_span[set[0]];
             let members: Vec<(Vec<(String, usize)>, bool)> = set.iter().map(|&k| (self.connector_variables(&elements[k].0), elements[k].1)).collect();
             for (n, (relative, first)) in members[0].0.iter().enumerate() {
+                if self.variables[*first].is_parameter() {
+                    continue; // constants and parameters of connectors are not connected
+                }
                 if self.flow_variables.contains(first) {
                     let sum = members.iter().fold(Expr::Const(0.0), |acc, (vars, inside)| {
                         let term = Expr::Var(vars[n].1);
@@ -134,12 +137,13 @@ impl<'a> Flattener<'a> {
                 }
             }
         }
-        // Inside connectors that no connect joins: their flows are zero. A connector nested in
-        // another counts with the outer one.
+        // Connectors that no connect joins (a component's as inside, the compiled class's own
+        // as outside element): their flows are zero. A connector nested in another counts with
+        // the outer one.
         let mut unconnected: Vec<&String> = self
             .connectors
             .iter()
-            .filter(|p| p.contains('.') && !number.contains_key(&((*p).clone(), true)))
+            .filter(|p| !number.contains_key(&((*p).clone(), p.contains('.'))))
             .filter(|p| !self.connectors.iter().any(|q| p.starts_with(&format!("{q}."))))
             .collect();
         unconnected.sort();
