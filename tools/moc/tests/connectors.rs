@@ -11,7 +11,7 @@ use moc::syntax::SourceFile;
 fn build(name: &str, text: &str) -> Fmu {
     let package = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/connectors/Mech.mo")).unwrap();
     let file = SourceFile::new(format!("{name}.mo"), format!("{package}{text}"));
-    let out = fmu_build::target_dir().join("fmu-tests/moc-connectors");
+    let out = fmu_build::target_dir().join("fmu-tests/moc-connectors").join(name);
     Fmu::open(moc::build_fmu(&file, Some(name), &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
 }
 

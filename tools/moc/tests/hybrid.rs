@@ -17,10 +17,18 @@ fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/hybrid").join(format!("{name}.mo"))
 }
 
+/// A folder of its own for each FMU this process builds: tests run in parallel, and two of
+/// them may build the same model.
+fn out_dir() -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    fmu_build::target_dir().join("fmu-tests/moc-hybrid").join(n.to_string())
+}
+
 fn build(name: &str) -> Fmu {
     let path = fixture(name);
     let file = SourceFile::new(format!("{name}.mo"), std::fs::read_to_string(&path).unwrap());
-    let out = fmu_build::target_dir().join("fmu-tests/moc-hybrid");
+    let out = out_dir();
     Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
 }
 
@@ -288,8 +296,7 @@ fn the_switched_mount_changes_its_setting_with_hysteresis_on_the_input_speed() {
     // input, ramps 60 → 120 → 60 rad/s; a new input value is an event at the step's start.
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/SwitchedMount.mo");
     let file = SourceFile::new("SwitchedMount.mo", std::fs::read_to_string(&path).unwrap());
-    let out = fmu_build::target_dir().join("fmu-tests/moc-hybrid");
-    let fmu = Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let fmu = Fmu::open(moc::build_fmu(&file, None, &out_dir()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
     let mut instance = start(&fmu, 1e-8);
     let h = 1e-3;
     let speed = |t: f64| if t < 3.0 { 60.0 + 20.0 * t } else { 120.0 - 20.0 * (t - 3.0) };
@@ -312,8 +319,7 @@ fn an_if_equation_without_else_under_a_parameter_condition_selects_its_branch() 
     // that no host can change the structure the FMU was built for.
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/StructuralIf.mo");
     let file = SourceFile::new("StructuralIf.mo", std::fs::read_to_string(&path).unwrap());
-    let out = fmu_build::target_dir().join("fmu-tests/moc-hybrid");
-    let fmu = Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let fmu = Fmu::open(moc::build_fmu(&file, None, &out_dir()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
     let mounts = fmu.variable("mounts").unwrap();
     assert_eq!(format!("{:?}", mounts.variability), "Some(Constant)", "{mounts:?}");
     let mut instance = start(&fmu, 1e-8);
