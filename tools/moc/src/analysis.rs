@@ -72,10 +72,12 @@ impl SortedModel {
 pub struct AnalysisError {
     pub message: String,
     pub origins: Vec<Origin>,
+    /// The equations may constrain states: an index reduction may help.
+    pub(crate) index: bool,
 }
 
 fn error(message: String, origins: Vec<Origin>) -> AnalysisError {
-    AnalysisError { message, origins }
+    AnalysisError { message, origins, index: false }
 }
 
 /// Whether variable `i` is computed by the equations.
@@ -87,7 +89,28 @@ fn is_unknown(model: &FlatModel, i: usize, states: &[usize]) -> bool {
         && !states.contains(&i)
 }
 
+/// Sorts and solves the model; where its equations constrain its states (index above one), it
+/// reduces the index first ([`crate::index`]) and sorts the reduced model.
 pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
+    let backup = model.clone();
+    match analyse_once(model) {
+        Err(error) if error.index => {
+            let mut reduced = backup;
+            match crate::index::reduce(&mut reduced) {
+                Ok(true) => analyse_once(reduced),
+                Ok(false) => Err(error),
+                Err(e) if e.singular => Err(error),
+                Err(e) => {
+                    let origin = reduced.equations[e.equation].origin;
+                    Err(AnalysisError { message: format!("{} (the index reduction differentiates it: {})", e.message, error.message), origins: vec![origin], index: false })
+                }
+            }
+        }
+        other => other,
+    }
+}
+
+fn analyse_once(model: FlatModel) -> Result<SortedModel, AnalysisError> {
     let states = model.states();
     let derivatives: Vec<usize> = states.iter().map(|&x| model.derivative(x).expect("a state has a derivative")).collect();
     for &x in &states {
@@ -123,18 +146,19 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
         .collect();
     for (k, e) in model.equations.iter().enumerate() {
         if incidence[k].is_empty() {
-            let message = if e.residual.variables().iter().any(|v| states.contains(v)) {
-                format!(
-                    "the equation `0 = {}` constrains only states and known values: the model is of index above one (or over-determined), and moc does not reduce the index",
+            if e.residual.variables().iter().any(|v| states.contains(v)) {
+                let message = format!(
+                    "the equation `0 = {}` constrains only states and known values: the model is of index above one (or over-determined)",
                     model.show(&e.residual)
-                )
-            } else {
-                format!("the equation `0 = {}` contains no unknown: it over-determines the model", model.show(&e.residual))
-            };
+                );
+                return Err(AnalysisError { index: true, ..error(message, vec![e.origin]) });
+            }
+            let message = format!("the equation `0 = {}` contains no unknown: it over-determines the model", model.show(&e.residual));
             return Err(error(message, vec![e.origin]));
         }
     }
-    let blocks = blt::sort_with(&incidence, &candidates, unknowns.len()).map_err(|e| match e {
+    let singular = |e: &StructuralError| matches!(e, StructuralError::Singular { .. });
+    let blocks = blt::sort_with(&incidence, &candidates, unknowns.len()).map_err(|e| AnalysisError { index: singular(&e), ..match e {
         StructuralError::Count { equations, unknowns: n } => {
             let names: Vec<&str> = unknowns.iter().map(|&u| model.variables[u].name.as_str()).collect();
             error(
@@ -158,7 +182,7 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
                 equations.iter().map(|&e| model.equations[e].origin).collect(),
             )
         }
-    })?;
+    }})?;
     let mut solved = Vec::with_capacity(blocks.len());
     let mut equation_origins = vec![Vec::new(); model.variables.len()];
     let mut torn = false;

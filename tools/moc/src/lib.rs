@@ -6,6 +6,7 @@
 //! - [`flatten`]: name resolution, extends, modifiers and instances → the flat model;
 //! - [`flat`]: the flat model — variables and residual equations;
 //! - [`expr`]: flat expressions, the tree the later stages work on;
+//! - [`index`]: index reduction (Pantelides, dummy derivatives) where equations constrain states;
 //! - [`blt`]: matching and Tarjan's sorting into blocks;
 //! - [`analysis`]: the flat model sorted and solved block by block;
 //! - [`symbolic`]: differentiation and solving for an unknown;
@@ -20,6 +21,7 @@ pub mod codegen;
 pub mod expr;
 pub mod flat;
 pub mod flatten;
+pub mod index;
 pub mod interface;
 pub mod rules;
 pub mod symbolic;

@@ -119,6 +119,35 @@ fn builtin_derivative(f: Builtin, args: &[Expr], v: usize) -> Result<Expr, NotDi
     })
 }
 
+/// `∂e/∂time`: the derivative through the explicit `time` only (its variables held).
+pub fn time_partial(e: &Expr) -> Result<Expr, NotDifferentiable> {
+    // `time` as a variable no model has, differentiated, and put back.
+    const TIME: usize = usize::MAX;
+    fn with_time_as_variable(e: &Expr) -> Expr {
+        use Expr as E;
+        let f = |x: &Expr| Box::new(with_time_as_variable(x));
+        match e {
+            E::Time => E::Var(TIME),
+            E::Const(_) | E::Var(_) => e.clone(),
+            E::Neg(a) => E::Neg(f(a)),
+            E::Not(a) => E::Not(f(a)),
+            E::Add(a, b) => E::Add(f(a), f(b)),
+            E::Sub(a, b) => E::Sub(f(a), f(b)),
+            E::Mul(a, b) => E::Mul(f(a), f(b)),
+            E::Div(a, b) => E::Div(f(a), f(b)),
+            E::Pow(a, b) => E::Pow(f(a), f(b)),
+            E::Compare(r, a, b) => E::Compare(*r, f(a), f(b)),
+            E::And(a, b) => E::And(f(a), f(b)),
+            E::Or(a, b) => E::Or(f(a), f(b)),
+            E::If(c, a, b) => E::If(f(c), f(a), f(b)),
+            E::Call(g, args) => E::Call(*g, args.iter().map(with_time_as_variable).collect()),
+            E::Function(g, args) => E::Function(*g, args.iter().map(with_time_as_variable).collect()),
+        }
+    }
+    let d = differentiate(&with_time_as_variable(e), TIME)?;
+    Ok(d.substitute(&|i| (i == TIME).then_some(Expr::Time)))
+}
+
 /// Solves `residual = 0` for `v` when the residual is linear in `v`: `v = −r(v = 0) / (∂r/∂v)`.
 /// `None` when `v` enters non-linearly (or not at all, or only through a user function).
 pub fn solve_linear(residual: &Expr, v: usize) -> Option<Expr> {

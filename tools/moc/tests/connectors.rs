@@ -104,6 +104,38 @@ end Series;
 }
 
 #[test]
+fn a_damper_written_with_der_of_its_relative_position_needs_the_index_reduction() {
+    // The Damper's s_rel = flange_b.s − flange_a.s with der(s_rel) used: s_rel and the mass's
+    // position are states tied by an equation (index 2) until the reduction makes der(s_rel)
+    // algebraic. The damped oscillator m·s'' = −c·s − d·s'.
+    let fmu = build(
+        "Damped",
+        "model Damped
+  Mech.Fixed wall;
+  Mech.SpringDamper mount(c = 400, d = 8);
+  Mech.Mass mass(m = 2, s(start = 0.05));
+equation
+  connect(wall.flange, mount.flange_a);
+  connect(mount.flange_b, mass.flange_a);
+end Damped;
+",
+    );
+    let (m, c, d) = (2.0, 400.0, 8.0);
+    let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -c / m, -d / m]);
+    let x0 = DVector::from_vec(vec![0.05, 0.0]);
+    let mut instance = start(&fmu);
+    let h = 1e-2;
+    let mut worst = 0.0f64;
+    for k in 0..300 {
+        instance.do_step(k as f64 * h, h).unwrap();
+        let exact = linear(&a, &x0, (k + 1) as f64 * h);
+        worst = worst.max((instance.get_real_by_name("mass.s").unwrap() - exact[0]).abs());
+        worst = worst.max((instance.get_real_by_name("mount.damper.v_rel").unwrap() - exact[1]).abs() / 10.0);
+    }
+    assert!(worst <= 1e-6, "off the damped oscillator by {worst}");
+}
+
+#[test]
 fn signal_blocks_connect_outputs_to_inputs() {
     // A sine through a gain into an integrator and into a force on a free mass:
     // y = k·∫A·sin(w·t) dt = k·A·(1 − cos(w·t))/w.

@@ -1,9 +1,9 @@
 model M
-  Real x(start = 0);
+  Real x;
   Real y;
   Real z;
 equation
-  der(x) = y;
-  z = x;
-  z = 2 * x;
+  x + y = 1;
+  x = 2 * time;
+  x = 3 * time;
 end M;
