@@ -225,38 +225,40 @@ impl Reduction<'_> {
     }
 }
 
-/// A matching of every equation of `equations` to a distinct variable of `z` (tried in the
-/// order of `z`), by augmenting paths; the matched variables, or `None`.
+/// A matching of every equation of `equations` to a distinct variable of `z`, the matched
+/// set the best in the order of `z`: variables are taken in that order and kept when the
+/// equations can still be matched to all kept ones (the greedy algorithm is optimal here, the
+/// matchable sets being a transversal matroid). The matched variables, or `None`.
 fn match_equations(equations: &[usize], z: &[usize], vars: impl Fn(usize) -> Vec<usize>) -> Option<Vec<usize>> {
-    let adjacency: Vec<Vec<usize>> = equations.iter().map(|&e| {
-        let own = vars(e);
-        (0..z.len()).filter(|&j| own.contains(&z[j])).collect()
-    }).collect();
-    let mut owner = vec![usize::MAX; z.len()];
-    // A free variable first, in the order of preference; only then an augmenting path.
-    fn augment(i: usize, adjacency: &[Vec<usize>], owner: &mut [usize], seen: &mut [bool]) -> bool {
-        if let Some(&j) = adjacency[i].iter().find(|&&j| owner[j] == usize::MAX) {
-            owner[j] = i;
-            return true;
-        }
-        for &j in &adjacency[i] {
-            if !seen[j] {
-                seen[j] = true;
-                if augment(owner[j], adjacency, owner, seen) {
-                    owner[j] = i;
+    let incident: Vec<Vec<usize>> = z.iter().map(|&v| (0..equations.len()).filter(|&i| vars(equations[i]).contains(&v)).collect()).collect();
+    let mut owner = vec![usize::MAX; equations.len()]; // equation → index into z
+    fn augment(j: usize, incident: &[Vec<usize>], owner: &mut [usize], seen: &mut [bool]) -> bool {
+        for &i in &incident[j] {
+            if !seen[i] {
+                seen[i] = true;
+                if owner[i] == usize::MAX || augment(owner[i], incident, owner, seen) {
+                    owner[i] = j;
                     return true;
                 }
             }
         }
         false
     }
-    for i in 0..equations.len() {
-        let mut seen = vec![false; z.len()];
-        if !augment(i, &adjacency, &mut owner, &mut seen) {
-            return None;
+    let mut matched = 0;
+    for j in 0..z.len() {
+        if matched == equations.len() {
+            break;
+        }
+        let mut seen = vec![false; equations.len()];
+        if augment(j, &incident, &mut owner, &mut seen) {
+            matched += 1;
         }
     }
-    Some((0..z.len()).filter(|&j| owner[j] != usize::MAX).map(|j| z[j]).collect())
+    (matched == equations.len()).then(|| {
+        let mut chosen: Vec<usize> = owner.iter().map(|&j| z[j]).collect();
+        chosen.sort_by_key(|v| z.iter().position(|w| w == v));
+        chosen
+    })
 }
 
 /// Reduces the index of `model` where its equations constrain its states; `Ok(false)` when it

@@ -43,23 +43,68 @@ fn span(origin: flat::Origin) -> Span {
     Span::new(origin.start, origin.end)
 }
 
+/// moc's Modelica library (`tools/moc/library/Modelica.mo`, docs/library.md), part of moc:
+/// MSL classes under their names, read when a model names `Modelica` and defines no such class.
+pub const LIBRARY: &str = include_str!("../library/Modelica.mo");
+
+/// The text moc compiles for `file`: its own, and the library after it when the file names
+/// `Modelica` without defining it. Spans in the file keep their places; the library's come
+/// after the file's end (see [`library_note`]).
+fn with_library(file: &SourceFile, definition: &syntax::ast::StoredDefinition) -> Option<SourceFile> {
+    let defines = definition.classes.iter().any(|c| c.name.text == "Modelica");
+    let names = file.text.contains("Modelica.");
+    (names && !defines).then(|| SourceFile::new(file.path.clone(), format!("{}\n{LIBRARY}", file.text)))
+}
+
+/// A diagnostic that points into the library, rewritten to say so: it is rendered against the
+/// user's file, which does not hold the library's text.
+fn library_note(d: Diagnostic, file: &SourceFile, combined: &SourceFile) -> Diagnostic {
+    if (d.span.start as usize) <= file.text.len() {
+        return d;
+    }
+    let offset = file.text.len() as u32 + 1;
+    let library = SourceFile::new("moc library Modelica.mo", LIBRARY);
+    let at = library.location(d.span.start.saturating_sub(offset));
+    let line = library.line_text(at.line).trim().to_owned();
+    debug_assert!(combined.text.len() > file.text.len());
+    let mut moved = d;
+    moved.span = Span::default();
+    moved.with_note(format!("in moc's Modelica library, line {}: {line}", at.line))
+}
+
 /// Parses and flattens model `model` of `file` (the file's last model when `None`).
 pub fn flat(file: &SourceFile, model: Option<&str>) -> Result<flat::FlatModel, Diagnostic> {
+    Ok(flat_with_library(file, model)?.0)
+}
+
+/// [`flat`], and the source it read: `file` with the library after it, where it is used.
+fn flat_with_library(file: &SourceFile, model: Option<&str>) -> Result<(flat::FlatModel, SourceFile), Diagnostic> {
     let definition = syntax::parse(file)?;
-    rules::check(&definition)?;
-    flatten::flatten(&definition, model)
+    let Some(combined) = with_library(file, &definition) else {
+        rules::check(&definition)?;
+        return Ok((flatten::flatten(&definition, model)?, file.clone()));
+    };
+    // The compiled class is the file's, never the library's.
+    let last = definition.classes.last().map(|c| c.name.text.clone());
+    let model = model.map(str::to_owned).or(last);
+    let all = syntax::parse(&combined).map_err(|d| library_note(d, file, &combined))?;
+    rules::check(&all).map_err(|d| library_note(d, file, &combined))?;
+    let flat = flatten::flatten(&all, model.as_deref()).map_err(|d| library_note(d, file, &combined))?;
+    Ok((flat, combined))
 }
 
 /// Parses, flattens, analyses and generates code; everything but compiling the Rust.
 pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagnostic> {
-    let flat = flat(file, model)?;
+    let user = file;
+    let (flat, combined) = flat_with_library(file, model)?;
+    let file = &combined;
     let mut sorted = analysis::analyse(flat).map_err(|e| {
         let mut d = Diagnostic::error(e.message, e.origins.first().copied().map(span).unwrap_or_default());
         for other in e.origins.iter().skip(1).take(5) {
             let l = file.location(span(*other).start);
             d = d.with_note(format!("also the equation at {}:{}", file.path.display(), l));
         }
-        d
+        library_note(d, user, file)
     })?;
     sorted.sites = sorted
         .equation_origins
@@ -76,7 +121,7 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
         .collect();
     sorted.assertion_sites = sorted.model.assertions.iter().map(|a| format!("{}:{}", file.path.display(), file.location(a.origin.start))).collect();
     let interface_error = |e: interface::InterfaceError, sorted: &analysis::SortedModel| {
-        Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin))
+        library_note(Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin)), user, file)
     };
     // The GUID is a hash of the generated code, which contains the GUID: generate once with a
     // placeholder, hash, generate again.

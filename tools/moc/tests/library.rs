@@ -1,0 +1,136 @@
+//! Models written with moc's Modelica library (tools/moc/library/Modelica.mo) under the
+//! Modelica Standard Library's names, against analytic solutions: two masses on springs, an
+//! inertia driven through a gear, and a PI speed controller on an inertia.
+
+use fmi_import::{Fmu, Instance};
+use fmu_runtime::nalgebra::{DMatrix, DVector};
+use moc::syntax::SourceFile;
+
+fn build(name: &str, text: &str) -> Fmu {
+    let file = SourceFile::new(format!("{name}.mo"), text.to_owned());
+    let out = fmu_build::target_dir().join("fmu-tests/moc-library").join(name);
+    Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
+}
+
+fn start(fmu: &Fmu) -> Instance {
+    let mut instance = fmu.instantiate("library", false).unwrap();
+    instance.setup_experiment(Some(1e-10), 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    instance
+}
+
+#[test]
+fn two_masses_from_the_translational_library() {
+    let fmu = build(
+        "TwoMassOscillator",
+        "model TwoMassOscillator
+  Modelica.Mechanics.Translational.Components.Fixed fixed;
+  Modelica.Mechanics.Translational.Components.Spring spring1(c = 100);
+  Modelica.Mechanics.Translational.Components.Mass mass1(m = 1, s(start = 0.1, fixed = true), v(start = 0, fixed = true));
+  Modelica.Mechanics.Translational.Components.SpringDamper spring2(c = 50, d = 0.5);
+  Modelica.Mechanics.Translational.Components.Mass mass2(m = 2, s(start = 0, fixed = true), v(start = 0, fixed = true));
+equation
+  connect(fixed.flange, spring1.flange_a);
+  connect(spring1.flange_b, mass1.flange_a);
+  connect(mass1.flange_b, spring2.flange_a);
+  connect(spring2.flange_b, mass2.flange_a);
+end TwoMassOscillator;
+",
+    );
+    // The units of the library's types reach modelDescription.xml.
+    let s = fmu.variable("mass1.s").unwrap();
+    assert!(format!("{s:?}").contains("\"m\""), "{s:?}");
+    let (m1, m2, c1, c2, d) = (1.0, 2.0, 100.0, 50.0, 0.5);
+    let a = DMatrix::from_row_slice(4, 4, &[
+        0.0, 1.0, 0.0, 0.0,
+        -(c1 + c2) / m1, -d / m1, c2 / m1, d / m1,
+        0.0, 0.0, 0.0, 1.0,
+        c2 / m2, d / m2, -c2 / m2, -d / m2,
+    ]);
+    let x0 = DVector::from_vec(vec![0.1, 0.0, 0.0, 0.0]);
+    let mut instance = start(&fmu);
+    let h = 1e-2;
+    let mut worst = 0.0f64;
+    for k in 0..200 {
+        instance.do_step(k as f64 * h, h).unwrap();
+        let exact = (&a * ((k + 1) as f64 * h)).exp() * &x0;
+        for (name, i) in [("mass1.s", 0), ("mass2.s", 2), ("mass2.v", 3)] {
+            worst = worst.max((instance.get_real_by_name(name).unwrap() - exact[i]).abs());
+        }
+    }
+    assert!(worst <= 1e-6, "off the linear solution by {worst}");
+}
+
+#[test]
+fn an_inertia_driven_through_a_gear() {
+    // A torque of 2 N·m on a 0.01 kg·m² motor inertia, through a 4:1 gear to a 0.5 kg·m² load:
+    // the load's inertia seen at the motor is J_load/ratio², so the motor accelerates at
+    // 2/(0.01 + 0.5/16) rad/s² and the load at a quarter of that.
+    let fmu = build(
+        "GearDrive",
+        "model GearDrive
+  Modelica.Blocks.Sources.Constant torque(k = 2);
+  Modelica.Mechanics.Rotational.Sources.Torque source;
+  Modelica.Mechanics.Rotational.Components.Inertia motor(J = 0.01, phi(start = 0, fixed = true), w(start = 0, fixed = true));
+  Modelica.Mechanics.Rotational.Components.IdealGear gear(ratio = 4);
+  Modelica.Mechanics.Rotational.Components.Inertia load(J = 0.5);
+  Modelica.Mechanics.Rotational.Sensors.SpeedSensor speed;
+equation
+  connect(torque.y, source.tau);
+  connect(source.flange, motor.flange_a);
+  connect(motor.flange_b, gear.flange_a);
+  connect(gear.flange_b, load.flange_a);
+  connect(load.flange_b, speed.flange);
+end GearDrive;
+",
+    );
+    let a_motor = 2.0 / (0.01 + 0.5 / 16.0);
+    let mut instance = start(&fmu);
+    for k in 0..20 {
+        instance.do_step(k as f64 * 0.05, 0.05).unwrap();
+        let t = (k + 1) as f64 * 0.05;
+        let w_motor = instance.get_real_by_name("motor.w").unwrap();
+        let w_load = instance.get_real_by_name("speed.w").unwrap();
+        assert!((w_motor - a_motor * t).abs() <= 1e-6 * (1.0 + a_motor * t), "t = {t}: {w_motor}");
+        assert!((w_load - a_motor * t / 4.0).abs() <= 1e-6 * (1.0 + a_motor * t), "t = {t}: {w_load}");
+    }
+}
+
+#[test]
+fn a_pi_controller_holds_an_inertia_at_its_set_speed() {
+    // e = w_ref − w, x' = e/T, torque = k·(x + e), J·w' = torque: a linear system in (x, w)
+    // compared with its matrix exponential, w_ref = 10 rad/s.
+    let fmu = build(
+        "SpeedControl",
+        "model SpeedControl
+  Modelica.Blocks.Sources.Constant setPoint(k = 10);
+  Modelica.Blocks.Math.Feedback error;
+  Modelica.Blocks.Continuous.PI controller(k = 2, T = 0.5);
+  Modelica.Mechanics.Rotational.Sources.Torque drive;
+  Modelica.Mechanics.Rotational.Components.Inertia inertia(J = 0.2, phi(start = 0, fixed = true), w(start = 0, fixed = true));
+  Modelica.Mechanics.Rotational.Sensors.SpeedSensor sensor;
+equation
+  connect(setPoint.y, error.u1);
+  connect(sensor.w, error.u2);
+  connect(error.y, controller.u);
+  connect(controller.y, drive.tau);
+  connect(drive.flange, inertia.flange_a);
+  connect(inertia.flange_b, sensor.flange);
+end SpeedControl;
+",
+    );
+    let (k, t_i, j, w_ref) = (2.0, 0.5, 0.2, 10.0);
+    // z = (x, w, 1): x' = (w_ref − w)/T, w' = k·(x + w_ref − w)/J.
+    let a = DMatrix::from_row_slice(3, 3, &[0.0, -1.0 / t_i, w_ref / t_i, k / j, -k / j, k * w_ref / j, 0.0, 0.0, 0.0]);
+    let z0 = DVector::from_vec(vec![0.0, 0.0, 1.0]);
+    let mut instance = start(&fmu);
+    let mut worst = 0.0f64;
+    for n in 0..100 {
+        instance.do_step(n as f64 * 0.02, 0.02).unwrap();
+        let exact = (&a * ((n + 1) as f64 * 0.02)).exp() * &z0;
+        worst = worst.max((instance.get_real_by_name("inertia.w").unwrap() - exact[1]).abs());
+    }
+    assert!(worst <= 1e-6, "off the closed loop by {worst}");
+    assert!((instance.get_real_by_name("inertia.w").unwrap() - w_ref).abs() < 0.05, "settles at the set speed");
+}
