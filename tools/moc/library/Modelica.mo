@@ -131,7 +131,7 @@ package Modelica "The part of the Modelica Standard Library that moc ships"
         parameter Modelica.Units.SI.Time T(start = 1, min = 0);
         parameter Real x_start = 0;
         extends Modelica.Blocks.Interfaces.SISO;
-        Real x(start = x_start, fixed = true) "the integrator's state";
+        output Real x(start = x_start, fixed = true) "the integrator's state";
       equation
         der(x) = u / T;
         y = k * (x + u);

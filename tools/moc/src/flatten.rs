@@ -238,6 +238,8 @@ struct Flattener<'a> {
     connectors: std::collections::HashSet<String>,
     /// `flow` components of a record type: the prefixes of their variables (`c.f.`).
     flow_prefixes: Vec<String>,
+    /// `input` or `output` as declared, at any level of the instance tree.
+    declared_causality: HashMap<usize, ast::Causality>,
     /// The `connect` equations: the two elements (path, inside) and where.
     connections: Vec<((String, bool), (String, bool), ast::Span)>,
 }
@@ -313,6 +315,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         flow_variables: std::collections::HashSet::new(),
         connectors: std::collections::HashSet::new(),
         flow_prefixes: Vec::new(),
+        declared_causality: HashMap::new(),
         connections: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
@@ -450,6 +453,11 @@ impl<'a> Flattener<'a> {
                             }
                         }
                     }
+                    // A base class with a prefix (`model CA = input A`) is the class's only
+                    // element (section 7.1).
+                    if matches!(&self.lookup.class(base, Some(class)).map(|c| &c.class.body), Some(ClassBody::Short { causality: Some(_), .. })) && elements.len() > 1 {
+                        return Err(err(format!("`{base}` has a prefix (input or output): a class extending it can have no other element (Modelica specification, section 7.1)"), base.span));
+                    }
                     let mut mods = extends_mods.clone();
                     if let Some(m) = modification {
                         // Modifications on the extends clause apply inside the base, written in this class.
@@ -530,7 +538,7 @@ impl<'a> Flattener<'a> {
                     mods.extend(type_mods);
                     let (type_causality, connector) = self.short_class_traits(&decl.type_name, &scope);
                     if connector {
-                        self.connectors.insert(name.clone());
+                        self.connector_component(decl, &name)?;
                     }
                     self.scalar(decl, &name, ty, &mods, &scope, top, decl.prefixes.causality.or(type_causality))?;
                 }
@@ -567,16 +575,32 @@ impl<'a> Flattener<'a> {
                                 return Err(err("a connector has no equations (Modelica specification, section 4.6)", eq.span()));
                             }
                         }
-                        self.connectors.insert(name.clone());
+                        self.connector_component(decl, &name)?;
+                    }
+                    if decl.prefixes.flow && !matches!(inner.class.kind, ClassKind::Record | ClassKind::Connector) {
+                        return Err(err(format!("`{name}` is a component of the {} `{}`: flow applies to components of types, records and connectors (Modelica specification, section 4.4.2.2)", inner.class.kind.keyword(), decl.type_name), decl.name.span));
+                    }
+                    // A prefix input or output on a structured component whose elements have one
+                    // already is a conflict (section 4.4.2.2).
+                    let (short_causality, _) = self.short_class_traits(&decl.type_name, &scope);
+                    if decl.prefixes.causality.or(short_causality).is_some() {
+                        if let ClassBody::Long { elements, .. } = &inner.class.body {
+                            if let Some(Element::Component(c)) = elements.iter().find(|e| matches!(e, Element::Component(c) if c.prefixes.causality.is_some())) {
+                                return Err(err(format!("`{name}` is declared input or output, and its element `{}` already is (Modelica specification, section 4.4.2.2)", c.name.text), decl.name.span));
+                            }
+                        }
                     }
                     if decl.prefixes.flow {
                         // `flow R f`: every variable of the record is a flow variable.
-                        if scope.class.kind != ClassKind::Connector {
-                            return Err(err(format!("`{name}` is declared flow outside a connector: flow variables belong to connectors (Modelica specification, section 9.1)"), decl.name.span));
-                        }
                         self.flow_prefixes.push(format!("{name}."));
                     }
                     self.instantiate(&inner, &format!("{name}."), &mods, false)?;
+                    // A block's public connectors have only inputs and outputs (section 4.6).
+                    if class.class.kind == ClassKind::Block && inner.class.kind == ClassKind::Connector && !protected {
+                        if let Some((_, i)) = self.connector_variables(&name).into_iter().find(|(_, i)| !self.variables[*i].is_parameter() && !self.declared_causality.contains_key(i)) {
+                            return Err(err(format!("`{}` of the block `{}` is neither input nor output: the public connectors of a block have inputs and outputs only (Modelica specification, section 4.6)", self.variables[i].name, class.class.name.text), decl.name.span));
+                        }
+                    }
                 }
             }
         }
@@ -647,9 +671,6 @@ impl<'a> Flattener<'a> {
             None if ty == Type::Real => Variability::Continuous,
             None => Variability::Discrete,
         };
-        if decl.prefixes.flow && scope.class.kind != ClassKind::Connector {
-            return Err(err(format!("`{name}` is declared flow outside a connector: flow variables belong to connectors (Modelica specification, section 9.1)"), decl.name.span));
-        }
         let causality = match (top, declared_causality) {
             (true, Some(ast::Causality::Input)) => Causality::Input,
             (true, Some(ast::Causality::Output)) => Causality::Output,
@@ -665,6 +686,9 @@ impl<'a> Flattener<'a> {
         self.variables.push(v);
         if decl.prefixes.flow || self.flow_prefixes.iter().any(|p| name.starts_with(p.as_str())) {
             self.flow_variables.insert(i);
+        }
+        if let Some(c) = declared_causality {
+            self.declared_causality.insert(i, c);
         }
         // A final attribute is not set again by a modifier outside it (section 7.2.6).
         for attribute in ATTRIBUTES {
@@ -897,8 +921,8 @@ impl<'a> Flattener<'a> {
             ExprKind::Array(_) | ExprKind::Matrix(_) => return Err(Diagnostic::unsupported("arrays", e.span)),
             ExprKind::Time => match names {
                 Names::Function(_) => return Err(err("`time` cannot be used in a function", e.span)),
-                Names::Instance(_) if scope.class.kind == ClassKind::Record => {
-                    return Err(err("`time` is not available in a record, only in models and blocks (Modelica specification, section 3.6.7)", e.span))
+                Names::Instance(_) if matches!(scope.class.kind, ClassKind::Record | ClassKind::Connector) => {
+                    return Err(err("`time` is not available in a record or connector, only in models and blocks (Modelica specification, section 3.6.7)", e.span))
                 }
                 Names::Instance(_) => (Expr::Time, Ty::Real),
             },

@@ -9,8 +9,8 @@
 //!
 //! - §4.8: the predefined types' names (`Real`, `Integer`, `Boolean`, `String`) are reserved:
 //!   no class or component may be named so;
-//! - §4.6 (record): a record has no equations or algorithms, no `input`/`output` components
-//!   and no protected section;
+//! - §4.6 (record, connector): a record or connector has no equations or algorithms and no
+//!   protected section, a record no `input`/`output` components;
 //! - §4.2: one name declares one element of a class (a component and a class of one name
 //!   included).
 
@@ -43,8 +43,9 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
     let ClassBody::Long { elements, equations, initial_equations, algorithms, initial_algorithms, .. } = &c.body else {
         return Ok(());
     };
-    if c.kind == ClassKind::Record {
-        let section = |what: &str, span| Err(Diagnostic::error(format!("a record has no {what} (Modelica specification, section 4.6: a record's components are its only content)"), span));
+    if matches!(c.kind, ClassKind::Record | ClassKind::Connector) {
+        let kind = c.kind.keyword();
+        let section = |what: &str, span| Err(Diagnostic::error(format!("a {kind} has no {what} (Modelica specification, section 4.6: a {kind}'s components are its only content)"), span));
         if let Some(e) = equations.first() {
             return section("equation section", e.span());
         }
@@ -64,6 +65,9 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
             Element::Component(d) => {
                 reserved(&d.name, "component")?;
                 if c.kind == ClassKind::Record {
+                    if d.prefixes.flow {
+                        return Err(Diagnostic::error(format!("the record component `{}` cannot be flow (Modelica specification, section 4.6: flow belongs to connectors)", d.name.text), d.name.span));
+                    }
                     if let Some(causality) = d.prefixes.causality {
                         return Err(Diagnostic::error(
                             format!("the record component `{}` cannot be {} (Modelica specification, section 4.6: no input or output in a record)", d.name.text, format!("{causality:?}").to_lowercase()),
@@ -78,14 +82,15 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
                 (&inner.name, inner.visibility, "class")
             }
             Element::Extends { visibility, base, .. } => {
-                if c.kind == ClassKind::Record && *visibility == Visibility::Protected {
-                    return Err(Diagnostic::error("a record has no protected section (Modelica specification, section 4.6)", base.span));
+                if matches!(c.kind, ClassKind::Record | ClassKind::Connector) && *visibility == Visibility::Protected {
+                    return Err(Diagnostic::error(format!("a {} has no protected section (Modelica specification, section 4.6)", c.kind.keyword()), base.span));
                 }
                 continue;
             }
         };
-        if c.kind == ClassKind::Record && visibility == Visibility::Protected {
-            return Err(Diagnostic::error(format!("the record {kind} `{}` is protected, but a record has no protected section (Modelica specification, section 4.6)", name.text), name.span));
+        if matches!(c.kind, ClassKind::Record | ClassKind::Connector) && visibility == Visibility::Protected {
+            let class_kind = c.kind.keyword();
+            return Err(Diagnostic::error(format!("the {class_kind} {kind} `{}` is protected, but a {class_kind} has no protected section (Modelica specification, section 4.6)", name.text), name.span));
         }
         if !declared.insert(name.text.as_str()) {
             return Err(Diagnostic::error(

@@ -11,9 +11,11 @@
 //! - a `flow` variable sums to zero, inside elements counted positive and outside ones
 //!   negative: `a.f + b.f − c.f = 0`.
 //!
-//! A connector that no `connect` joins — one of a component as an inside element, one of the
-//! compiled class as an outside element — forms a set of its own: its flow variables are zero
-//! (section 9.2). Constants and parameters of connectors are not connected.
+//! Every connector is an inside element once, of the class its component is in (a connector of
+//! the compiled class itself: of nothing); one that no `connect` joins as such forms a set of its
+//! own, and its flow variables are zero (section 9.2). Constants and parameters of connectors
+//! are not connected but must agree; a set has at most one signal source; a connector has as
+//! many flow as potential variables.
 
 use std::collections::HashMap;
 
@@ -29,7 +31,7 @@ type Element = (String, bool);
 impl<'a> Flattener<'a> {
     /// The scalar variables of the connector instance `path`, by their names relative to it
     /// (`""` for a connector that is one scalar, such as `RealInput u`), sorted.
-    fn connector_variables(&self, path: &str) -> Vec<(String, usize)> {
+    pub(super) fn connector_variables(&self, path: &str) -> Vec<(String, usize)> {
         if let Some(&i) = self.index.get(path) {
             return vec![(String::new(), i)];
         }
@@ -37,6 +39,42 @@ impl<'a> Flattener<'a> {
         let mut out: Vec<(String, usize)> = self.index.iter().filter_map(|(name, &i)| name.strip_prefix(&inner).map(|r| (r.to_owned(), i))).collect();
         out.sort();
         out
+    }
+
+    /// A component of a connector class, `name`: registered, and checked (section 9.3).
+    pub(super) fn connector_component(&mut self, decl: &ast::ComponentDecl, name: &str) -> Result<(), Diagnostic> {
+        if let Some(v) = decl.prefixes.variability.filter(|v| matches!(v, ast::Variability::Constant | ast::Variability::Parameter)) {
+            let word = if v == ast::Variability::Constant { "constant" } else { "parameter" };
+            return Err(err(format!("the connector `{}` is declared {word}: a connector component cannot be (Modelica specification, section 9.3)", decl.name.text), decl.name.span));
+        }
+        self.connectors.insert(name.to_owned());
+        Ok(())
+    }
+
+    /// A connector with flow variables has as many potentials (section 9.3.1), counted without
+    /// parameters, constants and causal variables.
+    fn balanced(&self, path: &str, name: &Name) -> Result<(), Diagnostic> {
+        let vars = self.connector_variables(path);
+        let flows = vars.iter().filter(|(_, i)| self.flow_variables.contains(i)).count();
+        let potentials = vars.iter().filter(|(_, i)| !self.flow_variables.contains(i) && !self.variables[*i].is_parameter() && !self.declared_causality.contains_key(i)).count();
+        if flows > 0 && flows != potentials {
+            return Err(err(format!("`{name}` has {potentials} potential and {flows} flow variables: a connector with flow variables has as many potential ones (Modelica specification, section 9.3.1)"), name.span));
+        }
+        Ok(())
+    }
+
+    /// Whether the first part of `name` (seen from `prefix`) is a connector: the element is
+    /// outside; else it is a connector of a component, inside. More than one component before
+    /// the connector is not a form `connect` takes (section 9.1).
+    fn inside(&self, name: &Name, prefix: &str) -> Result<bool, Diagnostic> {
+        let part = |k: usize| format!("{prefix}{}", name.parts[..k].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join("."));
+        if self.connectors.contains(&part(1)) {
+            return Ok(false);
+        }
+        if name.parts.len() >= 2 && self.connectors.contains(&part(2)) {
+            return Ok(true);
+        }
+        Err(err(format!("connect() takes a connector `c` or a connector of a component `m.c`, not `{name}` (Modelica specification, section 9.1)"), name.span))
     }
 
     /// `connect(a, b)` written in an instance under `prefix`: checked, and kept for the sets.
@@ -52,6 +90,9 @@ impl<'a> Flattener<'a> {
         if paths[0] == paths[1] {
             return Err(err(format!("connect({a}, {b}) joins a connector to itself"), span));
         }
+        let (inside_a, inside_b) = (self.inside(a, prefix)?, self.inside(b, prefix)?);
+        self.balanced(&paths[0], a)?;
+        self.balanced(&paths[1], b)?;
         let (va, vb) = (self.connector_variables(&paths[0]), self.connector_variables(&paths[1]));
         let shown = |r: &str, n: &Name| if r.is_empty() { n.to_string() } else { format!("{n}.{r}") };
         for (r, i) in &va {
@@ -62,6 +103,19 @@ impl<'a> Flattener<'a> {
             if x.ty != y.ty {
                 return Err(err(format!("connect({a}, {b}): `{}` is a {:?} and `{}` a {:?} (Modelica specification, section 9.3)", shown(r, a), x.ty, shown(r, b), y.ty), span));
             }
+            if x.is_parameter() || y.is_parameter() {
+                // Constants and parameters are not connected, but must agree (section 9.3).
+                let (p, q) = (self.parameter_value(&Expr::Var(*i)), self.parameter_value(&Expr::Var(*j)));
+                if x.variability != y.variability || p.is_none() || p != q {
+                    return Err(err(format!("connect({a}, {b}): `{}` and `{}` are constants or parameters that differ (in variability or value) (Modelica specification, section 9.3)", shown(r, a), shown(r, b)), span));
+                }
+                continue;
+            }
+            let (ci, cj) = (self.declared_causality.get(i), self.declared_causality.get(j));
+            if ci.is_some() != cj.is_some() {
+                let (causal, other) = if ci.is_some() { (shown(r, a), shown(r, b)) } else { (shown(r, b), shown(r, a)) };
+                return Err(err(format!("connect({a}, {b}): `{causal}` is an input or output and `{other}` is neither (Modelica specification, section 9.3)"), span));
+            }
             if self.flow_variables.contains(i) != self.flow_variables.contains(j) {
                 let (flow, other) = if self.flow_variables.contains(i) { (shown(r, a), shown(r, b)) } else { (shown(r, b), shown(r, a)) };
                 return Err(err(format!("connect({a}, {b}): `{flow}` is a flow variable and `{other}` is not (Modelica specification, section 9.3)"), span));
@@ -71,7 +125,7 @@ impl<'a> Flattener<'a> {
             return Err(err(format!("connect({a}, {b}): `{}` has no counterpart in `{a}`: connected connectors have the same variables (Modelica specification, section 9.3)", shown(r, b)), span));
         }
         let [pa, pb] = paths;
-        self.connections.push(((pa, a.parts.len() > 1), (pb, b.parts.len() > 1), span));
+        self.connections.push(((pa, inside_a), (pb, inside_b), span));
         Ok(())
     }
 
@@ -114,6 +168,14 @@ impl<'a> Flattener<'a> {
             });
             sets[s].push(k);
         }
+        // Every connector is balanced, connected or not.
+        let mut outer: Vec<&String> = self.connectors.iter().filter(|p| !self.connectors.iter().any(|q| p.starts_with(&format!("{q}.")))).collect();
+        outer.sort();
+        for path in outer {
+            let at = self.connector_variables(path).first().map(|&(_, i)| self.variables[i].origin).unwrap_or_default();
+            let name = Name { parts: vec![ast::Ident { text: path.clone(), span: super::span_of(at) }], span: super::span_of(at) };
+            self.balanced(path, &name)?;
+        }
         let mut out = Vec::new();
         for set in &sets {
             let span = first_span[set[0]];
@@ -121,6 +183,17 @@ impl<'a> Flattener<'a> {
             for (n, (relative, first)) in members[0].0.iter().enumerate() {
                 if self.variables[*first].is_parameter() {
                     continue; // constants and parameters of connectors are not connected
+                }
+                // One signal source per set: an inside output or an outside input (section 9.3).
+                let sources: Vec<usize> = members
+                    .iter()
+                    .map(|(vars, inside)| (vars[n].1, *inside))
+                    .filter(|&(i, inside)| matches!((self.declared_causality.get(&i), inside), (Some(ast::Causality::Output), true) | (Some(ast::Causality::Input), false)))
+                    .map(|(i, _)| i)
+                    .collect();
+                if sources.len() > 1 {
+                    let names: Vec<&str> = sources.iter().map(|&i| self.variables[i].name.as_str()).collect();
+                    return Err(err(format!("one connection set has {} signal sources, {}: a set has at most one (an inside output or an outside input) (Modelica specification, section 9.3)", sources.len(), names.join(" and ")), span));
                 }
                 if self.flow_variables.contains(first) {
                     let sum = members.iter().fold(Expr::Const(0.0), |acc, (vars, inside)| {
@@ -143,7 +216,7 @@ impl<'a> Flattener<'a> {
         let mut unconnected: Vec<&String> = self
             .connectors
             .iter()
-            .filter(|p| !number.contains_key(&((*p).clone(), p.contains('.'))))
+            .filter(|p| !number.contains_key(&((*p).clone(), true)))
             .filter(|p| !self.connectors.iter().any(|q| p.starts_with(&format!("{q}."))))
             .collect();
         unconnected.sort();

@@ -1,27 +1,14 @@
-connector Pin
+connector A
   Real v;
   flow Real i;
-end Pin;
-connector Node
-  Real v;
+end A;
+connector B
+  flow Real v;
   Real i;
-end Node;
-connector Port
-  Real v;
-end Port;
-model R
-  Pin p;
-  Pin n;
-  parameter Real r = 1;
-equation
-  p.v - n.v = r * p.i;
-  p.i + n.i = 0;
-end R;
+end B;
 model M
-  R r1;
-  Node node;
+  A a;
+  B b;
 equation
-  connect(r1.p, node);
-  node.v = 1;
-  node.i = 0;
+  connect(a, b);
 end M;
