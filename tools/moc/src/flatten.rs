@@ -347,6 +347,12 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
             _ => {}
         }
     }
+    // modelDescription.xml needs one variable at least: a model without any shows the time.
+    if !f.variables.iter().any(|v| !v.is_hidden()) {
+        let origin = origin(root.class.name.span);
+        f.variables.push(Variable { description: "the simulation time (the model has no variables)".into(), ..Variable::new("time", Type::Real, Variability::Continuous, Causality::Local, origin) });
+        equations.push(Equation::residual(Expr::sub(Expr::Var(f.variables.len() - 1), Expr::Time), origin));
+    }
     equations.extend(f.connection_equations()?);
     equations.append(&mut f.event_equations);
     hybrid::check_pre(&f.variables, &f.continuous_pre)?;

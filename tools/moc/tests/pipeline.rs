@@ -128,3 +128,18 @@ fn the_compiled_fmu_follows_the_analytic_solution() {
     }
     assert!((instance.get_real_by_name("c").unwrap() - 2.0 * zeta * (k * m).sqrt()).abs() < 1e-12);
 }
+
+#[test]
+fn a_model_without_variables_builds_an_fmu_with_one() {
+    // FMI 2.0's schema wants one ScalarVariable at least: the FMU shows the time.
+    let file = moc::syntax::SourceFile::new("Empty.mo", "model Empty\nend Empty;\n");
+    let out = tempfile::tempdir().unwrap();
+    let fmu = fmi_import::Fmu::open(moc::build_fmu(&file, None, out.path()).unwrap()).unwrap();
+    assert_eq!(fmu.description().model_variables.len(), 1);
+    let mut instance = fmu.instantiate("empty", false).unwrap();
+    instance.setup_experiment(None, 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    instance.do_step(0.0, 0.5).unwrap();
+    assert_eq!(instance.get_real_by_name("time").unwrap(), 0.5);
+}
