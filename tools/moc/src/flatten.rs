@@ -933,7 +933,13 @@ impl<'a> Flattener<'a> {
                 Names::Instance(_) => (Expr::Time, Ty::Real),
             },
             ExprKind::Ref(name) => {
-                let x = self.reference(name, names)?;
+                let x = match self.reference(name, names) {
+                    Ok(x) => x,
+                    Err(e) => match self.package_constant(name, scope, 0) {
+                        Some(constant) => return Ok(constant),
+                        None => return Err(e),
+                    },
+                };
                 if let (Names::Instance(_), Some(written)) = (names, &self.written_in) {
                     let first = &name.parts[0];
                     if !self.declares(written, &first.text, 0) {
@@ -1061,6 +1067,44 @@ impl<'a> Flattener<'a> {
             v.binding = Some(Expr::Const(value));
             self.constants.insert(p, value);
         }
+    }
+
+    /// A constant that `name` reaches through classes rather than instances (section 5.3): a
+    /// package's (`Modelica.Constants.pi`) or an enclosing class's (`x` declared `constant` in
+    /// a class around the scope), with its value and type. `None` when there is none.
+    fn package_constant(&mut self, name: &Name, scope: &Scoped<'a>, depth: usize) -> Option<(Expr, Ty)> {
+        if depth > 16 {
+            return None;
+        }
+        let last = name.parts.last()?;
+        let classes: Vec<Scoped<'a>> = if name.parts.len() > 1 {
+            let path = Name { parts: name.parts[..name.parts.len() - 1].to_vec(), span: name.span };
+            vec![self.lookup.class(&path, Some(scope))?]
+        } else {
+            // The scope's enclosing classes, innermost first.
+            (0..scope.parents.len()).rev().map(|k| Scoped { class: scope.parents[k], parents: scope.parents[..k].to_vec() }).collect()
+        };
+        for class in classes {
+            let ClassBody::Long { elements, .. } = &class.class.body else { continue };
+            let Some(decl) = elements.iter().find_map(|e| match e {
+                Element::Component(c) if c.name.text == last.text && c.prefixes.variability == Some(ast::Variability::Constant) => Some(c),
+                _ => None,
+            }) else {
+                continue;
+            };
+            let binding = decl.binding()?;
+            let outer = self.written_in.take();
+            let typed = self.with_events(false, |this| this.typed(binding, &Names::Instance(""), &class));
+            self.written_in = outer;
+            let (value, ty) = typed.ok()?;
+            let declared = match decl.type_name.to_string().as_str() {
+                "Integer" => Ty::Integer,
+                "Boolean" => Ty::Boolean,
+                _ => Ty::Real,
+            };
+            return value.constant().map(|c| (Expr::Const(c), if ty == Ty::Any { declared } else { declared.unite(ty).unwrap_or(declared) }));
+        }
+        None
     }
 
     /// The kind of the class of component `name` declared in `class` or one of its bases,

@@ -72,6 +72,26 @@ fn library_note(d: Diagnostic, file: &SourceFile, combined: &SourceFile) -> Diag
     moved.with_note(format!("in moc's Modelica library, line {}: {line}", at.line))
 }
 
+/// The dotted name of the class `flatten` compiles when none is named: the file's last class,
+/// inside a package its last model, block or package, and so on.
+fn default_model(definition: &syntax::ast::StoredDefinition) -> Option<String> {
+    use syntax::ast::{ClassBody, ClassKind, Element};
+    let mut class = definition.classes.last()?;
+    let mut name = class.name.text.clone();
+    while class.kind == ClassKind::Package {
+        let ClassBody::Long { elements, .. } = &class.body else { break };
+        let Some(inner) = elements.iter().rev().find_map(|e| match e {
+            Element::Class(c) if matches!(c.kind, ClassKind::Model | ClassKind::Block | ClassKind::Package) => Some(c),
+            _ => None,
+        }) else {
+            break;
+        };
+        name = format!("{name}.{}", inner.name.text);
+        class = inner;
+    }
+    Some(name)
+}
+
 /// Parses and flattens model `model` of `file` (the file's last model when `None`).
 pub fn flat(file: &SourceFile, model: Option<&str>) -> Result<flat::FlatModel, Diagnostic> {
     Ok(flat_with_library(file, model)?.0)
@@ -84,9 +104,9 @@ fn flat_with_library(file: &SourceFile, model: Option<&str>) -> Result<(flat::Fl
         rules::check(&definition)?;
         return Ok((flatten::flatten(&definition, model)?, file.clone()));
     };
-    // The compiled class is the file's, never the library's.
-    let last = definition.classes.last().map(|c| c.name.text.clone());
-    let model = model.map(str::to_owned).or(last);
+    // The compiled class is the file's, never the library's: its last class, or inside a
+    // package the package's last model or block (as flatten chooses without the library).
+    let model = model.map(str::to_owned).or_else(|| default_model(&definition));
     let all = syntax::parse(&combined).map_err(|d| library_note(d, file, &combined))?;
     rules::check(&all).map_err(|d| library_note(d, file, &combined))?;
     let flat = flatten::flatten(&all, model.as_deref()).map_err(|d| library_note(d, file, &combined))?;

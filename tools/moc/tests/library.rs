@@ -134,3 +134,32 @@ end SpeedControl;
     assert!(worst <= 1e-6, "off the closed loop by {worst}");
     assert!((instance.get_real_by_name("inertia.w").unwrap() - w_ref).abs() < 0.05, "settles at the set speed");
 }
+
+#[test]
+fn signal_sources_read_the_library_constants() {
+    // Sine uses Modelica.Constants.pi; a package constant and one of an enclosing class are
+    // read the same way.
+    let fmu = build(
+        "Signals",
+        "package Settings
+  constant Real gain = 3;
+  model Scaled
+    Modelica.Blocks.Sources.Sine sine(amplitude = 2, f = 0.5, phase = 0.1);
+    Modelica.Blocks.Math.Gain gain(k = Settings.gain);
+    output Real y = gain.y;
+    output Real two_pi = 2 * Modelica.Constants.pi;
+  equation
+    connect(sine.y, gain.u);
+  end Scaled;
+end Settings;
+",
+    );
+    let mut instance = start(&fmu);
+    for k in 0..20 {
+        instance.do_step(k as f64 * 0.1, 0.1).unwrap();
+        let t = (k + 1) as f64 * 0.1;
+        let expected = 3.0 * 2.0 * (2.0 * std::f64::consts::PI * 0.5 * t + 0.1).sin();
+        assert!((instance.get_real_by_name("y").unwrap() - expected).abs() < 1e-12, "t = {t}");
+    }
+    assert_eq!(instance.get_real_by_name("two_pi").unwrap(), 2.0 * std::f64::consts::PI);
+}

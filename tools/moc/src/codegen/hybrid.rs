@@ -80,8 +80,8 @@ pub(super) fn integrated(sorted: &SortedModel) -> Vec<bool> {
 /// The assignment `variable := value` of a discrete variable at an event; for a relation that
 /// generates events of the integration (its indicator `z` depends on a state or time): the
 /// other value than at the event's start where `z` is exactly zero, outside the
-/// initialization — the integrator (the host's, in Model Exchange) located the crossing on
-/// that point. A relation of inputs and discrete values is evaluated as written.
+/// initialization and the event iteration at the start time — the integrator (the host's, in
+/// Model Exchange) located the crossing on that point. A relation of inputs and discrete values is evaluated as written.
 pub(super) fn assignment(names: &Names, i: usize, value: &Expr) -> String {
     let var = |i: usize| names.var(i);
     let model = &names.sorted.model;
@@ -227,7 +227,8 @@ fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni,
         let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
         writeln!(out, "        bools[{}] = {start} + v[{}] * {interval} <= t + tolerance;", names.vrs[sample.active], names.vrs[sample.count]).unwrap();
     }
-    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t, false);").unwrap();
+    // The iteration at the start time follows no crossing: its relations are as written.
+    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t, initial);").unwrap();
     writeln!(out, "        let reinit = react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
     writeln!(out, "        if update.terminate {{ settled = true; break; }}").unwrap();
     writeln!(out, "        if !reinit && !pre_differs(&mut v, &mut ints, &mut bools) {{").unwrap();
