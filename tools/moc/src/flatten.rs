@@ -32,6 +32,20 @@ use crate::syntax::Diagnostic;
 mod connections;
 mod hybrid;
 
+/// `name` with its first part replaced by what an import of `class` makes it stand for
+/// (`SI.Position` with `import SI = Modelica.Units.SI;`), if an import names it.
+fn imported(class: &ClassDef, name: &Name) -> Option<Name> {
+    let ClassBody::Long { elements, .. } = &class.body else { return None };
+    elements.iter().find_map(|e| match e {
+        Element::Import { alias, name: target, .. } if alias.text == name.parts[0].text => {
+            let mut parts = target.parts.clone();
+            parts.extend(name.parts[1..].iter().cloned());
+            Some(Name { parts, span: name.span })
+        }
+        _ => None,
+    })
+}
+
 fn has_time_or_call(e: &Expr) -> bool {
     matches!(e, Expr::Time | Expr::Function(..)) || e.children().iter().any(|c| has_time_or_call(c))
 }
@@ -151,6 +165,12 @@ impl<'a> Lookup<'a> {
                 }),
                 None => self.top.iter().find(|k| &k.name.text == first).map(|k| (k, Vec::new())),
             };
+            // After the class's own elements, its imports (section 13.2.1).
+            if found.is_none() {
+                if let Some(target) = scope.and_then(|c| imported(c, name)) {
+                    return self.find(&target, None, protected_ok);
+                }
+            }
             if let Some((mut class, mut parents)) = found {
                 for part in &name.parts[1..] {
                     let next = nested(class).find(|k| k.name.text == part.text)?;
@@ -172,6 +192,9 @@ impl<'a> Lookup<'a> {
 struct Modifier<'a> {
     modification: &'a Modification,
     scope: String,
+    /// The class it is written in, where its expressions look up classes, functions and
+    /// constants (`None`: the class of the element it modifies).
+    written: Option<Scoped<'a>>,
 }
 
 /// What a component declaration resolves to.
@@ -467,7 +490,7 @@ impl<'a> Flattener<'a> {
                     let mut mods = extends_mods.clone();
                     if let Some(m) = modification {
                         // Modifications on the extends clause apply inside the base, written in this class.
-                        mods.insert(0, Modifier { modification: m, scope: String::new() });
+                        mods.insert(0, Modifier { modification: m, scope: String::new(), written: Some(class.clone()) });
                     }
                     let inner = self.contents(&b, mods, depth + 1)?;
                     // Every name the extends-modification modifies is a component of the base.
@@ -487,11 +510,11 @@ impl<'a> Flattener<'a> {
                 Element::Component(decl) => {
                     let mods: Vec<Modifier<'a>> = extends_mods
                         .iter()
-                        .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone() }))
+                        .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone(), written: m.written.clone() }))
                         .collect();
                     out.components.push((decl, class.clone(), mods, decl.prefixes.visibility == ast::Visibility::Protected));
                 }
-                Element::Class(_) => {}
+                Element::Class(_) | Element::Import { .. } => {}
             }
         }
         out.equations.extend(equations.iter().map(|e| (e, class.clone())));
@@ -529,11 +552,11 @@ impl<'a> Flattener<'a> {
             // Outer modifiers of this component, outermost first.
             let mut mods: Vec<Modifier<'a>> = outer
                 .iter()
-                .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone() }))
+                .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone(), written: m.written.clone() }))
                 .collect();
-            mods.extend(extends_mods.into_iter().map(|m| Modifier { modification: m.modification, scope: if m.scope.is_empty() { prefix.to_owned() } else { m.scope } }));
+            mods.extend(extends_mods.into_iter().map(|m| Modifier { modification: m.modification, scope: if m.scope.is_empty() { prefix.to_owned() } else { m.scope }, written: m.written }));
             if let Some(m) = &decl.modification {
-                mods.push(Modifier { modification: m, scope: prefix.to_owned() });
+                mods.push(Modifier { modification: m, scope: prefix.to_owned(), written: Some(scope.clone()) });
             }
             let name = format!("{prefix}{}", decl.name.text);
             if !prefix.is_empty() && protected {
@@ -640,7 +663,7 @@ impl<'a> Flattener<'a> {
             let mut resolved = self.resolve_type_at(base, &class, depth + 1)?;
             if let Some(m) = modification {
                 // A short class's modification is weaker than the component's: it goes last.
-                let modifier = Modifier { modification: m, scope: String::new() };
+                let modifier = Modifier { modification: m, scope: String::new(), written: Some(class.clone()) };
                 match &mut resolved {
                     Resolved::Builtin(_, mods) | Resolved::Class(_, mods) => mods.push(modifier),
                 }
@@ -709,7 +732,7 @@ impl<'a> Flattener<'a> {
         for attribute in ATTRIBUTES {
             if let Some((e, m)) = mods.iter().find_map(|m| m.modification.argument(attribute).and_then(|a| a.binding()).map(|e| (e, m))) {
                 let own = decl.modification.as_ref().is_some_and(|d| std::ptr::eq(d, m.modification));
-                self.pending.attributes.push((i, attribute, e, m.scope.clone(), scope.clone(), own));
+                self.pending.attributes.push((i, attribute, e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own));
             }
         }
         for m in mods {
@@ -737,7 +760,7 @@ impl<'a> Flattener<'a> {
         }
         if let Some((e, m)) = mods.iter().find_map(|m| m.modification.binding.as_ref().map(|e| (e, m))) {
             let own = decl.modification.as_ref().is_some_and(|d| std::ptr::eq(d, m.modification));
-            self.pending.attributes.push((i, "binding", e, m.scope.clone(), scope.clone(), own));
+            self.pending.attributes.push((i, "binding", e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own));
         } else if variability == Variability::Constant {
             return Err(err(format!("the constant `{name}` has no value: a constant needs a declaration equation (Modelica specification, section 3.8.1)"), decl.name.span));
         }
@@ -1076,6 +1099,14 @@ impl<'a> Flattener<'a> {
         if depth > 16 {
             return None;
         }
+        // An imported constant (`import Modelica.Constants.pi;`, then `pi`).
+        let chain = scope.parents.iter().copied().chain([scope.class]).rev();
+        for class in chain {
+            if let Some(target) = imported(class, name) {
+                let top = Scoped { class: scope.class, parents: Vec::new() };
+                return self.package_constant(&target, &top, depth + 1);
+            }
+        }
         let last = name.parts.last()?;
         let classes: Vec<Scoped<'a>> = if name.parts.len() > 1 {
             let path = Name { parts: name.parts[..name.parts.len() - 1].to_vec(), span: name.span };
@@ -1131,7 +1162,7 @@ impl<'a> Flattener<'a> {
             || elements.iter().any(|e| match e {
                 Element::Component(c) => c.name.text == name,
                 Element::Extends { base, .. } => self.lookup.class(base, Some(class)).is_none_or(|b| self.declares(&b, name, depth + 1)),
-                Element::Class(_) => false,
+                Element::Class(_) | Element::Import { .. } => false,
             })
     }
 
@@ -1307,6 +1338,7 @@ impl<'a> Flattener<'a> {
                 }
                 Element::Extends { span, .. } => return Err(Diagnostic::unsupported("extends in a function", *span)),
                 Element::Class(c) => return Err(Diagnostic::unsupported("a class inside a function", c.name.span)),
+                Element::Import { span, .. } => return Err(Diagnostic::unsupported("import in a function", *span)),
             }
         }
         let [out] = output.as_slice() else {

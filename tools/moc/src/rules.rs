@@ -62,6 +62,7 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
     let mut declared: HashSet<&str> = HashSet::new();
     for element in elements {
         let (name, visibility, kind) = match element {
+            Element::Import { .. } => continue,
             Element::Component(d) => {
                 reserved(&d.name, "component")?;
                 if c.kind == ClassKind::Record {

@@ -163,3 +163,33 @@ end Settings;
     }
     assert_eq!(instance.get_real_by_name("two_pi").unwrap(), 2.0 * std::f64::consts::PI);
 }
+
+#[test]
+fn imports_name_library_classes_and_constants() {
+    let fmu = build(
+        "Imported",
+        "model Imported
+  import SI = Modelica.Units.SI;
+  import Modelica.Mechanics.Translational.Components;
+  import Modelica.Constants.pi;
+  parameter SI.Mass m = 2;
+  Components.Fixed fixed;
+  Components.Spring spring(c = 8 * pi ^ 2);
+  Components.Mass mass(m = m, s(start = 0.1, fixed = true), v(start = 0, fixed = true));
+equation
+  connect(fixed.flange, spring.flange_a);
+  connect(spring.flange_b, mass.flange_a);
+end Imported;
+",
+    );
+    // ω = √(c/m) = 2π: s = 0.1·cos(2π·t).
+    let mut instance = start(&fmu);
+    for k in 0..20 {
+        instance.do_step(k as f64 * 0.05, 0.05).unwrap();
+        let t = (k + 1) as f64 * 0.05;
+        let s = instance.get_real_by_name("mass.s").unwrap();
+        assert!((s - 0.1 * (2.0 * std::f64::consts::PI * t).cos()).abs() < 1e-7, "t = {t}: {s}");
+    }
+    let m = fmu.variable("m").unwrap();
+    assert!(format!("{m:?}").contains("\"kg\""), "the unit of SI.Mass: {m:?}");
+}

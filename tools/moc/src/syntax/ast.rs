@@ -166,6 +166,13 @@ pub enum Element {
     },
     Component(ComponentDecl),
     Class(ClassDef),
+    /// `import A.B.C;` (alias `C`) or `import X = A.B.C;` (alias `X`): `alias` stands for the
+    /// class or constant `name` in the class's lookup.
+    Import {
+        alias: Ident,
+        name: Name,
+        span: Span,
+    },
 }
 
 /// `parameter` / `constant` / `discrete`; `None` in [`Prefixes`] is continuous.

@@ -580,6 +580,7 @@ impl<'a> Parser<'a> {
                             Some(Element::Class(class)) => {
                                 format!("after the definition of `{}`", class.name.text)
                             }
+                            Some(Element::Import { .. }) => "after the import".to_string(),
                             None => "after the element".to_string(),
                         };
                         self.expect(&TokenKind::Semicolon, &context)?;
@@ -660,7 +661,26 @@ impl<'a> Parser<'a> {
         }
         let span = self.span();
         match self.kind() {
-            TokenKind::Keyword(Keyword::Import) => Err(Diagnostic::unsupported("import", span)),
+            TokenKind::Keyword(Keyword::Import) => {
+                let start = self.bump().span; // `import`
+                let named = matches!(self.kind(), TokenKind::Ident(_)) && self.nth(1).kind == TokenKind::Equals;
+                let alias = if named {
+                    let alias = self.ident("the name the import gives")?;
+                    self.bump(); // `=`
+                    Some(alias)
+                } else {
+                    None
+                };
+                let name = self.name("the imported class or constant")?;
+                if matches!(self.kind(), TokenKind::Dot | TokenKind::DotStar | TokenKind::LBrace) || self.at(&TokenKind::Star) {
+                    return Err(Diagnostic::unsupported("unqualified and multiple imports (`import A.*`, `import A.{b, c}`)", start.to(self.span())));
+                }
+                let alias = alias.unwrap_or_else(|| name.parts.last().expect("a name has a part").clone());
+                let span = start.to(name.span);
+                self.comment()?;
+                elements.push(Element::Import { alias, name, span });
+                Ok(())
+            }
             TokenKind::Keyword(Keyword::Stream) => Err(Diagnostic::unsupported("stream", span)),
             TokenKind::Keyword(Keyword::Extends) => {
                 if is_final {

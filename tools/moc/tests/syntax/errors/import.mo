@@ -1,3 +1,6 @@
 model M
-  import Modelica.Units.SI;
+  import Modelica.Units.SI.*;
+  Real x;
+equation
+  x = 1;
 end M;

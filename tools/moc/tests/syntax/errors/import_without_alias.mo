@@ -1,0 +1,3 @@
+model M
+  import = Modelica.Units.SI;
+end M;
