@@ -30,6 +30,7 @@ use crate::syntax::ast::{self, ClassBody, ClassDef, ClassKind, Element, ExprKind
 use crate::syntax::Diagnostic;
 
 mod connections;
+mod evaluate;
 mod hybrid;
 
 /// `name` with its first part replaced by what an import of `class` makes it stand for
@@ -50,9 +51,9 @@ fn has_time_or_call(e: &Expr) -> bool {
     matches!(e, Expr::Time | Expr::Function(..)) || e.children().iter().any(|c| has_time_or_call(c))
 }
 
-/// A class's syntax tree without its source positions (`Debug` shows a span as `start..end`),
-/// for telling whether two declarations are the same.
-fn without_spans(class: &ClassDef) -> String {
+/// A syntax tree without its source positions (`Debug` shows a span as `start..end`), for
+/// telling whether two declarations are the same.
+fn without_spans(class: &dyn std::fmt::Debug) -> String {
     let text = format!("{class:?}");
     let mut out = String::with_capacity(text.len());
     let mut rest = text.as_str();
@@ -517,6 +518,19 @@ impl<'a> Flattener<'a> {
                 Element::Class(_) | Element::Import { .. } => {}
             }
         }
+        // Components of one name, inherited or declared here, must be identical; one is kept
+        // (section 7.1.4).
+        let mut kept: Vec<(&'a ast::ComponentDecl, Scoped<'a>, Vec<Modifier<'a>>, bool)> = Vec::with_capacity(out.components.len());
+        for c in std::mem::take(&mut out.components) {
+            match kept.iter().find(|k| k.0.name.text == c.0.name.text) {
+                None => kept.push(c),
+                Some(k) if std::ptr::eq(k.0, c.0) || without_spans(k.0) == without_spans(c.0) => {}
+                Some(_) => {
+                    return Err(err(format!("`{}` is declared twice, differently, here and in a base class: elements of one name must be identical (Modelica specification, section 7.1.4)", c.0.name.text), c.0.name.span));
+                }
+            }
+        }
+        out.components = kept;
         out.equations.extend(equations.iter().map(|e| (e, class.clone())));
         out.initial_equations.extend(initial_equations.iter().map(|e| (e, class.clone())));
         Ok(out)
@@ -800,10 +814,16 @@ impl<'a> Flattener<'a> {
             match *attribute {
                 "binding" => {
                     if v.variability == Variability::Constant {
-                        let c = value.constant().ok_or_else(|| err(format!("constant `{}` must have a constant value", v.name), e.span))?;
+                        // A constant's binding may call a function: it is run now.
+                        let c = value.constant().or_else(|| evaluate::constant_value(&value, &self.functions));
+                        let c = c.ok_or_else(|| err(format!("constant `{}` must have a constant value", self.variables[*i].name), e.span))?;
                         self.constants.insert(*i, c);
+                        self.variables[*i].binding = Some(Expr::Const(c));
                     }
-                    if v.is_parameter() {
+                    let v = &mut self.variables[*i];
+                    if v.variability == Variability::Constant {
+                        // bound above, to its value
+                    } else if v.is_parameter() {
                         v.binding = Some(value);
                     } else if v.variability == Variability::Discrete && v.ty == Type::Real {
                         return Err(err(format!("the discrete Real `{}` has a binding equation, but a discrete Real is assigned in a when-clause only (Modelica specification, section 4.4.4)", v.name), e.span));
@@ -1155,6 +1175,23 @@ impl<'a> Flattener<'a> {
         })
     }
 
+    /// A function named through a component (`a.f` with `a` of a class that holds `f`,
+    /// section 5.3.2): looked up in the component's class.
+    fn function_via_component(&self, name: &Name, scope: &Scoped<'a>) -> Option<Scoped<'a>> {
+        if name.parts.len() < 2 {
+            return None;
+        }
+        let ClassBody::Long { elements, .. } = &scope.class.body else { return None };
+        let decl = elements.iter().find_map(|e| match e {
+            Element::Component(c) if c.name.text == name.parts[0].text => Some(c),
+            _ => None,
+        })?;
+        let Ok(Resolved::Class(class, _)) = self.resolve_type(&decl.type_name, scope) else { return None };
+        let rest = Name { parts: name.parts[1..].to_vec(), span: name.span };
+        let found = self.lookup.class(&rest, Some(&class))?;
+        (found.class.kind == ClassKind::Function).then_some(found)
+    }
+
     /// Whether `class` or one of its base classes declares a component `name`.
     fn declares(&self, class: &Scoped<'a>, name: &str, depth: usize) -> bool {
         let ClassBody::Long { elements, .. } = &class.class.body else { return true };
@@ -1270,7 +1307,11 @@ impl<'a> Flattener<'a> {
             }
             return Ok((Expr::call(b, values), ty));
         }
-        let class = self.lookup.class(function, Some(scope)).ok_or_else(|| err(format!("unknown function `{fname}`"), function.span))?;
+        let class = self
+            .lookup
+            .class(function, Some(scope))
+            .or_else(|| self.function_via_component(function, scope))
+            .ok_or_else(|| err(format!("unknown function `{fname}`"), function.span))?;
         if class.class.kind != ClassKind::Function {
             return Err(err(format!("`{fname}` is a {}, not a function", class.class.kind.keyword()), function.span));
         }

@@ -143,3 +143,45 @@ fn a_model_without_variables_builds_an_fmu_with_one() {
     instance.do_step(0.0, 0.5).unwrap();
     assert_eq!(instance.get_real_by_name("time").unwrap(), 0.5);
 }
+
+#[test]
+fn constants_from_functions_components_functions_and_equal_inherited_components() {
+    // A constant bound to a function call is evaluated when compiling (the function's loop
+    // and branches run); a function is found through a component; an inherited component
+    // identical to one declared here is one component.
+    let text = "model Checks
+  function triangle
+    input Integer n;
+    output Integer s = 0;
+  algorithm
+    for i in 1:n loop
+      if i > 0 then
+        s := s + i;
+      end if;
+    end for;
+  end triangle;
+  class Tools
+    function twice
+      input Real x;
+      output Real y;
+    algorithm
+      y := 2 * x;
+    end twice;
+  end Tools;
+  model Base
+    Real x = 2;
+  end Base;
+  constant Integer t = triangle(10);
+  Tools tools;
+  Real y = tools.twice(time);
+  Real x = 2;
+  extends Base;
+end Checks;
+";
+    let file = moc::syntax::SourceFile::new("Checks.mo", text);
+    let flat = moc::flat(&file, None).unwrap_or_else(|d| panic!("{}", d.render(&file)));
+    let t = &flat.variables[flat.index_of("t").unwrap()];
+    assert_eq!(t.binding.as_ref().and_then(|b| b.constant()), Some(55.0));
+    assert_eq!(flat.variables.iter().filter(|v| v.name == "x").count(), 1);
+    assert!(flat.index_of("y").is_some());
+}
