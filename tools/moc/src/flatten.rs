@@ -264,8 +264,8 @@ struct Flattener<'a> {
     flow_prefixes: Vec<String>,
     /// `input` or `output` as declared, at any level of the instance tree.
     declared_causality: HashMap<usize, ast::Causality>,
-    /// The `connect` equations: the two elements (path, inside) and where.
-    connections: Vec<((String, bool), (String, bool), ast::Span)>,
+    /// The `connect` equations: the two elements and where.
+    connections: Vec<(connections::Element, connections::Element, ast::Span)>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.

@@ -65,11 +65,11 @@ fn the_cartesian_pendulum_keeps_its_length_and_follows_the_angle_equation() {
     let h = 0.01;
     let (mut constraint, mut worst, mut energy) = (0.0f64, 0.0f64, 0.0f64);
     let e0 = g * -0.8;
-    for k in 0..1000 {
+    for (k, &x_reference) in reference.iter().enumerate() {
         instance.do_step(k as f64 * h, h).unwrap();
         let [x, y, vx, vy] = ["x", "y", "vx", "vy"].map(|n| instance.get_real_by_name(n).unwrap());
         constraint = constraint.max((x * x + y * y - l * l).abs());
-        worst = worst.max((x - reference[k]).abs());
+        worst = worst.max((x - x_reference).abs());
         energy = energy.max((0.5 * (vx * vx + vy * vy) + g * y - e0).abs());
     }
     assert!(constraint <= 1e-8, "the length drifts by {constraint}");

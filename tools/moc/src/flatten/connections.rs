@@ -26,7 +26,7 @@ use crate::syntax::ast::{self, Name};
 use crate::syntax::Diagnostic;
 
 /// One element of a connection set: a connector instance and whether it is inside.
-type Element = (String, bool);
+pub(super) type Element = (String, bool);
 
 impl<'a> Flattener<'a> {
     /// The scalar variables of the connector instance `path`, by their names relative to it
