@@ -254,6 +254,8 @@ struct Flattener<'a> {
     function_stack: Vec<usize>,
     /// The class the equation being flattened is written in: its names must be declared there.
     written_in: Option<Scoped<'a>>,
+    /// Depth of if-equation branches being flattened (an assertion there is guarded).
+    if_branches: usize,
     /// `pre(v)` outside when-clauses, checked once the variabilities are known.
     continuous_pre: Vec<(usize, ast::Span)>,
     /// The `flow` variables of connectors.
@@ -335,6 +337,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         in_when_body: false,
         function_stack: Vec::new(),
         written_in: None,
+        if_branches: 0,
         continuous_pre: Vec::new(),
         flow_variables: std::collections::HashSet::new(),
         connectors: std::collections::HashSet::new(),
@@ -1519,7 +1522,7 @@ impl<'a> Flattener<'a> {
             Some(ExprKind::Ref(n)) if n.to_string().ends_with("AssertionLevel.error") => false,
             Some(_) => return Err(err("the level of assert() is AssertionLevel.error or AssertionLevel.warning", level.map_or(span, |l| l.span))),
         };
-        if !warning && condition_expr.constant() == Some(0.0) {
+        if !warning && condition_expr.constant() == Some(0.0) && self.if_branches == 0 {
             return Err(err(format!("this assertion is violated whatever the values: {text:?} (Modelica specification, section 8.3.7)"), condition.span));
         }
         Ok(crate::flat::Assertion { condition: condition_expr, message: text.clone(), warning, origin: origin(span) })
@@ -1551,10 +1554,18 @@ impl<'a> Flattener<'a> {
                 self.assertions.push(assertion);
             }
             ast::Equation::If { branches, otherwise, span, .. } => {
-                if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::Assert { .. } | ast::Equation::When { .. })) {
-                    return Err(Diagnostic::unsupported("assert and when inside an if-equation", a.span()));
+                if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::When { .. })) {
+                    return Err(Diagnostic::unsupported("when inside an if-equation", a.span()));
                 }
+                // An assertion in a branch holds where the branch is taken: `not taken or c`.
+                let guard = |this: &mut Self, taken: Expr, from: usize| {
+                    for a in &mut this.assertions[from..] {
+                        let condition = std::mem::replace(&mut a.condition, Expr::Const(1.0));
+                        a.condition = Expr::Or(Box::new(Expr::Not(Box::new(taken.clone()))), Box::new(condition));
+                    }
+                };
                 let mut lists = Vec::new();
+                let mut earlier: Option<Expr> = None;
                 for (c, body) in branches {
                     let (c, c_ty) = {
                         let span = c.span;
@@ -1563,16 +1574,36 @@ impl<'a> Flattener<'a> {
                     };
                     c_ty.0.boolean("the condition of an if-equation", c_ty.1)?;
                     let mut residuals = Vec::new();
-                    for e in body {
-                        self.equation(e, prefix, scope, &mut residuals)?;
-                    }
+                    let from = self.assertions.len();
+                    self.if_branches += 1;
+                    let flattened: Result<(), Diagnostic> = body.iter().try_for_each(|e| self.equation(e, prefix, scope, &mut residuals));
+                    self.if_branches -= 1;
+                    flattened?;
+                    let taken = match &earlier {
+                        None => c.clone(),
+                        Some(e) => Expr::And(Box::new(c.clone()), Box::new(Expr::Not(Box::new(e.clone())))),
+                    };
+                    guard(self, taken, from);
+                    earlier = Some(match earlier {
+                        None => c.clone(),
+                        Some(e) => Expr::Or(Box::new(e), Box::new(c.clone())),
+                    });
                     lists.push((c, residuals));
                 }
                 let mut otherwise_residuals = Vec::new();
-                for e in otherwise {
-                    self.equation(e, prefix, scope, &mut otherwise_residuals)?;
+                let from = self.assertions.len();
+                self.if_branches += 1;
+                let flattened: Result<(), Diagnostic> = otherwise.iter().try_for_each(|e| self.equation(e, prefix, scope, &mut otherwise_residuals));
+                self.if_branches -= 1;
+                flattened?;
+                if let Some(e) = earlier {
+                    guard(self, Expr::Not(Box::new(e)), from);
                 }
                 let n = otherwise_residuals.len();
+                let without_equations = n == 0 && lists.iter().all(|(_, r)| r.is_empty());
+                if without_equations {
+                    return Ok(()); // assertions only
+                }
                 if lists.iter().any(|(_, r)| r.len() != n) || otherwise.is_empty() {
                     // Branches of different sizes need conditions of parameters the compiler
                     // evaluates: the branch they select is the if-equation, and the

@@ -54,3 +54,28 @@ fn a_violated_assertion_fails_initialization() {
     assert_eq!(e.status(), Some(fmi_import::Status::Error), "{e}");
     assert!(e.to_string().contains("at the initial state, the assertion at Asserted.mo:6:3 is violated: x has passed its limit (t = 0)"), "{e}");
 }
+
+#[test]
+fn an_assertion_in_an_if_equation_holds_where_its_branch_is_taken() {
+    // x = 2·t: the assertion x < 0.5 is checked only while t > 0.5 holds, i.e. it fails at
+    // once there (x = 1), not before.
+    let text = "model Guarded\n  Real x = 2 * time;\nequation\n  if time > 0.5 then\n    assert(x < 0.5, \"x too large late\");\n  else\n    assert(x < 1.5, \"x too large early\");\n  end if;\nend Guarded;\n";
+    let file = SourceFile::new("Guarded.mo", text.to_owned());
+    let out = tempfile::tempdir().unwrap();
+    let fmu = fmi_import::Fmu::open(moc::build_fmu(&file, None, out.path()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let mut instance = fmu.instantiate("guarded", false).unwrap();
+    instance.setup_experiment(None, 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    let h = 0.1;
+    let mut failed = None;
+    for k in 0..10 {
+        if let Err(e) = instance.do_step(k as f64 * h, h) {
+            assert!(e.to_string().contains("x too large late"), "{e}");
+            failed = Some((k + 1) as f64 * h);
+            break;
+        }
+    }
+    let at = failed.expect("the late branch's assertion fails");
+    assert!((at - 0.6).abs() < 1e-9, "failed at {at}");
+}
