@@ -1133,19 +1133,38 @@ impl<'a> Flattener<'a> {
         let last = name.parts.last()?;
         let classes: Vec<Scoped<'a>> = if name.parts.len() > 1 {
             let path = Name { parts: name.parts[..name.parts.len() - 1].to_vec(), span: name.span };
-            vec![self.lookup.class(&path, Some(scope))?]
+            let class = self.lookup.class(&path, Some(scope))?;
+            if class.class.partial {
+                return None; // no lookup inside a partial class (section 5.3.2)
+            }
+            vec![class]
         } else {
-            // The scope's enclosing classes, innermost first.
-            (0..scope.parents.len()).rev().map(|k| Scoped { class: scope.parents[k], parents: scope.parents[..k].to_vec() }).collect()
+            // The scope's enclosing classes, innermost first, up to an encapsulated one.
+            let mut chain = Vec::new();
+            let mut inner = scope.class;
+            for k in (0..scope.parents.len()).rev() {
+                if inner.encapsulated {
+                    break;
+                }
+                chain.push(Scoped { class: scope.parents[k], parents: scope.parents[..k].to_vec() });
+                inner = scope.parents[k];
+            }
+            chain
         };
         for class in classes {
             let ClassBody::Long { elements, .. } = &class.class.body else { continue };
-            let Some(decl) = elements.iter().find_map(|e| match e {
-                Element::Component(c) if c.name.text == last.text && c.prefixes.variability == Some(ast::Variability::Constant) => Some(c),
-                _ => None,
+            // The first class that declares the name decides (a non-constant shadows).
+            let Some(element) = elements.iter().find(|e| match e {
+                Element::Component(c) => c.name.text == last.text,
+                Element::Class(c) => c.name.text == last.text,
+                _ => false,
             }) else {
                 continue;
             };
+            let Element::Component(decl) = element else { return None };
+            if decl.prefixes.variability != Some(ast::Variability::Constant) || (name.parts.len() > 1 && decl.prefixes.visibility == ast::Visibility::Protected) {
+                return None;
+            }
             let binding = decl.binding()?;
             let outer = self.written_in.take();
             let typed = self.with_events(false, |this| this.typed(binding, &Names::Instance(""), &class));
@@ -1192,7 +1211,8 @@ impl<'a> Flattener<'a> {
         let Ok(Resolved::Class(class, _)) = self.resolve_type(&decl.type_name, scope) else { return None };
         let rest = Name { parts: name.parts[1..].to_vec(), span: name.span };
         let found = self.lookup.class(&rest, Some(&class))?;
-        (found.class.kind == ClassKind::Function).then_some(found)
+        // Reached from outside the component's class: a protected function is not (section 4.1).
+        (found.class.kind == ClassKind::Function && found.class.visibility != ast::Visibility::Protected).then_some(found)
     }
 
     /// Whether `class` or one of its base classes declares a component `name`.
@@ -1556,6 +1576,28 @@ impl<'a> Flattener<'a> {
             ast::Equation::If { branches, otherwise, span, .. } => {
                 if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::When { .. })) {
                     return Err(Diagnostic::unsupported("when inside an if-equation", a.span()));
+                }
+                // connect() in an if-equation: under conditions of known parameters only, and
+                // then only the selected branch is flattened (section 8.3.4).
+                if let Some(a) = branches.iter().flat_map(|(_, b)| b).chain(otherwise).find(|e| matches!(e, ast::Equation::Connect { .. })) {
+                    let mut selected: Option<&'a Vec<ast::Equation>> = None;
+                    for (c, body) in branches {
+                        let (x, _) = self.typed_expression(c, prefix, scope)?;
+                        let Some(value) = self.parameter_value(&x) else {
+                            return Err(err("connect() in an if-equation needs conditions of parameters with known values (Modelica specification, section 8.3.4)", a.span()));
+                        };
+                        for p in x.variables() {
+                            self.make_structural(p);
+                        }
+                        if value != 0.0 {
+                            selected = Some(body);
+                            break;
+                        }
+                    }
+                    for e in selected.unwrap_or(otherwise) {
+                        self.equation(e, prefix, scope, out)?;
+                    }
+                    return Ok(());
                 }
                 // An assertion in a branch holds where the branch is taken: `not taken or c`.
                 let guard = |this: &mut Self, taken: Expr, from: usize| {
