@@ -4,8 +4,8 @@ that should pass and with those that should fail.
 
 Each test file holds one model `within ModelicaCompliance.<folder>...;` that extends
 `Icons.TestCase` and says `__ModelicaAssociation(TestCase(shouldPass = true|false))`. The script
-checks it as one file: the suite's `Icons` package (two empty classes) and its `Util` package
-(the `compareReal` the tests' assertions call) followed by the model, `within` lines dropped,
+checks it as one file: the model's `within` clause, the suite's `Icons` package (two empty
+classes) and its `Util` package (the `compareReal` the tests' assertions call), then the model,
 `--model <file name>`. Outcomes:
 
 - accepted: `moc check` exits 0;
@@ -75,12 +75,19 @@ def simulate(moc, path, model, d):
     return "accepted", ""
 
 
+def within_clause(text):
+    match = re.search(r"^\s*(within[^;]*;)", text, flags=re.M)
+    return match.group(1) + "\n" if match else ""
+
+
 def check(moc, model, text, timeout, simulated=False):
-    body = without_within(text.lstrip("\ufeff"))
+    text = text.lstrip("\ufeff")
+    body = without_within(text)
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, model + ".mo")
         with open(path, "w", encoding="utf-8") as f:
-            f.write(ICONS + UTIL + body)
+            # The model's `within` first: imports name classes by their full names.
+            f.write(within_clause(text) + ICONS + UTIL + body)
         try:
             run = subprocess.run([moc, "check", path, "--model", model], capture_output=True, text=True, timeout=timeout)
         except subprocess.TimeoutExpired:

@@ -94,6 +94,8 @@ struct Scoped<'a> {
 
 struct Lookup<'a> {
     top: &'a [ClassDef],
+    /// The file's `within` path: a full name through it names the file's own classes.
+    within: Vec<String>,
 }
 
 fn nested(class: &ClassDef) -> impl Iterator<Item = &ClassDef> {
@@ -144,6 +146,13 @@ impl<'a> Lookup<'a> {
     }
 
     fn find(&self, name: &Name, from: Option<&Scoped<'a>>, protected_ok: bool) -> Option<Scoped<'a>> {
+        // `A.B.C` under `within A.B;` is the file's own `C`.
+        if !self.within.is_empty() && name.parts.len() > self.within.len() && name.parts.iter().zip(&self.within).all(|(p, w)| &p.text == w) {
+            let inner = Name { parts: name.parts[self.within.len()..].to_vec(), span: name.span };
+            if let Some(found) = self.find(&inner, None, protected_ok) {
+                return Some(found);
+            }
+        }
         let first = &name.parts[0].text;
         // Candidate scopes, innermost first: the class itself, its parents, the top level.
         let mut chains: Vec<(Vec<&'a ClassDef>, Option<&'a ClassDef>)> = Vec::new();
@@ -277,7 +286,8 @@ const ATTRIBUTES: &[&str] = &["start", "fixed", "unit", "displayUnit", "min", "m
 
 /// Flattens model `name` (a dotted name; the last class of the file when `None`).
 pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result<FlatModel, Diagnostic> {
-    let lookup = Lookup { top: &definition.classes };
+    let within = definition.within.as_ref().map(|w| w.parts.iter().map(|p| p.text.clone()).collect()).unwrap_or_default();
+    let lookup = Lookup { top: &definition.classes, within };
     let root = match name {
         Some(n) => {
             let parts: Vec<ast::Ident> = n.split('.').map(|p| ast::Ident { text: p.to_owned(), span: ast::Span::default() }).collect();
@@ -518,7 +528,24 @@ impl<'a> Flattener<'a> {
                         .collect();
                     out.components.push((decl, class.clone(), mods, decl.prefixes.visibility == ast::Visibility::Protected));
                 }
-                Element::Class(_) | Element::Import { .. } => {}
+                Element::Class(_) => {}
+                Element::Import { alias, name, .. } => {
+                    // One name per import, through packages (section 13.2.1).
+                    let twice = elements.iter().filter(|e| matches!(e, Element::Import { alias: a, .. } if a.text == alias.text)).count() > 1;
+                    if twice {
+                        return Err(err(format!("two imports of `{}` define the name `{}` (Modelica specification, section 13.2.1)", class.class.name.text, alias.text), alias.span));
+                    }
+                    if name.parts.len() > 1 {
+                        let prefix = Name { parts: name.parts[..name.parts.len() - 1].to_vec(), span: name.span };
+                        match self.lookup.find(&prefix, None, true) {
+                            Some(p) if p.class.kind == ClassKind::Package => {}
+                            Some(p) => {
+                                return Err(err(format!("`{name}` is imported from `{}`, a {}: imports go through packages (Modelica specification, section 13.2.1)", p.class.name.text, p.class.kind.keyword()), name.span));
+                            }
+                            None => return Err(self.lookup.missing(name, None, format!("unknown class `{prefix}` in the import"))),
+                        }
+                    }
+                }
             }
         }
         // Components of one name, inherited or declared here, must be identical; one is kept
