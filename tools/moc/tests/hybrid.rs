@@ -326,3 +326,27 @@ fn an_if_equation_without_else_under_a_parameter_condition_selects_its_branch() 
     assert_eq!(instance.get_real_by_name("k").unwrap(), 600e3);
     assert!(instance.set_integer_by_name("mounts", 1).is_err(), "a constant cannot be set");
 }
+
+#[test]
+fn a_loop_through_a_relation_is_torn_and_fails_where_it_has_no_solution() {
+    // x depends on the relation x < 1, which depends on x: a loop through a discrete value,
+    // torn and iterated. At the start the start value x = 0 makes the relation true, and
+    // x = time is consistent with it until t = 1. Past t = 1 neither branch is: x = time ≥ 1
+    // contradicts x < 1 and x = 2 − time < 1 contradicts its negation, so the event there
+    // finds no consistent values and the step says so.
+    let file = SourceFile::new(
+        "Torn.mo",
+        "model Torn\n  Real x;\n  Real y;\nequation\n  if x < 1.0 then\n    x = time;\n    y = x + 1.0;\n  else\n    x = 2 - time;\n    y = x + 1.0;\n  end if;\nend Torn;\n".to_owned(),
+    );
+    let fmu = Fmu::open(moc::build_fmu(&file, None, &out_dir()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let mut instance = start(&fmu, 1e-10);
+    for k in 0..9 {
+        instance.do_step(k as f64 * 0.1, 0.1).unwrap();
+        let t = (k + 1) as f64 * 0.1;
+        let (x, y) = (instance.get_real_by_name("x").unwrap(), instance.get_real_by_name("y").unwrap());
+        assert!((x - t).abs() < 1e-12 && (y - t - 1.0).abs() < 1e-12, "t = {t}: x = {x}, y = {y}");
+    }
+    let e = instance.do_step(0.9, 0.2).unwrap_err();
+    assert_eq!(e.status(), Some(Status::Discard), "{e}");
+    assert!(e.to_string().contains("no consistent solution"), "{e}");
+}

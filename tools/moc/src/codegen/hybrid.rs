@@ -110,7 +110,8 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &ModelInfo) -
     // until they settle.
     let mut pass = String::new();
     super::blocks(&mut pass, sorted, names, true);
-    writeln!(out, "fn evaluate_event({arrays}, t: f64, initial: bool) {{").unwrap();
+    // Whether the values settled (a torn loop may find no consistent discrete values).
+    writeln!(out, "fn evaluate_event({arrays}, t: f64, initial: bool) -> bool {{").unwrap();
     if sorted.torn {
         let discrete_reals: Vec<String> = (0..model.variables.len())
             .filter(|&i| model.variables[i].ty == Type::Real && model.variables[i].is_discrete() && !model.variables[i].is_parameter())
@@ -118,12 +119,25 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &ModelInfo) -
             .collect();
         let reals = format!("[{}]", discrete_reals.iter().map(|s| format!("{s}.to_bits()")).collect::<Vec<_>>().join(", "));
         writeln!(out, "    for _ in 0..MAX_EVENT_ROUNDS {{").unwrap();
-        writeln!(out, "    let before = (*ints, *bools, {reals});").unwrap();
+        writeln!(out, "    let before: (_, _, [u64; {}]) = (*ints, *bools, {reals});", discrete_reals.len()).unwrap();
         out.push_str(&pass);
-        writeln!(out, "    if before == (*ints, *bools, {reals}) {{ return; }}").unwrap();
+        writeln!(out, "    if before == (*ints, *bools, {reals}) {{ return true; }}").unwrap();
         writeln!(out, "    }}").unwrap();
+        writeln!(out, "    false").unwrap();
     } else {
         out.push_str(&pass);
+        writeln!(out, "    true").unwrap();
+    }
+    writeln!(out, "}}").unwrap();
+    // The discrete assignments alone, from the values at hand: at the initialization, where the
+    // start values are the guesses a torn loop begins from.
+    writeln!(out, "fn evaluate_discrete({arrays}, t: f64, initial: bool) {{").unwrap();
+    for block in &sorted.blocks {
+        if let crate::analysis::Solution::Explicit { variable, value } = block {
+            if model.variables[*variable].is_discrete() {
+                writeln!(out, "    {};", assignment(names, *variable, value)).unwrap();
+            }
+        }
     }
     writeln!(out, "}}").unwrap();
     // pre(v) := v, and whether some pre(v) differs from v.
@@ -179,6 +193,7 @@ fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni,
     let var = |i: usize| names.var(i);
     let initial = model.variables.iter().position(|v| v.role == Role::Initial);
     let mut out = String::new();
+    writeln!(out, "fn unsettled(t: f64) -> String {{ format!(\"at t = {{t}} s the equations of a loop through discrete values have no consistent solution: they did not settle in {{MAX_EVENT_ROUNDS}} passes\") }}").unwrap();
     writeln!(out, "fn events(s: &mut Store, t: f64, x: &mut [f64], initial: bool) -> Result<EventUpdate, String> {{").unwrap();
     writeln!(out, "    let mut v = [0.0f64; {nr}]; v.copy_from_slice(&s.reals);").unwrap();
     writeln!(out, "    let mut ints = [0i32; {ni}]; ints.copy_from_slice(&s.integers);").unwrap();
@@ -207,7 +222,10 @@ fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni,
     if let Some(i) = initial {
         writeln!(out, "        bools[{}] = true;", names.vrs[i]).unwrap();
     }
-    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t, true);").unwrap();
+    if sorted.torn {
+        writeln!(out, "        evaluate_discrete(&mut v, &mut ints, &mut bools, t, true);").unwrap();
+    }
+    writeln!(out, "        if !evaluate_event(&mut v, &mut ints, &mut bools, t, true) {{ return Err(unsettled(t)); }}").unwrap();
     writeln!(out, "        react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
     if let Some(i) = initial {
         writeln!(out, "        bools[{}] = false;", names.vrs[i]).unwrap();
@@ -228,7 +246,7 @@ fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni,
         writeln!(out, "        bools[{}] = {start} + v[{}] * {interval} <= t + tolerance;", names.vrs[sample.active], names.vrs[sample.count]).unwrap();
     }
     // The iteration at the start time follows no crossing: its relations are as written.
-    writeln!(out, "        evaluate_event(&mut v, &mut ints, &mut bools, t, initial);").unwrap();
+    writeln!(out, "        if !evaluate_event(&mut v, &mut ints, &mut bools, t, initial) {{ return Err(unsettled(t)); }}").unwrap();
     writeln!(out, "        let reinit = react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
     writeln!(out, "        if update.terminate {{ settled = true; break; }}").unwrap();
     writeln!(out, "        if !reinit && !pre_differs(&mut v, &mut ints, &mut bools) {{").unwrap();
