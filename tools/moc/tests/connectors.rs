@@ -28,6 +28,18 @@ fn linear(a: &DMatrix<f64>, x0: &DVector<f64>, t: f64) -> DVector<f64> {
     (a * t).exp() * x0
 }
 
+/// Steps `instance` `steps` times by `h`; the largest `error(instance, exact)` over the
+/// communication points, `exact` being the linear solution there.
+fn worst_over_steps(instance: &mut Instance, a: &DMatrix<f64>, x0: &DVector<f64>, h: f64, steps: usize, mut error: impl FnMut(&mut Instance, &DVector<f64>) -> f64) -> f64 {
+    let mut worst = 0.0f64;
+    for k in 0..steps {
+        instance.do_step(k as f64 * h, h).unwrap();
+        let exact = linear(a, x0, (k + 1) as f64 * h);
+        worst = worst.max(error(instance, &exact));
+    }
+    worst
+}
+
 #[test]
 fn two_masses_on_springs_follow_the_linear_solution() {
     let fmu = build(
@@ -51,19 +63,13 @@ end TwoMasses;
     let a = DMatrix::from_row_slice(4, 4, &[0.0, 1.0, 0.0, 0.0, -(c1 + c2) / m1, 0.0, c2 / m1, 0.0, 0.0, 0.0, 0.0, 1.0, c2 / m2, 0.0, -c2 / m2, 0.0]);
     let x0 = DVector::from_vec(vec![0.1, 0.0, 0.0, 0.0]);
     let mut instance = start(&fmu);
-    let h = 1e-2;
-    let mut worst = 0.0f64;
-    for k in 0..200 {
-        instance.do_step(k as f64 * h, h).unwrap();
-        let exact = linear(&a, &x0, (k + 1) as f64 * h);
-        for (name, i) in [("mass1.s", 0), ("mass2.s", 2), ("mass2.v", 3)] {
-            worst = worst.max((instance.get_real_by_name(name).unwrap() - exact[i]).abs());
-        }
+    let worst = worst_over_steps(&mut instance, &a, &x0, 1e-2, 200, |instance, exact| {
         // The wall holds the spring at 0 and takes its force.
         assert_eq!(instance.get_real_by_name("spring1.flange_a.s").unwrap(), 0.0);
         let wall = instance.get_real_by_name("wall.flange.f").unwrap();
         assert!((wall - c1 * instance.get_real_by_name("mass1.s").unwrap()).abs() < 1e-9, "{wall}");
-    }
+        [("mass1.s", 0), ("mass2.s", 2), ("mass2.v", 3)].iter().map(|&(name, i)| (instance.get_real_by_name(name).unwrap() - exact[i]).abs()).fold(0.0, f64::max)
+    });
     assert!(worst <= 1e-6, "off the linear solution by {worst}");
     // The free flange of the last mass is unconnected: its force is zero.
     assert_eq!(instance.get_real_by_name("mass2.flange_b.f").unwrap(), 0.0);
@@ -91,15 +97,10 @@ end Series;
     let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -c / m, 0.0]);
     let x0 = DVector::from_vec(vec![0.05, 0.0]);
     let mut instance = start(&fmu);
-    let h = 1e-2;
-    let mut worst = 0.0f64;
-    for k in 0..300 {
-        instance.do_step(k as f64 * h, h).unwrap();
-        let exact = linear(&a, &x0, (k + 1) as f64 * h);
-        worst = worst.max((instance.get_real_by_name("mass.s").unwrap() - exact[0]).abs());
+    let worst = worst_over_steps(&mut instance, &a, &x0, 1e-2, 300, |instance, exact| {
         let node = instance.get_real_by_name("mount.spring1.flange_b.s").unwrap();
-        worst = worst.max((node - c * exact[0] / c1).abs());
-    }
+        (instance.get_real_by_name("mass.s").unwrap() - exact[0]).abs().max((node - c * exact[0] / c1).abs())
+    });
     assert!(worst <= 1e-6, "off the oscillator by {worst}");
 }
 
@@ -124,14 +125,10 @@ end Damped;
     let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -c / m, -d / m]);
     let x0 = DVector::from_vec(vec![0.05, 0.0]);
     let mut instance = start(&fmu);
-    let h = 1e-2;
-    let mut worst = 0.0f64;
-    for k in 0..300 {
-        instance.do_step(k as f64 * h, h).unwrap();
-        let exact = linear(&a, &x0, (k + 1) as f64 * h);
-        worst = worst.max((instance.get_real_by_name("mass.s").unwrap() - exact[0]).abs());
-        worst = worst.max((instance.get_real_by_name("mount.damper.v_rel").unwrap() - exact[1]).abs() / 10.0);
-    }
+    let worst = worst_over_steps(&mut instance, &a, &x0, 1e-2, 300, |instance, exact| {
+        let s = (instance.get_real_by_name("mass.s").unwrap() - exact[0]).abs();
+        s.max((instance.get_real_by_name("mount.damper.v_rel").unwrap() - exact[1]).abs() / 10.0)
+    });
     assert!(worst <= 1e-6, "off the damped oscillator by {worst}");
 }
 

@@ -438,6 +438,19 @@ impl<'a> Parser<'a> {
     }
 
     /// After `type Name =`: `base-type [(modification)] comment`; the description and body.
+    /// An `input` or `output` prefix, if one is next (and read).
+    fn causality_prefix(&mut self) -> Option<Causality> {
+        let causality = match self.kind() {
+            TokenKind::Keyword(Keyword::Input) => Some(Causality::Input),
+            TokenKind::Keyword(Keyword::Output) => Some(Causality::Output),
+            _ => None,
+        };
+        if causality.is_some() {
+            self.bump();
+        }
+        causality
+    }
+
     fn short_class(&mut self) -> PResult<(Option<String>, ClassBody)> {
         let span = self.span();
         match self.kind() {
@@ -452,14 +465,7 @@ impl<'a> Parser<'a> {
             }
             _ => {}
         }
-        let causality = match self.kind() {
-            TokenKind::Keyword(Keyword::Input) => Some(Causality::Input),
-            TokenKind::Keyword(Keyword::Output) => Some(Causality::Output),
-            _ => None,
-        };
-        if causality.is_some() {
-            self.bump();
-        }
+        let causality = self.causality_prefix();
         let base = self.name("the base class after `=`")?;
         if self.at(&TokenKind::LBracket) {
             return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
@@ -780,14 +786,7 @@ impl<'a> Parser<'a> {
         if variability.is_some() {
             self.bump();
         }
-        let causality = match self.kind() {
-            TokenKind::Keyword(Keyword::Input) => Some(Causality::Input),
-            TokenKind::Keyword(Keyword::Output) => Some(Causality::Output),
-            _ => None,
-        };
-        if causality.is_some() {
-            self.bump();
-        }
+        let causality = self.causality_prefix();
         if let TokenKind::Keyword(
             Keyword::Parameter
             | Keyword::Constant
