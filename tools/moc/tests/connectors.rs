@@ -5,27 +5,19 @@
 
 use fmi_import::{Fmu, Instance};
 use fmu_runtime::nalgebra::{DMatrix, DVector};
+use common::linear;
 use moc::syntax::SourceFile;
+
+mod common;
 
 /// The package, then the model `text`, compiled and opened.
 fn build(name: &str, text: &str) -> Fmu {
-    let package = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/connectors/Mech.mo")).unwrap();
-    let file = SourceFile::new(format!("{name}.mo"), format!("{package}{text}"));
-    let out = fmu_build::target_dir().join("fmu-tests/moc-connectors").join(name);
-    Fmu::open(moc::build_fmu(&file, Some(name), &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
+    let package = std::fs::read_to_string(common::fixture("connectors/Mech.mo")).unwrap();
+    common::compile(&SourceFile::new(format!("{name}.mo"), format!("{package}{text}")), Some(name), "moc-connectors")
 }
 
 fn start(fmu: &Fmu) -> Instance {
-    let mut instance = fmu.instantiate("connected", false).unwrap();
-    instance.setup_experiment(Some(1e-10), 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
-    instance
-}
-
-/// `exp(A·t)·x0`, the solution of the linear system `ẋ = A·x`.
-fn linear(a: &DMatrix<f64>, x0: &DVector<f64>, t: f64) -> DVector<f64> {
-    (a * t).exp() * x0
+    common::start(fmu, 1e-10)
 }
 
 /// Steps `instance` `steps` times by `h`; the largest `error(instance, exact)` over the

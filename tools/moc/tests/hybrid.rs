@@ -8,36 +8,18 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
+use common::start;
 use fmi_import::{Fmu, Instance, Status};
 use moc::syntax::SourceFile;
 
+mod common;
+
 const STEPS: [f64; 3] = [1e-3, 1e-2, 0.1];
 
-fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/hybrid").join(format!("{name}.mo"))
-}
-
-/// A folder of its own for each FMU this process builds: tests run in parallel, and two of
-/// them may build the same model.
-fn out_dir() -> PathBuf {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    fmu_build::target_dir().join("fmu-tests/moc-hybrid").join(n.to_string())
-}
-
 fn build(name: &str) -> Fmu {
-    let path = fixture(name);
+    let path = common::fixture(&format!("hybrid/{name}.mo"));
     let file = SourceFile::new(format!("{name}.mo"), std::fs::read_to_string(&path).unwrap());
-    let out = out_dir();
-    Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
-}
-
-fn start(fmu: &Fmu, tolerance: f64) -> Instance {
-    let mut instance = fmu.instantiate("hybrid", false).unwrap();
-    instance.setup_experiment(Some(tolerance), 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
-    instance
+    common::compile(&file, None, "moc-hybrid")
 }
 
 /// Steps of `h` to `stop`, calling `observe(t, instance)` at every communication point.
@@ -296,7 +278,7 @@ fn the_switched_mount_changes_its_setting_with_hysteresis_on_the_input_speed() {
     // input, ramps 60 → 120 → 60 rad/s; a new input value is an event at the step's start.
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/SwitchedMount.mo");
     let file = SourceFile::new("SwitchedMount.mo", std::fs::read_to_string(&path).unwrap());
-    let fmu = Fmu::open(moc::build_fmu(&file, None, &out_dir()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let fmu = common::compile(&file, None, "moc-hybrid");
     let mut instance = start(&fmu, 1e-8);
     let h = 1e-3;
     let speed = |t: f64| if t < 3.0 { 60.0 + 20.0 * t } else { 120.0 - 20.0 * (t - 3.0) };
@@ -317,9 +299,9 @@ fn the_switched_mount_changes_its_setting_with_hysteresis_on_the_input_speed() {
 fn an_if_equation_without_else_under_a_parameter_condition_selects_its_branch() {
     // The branch is chosen when compiling; the parameter it depends on becomes a constant, so
     // that no host can change the structure the FMU was built for.
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/StructuralIf.mo");
+    let path = common::fixture("StructuralIf.mo");
     let file = SourceFile::new("StructuralIf.mo", std::fs::read_to_string(&path).unwrap());
-    let fmu = Fmu::open(moc::build_fmu(&file, None, &out_dir()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let fmu = common::compile(&file, None, "moc-hybrid");
     let mounts = fmu.variable("mounts").unwrap();
     assert_eq!(format!("{:?}", mounts.variability), "Some(Constant)", "{mounts:?}");
     let mut instance = start(&fmu, 1e-8);
@@ -338,7 +320,7 @@ fn a_loop_through_a_relation_is_torn_and_fails_where_it_has_no_solution() {
         "Torn.mo",
         "model Torn\n  Real x;\n  Real y;\nequation\n  if x < 1.0 then\n    x = time;\n    y = x + 1.0;\n  else\n    x = 2 - time;\n    y = x + 1.0;\n  end if;\nend Torn;\n".to_owned(),
     );
-    let fmu = Fmu::open(moc::build_fmu(&file, None, &out_dir()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let fmu = common::compile(&file, None, "moc-hybrid");
     let mut instance = start(&fmu, 1e-10);
     for k in 0..9 {
         instance.do_step(k as f64 * 0.1, 0.1).unwrap();

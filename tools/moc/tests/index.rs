@@ -3,24 +3,15 @@
 //! against the angle's ODE integrated here, two masses joined rigidly (index 2) against the
 //! closed form.
 
-use std::path::PathBuf;
-
-use fmi_import::{Fmu, Instance};
+use common::start;
+use fmi_import::Fmu;
 use moc::syntax::SourceFile;
 
-fn build(name: &str) -> Fmu {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(format!("{name}.mo"));
-    let file = SourceFile::new(format!("{name}.mo"), std::fs::read_to_string(&path).unwrap());
-    let out = fmu_build::target_dir().join("fmu-tests/moc-index").join(name);
-    Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
-}
+mod common;
 
-fn start(fmu: &Fmu, tolerance: f64) -> Instance {
-    let mut instance = fmu.instantiate("reduced", false).unwrap();
-    instance.setup_experiment(Some(tolerance), 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
-    instance
+fn build(name: &str) -> Fmu {
+    let file = SourceFile::new(format!("{name}.mo"), std::fs::read_to_string(common::fixture(&format!("{name}.mo"))).unwrap());
+    common::compile(&file, None, "moc-index")
 }
 
 /// The states moc chose: the variables modelDescription.xml names as derivatives' bases.
@@ -98,8 +89,7 @@ fn a_state_given_by_an_equation_of_time_is_differentiated() {
     // der(x) = y with x = sin(time): the reduction differentiates the constraint, x is no
     // longer a state, and y = cos(time).
     let file = SourceFile::new("Prescribed.mo", "model Prescribed\n  Real x(start = 0);\n  Real y;\nequation\n  der(x) = y;\n  x = sin(time);\nend Prescribed;\n".to_owned());
-    let out = fmu_build::target_dir().join("fmu-tests/moc-index/Prescribed");
-    let fmu = Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap();
+    let fmu = common::compile(&file, None, "moc-index");
     assert!(states(&fmu).is_empty());
     let mut instance = start(&fmu, 1e-10);
     for k in 0..20 {

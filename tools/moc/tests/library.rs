@@ -6,18 +6,14 @@ use fmi_import::{Fmu, Instance};
 use fmu_runtime::nalgebra::{DMatrix, DVector};
 use moc::syntax::SourceFile;
 
+mod common;
+
 fn build(name: &str, text: &str) -> Fmu {
-    let file = SourceFile::new(format!("{name}.mo"), text.to_owned());
-    let out = fmu_build::target_dir().join("fmu-tests/moc-library").join(name);
-    Fmu::open(moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
+    common::compile(&SourceFile::new(format!("{name}.mo"), text.to_owned()), None, "moc-library")
 }
 
 fn start(fmu: &Fmu) -> Instance {
-    let mut instance = fmu.instantiate("library", false).unwrap();
-    instance.setup_experiment(Some(1e-10), 0.0, None).unwrap();
-    instance.enter_initialization_mode().unwrap();
-    instance.exit_initialization_mode().unwrap();
-    instance
+    common::start(fmu, 1e-10)
 }
 
 #[test]
@@ -54,7 +50,7 @@ end TwoMassOscillator;
     let mut worst = 0.0f64;
     for k in 0..200 {
         instance.do_step(k as f64 * h, h).unwrap();
-        let exact = (&a * ((k + 1) as f64 * h)).exp() * &x0;
+        let exact = common::linear(&a, &x0, (k + 1) as f64 * h);
         for (name, i) in [("mass1.s", 0), ("mass2.s", 2), ("mass2.v", 3)] {
             worst = worst.max((instance.get_real_by_name(name).unwrap() - exact[i]).abs());
         }
@@ -128,7 +124,7 @@ end SpeedControl;
     let mut worst = 0.0f64;
     for n in 0..100 {
         instance.do_step(n as f64 * 0.02, 0.02).unwrap();
-        let exact = (&a * ((n + 1) as f64 * 0.02)).exp() * &z0;
+        let exact = common::linear(&a, &z0, (n + 1) as f64 * 0.02);
         worst = worst.max((instance.get_real_by_name("inertia.w").unwrap() - exact[1]).abs());
     }
     assert!(worst <= 1e-6, "off the closed loop by {worst}");
