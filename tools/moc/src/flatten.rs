@@ -29,6 +29,7 @@ use crate::flat::{Causality, Equation, Experiment, FlatModel, Function, Origin, 
 use crate::syntax::ast::{self, ClassBody, ClassDef, ClassKind, Element, ExprKind, Modification, Name};
 use crate::syntax::Diagnostic;
 
+mod arrays;
 mod connections;
 mod evaluate;
 mod hybrid;
@@ -205,6 +206,34 @@ struct Modifier<'a> {
     /// The class it is written in, where its expressions look up classes, functions and
     /// constants (`None`: the class of the element it modifies).
     written: Option<Scoped<'a>>,
+    /// For a modification that reaches an element of an array component through the array
+    /// (without `each`): the element's index and the array's size in each dimension, outermost
+    /// first. Its values are arrays of which the element takes its part.
+    select: Vec<(usize, usize)>,
+}
+
+impl<'a> Modifier<'a> {
+    /// A modification written in the class of `written` (or that of the element modified).
+    fn new(modification: &'a Modification, scope: String, written: Option<Scoped<'a>>) -> Modifier<'a> {
+        Modifier { modification, scope, written, select: Vec::new() }
+    }
+
+    /// The modification of element `name` inside this one, if it has one: `each` gives it
+    /// the whole value, without this modification's part of an array.
+    fn inner(&self, name: &str) -> Option<Modifier<'a>> {
+        let argument = self.modification.argument(name)?;
+        let select = if argument.each { Vec::new() } else { self.select.clone() };
+        Some(Modifier { modification: argument.modification.as_ref()?, scope: self.scope.clone(), written: self.written.clone(), select })
+    }
+
+    /// The part of an array value for the argument `argument` of this modification.
+    fn select_for(&self, argument: &ast::Argument) -> Vec<(usize, usize)> {
+        if argument.each {
+            Vec::new()
+        } else {
+            self.select.clone()
+        }
+    }
 }
 
 /// What a component declaration resolves to.
@@ -213,13 +242,18 @@ enum Resolved<'a> {
     Class(Scoped<'a>, Vec<Modifier<'a>>),
 }
 
+/// (variable, attribute, expression, scope prefix, class scope, written in the declaration
+/// itself: its names are then those of the class scope, the element of the expression's value
+/// the variable takes: its index and the size in each dimension, for an element of an array)
+type PendingAttribute<'a> = (usize, &'static str, &'a ast::Expr, String, Scoped<'a>, bool, Vec<(usize, usize)>);
+
 /// Equations and algorithms waiting for all variables to exist.
 struct Pending<'a> {
     equations: Vec<(&'a ast::Equation, String, Scoped<'a>)>,
     initial_equations: Vec<(&'a ast::Equation, String, Scoped<'a>)>,
-    /// (variable, attribute, expression, scope prefix, class scope, written in the declaration
-    /// itself: its names are then those of the class scope)
-    attributes: Vec<(usize, &'static str, &'a ast::Expr, String, Scoped<'a>, bool)>,
+    /// Attribute values and bindings, resolved in order (or earlier, when a dimension or
+    /// subscript needs a parameter's value: [`Flattener::settle`]).
+    attributes: Vec<PendingAttribute<'a>>,
 }
 
 struct Flattener<'a> {
@@ -277,6 +311,13 @@ struct Flattener<'a> {
     declared_causality: HashMap<usize, ast::Causality>,
     /// The `connect` equations: the two elements and where.
     connections: Vec<(connections::Element, connections::Element, ast::Span)>,
+    /// The dimensions of each array, scalar or of components, by its full name (`m.x`, `c[2].v`).
+    arrays: HashMap<String, Vec<usize>>,
+    /// The indices of the for-equations and comprehensions being flattened, with their values.
+    for_scope: Vec<(String, f64)>,
+    /// The sizes of the dimensions whose subscripts are being flattened, innermost last: the
+    /// values of `end`.
+    end_sizes: Vec<usize>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -354,6 +395,9 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         flow_prefixes: Vec::new(),
         declared_causality: HashMap::new(),
         connections: Vec::new(),
+        arrays: HashMap::new(),
+        for_scope: Vec::new(),
+        end_sizes: Vec::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -504,7 +548,7 @@ impl<'a> Flattener<'a> {
                     let mut mods = extends_mods.clone();
                     if let Some(m) = modification {
                         // Modifications on the extends clause apply inside the base, written in this class.
-                        mods.insert(0, Modifier { modification: m, scope: String::new(), written: Some(class.clone()) });
+                        mods.insert(0, Modifier::new(m, String::new(), Some(class.clone())));
                     }
                     let inner = self.contents(&b, mods, depth + 1)?;
                     // Every name the extends-modification modifies is a component of the base.
@@ -522,10 +566,7 @@ impl<'a> Flattener<'a> {
                     out.initial_equations.extend(inner.initial_equations);
                 }
                 Element::Component(decl) => {
-                    let mods: Vec<Modifier<'a>> = extends_mods
-                        .iter()
-                        .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone(), written: m.written.clone() }))
-                        .collect();
+                    let mods: Vec<Modifier<'a>> = extends_mods.iter().filter_map(|m| m.inner(&decl.name.text)).collect();
                     out.components.push((decl, class.clone(), mods, decl.prefixes.visibility == ast::Visibility::Protected));
                 }
                 Element::Class(_) => {}
@@ -594,87 +635,37 @@ impl<'a> Flattener<'a> {
         }
         for (decl, scope, extends_mods, protected) in contents.components {
             // Outer modifiers of this component, outermost first.
-            let mut mods: Vec<Modifier<'a>> = outer
-                .iter()
-                .filter_map(|m| m.modification.argument(&decl.name.text).and_then(|a| a.modification.as_ref()).map(|mm| Modifier { modification: mm, scope: m.scope.clone(), written: m.written.clone() }))
-                .collect();
-            mods.extend(extends_mods.into_iter().map(|m| Modifier { modification: m.modification, scope: if m.scope.is_empty() { prefix.to_owned() } else { m.scope }, written: m.written }));
+            let mut mods: Vec<Modifier<'a>> = outer.iter().filter_map(|m| m.inner(&decl.name.text)).collect();
+            mods.extend(extends_mods.into_iter().map(|m| Modifier { scope: if m.scope.is_empty() { prefix.to_owned() } else { m.scope.clone() }, ..m }));
             if let Some(m) = &decl.modification {
-                mods.push(Modifier { modification: m, scope: prefix.to_owned(), written: Some(scope.clone()) });
+                mods.push(Modifier::new(m, prefix.to_owned(), Some(scope.clone())));
             }
             let name = format!("{prefix}{}", decl.name.text);
             if !prefix.is_empty() && protected {
                 self.protected.insert(name.clone());
             }
-            match self.resolve_type(&decl.type_name, &scope)? {
-                Resolved::Builtin(ty, type_mods) => {
-                    mods.extend(type_mods);
-                    let (type_causality, connector) = self.short_class_traits(&decl.type_name, &scope);
-                    if connector {
-                        self.connector_component(decl, &name)?;
-                    }
-                    self.scalar(decl, &name, ty, &mods, &scope, top, decl.prefixes.causality.or(type_causality))?;
+            let mut dimensions = Vec::with_capacity(decl.dimensions.len());
+            for d in &decl.dimensions {
+                dimensions.push(self.dimension(d, prefix, &scope)?);
+            }
+            if dimensions.is_empty() {
+                self.component(decl, &name, mods, &scope, protected, class, top)?;
+                continue;
+            }
+            // An array: its elements `name[i,j]`, each with its part of the modifications.
+            if self.arrays.contains_key(&name) || self.index.contains_key(&name) {
+                return Err(err(format!("`{name}` is declared twice"), decl.name.span));
+            }
+            self.arrays.insert(name.clone(), dimensions.clone());
+            for (k, suffix) in arrays::element_suffixes(&dimensions).into_iter().enumerate() {
+                let mut rest = k;
+                let mut index = vec![(0, 0); dimensions.len()];
+                for (d, &size) in dimensions.iter().enumerate().rev() {
+                    index[d] = (rest % size, size);
+                    rest /= size;
                 }
-                Resolved::Class(inner, type_mods) => {
-                    if matches!(inner.class.kind, ClassKind::Function | ClassKind::Package) {
-                        return Err(err(format!("`{}` is a {} and cannot be the type of a component", decl.type_name, inner.class.kind.keyword()), decl.type_name.span));
-                    }
-                    if inner.class.partial {
-                        return Err(err(format!("`{}` is partial and cannot be the type of a component (Modelica specification, section 4.4.2)", decl.type_name), decl.type_name.span));
-                    }
-                    if matches!(inner.class.kind, ClassKind::Model | ClassKind::Block) {
-                        let prefix_word = match (decl.prefixes.variability, decl.prefixes.causality) {
-                            (Some(ast::Variability::Constant), _) => Some("constant"),
-                            (Some(ast::Variability::Parameter), _) => Some("parameter"),
-                            (Some(ast::Variability::Discrete), _) => Some("discrete"),
-                            (None, Some(ast::Causality::Input)) => Some("input"),
-                            (None, Some(ast::Causality::Output)) => Some("output"),
-                            (None, None) => None,
-                        };
-                        if let Some(word) = prefix_word {
-                            return Err(err(
-                                format!("`{}` is a {}, and a component of a {} cannot be {word} (Modelica specification, section 4.4.2.2)", decl.type_name, inner.class.kind.keyword(), inner.class.kind.keyword()),
-                                decl.name.span,
-                            ));
-                        }
-                    }
-                    if let Some(m) = mods.iter().find_map(|m| m.modification.binding.as_ref()) {
-                        return Err(Diagnostic::unsupported("a binding equation for a component of a class type", m.span));
-                    }
-                    mods.extend(type_mods);
-                    if inner.class.kind == ClassKind::Connector {
-                        if let ClassBody::Long { equations, .. } = &inner.class.body {
-                            if let Some(eq) = equations.first() {
-                                return Err(err("a connector has no equations (Modelica specification, section 4.6)", eq.span()));
-                            }
-                        }
-                        self.connector_component(decl, &name)?;
-                    }
-                    if decl.prefixes.flow && !matches!(inner.class.kind, ClassKind::Record | ClassKind::Connector) {
-                        return Err(err(format!("`{name}` is a component of the {} `{}`: flow applies to components of types, records and connectors (Modelica specification, section 4.4.2.2)", inner.class.kind.keyword(), decl.type_name), decl.name.span));
-                    }
-                    // A prefix input or output on a structured component whose elements have one
-                    // already is a conflict (section 4.4.2.2).
-                    let (short_causality, _) = self.short_class_traits(&decl.type_name, &scope);
-                    if decl.prefixes.causality.or(short_causality).is_some() {
-                        if let ClassBody::Long { elements, .. } = &inner.class.body {
-                            if let Some(Element::Component(c)) = elements.iter().find(|e| matches!(e, Element::Component(c) if c.prefixes.causality.is_some())) {
-                                return Err(err(format!("`{name}` is declared input or output, and its element `{}` already is (Modelica specification, section 4.4.2.2)", c.name.text), decl.name.span));
-                            }
-                        }
-                    }
-                    if decl.prefixes.flow {
-                        // `flow R f`: every variable of the record is a flow variable.
-                        self.flow_prefixes.push(format!("{name}."));
-                    }
-                    self.instantiate(&inner, &format!("{name}."), &mods, false)?;
-                    // A block's public connectors have only inputs and outputs (section 4.6).
-                    if class.class.kind == ClassKind::Block && inner.class.kind == ClassKind::Connector && !protected {
-                        if let Some((_, i)) = self.connector_variables(&name).into_iter().find(|(_, i)| !self.variables[*i].is_parameter() && !self.declared_causality.contains_key(i)) {
-                            return Err(err(format!("`{}` of the block `{}` is neither input nor output: the public connectors of a block have inputs and outputs only (Modelica specification, section 4.6)", self.variables[i].name, class.class.name.text), decl.name.span));
-                        }
-                    }
-                }
+                let element_mods: Vec<Modifier<'a>> = mods.iter().map(|m| Modifier { select: m.select.iter().copied().chain(index.iter().copied()).collect(), ..m.clone() }).collect();
+                self.component(decl, &format!("{name}{suffix}"), element_mods, &scope, protected, class, top)?;
             }
         }
         for (eq, scope) in contents.equations {
@@ -682,6 +673,85 @@ impl<'a> Flattener<'a> {
         }
         for (eq, scope) in contents.initial_equations {
             self.pending.initial_equations.push((eq, prefix.to_owned(), scope));
+        }
+        Ok(())
+    }
+
+    /// One component (or one element of an array of components) `name` of `class`, declared
+    /// by `decl` in `scope`, with its modifiers `mods`, outermost first.
+    #[allow(clippy::too_many_arguments)]
+    fn component(&mut self, decl: &'a ast::ComponentDecl, name: &str, mut mods: Vec<Modifier<'a>>, scope: &Scoped<'a>, protected: bool, class: &Scoped<'a>, top: bool) -> Result<(), Diagnostic> {
+        let name = name.to_owned();
+        let scope = scope.clone();
+        match self.resolve_type(&decl.type_name, &scope)? {
+            Resolved::Builtin(ty, type_mods) => {
+                mods.extend(type_mods);
+                let (type_causality, connector) = self.short_class_traits(&decl.type_name, &scope);
+                if connector {
+                    self.connector_component(decl, &name)?;
+                }
+                self.scalar(decl, &name, ty, &mods, &scope, top, decl.prefixes.causality.or(type_causality))?;
+            }
+            Resolved::Class(inner, type_mods) => {
+                if matches!(inner.class.kind, ClassKind::Function | ClassKind::Package) {
+                    return Err(err(format!("`{}` is a {} and cannot be the type of a component", decl.type_name, inner.class.kind.keyword()), decl.type_name.span));
+                }
+                if inner.class.partial {
+                    return Err(err(format!("`{}` is partial and cannot be the type of a component (Modelica specification, section 4.4.2)", decl.type_name), decl.type_name.span));
+                }
+                if matches!(inner.class.kind, ClassKind::Model | ClassKind::Block) {
+                    let prefix_word = match (decl.prefixes.variability, decl.prefixes.causality) {
+                        (Some(ast::Variability::Constant), _) => Some("constant"),
+                        (Some(ast::Variability::Parameter), _) => Some("parameter"),
+                        (Some(ast::Variability::Discrete), _) => Some("discrete"),
+                        (None, Some(ast::Causality::Input)) => Some("input"),
+                        (None, Some(ast::Causality::Output)) => Some("output"),
+                        (None, None) => None,
+                    };
+                    if let Some(word) = prefix_word {
+                        return Err(err(
+                            format!("`{}` is a {}, and a component of a {} cannot be {word} (Modelica specification, section 4.4.2.2)", decl.type_name, inner.class.kind.keyword(), inner.class.kind.keyword()),
+                            decl.name.span,
+                        ));
+                    }
+                }
+                if let Some(m) = mods.iter().find_map(|m| m.modification.binding.as_ref()) {
+                    return Err(Diagnostic::unsupported("a binding equation for a component of a class type", m.span));
+                }
+                mods.extend(type_mods);
+                if inner.class.kind == ClassKind::Connector {
+                    if let ClassBody::Long { equations, .. } = &inner.class.body {
+                        if let Some(eq) = equations.first() {
+                            return Err(err("a connector has no equations (Modelica specification, section 4.6)", eq.span()));
+                        }
+                    }
+                    self.connector_component(decl, &name)?;
+                }
+                if decl.prefixes.flow && !matches!(inner.class.kind, ClassKind::Record | ClassKind::Connector) {
+                    return Err(err(format!("`{name}` is a component of the {} `{}`: flow applies to components of types, records and connectors (Modelica specification, section 4.4.2.2)", inner.class.kind.keyword(), decl.type_name), decl.name.span));
+                }
+                // A prefix input or output on a structured component whose elements have one
+                // already is a conflict (section 4.4.2.2).
+                let (short_causality, _) = self.short_class_traits(&decl.type_name, &scope);
+                if decl.prefixes.causality.or(short_causality).is_some() {
+                    if let ClassBody::Long { elements, .. } = &inner.class.body {
+                        if let Some(Element::Component(c)) = elements.iter().find(|e| matches!(e, Element::Component(c) if c.prefixes.causality.is_some())) {
+                            return Err(err(format!("`{name}` is declared input or output, and its element `{}` already is (Modelica specification, section 4.4.2.2)", c.name.text), decl.name.span));
+                        }
+                    }
+                }
+                if decl.prefixes.flow {
+                    // `flow R f`: every variable of the record is a flow variable.
+                    self.flow_prefixes.push(format!("{name}."));
+                }
+                self.instantiate(&inner, &format!("{name}."), &mods, false)?;
+                // A block's public connectors have only inputs and outputs (section 4.6).
+                if class.class.kind == ClassKind::Block && inner.class.kind == ClassKind::Connector && !protected {
+                    if let Some((_, i)) = self.connector_variables(&name).into_iter().find(|(_, i)| !self.variables[*i].is_parameter() && !self.declared_causality.contains_key(i)) {
+                        return Err(err(format!("`{}` of the block `{}` is neither input nor output: the public connectors of a block have inputs and outputs only (Modelica specification, section 4.6)", self.variables[i].name, class.class.name.text), decl.name.span));
+                    }
+                }
+            }
         }
         Ok(())
     }
@@ -707,7 +777,7 @@ impl<'a> Flattener<'a> {
             let mut resolved = self.resolve_type_at(base, &class, depth + 1)?;
             if let Some(m) = modification {
                 // A short class's modification is weaker than the component's: it goes last.
-                let modifier = Modifier { modification: m, scope: String::new(), written: Some(class.clone()) };
+                let modifier = Modifier::new(m, String::new(), Some(class.clone()));
                 match &mut resolved {
                     Resolved::Builtin(_, mods) | Resolved::Class(_, mods) => mods.push(modifier),
                 }
@@ -774,9 +844,9 @@ impl<'a> Flattener<'a> {
         }
         // Attributes and binding: the first modifier that sets each wins (outermost first).
         for attribute in ATTRIBUTES {
-            if let Some((e, m)) = mods.iter().find_map(|m| m.modification.argument(attribute).and_then(|a| a.binding()).map(|e| (e, m))) {
+            if let Some((e, m, a)) = mods.iter().find_map(|m| m.modification.argument(attribute).and_then(|a| a.binding().map(|e| (e, m, a)))) {
                 let own = decl.modification.as_ref().is_some_and(|d| std::ptr::eq(d, m.modification));
-                self.pending.attributes.push((i, attribute, e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own));
+                self.pending.attributes.push((i, attribute, e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own, m.select_for(a)));
             }
         }
         for m in mods {
@@ -804,23 +874,57 @@ impl<'a> Flattener<'a> {
         }
         if let Some((e, m)) = mods.iter().find_map(|m| m.modification.binding.as_ref().map(|e| (e, m))) {
             let own = decl.modification.as_ref().is_some_and(|d| std::ptr::eq(d, m.modification));
-            self.pending.attributes.push((i, "binding", e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own));
+            self.pending.attributes.push((i, "binding", e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own, m.select.clone()));
         } else if variability == Variability::Constant {
             return Err(err(format!("the constant `{name}` has no value: a constant needs a declaration equation (Modelica specification, section 3.8.1)"), decl.name.span));
         }
         Ok(())
     }
 
+    /// Resolves the attributes and bindings, in declaration order, so that constants fold.
     fn resolve_attributes(&mut self) -> Result<(), Diagnostic> {
-        let pending = std::mem::take(&mut self.pending.attributes);
-        // Bindings of constants first, in declaration order, so that they fold.
-        for (i, attribute, e, prefix, scope, own) in &pending {
+        self.pending.attributes.reverse();
+        while let Some(entry) = self.pending.attributes.pop() {
+            self.resolve_attribute(entry)?;
+        }
+        Ok(())
+    }
+
+    /// Resolves the binding and start value of parameter `p` now, and those of the parameters
+    /// they use, so that their values are known (for a dimension or a subscript). A binding
+    /// that fails is left for its turn, which reports it.
+    pub(super) fn settle(&mut self, p: usize) {
+        while let Some(k) = self.pending.attributes.iter().position(|a| a.0 == p && matches!(a.1, "binding" | "start")) {
+            let entry = self.pending.attributes.remove(k);
+            if self.resolve_attribute(entry.clone()).is_err() {
+                self.pending.attributes.insert(k, entry);
+                return;
+            }
+        }
+        let used: Vec<usize> = [&self.variables[p].binding, &self.variables[p].start].into_iter().flatten().flat_map(|e| e.variables()).collect();
+        for q in used {
+            if q != p {
+                self.settle(q);
+            }
+        }
+    }
+
+    fn resolve_attribute(&mut self, (i, attribute, e, prefix, scope, own, select): PendingAttribute<'a>) -> Result<(), Diagnostic> {
+        let (i, attribute, prefix, scope, own) = (&i, &attribute, &prefix, &scope, &own);
+        {
             let textual = matches!(*attribute, "unit" | "displayUnit" | "quantity");
             let equation = *attribute == "binding" && !self.variables[*i].is_parameter();
             // A declaration's own binding equation sees the names of its class (section 5.3).
             let written = if *own && equation { Some(scope.clone()) } else { None };
             let outer = std::mem::replace(&mut self.written_in, written);
-            let typed = if textual { Ok((Expr::Const(0.0), Ty::Any)) } else { self.with_events(equation, |this| this.typed_expression(e, prefix, scope)) };
+            let typed = if textual {
+                Ok((Expr::Const(0.0), Ty::Any))
+            } else {
+                self.with_events(equation, |this| {
+                    let v = this.value(e, &Names::Instance(prefix), scope)?;
+                    arrays::Value::into_scalar(Flattener::select(v, &select, e.span)?, e.span)
+                })
+            };
             self.written_in = outer;
             let (value, ty) = typed?;
             let declared = self.variables[*i].ty;
@@ -882,8 +986,7 @@ impl<'a> Flattener<'a> {
 /// Functions whose use is outside the subset.
 const UNSUPPORTED_CALLS: &[&str] = &[
     "reinit", "assert", "terminate", "delay", "cardinality",
-    "size", "zeros", "ones", "sum", "product", "transpose", "cross", "fill", "linspace", "identity", "scalar", "vector",
-    "matrix", "ndims", "homotopy", "semiLinear", "inStream", "actualStream", "spatialDistribution", "getInstanceName",
+    "homotopy", "semiLinear", "inStream", "actualStream", "spatialDistribution", "getInstanceName",
     // Clocked (synchronous) Modelica, section 16, and its state machines, section 17.
     "Clock", "hold", "previous", "subSample", "superSample", "shiftSample", "backSample", "noClock", "interval",
     "firstTick", "transition", "initialState", "activeState", "ticksInState", "timeInState",
@@ -989,15 +1092,19 @@ impl<'a> Flattener<'a> {
 
     /// The expression and its type (Modelica 3.5, 3.4 and 10.6: arithmetic on Integer and Real
     /// with Integer converted to Real, logic on Boolean, relations of two numbers or two
-    /// Booleans, an `if` with a Boolean condition and branches of one kind).
+    /// Booleans, an `if` with a Boolean condition and branches of one kind); an array is an
+    /// error here ([`Flattener::value`] is for values that may be arrays).
     fn typed(&mut self, e: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<(Expr, Ty), Diagnostic> {
-        use ast::BinaryOp as B;
+        self.value(e, names, scope)?.into_scalar(e.span)
+    }
+
+    /// [`Flattener::typed`] of the scalar expressions [`Flattener::value`] does not take apart.
+    fn scalar_typed(&mut self, e: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<(Expr, Ty), Diagnostic> {
         Ok(match &e.kind {
             ExprKind::Real(x) => (Expr::Const(*x), Ty::Real),
             ExprKind::Integer(x) => (Expr::Const(*x as f64), Ty::Integer),
             ExprKind::Boolean(b) => (Expr::Const(if *b { 1.0 } else { 0.0 }), Ty::Boolean),
             ExprKind::String(_) => return Err(Diagnostic::unsupported("String expressions", e.span)),
-            ExprKind::Array(_) | ExprKind::Matrix(_) => return Err(Diagnostic::unsupported("arrays", e.span)),
             ExprKind::Time => match names {
                 Names::Function(_) => return Err(err("`time` cannot be used in a function", e.span)),
                 Names::Instance(_) if matches!(scope.class.kind, ClassKind::Record | ClassKind::Connector) => {
@@ -1028,80 +1135,85 @@ impl<'a> Flattener<'a> {
                 };
                 (x, ty)
             }
-            ExprKind::Unary { op, operand } => {
-                let (a, t) = self.typed(operand, names, scope)?;
-                match op {
-                    ast::UnaryOp::Neg => (Expr::neg(a), t.numeric("the operand of unary minus", operand.span)?),
-                    ast::UnaryOp::Plus => (a, t.numeric("the operand of unary plus", operand.span)?),
-                    ast::UnaryOp::Not => {
-                        t.boolean("the operand of `not`", operand.span)?;
-                        let negated = match a.constant() {
-                            Some(x) => Expr::Const(if x == 0.0 { 1.0 } else { 0.0 }),
-                            None => Expr::Not(Box::new(a)),
-                        };
-                        (negated, Ty::Boolean)
-                    }
-                }
-            }
-            ExprKind::Binary { op, lhs, rhs } => {
-                let ((a, ta), (b, tb)) = (self.typed(lhs, names, scope)?, self.typed(rhs, names, scope)?);
-                // Constant operands fold, so that constants of Boolean expressions are constants.
-                let truth = |v: bool| Expr::Const(if v { 1.0 } else { 0.0 });
-                let numbers = ta != Ty::Boolean && tb != Ty::Boolean && matches!(names, Names::Instance(_));
-                let mut compare = |r: Relation| match (a.constant(), b.constant()) {
-                    (Some(x), Some(y)) => truth(r.apply(x, y)),
-                    _ if numbers => self.relation(r, a.clone(), b.clone(), e.span),
-                    _ => Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone())),
-                };
-                let both = |f: fn(bool, bool) -> bool, make: fn(Box<Expr>, Box<Expr>) -> Expr| match (a.constant(), b.constant()) {
-                    (Some(x), Some(y)) => truth(f(x != 0.0, y != 0.0)),
-                    _ => make(Box::new(a.clone()), Box::new(b.clone())),
-                };
-                let arithmetic = |what: &str| -> Result<Ty, Diagnostic> {
-                    let l = ta.numeric(&format!("the left operand of {what}"), lhs.span)?;
-                    let r = tb.numeric(&format!("the right operand of {what}"), rhs.span)?;
-                    Ok(l.join(r))
-                };
-                let relation = || -> Result<Ty, Diagnostic> {
-                    match (ta, tb) {
-                        (Ty::Boolean, Ty::Boolean) | (Ty::Any, _) | (_, Ty::Any) => Ok(Ty::Boolean),
-                        (Ty::Boolean, _) | (_, Ty::Boolean) => Err(err(format!("a relation compares two numbers or two Booleans, not a {} with a {}", ta.name(), tb.name()), e.span)),
-                        _ => Ok(Ty::Boolean),
-                    }
-                };
-                let logic = |what: &str| -> Result<Ty, Diagnostic> {
-                    ta.boolean(&format!("the left operand of `{what}`"), lhs.span)?;
-                    tb.boolean(&format!("the right operand of `{what}`"), rhs.span)?;
-                    Ok(Ty::Boolean)
-                };
-                match op {
-                    B::Add => (Expr::add(a, b), arithmetic("`+`")?),
-                    B::Sub => (Expr::sub(a, b), arithmetic("`-`")?),
-                    B::Mul => (Expr::mul(a, b), arithmetic("`*`")?),
-                    // `/` and `^` of Integers are Real (Modelica 3.5, 3.4).
-                    B::Div => (Expr::div(a, b), arithmetic("`/`")?.join(Ty::Real)),
-                    B::Pow => (Expr::pow(a, b), arithmetic("`^`")?.join(Ty::Real)),
-                    B::Lt => (compare(Relation::Less), relation()?),
-                    B::Le => (compare(Relation::LessEqual), relation()?),
-                    B::Gt => (compare(Relation::Greater), relation()?),
-                    B::Ge => (compare(Relation::GreaterEqual), relation()?),
-                    B::Eq => (compare(Relation::Equal), relation()?),
-                    B::Ne => (compare(Relation::NotEqual), relation()?),
-                    B::And => (both(|x, y| x && y, Expr::And), logic("and")?),
-                    B::Or => (both(|x, y| x || y, Expr::Or), logic("or")?),
-                }
-            }
-            ExprKind::If { branches, otherwise } => {
-                let (mut result, mut ty) = self.typed(otherwise, names, scope)?;
-                for (c, v) in branches.iter().rev() {
-                    let ((c_expr, c_ty), (v_expr, v_ty)) = (self.typed(c, names, scope)?, self.typed(v, names, scope)?);
-                    c_ty.boolean("the condition of an if-expression", c.span)?;
-                    ty = v_ty.unite(ty).ok_or_else(|| err(format!("the branches of an if-expression are a {} and a {}", v_ty.name(), ty.name()), e.span))?;
-                    result = Expr::if_then_else(c_expr, v_expr, result);
-                }
-                (result, ty)
-            }
+            ExprKind::Unary { .. }
+            | ExprKind::Binary { .. }
+            | ExprKind::If { .. }
+            | ExprKind::Array(_)
+            | ExprKind::Matrix(_)
+            | ExprKind::Indexed(_)
+            | ExprKind::Range { .. }
+            | ExprKind::End
+            | ExprKind::Comprehension { .. } => return self.typed(e, names, scope),
             ExprKind::Call { function, args, named } => self.call(e, function, args, named, names, scope)?,
+        })
+    }
+
+    /// A unary operation on a scalar operand of type `t` (span `operand`).
+    pub(super) fn unary_scalar(&mut self, op: ast::UnaryOp, (a, t): (Expr, Ty), operand: ast::Span) -> Result<(Expr, Ty), Diagnostic> {
+        Ok(match op {
+            ast::UnaryOp::Neg => (Expr::neg(a), t.numeric("the operand of unary minus", operand)?),
+            ast::UnaryOp::Plus => (a, t.numeric("the operand of unary plus", operand)?),
+            ast::UnaryOp::Not => {
+                t.boolean("the operand of `not`", operand)?;
+                let negated = match a.constant() {
+                    Some(x) => Expr::Const(if x == 0.0 { 1.0 } else { 0.0 }),
+                    None => Expr::Not(Box::new(a)),
+                };
+                (negated, Ty::Boolean)
+            }
+        })
+    }
+
+    /// A binary operation on scalar operands `a` (span `lhs`) and `b` (span `rhs`); an
+    /// element-wise operator acts as its scalar one. `instance`: in a model's equations, where
+    /// relations may generate events.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn binary_scalar(&mut self, op: ast::BinaryOp, (a, ta): (Expr, Ty), (b, tb): (Expr, Ty), instance: bool, span: ast::Span, lhs: ast::Span, rhs: ast::Span) -> Result<(Expr, Ty), Diagnostic> {
+        use ast::BinaryOp as B;
+        // Constant operands fold, so that constants of Boolean expressions are constants.
+        let truth = |v: bool| Expr::Const(if v { 1.0 } else { 0.0 });
+        let numbers = ta != Ty::Boolean && tb != Ty::Boolean && instance;
+        let mut compare = |r: Relation| match (a.constant(), b.constant()) {
+            (Some(x), Some(y)) => truth(r.apply(x, y)),
+            _ if numbers => self.relation(r, a.clone(), b.clone(), span),
+            _ => Expr::Compare(r, Box::new(a.clone()), Box::new(b.clone())),
+        };
+        let both = |f: fn(bool, bool) -> bool, make: fn(Box<Expr>, Box<Expr>) -> Expr| match (a.constant(), b.constant()) {
+            (Some(x), Some(y)) => truth(f(x != 0.0, y != 0.0)),
+            _ => make(Box::new(a.clone()), Box::new(b.clone())),
+        };
+        let arithmetic = |what: &str| -> Result<Ty, Diagnostic> {
+            let l = ta.numeric(&format!("the left operand of {what}"), lhs)?;
+            let r = tb.numeric(&format!("the right operand of {what}"), rhs)?;
+            Ok(l.join(r))
+        };
+        let relation = || -> Result<Ty, Diagnostic> {
+            match (ta, tb) {
+                (Ty::Boolean, Ty::Boolean) | (Ty::Any, _) | (_, Ty::Any) => Ok(Ty::Boolean),
+                (Ty::Boolean, _) | (_, Ty::Boolean) => Err(err(format!("a relation compares two numbers or two Booleans, not a {} with a {}", ta.name(), tb.name()), span)),
+                _ => Ok(Ty::Boolean),
+            }
+        };
+        let logic = |what: &str| -> Result<Ty, Diagnostic> {
+            ta.boolean(&format!("the left operand of `{what}`"), lhs)?;
+            tb.boolean(&format!("the right operand of `{what}`"), rhs)?;
+            Ok(Ty::Boolean)
+        };
+        Ok(match op {
+            B::Add | B::ElemAdd => (Expr::add(a, b), arithmetic("`+`")?),
+            B::Sub | B::ElemSub => (Expr::sub(a, b), arithmetic("`-`")?),
+            B::Mul | B::ElemMul => (Expr::mul(a, b), arithmetic("`*`")?),
+            // `/` and `^` of Integers are Real (Modelica 3.5, 3.4).
+            B::Div | B::ElemDiv => (Expr::div(a, b), arithmetic("`/`")?.join(Ty::Real)),
+            B::Pow | B::ElemPow => (Expr::pow(a, b), arithmetic("`^`")?.join(Ty::Real)),
+            B::Lt => (compare(Relation::Less), relation()?),
+            B::Le => (compare(Relation::LessEqual), relation()?),
+            B::Gt => (compare(Relation::Greater), relation()?),
+            B::Ge => (compare(Relation::GreaterEqual), relation()?),
+            B::Eq => (compare(Relation::Equal), relation()?),
+            B::Ne => (compare(Relation::NotEqual), relation()?),
+            B::And => (both(|x, y| x && y, Expr::And), logic("and")?),
+            B::Or => (both(|x, y| x || y, Expr::Or), logic("or")?),
         })
     }
 
@@ -1278,6 +1390,24 @@ impl<'a> Flattener<'a> {
         }
     }
 
+    /// The variable `der(x)` of variable `x`, made at its first use.
+    fn derivative_variable(&mut self, x: usize, span: ast::Span) -> usize {
+        let der_name = format!("der({})", self.variables[x].name);
+        if let Some(&i) = self.index.get(&der_name) {
+            return i;
+        }
+        let state = &self.variables[x];
+        let mut v = Variable::new(der_name.clone(), Type::Real, Variability::Continuous, Causality::Local, origin(span));
+        v.derivative_of = Some(x);
+        v.unit = state.unit.as_ref().map(|u| if u == "1" { "1/s".into() } else { format!("{u}/s") });
+        if v.unit.as_deref().is_some_and(|u| crate::units::parse(u).is_none()) {
+            v.unit = None;
+        }
+        self.variables.push(v);
+        self.index.insert(der_name, self.variables.len() - 1);
+        self.variables.len() - 1
+    }
+
     fn call(
         &mut self,
         e: &'a ast::Expr,
@@ -1289,30 +1419,6 @@ impl<'a> Flattener<'a> {
     ) -> Result<(Expr, Ty), Diagnostic> {
         let fname = function.to_string();
         match fname.as_str() {
-            "der" => {
-                let Names::Instance(prefix) = names else { return Err(err("`der` cannot be used in a function", e.span)) };
-                let [arg] = args else { return Err(err("der() takes one argument", e.span)) };
-                let ExprKind::Ref(x) = &arg.kind else { return Err(Diagnostic::unsupported("der() of an expression (write der of a variable)", arg.span)) };
-                let state_name = format!("{prefix}{x}");
-                let x_index = *self.index.get(&state_name).ok_or_else(|| err(format!("unknown variable `{x}`"), x.span))?;
-                let der_name = format!("der({state_name})");
-                let i = match self.index.get(&der_name) {
-                    Some(&i) => i,
-                    None => {
-                        let state = &self.variables[x_index];
-                        let mut v = Variable::new(der_name.clone(), Type::Real, Variability::Continuous, Causality::Local, origin(arg.span));
-                        v.derivative_of = Some(x_index);
-                        v.unit = state.unit.as_ref().map(|u| if u == "1" { "1/s".into() } else { format!("{u}/s") });
-                        if v.unit.as_deref().is_some_and(|u| crate::units::parse(u).is_none()) {
-                            v.unit = None;
-                        }
-                        self.variables.push(v);
-                        self.index.insert(der_name, self.variables.len() - 1);
-                        self.variables.len() - 1
-                    }
-                };
-                return Ok((Expr::Var(i), Ty::Real));
-            }
             "integer" => {
                 // The largest Integer not greater than the argument (section 3.7.1).
                 let [arg] = args else { return Err(err("integer() takes one argument", e.span)) };
@@ -1575,6 +1681,15 @@ impl<'a> Flattener<'a> {
         Ok(crate::flat::Assertion { condition: condition_expr, message: text.clone(), warning, origin: origin(span) })
     }
 
+    /// `for i in r, j in s loop body end for`: the body once per value of the indices, the
+    /// first index outermost (section 8.3.2).
+    fn for_equation(&mut self, indices: &'a [ast::ForIndex], body: &'a [ast::Equation], prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
+        let Some((first, rest)) = indices.split_first() else {
+            return body.iter().try_for_each(|e| self.equation(e, prefix, scope, out));
+        };
+        self.for_each(first, &Names::Instance(prefix), scope, |this| this.for_equation(rest, body, prefix, scope, out))
+    }
+
     /// Residuals of one equation (an if-equation gives one per equation of its branches).
     fn equation(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         let outer = self.written_in.replace(scope.clone());
@@ -1586,13 +1701,19 @@ impl<'a> Flattener<'a> {
     fn equation_in_scope(&mut self, eq: &'a ast::Equation, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         match eq {
             ast::Equation::Simple { lhs, rhs, span, .. } => {
-                let (l, r) = self.with_events(true, |this| -> Result<_, Diagnostic> {
-                    Ok((this.typed_expression(lhs, prefix, scope)?, this.typed_expression(rhs, prefix, scope)?))
-                })?;
-                out.push(self.simple_equation(l, r, *span)?);
+                let names = Names::Instance(prefix);
+                let (l, r) = self.with_events(true, |this| -> Result<_, Diagnostic> { Ok((this.value(lhs, &names, scope)?, this.value(rhs, &names, scope)?)) })?;
+                if l.shape != r.shape {
+                    return Err(err(format!("the two sides of this equation have different sizes, {} and {}", arrays::shown(&l.shape), arrays::shown(&r.shape)), *span));
+                }
+                // An array equation is one equation per element (section 10.6.1).
+                for (a, b) in l.elements.into_iter().zip(r.elements) {
+                    out.push(self.simple_equation((a, l.ty), (b, r.ty), *span)?);
+                }
             }
+            ast::Equation::For { indices, body, .. } => self.for_equation(indices, body, prefix, scope, out)?,
             ast::Equation::When { branches, span } => self.when_equation(branches, *span, prefix, scope, out)?,
-            ast::Equation::Connect { a, b, span } => self.connect(a, b, *span, prefix)?,
+            ast::Equation::Connect { a, b, span } => self.connect_references(a, b, *span, prefix, scope)?,
             ast::Equation::Reinit { span, .. } | ast::Equation::Terminate { span, .. } => {
                 return Err(err("reinit and terminate belong in a when-equation (Modelica specification, sections 8.3.6 and 8.3.8)", *span));
             }

@@ -121,6 +121,16 @@ fn sexpr(expr: &Expr) -> String {
                 rows.iter().map(|r| r.iter().map(sexpr).collect::<Vec<_>>().join(" ")).collect();
             format!("[{}]", rows.join("; "))
         }
+        ExprKind::Indexed(r) => format!("(index {r})"),
+        ExprKind::End => "end".to_string(),
+        ExprKind::Range { start, step, stop } => match step {
+            Some(step) => format!("(: {} {} {})", sexpr(start), sexpr(step), sexpr(stop)),
+            None => format!("(: {} {})", sexpr(start), sexpr(stop)),
+        },
+        ExprKind::Comprehension { body, indices } => {
+            let indices: Vec<String> = indices.iter().map(|i| format!("{} {}", i.index.text, sexpr(&i.range))).collect();
+            format!("(for {} {})", sexpr(body), indices.join(" "))
+        }
     }
 }
 
@@ -185,6 +195,7 @@ fn short_class_definition() {
                 modification: Some(Modification {
                     arguments: vec![
                         Argument {
+                        each: false,
                             is_final: false,
                             path: name(t, "unit", 0),
                             modification: Some(Modification {
@@ -196,6 +207,7 @@ fn short_class_definition() {
                             span: span(t, "unit = \"m\"", 0),
                         },
                         Argument {
+                        each: false,
                             is_final: false,
                             path: name(t, "min", 0),
                             modification: Some(Modification {
@@ -236,6 +248,7 @@ fn one_declaration_of_several_components() {
     };
     let expected = vec![
         Element::Component(ComponentDecl {
+            dimensions: Vec::new(),
             prefixes: parameter,
             type_name: name(t, "Real", 0),
             name: ident(t, "x", 0),
@@ -245,11 +258,13 @@ fn one_declaration_of_several_components() {
             span: span(t, "x", 0),
         }),
         Element::Component(ComponentDecl {
+            dimensions: Vec::new(),
             prefixes: parameter,
             type_name: name(t, "Real", 0),
             name: ident(t, "y", 0),
             modification: Some(Modification {
                 arguments: vec![Argument {
+                        each: false,
                     is_final: false,
                     path: name(t, "start", 0),
                     modification: Some(Modification {
@@ -268,6 +283,7 @@ fn one_declaration_of_several_components() {
             span: span(t, "y(start = 1) = 2 \"why\"", 0),
         }),
         Element::Component(ComponentDecl {
+            dimensions: Vec::new(),
             prefixes: Prefixes { visibility: Visibility::Protected, ..Prefixes::default() },
             type_name: name(t, "Real", 1),
             name: ident(t, "z", 0),
@@ -291,6 +307,7 @@ fn extends_with_a_modification() {
         base: name(t, "Base", 0),
         modification: Some(Modification {
             arguments: vec![Argument {
+                        each: false,
                 is_final: true,
                 path: name(t, "k", 0),
                 modification: Some(Modification {
@@ -306,6 +323,7 @@ fn extends_with_a_modification() {
         }),
         annotation: Some(Modification {
             arguments: vec![Argument {
+                        each: false,
                 is_final: false,
                 path: name(t, "x", 1),
                 modification: Some(Modification {

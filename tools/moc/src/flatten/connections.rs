@@ -19,7 +19,8 @@
 
 use std::collections::HashMap;
 
-use super::{err, origin, Flattener, Ty};
+use super::arrays::shown;
+use super::{err, origin, Flattener, Names, Scoped, Ty};
 use crate::expr::Expr;
 use crate::flat::Equation;
 use crate::syntax::ast::{self, Name};
@@ -75,6 +76,26 @@ impl<'a> Flattener<'a> {
             return Ok(true);
         }
         Err(err(format!("connect() takes a connector `c` or a connector of a component `m.c`, not `{name}` (Modelica specification, section 9.1)"), name.span))
+    }
+
+    /// `connect(a, b)` of references that may have subscripts or be arrays of connectors: one
+    /// connection per pair of the connectors they select (section 9.1).
+    pub(super) fn connect_references(&mut self, a: &'a ast::ComponentRef, b: &'a ast::ComponentRef, span: ast::Span, prefix: &str, scope: &Scoped<'a>) -> Result<(), Diagnostic> {
+        let names = Names::Instance(prefix);
+        let (pa, sa) = self.selected_paths(&a.name, &a.subscripts, a.span, &names, scope)?;
+        let (pb, sb) = self.selected_paths(&b.name, &b.subscripts, b.span, &names, scope)?;
+        if sa != sb {
+            return Err(err(format!("connect({a}, {b}) joins arrays of connectors of different sizes, {} and {} (Modelica specification, section 9.3)", shown(&sa), shown(&sb)), span));
+        }
+        // Each selected connector as a name relative to the instance (`m[2].flange`).
+        let relative = |path: &str, r: &ast::ComponentRef| Name {
+            parts: path[prefix.len()..].split('.').map(|p| ast::Ident { text: p.to_owned(), span: r.span }).collect(),
+            span: r.span,
+        };
+        for (x, y) in pa.iter().zip(&pb) {
+            self.connect(&relative(x, a), &relative(y, b), span, prefix)?;
+        }
+        Ok(())
     }
 
     /// `connect(a, b)` written in an instance under `prefix`: checked, and kept for the sets.

@@ -357,6 +357,7 @@ impl<'a> Flattener<'a> {
             ast::Equation::Assert { span, .. } => return Err(Diagnostic::unsupported("assert inside a when-equation", *span)),
             ast::Equation::If { span, .. } => return Err(Diagnostic::unsupported("an if-equation inside a when-equation", *span)),
             ast::Equation::Connect { span, .. } => return Err(err("connect() cannot be used in a when-equation (Modelica specification, section 8.3.5)", *span)),
+            ast::Equation::For { span, .. } => return Err(Diagnostic::unsupported("a for-equation inside a when-equation", *span)),
         }
         Ok(())
     }

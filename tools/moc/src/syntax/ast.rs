@@ -12,8 +12,12 @@
 //!   as a unit.
 //! - Parentheses leave no node: `(a + b)` is the `Binary` node with its span widened to the
 //!   parentheses.
-//! - `Array` and `Matrix` expressions occur only inside annotations (graphics, documentation);
-//!   outside them array constructors are rejected as `unsupported: array constructor`.
+//! - A reference with subscripts is an [`ExprKind::Indexed`] ([`ComponentRef`]); one without
+//!   is an [`ExprKind::Ref`] of its [`Name`].
+//! - `{e for i in r}` and the argument of a reduction `sum(e for i in r)` are both an
+//!   [`ExprKind::Comprehension`] (the reduction's only argument).
+//! - A declaration's dimensions are those after its name followed by those after its type:
+//!   `Real[2] x[3]` is `x` of dimensions `[3, 2]`.
 //! - Identifiers keep their spelling; a quoted identifier keeps its quotes (`'my var'`).
 
 use std::fmt;
@@ -58,6 +62,87 @@ impl fmt::Display for Name {
             f.write_str(&part.text)?;
         }
         Ok(())
+    }
+}
+
+/// One subscript of a reference or a dimension of a declaration.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Subscript {
+    /// `:` — the whole dimension (in a declaration: its size comes from the binding).
+    Colon(Span),
+    /// An index, or a range or vector of indices (a slice).
+    Expr(Expr),
+}
+
+impl fmt::Display for Subscript {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Subscript::Colon(_) => f.write_str(":"),
+            Subscript::Expr(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+/// Writes `[s1, s2]` (nothing for no subscripts).
+fn write_subscripts(f: &mut fmt::Formatter<'_>, subscripts: &[Subscript]) -> fmt::Result {
+    if subscripts.is_empty() {
+        return Ok(());
+    }
+    f.write_str("[")?;
+    for (i, s) in subscripts.iter().enumerate() {
+        if i > 0 {
+            f.write_str(", ")?;
+        }
+        write!(f, "{s}")?;
+    }
+    f.write_str("]")
+}
+
+/// A component reference with subscripts, `a[1].b[i, :]`: `subscripts[k]` are those of
+/// `name.parts[k]` (empty where it has none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComponentRef {
+    pub name: Name,
+    pub subscripts: Vec<Vec<Subscript>>,
+    pub span: Span,
+}
+
+impl ComponentRef {
+    /// The reference `name` without subscripts.
+    pub fn plain(name: Name) -> ComponentRef {
+        let span = name.span;
+        ComponentRef { subscripts: vec![Vec::new(); name.parts.len()], name, span }
+    }
+
+    pub fn has_subscripts(&self) -> bool {
+        self.subscripts.iter().any(|s| !s.is_empty())
+    }
+}
+
+impl fmt::Display for ComponentRef {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, part) in self.name.parts.iter().enumerate() {
+            if i > 0 {
+                f.write_str(".")?;
+            }
+            f.write_str(&part.text)?;
+            write_subscripts(f, self.subscripts.get(i).map_or(&[], |s| s.as_slice()))?;
+        }
+        Ok(())
+    }
+}
+
+/// `i in range` of a for-equation, an array constructor or a reduction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForIndex {
+    pub index: Ident,
+    /// A range `a:b` or any vector expression.
+    pub range: Expr,
+}
+
+impl fmt::Display for ForIndex {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} in {}", self.index.text, self.range)
     }
 }
 
@@ -205,6 +290,8 @@ pub struct ComponentDecl {
     pub prefixes: Prefixes,
     pub type_name: Name,
     pub name: Ident,
+    /// Array dimensions, outermost first (empty for a scalar).
+    pub dimensions: Vec<Subscript>,
     /// `(arguments)`, `= binding` or both.
     pub modification: Option<Modification>,
     pub description: Option<String>,
@@ -242,6 +329,8 @@ impl Modification {
 /// One argument of a modification: `final b(start = 2) = 3 "description"`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Argument {
+    /// `each`: the value applies to every element of an array component.
+    pub each: bool,
     pub is_final: bool,
     /// The modified element, e.g. `start`, `b` or `b.c`.
     pub path: Name,
@@ -293,8 +382,14 @@ pub enum Equation {
     },
     /// `connect(a, b);` of two connectors; the span covers the call.
     Connect {
-        a: Name,
-        b: Name,
+        a: ComponentRef,
+        b: ComponentRef,
+        span: Span,
+    },
+    /// `for i in r, j in s loop … end for;` — the span runs from `for` to `end for`.
+    For {
+        indices: Vec<ForIndex>,
+        body: Vec<Equation>,
         span: Span,
     },
     /// `if c1 then … elseif c2 then … else … end if;` — the span runs from `if` to `end if`.
@@ -316,6 +411,7 @@ impl Equation {
             | Equation::Reinit { span, .. }
             | Equation::Terminate { span, .. }
             | Equation::Connect { span, .. }
+            | Equation::For { span, .. }
             | Equation::When { span, .. } => *span,
         }
     }
@@ -424,10 +520,25 @@ pub enum ExprKind {
     },
     /// The built-in variable `time`.
     Time,
-    /// `{a, b, c}`: only inside annotations.
+    /// `{a, b, c}`.
     Array(Vec<Expr>),
-    /// `[a, b; c, d]`, row by row: only inside annotations.
+    /// `[a, b; c, d]`, row by row.
     Matrix(Vec<Vec<Expr>>),
+    /// A reference with subscripts, `x[2]`, `m[i].s`, `A[:, 1]`.
+    Indexed(ComponentRef),
+    /// `start:stop` or `start:step:stop`.
+    Range {
+        start: Box<Expr>,
+        step: Option<Box<Expr>>,
+        stop: Box<Expr>,
+    },
+    /// `end` in a subscript: the size of the dimension it subscripts.
+    End,
+    /// `{body for i in r, j in s}`, also the argument of a reduction `sum(body for i in r)`.
+    Comprehension {
+        body: Box<Expr>,
+        indices: Vec<ForIndex>,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -458,6 +569,12 @@ pub enum BinaryOp {
     Ne,
     And,
     Or,
+    /// `.+`, `.-`, `.*`, `./`, `.^`: element-wise, a scalar operand applied to every element.
+    ElemAdd,
+    ElemSub,
+    ElemMul,
+    ElemDiv,
+    ElemPow,
 }
 
 impl BinaryOp {
@@ -476,6 +593,11 @@ impl BinaryOp {
             BinaryOp::Ne => "<>",
             BinaryOp::And => "and",
             BinaryOp::Or => "or",
+            BinaryOp::ElemAdd => ".+",
+            BinaryOp::ElemSub => ".-",
+            BinaryOp::ElemMul => ".*",
+            BinaryOp::ElemDiv => "./",
+            BinaryOp::ElemPow => ".^",
         }
     }
 
@@ -490,9 +612,9 @@ impl BinaryOp {
             | BinaryOp::Ge
             | BinaryOp::Eq
             | BinaryOp::Ne => Precedence::Relation,
-            BinaryOp::Add | BinaryOp::Sub => Precedence::Arithmetic,
-            BinaryOp::Mul | BinaryOp::Div => Precedence::Term,
-            BinaryOp::Pow => Precedence::Factor,
+            BinaryOp::Add | BinaryOp::Sub | BinaryOp::ElemAdd | BinaryOp::ElemSub => Precedence::Arithmetic,
+            BinaryOp::Mul | BinaryOp::Div | BinaryOp::ElemMul | BinaryOp::ElemDiv => Precedence::Term,
+            BinaryOp::Pow | BinaryOp::ElemPow => Precedence::Factor,
         }
     }
 }
@@ -502,6 +624,8 @@ impl BinaryOp {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Precedence {
     If,
+    /// `a:b:c`, whose operands are at `Or`.
+    Range,
     Or,
     And,
     Not,
@@ -517,6 +641,7 @@ impl Expr {
     fn precedence(&self) -> Precedence {
         match &self.kind {
             ExprKind::If { .. } => Precedence::If,
+            ExprKind::Range { .. } => Precedence::Range,
             ExprKind::Binary { op, .. } => op.precedence(),
             ExprKind::Unary {
                 op: UnaryOp::Not, ..
@@ -559,7 +684,29 @@ impl fmt::Display for Expr {
                 f.write_str("\"")
             }
             ExprKind::Ref(name) => write!(f, "{name}"),
+            ExprKind::Indexed(reference) => write!(f, "{reference}"),
+            ExprKind::Range { start, step, stop } => {
+                start.write_at(f, Precedence::Or)?;
+                if let Some(step) = step {
+                    f.write_str(":")?;
+                    step.write_at(f, Precedence::Or)?;
+                }
+                f.write_str(":")?;
+                stop.write_at(f, Precedence::Or)
+            }
+            ExprKind::Comprehension { body, indices } => {
+                f.write_str("{")?;
+                write_comprehension(f, body, indices)?;
+                f.write_str("}")
+            }
+            ExprKind::Call { function, args, .. } if matches!(args.as_slice(), [Expr { kind: ExprKind::Comprehension { .. }, .. }]) => {
+                let ExprKind::Comprehension { body, indices } = &args[0].kind else { unreachable!() };
+                write!(f, "{function}(")?;
+                write_comprehension(f, body, indices)?;
+                f.write_str(")")
+            }
             ExprKind::Time => f.write_str("time"),
+            ExprKind::End => f.write_str("end"),
             ExprKind::Call {
                 function,
                 args,
@@ -651,9 +798,22 @@ impl fmt::Display for Expr {
     }
 }
 
+/// `body for i in r, j in s`, the inside of a comprehension or a reduction's argument.
+fn write_comprehension(f: &mut fmt::Formatter<'_>, body: &Expr, indices: &[ForIndex]) -> fmt::Result {
+    write!(f, "{body} for ")?;
+    for (i, index) in indices.iter().enumerate() {
+        if i > 0 {
+            f.write_str(", ")?;
+        }
+        write!(f, "{index}")?;
+    }
+    Ok(())
+}
+
 fn next_level(level: Precedence) -> Precedence {
     match level {
-        Precedence::If => Precedence::Or,
+        Precedence::If => Precedence::Range,
+        Precedence::Range => Precedence::Or,
         Precedence::Or => Precedence::And,
         Precedence::And => Precedence::Not,
         Precedence::Not => Precedence::Relation,

@@ -9,13 +9,14 @@
 //!             (condition: an expression or a vector of them, `{c1, c2}`)
 //!           | ( "assert" | "reinit" | "terminate" ) function-call-args comment ";"
 //!           | "connect" "(" component-reference "," component-reference ")" comment ";"
+//!           | "for" for-indices "loop" { equation } "end" "for" comment ";"
 //! statement = component-reference ":=" expression | "return" | "break"
 //!           | "if" … "end" "if" | "for" IDENT "in" range "loop" { statement } "end" "for"
 //!           | "while" expression "loop" { statement } "end" "while"      (then comment ";")
 //! ```
 //!
-//! `assert`, `reinit` and `terminate` calls as equations are read; for-equations,
-//! other function-call equations, `when` statements, function-call statements (`assert` and `terminate` in algorithms) and
+//! `assert`, `reinit` and `terminate` calls as equations are read; other function-call
+//! equations, `when` statements, function-call statements (`assert` and `terminate` in algorithms) and
 //! multiple-output assignments are reported as unsupported.
 
 use super::{PResult, Parser};
@@ -83,12 +84,9 @@ impl Parser<'_> {
     // ----- equations ---------------------------------------------------------------------
 
     pub(super) fn equation(&mut self) -> PResult<Equation> {
-        let start = self.span();
         match self.kind() {
             TokenKind::Keyword(Keyword::If) => return self.if_equation(),
-            TokenKind::Keyword(Keyword::For) => {
-                return Err(Diagnostic::unsupported("for-equation", start))
-            }
+            TokenKind::Keyword(Keyword::For) => return self.for_equation(),
             TokenKind::Keyword(Keyword::When) => return self.when_equation(),
             TokenKind::Keyword(Keyword::Connect) => return self.connect_equation(),
             _ => {}
@@ -182,19 +180,31 @@ impl Parser<'_> {
         })
     }
 
-    /// `connect(a, b)` of two component references (without subscripts).
+    /// `for i in r, j in s loop { equation } end for comment;`.
+    fn for_equation(&mut self) -> PResult<Equation> {
+        let start = self.bump().span; // `for`
+        self.enter(start)?;
+        let indices = self.for_indices()?;
+        self.expect_keyword(Keyword::Loop, "after the range of the for-equation")?;
+        let mut body = Vec::new();
+        while !self.at_keyword(Keyword::End) && !self.at_section_start() {
+            body.push(self.equation()?);
+        }
+        self.close(Keyword::For, "for-equation", start)?;
+        let span = start.to(Span::at(self.prev_end()));
+        self.comment()?;
+        self.expect(&TokenKind::Semicolon, "after `end for`")?;
+        self.leave();
+        Ok(Equation::For { indices, body, span })
+    }
+
+    /// `connect(a, b)` of two component references.
     fn connect_equation(&mut self) -> PResult<Equation> {
         let start = self.bump().span; // `connect`
         self.expect(&TokenKind::LParen, "after `connect`")?;
-        let a = self.name("a connector")?;
-        if self.at(&TokenKind::LBracket) {
-            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
-        }
+        let a = self.component_reference("a connector")?;
         self.expect(&TokenKind::Comma, "between the two connectors of `connect`")?;
-        let b = self.name("a connector")?;
-        if self.at(&TokenKind::LBracket) {
-            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
-        }
+        let b = self.component_reference("a connector")?;
         let close = self.expect(&TokenKind::RParen, "after the connectors of `connect`")?;
         let span = start.to(close);
         self.comment()?;

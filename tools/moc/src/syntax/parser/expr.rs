@@ -3,16 +3,20 @@
 //!
 //! ```text
 //! expression         = if-expression | simple-expression
-//! simple-expression  = logical-expression            (ranges `a:b` only in for-loops)
+//! simple-expression  = logical-expression [ ":" logical-expression [ ":" logical-expression ] ]
 //! logical-expression = logical-term { "or" logical-term }
 //! logical-term       = logical-factor { "and" logical-factor }
 //! logical-factor     = [ "not" ] relation
 //! relation           = arithmetic [ ("<"|"<="|">"|">="|"=="|"<>") arithmetic ]
-//! arithmetic         = [ "+" | "-" ] term { ("+"|"-") term }
-//! term               = factor { ("*"|"/") factor }
-//! factor             = primary [ "^" primary ]
+//! arithmetic         = [ "+" | "-" ] term { ("+"|"-"|".+"|".-") term }
+//! term               = factor { ("*"|"/"|".*"|"./") factor }
+//! factor             = primary [ ("^"|".^") primary ]
 //! primary            = number | string | true | false | component-reference
 //!                    | name "(" arguments ")" | "(" expression ")" | der(…) | initial()
+//!                    | "{" expressions "}" | "{" expression "for" for-indices "}"
+//!                    | "[" expressions { ";" expressions } "]"
+//! component-reference = IDENT [ subscripts ] { "." IDENT [ subscripts ] }
+//! subscripts         = "[" subscript { "," subscript } "]"      (subscript: ":" or an expression)
 //! ```
 //!
 //! So `-a^2` is `-(a^2)`, `a - b - c` is `(a - b) - c`, and the grammar itself rejects
@@ -58,21 +62,47 @@ impl Parser<'_> {
         }
     }
 
-    /// A logical expression; a range `a:b` here is unsupported (ranges are for for-loops).
+    /// A logical expression or a range `start:stop`, `start:step:stop`.
     pub(super) fn simple_expression(&mut self) -> PResult<Expr> {
-        let expr = self.logical_expression()?;
-        if self.at(&TokenKind::Colon) {
-            self.bump();
-            let mut end = self.logical_expression()?.span;
-            if self.eat(&TokenKind::Colon) {
-                end = self.logical_expression()?.span;
-            }
-            return Err(Diagnostic::unsupported(
-                "ranges outside for-loops",
-                expr.span.to(end),
-            ));
+        let start = self.logical_expression()?;
+        if !self.eat(&TokenKind::Colon) {
+            return Ok(start);
         }
-        Ok(expr)
+        let second = self.logical_expression()?;
+        let (step, stop) = if self.eat(&TokenKind::Colon) {
+            (Some(Box::new(second)), self.logical_expression()?)
+        } else {
+            (None, second)
+        };
+        let span = start.span.to(stop.span);
+        Ok(Expr {
+            kind: ExprKind::Range {
+                start: Box::new(start),
+                step,
+                stop: Box::new(stop),
+            },
+            span,
+        })
+    }
+
+    /// `i in range {, j in range}` after `for` (read).
+    pub(super) fn for_indices(&mut self) -> PResult<Vec<ForIndex>> {
+        let mut indices = Vec::new();
+        loop {
+            let index = self.ident("the name of the loop index")?;
+            if !self.at_keyword(Keyword::In) {
+                if self.at_keyword(Keyword::Loop) || self.at(&TokenKind::RBrace) || self.at(&TokenKind::RParen) {
+                    return Err(Diagnostic::unsupported("for-loops without a range", index.span));
+                }
+                return Err(self.expected("`in` after the loop index"));
+            }
+            self.bump();
+            let range = self.expression()?;
+            indices.push(ForIndex { index, range });
+            if !self.eat(&TokenKind::Comma) {
+                return Ok(indices);
+            }
+        }
     }
 
     /// The range of a for-loop: `start:stop` or `start:step:stop`.
@@ -252,12 +282,13 @@ impl Parser<'_> {
             |k| match k {
                 TokenKind::Plus => Some(BinaryOp::Add),
                 TokenKind::Minus => Some(BinaryOp::Sub),
+                TokenKind::DotPlus => Some(BinaryOp::ElemAdd),
+                TokenKind::DotMinus => Some(BinaryOp::ElemSub),
                 _ => None,
             },
             Self::term,
             first,
         )?;
-        self.reject_element_wise()?;
         Ok(expr)
     }
 
@@ -268,6 +299,8 @@ impl Parser<'_> {
             |k| match k {
                 TokenKind::Star => Some(BinaryOp::Mul),
                 TokenKind::Slash => Some(BinaryOp::Div),
+                TokenKind::DotStar => Some(BinaryOp::ElemMul),
+                TokenKind::DotSlash => Some(BinaryOp::ElemDiv),
                 _ => None,
             },
             Self::factor,
@@ -275,19 +308,19 @@ impl Parser<'_> {
         )
     }
 
-    /// `primary [^ primary]`; `^` does not chain.
+    /// `primary [(^|.^) primary]`; `^` does not chain.
     fn factor(&mut self) -> PResult<Expr> {
         let base = self.primary()?;
-        self.reject_element_wise()?;
-        if !self.at(&TokenKind::Caret) {
-            return Ok(base);
-        }
+        let op = match self.kind() {
+            TokenKind::Caret => BinaryOp::Pow,
+            TokenKind::DotCaret => BinaryOp::ElemPow,
+            _ => return Ok(base),
+        };
         let span = self.bump().span;
         self.deepen(1, span)?;
         let exponent = self.primary()?;
         self.shallow(1);
-        self.reject_element_wise()?;
-        if self.at(&TokenKind::Caret) {
+        if matches!(self.kind(), TokenKind::Caret | TokenKind::DotCaret) {
             return Err(Diagnostic::error(
                 "unexpected second `^`: exponentiation does not chain in Modelica",
                 self.span(),
@@ -295,22 +328,7 @@ impl Parser<'_> {
             .with_label("expected an operator other than `^` here")
             .with_note("write `(a^b)^c` or `a^(b^c)`"));
         }
-        Ok(binary(BinaryOp::Pow, base, exponent))
-    }
-
-    fn reject_element_wise(&self) -> PResult<()> {
-        match element_wise(self.kind()) {
-            Some(_) => Err(self.element_wise_error()),
-            None => Ok(()),
-        }
-    }
-
-    /// `unsupported: element-wise operators` at the current token.
-    fn element_wise_error(&self) -> Diagnostic {
-        let symbol = element_wise(self.kind()).unwrap_or(".");
-        Diagnostic::unsupported("element-wise operators", self.span()).with_label(format!(
-            "`{symbol}` works on arrays, which moc does not support"
-        ))
+        Ok(binary(op, base, exponent))
     }
 
     fn primary(&mut self) -> PResult<Expr> {
@@ -348,9 +366,11 @@ impl Parser<'_> {
                 self.call(function)
             }
             TokenKind::LParen => self.parenthesised(),
-            TokenKind::LBrace | TokenKind::LBracket if self.in_annotation => self.array_constructor(),
-            TokenKind::LBrace => Err(Diagnostic::unsupported("array constructor", self.balanced_span())),
-            TokenKind::LBracket => Err(Diagnostic::unsupported("array constructor", self.balanced_span())),
+            TokenKind::Keyword(Keyword::End) if self.in_subscripts > 0 => {
+                self.bump();
+                literal(ExprKind::End)
+            }
+            TokenKind::LBrace | TokenKind::LBracket => self.array_constructor(),
             TokenKind::Minus | TokenKind::Plus => Err(self.expected("an expression").with_note(
                 "in Modelica a sign may only begin an arithmetic expression: write `a * (-b)`, `a^(-b)`",
             )),
@@ -363,7 +383,10 @@ impl Parser<'_> {
             TokenKind::Keyword(Keyword::Function) => {
                 Err(Diagnostic::unsupported("function partial application", span))
             }
-            ref kind if element_wise(kind).is_some() => Err(self.element_wise_error()),
+            ref kind if element_wise(kind).is_some() => Err(self.expected("an expression").with_note(format!(
+                "`{}` is a binary operator: it goes between two operands",
+                kind.symbol().unwrap_or(".")
+            ))),
             _ => Err(self.expected("an expression")),
         }
     }
@@ -388,22 +411,63 @@ impl Parser<'_> {
         Ok(expr)
     }
 
-    /// A component reference `a.b.c` (`time` as [`ExprKind::Time`]) or a call `f(…)`.
+    /// A component reference `a.b[1].c` (`time` as [`ExprKind::Time`]) or a call `f(…)`.
     fn reference_or_call(&mut self) -> PResult<Expr> {
-        let name = self.name("a name")?;
-        if self.at(&TokenKind::LBracket) {
-            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
+        let reference = self.component_reference("a name")?;
+        if self.at(&TokenKind::LParen) && !reference.has_subscripts() {
+            return self.call(reference.name);
         }
-        if self.at(&TokenKind::LParen) {
-            return self.call(name);
-        }
-        let span = name.span;
-        let kind = if name.is("time") {
+        let span = reference.span;
+        let kind = if reference.has_subscripts() {
+            ExprKind::Indexed(reference)
+        } else if reference.name.is("time") {
             ExprKind::Time
         } else {
-            ExprKind::Ref(name)
+            ExprKind::Ref(reference.name)
         };
         Ok(Expr { kind, span })
+    }
+
+    /// `IDENT [subscripts] { "." IDENT [subscripts] }`.
+    pub(super) fn component_reference(&mut self, what: &str) -> PResult<ComponentRef> {
+        if self.at(&TokenKind::Dot) {
+            return Err(Diagnostic::unsupported("global names (a leading `.`)", self.span()));
+        }
+        let mut parts = vec![self.ident(what)?];
+        let mut subscripts = vec![self.subscripts()?];
+        while self.at(&TokenKind::Dot) {
+            self.bump();
+            parts.push(self.ident("an identifier after `.`")?);
+            subscripts.push(self.subscripts()?);
+        }
+        let span = parts[0].span.to(Span::at(self.prev_end()));
+        let name_span = parts[0].span.to(parts[parts.len() - 1].span);
+        Ok(ComponentRef { name: Name { parts, span: name_span }, subscripts, span })
+    }
+
+    /// `"[" subscript {"," subscript} "]"`, if one is next; a subscript is `:` or an expression.
+    pub(super) fn subscripts(&mut self) -> PResult<Vec<Subscript>> {
+        if !self.at(&TokenKind::LBracket) {
+            return Ok(Vec::new());
+        }
+        let open = self.bump().span;
+        self.enter(open)?;
+        self.in_subscripts += 1;
+        let mut out = Vec::new();
+        loop {
+            if self.at(&TokenKind::Colon) {
+                out.push(Subscript::Colon(self.bump().span));
+            } else {
+                out.push(Subscript::Expr(self.expression()?));
+            }
+            if !self.eat(&TokenKind::Comma) {
+                break;
+            }
+        }
+        self.in_subscripts -= 1;
+        self.expect(&TokenKind::RBracket, "to close the subscripts")?;
+        self.leave();
+        Ok(out)
     }
 
     /// The arguments of a call `f(a, b, name = c)`: positional ones first, then named ones.
@@ -445,10 +509,15 @@ impl Parser<'_> {
                         )));
                     }
                     if self.at_keyword(Keyword::For) {
-                        return Err(Diagnostic::unsupported(
-                            "reduction expressions",
-                            self.span(),
-                        ));
+                        // A reduction `f(e for i in r)`: its one argument.
+                        self.bump();
+                        let indices = self.for_indices()?;
+                        let span = arg.span.to(Span::at(self.prev_end()));
+                        args.push(Expr { kind: ExprKind::Comprehension { body: Box::new(arg), indices }, span });
+                        if !named.is_empty() || args.len() > 1 {
+                            return Err(self.expected("`)`: a reduction `f(e for i in r)` has one argument"));
+                        }
+                        break;
                     }
                     args.push(arg);
                 }
@@ -473,14 +542,22 @@ impl Parser<'_> {
         })
     }
 
-    /// `{a, b}` or `[a, b; c, d]`, inside annotations only.
+    /// `{a, b}`, `{e for i in r}` or `[a, b; c, d]`.
     pub(super) fn array_constructor(&mut self) -> PResult<Expr> {
         let open = self.bump(); // `{` or `[`
         self.enter(open.span)?;
         let (close, kind) = if open.kind == TokenKind::LBrace {
-            let items = self.expression_list(&TokenKind::RBrace)?;
+            let mut items = self.expression_list(&TokenKind::RBrace)?;
             if self.at_keyword(Keyword::For) {
-                return Err(Diagnostic::unsupported("array comprehensions", self.span()));
+                if items.len() != 1 {
+                    return Err(self.expected("`}`: an array comprehension `{e for i in r}` has one expression before `for`"));
+                }
+                self.bump();
+                let indices = self.for_indices()?;
+                let close = self.expect(&TokenKind::RBrace, "to close the array comprehension")?;
+                self.leave();
+                let body = Box::new(items.remove(0));
+                return Ok(Expr { kind: ExprKind::Comprehension { body, indices }, span: open.span.to(close) });
             }
             let close = self.expect(&TokenKind::RBrace, "to close the array")?;
             (close, ExprKind::Array(items))

@@ -37,6 +37,8 @@ pub(crate) struct Parser<'a> {
     depth: usize,
     /// Inside `annotation(...)`: array and matrix constructors are allowed there.
     in_annotation: bool,
+    /// Depth of subscripts being read, where `end` is an expression.
+    in_subscripts: usize,
 }
 
 /// What a composition (class body) section currently holds.
@@ -56,6 +58,7 @@ impl<'a> Parser<'a> {
             nesting: 0,
             depth: 0,
             in_annotation: false,
+            in_subscripts: 0,
         }
     }
 
@@ -801,9 +804,7 @@ impl<'a> Parser<'a> {
             ));
         }
         let type_name = self.name("the type of the component")?;
-        if self.at(&TokenKind::LBracket) {
-            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
-        }
+        let type_dimensions = self.subscripts()?;
         let prefixes = Prefixes {
             flow,
             variability,
@@ -825,9 +826,8 @@ impl<'a> Parser<'a> {
                     return Err(d);
                 }
             };
-            if self.at(&TokenKind::LBracket) {
-                return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
-            }
+            let mut dimensions = self.subscripts()?;
+            dimensions.extend(type_dimensions.iter().cloned());
             let modification = self.modification()?;
             if self.at_keyword(Keyword::If) {
                 return Err(Diagnostic::unsupported(
@@ -841,6 +841,7 @@ impl<'a> Parser<'a> {
                 prefixes,
                 type_name: type_name.clone(),
                 name,
+                dimensions,
                 modification,
                 description,
                 annotation,
@@ -905,10 +906,8 @@ impl<'a> Parser<'a> {
     /// `[final] name [modification] string-comment`.
     fn argument(&mut self) -> PResult<Argument> {
         let start = self.span();
+        let each = self.eat_keyword(Keyword::Each);
         match self.kind() {
-            TokenKind::Keyword(Keyword::Each) => {
-                return Err(Diagnostic::unsupported("each", start))
-            }
             TokenKind::Keyword(Keyword::Redeclare) => {
                 return Err(Diagnostic::unsupported("redeclare", start))
             }
@@ -918,6 +917,7 @@ impl<'a> Parser<'a> {
             _ => {}
         }
         let is_final = self.eat_keyword(Keyword::Final);
+        let each = each || self.eat_keyword(Keyword::Each);
         if let TokenKind::Keyword(k @ (Keyword::Each | Keyword::Redeclare | Keyword::Replaceable)) =
             self.kind()
         {
@@ -930,6 +930,7 @@ impl<'a> Parser<'a> {
         let modification = self.modification()?;
         let description = self.string_comment()?;
         Ok(Argument {
+            each,
             is_final,
             path,
             modification,

@@ -1,3 +1,0 @@
-model M
-  Real x[3];
-end M;

@@ -1,3 +1,0 @@
-model M
-  Real[3] x;
-end M;

@@ -1,3 +1,0 @@
-model M
-  Sub s(each x = 1);
-end M;

@@ -1,3 +1,0 @@
-model M
-  Real x = sum(i for i in 1:3);
-end M;
