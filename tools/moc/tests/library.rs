@@ -1,6 +1,7 @@
 //! Models written with moc's Modelica library (tools/moc/library/Modelica.mo) under the
 //! Modelica Standard Library's names, against analytic solutions: two masses on springs, an
-//! inertia driven through a gear, and a PI speed controller on an inertia.
+//! inertia driven through a gear, a PI speed controller on an inertia, and a chain of ten
+//! masses and spring-dampers built with arrays and for-loops.
 
 use fmi_import::{Fmu, Instance};
 use fmu_runtime::nalgebra::{DMatrix, DVector};
@@ -188,4 +189,91 @@ end Imported;
     }
     let m = fmu.variable("m").unwrap();
     assert!(format!("{m:?}").contains("\"kg\""), "the unit of SI.Mass: {m:?}");
+}
+
+#[test]
+fn a_chain_of_ten_masses_built_in_a_for_loop() {
+    // Ground — link[1] — mass[1] — link[2] — … — link[10] — mass[10] ← force. With s_i the
+    // position of mass i (s_0 = 0 at the ground), link i pulls with f_i = c·(s_i − s_(i−1)) +
+    // d·(v_i − v_(i−1)), and m·v_i' = f_(i+1) − f_i, where f_11 is the force on the last mass.
+    let fmu = build(
+        "Chain",
+        "model Chain
+  parameter Integer n = 10;
+  Modelica.Mechanics.Translational.Components.Fixed ground;
+  Modelica.Mechanics.Translational.Components.Mass mass[n](each m = 1.5,
+    s(start = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0.05}, each fixed = true),
+    v(start = {0.2, 0, 0, 0, 0, 0, 0, 0, 0, 0}, each fixed = true));
+  Modelica.Mechanics.Translational.Components.SpringDamper link[n](each c = 2000, each d = 3, each s_rel0 = 0);
+  Modelica.Blocks.Sources.Sine wave(amplitude = 20, f = 2, phase = 0.3);
+  Modelica.Mechanics.Translational.Sources.Force push;
+equation
+  connect(ground.flange, link[1].flange_a);
+  for i in 1:n loop
+    connect(link[i].flange_b, mass[i].flange_a);
+  end for;
+  for i in 1:n - 1 loop
+    connect(mass[i].flange_b, link[i + 1].flange_a);
+  end for;
+  connect(wave.y, push.f);
+  connect(push.flange, mass[n].flange_b);
+end Chain;
+",
+    );
+    let vars = &fmu.description().model_variables;
+    let mut states: Vec<&str> = vars
+        .iter()
+        .filter_map(|v| v.as_real().and_then(|r| r.derivative).map(|d| vars[d - 1].name.as_str()))
+        .collect();
+    states.sort();
+    let mut expected: Vec<String> = (1..=10).flat_map(|i| [format!("mass[{i}].s"), format!("mass[{i}].v")]).collect();
+    expected.sort();
+    assert_eq!(states, expected, "the masses' positions and velocities are the 20 states");
+
+    // z = (s_1..s_10, v_1..v_10, p, q) with p = sin(2π·f·t + phase), q = cos(…): p' = ω·q,
+    // q' = −ω·p, so the sine force is part of the linear system z' = A·z.
+    let (n, m, c, d) = (10, 1.5, 2000.0, 3.0);
+    let (amplitude, omega, phase) = (20.0, 2.0 * std::f64::consts::PI * 2.0, 0.3f64);
+    // Stiffness and damping: K_ii = 2c (c for the last mass, with one link), K_i,i±1 = −c.
+    let mut k = DMatrix::zeros(n, n);
+    for i in 0..n {
+        k[(i, i)] = if i + 1 < n { 2.0 * c } else { c };
+        if i + 1 < n {
+            k[(i, i + 1)] = -c;
+            k[(i + 1, i)] = -c;
+        }
+    }
+    let damping = &k * (d / c);
+    let mut a = DMatrix::zeros(2 * n + 2, 2 * n + 2);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -k[(i, j)] / m;
+            a[(n + i, n + j)] = -damping[(i, j)] / m;
+        }
+    }
+    a[(2 * n - 1, 2 * n)] = amplitude / m;
+    a[(2 * n, 2 * n + 1)] = omega;
+    a[(2 * n + 1, 2 * n)] = -omega;
+    let mut z0 = DVector::zeros(2 * n + 2);
+    z0[n - 1] = 0.05;
+    z0[n] = 0.2;
+    z0[2 * n] = phase.sin();
+    z0[2 * n + 1] = phase.cos();
+
+    let mut instance = start(&fmu);
+    let h = 1e-2;
+    let (mut worst_s, mut worst_v) = (0.0f64, 0.0f64);
+    for step in 0..300 {
+        instance.do_step(step as f64 * h, h).unwrap();
+        let exact = common::linear(&a, &z0, (step + 1) as f64 * h);
+        for i in 0..n {
+            let s = instance.get_real_by_name(&format!("mass[{}].s", i + 1)).unwrap();
+            let v = instance.get_real_by_name(&format!("mass[{}].v", i + 1)).unwrap();
+            worst_s = worst_s.max((s - exact[i]).abs());
+            worst_v = worst_v.max((v - exact[n + i]).abs());
+        }
+    }
+    eprintln!("chain: largest error in position {worst_s:e} m, in velocity {worst_v:e} m/s");
+    assert!(worst_s <= 1e-6 && worst_v <= 1e-6, "off the linear solution by {worst_s} m, {worst_v} m/s");
 }
