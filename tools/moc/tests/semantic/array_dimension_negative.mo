@@ -1,0 +1,5 @@
+model M
+  parameter Integer n = -1;
+  Real x[n];
+  Real y = time;
+end M;

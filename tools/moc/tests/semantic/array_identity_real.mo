@@ -1,0 +1,5 @@
+model M
+  Real A[2, 2];
+equation
+  A = identity(2.0);
+end M;

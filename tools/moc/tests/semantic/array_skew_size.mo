@@ -1,0 +1,5 @@
+model M
+  Real A[3, 3];
+equation
+  A = skew({1, 2});
+end M;
