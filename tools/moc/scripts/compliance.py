@@ -22,7 +22,7 @@ it: `.venv-interop/bin/python`).
 Usage (not part of the tests; the figures are recorded in docs/benchmarks.md):
 
     cargo build --release -p moc
-    python3 tools/moc/scripts/compliance.py /path/to/Modelica-Compliance target/release/moc [--list wrongly-accepted]
+    python3 tools/moc/scripts/compliance.py /path/to/Modelica-Compliance target/release/moc [--list wrongly-accepted|wrongly-rejected|unsupported|crash|run-time]
         [--simulate]
 """
 import argparse
@@ -107,7 +107,7 @@ def main():
     parser.add_argument("suite")
     parser.add_argument("moc")
     parser.add_argument("--timeout", type=float, default=20.0)
-    parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "crash", "run-time"])
+    parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "unsupported", "crash", "run-time"])
     parser.add_argument("--simulate", action="store_true", help="build every accepted model and simulate it with fmpy")
     args = parser.parse_args()
     global UTIL
@@ -120,6 +120,7 @@ def main():
         table[area][(should_pass, outcome)] += 1
         wrong = {"wrongly-accepted": not should_pass and outcome == "accepted",
                  "wrongly-rejected": should_pass and outcome == "rejected",
+                 "unsupported": should_pass and outcome == "unsupported",
                  "crash": outcome == "crash",
                  "run-time": outcome == "run-time"}
         if args.list and wrong[args.list]:

@@ -99,7 +99,7 @@ pub fn analyse(model: FlatModel) -> Result<SortedModel, AnalysisError> {
             match crate::index::reduce(&mut reduced) {
                 Ok(true) => analyse_once(reduced),
                 Ok(false) => Err(error),
-                Err(e) if e.singular => Err(error),
+                Err(e) if e.singular => Err(AnalysisError { message: format!("{}; differentiating equations (index reduction) does not resolve it", error.message), ..error }),
                 Err(e) => {
                     let origin = reduced.equations[e.equation].origin;
                     Err(AnalysisError { message: format!("{} (the index reduction differentiates it: {})", e.message, error.message), origins: vec![origin], index: false })

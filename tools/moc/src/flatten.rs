@@ -74,6 +74,16 @@ fn without_spans(class: &dyn std::fmt::Debug) -> String {
     out
 }
 
+/// An element modified twice in one modification is an error (section 7.2.4).
+fn duplicate_argument(m: &Modification) -> Result<(), Diagnostic> {
+    for (k, a) in m.arguments.iter().enumerate() {
+        if m.arguments[..k].iter().any(|b| b.path.to_string() == a.path.to_string()) {
+            return Err(err(format!("`{}` is modified twice in one modification (Modelica specification, section 7.2.4)", a.path), a.path.span));
+        }
+    }
+    Ok(())
+}
+
 fn span_of(o: Origin) -> ast::Span {
     ast::Span::new(o.start, o.end)
 }
@@ -210,12 +220,15 @@ struct Modifier<'a> {
     /// (without `each`): the element's index and the array's size in each dimension, outermost
     /// first. Its values are arrays of which the element takes its part.
     select: Vec<(usize, usize)>,
+    /// Written `final` (as the argument that modifies the element): not modified again from
+    /// outside (section 7.2.6).
+    is_final: bool,
 }
 
 impl<'a> Modifier<'a> {
     /// A modification written in the class of `written` (or that of the element modified).
     fn new(modification: &'a Modification, scope: String, written: Option<Scoped<'a>>) -> Modifier<'a> {
-        Modifier { modification, scope, written, select: Vec::new() }
+        Modifier { modification, scope, written, select: Vec::new(), is_final: false }
     }
 
     /// The modification of element `name` inside this one, if it has one: `each` gives it
@@ -223,7 +236,7 @@ impl<'a> Modifier<'a> {
     fn inner(&self, name: &str) -> Option<Modifier<'a>> {
         let argument = self.modification.argument(name)?;
         let select = if argument.each { Vec::new() } else { self.select.clone() };
-        Some(Modifier { modification: argument.modification.as_ref()?, scope: self.scope.clone(), written: self.written.clone(), select })
+        Some(Modifier { modification: argument.modification.as_ref()?, scope: self.scope.clone(), written: self.written.clone(), select, is_final: argument.is_final })
     }
 
     /// The part of an array value for the argument `argument` of this modification.
@@ -618,6 +631,7 @@ impl<'a> Flattener<'a> {
         let contents = self.contents(class, Vec::new(), 0)?;
         // Every modification of this instance must name one of its components.
         for m in outer {
+            duplicate_argument(m.modification)?;
             for a in &m.modification.arguments {
                 if a.path.parts.len() > 1 {
                     return Err(Diagnostic::unsupported("a dotted modification (write `c(x = ...)` instead of `c.x = ...`)", a.path.span));
@@ -635,6 +649,11 @@ impl<'a> Flattener<'a> {
         }
         for (decl, scope, extends_mods, protected) in contents.components {
             // Outer modifiers of this component, outermost first.
+            // A final modification is not modified again from outside it (section 7.2.6).
+            let reaching: Vec<Modifier<'a>> = outer.iter().filter_map(|m| m.inner(&decl.name.text)).chain(extends_mods.iter().cloned()).collect();
+            if reaching.iter().skip(1).any(|m| m.is_final) {
+                return Err(err(format!("`{}` has a final modification and cannot be modified again (Modelica specification, section 7.2.6)", decl.name.text), reaching[0].modification.span));
+            }
             let mut mods: Vec<Modifier<'a>> = outer.iter().filter_map(|m| m.inner(&decl.name.text)).collect();
             mods.extend(extends_mods.into_iter().map(|m| Modifier { scope: if m.scope.is_empty() { prefix.to_owned() } else { m.scope.clone() }, ..m }));
             if let Some(m) = &decl.modification {
@@ -644,10 +663,7 @@ impl<'a> Flattener<'a> {
             if !prefix.is_empty() && protected {
                 self.protected.insert(name.clone());
             }
-            let mut dimensions = Vec::with_capacity(decl.dimensions.len());
-            for d in &decl.dimensions {
-                dimensions.push(self.dimension(d, prefix, &scope)?);
-            }
+            let dimensions = self.dimensions(decl, prefix, &scope, &mods)?;
             if dimensions.is_empty() {
                 self.component(decl, &name, mods, &scope, protected, class, top)?;
                 continue;
@@ -682,6 +698,12 @@ impl<'a> Flattener<'a> {
     #[allow(clippy::too_many_arguments)]
     fn component(&mut self, decl: &'a ast::ComponentDecl, name: &str, mut mods: Vec<Modifier<'a>>, scope: &Scoped<'a>, protected: bool, class: &Scoped<'a>, top: bool) -> Result<(), Diagnostic> {
         let name = name.to_owned();
+        // `each` modifies the elements of an array component (section 7.2.5).
+        if decl.dimensions.is_empty() {
+            if let Some(a) = mods.iter().filter(|m| m.select.is_empty()).flat_map(|m| &m.modification.arguments).find(|a| a.each) {
+                return Err(err(format!("`each` is for the modifications of an array component, and `{}` is not an array (Modelica specification, section 7.2.5)", decl.name.text), a.span));
+            }
+        }
         let scope = scope.clone();
         match self.resolve_type(&decl.type_name, &scope)? {
             Resolved::Builtin(ty, type_mods) => {
@@ -850,6 +872,7 @@ impl<'a> Flattener<'a> {
             }
         }
         for m in mods {
+            duplicate_argument(m.modification)?;
             for a in &m.modification.arguments {
                 let attribute = a.path.to_string();
                 if attribute == "stateSelect" {
@@ -1344,7 +1367,8 @@ impl<'a> Flattener<'a> {
         }
         let ClassBody::Long { elements, .. } = &scope.class.body else { return None };
         let decl = elements.iter().find_map(|e| match e {
-            Element::Component(c) if c.name.text == name.parts[0].text => Some(c),
+            // Not through an array of components (section 5.3.2).
+            Element::Component(c) if c.name.text == name.parts[0].text && c.dimensions.is_empty() => Some(c),
             _ => None,
         })?;
         let Ok(Resolved::Class(class, _)) = self.resolve_type(&decl.type_name, scope) else { return None };
@@ -1478,11 +1502,11 @@ impl<'a> Flattener<'a> {
             return Err(err(format!("{fname}() takes {} argument(s), not {}", f.inputs.len(), args.len()), e.span));
         }
         for (k, a) in args.iter().enumerate() {
-            values[k] = Some(self.expr(a, names, scope)?);
+            values[k] = Some(self.function_argument(a, names, scope)?);
         }
         for (n, a) in named {
             let k = f.inputs.iter().position(|i| *i == n.text).ok_or_else(|| err(format!("{fname}() has no input `{}`", n.text), n.span))?;
-            values[k] = Some(self.expr(a, names, scope)?);
+            values[k] = Some(self.function_argument(a, names, scope)?);
         }
         let defaults = self.function_defaults.get(&index).cloned().unwrap_or_default();
         let mut out = Vec::with_capacity(values.len());
@@ -1493,6 +1517,15 @@ impl<'a> Flattener<'a> {
             }
         }
         Ok((Expr::Function(index, out), Ty::Any))
+    }
+
+    /// An argument of a user function (its inputs are scalars).
+    fn function_argument(&mut self, a: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<Expr, Diagnostic> {
+        let v = self.value(a, names, scope)?;
+        if !v.is_scalar() {
+            return Err(Diagnostic::unsupported("vectorized calls of user functions (a function of scalars applied to an array)", a.span));
+        }
+        v.into_scalar(a.span).map(|(x, _)| x)
     }
 
     /// Flattens a function class once; returns its index.
@@ -1523,6 +1556,9 @@ impl<'a> Flattener<'a> {
                 Element::Component(c) => {
                     if !c.type_name.is("Real") && !c.type_name.is("Integer") && !c.type_name.is("Boolean") {
                         return Err(Diagnostic::unsupported("function variables of a type other than Real, Integer or Boolean", c.type_name.span));
+                    }
+                    if !c.dimensions.is_empty() {
+                        return Err(Diagnostic::unsupported("arrays in functions", c.name.span));
                     }
                     match c.prefixes.causality {
                         Some(ast::Causality::Input) => inputs.push(c),

@@ -17,7 +17,7 @@
 //!   `cross`, `scalar`, `vector`, `matrix`, `diagonal`, `outerProduct`, `skew` are evaluated here
 //!   (section 10.3).
 
-use super::{err, Flattener, Names, Scoped, Ty};
+use super::{err, Flattener, Modifier, Names, Scoped, Ty};
 use crate::expr::{Builtin, Expr};
 use crate::syntax::ast::{self, BinaryOp, ExprKind, Name, Subscript};
 use crate::syntax::Diagnostic;
@@ -34,8 +34,11 @@ pub(super) struct Value {
     pub ty: Ty,
 }
 
-/// Shows a shape as Modelica writes sizes, `[3, 2]`.
+/// Shows a shape as Modelica writes sizes, `[3, 2]`, or `a scalar`.
 pub(super) fn shown(shape: &[usize]) -> String {
+    if shape.is_empty() {
+        return "a scalar".into();
+    }
     format!("[{}]", shape.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", "))
 }
 
@@ -101,7 +104,7 @@ fn concatenate(dim: usize, values: &[Value], span: ast::Span) -> Result<Value, D
     let first = &values[0];
     let rank = first.shape.len();
     if dim >= rank {
-        return Err(err(format!("cannot concatenate along dimension {} of arrays with {rank}", dim + 1), span));
+        return Err(err(format!("cannot concatenate along dimension {}: the arrays have {rank} dimension(s)", dim + 1), span));
     }
     let mut ty = first.ty;
     for v in values {
@@ -173,7 +176,7 @@ impl<'a> Flattener<'a> {
                 };
                 let (b, tb) = self.compile_time_number(stop, names, scope)?;
                 if h == 0.0 {
-                    return Err(err("the step of a range is not zero", e.span));
+                    return Err(err("the step of a range must not be zero", e.span));
                 }
                 let n = ((b - a) / h + 1e-9).floor() + 1.0;
                 let n = if n > 0.0 { n as usize } else { 0 };
@@ -254,6 +257,11 @@ impl<'a> Flattener<'a> {
     }
 
     fn iteration_values(&mut self, range: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<Vec<f64>, Diagnostic> {
+        if let ExprKind::Ref(name) = &range.kind {
+            if self.for_index(name).is_none() && (name.is("Boolean") || self.lookup.class(name, Some(scope)).is_some()) {
+                return Err(Diagnostic::unsupported("for-loops over a type (Boolean or an enumeration)", range.span));
+            }
+        }
         let v = self.value(range, names, scope)?;
         if v.shape.len() != 1 {
             return Err(err(format!("a for-loop runs over a vector, not {}", if v.is_scalar() { "a scalar".to_owned() } else { format!("an array of size {}", shown(&v.shape)) }), range.span));
@@ -305,16 +313,51 @@ impl<'a> Flattener<'a> {
         Some(value)
     }
 
-    /// A positive Integer known at compile time: an array dimension.
-    pub(super) fn dimension(&mut self, d: &'a Subscript, prefix: &str, scope: &Scoped<'a>) -> Result<usize, Diagnostic> {
-        let Subscript::Expr(e) = d else {
-            return Err(Diagnostic::unsupported("a dimension `:` whose size comes from the binding", match d {
-                Subscript::Colon(s) => *s,
-                Subscript::Expr(e) => e.span,
-            }));
-        };
+    /// The dimensions of the component `decl` declared in `scope` of the instance `prefix`,
+    /// with its modifiers `mods`: each a non-negative Integer known at compile time, or `:`,
+    /// the size of the binding in that dimension (section 10.1).
+    pub(super) fn dimensions(&mut self, decl: &'a ast::ComponentDecl, prefix: &str, scope: &Scoped<'a>, mods: &[Modifier<'a>]) -> Result<Vec<usize>, Diagnostic> {
+        let mut out = Vec::with_capacity(decl.dimensions.len());
+        let mut bound: Option<Vec<usize>> = None;
+        for (k, d) in decl.dimensions.iter().enumerate() {
+            let e = match d {
+                Subscript::Expr(e) => e,
+                Subscript::Colon(span) => {
+                    let shape = match &bound {
+                        Some(shape) => shape.clone(),
+                        None => {
+                            let Some((m, e)) = mods.iter().find_map(|m| m.modification.binding.as_ref().map(|e| (m, e))) else {
+                                return Err(err(format!("`{}` has a dimension `:` and no binding to take its size from (Modelica specification, section 10.1)", decl.name.text), *span));
+                            };
+                            let written = m.written.clone().unwrap_or_else(|| scope.clone());
+                            let v = self.with_events(false, |this| this.value(e, &Names::Instance(&m.scope), &written))?;
+                            let shape = Flattener::select(v, &m.select, e.span)?.shape;
+                            bound = Some(shape.clone());
+                            shape
+                        }
+                    };
+                    let n = *shape.get(k).ok_or_else(|| err(format!("the binding of `{}` has {} dimension(s), fewer than its declaration", decl.name.text, shape.len()), *span))?;
+                    out.push(n);
+                    continue;
+                }
+            };
+            if let ExprKind::Ref(name) = &e.kind {
+                if name.is("Boolean") || self.lookup.class(name, Some(scope)).is_some() {
+                    return Err(Diagnostic::unsupported("array dimensions given by a type (Boolean or an enumeration)", e.span));
+                }
+            }
+            out.push(self.dimension(e, prefix, scope)?);
+        }
+        Ok(out)
+    }
+
+    /// A non-negative Integer known at compile time: an array dimension.
+    fn dimension(&mut self, e: &'a ast::Expr, prefix: &str, scope: &Scoped<'a>) -> Result<usize, Diagnostic> {
         let (n, t) = self.compile_time_number(e, &Names::Instance(prefix), scope)?;
-        if t != Ty::Integer || n < 0.0 {
+        if t != Ty::Integer {
+            return Err(err(format!("the dimension `{e}` is a {}; an array dimension is an Integer", t.name()), e.span));
+        }
+        if n < 0.0 {
             return Err(err(format!("an array dimension is a non-negative Integer, not {n}"), e.span));
         }
         self.check_size(n as usize, e.span)?;
@@ -447,7 +490,7 @@ impl<'a> Flattener<'a> {
     fn binary(&mut self, op: BinaryOp, a: Value, b: Value, names: &Names, span: ast::Span, lhs: ast::Span, rhs: ast::Span) -> Result<Value, Diagnostic> {
         let instance = matches!(names, Names::Instance(_));
         use BinaryOp as B;
-        let mismatch = |what: &str| err(format!("{what} of arrays of sizes {} and {}", shown(&a.shape), shown(&b.shape)), span);
+        let mismatch = |what: &str| err(format!("{what} of arrays of different sizes, {} and {}", shown(&a.shape), shown(&b.shape)), span);
         if a.is_scalar() && b.is_scalar() {
             let (x, y) = (a.elements[0].clone(), b.elements[0].clone());
             let (r, t) = self.binary_scalar(op, (x, a.ty), (y, b.ty), instance, span, lhs, rhs)?;
@@ -474,9 +517,12 @@ impl<'a> Flattener<'a> {
         };
         match op {
             B::Add | B::Sub | B::And | B::Or => {
+                if a.is_scalar() || b.is_scalar() {
+                    let (array, elementwise) = (if a.is_scalar() { &b } else { &a }, if matches!(op, B::Add | B::Sub) { format!("; `.{}` applies a scalar to every element", op.symbol()) } else { String::new() });
+                    return Err(err(format!("`{}` takes two arrays of one size, not an array of size {} and a scalar{elementwise}", op.symbol(), shown(&array.shape)), span));
+                }
                 if a.shape != b.shape {
-                    let what = if a.is_scalar() || b.is_scalar() { format!("`{}` of a scalar and an array (the element-wise `.{}` applies a scalar to every element)", op.symbol(), op.symbol()) } else { format!("`{}`", op.symbol()) };
-                    return Err(mismatch(&what));
+                    return Err(mismatch(&format!("`{}`", op.symbol())));
                 }
                 elementwise(self, &a, &b)
             }
@@ -489,7 +535,7 @@ impl<'a> Flattener<'a> {
             B::Mul if a.is_scalar() || b.is_scalar() => elementwise(self, &a, &b),
             B::Mul => self.product(a, b, span, lhs, rhs),
             B::Div if b.is_scalar() => elementwise(self, &a, &b),
-            B::Div => Err(mismatch("`/`: an array is divided by a scalar, element by element with `./`, not")),
+            B::Div => Err(err(format!("`/` divides by a scalar, not by an array of size {}; `./` divides element by element", shown(&b.shape)), span)),
             B::Pow => Err(Diagnostic::unsupported("`^` of a matrix (matrix powers)", span)),
             B::Lt | B::Le | B::Gt | B::Ge | B::Eq | B::Ne => Err(err(format!("`{}` compares scalars, not arrays of sizes {} and {}", op.symbol(), shown(&a.shape), shown(&b.shape)), span)),
         }
@@ -576,7 +622,7 @@ impl<'a> Flattener<'a> {
                     Some(k) => {
                         let k = integer(self, k)?;
                         if k < 1 || k > a.shape.len() {
-                            return Err(err(format!("size(A, {k}) of an array with {} dimension(s)", a.shape.len()), span));
+                            return Err(err(format!("size({}, {k}): the dimension is 1 to {}, the number of dimensions of the array", args[0], a.shape.len()), span));
                         }
                         int_value(Vec::new(), vec![a.shape[k - 1] as f64])
                     }
@@ -773,8 +819,9 @@ impl<'a> Flattener<'a> {
         }
         let sizes: Vec<usize> = select.iter().map(|&(_, n)| n).collect();
         if value.shape.len() < sizes.len() || value.shape[..sizes.len()] != sizes[..] {
+            let what = if value.is_scalar() { "this value is a scalar".to_owned() } else { format!("this value has size {}", shown(&value.shape)) };
             let hint = if value.is_scalar() { " (`each` gives every element the same value)" } else { "" };
-            return Err(err(format!("this value has size {} where the array component needs {}{hint} (Modelica specification, section 7.2.5)", shown(&value.shape), shown(&sizes)), span));
+            return Err(err(format!("{what} where the array component needs one of size {}{hint} (Modelica specification, section 7.2.5)", shown(&sizes)), span));
         }
         let mut v = value;
         for &(k, _) in select {

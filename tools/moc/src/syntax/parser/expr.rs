@@ -91,7 +91,7 @@ impl Parser<'_> {
         loop {
             let index = self.ident("the name of the loop index")?;
             if !self.at_keyword(Keyword::In) {
-                if self.at_keyword(Keyword::Loop) || self.at(&TokenKind::RBrace) || self.at(&TokenKind::RParen) {
+                if self.at_keyword(Keyword::Loop) || self.at(&TokenKind::RBrace) || self.at(&TokenKind::RParen) || self.at(&TokenKind::Comma) {
                     return Err(Diagnostic::unsupported("for-loops without a range", index.span));
                 }
                 return Err(self.expected("`in` after the loop index"));

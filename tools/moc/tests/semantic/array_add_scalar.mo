@@ -1,0 +1,5 @@
+model M
+  Real x[3];
+equation
+  x = {1, 2, 3} + 1;
+end M;
