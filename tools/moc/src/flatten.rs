@@ -29,6 +29,7 @@ use crate::flat::{Causality, Equation, Experiment, FlatModel, Function, Origin, 
 use crate::syntax::ast::{self, ClassBody, ClassDef, ClassKind, Element, ExprKind, Modification, Name};
 use crate::syntax::Diagnostic;
 
+mod algorithms;
 mod arrays;
 mod connections;
 mod evaluate;
@@ -72,6 +73,17 @@ fn without_spans(class: &dyn std::fmt::Debug) -> String {
     }
     out.push_str(rest);
     out
+}
+
+/// The text of a message made of string literals joined by `+`; `String(x)` of a value is shown
+/// as `String(x)` (the value is not formatted at run time).
+fn message_text(e: &ast::Expr) -> Option<String> {
+    match &e.kind {
+        ExprKind::String(s) => Some(s.clone()),
+        ExprKind::Binary { op: ast::BinaryOp::Add, lhs, rhs } => Some(message_text(lhs)? + &message_text(rhs)?),
+        ExprKind::Call { function, .. } if function.is("String") => Some(e.to_string()),
+        _ => None,
+    }
 }
 
 /// An element modified twice in one modification is an error (section 7.2.4).
@@ -264,6 +276,7 @@ type PendingAttribute<'a> = (usize, &'static str, &'a ast::Expr, String, Scoped<
 struct Pending<'a> {
     equations: Vec<(&'a ast::Equation, String, Scoped<'a>)>,
     initial_equations: Vec<(&'a ast::Equation, String, Scoped<'a>)>,
+    algorithms: Vec<(&'a ast::Algorithm, String, Scoped<'a>)>,
     /// Attribute values and bindings, resolved in order (or earlier, when a dimension or
     /// subscript needs a parameter's value: [`Flattener::settle`]).
     attributes: Vec<PendingAttribute<'a>>,
@@ -382,7 +395,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         constants: HashMap::new(),
         functions: Vec::new(),
         function_index: HashMap::new(),
-        pending: Pending { equations: Vec::new(), initial_equations: Vec::new(), attributes: Vec::new() },
+        pending: Pending { equations: Vec::new(), initial_equations: Vec::new(), algorithms: Vec::new(), attributes: Vec::new() },
         pending_binding_equations: Vec::new(),
         function_defaults: HashMap::new(),
         protected: std::collections::HashSet::new(),
@@ -419,6 +432,10 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
     let pending = std::mem::take(&mut f.pending.equations);
     for (eq, prefix, scope) in &pending {
         f.equation(eq, prefix, scope, &mut equations)?;
+    }
+    let pending = std::mem::take(&mut f.pending.algorithms);
+    for (algorithm, prefix, scope) in &pending {
+        f.algorithm(algorithm, prefix, scope, &mut equations)?;
     }
     let pending = std::mem::take(&mut f.pending.initial_equations);
     for (eq, prefix, scope) in &pending {
@@ -508,6 +525,8 @@ struct Contents<'a> {
     components: Vec<(&'a ast::ComponentDecl, Scoped<'a>, Vec<Modifier<'a>>, bool)>,
     equations: Vec<(&'a ast::Equation, Scoped<'a>)>,
     initial_equations: Vec<(&'a ast::Equation, Scoped<'a>)>,
+    /// The algorithm sections of a model or block (a function's are its body).
+    algorithms: Vec<(&'a ast::Algorithm, Scoped<'a>)>,
 }
 
 impl<'a> Flattener<'a> {
@@ -515,13 +534,13 @@ impl<'a> Flattener<'a> {
         if depth > 32 {
             return Err(err("extends nests more than 32 levels deep (a cycle?)", class.class.name.span));
         }
-        let mut out = Contents { components: Vec::new(), equations: Vec::new(), initial_equations: Vec::new() };
-        let ClassBody::Long { elements, equations, initial_equations, algorithms, .. } = &class.class.body else {
+        let mut out = Contents { components: Vec::new(), equations: Vec::new(), initial_equations: Vec::new(), algorithms: Vec::new() };
+        let ClassBody::Long { elements, equations, initial_equations, algorithms, initial_algorithms, .. } = &class.class.body else {
             return Ok(out);
         };
-        if let Some(a) = algorithms.first() {
+        if let Some(a) = initial_algorithms.first() {
             if class.class.kind != ClassKind::Function {
-                return Err(Diagnostic::unsupported("algorithm section in a model", a.span));
+                return Err(Diagnostic::unsupported("initial algorithm sections", a.span));
             }
         }
         for element in elements {
@@ -576,6 +595,7 @@ impl<'a> Flattener<'a> {
                     let hidden = *visibility == ast::Visibility::Protected;
                     out.components.extend(inner.components.into_iter().map(|(d, c, m, p)| (d, c, m, p || hidden)));
                     out.equations.extend(inner.equations);
+                    out.algorithms.extend(inner.algorithms);
                     out.initial_equations.extend(inner.initial_equations);
                 }
                 Element::Component(decl) => {
@@ -616,6 +636,9 @@ impl<'a> Flattener<'a> {
         }
         out.components = kept;
         out.equations.extend(equations.iter().map(|e| (e, class.clone())));
+        if class.class.kind != ClassKind::Function {
+            out.algorithms.extend(algorithms.iter().map(|a| (a, class.clone())));
+        }
         out.initial_equations.extend(initial_equations.iter().map(|e| (e, class.clone())));
         Ok(out)
     }
@@ -683,6 +706,9 @@ impl<'a> Flattener<'a> {
                 let element_mods: Vec<Modifier<'a>> = mods.iter().map(|m| Modifier { select: m.select.iter().copied().chain(index.iter().copied()).collect(), ..m.clone() }).collect();
                 self.component(decl, &format!("{name}{suffix}"), element_mods, &scope, protected, class, top)?;
             }
+        }
+        for (algorithm, scope) in contents.algorithms {
+            self.pending.algorithms.push((algorithm, prefix.to_owned(), scope));
         }
         for (eq, scope) in contents.equations {
             self.pending.equations.push((eq, prefix.to_owned(), scope));
@@ -1629,7 +1655,12 @@ impl<'a> Flattener<'a> {
             body.iter().map(|s| this.statement(s, scope, locals)).collect()
         };
         Ok(match s {
+            ast::Statement::Assert { span, .. } => return Err(Diagnostic::unsupported("assert in a function", *span)),
             ast::Statement::Assign { target, value, .. } => {
+                if target.has_subscripts() {
+                    return Err(Diagnostic::unsupported("arrays in functions", target.span));
+                }
+                let target = &target.name;
                 let i = *locals.get(&target.to_string()).ok_or_else(|| err(format!("unknown variable `{target}` in the function"), target.span))?;
                 let current = *self.function_stack.last().expect("a statement of the function being flattened");
                 if i < self.functions[current].inputs.len() {
@@ -1702,8 +1733,8 @@ impl<'a> Flattener<'a> {
         };
         let (condition_expr, ty) = self.typed_expression(condition, prefix, scope)?;
         ty.boolean("the condition of assert()", condition.span)?;
-        let ExprKind::String(text) = &message.kind else {
-            return Err(Diagnostic::unsupported("an assert message that is not a string literal", message.span));
+        let Some(text) = &message_text(message) else {
+            return Err(Diagnostic::unsupported("an assert message that is not made of string literals and String(…) of values", message.span));
         };
         let warning = match level.map(|l| &l.kind) {
             None => false,

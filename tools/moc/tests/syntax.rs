@@ -404,7 +404,7 @@ fn for_loop_with_a_step() {
             span: span(t, "10:-2:1", 0),
         }),
         body: vec![Statement::Assign {
-            target: name(t, "s", 0),
+            target: ComponentRef::plain(name(t, "s", 0)),
             value: e(ExprKind::Ref(name(t, "k", 1)), span(t, "k", 1)),
             span: span(t, "s := k", 0),
         }],

@@ -455,7 +455,7 @@ impl<'a> Flattener<'a> {
     }
 
     /// The value of a reference into arrays: its selected elements.
-    fn reference_value(&mut self, name: &Name, subscripts: &'a [Vec<Subscript>], span: ast::Span, names: &Names, scope: &Scoped<'a>) -> Result<Value, Diagnostic> {
+    pub(super) fn reference_value(&mut self, name: &Name, subscripts: &'a [Vec<Subscript>], span: ast::Span, names: &Names, scope: &Scoped<'a>) -> Result<Value, Diagnostic> {
         let (paths, shape) = self.selected_paths(name, subscripts, span, names, scope)?;
         let mut elements = Vec::with_capacity(paths.len());
         let mut ty = Ty::Any;

@@ -42,7 +42,7 @@ impl<'a> Flattener<'a> {
     }
 
     /// The hidden variable `pre(v)`, made once per variable.
-    fn pre_of(&mut self, v: usize, span: ast::Span) -> usize {
+    pub(super) fn pre_of(&mut self, v: usize, span: ast::Span) -> usize {
         if let Some(&p) = self.pre_variables.get(&v) {
             return p;
         }

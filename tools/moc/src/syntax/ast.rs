@@ -430,8 +430,14 @@ pub struct Algorithm {
 pub enum Statement {
     /// `target := value;`
     Assign {
-        target: Name,
+        target: ComponentRef,
         value: Expr,
+        span: Span,
+    },
+    /// `assert(condition, message, level);`; the span covers the call.
+    Assert {
+        /// The call, an [`ExprKind::Call`] of `assert`.
+        call: Expr,
         span: Span,
     },
     If {
@@ -463,6 +469,7 @@ impl Statement {
     pub fn span(&self) -> Span {
         match self {
             Statement::Assign { span, .. }
+            | Statement::Assert { span, .. }
             | Statement::If { span, .. }
             | Statement::For { span, .. }
             | Statement::While { span, .. }

@@ -269,16 +269,18 @@ impl Parser<'_> {
         Ok(statement)
     }
 
-    /// `target := value`; a call `f(x)` as a statement is unsupported.
+    /// `target := value` or `assert(…)`; any other call `f(x)` as a statement is unsupported.
     fn assignment(&mut self) -> PResult<Statement> {
-        let target = self.name("the assigned variable")?;
+        let target = self.component_reference("the assigned variable")?;
         match self.kind() {
-            TokenKind::LBracket => {
-                return Err(Diagnostic::unsupported("arrays", self.balanced_span()))
+            TokenKind::LParen if target.name.is("assert") && !target.has_subscripts() => {
+                let call = self.call(target.name)?;
+                let span = call.span;
+                return Ok(Statement::Assert { call, span });
             }
             TokenKind::LParen => {
                 let span = target.span.to(self.balanced_span());
-                return Err(call_as_equation(&target, span, "statement"));
+                return Err(call_as_equation(&target.name, span, "statement"));
             }
             TokenKind::Assign => {}
             TokenKind::Equals => {

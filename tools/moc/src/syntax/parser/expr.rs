@@ -471,7 +471,7 @@ impl Parser<'_> {
     }
 
     /// The arguments of a call `f(a, b, name = c)`: positional ones first, then named ones.
-    fn call(&mut self, function: Name) -> PResult<Expr> {
+    pub(super) fn call(&mut self, function: Name) -> PResult<Expr> {
         let open = self.bump().span; // `(`
         self.enter(open)?;
         let mut args = Vec::new();
