@@ -348,15 +348,28 @@ impl Expr {
             Var(i) => f(*i).unwrap_or(Var(*i)),
             Const(_) | Time => self.clone(),
             Neg(a) => Expr::neg(s(a)),
-            Not(a) => Not(Box::new(s(a))),
+            Not(a) => match s(a) {
+                Const(x) => Const(if x == 0.0 { 1.0 } else { 0.0 }),
+                x => Not(Box::new(x)),
+            },
             Add(a, b) => Expr::add(s(a), s(b)),
             Sub(a, b) => Expr::sub(s(a), s(b)),
             Mul(a, b) => Expr::mul(s(a), s(b)),
             Div(a, b) => Expr::div(s(a), s(b)),
             Pow(a, b) => Expr::pow(s(a), s(b)),
-            Compare(r, a, b) => Compare(*r, Box::new(s(a)), Box::new(s(b))),
-            And(a, b) => And(Box::new(s(a)), Box::new(s(b))),
-            Or(a, b) => Or(Box::new(s(a)), Box::new(s(b))),
+            // Comparisons and logic of constants fold, as the arithmetic does.
+            Compare(r, a, b) => match (s(a), s(b)) {
+                (Const(x), Const(y)) => Const(if r.apply(x, y) { 1.0 } else { 0.0 }),
+                (x, y) => Compare(*r, Box::new(x), Box::new(y)),
+            },
+            And(a, b) => match (s(a), s(b)) {
+                (Const(x), Const(y)) => Const(if x != 0.0 && y != 0.0 { 1.0 } else { 0.0 }),
+                (x, y) => And(Box::new(x), Box::new(y)),
+            },
+            Or(a, b) => match (s(a), s(b)) {
+                (Const(x), Const(y)) => Const(if x != 0.0 || y != 0.0 { 1.0 } else { 0.0 }),
+                (x, y) => Or(Box::new(x), Box::new(y)),
+            },
             Call(g, args) => Expr::call(*g, args.iter().map(s).collect()),
             Function(g, args) => Function(*g, args.iter().map(s).collect()),
             If(c, a, b) => Expr::if_then_else(s(c), s(a), s(b)),
