@@ -1,5 +1,6 @@
 model M
   Real x;
 algorithm
-  x := 1;
+  x := time;
+  break;
 end M;
