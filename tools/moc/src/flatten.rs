@@ -169,6 +169,11 @@ impl<'a> Lookup<'a> {
     }
 
     fn find(&self, name: &Name, from: Option<&Scoped<'a>>, protected_ok: bool) -> Option<Scoped<'a>> {
+        // A global name `.A.B` is looked up from the top (section 5.3.3).
+        if name.parts.len() > 1 && name.parts[0].text.is_empty() {
+            let rest = Name { parts: name.parts[1..].to_vec(), span: name.span };
+            return self.find(&rest, None, protected_ok);
+        }
         // `A.B.C` under `within A.B;` is the file's own `C`.
         if !self.within.is_empty() && name.parts.len() > self.within.len() && name.parts.iter().zip(&self.within).all(|(p, w)| &p.text == w) {
             let inner = Name { parts: name.parts[self.within.len()..].to_vec(), span: name.span };
@@ -344,6 +349,10 @@ struct Flattener<'a> {
     /// The sizes of the dimensions whose subscripts are being flattened, innermost last: the
     /// values of `end`.
     end_sizes: Vec<usize>,
+    /// Conditional components whose condition is false, by full name.
+    removed: std::collections::HashSet<String>,
+    /// Conditional components that are there: only modified and connected (section 4.4.5).
+    conditional: std::collections::HashSet<String>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -424,6 +433,8 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         arrays: HashMap::new(),
         for_scope: Vec::new(),
         end_sizes: Vec::new(),
+        removed: std::collections::HashSet::new(),
+        conditional: std::collections::HashSet::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -560,6 +571,9 @@ impl<'a> Flattener<'a> {
                     if b.class.kind == ClassKind::Type {
                         return Err(Diagnostic::unsupported("extends of a type", *span));
                     }
+                    if matches!(&b.class.body, ClassBody::Short { dimensions, .. } if !dimensions.is_empty()) {
+                        return Err(err(format!("`{base}` is an array class, which cannot be extended (Modelica specification, section 7.1)"), base.span));
+                    }
                     // A class inherited under the name of one declared here must be the same
                     // class (section 7.1.4).
                     for inherited in nested(b.class) {
@@ -685,6 +699,17 @@ impl<'a> Flattener<'a> {
             let name = format!("{prefix}{}", decl.name.text);
             if !prefix.is_empty() && protected {
                 self.protected.insert(name.clone());
+            }
+            // A conditional component is there only if its condition, a parameter expression,
+            // is true; connections to it go with it (section 4.4.5).
+            if let Some(condition) = &decl.condition {
+                let (value, ty) = self.compile_time_value(condition, &Names::Instance(prefix), &scope)?;
+                ty.boolean("the condition of a conditional component", condition.span)?;
+                if value == 0.0 {
+                    self.removed.insert(name);
+                    continue;
+                }
+                self.conditional.insert(name.clone());
             }
             let dimensions = self.dimensions(decl, prefix, &scope, &mods)?;
             if dimensions.is_empty() {
@@ -1080,7 +1105,7 @@ impl Ty {
     fn boolean(self, what: &str, span: ast::Span) -> Result<(), Diagnostic> {
         match self {
             Ty::Boolean | Ty::Any => Ok(()),
-            t => Err(err(format!("{what} is a {}, where a Boolean is needed", t.name()), span)),
+            t => Err(err(format!("{what} is {} {}, where a Boolean is needed", if t == Ty::Integer { "an" } else { "a" }, t.name()), span)),
         }
     }
 
@@ -1393,8 +1418,8 @@ impl<'a> Flattener<'a> {
         }
         let ClassBody::Long { elements, .. } = &scope.class.body else { return None };
         let decl = elements.iter().find_map(|e| match e {
-            // Not through an array of components (section 5.3.2).
-            Element::Component(c) if c.name.text == name.parts[0].text && c.dimensions.is_empty() => Some(c),
+            // Not through an array of components (section 5.3.2), nor a conditional one (4.4.5).
+            Element::Component(c) if c.name.text == name.parts[0].text && c.dimensions.is_empty() && c.condition.is_none() => Some(c),
             _ => None,
         })?;
         let Ok(Resolved::Class(class, _)) = self.resolve_type(&decl.type_name, scope) else { return None };
@@ -1415,6 +1440,18 @@ impl<'a> Flattener<'a> {
             })
     }
 
+    /// An error where `name`, seen from the instance `prefix`, reaches into a conditional
+    /// component, which only modifications and connections may name (section 4.4.5).
+    pub(super) fn not_conditional(&self, name: &Name, prefix: &str) -> Result<(), Diagnostic> {
+        for k in 1..=name.parts.len() {
+            let path = format!("{prefix}{}", name.parts[..k].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join("."));
+            if self.conditional.contains(&path) {
+                return Err(err(format!("`{}` is a conditional component: it can be modified and connected, not used in an expression (Modelica specification, section 4.4.5)", name.parts[k - 1].text), name.span));
+            }
+        }
+        Ok(())
+    }
+
     fn reference(&mut self, name: &Name, names: &Names) -> Result<Expr, Diagnostic> {
         let text = name.to_string();
         match names {
@@ -1430,6 +1467,7 @@ impl<'a> Flattener<'a> {
                         return Err(err(format!("`{}` is protected in its class and cannot be reached as `{text}` from outside it (Modelica specification, section 4.1)", name.parts[k - 1].text), name.span));
                     }
                 }
+                self.not_conditional(name, prefix)?;
                 let full = format!("{prefix}{text}");
                 let i = *self.index.get(&full).ok_or_else(|| err(format!("unknown variable `{text}`"), name.span))?;
                 Ok(match self.constants.get(&i) {
@@ -1754,7 +1792,7 @@ impl<'a> Flattener<'a> {
         let Some((first, rest)) = indices.split_first() else {
             return body.iter().try_for_each(|e| self.equation(e, prefix, scope, out));
         };
-        self.for_each(first, &Names::Instance(prefix), scope, |this| this.for_equation(rest, body, prefix, scope, out))
+        self.for_each(first, body, &Names::Instance(prefix), scope, |this| this.for_equation(rest, body, prefix, scope, out))
     }
 
     /// Residuals of one equation (an if-equation gives one per equation of its branches).

@@ -128,7 +128,7 @@ fn sexpr(expr: &Expr) -> String {
             None => format!("(: {} {})", sexpr(start), sexpr(stop)),
         },
         ExprKind::Comprehension { body, indices } => {
-            let indices: Vec<String> = indices.iter().map(|i| format!("{} {}", i.index.text, sexpr(&i.range))).collect();
+            let indices: Vec<String> = indices.iter().map(|i| format!("{} {}", i.index.text, i.range.as_ref().map_or(String::new(), sexpr))).collect();
             format!("(for {} {})", sexpr(body), indices.join(" "))
         }
     }
@@ -190,6 +190,7 @@ fn short_class_definition() {
             visibility: Visibility::Public,
             description: Some("Length in metres".into()),
             body: ClassBody::Short {
+                dimensions: Vec::new(),
                 causality: None,
                 base: name(t, "Real", 0),
                 modification: Some(Modification {
@@ -249,6 +250,7 @@ fn one_declaration_of_several_components() {
     let expected = vec![
         Element::Component(ComponentDecl {
             dimensions: Vec::new(),
+            condition: None,
             prefixes: parameter,
             type_name: name(t, "Real", 0),
             name: ident(t, "x", 0),
@@ -259,6 +261,7 @@ fn one_declaration_of_several_components() {
         }),
         Element::Component(ComponentDecl {
             dimensions: Vec::new(),
+            condition: None,
             prefixes: parameter,
             type_name: name(t, "Real", 0),
             name: ident(t, "y", 0),
@@ -284,6 +287,7 @@ fn one_declaration_of_several_components() {
         }),
         Element::Component(ComponentDecl {
             dimensions: Vec::new(),
+            condition: None,
             prefixes: Prefixes { visibility: Visibility::Protected, ..Prefixes::default() },
             type_name: name(t, "Real", 1),
             name: ident(t, "z", 0),

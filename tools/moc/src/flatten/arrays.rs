@@ -244,9 +244,19 @@ impl<'a> Flattener<'a> {
         self.for_scope.iter().rev().find(|(n, _)| *n == ident.text).map(|(_, v)| *v)
     }
 
-    /// Runs `body` once per value of `index` over `range` (a vector known at compile time).
-    pub(super) fn for_each(&mut self, index: &'a ast::ForIndex, names: &Names, scope: &Scoped<'a>, mut body: impl FnMut(&mut Self) -> Result<(), Diagnostic>) -> Result<(), Diagnostic> {
-        let values = self.iteration_values(&index.range, names, scope)?;
+    /// Runs `body` once per value of `index` over its range (a vector known at compile time;
+    /// for `for i loop`, the dimension `i` subscripts in `equations`).
+    pub(super) fn for_each(&mut self, index: &'a ast::ForIndex, equations: &'a [ast::Equation], names: &Names, scope: &Scoped<'a>, mut body: impl FnMut(&mut Self) -> Result<(), Diagnostic>) -> Result<(), Diagnostic> {
+        let values = match &index.range {
+            Some(range) => self.iteration_values(range, names, scope)?,
+            None => {
+                let mut found = None;
+                for e in equations {
+                    found = found.or_else(|| subscripted_in_equation(e, &index.index.text));
+                }
+                self.implicit_range(&index.index, found, names)?
+            }
+        };
         for v in values {
             self.for_scope.push((index.index.text.clone(), v));
             let result = body(self);
@@ -269,10 +279,26 @@ impl<'a> Flattener<'a> {
         v.elements.iter().map(|x| self.known(x).ok_or_else(|| err("the range of this loop is not known at compile time", range.span))).collect()
     }
 
+    /// The range of `for i loop`: `1:n` of the dimension that `found` (a reference, the part and
+    /// the subscript where `i` is one) subscripts with `i` (section 8.3.2.1).
+    fn implicit_range(&self, index: &ast::Ident, found: Option<(&ast::ComponentRef, usize, usize)>, names: &Names) -> Result<Vec<f64>, Diagnostic> {
+        let no_range = || Diagnostic::unsupported(&format!("a for-loop without a range where `{}` does not subscript an array of known size", index.text), index.span);
+        let (Some((reference, part, position)), Names::Instance(prefix)) = (found, names) else { return Err(no_range()) };
+        if reference.subscripts[..part].iter().any(|s| !s.is_empty()) {
+            return Err(no_range());
+        }
+        let path = format!("{prefix}{}", reference.name.parts[..=part].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join("."));
+        let size = self.arrays.get(&path).and_then(|d| d.get(position)).ok_or_else(no_range)?;
+        Ok((1..=*size).map(|k| k as f64).collect())
+    }
+
     /// `{body for indices}`: the last index outermost (section 10.4.1.1).
     fn comprehension(&mut self, body: &'a ast::Expr, indices: &'a [ast::ForIndex], names: &Names, scope: &Scoped<'a>) -> Result<Value, Diagnostic> {
         let Some((last, rest)) = indices.split_last() else { return self.value(body, names, scope) };
-        let values = self.iteration_values(&last.range, names, scope)?;
+        let values = match &last.range {
+            Some(range) => self.iteration_values(range, names, scope)?,
+            None => self.implicit_range(&last.index, subscripted(body, &last.index.text), names)?,
+        };
         let mut parts = Vec::with_capacity(values.len());
         for v in values {
             self.for_scope.push((last.index.text.clone(), v));
@@ -292,9 +318,15 @@ impl<'a> Flattener<'a> {
     /// The number an expression has at compile time, and its type (a dimension, a subscript,
     /// a range's bound). Parameters it uses become constants.
     pub(super) fn compile_time_number(&mut self, e: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<(f64, Ty), Diagnostic> {
-        let (x, t) = self.value(e, names, scope)?.into_scalar(e.span)?;
+        let (value, t) = self.compile_time_value(e, names, scope)?;
         t.numeric("this value", e.span)?;
-        let value = self.known(&x).ok_or_else(|| err(format!("`{e}` is not known at compile time: a dimension, subscript or range is a literal, a constant or a parameter of known value"), e.span))?;
+        Ok((value, t))
+    }
+
+    /// The scalar value, number or Boolean, an expression has at compile time.
+    pub(super) fn compile_time_value(&mut self, e: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<(f64, Ty), Diagnostic> {
+        let (x, t) = self.value(e, names, scope)?.into_scalar(e.span)?;
+        let value = self.known(&x).ok_or_else(|| err(format!("`{e}` is not known at compile time: dimensions, subscripts, ranges and the conditions of components are literals, constants or parameters of known value"), e.span))?;
         Ok((value, t))
     }
 
@@ -319,7 +351,10 @@ impl<'a> Flattener<'a> {
     pub(super) fn dimensions(&mut self, decl: &'a ast::ComponentDecl, prefix: &str, scope: &Scoped<'a>, mods: &[Modifier<'a>]) -> Result<Vec<usize>, Diagnostic> {
         let mut out = Vec::with_capacity(decl.dimensions.len());
         let mut bound: Option<Vec<usize>> = None;
-        for (k, d) in decl.dimensions.iter().enumerate() {
+        // The declaration's dimensions, then those of its type (`type Vector3 = Real[3]`).
+        let mut all: Vec<&'a Subscript> = decl.dimensions.iter().collect();
+        all.extend(self.type_dimensions(&decl.type_name, scope));
+        for (k, d) in all.into_iter().enumerate() {
             let e = match d {
                 Subscript::Expr(e) => e,
                 Subscript::Colon(span) => {
@@ -349,6 +384,19 @@ impl<'a> Flattener<'a> {
             out.push(self.dimension(e, prefix, scope)?);
         }
         Ok(out)
+    }
+
+    /// The dimensions a chain of short classes gives its components (`type M = Real[2, 2]`).
+    fn type_dimensions(&self, name: &Name, scope: &Scoped<'a>) -> Vec<&'a Subscript> {
+        let mut out = Vec::new();
+        let mut current = self.lookup.class(name, Some(scope));
+        for _ in 0..super::MAX_INSTANCE_DEPTH {
+            let Some(class) = current else { break };
+            let ast::ClassBody::Short { base, dimensions, .. } = &class.class.body else { break };
+            out.extend(dimensions.iter());
+            current = self.lookup.class(base, Some(&class));
+        }
+        out
     }
 
     /// A non-negative Integer known at compile time: an array dimension.
@@ -386,6 +434,7 @@ impl<'a> Flattener<'a> {
         let Names::Instance(prefix) = names else {
             return Err(Diagnostic::unsupported("arrays in functions", span));
         };
+        self.not_conditional(name, prefix)?;
         let mut paths = vec![prefix.to_string()];
         let mut shape = Vec::new();
         for (k, part) in name.parts.iter().enumerate() {
@@ -828,5 +877,32 @@ impl<'a> Flattener<'a> {
             v = v.row(k);
         }
         Ok(v)
+    }
+}
+
+/// The first reference in `e` that `index` subscripts directly: the reference, the part and the
+/// position of the subscript.
+fn subscripted<'e>(e: &'e ast::Expr, index: &str) -> Option<(&'e ast::ComponentRef, usize, usize)> {
+    let is_index = |s: &ast::Subscript| matches!(s, Subscript::Expr(ast::Expr { kind: ExprKind::Ref(n), .. }) if n.is(index));
+    match &e.kind {
+        ExprKind::Indexed(r) => r.subscripts.iter().enumerate().find_map(|(p, subs)| subs.iter().position(is_index).map(|k| (r, p, k))),
+        ExprKind::Unary { operand, .. } => subscripted(operand, index),
+        ExprKind::Binary { lhs, rhs, .. } => subscripted(lhs, index).or_else(|| subscripted(rhs, index)),
+        ExprKind::If { branches, otherwise } => branches.iter().find_map(|(c, v)| subscripted(c, index).or_else(|| subscripted(v, index))).or_else(|| subscripted(otherwise, index)),
+        ExprKind::Call { args, named, .. } => args.iter().chain(named.iter().map(|(_, a)| a)).find_map(|a| subscripted(a, index)),
+        ExprKind::Array(items) => items.iter().find_map(|a| subscripted(a, index)),
+        ExprKind::Matrix(rows) => rows.iter().flatten().find_map(|a| subscripted(a, index)),
+        ExprKind::Comprehension { body, .. } => subscripted(body, index),
+        _ => None,
+    }
+}
+
+/// [`subscripted`] in an equation.
+fn subscripted_in_equation<'e>(e: &'e ast::Equation, index: &str) -> Option<(&'e ast::ComponentRef, usize, usize)> {
+    match e {
+        ast::Equation::Simple { lhs, rhs, .. } => subscripted(lhs, index).or_else(|| subscripted(rhs, index)),
+        ast::Equation::For { body, .. } => body.iter().find_map(|e| subscripted_in_equation(e, index)),
+        ast::Equation::If { branches, otherwise, .. } => branches.iter().flat_map(|(_, b)| b).chain(otherwise).find_map(|e| subscripted_in_equation(e, index)),
+        _ => None,
     }
 }

@@ -81,6 +81,13 @@ impl<'a> Flattener<'a> {
     /// `connect(a, b)` of references that may have subscripts or be arrays of connectors: one
     /// connection per pair of the connectors they select (section 9.1).
     pub(super) fn connect_references(&mut self, a: &'a ast::ComponentRef, b: &'a ast::ComponentRef, span: ast::Span, prefix: &str, scope: &Scoped<'a>) -> Result<(), Diagnostic> {
+        // A connection to a conditional component that is not there is not there either
+        // (section 4.4.5).
+        for r in [a, b] {
+            if (1..=r.name.parts.len()).any(|k| self.removed.contains(&format!("{prefix}{}", r.name.parts[..k].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join(".")))) {
+                return Ok(());
+            }
+        }
         let names = Names::Instance(prefix);
         let (pa, sa) = self.selected_paths(&a.name, &a.subscripts, a.span, &names, scope)?;
         let (pb, sb) = self.selected_paths(&b.name, &b.subscripts, b.span, &names, scope)?;

@@ -31,7 +31,8 @@ pub struct Ident {
     pub span: Span,
 }
 
-/// A dotted name: `Real`, `Modelica.Units.SI.Length`, a component reference `a.b.c`.
+/// A dotted name: `Real`, `Modelica.Units.SI.Length`, a component reference `a.b.c`. A global
+/// name `.A.B` (looked up from the top level) has an empty first part.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Name {
     pub parts: Vec<Ident>,
@@ -136,13 +137,17 @@ impl fmt::Display for ComponentRef {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForIndex {
     pub index: Ident,
-    /// A range `a:b` or any vector expression.
-    pub range: Expr,
+    /// A range `a:b` or any vector expression; `None` for `for i loop`, whose range is the
+    /// dimension the index subscripts.
+    pub range: Option<Expr>,
 }
 
 impl fmt::Display for ForIndex {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} in {}", self.index.text, self.range)
+        match &self.range {
+            Some(range) => write!(f, "{} in {range}", self.index.text),
+            None => f.write_str(&self.index.text),
+        }
     }
 }
 
@@ -231,6 +236,8 @@ pub enum ClassBody {
     Short {
         causality: Option<Causality>,
         base: Name,
+        /// `type Vector3 = Real[3]`: the dimensions of the base, outermost first.
+        dimensions: Vec<Subscript>,
         /// A class modification only: its `binding` is always `None`.
         modification: Option<Modification>,
         annotation: Option<Modification>,
@@ -294,6 +301,8 @@ pub struct ComponentDecl {
     pub dimensions: Vec<Subscript>,
     /// `(arguments)`, `= binding` or both.
     pub modification: Option<Modification>,
+    /// `if condition`: a conditional component, there only where the condition is true.
+    pub condition: Option<Expr>,
     pub description: Option<String>,
     pub annotation: Option<Modification>,
     /// The declarator: from the name to the end of its description or annotation (the

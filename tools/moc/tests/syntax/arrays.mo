@@ -18,3 +18,15 @@ equation
   x[1] = M[1, :] * {1, 1} - M[end, 1];
   connect(p[1], p[2].q[1]);
 end Arrays;
+
+// A short class with dimensions, a conditional component, a global name and an implicit range.
+model MoreArrays
+  type Vector3 = Real[3];
+  Vector3 v;
+  Real extra = 1 if false;
+  .Modelica.Units.SI.Length l = 1;
+equation
+  for i loop
+    v[i] = i;
+  end for;
+end MoreArrays;

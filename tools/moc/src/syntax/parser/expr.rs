@@ -90,14 +90,13 @@ impl Parser<'_> {
         let mut indices = Vec::new();
         loop {
             let index = self.ident("the name of the loop index")?;
-            if !self.at_keyword(Keyword::In) {
-                if self.at_keyword(Keyword::Loop) || self.at(&TokenKind::RBrace) || self.at(&TokenKind::RParen) || self.at(&TokenKind::Comma) {
-                    return Err(Diagnostic::unsupported("for-loops without a range", index.span));
-                }
+            let range = if self.eat_keyword(Keyword::In) {
+                Some(self.expression()?)
+            } else if self.at_keyword(Keyword::Loop) || self.at(&TokenKind::RBrace) || self.at(&TokenKind::RParen) || self.at(&TokenKind::Comma) {
+                None
+            } else {
                 return Err(self.expected("`in` after the loop index"));
-            }
-            self.bump();
-            let range = self.expression()?;
+            };
             indices.push(ForIndex { index, range });
             if !self.eat(&TokenKind::Comma) {
                 return Ok(indices);
@@ -430,11 +429,15 @@ impl Parser<'_> {
 
     /// `IDENT [subscripts] { "." IDENT [subscripts] }`.
     pub(super) fn component_reference(&mut self, what: &str) -> PResult<ComponentRef> {
+        let (mut parts, mut subscripts) = (Vec::new(), Vec::new());
         if self.at(&TokenKind::Dot) {
-            return Err(Diagnostic::unsupported("global names (a leading `.`)", self.span()));
+            // A global name (of a class's constant): an empty first part.
+            let dot = self.bump().span;
+            parts.push(Ident { text: String::new(), span: Span::at(dot.start) });
+            subscripts.push(Vec::new());
         }
-        let mut parts = vec![self.ident(what)?];
-        let mut subscripts = vec![self.subscripts()?];
+        parts.push(self.ident(what)?);
+        subscripts.push(self.subscripts()?);
         while self.at(&TokenKind::Dot) {
             self.bump();
             parts.push(self.ident("an identifier after `.`")?);

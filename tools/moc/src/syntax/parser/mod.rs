@@ -218,14 +218,13 @@ impl<'a> Parser<'a> {
 
     /// `IDENT { "." IDENT }`; a leading `.` (a global name) is unsupported.
     fn name(&mut self, what: &str) -> PResult<Name> {
+        let mut parts = Vec::new();
         if self.at(&TokenKind::Dot) {
-            return Err(Diagnostic::unsupported(
-                "global names (a leading `.`)",
-                self.span(),
-            ));
+            // A global name: an empty first part.
+            let dot = self.bump().span;
+            parts.push(Ident { text: String::new(), span: Span::at(dot.start) });
         }
-        let first = self.ident(what)?;
-        let mut parts = vec![first];
+        parts.push(self.ident(what)?);
         while self.at(&TokenKind::Dot) {
             self.bump();
             parts.push(self.ident("an identifier after `.`")?);
@@ -470,9 +469,7 @@ impl<'a> Parser<'a> {
         }
         let causality = self.causality_prefix();
         let base = self.name("the base class after `=`")?;
-        if self.at(&TokenKind::LBracket) {
-            return Err(Diagnostic::unsupported("arrays", self.balanced_span()));
-        }
+        let dimensions = self.subscripts()?;
         let modification = if self.at(&TokenKind::LParen) {
             let start = self.span();
             let arguments = self.class_modification()?;
@@ -490,6 +487,7 @@ impl<'a> Parser<'a> {
             ClassBody::Short {
                 causality,
                 base,
+                dimensions,
                 modification,
                 annotation,
             },
@@ -829,12 +827,7 @@ impl<'a> Parser<'a> {
             let mut dimensions = self.subscripts()?;
             dimensions.extend(type_dimensions.iter().cloned());
             let modification = self.modification()?;
-            if self.at_keyword(Keyword::If) {
-                return Err(Diagnostic::unsupported(
-                    "conditional components",
-                    self.span(),
-                ));
-            }
+            let condition = if self.eat_keyword(Keyword::If) { Some(self.expression()?) } else { None };
             let (description, annotation) = self.comment()?;
             let span = name.span.to(Span::at(self.prev_end()));
             elements.push(Element::Component(ComponentDecl {
@@ -843,6 +836,7 @@ impl<'a> Parser<'a> {
                 name,
                 dimensions,
                 modification,
+                condition,
                 description,
                 annotation,
                 span,

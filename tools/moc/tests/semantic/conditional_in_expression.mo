@@ -1,4 +1,5 @@
 model M
   parameter Boolean use_x = true;
-  Real x if use_x;
+  Real x = 2 if use_x;
+  Real y = x + 1;
 end M;

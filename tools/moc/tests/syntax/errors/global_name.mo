@@ -1,3 +1,0 @@
-model M
-  .Modelica.Units.SI.Length l;
-end M;
