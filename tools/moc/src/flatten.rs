@@ -438,6 +438,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
+    f.evaluate_discrete_parameters()?;
     let mut equations = std::mem::take(&mut f.pending_binding_equations);
     let mut initial_equations = Vec::new();
     let pending = std::mem::take(&mut f.pending.equations);
@@ -951,6 +952,30 @@ impl<'a> Flattener<'a> {
             self.pending.attributes.push((i, "binding", e, m.scope.clone(), m.written.clone().unwrap_or_else(|| scope.clone()), own, m.select.clone()));
         } else if variability == Variability::Constant {
             return Err(err(format!("the constant `{name}` has no value: a constant needs a declaration equation (Modelica specification, section 3.8.1)"), decl.name.span));
+        }
+        Ok(())
+    }
+
+    /// Integer and Boolean parameters bound to expressions of other parameters are evaluated
+    /// now, and become constants with the parameters they use: the FMU's store computes only
+    /// Real parameters from others (an Integer parameter often sizes or selects the structure).
+    fn evaluate_discrete_parameters(&mut self) -> Result<(), Diagnostic> {
+        for p in 0..self.variables.len() {
+            let v = &self.variables[p];
+            if v.variability != Variability::Parameter || v.ty == Type::Real {
+                continue;
+            }
+            let Some(binding) = v.binding.clone() else { continue };
+            if binding.constant().is_some() {
+                continue;
+            }
+            if self.parameter_value(&binding).is_none() {
+                return Err(Diagnostic::unsupported(&format!("the {} parameter `{}` computed from values that are not known at compile time", Ty::of(v.ty).name(), v.name), span_of(v.origin)));
+            }
+            for q in binding.variables() {
+                self.make_structural(q);
+            }
+            self.make_structural(p);
         }
         Ok(())
     }
