@@ -551,7 +551,7 @@ fn the_fmu_binary_links_no_xml_zip_or_importer_code() {
     // Symbol names carry their crate's name: the runtime and nalgebra are there ...
     assert!(contains("fmu_runtime") && contains("nalgebra"), "symbol names expected in {}", binary.display());
     // ... and nothing of the XML, zip or importer crates.
-    for crate_name in ["quick_xml", "serde", "modeldesc", "zip", "libloading", "fmu_build"] {
+    for crate_name in ["quick_xml", "serde", "modeldesc", "zip", "libloading", "fmu_build", "fmu_package"] {
         assert!(!contains(crate_name), "{} contains code of {crate_name}", binary.display());
     }
 }

@@ -1,21 +1,13 @@
-//! Builds FMUs of models on the project's runtime.
-//!
-//! - [`description`]: the model's interface table → `modelDescription.xml` data;
-//! - [`documentation`]: the same table → `documentation/index.html`;
-//! - [`date`]: the `generationDateAndTime` (`SOURCE_DATE_EPOCH` for reproducible builds);
-//! - this file: compiling the model's `cdylib` with cargo and zipping the `.fmu`.
-//!
-//! An FMU is written only if its model description passes `modeldesc::validate`.
-
-pub mod date;
-pub mod description;
-pub mod documentation;
+//! The product's FMUs, built from this checkout: the recipes for TractorEngine, BouncingMass
+//! and the table FMUs. A recipe compiles the model's `cdylib` crate of the workspace with cargo
+//! and hands its static interface table, library, documentation and resources to the generic
+//! packager (`fmu-package`), which writes the `.fmu`.
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use fmu_package::{Contents, Interface, Resource};
 use fmu_runtime::ModelInfo;
 
 /// What can go wrong while building an FMU.
@@ -23,20 +15,16 @@ use fmu_runtime::ModelInfo;
 pub enum Error {
     #[error("I/O error on {path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
-    #[error("writing the FMU archive {path}: {source}")]
+    #[error("writing the archive {path}: {source}")]
     Zip { path: PathBuf, source: zip::result::ZipError },
-    #[error("writing modelDescription.xml: {0}")]
-    Xml(#[from] modeldesc::Error),
-    #[error("the model description of {model} is invalid:\n{}", .errors.iter().map(|e| format!("  - {e}")).collect::<Vec<_>>().join("\n"))]
-    Invalid { model: String, errors: Vec<modeldesc::ValidationError> },
+    #[error(transparent)]
+    Package(#[from] fmu_package::Error),
     #[error("`cargo build -p {package}` failed ({status})")]
     Cargo { package: String, status: std::process::ExitStatus },
     #[error("{path}: {message}")]
     Table { path: PathBuf, message: String },
     #[error("cargo built no library at {0}")]
     MissingLibrary(PathBuf),
-    #[error("the generation date: {0}")]
-    GenerationDate(String),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
@@ -75,57 +63,24 @@ pub fn build_library(package: &str, release: bool) -> Result<PathBuf, Error> {
     }
 }
 
-/// A file for the FMU's `resources/` folder.
-pub struct Resource<'a> {
-    pub name: &'a str,
-    pub bytes: &'a [u8],
-}
-
-/// Writes `<out_dir>/<modelIdentifier>.fmu` from the model's interface, its compiled library,
-/// the HTML introduction of its documentation and its resources. Returns the path of the FMU.
-/// The model description carries the generation date ([`date::generation_date_and_time`]).
-pub fn write_fmu(info: &ModelInfo, library: &Path, introduction: &str, resources: &[Resource], out_dir: &Path) -> Result<PathBuf, Error> {
-    let mut md = description::model_description(info);
-    md.generation_date_and_time = Some(date::generation_date_and_time().map_err(Error::GenerationDate)?);
-    if let Err(errors) = modeldesc::validate(&md) {
-        return Err(Error::Invalid { model: info.model_name.to_owned(), errors });
-    }
-    let xml = modeldesc::write(&md)?;
-    let binary = fs::read(library).map_err(io(library))?;
-    let html = documentation::index_html(info, introduction);
-    fs::create_dir_all(out_dir).map_err(io(out_dir))?;
-    let path = out_dir.join(format!("{}.fmu", info.model_identifier));
-    // Write beside the target and rename, so a reader never sees half an archive.
-    let partial = out_dir.join(format!(".{}.fmu.partial", info.model_identifier));
-    let file = fs::File::create(&partial).map_err(io(&partial))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let zipped = |e| Error::Zip { path: path.clone(), source: e };
-    let mut entries: Vec<(String, &[u8])> = vec![
-        ("modelDescription.xml".to_owned(), xml.as_bytes()),
-        (format!("binaries/linux64/{}.so", info.model_identifier), &binary),
-        ("documentation/index.html".to_owned(), html.as_bytes()),
-    ];
-    entries.extend(resources.iter().map(|r| (format!("resources/{}", r.name), r.bytes)));
-    for (name, bytes) in entries {
-        zip.start_file(name, options).map_err(zipped)?;
-        zip.write_all(bytes).map_err(io(&partial))?;
-    }
-    zip.finish().map_err(zipped)?;
-    fs::rename(&partial, &path).map_err(io(&path))?;
-    Ok(path)
+/// Packages one of the product's FMUs from its static interface table.
+fn package(info: &ModelInfo, library: &Path, introduction: &str, resources: &[Resource], out_dir: &Path) -> Result<PathBuf, Error> {
+    let interface = Interface::from(info);
+    let generation_tool = format!("fmu-build {}", env!("CARGO_PKG_VERSION"));
+    let contents = Contents { interface: &interface, library, introduction, resources, generation_tool: &generation_tool };
+    Ok(fmu_package::write_fmu(&contents, out_dir)?)
 }
 
 /// Builds `TractorEngine.fmu` into `out_dir` (normally `target/fmu`).
 pub fn build_tractor_engine(out_dir: &Path, release: bool) -> Result<PathBuf, Error> {
     let library = build_library("tractor-engine-fmu", release)?;
-    write_fmu(&tractor_engine::interface::INFO, &library, tractor_engine::DOCUMENTATION_HTML, &[], out_dir)
+    package(&tractor_engine::interface::INFO, &library, tractor_engine::DOCUMENTATION_HTML, &[], out_dir)
 }
 
 /// Builds `BouncingMass.fmu` (the model with state events, see `bouncing_mass`) into `out_dir`.
 pub fn build_bouncing_mass(out_dir: &Path, release: bool) -> Result<PathBuf, Error> {
     let library = build_library("bouncing-mass-fmu", release)?;
-    write_fmu(&bouncing_mass::interface::INFO, &library, BOUNCING_MASS_INTRODUCTION, &[], out_dir)
+    package(&bouncing_mass::interface::INFO, &library, BOUNCING_MASS_INTRODUCTION, &[], out_dir)
 }
 
 const BOUNCING_MASS_INTRODUCTION: &str = "<p>A mass dropped at rest from the height <code>h0</code> onto a \
@@ -156,7 +111,7 @@ pub fn build_table_fmu(table: &Path, model_name: &str, description: &str, out_di
         Resource { name: TABLE_FILE, bytes: &table_bytes },
         Resource { name: SETTINGS_FILE, bytes: settings_text.as_bytes() },
     ];
-    write_fmu(info, &library, TABLE_INTRODUCTION, &resources, out_dir)
+    package(info, &library, TABLE_INTRODUCTION, &resources, out_dir)
 }
 
 const TABLE_INTRODUCTION: &str = "<p>The outputs of this FMU are the columns of the table in \

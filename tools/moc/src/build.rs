@@ -1,23 +1,31 @@
-//! From generated source to an `.fmu`: the generated crate is written under
-//! `<target>/moc/<model>/`, compiled as a `cdylib` with cargo against the project's runtime
-//! (sharing one target directory, `<target>/moc-build`, so the runtime and nalgebra are
-//! compiled once and later builds are warm), and packaged by `fmu-build` with the
-//! model description written from the same `ModelInfo` as the generated code.
+//! From generated source to an `.fmu`: the generated crate is written into moc's cache
+//! ([`cache`]: `<cache>/<version>/models/<model>/`, a path dependency on the runtime's sources
+//! that moc carries and writes out), compiled as a `cdylib` with cargo ([`cargo`]) into the
+//! cache's one shared target folder, so the runtime and nalgebra are compiled once and later
+//! builds are warm, and packaged by `fmu-package` with the model description written from the
+//! same [`Interface`] as the generated code.
+
+pub mod cache;
+pub mod cargo;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-use fmu_runtime::ModelInfo;
+use fmu_package::Interface;
+
+pub use cache::Cache;
+pub use cargo::Progress;
 
 /// What can go wrong building an FMU from generated source.
 #[derive(Debug, thiserror::Error)]
 pub enum BuildError {
     #[error("{}: {source}", .path.display())]
     Io { path: PathBuf, source: std::io::Error },
+    #[error("no cache folder: set MOC_CACHE_DIR (or XDG_CACHE_HOME or HOME)")]
+    NoCache,
     #[error("compiling the generated model failed (cargo {status}); the source is in {}\n{stderr}", .crate_dir.display())]
     Compile { status: std::process::ExitStatus, crate_dir: PathBuf, stderr: String },
     #[error(transparent)]
-    Package(#[from] fmu_build::Error),
+    Package(#[from] fmu_package::Error),
 }
 
 /// The FMU's GUID: a hash of the generated source.
@@ -29,19 +37,23 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError + '_ {
     move |source| BuildError::Io { path: path.to_owned(), source }
 }
 
-/// Writes, compiles and packages; returns the path of `<out_dir>/<modelIdentifier>.fmu`.
-pub fn build(info: &ModelInfo, source: &str, out_dir: &Path) -> Result<PathBuf, BuildError> {
-    let root = fmu_build::workspace_root();
-    let crate_dir = fmu_build::target_dir().join("moc").join(info.model_identifier);
-    std::fs::create_dir_all(&crate_dir).map_err(io(&crate_dir))?;
-    let package = format!("moc-{}", info.model_identifier.to_lowercase().replace('_', "-"));
-    let manifest = format!(
+/// The generated crate's `Cargo.toml`: a `cdylib` on the runtime at `runtime`.
+fn manifest(package: &str, runtime: &Path) -> String {
+    format!(
         "[package]\nname = \"{package}\"\nversion = \"0.1.0\"\nedition = \"2021\"\npublish = false\n\n\
          [lib]\ncrate-type = [\"cdylib\"]\npath = \"lib.rs\"\n\n\
          [dependencies]\nfmu-runtime = {{ path = {:?} }}\n\n\
          [profile.release]\npanic = \"unwind\"\n\n[workspace]\n",
-        root.join("fmu-src/runtime").display().to_string()
-    );
+        runtime.join("fmu-src/runtime").display().to_string()
+    )
+}
+
+/// Writes, compiles and packages; returns the path of `<out_dir>/<modelIdentifier>.fmu`.
+pub fn build(info: &Interface, source: &str, out_dir: &Path, cache: &Cache, progress: Progress) -> Result<PathBuf, BuildError> {
+    let (runtime, fresh) = cache.runtime()?;
+    let crate_dir = cache.crate_dir(&info.model_identifier);
+    std::fs::create_dir_all(&crate_dir).map_err(io(&crate_dir))?;
+    let package = format!("moc-{}", info.model_identifier.to_lowercase().replace('_', "-"));
     let write = |name: &str, text: &str| -> Result<(), BuildError> {
         let path = crate_dir.join(name);
         // Leave unchanged files alone, so that cargo's fingerprints stay valid.
@@ -50,33 +62,27 @@ pub fn build(info: &ModelInfo, source: &str, out_dir: &Path) -> Result<PathBuf, 
         }
         Ok(())
     };
-    write("Cargo.toml", &manifest)?;
+    write("Cargo.toml", &manifest(&package, &runtime))?;
     write("lib.rs", source)?;
-    // The workspace's lock file pins the runtime's dependencies to the versions already built.
-    if let Ok(lock) = std::fs::read_to_string(root.join("Cargo.lock")) {
-        if !crate_dir.join("Cargo.lock").exists() {
-            write("Cargo.lock", &lock)?;
-        }
+    // The workspace's lock file pins the runtime's dependencies to the versions it is tested
+    // with; cargo trims it to what the crate uses, so it is written only once.
+    if !crate_dir.join("Cargo.lock").exists() {
+        write("Cargo.lock", cache::LOCK)?;
     }
-    let target = fmu_build::target_dir().join("moc-build");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let output = Command::new(cargo)
-        .current_dir(&crate_dir)
-        .args(["build", "--release", "--quiet", "--offline"])
-        .env("CARGO_TARGET_DIR", &target)
-        .output()
-        .map_err(io(Path::new("cargo")))?;
-    if !output.status.success() {
-        return Err(BuildError::Compile {
-            status: output.status,
-            crate_dir,
-            stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
-        });
-    }
+    let target = cache.target();
+    let what = if fresh || !cache.has_compiled_runtime() {
+        format!("compiling the runtime and {} in {} (first build, about a minute)", info.model_name, cache.root().display())
+    } else {
+        format!("compiling {}", info.model_name)
+    };
+    cargo::build(&crate_dir, &target, &what, progress)?;
     let library = target.join("release").join(format!("lib{}.so", package.replace('-', "_")));
     let introduction = format!(
         "<p>Compiled by moc from the Modelica model <code>{}</code>. Integrated inside <code>fmi2DoStep</code> by the project's runtime.</p>",
         info.model_name
     );
-    Ok(fmu_build::write_fmu(info, &library, &introduction, &[], out_dir)?)
+    let generation_tool = format!("moc {}", env!("CARGO_PKG_VERSION"));
+    let contents =
+        fmu_package::Contents { interface: info, library: &library, introduction: &introduction, resources: &[], generation_tool: &generation_tool };
+    Ok(fmu_package::write_fmu(&contents, out_dir)?)
 }

@@ -9,7 +9,8 @@
 
 use std::fmt::Write;
 
-use fmu_runtime::{Causality, Initial, ModelInfo, Start, Type, Variability};
+use fmu_package::interface::{Interface, Type};
+use fmu_runtime::{Causality, Initial, Start, Variability};
 
 use crate::analysis::{Solution, SortedModel};
 use crate::expr::{Builtin, Expr};
@@ -94,19 +95,19 @@ fn option_f64(x: Option<f64>) -> String {
     x.map_or("None".into(), |v| format!("Some({})", number(v)))
 }
 
-/// The `ModelInfo` value as Rust source.
-fn info_source(info: &ModelInfo) -> String {
+/// The interface as Rust source: the `ModelInfo` static.
+fn info_source(info: &Interface) -> String {
     let mut out = String::new();
     writeln!(out, "static VARIABLES: [Variable; {}] = [", info.variables.len()).unwrap();
-    for v in info.variables {
-        let ty = match v.ty {
+    for v in &info.variables {
+        let ty = match &v.ty {
             Type::Real { unit, display_unit, min, max, nominal, derivative_of } => format!(
                 "Type::Real {{ unit: {}, display_unit: {}, min: {}, max: {}, nominal: {}, derivative_of: {:?} }}",
-                unit.map_or("None".into(), |u| format!("Some({})", string(u))),
-                display_unit.map_or("None".into(), |u| format!("Some({})", string(u))),
-                option_f64(min),
-                option_f64(max),
-                option_f64(nominal),
+                unit.as_deref().map_or("None".into(), |u| format!("Some({})", string(u))),
+                display_unit.as_deref().map_or("None".into(), |u| format!("Some({})", string(u))),
+                option_f64(*min),
+                option_f64(*max),
+                option_f64(*nominal),
                 derivative_of
             ),
             Type::Integer { min, max } => format!("Type::Integer {{ min: {min:?}, max: {max:?} }}"),
@@ -142,25 +143,25 @@ fn info_source(info: &ModelInfo) -> String {
         writeln!(
             out,
             "    Variable {{ name: {}, value_reference: {}, description: {}, causality: Causality::{causality}, variability: Variability::{variability}, initial: {initial}, ty: {ty}, start: {start} }},",
-            string(v.name), v.value_reference, string(v.description)
+            string(&v.name), v.value_reference, string(&v.description)
         )
         .unwrap();
     }
     writeln!(out, "];").unwrap();
     writeln!(out, "static UNITS: [Unit; {}] = [", info.units.len()).unwrap();
-    for u in info.units {
+    for u in &info.units {
         let display: Vec<String> = u
             .display_units
             .iter()
-            .map(|d| format!("DisplayUnit {{ name: {}, factor: {}, offset: {} }}", string(d.name), number(d.factor), number(d.offset)))
+            .map(|d| format!("DisplayUnit {{ name: {}, factor: {}, offset: {} }}", string(&d.name), number(d.factor), number(d.offset)))
             .collect();
         writeln!(out, "    Unit {{ name: {}, exponents: {:?}, factor: {}, offset: 0.0, display_units: &[{}] }},",
-            string(u.name), u.exponents, number(u.factor), display.join(", ")).unwrap();
+            string(&u.name), u.exponents, number(u.factor), display.join(", ")).unwrap();
     }
     writeln!(out, "];").unwrap();
     writeln!(out, "static STATES: [u32; {}] = {:?};", info.states.len(), info.states).unwrap();
     writeln!(out, "static DEPENDENCIES: [Dependency; {}] = [", info.dependencies.len()).unwrap();
-    for d in info.dependencies {
+    for d in &info.dependencies {
         let kinds: Vec<String> = d.kinds.iter().map(|k| format!("DependencyKind::{k:?}")).collect();
         writeln!(out, "    Dependency {{ unknown: {}, on: &{:?}, kinds: &[{}], integers: &{:?}, initial: {} }},",
             d.unknown, d.on, kinds.join(", "), d.integers, d.initial).unwrap();
@@ -170,7 +171,7 @@ fn info_source(info: &ModelInfo) -> String {
     writeln!(
         out,
         "pub static INFO: ModelInfo = ModelInfo {{ model_name: {}, model_identifier: {}, guid: {}, description: {}, author: {}, version: {}, variables: &VARIABLES, units: &UNITS, default_experiment: DefaultExperiment {{ start_time: {}, stop_time: {}, tolerance: {}, step_size: {} }}, states: &STATES, dependencies: &DEPENDENCIES, event_indicators: {}, internal_slots: {:?} }};",
-        string(info.model_name), string(info.model_identifier), string(info.guid), string(info.description), string(info.author), string(info.version),
+        string(&info.model_name), string(&info.model_identifier), string(&info.guid), string(&info.description), string(&info.author), string(&info.version),
         number(e.start_time), number(e.stop_time), number(e.tolerance), number(e.step_size), info.event_indicators, info.internal_slots
     )
     .unwrap();
@@ -410,7 +411,7 @@ fn directional_derivative(sorted: &SortedModel, names: &Names, n_reals: usize) -
 }
 
 /// The generated crate's `lib.rs`.
-pub fn generate(sorted: &SortedModel, info: &ModelInfo) -> String {
+pub fn generate(sorted: &SortedModel, info: &Interface) -> String {
     let names = Names { sorted, vrs: crate::interface::value_references(sorted), integrated: hybrid::integrated(sorted) };
     let var = |i: usize| names.var(i);
     let n_reals = info.store_sizes().0;

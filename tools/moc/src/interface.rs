@@ -1,7 +1,8 @@
-//! The FMU interface of a sorted model, as the runtime's [`ModelInfo`]: value references,
-//! causality, variability, `initial`, start values, units, display units and nominals. The code
-//! generator writes this very value into the generated crate, and the packager writes
-//! `modelDescription.xml` from it, so the binary and its description cannot disagree.
+//! The FMU interface of a sorted model, as an owned [`Interface`] (the runtime's `ModelInfo`
+//! as plain data): value references, causality, variability, `initial`, start values, units,
+//! display units and nominals. The code generator writes this very value into the generated
+//! crate as the `ModelInfo` static, and the packager writes `modelDescription.xml` from it, so
+//! the binary and its description cannot disagree.
 //!
 //! **Nominals.** A Real's `nominal` is the model's `nominal` modifier where it gives one;
 //! otherwise moc infers it from the units ([`inferred_nominal`]): one display unit expressed in
@@ -15,14 +16,11 @@
 //! not a pure multiple (`degC`) or not of the unit's dimension give no nominal, and neither does
 //! `quantity`, which names a kind of quantity and no magnitude.
 
-use fmu_runtime::{self as rt, DefaultExperiment, ModelInfo};
+use fmu_package::interface::{self as owned, Interface};
+use fmu_runtime::{self as rt, DefaultExperiment};
 
 use crate::analysis::SortedModel;
 use crate::flat::{Causality, Type, Variability};
-
-fn leak(s: impl Into<String>) -> &'static str {
-    Box::leak(s.into().into_boxed_str())
-}
 
 /// The value reference of every flat variable (per type: Real, Integer, Boolean counted apart):
 /// the interface's variables first, then the hidden ones moc made for the events, which take
@@ -58,14 +56,12 @@ pub struct InterfaceError {
     pub message: String,
 }
 
-/// Builds the interface; strings are leaked (a compiler run builds it once).
-pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo, InterfaceError> {
+/// Builds the interface of `sorted` with the GUID `guid`.
+pub fn interface(sorted: &SortedModel, guid: &str) -> Result<Interface, InterfaceError> {
     let model = &sorted.model;
     let vrs = value_references(sorted);
     let constant_value = |e: &Option<crate::expr::Expr>| e.as_ref().and_then(|e| e.constant());
-    let mut units: Vec<rt::Unit> = Vec::new();
-    // The display units of each entry of `units`, leaked into it at the end.
-    let mut display_units: Vec<Vec<rt::DisplayUnit>> = Vec::new();
+    let mut units: Vec<owned::Unit> = Vec::new();
     let mut variables = Vec::with_capacity(model.variables.len());
     // Unknowns of non-linear blocks: their start values are Newton's first guesses.
     let newton_unknowns: Vec<usize> = sorted
@@ -129,27 +125,26 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
                             variable: i,
                             message: format!("unit \"{u}\" of \"{}\" is not an SI unit expression moc understands", v.name),
                         })?;
-                        if !units.iter().any(|x| x.name == u) {
-                            units.push(rt::Unit { name: leak(u.clone()), exponents: si.exponents, factor: si.factor, offset: 0.0, display_units: &[] });
-                            display_units.push(Vec::new());
+                        if !units.iter().any(|x| x.name == *u) {
+                            units.push(owned::Unit { name: u.clone(), exponents: si.exponents, factor: si.factor, offset: 0.0, display_units: Vec::new() });
                         }
-                        Some(leak(u.clone()))
+                        Some(u.clone())
                     }
                     _ => None,
                 };
                 // A display unit moc can convert to is declared with its unit; others are left out.
-                let display_unit = match (unit, display_factor(v)) {
+                let display_unit = match (&unit, display_factor(v)) {
                     (Some(u), Some(factor)) => {
-                        let name = v.display_unit.as_deref().unwrap_or_default();
-                        let k = units.iter().position(|x| x.name == u).expect("the unit was declared above");
-                        if !display_units[k].iter().any(|d| d.name == name) {
-                            display_units[k].push(rt::DisplayUnit { name: leak(name), factor, offset: 0.0 });
+                        let name = v.display_unit.clone().unwrap_or_default();
+                        let unit = units.iter_mut().find(|x| x.name == *u).expect("the unit was declared above");
+                        if !unit.display_units.iter().any(|d| d.name == name) {
+                            unit.display_units.push(owned::DisplayUnit { name: name.clone(), factor, offset: 0.0 });
                         }
-                        Some(leak(name))
+                        Some(name)
                     }
                     _ => None,
                 };
-                rt::Type::Real {
+                owned::Type::Real {
                     unit,
                     display_unit,
                     min: v.min,
@@ -158,13 +153,13 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
                     derivative_of: v.derivative_of.map(|x| vrs[x]),
                 }
             }
-            Type::Integer => rt::Type::Integer { min: v.min.map(|x| x as i32), max: v.max.map(|x| x as i32) },
-            Type::Boolean => rt::Type::Boolean,
+            Type::Integer => owned::Type::Integer { min: v.min.map(|x| x as i32), max: v.max.map(|x| x as i32) },
+            Type::Boolean => owned::Type::Boolean,
         };
-        variables.push(rt::Variable {
-            name: leak(v.name.clone()),
+        variables.push(owned::Variable {
+            name: v.name.clone(),
             value_reference: vrs[i],
-            description: leak(v.description.clone()),
+            description: v.description.clone(),
             causality,
             variability,
             initial,
@@ -172,33 +167,29 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
             start,
         });
     }
-    for (unit, display) in units.iter_mut().zip(display_units) {
-        unit.display_units = Box::leak(display.into_boxed_slice());
-    }
     let e = model.experiment;
     let start_time = e.start_time.unwrap_or(0.0);
     let stop_time = e.stop_time.unwrap_or(start_time + 1.0);
-    let info = ModelInfo {
-        model_name: leak(model.name.clone()),
-        model_identifier: leak(model_identifier(&model.name)),
-        guid: leak(guid),
-        description: leak(model.description.clone()),
-        author: "",
-        version: env!("CARGO_PKG_VERSION"),
-        variables: Box::leak(variables.into_boxed_slice()),
-        units: Box::leak(units.into_boxed_slice()),
+    Ok(Interface {
+        model_name: model.name.clone(),
+        model_identifier: model_identifier(&model.name),
+        guid: guid.to_owned(),
+        description: model.description.clone(),
+        author: String::new(),
+        version: env!("CARGO_PKG_VERSION").to_owned(),
+        variables,
+        units,
         default_experiment: DefaultExperiment {
             start_time,
             stop_time,
             tolerance: e.tolerance.unwrap_or(1e-6),
             step_size: e.interval.unwrap_or((stop_time - start_time) / 500.0),
         },
-        states: Box::leak(sorted.states.iter().map(|&x| vrs[x]).collect::<Vec<_>>().into_boxed_slice()),
+        states: sorted.states.iter().map(|&x| vrs[x]).collect(),
         dependencies: dependencies(sorted, &vrs),
         event_indicators: model.indicators.len(),
         internal_slots: internal_slots(sorted),
-    };
-    Ok(Box::leak(Box::new(info)))
+    })
 }
 
 /// The inputs and states each output and derivative depends on, with the kind of each
@@ -209,7 +200,7 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<&'static ModelInfo,
 /// anything else or time → `dependent`) and the kind of `w`'s dependency — the chain rule, the
 /// kinds ordered constant < fixed < tunable < discrete < dependent. The unknowns of a linear or
 /// non-linear block depend, with kind `dependent`, on everything their equations use.
-fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> &'static [rt::Dependency] {
+fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> Vec<owned::Dependency> {
     use rt::DependencyKind as K;
     use std::collections::BTreeMap;
     let model = &sorted.model;
@@ -268,16 +259,15 @@ fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> &'static [rt::Dependency] 
         }
     }
     let listed = model.variables.iter().enumerate().filter(|(_, v)| v.ty == Type::Real && (v.causality == Causality::Output || v.derivative_of.is_some()));
-    let entries: Vec<rt::Dependency> = listed
-        .map(|(i, _)| rt::Dependency {
+    listed
+        .map(|(i, _)| owned::Dependency {
             unknown: vrs[i],
-            on: Box::leak(on[i].keys().map(|&w| vrs[w]).collect::<Vec<_>>().into_boxed_slice()),
-            kinds: Box::leak(on[i].values().copied().collect::<Vec<_>>().into_boxed_slice()),
-            integers: &[],
+            on: on[i].keys().map(|&w| vrs[w]).collect(),
+            kinds: on[i].values().copied().collect(),
+            integers: Vec::new(),
             initial: false,
         })
-        .collect();
-    Box::leak(entries.into_boxed_slice())
+        .collect()
 }
 
 /// The unknowns of a linear or non-linear block depend on everything its equations use, with

@@ -10,9 +10,10 @@
 //! - [`blt`]: matching and Tarjan's sorting into blocks;
 //! - [`analysis`]: the flat model sorted and solved block by block;
 //! - [`symbolic`]: differentiation and solving for an unknown;
-//! - [`interface`]: the FMU's variables as the runtime's `ModelInfo`;
+//! - [`interface`]: the FMU's variables as an owned `fmu_package::Interface` (the runtime's
+//!   `ModelInfo` as data);
 //! - [`codegen`]: Rust source implementing the runtime's `Model` trait;
-//! - [`build`]: compiling that source and packaging the FMU;
+//! - [`build`]: compiling that source in moc's cache and packaging the FMU;
 //! - [`units`]: unit strings as SI base-unit exponents.
 pub mod analysis;
 pub mod blt;
@@ -35,7 +36,7 @@ use syntax::{Diagnostic, SourceFile, Span};
 /// A compiled model: the sorted equations, the FMU interface and the generated Rust source.
 pub struct Compiled {
     pub sorted: analysis::SortedModel,
-    pub info: &'static fmu_runtime::ModelInfo,
+    pub info: fmu_package::Interface,
     pub source: String,
 }
 
@@ -145,10 +146,9 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
     };
     // The GUID is a hash of the generated code, which contains the GUID: generate once with a
     // placeholder, hash, generate again.
-    let provisional = interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}").map_err(|e| interface_error(e, &sorted))?;
-    let guid = build::guid_of(&codegen::generate(&sorted, provisional));
-    let info = interface::interface(&sorted, &guid).map_err(|e| interface_error(e, &sorted))?;
-    let source = codegen::generate(&sorted, info);
+    let mut info = interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}").map_err(|e| interface_error(e, &sorted))?;
+    info.guid = build::guid_of(&codegen::generate(&sorted, &info));
+    let source = codegen::generate(&sorted, &info);
     Ok(Compiled { sorted, info, source })
 }
 
@@ -163,10 +163,12 @@ fn site(file: &SourceFile, origin: flat::Origin) -> String {
     format!("{}:{at}: {text}", file.path.display())
 }
 
-/// Compiles `file` to `<out_dir>/<modelIdentifier>.fmu`.
+/// Compiles `file` to `<out_dir>/<modelIdentifier>.fmu`, quietly, in the cache the environment
+/// names ([`build::Cache::locate`]).
 pub fn build_fmu(file: &SourceFile, model: Option<&str>, out_dir: &Path) -> Result<std::path::PathBuf, String> {
     let compiled = compile(file, model).map_err(|d| d.render(file))?;
-    build::build(compiled.info, &compiled.source, out_dir).map_err(|e| e.to_string())
+    let cache = build::Cache::locate().map_err(|e| e.to_string())?;
+    build::build(&compiled.info, &compiled.source, out_dir, &cache, build::Progress::Quiet).map_err(|e| e.to_string())
 }
 
 /// The flat model as text: variables with their attributes, then the equations.

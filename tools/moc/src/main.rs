@@ -1,5 +1,7 @@
 //! `moc`: compile a Modelica model (the subset in docs/language.md) to an FMI 2.0
-//! Co-Simulation FMU, check it, or show it flattened. Errors are printed like rustc's, with
+//! Co-Simulation FMU, check it, or show it flattened. `moc build` compiles in moc's cache
+//! folder (`$MOC_CACHE_DIR`, else `$XDG_CACHE_HOME/moc` or `~/.cache/moc`) and says on stderr
+//! what it compiles. Errors are printed like rustc's, with
 //! file, line, column and the source line; the exit status is non-zero on error.
 
 use std::path::PathBuf;
@@ -26,6 +28,9 @@ enum Command {
         /// The FMU to write (default: <model>.fmu in the current folder).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Print nothing but the FMU's path and errors (no progress).
+        #[arg(short, long)]
+        quiet: bool,
     },
     /// Parse and analyse: print the numbers of states, algebraic variables and blocks, and the
     /// size of the largest algebraic loop.
@@ -49,12 +54,14 @@ fn read(path: &PathBuf) -> Result<SourceFile, String> {
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Build { file, model, output } => {
+        Command::Build { file, model, output, quiet } => {
             let source = read(&file)?;
             let compiled = moc::compile(&source, model.as_deref()).map_err(|d| d.render(&source))?;
             let target = output.unwrap_or_else(|| PathBuf::from(format!("{}.fmu", compiled.info.model_identifier)));
+            let cache = moc::build::Cache::locate().map_err(|e| format!("error: {e}"))?;
+            let progress = if quiet { moc::build::Progress::Quiet } else { moc::build::Progress::Shown };
             let dir = tempfile_dir(&target)?;
-            let built = moc::build::build(compiled.info, &compiled.source, &dir).map_err(|e| format!("error: {e}"))?;
+            let built = moc::build::build(&compiled.info, &compiled.source, &dir, &cache, progress).map_err(|e| format!("error: {e}"))?;
             std::fs::rename(&built, &target)
                 .or_else(|_| std::fs::copy(&built, &target).map(|_| ()))
                 .map_err(|e| format!("error: writing {}: {e}", target.display()))?;

@@ -5,11 +5,11 @@
 
 use fmu_runtime::DependencyKind::{self, *};
 
-fn kinds(info: &fmu_runtime::ModelInfo, unknown: &str) -> Vec<(&'static str, DependencyKind)> {
+fn kinds<'a>(info: &'a fmu_package::Interface, unknown: &str) -> Vec<(&'a str, DependencyKind)> {
     let u = info.by_name(unknown).unwrap().value_reference;
     let d = info.dependencies.iter().find(|d| d.unknown == u && !d.initial).unwrap_or_else(|| panic!("{unknown} has no dependency"));
     assert_eq!(d.on.len(), d.kinds.len());
-    d.on.iter().zip(d.kinds).map(|(&vr, &k)| (info.real(vr).unwrap().name, k)).collect()
+    d.on.iter().zip(&d.kinds).map(|(&vr, &k)| (info.real(vr).unwrap().name.as_str(), k)).collect()
 }
 
 #[test]
@@ -18,11 +18,11 @@ fn kinds_follow_the_equations() {
     let text = std::fs::read_to_string(root.join("examples/TractorEngine.mo")).unwrap();
     let file = moc::syntax::SourceFile::new("TractorEngine.mo", text);
     let compiled = moc::compile(&file, None).unwrap();
-    let info = compiled.info;
-    let sorted = |mut v: Vec<(&'static str, DependencyKind)>| {
+    let info = &compiled.info;
+    fn sorted(mut v: Vec<(&str, DependencyKind)>) -> Vec<(&str, DependencyKind)> {
         v.sort();
         v
-    };
+    }
     // y1 = y_c + b·phi, b a parameter.
     assert_eq!(sorted(kinds(info, "y1")), vec![("phi", Fixed), ("y_c", Constant)]);
     assert_eq!(kinds(info, "der(theta)"), vec![("omega", Constant)]);

@@ -100,11 +100,12 @@ fn structural_errors_name_the_equations_and_unknowns() {
 fn the_compiled_fmu_follows_the_analytic_solution() {
     let sorted = analyse(oscillator()).unwrap();
     let provisional = moc::interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}").unwrap();
-    let guid = moc::build::guid_of(&moc::codegen::generate(&sorted, provisional));
+    let guid = moc::build::guid_of(&moc::codegen::generate(&sorted, &provisional));
     let info = moc::interface::interface(&sorted, &guid).unwrap();
-    let source = moc::codegen::generate(&sorted, info);
+    let source = moc::codegen::generate(&sorted, &info);
     let out = tempfile::tempdir().unwrap();
-    let fmu_path = moc::build::build(info, &source, out.path()).unwrap();
+    let cache = moc::build::Cache::locate().unwrap();
+    let fmu_path = moc::build::build(&info, &source, out.path(), &cache, moc::build::Progress::Quiet).unwrap();
 
     let fmu = fmi_import::Fmu::open(&fmu_path).unwrap();
     let mut instance = fmu.instantiate("oscillator", false).unwrap();

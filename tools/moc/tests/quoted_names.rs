@@ -51,7 +51,7 @@ fn quoted_names_build_and_keep_their_spelling() {
 fn plain_names_stay_structured() {
     let file = SourceFile::new("Plain.mo", "model Plain\n  Real x(start = 1, fixed = true);\nequation\n  der(x) = -x;\nend Plain;\n".to_owned());
     let compiled = moc::compile(&file, None).unwrap_or_else(|d| panic!("{}", d.render(&file)));
-    let md = fmu_build::description::model_description(compiled.info);
+    let md = fmu_package::description::model_description(&compiled.info);
     assert_eq!(md.variable_naming_convention(), modeldesc::VariableNamingConvention::Structured);
     assert_eq!(compiled.info.model_identifier, "Plain");
 }

@@ -22,7 +22,7 @@
 
 use std::fmt::Write;
 
-use fmu_runtime::ModelInfo;
+use fmu_package::Interface;
 
 use super::{rust, Names};
 use crate::analysis::SortedModel;
@@ -99,7 +99,7 @@ pub(super) fn assignment(names: &Names, i: usize, value: &Expr) -> String {
 }
 
 /// The free functions: `evaluate_event`, `copy_pre`, `pre_differs`, `react` and `events`.
-pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &ModelInfo) -> String {
+pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &Interface) -> String {
     let model = &sorted.model;
     let var = |i: usize| names.var(i);
     let (nr, ni, nb) = info.store_sizes();

@@ -1,14 +1,17 @@
-//! From a model's static [`ModelInfo`] to its `modelDescription.xml` data.
+//! From a model's [`Interface`] to its `modelDescription.xml` data.
 //!
-//! The runtime's interface table is the only definition of an FMU's variables; this module
-//! maps it, field by field, onto the `modeldesc` types. The capability flags are those of the
+//! The runtime's interface table (`fmu_runtime::ModelInfo`, owned as [`Interface`]) is the only
+//! definition of an FMU's variables; this module maps it, field by field, onto the `modeldesc`
+//! types. The capability flags are those of the
 //! runtime: one binary serves Model Exchange and Co-Simulation (variable communication steps,
 //! input derivatives of order 1, output derivatives of order 1), FMU state with serialization,
 //! directional derivatives; Model Exchange needs no `fmi2CompletedIntegratorStep` (the runtime
 //! has no step events).
 
 use fmu_runtime::logging::LOG_CATEGORIES;
-use fmu_runtime::{self as rt, ModelInfo};
+use fmu_runtime as rt;
+
+use crate::interface::{self as owned, Interface};
 use modeldesc::{
     BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, IntegerVariable, ModelDescription,
     ModelExchange, ModelStructure, RealVariable, ScalarVariable, Unit, Unknown, VariableKind,
@@ -45,11 +48,11 @@ fn initial(i: rt::Initial) -> modeldesc::Initial {
     }
 }
 
-fn unit(u: &rt::Unit) -> Unit {
+fn unit(u: &owned::Unit) -> Unit {
     let e = u.exponents;
     let nonzero = |x: i32| (x != 0).then_some(x);
     Unit {
-        name: u.name.to_owned(),
+        name: u.name.clone(),
         base_unit: Some(BaseUnit {
             kg: nonzero(e[0]),
             m: nonzero(e[1]),
@@ -62,12 +65,12 @@ fn unit(u: &rt::Unit) -> Unit {
             factor: (u.factor != 1.0).then_some(u.factor),
             offset: (u.offset != 0.0).then_some(u.offset),
         }),
-        display_units: u.display_units.iter().map(|d| DisplayUnit::new(d.name, d.factor, d.offset)).collect(),
+        display_units: u.display_units.iter().map(|d| DisplayUnit::new(&d.name, d.factor, d.offset)).collect(),
     }
 }
 
 /// The 1-based index, in `info.variables`, of the Real variable with value reference `vr`.
-fn real_index(info: &ModelInfo, vr: u32) -> usize {
+fn real_index(info: &Interface, vr: u32) -> usize {
     1 + info
         .variables
         .iter()
@@ -75,14 +78,14 @@ fn real_index(info: &ModelInfo, vr: u32) -> usize {
         .expect("derivative_of names a Real variable of the model")
 }
 
-fn scalar_variable(info: &ModelInfo, v: &rt::Variable) -> ScalarVariable {
-    let kind = match (v.ty, v.start) {
-        (rt::Type::Real { unit, display_unit, min, max, nominal, derivative_of }, start) => VariableKind::Real(RealVariable {
-            unit: unit.map(str::to_owned),
-            display_unit: display_unit.map(str::to_owned),
-            min,
-            max,
-            nominal,
+fn scalar_variable(info: &Interface, v: &owned::Variable) -> ScalarVariable {
+    let kind = match (&v.ty, v.start) {
+        (owned::Type::Real { unit, display_unit, min, max, nominal, derivative_of }, start) => VariableKind::Real(RealVariable {
+            unit: unit.clone(),
+            display_unit: display_unit.clone(),
+            min: *min,
+            max: *max,
+            nominal: *nominal,
             start: match start {
                 rt::Start::Real(x) => Some(x),
                 _ => None,
@@ -90,16 +93,16 @@ fn scalar_variable(info: &ModelInfo, v: &rt::Variable) -> ScalarVariable {
             derivative: derivative_of.map(|state| real_index(info, state)),
             ..Default::default()
         }),
-        (rt::Type::Integer { min, max }, start) => VariableKind::Integer(IntegerVariable {
-            min,
-            max,
+        (owned::Type::Integer { min, max }, start) => VariableKind::Integer(IntegerVariable {
+            min: *min,
+            max: *max,
             start: match start {
                 rt::Start::Integer(x) => Some(x),
                 _ => None,
             },
             ..Default::default()
         }),
-        (rt::Type::Boolean, start) => VariableKind::Boolean(modeldesc::BooleanVariable {
+        (owned::Type::Boolean, start) => VariableKind::Boolean(modeldesc::BooleanVariable {
             start: match start {
                 rt::Start::Boolean(x) => Some(x),
                 _ => None,
@@ -107,11 +110,11 @@ fn scalar_variable(info: &ModelInfo, v: &rt::Variable) -> ScalarVariable {
             ..Default::default()
         }),
     };
-    let mut sv = ScalarVariable::new(v.name, v.value_reference, kind)
+    let mut sv = ScalarVariable::new(&v.name, v.value_reference, kind)
         .with_causality(causality(v.causality))
         .with_variability(variability(v.variability));
     if !v.description.is_empty() {
-        sv = sv.with_description(v.description);
+        sv = sv.with_description(&v.description);
     }
     if let Some(i) = v.initial {
         sv = sv.with_initial(initial(i));
@@ -120,11 +123,11 @@ fn scalar_variable(info: &ModelInfo, v: &rt::Variable) -> ScalarVariable {
 }
 
 /// The 1-based index, in `info.variables`, of the Integer variable with value reference `vr`.
-fn integer_index(info: &ModelInfo, vr: u32) -> usize {
+fn integer_index(info: &Interface, vr: u32) -> usize {
     1 + info
         .variables
         .iter()
-        .position(|v| matches!(v.ty, rt::Type::Integer { .. }) && v.value_reference == vr)
+        .position(|v| matches!(v.ty, owned::Type::Integer { .. }) && v.value_reference == vr)
         .expect("a dependency names an Integer variable of the model")
 }
 
@@ -143,9 +146,9 @@ fn kind(k: rt::DependencyKind) -> modeldesc::DependencyKind {
 /// knowns as indices in ascending order, with their kinds when the model states them. An
 /// unknown without a declared dependency gets none (the standard reads that as "depends on
 /// all knowns").
-fn unknown(info: &ModelInfo, index: usize, declared: Option<&rt::Dependency>) -> Unknown {
+fn unknown(info: &Interface, index: usize, declared: Option<&owned::Dependency>) -> Unknown {
     let Some(d) = declared else { return Unknown::new(index) };
-    let kinds = (!d.kinds.is_empty()).then_some(d.kinds);
+    let kinds = (!d.kinds.is_empty()).then_some(&d.kinds);
     let mut entries: Vec<(usize, modeldesc::DependencyKind)> = d
         .on
         .iter()
@@ -167,15 +170,15 @@ fn unknown(info: &ModelInfo, index: usize, declared: Option<&rt::Dependency>) ->
 /// initialization, each with the dependencies (and kinds) the model declares for it — for
 /// outputs and derivatives those with `initial: false`, for initial unknowns those with
 /// `initial: true`.
-fn model_structure(info: &ModelInfo) -> ModelStructure {
+fn model_structure(info: &Interface) -> ModelStructure {
     let indexed = || info.variables.iter().enumerate().map(|(i, v)| (i + 1, v));
-    let is_derivative = |v: &rt::Variable| matches!(v.ty, rt::Type::Real { derivative_of: Some(_), .. });
-    let is_state = |v: &rt::Variable| v.is_real() && info.states.contains(&v.value_reference);
-    let calculated = |v: &rt::Variable| matches!(v.initial, Some(rt::Initial::Approx) | Some(rt::Initial::Calculated));
-    let declared = |v: &rt::Variable, initial: bool| {
+    let is_derivative = |v: &owned::Variable| matches!(v.ty, owned::Type::Real { derivative_of: Some(_), .. });
+    let is_state = |v: &owned::Variable| v.is_real() && info.states.contains(&v.value_reference);
+    let calculated = |v: &owned::Variable| matches!(v.initial, Some(rt::Initial::Approx) | Some(rt::Initial::Calculated));
+    let declared = |v: &owned::Variable, initial: bool| {
         v.is_real().then(|| info.dependencies.iter().find(|d| d.unknown == v.value_reference && d.initial == initial)).flatten()
     };
-    let step = |(i, v): (usize, &rt::Variable)| unknown(info, i, declared(v, false));
+    let step = |(i, v): (usize, &owned::Variable)| unknown(info, i, declared(v, false));
     ModelStructure {
         outputs: indexed().filter(|(_, v)| v.causality == rt::Causality::Output).map(step).collect(),
         derivatives: indexed().filter(|(_, v)| is_derivative(v)).map(step).collect(),
@@ -190,9 +193,10 @@ fn model_structure(info: &ModelInfo) -> ModelStructure {
     }
 }
 
-/// The complete model description of a model on the runtime.
-pub fn model_description(info: &ModelInfo) -> ModelDescription {
-    let mut co_simulation = CoSimulation::new(info.model_identifier);
+/// The complete model description of a model on the runtime, but for the generation tool and
+/// date, which [`crate::write_fmu`] adds.
+pub fn model_description(info: &Interface) -> ModelDescription {
+    let mut co_simulation = CoSimulation::new(&info.model_identifier);
     co_simulation.can_handle_variable_communication_step_size = Some(true);
     co_simulation.can_interpolate_inputs = Some(true);
     co_simulation.max_output_derivative_order = Some(1);
@@ -202,7 +206,7 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
     co_simulation.can_get_and_set_fmu_state = Some(true);
     co_simulation.can_serialize_fmu_state = Some(true);
     co_simulation.provides_directional_derivative = Some(true);
-    let mut model_exchange = ModelExchange::new(info.model_identifier);
+    let mut model_exchange = ModelExchange::new(&info.model_identifier);
     model_exchange.completed_integrator_step_not_needed = Some(true);
     model_exchange.can_be_instantiated_only_once_per_process = Some(false);
     model_exchange.can_not_use_memory_management_functions = Some(true);
@@ -211,14 +215,13 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
     model_exchange.provides_directional_derivative = Some(true);
     let e = info.default_experiment;
     ModelDescription {
-        description: Some(info.description.to_owned()),
-        author: Some(info.author.to_owned()),
-        version: Some(info.version.to_owned()),
-        generation_tool: Some(format!("fmu-build {}", env!("CARGO_PKG_VERSION"))),
+        description: Some(info.description.clone()),
+        author: Some(info.author.clone()),
+        version: Some(info.version.clone()),
         // Structured when every name follows that grammar (FMI 2.0, 2.2.9), so hosts may read
         // the names' structure; flat otherwise (a Modelica quoted name with a `"` or a
         // non-ASCII letter), which keeps every name as the model spells it.
-        variable_naming_convention: Some(if info.variables.iter().all(|v| modeldesc::is_structured_name(v.name)) {
+        variable_naming_convention: Some(if info.variables.iter().all(|v| modeldesc::is_structured_name(&v.name)) {
             modeldesc::VariableNamingConvention::Structured
         } else {
             modeldesc::VariableNamingConvention::Flat
@@ -239,6 +242,6 @@ pub fn model_description(info: &ModelInfo) -> ModelDescription {
         }),
         model_variables: info.variables.iter().map(|v| scalar_variable(info, v)).collect(),
         model_structure: model_structure(info),
-        ..ModelDescription::new(info.model_name, info.guid)
+        ..ModelDescription::new(&info.model_name, &info.guid)
     }
 }

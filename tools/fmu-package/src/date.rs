@@ -1,4 +1,4 @@
-//! The `generationDateAndTime` of the model descriptions fmu-build writes: ISO 8601 in UTC
+//! The `generationDateAndTime` of the model descriptions the packager writes: ISO 8601 in UTC
 //! (`2026-12-15T13:30:00Z`), from the clock or, for reproducible builds, from the environment
 //! variable `SOURCE_DATE_EPOCH` (seconds since 1970-01-01T00:00:00Z, as the Reproducible
 //! Builds project specifies it).

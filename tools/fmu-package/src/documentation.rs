@@ -1,7 +1,9 @@
 //! `documentation/index.html`: the model's own introduction, then its variables and units as
 //! tables, all generated from the same interface table as the model description.
 
-use fmu_runtime::{Causality, ModelInfo, Start, Type, Variable};
+use fmu_runtime::{Causality, Start};
+
+use crate::interface::{Interface, Type, Variable};
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
@@ -17,9 +19,9 @@ fn start(v: &Variable) -> String {
 }
 
 fn unit(v: &Variable) -> String {
-    match v.ty {
+    match &v.ty {
         Type::Real { unit: Some(u), display_unit: Some(d), .. } => format!("{u} (shown in {d})"),
-        Type::Real { unit: Some(u), .. } => u.to_owned(),
+        Type::Real { unit: Some(u), .. } => u.clone(),
         _ => String::new(),
     }
 }
@@ -37,21 +39,21 @@ fn variable_table(out: &mut String, title: &str, variables: &[&Variable]) {
         };
         out.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{} {}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name), type_name, v.value_reference, v.variability, escape(&unit(v)), start(v), escape(v.description)
+            escape(&v.name), type_name, v.value_reference, v.variability, escape(&unit(v)), start(v), escape(&v.description)
         ));
     }
     out.push_str("</table>\n");
 }
 
 /// The whole page. `introduction` is an HTML fragment written by the model's authors.
-pub fn index_html(info: &ModelInfo, introduction: &str) -> String {
+pub fn index_html(info: &Interface, introduction: &str) -> String {
     let mut out = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{name}</title>\n<style>\
          body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}\
          table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:left;vertical-align:top}}\
          </style>\n</head>\n<body>\n<h1>{name}</h1>\n<p>{description}</p>\n{introduction}\n",
-        name = escape(info.model_name),
-        description = escape(info.description),
+        name = escape(&info.model_name),
+        description = escape(&info.description),
     );
     type Group = (&'static str, fn(&Variable) -> bool);
     let groups: [Group; 5] = [
@@ -66,11 +68,11 @@ pub fn index_html(info: &ModelInfo, introduction: &str) -> String {
         variable_table(&mut out, title, &variables);
     }
     out.push_str("<h2>Units</h2>\n<table>\n<tr><th>Unit</th><th>SI base units (kg m s A K mol cd rad)</th><th>Display units</th></tr>\n");
-    for u in info.units {
+    for u in &info.units {
         let displays: Vec<String> = u.display_units.iter().map(|d| format!("{} = {} × {}", d.name, d.factor, u.name)).collect();
         out.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{:?}</td><td>{}</td></tr>\n",
-            escape(u.name), u.exponents, escape(&displays.join(", "))
+            escape(&u.name), u.exponents, escape(&displays.join(", "))
         ));
     }
     out.push_str("</table>\n</body>\n</html>\n");
