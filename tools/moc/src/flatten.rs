@@ -31,6 +31,7 @@ use crate::syntax::Diagnostic;
 
 mod algorithms;
 mod arrays;
+mod enumerations;
 mod connections;
 mod evaluate;
 mod hybrid;
@@ -124,7 +125,7 @@ struct Lookup<'a> {
 fn nested(class: &ClassDef) -> impl Iterator<Item = &ClassDef> {
     let elements: &[Element] = match &class.body {
         ClassBody::Long { elements, .. } => elements,
-        ClassBody::Short { .. } => &[],
+        ClassBody::Short { .. } | ClassBody::Enumeration { .. } => &[],
     };
     elements.iter().filter_map(|e| match e {
         Element::Class(c) => Some(c),
@@ -344,15 +345,27 @@ struct Flattener<'a> {
     connections: Vec<(connections::Element, connections::Element, ast::Span)>,
     /// The dimensions of each array, scalar or of components, by its full name (`m.x`, `c[2].v`).
     arrays: HashMap<String, Vec<usize>>,
+    /// The type of the subscripts of each array's dimensions: Integer, or Boolean or an
+    /// enumeration for a dimension `[Boolean]`, `[E]`.
+    array_index_types: HashMap<String, Vec<Ty>>,
     /// The indices of the for-equations and comprehensions being flattened, with their values.
-    for_scope: Vec<(String, f64)>,
+    for_scope: Vec<(String, f64, Ty)>,
     /// The sizes of the dimensions whose subscripts are being flattened, innermost last: the
     /// values of `end`.
     end_sizes: Vec<usize>,
+    /// A subscript computed at run time met by the last selection: where, its value (with the
+    /// offset of a Boolean), and the size of its dimension.
+    dynamic_subscript: Option<(ast::Span, Expr, usize)>,
+    /// Subscripts computed at run time taken, for the moment, as the given index.
+    forced_subscripts: Vec<(ast::Span, usize)>,
     /// Conditional components whose condition is false, by full name.
     removed: std::collections::HashSet<String>,
     /// Conditional components that are there: only modified and connected (section 4.4.5).
     conditional: std::collections::HashSet<String>,
+    /// The enumeration types met: each one's class and literals, in the order met.
+    enumerations: Vec<(&'a ClassDef, Vec<String>)>,
+    /// The variables of enumeration types, with their type's index in `enumerations`.
+    enumeration_variables: HashMap<usize, usize>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -431,10 +444,15 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         declared_causality: HashMap::new(),
         connections: Vec::new(),
         arrays: HashMap::new(),
+        array_index_types: HashMap::new(),
         for_scope: Vec::new(),
         end_sizes: Vec::new(),
+        dynamic_subscript: None,
+        forced_subscripts: Vec::new(),
         removed: std::collections::HashSet::new(),
         conditional: std::collections::HashSet::new(),
+        enumerations: Vec::new(),
+        enumeration_variables: HashMap::new(),
     };
     f.instantiate(&root, "", &[], true)?;
     f.resolve_attributes()?;
@@ -712,7 +730,7 @@ impl<'a> Flattener<'a> {
                 }
                 self.conditional.insert(name.clone());
             }
-            let dimensions = self.dimensions(decl, prefix, &scope, &mods)?;
+            let (dimensions, index_types): (Vec<usize>, Vec<Ty>) = self.dimensions(decl, prefix, &scope, &mods)?.into_iter().unzip();
             if dimensions.is_empty() {
                 self.component(decl, &name, mods, &scope, protected, class, top)?;
                 continue;
@@ -722,6 +740,7 @@ impl<'a> Flattener<'a> {
                 return Err(err(format!("`{name}` is declared twice"), decl.name.span));
             }
             self.arrays.insert(name.clone(), dimensions.clone());
+            self.array_index_types.insert(name.clone(), index_types);
             for (k, suffix) in arrays::element_suffixes(&dimensions).into_iter().enumerate() {
                 let mut rest = k;
                 let mut index = vec![(0, 0); dimensions.len()];
@@ -765,6 +784,14 @@ impl<'a> Flattener<'a> {
                     self.connector_component(decl, &name)?;
                 }
                 self.scalar(decl, &name, ty, &mods, &scope, top, decl.prefixes.causality.or(type_causality))?;
+                if let Some(k) = self.enumeration_type(&decl.type_name, &scope) {
+                    let i = self.index[&name];
+                    self.enumeration_variables.insert(i, k);
+                    let n = self.enumerations[k].1.len() as f64;
+                    let v = &mut self.variables[i];
+                    v.min = v.min.or(Some(1.0));
+                    v.max = v.max.or(Some(n));
+                }
             }
             Resolved::Class(inner, type_mods) => {
                 if matches!(inner.class.kind, ClassKind::Function | ClassKind::Package) {
@@ -857,6 +884,9 @@ impl<'a> Flattener<'a> {
                 }
             }
             return Ok(resolved);
+        }
+        if let ClassBody::Enumeration { .. } = &class.class.body {
+            return Ok(Resolved::Builtin(Type::Integer, Vec::new()));
         }
         if class.class.kind == ClassKind::Type {
             return Err(Diagnostic::unsupported("a long-form type definition", class.class.name.span));
@@ -1027,7 +1057,13 @@ impl<'a> Flattener<'a> {
             self.written_in = outer;
             let (value, ty) = typed?;
             let declared = self.variables[*i].ty;
-            if matches!(*attribute, "binding" | "start") {
+            let enumeration = self.enumeration_variables.get(i).map(|&k| Ty::Enumeration(k));
+            if let Some(t) = enumeration.filter(|_| matches!(*attribute, "binding" | "start" | "min" | "max")) {
+                if ty != t && ty != Ty::Any {
+                    let what = if matches!(ty, Ty::Enumeration(_)) { "a value of another enumeration type".to_owned() } else { ty.described().to_owned() };
+                    return Err(err(format!("the {attribute} of the enumeration variable `{}` is {what}, not a value of its type", self.variables[*i].name), e.span));
+                }
+            } else if matches!(*attribute, "binding" | "start") {
                 let fits = matches!((declared, ty), (_, Ty::Any) | (Type::Real, Ty::Real | Ty::Integer) | (Type::Integer, Ty::Integer) | (Type::Boolean, Ty::Boolean));
                 if !fits {
                     let what = if *attribute == "binding" { "bound to" } else { "given the start value of" };
@@ -1062,7 +1098,7 @@ impl<'a> Flattener<'a> {
                         return Err(err(format!("the discrete Real `{}` has a binding equation, but a discrete Real is assigned in a when-clause only (Modelica specification, section 4.4.4)", v.name), e.span));
                     } else {
                         // `Real x = e` outside parameters is an equation.
-                        let declared = Ty::of(v.ty);
+                        let declared = self.ty_of(*i);
                         let equation = self.simple_equation((Expr::Var(*i), declared), (value, ty), e.span)?;
                         self.pending_binding_equations.push(equation);
                     }
@@ -1098,6 +1134,9 @@ enum Ty {
     Real,
     Integer,
     Boolean,
+    /// A value of enumeration type `k` (the k-th of [`Flattener::enumerations`]), stored as
+    /// its literal's position, 1 for the first.
+    Enumeration(usize),
     Any,
 }
 
@@ -1115,7 +1154,19 @@ impl Ty {
             Ty::Real => "Real",
             Ty::Integer => "Integer",
             Ty::Boolean => "Boolean",
+            Ty::Enumeration(_) => "enumeration value",
             Ty::Any => "value",
+        }
+    }
+
+    /// The type's name with its article, `an Integer`, `a Real`.
+    fn described(self) -> &'static str {
+        match self {
+            Ty::Real => "a Real",
+            Ty::Integer => "an Integer",
+            Ty::Boolean => "a Boolean",
+            Ty::Enumeration(_) => "an enumeration value",
+            Ty::Any => "a value",
         }
     }
 
@@ -1123,6 +1174,7 @@ impl Ty {
     fn numeric(self, what: &str, span: ast::Span) -> Result<Ty, Diagnostic> {
         match self {
             Ty::Boolean => Err(err(format!("{what} is a Boolean, where a number is needed (Modelica has no arithmetic on Booleans)"), span)),
+            Ty::Enumeration(_) => Err(err(format!("{what} is an enumeration value, where a number is needed (Integer(e) is its position)"), span)),
             t => Ok(t),
         }
     }
@@ -1150,6 +1202,8 @@ impl Ty {
             (Ty::Any, t) | (t, Ty::Any) => Some(t),
             (Ty::Boolean, Ty::Boolean) => Some(Ty::Boolean),
             (Ty::Boolean, _) | (_, Ty::Boolean) => None,
+            (Ty::Enumeration(a), Ty::Enumeration(b)) => (a == b).then_some(Ty::Enumeration(a)),
+            (Ty::Enumeration(_), _) | (_, Ty::Enumeration(_)) => None,
             (a, b) => Some(a.join(b)),
         }
     }
@@ -1214,7 +1268,7 @@ impl<'a> Flattener<'a> {
             ExprKind::Ref(name) => {
                 let x = match self.reference(name, names) {
                     Ok(x) => x,
-                    Err(e) => match self.package_constant(name, scope, 0) {
+                    Err(e) => match self.enumeration_literal(name, scope).or_else(|| self.package_constant(name, scope, 0)) {
                         Some(constant) => return Ok(constant),
                         None => return Err(e),
                     },
@@ -1229,7 +1283,7 @@ impl<'a> Flattener<'a> {
                     }
                 }
                 let ty = match (names, &x) {
-                    (Names::Instance(prefix), _) => self.index.get(&format!("{prefix}{name}")).map_or(Ty::Any, |&i| Ty::of(self.variables[i].ty)),
+                    (Names::Instance(prefix), _) => self.index.get(&format!("{prefix}{name}")).map_or(Ty::Any, |&i| self.ty_of(i)),
                     _ => Ty::Any,
                 };
                 (x, ty)
@@ -1289,7 +1343,9 @@ impl<'a> Flattener<'a> {
         let relation = || -> Result<Ty, Diagnostic> {
             match (ta, tb) {
                 (Ty::Boolean, Ty::Boolean) | (Ty::Any, _) | (_, Ty::Any) => Ok(Ty::Boolean),
-                (Ty::Boolean, _) | (_, Ty::Boolean) => Err(err(format!("a relation compares two numbers or two Booleans, not a {} with a {}", ta.name(), tb.name()), span)),
+                (Ty::Enumeration(a), Ty::Enumeration(b)) if a == b => Ok(Ty::Boolean),
+                (Ty::Enumeration(_), _) | (_, Ty::Enumeration(_)) => Err(err(format!("a relation compares values of one enumeration type, not {} with {}", ta.described(), tb.described()), span)),
+                (Ty::Boolean, _) | (_, Ty::Boolean) => Err(err(format!("a relation compares two numbers or two Booleans, not {} with {}", ta.described(), tb.described()), span)),
                 _ => Ok(Ty::Boolean),
             }
         };
@@ -1532,6 +1588,15 @@ impl<'a> Flattener<'a> {
     ) -> Result<(Expr, Ty), Diagnostic> {
         let fname = function.to_string();
         match fname.as_str() {
+            "Integer" => {
+                // The position of an enumeration literal (section 4.9.5.2).
+                let [arg] = args else { return Err(err("Integer() takes one argument", e.span)) };
+                let (x, t) = self.typed(arg, names, scope)?;
+                if !matches!(t, Ty::Enumeration(_) | Ty::Any) {
+                    return Err(err(format!("Integer() converts an enumeration value, not {}", t.described()), arg.span));
+                }
+                return Ok((x, Ty::Integer));
+            }
             "integer" => {
                 // The largest Integer not greater than the argument (section 3.7.1).
                 let [arg] = args else { return Err(err("integer() takes one argument", e.span)) };

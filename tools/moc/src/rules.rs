@@ -12,7 +12,9 @@
 //! - §4.6 (record, connector): a record or connector has no equations or algorithms and no
 //!   protected section, a record no `input`/`output` components;
 //! - §4.2: one name declares one element of a class (a component and a class of one name
-//!   included).
+//!   included);
+//! - §4.9.5: an enumeration's literals are distinct and none is named like an attribute of
+//!   its type (`quantity`, `min`, `max`, `start`, `fixed`).
 
 use std::collections::HashSet;
 
@@ -40,6 +42,9 @@ fn reserved(name: &Ident, what: &str) -> Result<(), Diagnostic> {
 
 fn class(c: &ClassDef) -> Result<(), Diagnostic> {
     reserved(&c.name, "class")?;
+    if let ClassBody::Enumeration { literals, .. } = &c.body {
+        return enumeration(literals);
+    }
     let ClassBody::Long { elements, equations, initial_equations, algorithms, initial_algorithms, .. } = &c.body else {
         return Ok(());
     };
@@ -98,6 +103,20 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
                 format!("`{}` is declared twice in `{}`: one name declares one element of a class (Modelica specification, section 4.2)", name.text, c.name.text),
                 name.span,
             ));
+        }
+    }
+    Ok(())
+}
+
+/// The literals of an enumeration type (§4.9.5).
+fn enumeration(literals: &[(Ident, Option<String>)]) -> Result<(), Diagnostic> {
+    let mut seen = HashSet::new();
+    for (literal, _) in literals {
+        if ["quantity", "min", "max", "start", "fixed"].contains(&literal.text.as_str()) {
+            return Err(Diagnostic::error(format!("`{}` names an attribute of the enumeration type and cannot be one of its literals (Modelica specification, section 4.9.5)", literal.text), literal.span));
+        }
+        if !seen.insert(literal.text.as_str()) {
+            return Err(Diagnostic::error(format!("the enumeration has two literals `{}` (Modelica specification, section 4.9.5)", literal.text), literal.span));
         }
     }
     Ok(())

@@ -60,3 +60,35 @@ fn an_algorithm_section_runs_its_statements_in_order() {
         assert_eq!(instance.get_integer_by_name("steps").unwrap(), 3);
     }
 }
+
+#[test]
+fn enumerations_index_arrays_and_select_elements_at_run_time() {
+    let fmu = build("Enumerations");
+    let mut instance = start(&fmu, 1e-12);
+    let h = 0.25;
+    let ratio = [3.5, 2.1, 1.4];
+    for step in 0..6 {
+        let t = step as f64 * h;
+        instance.do_step(t, h).unwrap();
+        let t = t + h;
+        let gear = if t < 0.5 { 1 } else if t < 1.0 { 2 } else { 3 };
+        assert_eq!(instance.get_integer_by_name("gear").unwrap(), gear, "t = {t}");
+        assert_eq!(instance.get_integer_by_name("position").unwrap(), gear);
+        assert_eq!(instance.get_real_by_name("chosen").unwrap(), ratio[gear as usize - 1]);
+        assert_eq!(instance.get_boolean_by_name("high").unwrap(), gear > 1);
+        assert_eq!(instance.get_real_by_name("r").unwrap(), 2.1);
+        assert!((instance.get_real_by_name("total").unwrap() - 7.0).abs() < 1e-12);
+        assert_eq!(instance.get_real_by_name("w").unwrap(), 0.75);
+    }
+}
+
+#[test]
+fn a_run_time_subscript_out_of_its_dimension_fails_the_step() {
+    let fmu = build("RunTimeSubscript");
+    let mut instance = start(&fmu, 1e-12);
+    instance.do_step(0.0, 0.25).unwrap();
+    assert_eq!(instance.get_real_by_name("y").unwrap(), 20.0);
+    let failed = (1..8).map(|k| instance.do_step(k as f64 * 0.25, 0.25)).find(|r| r.is_err());
+    let error = failed.expect("a step past 0.5 s fails").unwrap_err().to_string();
+    assert!(error.contains("error") || error.contains("Error"), "{error}");
+}

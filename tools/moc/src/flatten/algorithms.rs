@@ -94,7 +94,7 @@ impl<'a> Flattener<'a> {
         self.statements(&algorithm.statements, &Expr::Const(1.0), prefix, scope, &mut run)?;
         for &v in &assigned {
             let value = run.current.get(&v).cloned().unwrap_or_else(|| initial[&v].clone());
-            let ty = super::Ty::of(self.variables[v].ty);
+            let ty = self.ty_of(v);
             out.push(self.simple_equation((Expr::Var(v), ty), (value, ty), algorithm.span)?);
         }
         self.assertions.append(&mut run.assertions);
@@ -109,6 +109,8 @@ impl<'a> Flattener<'a> {
         let names = Names::Instance(prefix);
         match s {
             ast::Statement::Assign { target, value, span } => {
+                // The target's subscripts are known at compile time (no element chosen at run time).
+                self.selected_paths(&target.name, &target.subscripts, target.span, &names, scope)?;
                 let t = self.reference_value(&target.name, &target.subscripts, target.span, &names, scope)?;
                 let v = self.value(value, &names, scope)?;
                 if t.shape != v.shape {
@@ -177,7 +179,7 @@ impl<'a> Flattener<'a> {
                 }
                 run.active.push(Expr::Const(1.0));
                 for k in 0..(n.max(0.0) as usize) {
-                    self.for_scope.push((index.text.clone(), from + k as f64 * step));
+                    self.for_scope.push((index.text.clone(), from + k as f64 * step, super::Ty::Integer));
                     let result = self.statements(body, guard, prefix, scope, run);
                     self.for_scope.pop();
                     result?;

@@ -168,6 +168,16 @@ impl<'a> Flattener<'a> {
                 }
                 concatenate(0, &stacked, e.span)
             }
+            ExprKind::Range { start, step: None, stop } if matches!(self.value(start, names, scope).map(|v| v.ty), Ok(Ty::Enumeration(_) | Ty::Boolean)) => {
+                // `E.b : E.d`: the literals from one to the other; `false:true`.
+                let (a, ta) = self.compile_time_value(start, names, scope)?;
+                let (b, tb) = self.compile_time_value(stop, names, scope)?;
+                if ta != tb {
+                    return Err(err(format!("a range of enumeration values has bounds of one type, not {} and {}", ta.described(), tb.described()), e.span));
+                }
+                let elements: Vec<Expr> = (a as usize..=b as usize).map(|k| Expr::Const(k as f64)).collect();
+                Ok(Value { shape: vec![elements.len()], elements, ty: ta })
+            }
             ExprKind::Range { start, step, stop } => {
                 let (a, ta) = self.compile_time_number(start, names, scope)?;
                 let (h, th) = match step {
@@ -191,7 +201,10 @@ impl<'a> Flattener<'a> {
                 None => Err(err("`end` stands for a dimension's size inside subscripts only", e.span)),
             },
             ExprKind::Indexed(r) => self.reference_value(&r.name, &r.subscripts, r.span, names, scope),
-            ExprKind::Ref(name) if self.for_index(name).is_some() => Ok(Value::scalar(Expr::Const(self.for_index(name).unwrap_or_default()), Ty::Integer)),
+            ExprKind::Ref(name) if self.for_index(name).is_some() => {
+                let (value, ty) = self.for_index(name).unwrap_or((0.0, Ty::Integer));
+                Ok(Value::scalar(Expr::Const(value), ty))
+            }
             ExprKind::Ref(name) if self.is_array_reference(name, names) => self.reference_value(name, &[], e.span, names, scope),
             ExprKind::Unary { op, operand } => {
                 let v = self.value(operand, names, scope)?;
@@ -217,7 +230,7 @@ impl<'a> Flattener<'a> {
                     if value.shape != result.shape {
                         return Err(err(format!("the branches of an if-expression have different sizes, {} and {}", shown(&value.shape), shown(&result.shape)), e.span));
                     }
-                    let ty = value.ty.unite(result.ty).ok_or_else(|| err(format!("the branches of an if-expression are a {} and a {}", value.ty.name(), result.ty.name()), e.span))?;
+                    let ty = value.ty.unite(result.ty).ok_or_else(|| err(format!("the branches of an if-expression are {} and {}", value.ty.described(), result.ty.described()), e.span))?;
                     let elements = value.elements.into_iter().zip(result.elements).map(|(x, y)| Expr::if_then_else(condition.clone(), x, y)).collect();
                     result = Value { shape: result.shape, elements, ty };
                 }
@@ -239,26 +252,26 @@ impl<'a> Flattener<'a> {
     }
 
     /// The value of a for-loop index in scope named `name`.
-    pub(super) fn for_index(&self, name: &Name) -> Option<f64> {
+    pub(super) fn for_index(&self, name: &Name) -> Option<(f64, Ty)> {
         let ident = name.as_ident()?;
-        self.for_scope.iter().rev().find(|(n, _)| *n == ident.text).map(|(_, v)| *v)
+        self.for_scope.iter().rev().find(|(n, ..)| *n == ident.text).map(|(_, v, t)| (*v, *t))
     }
 
     /// Runs `body` once per value of `index` over its range (a vector known at compile time;
     /// for `for i loop`, the dimension `i` subscripts in `equations`).
     pub(super) fn for_each(&mut self, index: &'a ast::ForIndex, equations: &'a [ast::Equation], names: &Names, scope: &Scoped<'a>, mut body: impl FnMut(&mut Self) -> Result<(), Diagnostic>) -> Result<(), Diagnostic> {
-        let values = match &index.range {
+        let (values, ty) = match &index.range {
             Some(range) => self.iteration_values(range, names, scope)?,
             None => {
                 let mut found = None;
                 for e in equations {
                     found = found.or_else(|| subscripted_in_equation(e, &index.index.text));
                 }
-                self.implicit_range(&index.index, found, names)?
+                (self.implicit_range(&index.index, found, names)?, Ty::Integer)
             }
         };
         for v in values {
-            self.for_scope.push((index.index.text.clone(), v));
+            self.for_scope.push((index.index.text.clone(), v, ty));
             let result = body(self);
             self.for_scope.pop();
             result?;
@@ -266,17 +279,23 @@ impl<'a> Flattener<'a> {
         Ok(())
     }
 
-    fn iteration_values(&mut self, range: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<Vec<f64>, Diagnostic> {
+    fn iteration_values(&mut self, range: &'a ast::Expr, names: &Names, scope: &Scoped<'a>) -> Result<(Vec<f64>, Ty), Diagnostic> {
         if let ExprKind::Ref(name) = &range.kind {
-            if self.for_index(name).is_none() && (name.is("Boolean") || self.lookup.class(name, Some(scope)).is_some()) {
-                return Err(Diagnostic::unsupported("for-loops over a type (Boolean or an enumeration)", range.span));
+            if self.for_index(name).is_none() {
+                if let Some(values) = self.type_range(name, scope) {
+                    return Ok(values);
+                }
+                if self.lookup.class(name, Some(scope)).is_some() {
+                    return Err(err(format!("`{name}` is a class: a for-loop runs over a vector, Boolean or an enumeration type"), range.span));
+                }
             }
         }
         let v = self.value(range, names, scope)?;
         if v.shape.len() != 1 {
             return Err(err(format!("a for-loop runs over a vector, not {}", if v.is_scalar() { "a scalar".to_owned() } else { format!("an array of size {}", shown(&v.shape)) }), range.span));
         }
-        v.elements.iter().map(|x| self.known(x).ok_or_else(|| err("the range of this loop is not known at compile time", range.span))).collect()
+        let values = v.elements.iter().map(|x| self.known(x).ok_or_else(|| err("the range of this loop is not known at compile time", range.span))).collect::<Result<_, _>>()?;
+        Ok((values, if v.ty == Ty::Any { Ty::Integer } else { v.ty }))
     }
 
     /// The range of `for i loop`: `1:n` of the dimension that `found` (a reference, the part and
@@ -295,13 +314,13 @@ impl<'a> Flattener<'a> {
     /// `{body for indices}`: the last index outermost (section 10.4.1.1).
     fn comprehension(&mut self, body: &'a ast::Expr, indices: &'a [ast::ForIndex], names: &Names, scope: &Scoped<'a>) -> Result<Value, Diagnostic> {
         let Some((last, rest)) = indices.split_last() else { return self.value(body, names, scope) };
-        let values = match &last.range {
+        let (values, ty) = match &last.range {
             Some(range) => self.iteration_values(range, names, scope)?,
-            None => self.implicit_range(&last.index, subscripted(body, &last.index.text), names)?,
+            None => (self.implicit_range(&last.index, subscripted(body, &last.index.text), names)?, Ty::Integer),
         };
         let mut parts = Vec::with_capacity(values.len());
         for v in values {
-            self.for_scope.push((last.index.text.clone(), v));
+            self.for_scope.push((last.index.text.clone(), v, ty));
             let part = self.comprehension(body, rest, names, scope);
             self.for_scope.pop();
             parts.push(part?);
@@ -348,7 +367,7 @@ impl<'a> Flattener<'a> {
     /// The dimensions of the component `decl` declared in `scope` of the instance `prefix`,
     /// with its modifiers `mods`: each a non-negative Integer known at compile time, or `:`,
     /// the size of the binding in that dimension (section 10.1).
-    pub(super) fn dimensions(&mut self, decl: &'a ast::ComponentDecl, prefix: &str, scope: &Scoped<'a>, mods: &[Modifier<'a>]) -> Result<Vec<usize>, Diagnostic> {
+    pub(super) fn dimensions(&mut self, decl: &'a ast::ComponentDecl, prefix: &str, scope: &Scoped<'a>, mods: &[Modifier<'a>]) -> Result<Vec<(usize, Ty)>, Diagnostic> {
         let mut out = Vec::with_capacity(decl.dimensions.len());
         let mut bound: Option<Vec<usize>> = None;
         // The declaration's dimensions, then those of its type (`type Vector3 = Real[3]`).
@@ -372,16 +391,17 @@ impl<'a> Flattener<'a> {
                         }
                     };
                     let n = *shape.get(k).ok_or_else(|| err(format!("the binding of `{}` has {} dimension(s), fewer than its declaration", decl.name.text, shape.len()), *span))?;
-                    out.push(n);
+                    out.push((n, Ty::Integer));
                     continue;
                 }
             };
             if let ExprKind::Ref(name) = &e.kind {
-                if name.is("Boolean") || self.lookup.class(name, Some(scope)).is_some() {
-                    return Err(Diagnostic::unsupported("array dimensions given by a type (Boolean or an enumeration)", e.span));
+                if let Some((values, ty)) = self.type_range(name, scope) {
+                    out.push((values.len(), ty));
+                    continue;
                 }
             }
-            out.push(self.dimension(e, prefix, scope)?);
+            out.push((self.dimension(e, prefix, scope)?, Ty::Integer));
         }
         Ok(out)
     }
@@ -456,10 +476,12 @@ impl<'a> Flattener<'a> {
                 return Err(err(format!("`{}` has {} dimension(s), not {} subscripts", part.text, dims.len(), subscripts.len()), span));
             }
             let mut selections = Vec::with_capacity(dims.len());
+            let types = bases.first().and_then(|b| self.array_index_types.get(b)).cloned().unwrap_or_default();
             for (d, &size) in dims.iter().enumerate() {
+                let index_type = types.get(d).copied().unwrap_or(Ty::Integer);
                 selections.push(match subscripts.get(d) {
                     None | Some(Subscript::Colon(_)) => Selection { indices: (1..=size).collect(), keeps: true },
-                    Some(Subscript::Expr(e)) => self.selection(e, size, &part.text, names, scope)?,
+                    Some(Subscript::Expr(e)) => self.selection(e, size, index_type, &part.text, names, scope)?,
                 });
             }
             let mut suffixes = vec![String::new()];
@@ -475,7 +497,10 @@ impl<'a> Flattener<'a> {
     }
 
     /// The indices one subscript takes of a dimension of `size`.
-    fn selection(&mut self, e: &'a ast::Expr, size: usize, array: &str, names: &Names, scope: &Scoped<'a>) -> Result<Selection, Diagnostic> {
+    fn selection(&mut self, e: &'a ast::Expr, size: usize, index_type: Ty, array: &str, names: &Names, scope: &Scoped<'a>) -> Result<Selection, Diagnostic> {
+        if let Some(&(_, k)) = self.forced_subscripts.iter().find(|(at, _)| *at == e.span) {
+            return Ok(Selection { indices: vec![k], keeps: false });
+        }
         self.end_sizes.push(size);
         let v = self.value(e, names, scope);
         self.end_sizes.pop();
@@ -483,17 +508,27 @@ impl<'a> Flattener<'a> {
         if v.shape.len() > 1 {
             return Err(err("a subscript is an index or a vector of indices", e.span));
         }
-        if v.ty == Ty::Boolean {
-            return Err(Diagnostic::unsupported("Boolean subscripts", e.span));
-        }
+        // A dimension `[Boolean]` or `[E]` takes subscripts of its type (section 10.5); false
+        // is the first element, true the second.
         if v.ty == Ty::Real {
             return Err(err(format!("a subscript is an Integer, not a Real (`{e}`)"), e.span));
         }
+        if v.ty != index_type && !(v.ty == Ty::Any && index_type == Ty::Integer) {
+            let wanted = match index_type {
+                Ty::Enumeration(_) => "its enumeration type",
+                t => t.name(),
+            };
+            return Err(err(format!("the dimension of `{array}` takes subscripts of {wanted}, not {}", v.ty.described()), e.span));
+        }
+        let offset = if v.ty == Ty::Boolean { 1.0 } else { 0.0 };
         let keeps = !v.is_scalar();
         let mut indices = Vec::with_capacity(v.elements.len());
         for x in &v.elements {
-            let Some(i) = self.known(x) else {
-                return Err(Diagnostic::unsupported("a subscript that is not known at compile time (an index computed at run time)", e.span));
+            let Some(i) = self.known(x).map(|i| i + offset) else {
+                if !keeps {
+                    self.dynamic_subscript = Some((e.span, Expr::add(x.clone(), Expr::Const(offset)), size));
+                }
+                return Err(Diagnostic::unsupported("a vector of subscripts computed at run time, or such a subscript in a connect() or on the left of an assignment", e.span));
             };
             if i < 1.0 || i > size as f64 {
                 return Err(err(format!("the subscript {i} is out of the range 1…{size} of the dimension of `{array}`"), e.span));
@@ -505,7 +540,36 @@ impl<'a> Flattener<'a> {
 
     /// The value of a reference into arrays: its selected elements.
     pub(super) fn reference_value(&mut self, name: &Name, subscripts: &'a [Vec<Subscript>], span: ast::Span, names: &Names, scope: &Scoped<'a>) -> Result<Value, Diagnostic> {
-        let (paths, shape) = self.selected_paths(name, subscripts, span, names, scope)?;
+        self.dynamic_subscript = None;
+        let (paths, shape) = match self.selected_paths(name, subscripts, span, names, scope) {
+            Ok(selected) => selected,
+            Err(d) => match self.dynamic_subscript.take() {
+                // A subscript computed at run time: the element it selects, by an if-expression
+                // over the dimension, and an assertion that it is in the dimension.
+                Some((at, index, size)) => {
+                    let mut values = Vec::with_capacity(size);
+                    for k in 1..=size {
+                        self.forced_subscripts.push((at, k));
+                        let v = self.reference_value(name, subscripts, span, names, scope);
+                        self.forced_subscripts.pop();
+                        values.push(v?);
+                    }
+                    let inside = Expr::And(
+                        Box::new(Expr::Compare(crate::expr::Relation::GreaterEqual, Box::new(index.clone()), Box::new(Expr::Const(1.0)))),
+                        Box::new(Expr::Compare(crate::expr::Relation::LessEqual, Box::new(index.clone()), Box::new(Expr::Const(size as f64)))),
+                    );
+                    self.assertions.push(crate::flat::Assertion { condition: inside, message: format!("the subscript of `{name}` is out of its range 1…{size}"), warning: false, origin: super::origin(at) });
+                    let mut result = values.pop().ok_or(d)?;
+                    for (k, v) in values.into_iter().enumerate().rev() {
+                        let is_k = Expr::Compare(crate::expr::Relation::Equal, Box::new(index.clone()), Box::new(Expr::Const((k + 1) as f64)));
+                        let elements = v.elements.into_iter().zip(result.elements).map(|(a, b)| Expr::if_then_else(is_k.clone(), a, b)).collect();
+                        result = Value { elements, ..result };
+                    }
+                    return Ok(result);
+                }
+                None => return Err(d),
+            },
+        };
         let mut elements = Vec::with_capacity(paths.len());
         let mut ty = Ty::Any;
         for path in &paths {
@@ -520,7 +584,7 @@ impl<'a> Flattener<'a> {
                 Some(&c) => Expr::Const(c),
                 None => Expr::Var(i),
             });
-            ty = Ty::of(self.variables[i].ty);
+            ty = self.ty_of(i);
         }
         if let Some(written) = self.written_in.clone() {
             let first = &name.parts[0];

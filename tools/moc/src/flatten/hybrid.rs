@@ -190,9 +190,9 @@ impl<'a> Flattener<'a> {
     /// an assignment to the variable alone on one side.
     pub(super) fn simple_equation(&self, (l, lt): (Expr, Ty), (r, rt): (Expr, Ty), span: ast::Span) -> Result<Equation, Diagnostic> {
         let ty = lt.unite(rt).ok_or_else(|| {
-            err(format!("the two sides of the equation are a {} and a {} (Modelica specification, section 8.3.1: both sides of one type)", lt.name(), rt.name()), span)
+            err(format!("the two sides of the equation are {} and {} (Modelica specification, section 8.3.1: both sides of one type)", lt.described(), rt.described()), span)
         })?;
-        if !matches!(ty, Ty::Integer | Ty::Boolean) {
+        if !matches!(ty, Ty::Integer | Ty::Boolean | Ty::Enumeration(_)) {
             // Modelica converts an Integer to Real, never back (section 10.6.13).
             for (side, other) in [(&l, rt), (&r, lt)] {
                 if let (Expr::Var(i), Ty::Real) = (side, other) {

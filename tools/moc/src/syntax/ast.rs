@@ -213,7 +213,7 @@ impl ClassDef {
     /// The class annotation (`annotation(...)` in the body, or after a short definition).
     pub fn annotation(&self) -> Option<&Modification> {
         match &self.body {
-            ClassBody::Long { annotation, .. } | ClassBody::Short { annotation, .. } => {
+            ClassBody::Long { annotation, .. } | ClassBody::Short { annotation, .. } | ClassBody::Enumeration { annotation, .. } => {
                 annotation.as_ref()
             }
         }
@@ -240,6 +240,12 @@ pub enum ClassBody {
         dimensions: Vec<Subscript>,
         /// A class modification only: its `binding` is always `None`.
         modification: Option<Modification>,
+        annotation: Option<Modification>,
+    },
+    /// `type E = enumeration(one "first", two) "description";`
+    Enumeration {
+        /// The literals in order, each with its description.
+        literals: Vec<(Ident, Option<String>)>,
         annotation: Option<Modification>,
     },
 }

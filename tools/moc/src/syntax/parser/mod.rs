@@ -453,12 +453,37 @@ impl<'a> Parser<'a> {
         causality
     }
 
+    /// `enumeration "(" literal {"," literal} ")" comment` (read at `enumeration`), each
+    /// literal `IDENT [description]`.
+    fn enumeration(&mut self) -> PResult<(Option<String>, ClassBody)> {
+        self.bump(); // `enumeration`
+        let open = self.expect(&TokenKind::LParen, "after `enumeration`")?;
+        self.enter(open)?;
+        if self.at(&TokenKind::Colon) {
+            return Err(Diagnostic::unsupported("enumeration(:)", self.span()));
+        }
+        let mut literals = Vec::new();
+        if !self.at(&TokenKind::RParen) {
+            loop {
+                let literal = self.ident("an enumeration literal")?;
+                let description = self.string_comment()?;
+                self.annotation()?;
+                literals.push((literal, description));
+                if !self.eat(&TokenKind::Comma) {
+                    break;
+                }
+            }
+        }
+        self.expect(&TokenKind::RParen, "to close the enumeration's literals")?;
+        self.leave();
+        let (description, annotation) = self.comment()?;
+        Ok((description, ClassBody::Enumeration { literals, annotation }))
+    }
+
     fn short_class(&mut self) -> PResult<(Option<String>, ClassBody)> {
         let span = self.span();
         match self.kind() {
-            TokenKind::Keyword(Keyword::Enumeration) => {
-                return Err(Diagnostic::unsupported("enumeration", span))
-            }
+            TokenKind::Keyword(Keyword::Enumeration) => return self.enumeration(),
             TokenKind::Keyword(Keyword::Der) => {
                 return Err(Diagnostic::unsupported(
                     "der in a short class definition",

@@ -1,1 +1,1 @@
-type Mode = enumeration(off, on);
+type Mode = enumeration(:);

@@ -1,0 +1,4 @@
+model M
+  type E = enumeration(a, b, a);
+  E e = E.a;
+end M;

@@ -1,0 +1,4 @@
+model M
+  type E = enumeration(low, start);
+  E e = E.low;
+end M;
