@@ -1804,13 +1804,17 @@ impl<'a> Flattener<'a> {
                 }
                 Statement::If(out, block(self, otherwise, locals)?)
             }
-            ast::Statement::For { index, range, body, .. } => {
-                let from = self.expression(&range.start, "", scope, Some(locals))?;
-                let step = match &range.step {
+            ast::Statement::For { indices, body, span } => {
+                // In a function: one index over a range `start:stop` or `start:step:stop`.
+                let [ast::ForIndex { index, range: Some(ast::Expr { kind: ExprKind::Range { start, step, stop }, .. }) }] = indices.as_slice() else {
+                    return Err(Diagnostic::unsupported("a for-loop in a function over anything but one range `start:stop`", *span));
+                };
+                let from = self.expression(start, "", scope, Some(locals))?;
+                let step = match step {
                     Some(st) => self.expression(st, "", scope, Some(locals))?,
                     None => Expr::Const(1.0),
                 };
-                let to = self.expression(&range.stop, "", scope, Some(locals))?;
+                let to = self.expression(stop, "", scope, Some(locals))?;
                 // The loop index is a new local for the body.
                 let slot = locals.len();
                 let previous = locals.insert(index.text.clone(), slot);
@@ -1861,6 +1865,11 @@ impl<'a> Flattener<'a> {
         };
         let (condition_expr, ty) = self.typed_expression(condition, prefix, scope)?;
         ty.boolean("the condition of assert()", condition.span)?;
+        // An assertion that holds whatever the values never shows its message, which is then
+        // not evaluated (section 8.3.7).
+        if condition_expr.constant().is_some_and(|c| c != 0.0) {
+            return Ok(crate::flat::Assertion { condition: condition_expr, message: String::new(), warning: false, origin: origin(span) });
+        }
         let Some(text) = &message_text(message) else {
             return Err(Diagnostic::unsupported("an assert message that is not made of string literals and String(…) of values", message.span));
         };

@@ -394,19 +394,23 @@ fn for_loop_with_a_step() {
     let def = ok(t);
     let ClassBody::Long { algorithms, .. } = &def.classes[0].body else { panic!() };
     let expected = Statement::For {
-        index: ident(t, "k", 0),
-        range: Box::new(Range {
-            start: e(ExprKind::Integer(10), span(t, "10", 0)),
-            step: Some(e(
-                ExprKind::Unary {
-                    op: UnaryOp::Neg,
-                    operand: Box::new(e(ExprKind::Integer(2), span(t, "2", 0))),
+        indices: vec![ForIndex {
+            index: ident(t, "k", 0),
+            range: Some(e(
+                ExprKind::Range {
+                    start: Box::new(e(ExprKind::Integer(10), span(t, "10", 0))),
+                    step: Some(Box::new(e(
+                        ExprKind::Unary {
+                            op: UnaryOp::Neg,
+                            operand: Box::new(e(ExprKind::Integer(2), span(t, "2", 0))),
+                        },
+                        span(t, "-2", 0),
+                    ))),
+                    stop: Box::new(e(ExprKind::Integer(1), span(t, "1", 1))),
                 },
-                span(t, "-2", 0),
+                span(t, "10:-2:1", 0),
             )),
-            stop: e(ExprKind::Integer(1), span(t, "1", 1)),
-            span: span(t, "10:-2:1", 0),
-        }),
+        }],
         body: vec![Statement::Assign {
             target: ComponentRef::plain(name(t, "s", 0)),
             value: e(ExprKind::Ref(name(t, "k", 1)), span(t, "k", 1)),

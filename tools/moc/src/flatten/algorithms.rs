@@ -101,6 +101,22 @@ impl<'a> Flattener<'a> {
         Ok(())
     }
 
+    /// A for-loop's body once per value of its indices, the first outermost; a `break` leaves
+    /// the whole loop.
+    fn for_statement(&mut self, indices: &'a [ast::ForIndex], body: &'a [ast::Statement], guard: &Expr, prefix: &str, scope: &Scoped<'a>, run: &mut Run) -> Result<(), Diagnostic> {
+        let Some((first, rest)) = indices.split_first() else {
+            return self.statements(body, guard, prefix, scope, run);
+        };
+        let (values, ty) = self.loop_values(first, super::arrays::Body::Statements(body), &Names::Instance(prefix), scope)?;
+        for v in values {
+            self.for_scope.push((first.index.text.clone(), v, ty));
+            let result = self.for_statement(rest, body, guard, prefix, scope, run);
+            self.for_scope.pop();
+            result?;
+        }
+        Ok(())
+    }
+
     fn statements(&mut self, statements: &'a [ast::Statement], guard: &Expr, prefix: &str, scope: &Scoped<'a>, run: &mut Run) -> Result<(), Diagnostic> {
         statements.iter().try_for_each(|s| self.statement_in_model(s, guard, prefix, scope, run))
     }
@@ -163,28 +179,11 @@ impl<'a> Flattener<'a> {
                 let taken = and(guard.clone(), not(earlier));
                 self.statements(otherwise, &taken, prefix, scope, run)?;
             }
-            ast::Statement::For { index, range, body, span } => {
-                let from = self.compile_time_number(&range.start, &names, scope)?.0;
-                let step = match &range.step {
-                    Some(e) => self.compile_time_number(e, &names, scope)?.0,
-                    None => 1.0,
-                };
-                let to = self.compile_time_number(&range.stop, &names, scope)?.0;
-                if step == 0.0 {
-                    return Err(err("the step of a range must not be zero", range.span));
-                }
-                let n = ((to - from) / step + 1e-9).floor() + 1.0;
-                if n > super::arrays::MAX_ELEMENTS as f64 {
-                    return Err(err(format!("this loop runs {n} times, more than the {} moc unrolls", super::arrays::MAX_ELEMENTS), *span));
-                }
+            ast::Statement::For { indices, body, .. } => {
                 run.active.push(Expr::Const(1.0));
-                for k in 0..(n.max(0.0) as usize) {
-                    self.for_scope.push((index.text.clone(), from + k as f64 * step, super::Ty::Integer));
-                    let result = self.statements(body, guard, prefix, scope, run);
-                    self.for_scope.pop();
-                    result?;
-                }
+                let result = self.for_statement(indices, body, guard, prefix, scope, run);
                 run.active.pop();
+                result?;
             }
             ast::Statement::While { condition, body, span } => {
                 run.active.push(Expr::Const(1.0));

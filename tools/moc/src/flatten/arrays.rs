@@ -260,16 +260,7 @@ impl<'a> Flattener<'a> {
     /// Runs `body` once per value of `index` over its range (a vector known at compile time;
     /// for `for i loop`, the dimension `i` subscripts in `equations`).
     pub(super) fn for_each(&mut self, index: &'a ast::ForIndex, equations: &'a [ast::Equation], names: &Names, scope: &Scoped<'a>, mut body: impl FnMut(&mut Self) -> Result<(), Diagnostic>) -> Result<(), Diagnostic> {
-        let (values, ty) = match &index.range {
-            Some(range) => self.iteration_values(range, names, scope)?,
-            None => {
-                let mut found = None;
-                for e in equations {
-                    found = found.or_else(|| subscripted_in_equation(e, &index.index.text));
-                }
-                (self.implicit_range(&index.index, found, names)?, Ty::Integer)
-            }
-        };
+        let (values, ty) = self.loop_values(index, Body::Equations(equations), names, scope)?;
         for v in values {
             self.for_scope.push((index.index.text.clone(), v, ty));
             let result = body(self);
@@ -298,26 +289,40 @@ impl<'a> Flattener<'a> {
         Ok((values, if v.ty == Ty::Any { Ty::Integer } else { v.ty }))
     }
 
-    /// The range of `for i loop`: `1:n` of the dimension that `found` (a reference, the part and
-    /// the subscript where `i` is one) subscripts with `i` (section 8.3.2.1).
-    fn implicit_range(&self, index: &ast::Ident, found: Option<(&ast::ComponentRef, usize, usize)>, names: &Names) -> Result<Vec<f64>, Diagnostic> {
+    /// The values of a loop's index and their type: its range, or for `for i loop` the
+    /// dimension that `i` subscripts in the loop's `body`.
+    pub(super) fn loop_values(&mut self, index: &'a ast::ForIndex, body: Body<'a>, names: &Names, scope: &Scoped<'a>) -> Result<(Vec<f64>, Ty), Diagnostic> {
+        if let Some(range) = &index.range {
+            return self.iteration_values(range, names, scope);
+        }
+        let name = &index.index.text;
+        let found = match body {
+            Body::Equations(equations) => equations.iter().find_map(|e| subscripted_in_equation(e, name)),
+            Body::Statements(statements) => statements.iter().find_map(|s| subscripted_in_statement(s, name)),
+            Body::Expression(e) => subscripted(e, name),
+        };
+        self.implicit_range(&index.index, found, names)
+    }
+
+    /// The range of `for i loop`: the values of the dimension that `found` (a reference, the
+    /// part and the subscript where `i` is one) subscripts with `i` (section 8.3.2.1).
+    fn implicit_range(&self, index: &ast::Ident, found: Option<(&ast::ComponentRef, usize, usize)>, names: &Names) -> Result<(Vec<f64>, Ty), Diagnostic> {
         let no_range = || Diagnostic::unsupported(&format!("a for-loop without a range where `{}` does not subscript an array of known size", index.text), index.span);
         let (Some((reference, part, position)), Names::Instance(prefix)) = (found, names) else { return Err(no_range()) };
         if reference.subscripts[..part].iter().any(|s| !s.is_empty()) {
             return Err(no_range());
         }
         let path = format!("{prefix}{}", reference.name.parts[..=part].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join("."));
-        let size = self.arrays.get(&path).and_then(|d| d.get(position)).ok_or_else(no_range)?;
-        Ok((1..=*size).map(|k| k as f64).collect())
+        let size = *self.arrays.get(&path).and_then(|d| d.get(position)).ok_or_else(no_range)?;
+        let ty = self.array_index_types.get(&path).and_then(|t| t.get(position)).copied().unwrap_or(Ty::Integer);
+        let first = if ty == Ty::Boolean { 0 } else { 1 };
+        Ok(((first..first + size).map(|k| k as f64).collect(), ty))
     }
 
     /// `{body for indices}`: the last index outermost (section 10.4.1.1).
     fn comprehension(&mut self, body: &'a ast::Expr, indices: &'a [ast::ForIndex], names: &Names, scope: &Scoped<'a>) -> Result<Value, Diagnostic> {
         let Some((last, rest)) = indices.split_last() else { return self.value(body, names, scope) };
-        let (values, ty) = match &last.range {
-            Some(range) => self.iteration_values(range, names, scope)?,
-            None => (self.implicit_range(&last.index, subscripted(body, &last.index.text), names)?, Ty::Integer),
-        };
+        let (values, ty) = self.loop_values(last, Body::Expression(body), names, scope)?;
         let mut parts = Vec::with_capacity(values.len());
         for v in values {
             self.for_scope.push((last.index.text.clone(), v, ty));
@@ -957,6 +962,24 @@ fn subscripted<'e>(e: &'e ast::Expr, index: &str) -> Option<(&'e ast::ComponentR
         ExprKind::Array(items) => items.iter().find_map(|a| subscripted(a, index)),
         ExprKind::Matrix(rows) => rows.iter().flatten().find_map(|a| subscripted(a, index)),
         ExprKind::Comprehension { body, .. } => subscripted(body, index),
+        _ => None,
+    }
+}
+
+/// Where the loop whose index's range is implicit looks for the index's subscripts.
+pub(super) enum Body<'a> {
+    Equations(&'a [ast::Equation]),
+    Statements(&'a [ast::Statement]),
+    Expression(&'a ast::Expr),
+}
+
+/// [`subscripted`] in a statement.
+fn subscripted_in_statement<'e>(s: &'e ast::Statement, index: &str) -> Option<(&'e ast::ComponentRef, usize, usize)> {
+    let is_index = |s: &ast::Subscript| matches!(s, Subscript::Expr(ast::Expr { kind: ExprKind::Ref(n), .. }) if n.is(index));
+    match s {
+        ast::Statement::Assign { target, value, .. } => target.subscripts.iter().enumerate().find_map(|(p, subs)| subs.iter().position(is_index).map(|k| (target, p, k))).or_else(|| subscripted(value, index)),
+        ast::Statement::If { branches, otherwise, .. } => branches.iter().find_map(|(c, b)| subscripted(c, index).or_else(|| b.iter().find_map(|s| subscripted_in_statement(s, index)))).or_else(|| otherwise.iter().find_map(|s| subscripted_in_statement(s, index))),
+        ast::Statement::For { body, .. } | ast::Statement::While { body, .. } => body.iter().find_map(|s| subscripted_in_statement(s, index)),
         _ => None,
     }
 }

@@ -460,10 +460,9 @@ pub enum Statement {
         otherwise: Vec<Statement>,
         span: Span,
     },
-    /// `for index in start:stop loop … end for;` or `start:step:stop`.
+    /// `for i in r, j in s loop … end for;`
     For {
-        index: Ident,
-        range: Box<Range>,
+        indices: Vec<ForIndex>,
         body: Vec<Statement>,
         span: Span,
     },
@@ -492,15 +491,6 @@ impl Statement {
             | Statement::Break { span } => *span,
         }
     }
-}
-
-/// `start:stop` or `start:step:stop` of a for-loop.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Range {
-    pub start: Expr,
-    pub step: Option<Expr>,
-    pub stop: Expr,
-    pub span: Span,
 }
 
 #[derive(Debug, Clone, PartialEq)]

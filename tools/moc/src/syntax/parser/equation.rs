@@ -342,31 +342,13 @@ impl Parser<'_> {
     fn for_statement(&mut self) -> PResult<Statement> {
         let start = self.bump().span; // `for`
         self.enter(start)?;
-        let index = self.ident("the name of the loop index")?;
-        if !self.at_keyword(Keyword::In) {
-            if self.at_keyword(Keyword::Loop) {
-                return Err(Diagnostic::unsupported(
-                    "for-loops without a range",
-                    index.span,
-                ));
-            }
-            return Err(self.expected("`in` after the loop index"));
-        }
-        self.bump();
-        let range = self.for_range()?;
-        if self.at(&TokenKind::Comma) {
-            return Err(Diagnostic::unsupported(
-                "several for-loop indices",
-                self.span(),
-            ));
-        }
+        let indices = self.for_indices()?;
         self.expect_keyword(Keyword::Loop, "after the range of the for-loop")?;
         let body = self.loop_body("for-loop", start)?;
         self.close(Keyword::For, "for-loop", start)?;
         self.leave();
         Ok(Statement::For {
-            index,
-            range: Box::new(range),
+            indices,
             body,
             span: start.to(Span::at(self.prev_end())),
         })

@@ -104,32 +104,6 @@ impl Parser<'_> {
         }
     }
 
-    /// The range of a for-loop: `start:stop` or `start:step:stop`.
-    pub(super) fn for_range(&mut self) -> PResult<Range> {
-        let start = if self.at_keyword(Keyword::If) {
-            self.if_expression()?
-        } else {
-            self.logical_expression()?
-        };
-        if !self.eat(&TokenKind::Colon) {
-            return Err(Diagnostic::unsupported("for-loops over arrays", start.span)
-                .with_note("a for-loop runs over a range `start:stop` or `start:step:stop`"));
-        }
-        let second = self.logical_expression()?;
-        let (step, stop) = if self.eat(&TokenKind::Colon) {
-            (Some(second), self.logical_expression()?)
-        } else {
-            (None, second)
-        };
-        let span = start.span.to(stop.span);
-        Ok(Range {
-            start,
-            step,
-            stop,
-            span,
-        })
-    }
-
     /// `if c then a { elseif c then a } else b`.
     fn if_expression(&mut self) -> PResult<Expr> {
         let start = self.bump().span; // `if`
