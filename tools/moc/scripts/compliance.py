@@ -13,7 +13,7 @@ classes) and its `Util` package (the `compareReal` the tests' assertions call), 
 - rejected: exits 1 with any other error;
 - crash: any other exit (a panic is 101), or no answer within the timeout.
 
-With `--simulate` an accepted model is also built (`moc build`) and simulated with fmpy
+With `--simulate` (and `--sample N`: every N-th model only) an accepted model is also built (`moc build`) and simulated with fmpy
 (Co-Simulation, the FMU's default experiment): one whose FMU fails while simulating (a
 violated `assert`, a step the FMU refuses) counts as `run-time` instead of `accepted`, and one
 that checks but does not build as a crash. It needs fmpy (the interop tests' environment has
@@ -109,14 +109,15 @@ def main():
     parser.add_argument("--timeout", type=float, default=20.0)
     parser.add_argument("--list", choices=["wrongly-accepted", "wrongly-rejected", "unsupported", "crash", "run-time"])
     parser.add_argument("--simulate", action="store_true", help="build every accepted model and simulate it with fmpy")
+    parser.add_argument("--sample", type=int, default=1, metavar="N", help="with --simulate: simulate every N-th test model only (all are checked)")
     args = parser.parse_args()
     global UTIL
     with open(os.path.join(args.suite, "ModelicaCompliance", "Util.mo"), encoding="utf-8") as f:
         UTIL = without_within(f.read())
     table = collections.defaultdict(collections.Counter)
     listed = []
-    for area, path, model, text, should_pass in cases(args.suite):
-        outcome, message = check(args.moc, model, text, args.timeout, args.simulate)
+    for k, (area, path, model, text, should_pass) in enumerate(cases(args.suite)):
+        outcome, message = check(args.moc, model, text, args.timeout, args.simulate and k % args.sample == 0)
         table[area][(should_pass, outcome)] += 1
         wrong = {"wrongly-accepted": not should_pass and outcome == "accepted",
                  "wrongly-rejected": should_pass and outcome == "rejected",

@@ -35,6 +35,7 @@ mod enumerations;
 mod connections;
 mod evaluate;
 mod hybrid;
+mod redeclare;
 
 /// `name` with its first part replaced by what an import of `class` makes it stand for
 /// (`SI.Position` with `import SI = Modelica.Units.SI;`), if an import names it.
@@ -109,15 +110,42 @@ fn err(message: impl Into<String>, span: ast::Span) -> Diagnostic {
     Diagnostic::error(message, span)
 }
 
-/// A class found by lookup, with the chain of classes enclosing it (for its own lookups).
+/// A class found by lookup, with the chain of classes enclosing it (for its own lookups) and
+/// the redeclarations in force where it is used.
 #[derive(Clone)]
 struct Scoped<'a> {
     class: &'a ClassDef,
     parents: Vec<&'a ClassDef>,
+    overrides: std::rc::Rc<Vec<Override<'a>>>,
+}
+
+impl<'a> Scoped<'a> {
+    fn new(class: &'a ClassDef, parents: Vec<&'a ClassDef>) -> Scoped<'a> {
+        Scoped { class, parents, overrides: Default::default() }
+    }
+}
+
+/// `redeclare model name = …` in force: lookups of `name` in the class `owner` (by address)
+/// find `class` instead of the class declared there (section 7.3).
+#[derive(Clone)]
+struct Override<'a> {
+    owner: *const ClassDef,
+    name: String,
+    class: Scoped<'a>,
+}
+
+impl<'a> Override<'a> {
+    /// The redeclared class `name` of `c`, if one is in force.
+    fn find(overrides: &[Override<'a>], c: &ClassDef, name: &str) -> Option<Scoped<'a>> {
+        overrides.iter().rev().find(|o| std::ptr::eq(o.owner, c) && o.name == name).map(|o| o.class.clone())
+    }
 }
 
 struct Lookup<'a> {
     top: &'a [ClassDef],
+    /// Set while looking up a base class, which is not found among inherited classes
+    /// (section 5.6.1).
+    no_inheritance: std::cell::Cell<bool>,
     /// The file's `within` path: a full name through it names the file's own classes.
     within: Vec<String>,
 }
@@ -195,7 +223,16 @@ impl<'a> Lookup<'a> {
             }
         }
         chains.push((Vec::new(), None));
+        let overrides = from.map(|s| s.overrides.clone()).unwrap_or_default();
         for (parents, scope) in chains {
+            // A redeclared class first (section 7.3).
+            if let Some(redeclared) = scope.and_then(|c| Override::find(&overrides, c, first)) {
+                if name.parts.len() == 1 {
+                    return Some(redeclared);
+                }
+                let rest = Name { parts: name.parts[1..].to_vec(), span: name.span };
+                return self.find(&rest, Some(&redeclared), protected_ok).filter(|f| f.parents.last().is_some_and(|p| std::ptr::eq(*p, redeclared.class)));
+            }
             let found = match scope {
                 Some(c) => nested(c).find(|k| &k.name.text == first).map(|k| {
                     let mut p = parents.clone();
@@ -210,8 +247,22 @@ impl<'a> Lookup<'a> {
                     return self.find(&target, None, protected_ok);
                 }
             }
+            // Then the classes it inherits (section 5.6.1).
+            let found = match (found, scope) {
+                (None, Some(c)) if !self.no_inheritance.get() => match self.inherited(&Scoped { class: c, parents: parents.clone(), overrides: overrides.clone() }, first, 0) {
+                    Some(inherited) if name.parts.len() == 1 => return Some(inherited),
+                    Some(inherited) => Some((inherited.class, inherited.parents)),
+                    None => None,
+                },
+                (found, _) => found,
+            };
             if let Some((mut class, mut parents)) = found {
                 for part in &name.parts[1..] {
+                    if let Some(redeclared) = Override::find(&overrides, class, &part.text) {
+                        parents = redeclared.parents;
+                        class = redeclared.class;
+                        continue;
+                    }
                     let next = nested(class).find(|k| k.name.text == part.text)?;
                     if !protected_ok && (next.visibility == ast::Visibility::Protected || (class.kind != ClassKind::Package && !next.encapsulated)) {
                         return None;
@@ -219,7 +270,42 @@ impl<'a> Lookup<'a> {
                     parents.push(class);
                     class = next;
                 }
-                return Some(Scoped { class, parents });
+                return Some(Scoped { class, parents, overrides });
+            }
+        }
+        None
+    }
+}
+
+impl<'a> Lookup<'a> {
+    /// The class `name` that `class` inherits from a base class (or its bases), redeclared or
+    /// declared there.
+    fn inherited(&self, class: &Scoped<'a>, name: &str, depth: usize) -> Option<Scoped<'a>> {
+        let ClassBody::Long { elements, .. } = &class.class.body else { return None };
+        if depth > 16 {
+            return None;
+        }
+        for e in elements {
+            let Element::Extends { base, .. } = e else { continue };
+            if base.parts.last().is_some_and(|p| p.text == name) {
+                continue; // the base itself, not a class inside it
+            }
+            // The base is looked up without the class's inherited classes (section 5.6.1):
+            // among its own nested classes, else from the class around it.
+            let own = nested(class.class).find(|k| k.name.text == base.parts[0].text).is_some();
+            let around = class.parents.split_last().map(|(c, rest)| Scoped { class: c, parents: rest.to_vec(), overrides: class.overrides.clone() });
+            let b = if own { self.find(base, Some(class), false) } else { self.find(base, around.as_ref(), false) };
+            let Some(b) = b else { continue };
+            if let Some(redeclared) = Override::find(&class.overrides, b.class, name) {
+                return Some(redeclared);
+            }
+            if let Some(k) = nested(b.class).find(|k| k.name.text == name) {
+                let mut parents = b.parents.clone();
+                parents.push(b.class);
+                return Some(Scoped { class: k, parents, overrides: class.overrides.clone() });
+            }
+            if let Some(found) = self.inherited(&b, name, depth + 1) {
+                return Some(found);
             }
         }
         None
@@ -376,7 +462,7 @@ const ATTRIBUTES: &[&str] = &["start", "fixed", "unit", "displayUnit", "min", "m
 /// Flattens model `name` (a dotted name; the last class of the file when `None`).
 pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result<FlatModel, Diagnostic> {
     let within = definition.within.as_ref().map(|w| w.parts.iter().map(|p| p.text.clone()).collect()).unwrap_or_default();
-    let lookup = Lookup { top: &definition.classes, within };
+    let lookup = Lookup { top: &definition.classes, no_inheritance: Default::default(), within };
     let root = match name {
         Some(n) => {
             let parts: Vec<ast::Ident> = n.split('.').map(|p| ast::Ident { text: p.to_owned(), span: ast::Span::default() }).collect();
@@ -387,7 +473,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         }
         None => {
             let last = definition.classes.last().ok_or_else(|| err("the file defines no class", ast::Span::default()))?;
-            let mut scoped = Scoped { class: last, parents: Vec::new() };
+            let mut scoped = Scoped::new(last, Vec::new());
             // A package: its last model or block.
             while scoped.class.kind == ClassKind::Package {
                 let inner = nested(scoped.class)
@@ -396,7 +482,7 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
                     .ok_or_else(|| err(format!("package `{}` has no model to compile", scoped.class.name.text), scoped.class.name.span))?;
                 let mut parents = scoped.parents.clone();
                 parents.push(scoped.class);
-                scoped = Scoped { class: inner, parents };
+                scoped = Scoped::new(inner, parents);
             }
             scoped
         }
@@ -576,7 +662,19 @@ impl<'a> Flattener<'a> {
         for element in elements {
             match element {
                 Element::Extends { base, modification, span, visibility, .. } => {
-                    let b = self.lookup.class(base, Some(class)).ok_or_else(|| self.lookup.missing(base, Some(class), format!("unknown class `{base}` in extends")))?;
+                    self.lookup.no_inheritance.set(true);
+                    let b = self.lookup.class(base, Some(class));
+                    let b = b.ok_or_else(|| {
+                        let inherited = { self.lookup.no_inheritance.set(false); self.lookup.class(base, Some(class)).is_some() };
+                        self.lookup.no_inheritance.set(true);
+                        if inherited {
+                            err(format!("`{base}` is a class inherited from another base class: the name of a base class is not looked up among inherited classes (Modelica specification, section 5.6.1)"), base.span)
+                        } else {
+                            self.lookup.missing(base, Some(class), format!("unknown class `{base}` in extends"))
+                        }
+                    });
+                    self.lookup.no_inheritance.set(false);
+                    let b = b?;
                     if !may_extend(class.class.kind, b.class.kind) {
                         return Err(err(
                             format!(
@@ -589,6 +687,9 @@ impl<'a> Flattener<'a> {
                     }
                     if b.class.kind == ClassKind::Type {
                         return Err(Diagnostic::unsupported("extends of a type", *span));
+                    }
+                    if b.class.replaceable {
+                        return Err(err(format!("`{base}` is replaceable and cannot be a base class (Modelica specification, section 7.1.4)"), base.span));
                     }
                     if matches!(&b.class.body, ClassBody::Short { dimensions, .. } if !dimensions.is_empty()) {
                         return Err(err(format!("`{base}` is an array class, which cannot be extended (Modelica specification, section 7.1)"), base.span));
@@ -615,9 +716,12 @@ impl<'a> Flattener<'a> {
                         // Modifications on the extends clause apply inside the base, written in this class.
                         mods.insert(0, Modifier::new(m, String::new(), Some(class.clone())));
                     }
+                    // `extends A(redeclare model M = N)`: lookups in `A` find `N` for `M`.
+                    let written = modification.iter().map(|m| Modifier::new(m, String::new(), Some(class.clone()))).collect::<Vec<_>>();
+                    let b = self.with_redeclarations(&b, &written)?;
                     let inner = self.contents(&b, mods, depth + 1)?;
                     // Every name the extends-modification modifies is a component of the base.
-                    for a in modification.iter().flat_map(|m| &m.arguments) {
+                    for a in modification.iter().flat_map(|m| &m.arguments).filter(|a| a.redeclared.is_none()) {
                         let first = &a.path.parts[0].text;
                         if !inner.components.iter().any(|(d, _, _, _)| &d.name.text == first) {
                             let what = if nested(b.class).any(|c| &c.name.text == first) { "is a class of" } else { "is not an element of" };
@@ -632,10 +736,42 @@ impl<'a> Flattener<'a> {
                     out.initial_equations.extend(inner.initial_equations);
                 }
                 Element::Component(decl) => {
+                    self.check_replaceable_component(decl, class)?;
+                    // `extends A(redeclare Type c)`: the new declaration, read where the
+                    // extends clause is written (section 7.3).
+                    // The redeclarations that reach it, innermost first: each replaces the one
+                    // before, which must be replaceable.
+                    let redeclarations: Vec<(&'a ast::ComponentDecl, &Modifier<'a>)> = extends_mods
+                        .iter()
+                        .filter_map(|m| match m.modification.argument(&decl.name.text).and_then(|a| a.redeclared.as_deref()) {
+                            Some(Element::Component(new)) => Some((new, m)),
+                            _ => None,
+                        })
+                        .collect();
+                    let protected = decl.prefixes.visibility == ast::Visibility::Protected;
+                    let mut current = (decl, class.clone());
+                    for &(new, m) in &redeclarations {
+                        let (old, old_scope) = &current;
+                        if !old.prefixes.replaceable {
+                            return Err(err(format!("`{}` is not replaceable in `{}` and cannot be redeclared (Modelica specification, section 7.3)", decl.name.text, class.class.name.text), new.name.span));
+                        }
+                        if old.prefixes.is_final {
+                            return Err(err(format!("`{}` is final in `{}` and cannot be redeclared (Modelica specification, section 7.2.6)", decl.name.text, class.class.name.text), new.name.span));
+                        }
+                        let written = m.written.clone().unwrap_or_else(|| class.clone());
+                        self.check_redeclared_component(new, &written, old, old_scope)?;
+                        current = (new, written);
+                    }
+                    if !redeclarations.is_empty() {
+                        let (new, written) = current;
+                        // Its own modification applies as the declaration's (instantiate).
+                        out.components.push((new, written, Vec::new(), protected));
+                        continue;
+                    }
                     let mods: Vec<Modifier<'a>> = extends_mods.iter().filter_map(|m| m.inner(&decl.name.text)).collect();
-                    out.components.push((decl, class.clone(), mods, decl.prefixes.visibility == ast::Visibility::Protected));
+                    out.components.push((decl, class.clone(), mods, protected));
                 }
-                Element::Class(_) => {}
+                Element::Class(c) => self.check_replaceable_class(c, class)?,
                 Element::Import { alias, name, .. } => {
                     // One name per import, through packages (section 13.2.1).
                     let twice = elements.iter().filter(|e| matches!(e, Element::Import { alias: a, .. } if a.text == alias.text)).count() > 1;
@@ -684,11 +820,15 @@ impl<'a> Flattener<'a> {
                 class.class.name.span,
             ));
         }
+        let class = &self.with_redeclarations(class, outer)?;
         let contents = self.contents(class, Vec::new(), 0)?;
         // Every modification of this instance must name one of its components.
         for m in outer {
             duplicate_argument(m.modification)?;
             for a in &m.modification.arguments {
+                if matches!(a.redeclared.as_deref(), Some(Element::Class(_))) {
+                    continue; // checked by with_redeclarations
+                }
                 if a.path.parts.len() > 1 {
                     return Err(Diagnostic::unsupported("a dotted modification (write `c(x = ...)` instead of `c.x = ...`)", a.path.span));
                 }
@@ -698,12 +838,36 @@ impl<'a> Flattener<'a> {
                 if d.prefixes.is_final {
                     return Err(err(format!("`{}` is final in `{}` and cannot be modified (Modelica specification, section 7.2.6)", a.path, class.class.name.text), a.path.span));
                 }
+                if a.redeclared.is_some() && !d.prefixes.replaceable {
+                    return Err(err(format!("`{}` is not replaceable in `{}` and cannot be redeclared (Modelica specification, section 7.3)", a.path, class.class.name.text), a.path.span));
+                }
                 if *protected {
                     return Err(err(format!("`{}` is a protected element of `{}` and cannot be modified from outside it (Modelica specification, section 4.1)", a.path, class.class.name.text), a.path.span));
                 }
             }
         }
         for (decl, scope, extends_mods, protected) in contents.components {
+            // A component redeclared by a modification (`c(redeclare Real x = 1)`): the new
+            // declaration, read where the modification was written (section 7.3).
+            let redeclared = outer.iter().find_map(|m| match m.modification.argument(&decl.name.text).and_then(|a| a.redeclared.as_deref()) {
+                Some(Element::Component(new)) => Some((new, m)),
+                _ => None,
+            });
+            if let Some((new, m)) = redeclared {
+                let written = m.written.clone().unwrap_or_else(|| scope.clone());
+                self.check_redeclared_component(new, &written, decl, &scope)?;
+                let mut mods = Vec::new();
+                if let Some(own) = &new.modification {
+                    mods.push(Modifier { select: m.select.clone(), ..Modifier::new(own, m.scope.clone(), Some(written.clone())) });
+                }
+                let name = format!("{prefix}{}", new.name.text);
+                let (dimensions, _): (Vec<usize>, Vec<Ty>) = self.dimensions(new, &m.scope, &written, &mods)?.into_iter().unzip();
+                if !dimensions.is_empty() {
+                    return Err(Diagnostic::unsupported("a redeclared array component", new.name.span));
+                }
+                self.component(new, &name, mods, &written, protected, class, top)?;
+                continue;
+            }
             // Outer modifiers of this component, outermost first.
             // A final modification is not modified again from outside it (section 7.2.6).
             let reaching: Vec<Modifier<'a>> = outer.iter().filter_map(|m| m.inner(&decl.name.text)).chain(extends_mods.iter().cloned()).collect();
@@ -762,6 +926,59 @@ impl<'a> Flattener<'a> {
             self.pending.initial_equations.push((eq, prefix.to_owned(), scope));
         }
         Ok(())
+    }
+
+    /// `class` with the class redeclarations of the modifications `outer` in force: each
+    /// `redeclare model M = N` names a replaceable class `M` of `class` or of its bases.
+    fn with_redeclarations(&self, class: &Scoped<'a>, outer: &[Modifier<'a>]) -> Result<Scoped<'a>, Diagnostic> {
+        let mut overrides: Vec<Override<'a>> = Vec::new();
+        for m in outer {
+            for a in &m.modification.arguments {
+                let Some(Element::Class(new)) = a.redeclared.as_deref() else { continue };
+                let Some((owner, old)) = self.declared_class(class, &new.name.text, 0) else {
+                    return Err(err(format!("`{}` is not a class of `{}` that could be redeclared (Modelica specification, section 7.3)", new.name.text, class.class.name.text), new.name.span));
+                };
+                if !old.replaceable {
+                    return Err(err(format!("the class `{}` of `{}` is not replaceable and cannot be redeclared (Modelica specification, section 7.3)", new.name.text, owner.class.name.text), new.name.span));
+                }
+                if old.is_final {
+                    return Err(err(format!("the class `{}` of `{}` is final and cannot be redeclared (Modelica specification, section 7.2.6)", new.name.text, owner.class.name.text), new.name.span));
+                }
+                if old.visibility == ast::Visibility::Protected {
+                    return Err(err(format!("the class `{}` of `{}` is protected and cannot be redeclared from outside it (Modelica specification, section 4.1)", new.name.text, owner.class.name.text), new.name.span));
+                }
+                let written = m.written.clone().unwrap_or_else(|| class.clone());
+                let mut parents = written.parents.clone();
+                parents.push(written.class);
+                let replacement = Scoped { class: new, parents, overrides: written.overrides.clone() };
+                self.check_redeclared_class(&replacement, old, &owner)?;
+                for o in [owner.class as *const ClassDef, class.class as *const ClassDef] {
+                    overrides.push(Override { owner: o, name: new.name.text.clone(), class: replacement.clone() });
+                }
+            }
+        }
+        if overrides.is_empty() {
+            return Ok(class.clone());
+        }
+        let mut all = (*class.overrides).clone();
+        all.extend(overrides);
+        Ok(Scoped { overrides: std::rc::Rc::new(all), ..class.clone() })
+    }
+
+    /// The class that declares the nested class `name` — `class` itself or one of its bases —
+    /// and that declaration.
+    fn declared_class(&self, class: &Scoped<'a>, name: &str, depth: usize) -> Option<(Scoped<'a>, &'a ClassDef)> {
+        if let Some(c) = nested(class.class).find(|c| c.name.text == name) {
+            return Some((class.clone(), c));
+        }
+        let ClassBody::Long { elements, .. } = &class.class.body else { return None };
+        if depth > 32 {
+            return None;
+        }
+        elements.iter().find_map(|e| match e {
+            Element::Extends { base, .. } => self.lookup.class(base, Some(class)).and_then(|b| self.declared_class(&b, name, depth + 1)),
+            _ => None,
+        })
     }
 
     /// One component (or one element of an array of components) `name` of `class`, declared
@@ -1420,7 +1637,7 @@ impl<'a> Flattener<'a> {
         let chain = scope.parents.iter().copied().chain([scope.class]).rev();
         for class in chain {
             if let Some(target) = imported(class, name) {
-                let top = Scoped { class: scope.class, parents: Vec::new() };
+                let top = Scoped::new(scope.class, Vec::new());
                 return self.package_constant(&target, &top, depth + 1);
             }
         }
@@ -1440,12 +1657,18 @@ impl<'a> Flattener<'a> {
                 if inner.encapsulated {
                     break;
                 }
-                chain.push(Scoped { class: scope.parents[k], parents: scope.parents[..k].to_vec() });
+                chain.push(Scoped { class: scope.parents[k], parents: scope.parents[..k].to_vec(), overrides: scope.overrides.clone() });
                 inner = scope.parents[k];
             }
             chain
         };
-        for class in classes {
+        for mut class in classes {
+            // A short class (`package M = P`, also a redeclared one) stands for its base.
+            for _ in 0..MAX_INSTANCE_DEPTH {
+                let ClassBody::Short { base, .. } = &class.class.body else { break };
+                let Some(b) = self.lookup.class(base, Some(&class)) else { break };
+                class = b;
+            }
             let ClassBody::Long { elements, .. } = &class.class.body else { continue };
             // The first class that declares the name decides (a non-constant shadows).
             let Some(element) = elements.iter().find(|e| match e {

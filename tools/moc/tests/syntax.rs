@@ -187,6 +187,8 @@ fn short_class_definition() {
             partial: false,
             encapsulated: false,
             is_final: false,
+            replaceable: false,
+            constraint: None,
             visibility: Visibility::Public,
             description: Some("Length in metres".into()),
             body: ClassBody::Short {
@@ -197,6 +199,7 @@ fn short_class_definition() {
                     arguments: vec![
                         Argument {
                         each: false,
+                        redeclared: None,
                             is_final: false,
                             path: name(t, "unit", 0),
                             modification: Some(Modification {
@@ -209,6 +212,7 @@ fn short_class_definition() {
                         },
                         Argument {
                         each: false,
+                        redeclared: None,
                             is_final: false,
                             path: name(t, "min", 0),
                             modification: Some(Modification {
@@ -246,11 +250,13 @@ fn one_declaration_of_several_components() {
         causality: None,
         is_final: false,
         visibility: Visibility::Public,
+        replaceable: false,
     };
     let expected = vec![
         Element::Component(ComponentDecl {
             dimensions: Vec::new(),
             condition: None,
+            constraint: None,
             prefixes: parameter,
             type_name: name(t, "Real", 0),
             name: ident(t, "x", 0),
@@ -262,12 +268,14 @@ fn one_declaration_of_several_components() {
         Element::Component(ComponentDecl {
             dimensions: Vec::new(),
             condition: None,
+            constraint: None,
             prefixes: parameter,
             type_name: name(t, "Real", 0),
             name: ident(t, "y", 0),
             modification: Some(Modification {
                 arguments: vec![Argument {
                         each: false,
+                        redeclared: None,
                     is_final: false,
                     path: name(t, "start", 0),
                     modification: Some(Modification {
@@ -288,6 +296,7 @@ fn one_declaration_of_several_components() {
         Element::Component(ComponentDecl {
             dimensions: Vec::new(),
             condition: None,
+            constraint: None,
             prefixes: Prefixes { visibility: Visibility::Protected, ..Prefixes::default() },
             type_name: name(t, "Real", 1),
             name: ident(t, "z", 0),
@@ -312,6 +321,7 @@ fn extends_with_a_modification() {
         modification: Some(Modification {
             arguments: vec![Argument {
                         each: false,
+                        redeclared: None,
                 is_final: true,
                 path: name(t, "k", 0),
                 modification: Some(Modification {
@@ -328,6 +338,7 @@ fn extends_with_a_modification() {
         annotation: Some(Modification {
             arguments: vec![Argument {
                         each: false,
+                        redeclared: None,
                 is_final: false,
                 path: name(t, "x", 1),
                 modification: Some(Modification {

@@ -724,11 +724,15 @@ impl<'a> Flattener<'a> {
                 count(1..=1)?;
                 let x = self.value(&args[0], names, scope)?;
                 let mut elements = Vec::with_capacity(x.elements.len());
+                // der() of a constant or parameter expression is not defined (section 3.7.4).
+                if x.elements.iter().all(|e| !matches!(e, Expr::Time) && e.variables().iter().all(|&v| self.variables[v].is_parameter()) && !has_time(e)) {
+                    return Err(err(format!("der({}) of a constant or parameter expression: der() is of a continuous-time expression", args[0]), args[0].span));
+                }
                 for element in &x.elements {
-                    let Expr::Var(i) = element else {
-                        return Err(Diagnostic::unsupported("der() of an expression (write der of a variable)", args[0].span));
-                    };
-                    elements.push(Expr::Var(self.derivative_variable(*i, args[0].span)));
+                    elements.push(match element {
+                        Expr::Var(i) => Expr::Var(self.derivative_variable(*i, args[0].span)),
+                        e => self.time_derivative(e, args[0].span)?,
+                    });
                 }
                 Value { shape: x.shape, elements, ty: Ty::Real }
             }
@@ -928,6 +932,23 @@ impl<'a> Flattener<'a> {
         Ok(Some(v))
     }
 
+    /// `der(e)` of an expression: `∂e/∂t + Σ ∂e/∂v · der(v)` over its continuous-time Real
+    /// variables `v` (parameters and discrete values are constant between events).
+    fn time_derivative(&mut self, e: &Expr, span: ast::Span) -> Result<Expr, Diagnostic> {
+        let not_differentiable = |_| err("der() of this expression: moc differentiates arithmetic and the built-in functions, not user functions, relations or if-expressions of continuous values", span);
+        let mut result = crate::symbolic::time_partial(e).map_err(not_differentiable)?;
+        for v in e.variables() {
+            let var = &self.variables[v];
+            if var.is_parameter() || var.is_discrete() {
+                continue;
+            }
+            let partial = crate::symbolic::differentiate(e, v).map_err(not_differentiable)?;
+            let d = self.derivative_variable(v, span);
+            result = Expr::add(result, Expr::mul(partial, Expr::Var(d)));
+        }
+        Ok(result)
+    }
+
     /// Splits `value` into the scalar at `select` (0-based indices into its leading
     /// dimensions, whose sizes must be `sizes`): the part of an array modification that one
     /// element of an array component gets.
@@ -992,4 +1013,8 @@ fn subscripted_in_equation<'e>(e: &'e ast::Equation, index: &str) -> Option<(&'e
         ast::Equation::If { branches, otherwise, .. } => branches.iter().flat_map(|(_, b)| b).chain(otherwise).find_map(|e| subscripted_in_equation(e, index)),
         _ => None,
     }
+}
+
+fn has_time(e: &Expr) -> bool {
+    matches!(e, Expr::Time) || e.children().iter().any(|c| has_time(c))
 }

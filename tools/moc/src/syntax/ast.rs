@@ -200,6 +200,10 @@ pub struct ClassDef {
     pub partial: bool,
     pub encapsulated: bool,
     pub is_final: bool,
+    /// `replaceable`: a modification may redeclare the class (`redeclare model M = N`).
+    pub replaceable: bool,
+    /// `constrainedby Name` of a replaceable class (its modification is not kept).
+    pub constraint: Option<Name>,
     /// The section a nested class is defined in; `Public` for top-level classes.
     pub visibility: Visibility,
     /// The string after the name (long form) or after the modification (short form).
@@ -295,6 +299,8 @@ pub struct Prefixes {
     pub causality: Option<Causality>,
     pub is_final: bool,
     pub visibility: Visibility,
+    /// `replaceable`: a modification may redeclare the component with another type.
+    pub replaceable: bool,
 }
 
 /// One declared component: `parameter Real k(unit = "N/m") = 300e3 "stiffness";`.
@@ -309,6 +315,8 @@ pub struct ComponentDecl {
     pub modification: Option<Modification>,
     /// `if condition`: a conditional component, there only where the condition is true.
     pub condition: Option<Expr>,
+    /// `constrainedby Name` of a replaceable component (its modification is not kept).
+    pub constraint: Option<Name>,
     pub description: Option<String>,
     pub annotation: Option<Modification>,
     /// The declarator: from the name to the end of its description or annotation (the
@@ -346,6 +354,9 @@ impl Modification {
 pub struct Argument {
     /// `each`: the value applies to every element of an array component.
     pub each: bool,
+    /// `redeclare model M = N` or `redeclare Type c(…)`: the new class or component (its
+    /// name is `path`; `modification` is then `None`).
+    pub redeclared: Option<Box<Element>>,
     pub is_final: bool,
     /// The modified element, e.g. `start`, `b` or `b.c`.
     pub path: Name,

@@ -411,6 +411,8 @@ impl<'a> Parser<'a> {
             partial,
             encapsulated,
             is_final,
+            replaceable: false,
+            constraint: None,
             visibility,
             description,
             body,
@@ -662,6 +664,10 @@ impl<'a> Parser<'a> {
         loop {
             let span = self.span();
             match self.kind() {
+                TokenKind::Keyword(Keyword::Replaceable) => {
+                    self.bump();
+                    return self.replaceable_element(is_final, visibility, elements);
+                }
                 TokenKind::Keyword(Keyword::Final) => {
                     if is_final {
                         return Err(Diagnostic::error("duplicate prefix `final`", span)
@@ -684,9 +690,6 @@ impl<'a> Parser<'a> {
                 }
                 TokenKind::Keyword(Keyword::Outer) => {
                     return Err(Diagnostic::unsupported("outer", span))
-                }
-                TokenKind::Keyword(Keyword::Replaceable) => {
-                    return Err(Diagnostic::unsupported("replaceable", span))
                 }
                 _ => break,
             }
@@ -742,6 +745,41 @@ impl<'a> Parser<'a> {
                 "a declaration (a component, `extends` or a class definition) or a section keyword",
             )),
         }
+    }
+
+    /// After `replaceable`: a class definition or a component clause, marked replaceable, and
+    /// its constraining clause `constrainedby Name [(modification)] comment`, read and not kept
+    /// (moc checks a redeclaration by the model it gives, not by the constraint).
+    fn replaceable_element(&mut self, is_final: bool, visibility: Visibility, elements: &mut Vec<Element>) -> PResult<()> {
+        let from = elements.len();
+        if self.nth_starts_class(0) {
+            let mut class = self.class_definition(visibility, "a class definition")?;
+            class.replaceable = true;
+            class.is_final |= is_final;
+            elements.push(Element::Class(class));
+        } else {
+            self.component_clause(is_final, visibility, elements)?;
+            for e in &mut elements[from..] {
+                if let Element::Component(c) = e {
+                    c.prefixes.replaceable = true;
+                }
+            }
+        }
+        if self.eat_keyword(Keyword::Constrainedby) {
+            let constraint = self.name("the constraining class after `constrainedby`")?;
+            if self.at(&TokenKind::LParen) {
+                self.class_modification()?;
+            }
+            self.comment()?;
+            for e in &mut elements[from..] {
+                match e {
+                    Element::Class(c) => c.constraint = Some(constraint.clone()),
+                    Element::Component(c) => c.constraint = Some(constraint.clone()),
+                    _ => {}
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Whether the token `n` ahead starts a class definition (after an element's `final`).
@@ -834,6 +872,7 @@ impl<'a> Parser<'a> {
             causality,
             is_final,
             visibility,
+            replaceable: false,
         };
         loop {
             let name = match self.kind() {
@@ -862,6 +901,7 @@ impl<'a> Parser<'a> {
                 dimensions,
                 modification,
                 condition,
+                constraint: None,
                 description,
                 annotation,
                 span,
@@ -874,24 +914,22 @@ impl<'a> Parser<'a> {
 
     // ----- modifications -----------------------------------------------------------------
 
-    /// `class-modification ["=" expression] | "=" expression`, if one follows.
+    /// `class-modification ["=" expression] | "=" expression | ":=" expression`, if one
+    /// follows; `:=` (the declaration assignment of functions) binds like `=`.
     fn modification(&mut self) -> PResult<Option<Modification>> {
         let start = self.span();
         let arguments = match self.kind() {
             TokenKind::LParen => self.class_modification()?,
             TokenKind::Equals => Vec::new(),
             TokenKind::Assign => {
-                return Err(Diagnostic::unsupported("`:=` in a modification", start))
+                self.bump();
+                let value = self.expression()?;
+                return Ok(Some(Modification { arguments: Vec::new(), binding: Some(value), span: start.to(Span::at(self.prev_end())) }));
             }
             _ => return Ok(None),
         };
         let binding = if self.eat(&TokenKind::Equals) {
             Some(self.expression()?)
-        } else if self.at(&TokenKind::Assign) {
-            return Err(Diagnostic::unsupported(
-                "`:=` in a modification",
-                self.span(),
-            ));
         } else {
             None
         };
@@ -925,18 +963,15 @@ impl<'a> Parser<'a> {
     /// `[final] name [modification] string-comment`.
     fn argument(&mut self) -> PResult<Argument> {
         let start = self.span();
-        let each = self.eat_keyword(Keyword::Each);
-        match self.kind() {
-            TokenKind::Keyword(Keyword::Redeclare) => {
-                return Err(Diagnostic::unsupported("redeclare", start))
-            }
-            TokenKind::Keyword(Keyword::Replaceable) => {
-                return Err(Diagnostic::unsupported("replaceable", start))
-            }
-            _ => {}
+        let mut each = self.eat_keyword(Keyword::Each);
+        if self.eat_keyword(Keyword::Redeclare) {
+            return self.redeclaration(start, each);
+        }
+        if let TokenKind::Keyword(Keyword::Replaceable) = self.kind() {
+            return Err(Diagnostic::unsupported("replaceable", start));
         }
         let is_final = self.eat_keyword(Keyword::Final);
-        let each = each || self.eat_keyword(Keyword::Each);
+        each |= self.eat_keyword(Keyword::Each);
         if let TokenKind::Keyword(k @ (Keyword::Each | Keyword::Redeclare | Keyword::Replaceable)) =
             self.kind()
         {
@@ -950,11 +985,57 @@ impl<'a> Parser<'a> {
         let description = self.string_comment()?;
         Ok(Argument {
             each,
+            redeclared: None,
             is_final,
             path,
             modification,
             description,
             span: start.to(Span::at(self.prev_end())),
+        })
+    }
+
+    /// After `redeclare` in a modification: `[each] [final] [replaceable]` and a class
+    /// definition (`model M = N(…)`) or one component (`Type c(…)`).
+    fn redeclaration(&mut self, start: Span, mut each: bool) -> PResult<Argument> {
+        each |= self.eat_keyword(Keyword::Each);
+        let is_final = self.eat_keyword(Keyword::Final);
+        let replaceable = self.eat_keyword(Keyword::Replaceable);
+        let element = if self.nth_starts_class(0) {
+            let mut class = self.class_definition(Visibility::Public, "the redeclared class")?;
+            class.replaceable = replaceable;
+            Element::Class(class)
+        } else {
+            let mut declared = Vec::new();
+            self.component_clause(is_final, Visibility::Public, &mut declared)?;
+            let [Element::Component(mut c)] = <[Element; 1]>::try_from(declared).map_err(|_| {
+                Diagnostic::error("a redeclaration declares one component", start.to(Span::at(self.prev_end())))
+            })?
+            else {
+                unreachable!("component_clause declares components")
+            };
+            c.prefixes.replaceable = replaceable;
+            Element::Component(c)
+        };
+        if self.eat_keyword(Keyword::Constrainedby) {
+            self.name("the constraining class after `constrainedby`")?;
+            if self.at(&TokenKind::LParen) {
+                self.class_modification()?;
+            }
+        }
+        let name = match &element {
+            Element::Class(c) => c.name.clone(),
+            Element::Component(c) => c.name.clone(),
+            _ => unreachable!("a class or a component"),
+        };
+        let span = start.to(Span::at(self.prev_end()));
+        Ok(Argument {
+            each,
+            redeclared: Some(Box::new(element)),
+            is_final,
+            path: Name { span: name.span, parts: vec![name] },
+            modification: None,
+            description: None,
+            span,
         })
     }
 }

@@ -1,3 +1,0 @@
-model M
-  Sub s(redeclare Real x);
-end M;

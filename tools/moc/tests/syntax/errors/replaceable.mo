@@ -1,3 +1,0 @@
-model M
-  replaceable Real x;
-end M;
