@@ -718,7 +718,7 @@ impl<'a> Flattener<'a> {
                     }
                     // `extends A(redeclare model M = N)`: lookups in `A` find `N` for `M`.
                     let written = modification.iter().map(|m| Modifier::new(m, String::new(), Some(class.clone()))).collect::<Vec<_>>();
-                    let b = self.with_redeclarations(&b, &written)?;
+                    let b = self.with_redeclarations(&b, &written, true)?;
                     let inner = self.contents(&b, mods, depth + 1)?;
                     // Every name the extends-modification modifies is a component of the base.
                     for a in modification.iter().flat_map(|m| &m.arguments).filter(|a| a.redeclared.is_none()) {
@@ -820,7 +820,7 @@ impl<'a> Flattener<'a> {
                 class.class.name.span,
             ));
         }
-        let class = &self.with_redeclarations(class, outer)?;
+        let class = &self.with_redeclarations(class, outer, false)?;
         let contents = self.contents(class, Vec::new(), 0)?;
         // Every modification of this instance must name one of its components.
         for m in outer {
@@ -929,8 +929,9 @@ impl<'a> Flattener<'a> {
     }
 
     /// `class` with the class redeclarations of the modifications `outer` in force: each
-    /// `redeclare model M = N` names a replaceable class `M` of `class` or of its bases.
-    fn with_redeclarations(&self, class: &Scoped<'a>, outer: &[Modifier<'a>]) -> Result<Scoped<'a>, Diagnostic> {
+    /// `redeclare model M = N` names a replaceable class `M` of `class` or of its bases (a
+    /// protected one only from a class that extends it, `inside`).
+    fn with_redeclarations(&self, class: &Scoped<'a>, outer: &[Modifier<'a>], inside: bool) -> Result<Scoped<'a>, Diagnostic> {
         let mut overrides: Vec<Override<'a>> = Vec::new();
         for m in outer {
             for a in &m.modification.arguments {
@@ -944,7 +945,7 @@ impl<'a> Flattener<'a> {
                 if old.is_final {
                     return Err(err(format!("the class `{}` of `{}` is final and cannot be redeclared (Modelica specification, section 7.2.6)", new.name.text, owner.class.name.text), new.name.span));
                 }
-                if old.visibility == ast::Visibility::Protected {
+                if old.visibility == ast::Visibility::Protected && !inside {
                     return Err(err(format!("the class `{}` of `{}` is protected and cannot be redeclared from outside it (Modelica specification, section 4.1)", new.name.text, owner.class.name.text), new.name.span));
                 }
                 let written = m.written.clone().unwrap_or_else(|| class.clone());

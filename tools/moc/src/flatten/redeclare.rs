@@ -79,7 +79,13 @@ impl<'a> Flattener<'a> {
         parents.push(scope.class);
         let own = Scoped { class, parents, overrides: scope.overrides.clone() };
         let empty = || Shape { builtin: None, dimensions: Vec::new(), components: Vec::new() };
-        Flattener::subtype(self.shape_of_class(&own, empty()), self.shape_of_name(constraint, scope, &[]), &format!("the class `{}`", class.name.text), class.name.span)
+        // A short class's own dimensions make arrays of the constrained type (section 7.3.2):
+        // `type T = Real3[2] constrainedby Real3`.
+        let shape = match &class.body {
+            ClassBody::Short { base, .. } => self.shape_of_name(base, &own, &[]),
+            _ => self.shape_of_class(&own, empty()),
+        };
+        Flattener::subtype(shape, self.shape_of_name(constraint, scope, &[]), &format!("the class `{}`", class.name.text), class.name.span)
     }
 
     /// A replaceable component declared `constrainedby C` is of a subtype of `C`.
