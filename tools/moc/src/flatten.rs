@@ -34,6 +34,7 @@ mod arrays;
 mod enumerations;
 mod connections;
 mod evaluate;
+mod expandable;
 mod hybrid;
 mod redeclare;
 
@@ -452,6 +453,18 @@ struct Flattener<'a> {
     enumerations: Vec<(&'a ClassDef, Vec<String>)>,
     /// The variables of enumeration types, with their type's index in `enumerations`.
     enumeration_variables: HashMap<usize, usize>,
+    /// The instances of expandable connectors, by full name.
+    expandables: std::collections::HashSet<String>,
+    /// The variables of the elements connections added to expandable connectors.
+    augmented: std::collections::HashSet<usize>,
+    /// Elements added to expandable connectors from inputs, which something else must give a
+    /// value: their full names and where.
+    needs_source: Vec<(String, ast::Span)>,
+    /// `connect` of two expandable connectors, joined once every element is known: their full
+    /// names and where.
+    expandable_links: Vec<(String, String, ast::Span)>,
+    /// The pairs of expandable connectors joined already.
+    joined: std::collections::HashSet<(String, String)>,
 }
 
 /// Deepest instance hierarchy (and short-type chain) accepted; deeper is taken for a cycle.
@@ -539,8 +552,27 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         conditional: std::collections::HashSet::new(),
         enumerations: Vec::new(),
         enumeration_variables: HashMap::new(),
+        expandables: std::collections::HashSet::new(),
+        augmented: std::collections::HashSet::new(),
+        needs_source: Vec::new(),
+        expandable_links: Vec::new(),
+        joined: std::collections::HashSet::new(),
     };
     f.instantiate(&root, "", &[], true)?;
+    // The elements connections add to expandable connectors exist before the bindings that
+    // may use them are read.
+    let pending = f.pending.equations.clone();
+    for (eq, prefix, scope) in &pending {
+        if let ast::Equation::Connect { a, b, span } = eq {
+            let (fa, fb) = (format!("{prefix}{}", a.name), format!("{prefix}{}", b.name));
+            if f.expandables.contains(&fa) && f.expandables.contains(&fb) {
+                f.expandable_links.push((fa, fb, *span));
+            } else {
+                f.augment_from(a, b, *span, prefix, scope)?;
+            }
+        }
+    }
+    f.join_expandables()?;
     f.resolve_attributes()?;
     f.evaluate_discrete_parameters()?;
     let mut equations = std::mem::take(&mut f.pending_binding_equations);
@@ -580,6 +612,8 @@ pub fn flatten(definition: &ast::StoredDefinition, name: Option<&str>) -> Result
         f.variables.push(Variable { description: "the simulation time (the model has no variables)".into(), ..Variable::new("time", Type::Real, Variability::Continuous, Causality::Local, origin) });
         equations.push(Equation::residual(Expr::sub(Expr::Var(f.variables.len() - 1), Expr::Time), origin));
     }
+    f.join_expandables()?;
+    f.check_sources()?;
     equations.extend(f.connection_equations()?);
     equations.append(&mut f.event_equations);
     hybrid::check_pre(&f.variables, &f.continuous_pre)?;
@@ -1038,6 +1072,18 @@ impl<'a> Flattener<'a> {
                     return Err(Diagnostic::unsupported("a binding equation for a component of a class type", m.span));
                 }
                 mods.extend(type_mods);
+                if inner.class.expandable {
+                    // Its elements are the ones connections add (connections.rs); it declares
+                    // no flow variable (section 9.1.3).
+                    if let ClassBody::Long { elements, .. } = &inner.class.body {
+                        if let Some(Element::Component(c)) = elements.iter().find(|e| matches!(e, Element::Component(c) if c.prefixes.flow)) {
+                            return Err(err(format!("the expandable connector `{}` declares the flow variable `{}`: an expandable connector has none of its own (Modelica specification, section 9.1.3)", decl.type_name, c.name.text), c.name.span));
+                        }
+                    }
+                    self.connector_component(decl, &name)?;
+                    self.expandables.insert(name);
+                    return Ok(());
+                }
                 if inner.class.kind == ClassKind::Connector {
                     if let ClassBody::Long { equations, .. } = &inner.class.body {
                         if let Some(eq) = equations.first() {

@@ -163,3 +163,19 @@ end Signals;
     let outputs: Vec<String> = fmu.variables_with(modeldesc::Causality::Output).map(|v| v.name.clone()).collect();
     assert_eq!(outputs, vec!["y".to_owned()]);
 }
+
+#[test]
+fn signals_travel_over_joined_expandable_buses() {
+    let text = std::fs::read_to_string(common::fixture("connectors/Bus.mo")).unwrap();
+    let fmu = build("Bus", &text);
+    assert!(fmu.description().model_variables.iter().all(|v| !v.name.contains("unused")), "an element never connected is not there");
+    let mut instance = start(&fmu);
+    for k in 0..10 {
+        let t = k as f64 * 0.1;
+        instance.do_step(t, 0.1).unwrap();
+        let t = t + 0.1;
+        assert!((instance.get_real_by_name("doubled").unwrap() - 200.0 * t).abs() < 1e-9);
+        assert!((instance.get_real_by_name("rear.speed").unwrap() - 100.0 * t).abs() < 1e-9);
+        assert_eq!(instance.get_real_by_name("level").unwrap(), 2.0);
+    }
+}

@@ -189,6 +189,7 @@ fn short_class_definition() {
             is_final: false,
             replaceable: false,
             constraint: None,
+            expandable: false,
             visibility: Visibility::Public,
             description: Some("Length in metres".into()),
             body: ClassBody::Short {

@@ -89,6 +89,22 @@ impl<'a> Flattener<'a> {
             }
         }
         let names = Names::Instance(prefix);
+        // Expandable connectors: two are joined once all their elements are known; an element
+        // that a connection names is added (expandable.rs).
+        let (fa, fb) = (format!("{prefix}{}", a.name), format!("{prefix}{}", b.name));
+        match (self.expandables.contains(&fa), self.expandables.contains(&fb)) {
+            (true, true) => {
+                if !self.joined.contains(&(fa.clone(), fb.clone())) {
+                    self.expandable_links.push((fa, fb, span));
+                }
+                return Ok(());
+            }
+            (true, false) | (false, true) => {
+                return Err(err(format!("connect({a}, {b}) joins an expandable connector to one that is not: an expandable connector is connected to another, or its element to a connector (Modelica specification, section 9.1.3)"), span));
+            }
+            (false, false) => {}
+        }
+        self.augment_from(a, b, span, prefix, scope)?;
         let (pa, sa) = self.selected_paths(&a.name, &a.subscripts, a.span, &names, scope)?;
         let (pb, sb) = self.selected_paths(&b.name, &b.subscripts, b.span, &names, scope)?;
         if sa != sb {
@@ -101,6 +117,59 @@ impl<'a> Flattener<'a> {
         };
         for (x, y) in pa.iter().zip(&pb) {
             self.connect(&relative(x, a), &relative(y, b), span, prefix)?;
+        }
+        Ok(())
+    }
+
+    /// The element of an expandable connector that `connect(a, b)` names, added if it is not
+    /// there yet (expandable.rs).
+    pub(super) fn augment_from(&mut self, a: &'a ast::ComponentRef, b: &'a ast::ComponentRef, span: ast::Span, prefix: &str, scope: &Scoped<'a>) -> Result<(), Diagnostic> {
+        let names = Names::Instance(prefix);
+        for (this, other) in [(a, b), (b, a)] {
+            let full = format!("{prefix}{}", this.name);
+            if self.expandable_of(&full).is_none() || self.connectors.contains(&full) || self.index.contains_key(&full) {
+                continue;
+            }
+            let (po, so) = self.selected_paths(&other.name, &other.subscripts, other.span, &names, scope)?;
+            if this.has_subscripts() {
+                // `bus.x[2]`: the element is an array with (at least) that element.
+                let last = this.subscripts.len() - 1;
+                if this.subscripts[..last].iter().any(|s| !s.is_empty()) || !so.is_empty() {
+                    return Err(Diagnostic::unsupported("an element of an expandable connector added with subscripts other than constant indices of its last part", this.span));
+                }
+                let mut indices = Vec::new();
+                for s in &this.subscripts[last] {
+                    let ast::Subscript::Expr(e) = s else {
+                        return Err(Diagnostic::unsupported("an element of an expandable connector added with `:`", this.span));
+                    };
+                    let (i, t) = self.compile_time_number(e, &names, scope)?;
+                    if t != Ty::Integer || i < 1.0 {
+                        return Err(err(format!("a subscript of an expandable connector's element is a positive Integer, not {i}"), e.span));
+                    }
+                    indices.push(i as usize);
+                }
+                let element = format!("{full}[{}]", indices.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(","));
+                self.augment(&element, &po[0], span)?;
+                let dims = match self.arrays.get(&full) {
+                    Some(d) if d.len() == indices.len() => d.iter().zip(&indices).map(|(a, b)| *a.max(b)).collect(),
+                    _ => indices,
+                };
+                self.arrays.insert(full, dims);
+                continue;
+            }
+            if so.is_empty() {
+                self.augment(&full, &po[0], span)?;
+            } else {
+                for (suffix, p) in super::arrays::element_suffixes(&so).into_iter().zip(&po) {
+                    self.augment(&format!("{full}{suffix}"), p, span)?;
+                }
+                self.arrays.insert(full.clone(), so);
+            }
+            // An element added only from inputs has no value (section 9.1.3): checked once all
+            // connections are known.
+            if po.iter().all(|p| self.connector_variables(p).iter().all(|(_, i)| self.declared_causality.get(i) == Some(&ast::Causality::Input))) && other.name.parts.len() > 1 {
+                self.needs_source.push((full.clone(), span));
+            }
         }
         Ok(())
     }
@@ -140,7 +209,8 @@ impl<'a> Flattener<'a> {
                 continue;
             }
             let (ci, cj) = (self.declared_causality.get(i), self.declared_causality.get(j));
-            if ci.is_some() != cj.is_some() {
+            // An element of an expandable connector takes the causality of what it connects.
+            if ci.is_some() != cj.is_some() && !self.augmented.contains(i) && !self.augmented.contains(j) {
                 let (causal, other) = if ci.is_some() { (shown(r, a), shown(r, b)) } else { (shown(r, b), shown(r, a)) };
                 return Err(err(format!("connect({a}, {b}): `{causal}` is an input or output and `{other}` is neither (Modelica specification, section 9.3)"), span));
             }
@@ -216,7 +286,7 @@ impl<'a> Flattener<'a> {
                 let sources: Vec<usize> = members
                     .iter()
                     .map(|(vars, inside)| (vars[n].1, *inside))
-                    .filter(|&(i, inside)| matches!((self.declared_causality.get(&i), inside), (Some(ast::Causality::Output), true) | (Some(ast::Causality::Input), false)))
+                    .filter(|&(i, inside)| !self.augmented.contains(&i) && matches!((self.declared_causality.get(&i), inside), (Some(ast::Causality::Output), true) | (Some(ast::Causality::Input), false)))
                     .map(|(i, _)| i)
                     .collect();
                 if sources.len() > 1 {

@@ -204,6 +204,8 @@ pub struct ClassDef {
     pub replaceable: bool,
     /// `constrainedby Name` of a replaceable class (its modification is not kept).
     pub constraint: Option<Name>,
+    /// `expandable connector`: its elements are those connections add (section 9.1.3).
+    pub expandable: bool,
     /// The section a nested class is defined in; `Public` for top-level classes.
     pub visibility: Visibility,
     /// The string after the name (long form) or after the modification (short form).

@@ -15,3 +15,8 @@ protected
 public
   Real shown;
 end Components;
+
+// An expandable connector.
+expandable connector Bus
+  Real speed;
+end Bus;

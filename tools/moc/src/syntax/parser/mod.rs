@@ -338,11 +338,15 @@ impl<'a> Parser<'a> {
             *flag = true;
             self.bump();
         }
+        let expandable = self.at_keyword(Keyword::Expandable) && self.nth_is_keyword(1, Keyword::Connector);
+        if expandable {
+            self.bump();
+        }
         let kind = self.class_kind(what)?;
         self.enter(start)?;
         let class = self.class_specifier(kind, start, partial, encapsulated, is_final, visibility);
         self.leave();
-        class
+        class.map(|c| ClassDef { expandable, ..c })
     }
 
     fn class_kind(&mut self, what: &str) -> PResult<ClassKind> {
@@ -413,6 +417,7 @@ impl<'a> Parser<'a> {
             is_final,
             replaceable: false,
             constraint: None,
+            expandable: false,
             visibility,
             description,
             body,

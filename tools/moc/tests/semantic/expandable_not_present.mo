@@ -1,0 +1,7 @@
+model M
+  expandable connector EC
+    Real x;
+  end EC;
+  EC ec;
+  Real y = ec.x;
+end M;

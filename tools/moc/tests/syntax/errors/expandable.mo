@@ -1,2 +1,0 @@
-expandable connector Bus
-end Bus;
