@@ -250,6 +250,14 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                 let m = unknowns.len();
                 writeln!(out, "    {{ // block {k}: non-linear system of {m}, Newton").unwrap();
                 writeln!(out, "        let mut converged = false;").unwrap();
+                // From the current values, then (where the Jacobian is singular there or the
+                // iteration does not converge) from points moved by ±1 and 0.1 of their size.
+                let starts: Vec<String> = unknowns.iter().map(|&u| names.var(u)).collect();
+                writeln!(out, "        let start = [{}];", starts.join(", ")).unwrap();
+                writeln!(out, "        'attempts: for shift in [0.0f64, 1.0, -1.0, 0.1] {{").unwrap();
+                for (c, &u) in unknowns.iter().enumerate() {
+                    writeln!(out, "        {} = start[{c}] + shift * start[{c}].abs().max(1.0);", names.var(u)).unwrap();
+                }
                 writeln!(out, "        for _ in 0..100 {{").unwrap();
                 writeln!(out, "            let mut r = [0.0f64; {m}]; let mut a = [[0.0f64; {m}]; {m}];").unwrap();
                 for (i, res) in residuals.iter().enumerate() {
@@ -279,7 +287,8 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                     let x = names.var(u);
                     writeln!(out, "            {x} -= step[{c}]; size = size.max(step[{c}].abs() / {x}.abs().max(1e-10));").unwrap();
                 }
-                writeln!(out, "            if !size.is_finite() {{ break; }} if size < 1e-13 {{ converged = true; break; }}").unwrap();
+                writeln!(out, "            if !size.is_finite() {{ continue 'attempts; }} if size < 1e-13 {{ converged = true; break 'attempts; }}").unwrap();
+                writeln!(out, "        }}").unwrap();
                 writeln!(out, "        }}").unwrap();
                 writeln!(out, "        if !converged {{").unwrap();
                 for &u in unknowns {

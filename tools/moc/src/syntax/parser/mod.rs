@@ -962,7 +962,7 @@ impl<'a> Parser<'a> {
             }
         }
         self.leave();
-        Ok(arguments)
+        Ok(undot(arguments))
     }
 
     /// `[final] name [modification] string-comment`.
@@ -1043,4 +1043,40 @@ impl<'a> Parser<'a> {
             span,
         })
     }
+}
+
+/// `c.x(start = 1) = 2` as `c(x(start = 1) = 2)`, the dotted arguments of one element joined
+/// into one (with an undotted argument of that element, if there is one): a modification's
+/// tree follows the elements it modifies.
+fn undot(arguments: Vec<Argument>) -> Vec<Argument> {
+    if arguments.iter().all(|a| a.path.parts.len() == 1) {
+        return arguments;
+    }
+    let mut out: Vec<Argument> = Vec::with_capacity(arguments.len());
+    for mut a in arguments {
+        if a.path.parts.len() == 1 || a.redeclared.is_some() {
+            out.push(a);
+            continue;
+        }
+        let first = a.path.parts.remove(0);
+        a.path.span = a.path.parts[0].span.to(a.path.parts[a.path.parts.len() - 1].span);
+        let span = a.span;
+        // Join with an earlier argument of the same element without a value of its own.
+        if let Some(host) = out.iter_mut().find(|h| h.path.is(&first.text) && h.redeclared.is_none() && h.modification.as_ref().is_none_or(|m| m.binding.is_none())) {
+            let m = host.modification.get_or_insert_with(|| Modification { arguments: Vec::new(), binding: None, span });
+            m.arguments.push(a);
+            m.arguments = undot(std::mem::take(&mut m.arguments));
+            continue;
+        }
+        out.push(Argument {
+            each: false,
+            redeclared: None,
+            is_final: false,
+            path: Name { span: first.span, parts: vec![first] },
+            modification: Some(Modification { arguments: undot(vec![a]), binding: None, span }),
+            description: None,
+            span,
+        });
+    }
+    out
 }
