@@ -116,8 +116,11 @@ def main():
         UTIL = without_within(f.read())
     table = collections.defaultdict(collections.Counter)
     listed = []
+    simulated = 0
     for k, (area, path, model, text, should_pass) in enumerate(cases(args.suite)):
-        outcome, message = check(args.moc, model, text, args.timeout, args.simulate and k % args.sample == 0)
+        sampled = args.simulate and k % args.sample == 0
+        outcome, message = check(args.moc, model, text, args.timeout, sampled)
+        simulated += sampled and outcome in ("accepted", "run-time")
         table[area][(should_pass, outcome)] += 1
         wrong = {"wrongly-accepted": not should_pass and outcome == "accepted",
                  "wrongly-rejected": should_pass and outcome == "rejected",
@@ -138,6 +141,8 @@ def main():
         total.update(dict(zip(range(len(values)), values)))
         print(f"{area:<14}" + "".join(f"{v:>18}" for v in values))
     print(f"{'all':<14}" + "".join(f"{total[i]:>18}" for i in range(len(columns))))
+    if args.simulate:
+        print(f"built and simulated with fmpy: {simulated} accepted models")
     for line in listed:
         print(line)
 

@@ -258,11 +258,20 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                 for (c, &u) in unknowns.iter().enumerate() {
                     writeln!(out, "        {} = start[{c}] + shift * start[{c}].abs().max(1.0);", names.var(u)).unwrap();
                 }
-                writeln!(out, "        for _ in 0..100 {{").unwrap();
+                // A step that increases the residual is halved (up to 40 times) before the next.
+                writeln!(out, "        let (mut last_norm, mut last_step, mut halvings) = (f64::INFINITY, [0.0f64; {m}], 0);").unwrap();
+                writeln!(out, "        for _ in 0..200 {{").unwrap();
                 writeln!(out, "            let mut r = [0.0f64; {m}]; let mut a = [[0.0f64; {m}]; {m}];").unwrap();
                 for (i, res) in residuals.iter().enumerate() {
                     writeln!(out, "            r[{i}] = {};", rust(res, &var)).unwrap();
                 }
+                writeln!(out, "            let norm = r.iter().map(|x| x * x).sum::<f64>();").unwrap();
+                writeln!(out, "            if norm > last_norm && halvings < 40 {{").unwrap();
+                for (c, &u) in unknowns.iter().enumerate() {
+                    writeln!(out, "                last_step[{c}] *= 0.5; {} += last_step[{c}];", names.var(u)).unwrap();
+                }
+                writeln!(out, "                halvings += 1; continue;\n            }}").unwrap();
+                writeln!(out, "            halvings = 0; last_norm = norm;").unwrap();
                 match jacobian {
                     Some(j) => {
                         for (i, row) in j.iter().enumerate() {
@@ -282,7 +291,16 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                         }
                     }
                 }
-                writeln!(out, "            let mut step = r; solve(&mut a, &mut step); let mut size = 0.0f64;").unwrap();
+                // Where the Jacobian is singular, a Levenberg–Marquardt step: (JᵀJ + λI)·s = Jᵀr.
+                writeln!(out, "            let j = a; let mut step = r; solve(&mut a, &mut step);").unwrap();
+                writeln!(out, "            if !step.iter().all(|s| s.is_finite()) {{").unwrap();
+                writeln!(out, "                let mut n = [[0.0f64; {m}]; {m}]; let mut g = [0.0f64; {m}];").unwrap();
+                writeln!(out, "                for p in 0..{m} {{ for q in 0..{m} {{ for k in 0..{m} {{ n[p][q] += j[k][p] * j[k][q]; }} }} for k in 0..{m} {{ g[p] += j[k][p] * r[k]; }} }}").unwrap();
+                writeln!(out, "                let scale = (0..{m}).map(|p| n[p][p]).fold(0.0f64, f64::max).max(1e-300);").unwrap();
+                writeln!(out, "                for p in 0..{m} {{ n[p][p] += 1e-9 * scale; }}").unwrap();
+                writeln!(out, "                solve(&mut n, &mut g); step = g;").unwrap();
+                writeln!(out, "            }}").unwrap();
+                writeln!(out, "            let mut size = 0.0f64; last_step = step;").unwrap();
                 for (c, &u) in unknowns.iter().enumerate() {
                     let x = names.var(u);
                     writeln!(out, "            {x} -= step[{c}]; size = size.max(step[{c}].abs() / {x}.abs().max(1e-10));").unwrap();

@@ -1338,7 +1338,19 @@ impl<'a> Flattener<'a> {
                 ty.numeric(&format!("the {attribute} of `{}`", self.variables[*i].name), e.span)?;
             }
             let v_name = self.variables[*i].name.clone();
-            let number = |x: &Expr| x.constant().ok_or_else(|| err(format!("the {attribute} of `{v_name}` must be a constant number"), e.span));
+            // A parameter expression of known values is evaluated now: modelDescription.xml
+            // holds numbers.
+            let known = match value.constant() {
+                Some(c) => Some(c),
+                None if matches!(*attribute, "min" | "max" | "nominal") => {
+                    for p in value.variables() {
+                        self.settle(p);
+                    }
+                    self.parameter_value(&value)
+                }
+                None => None,
+            };
+            let number = |x: &Expr| x.constant().or(known).ok_or_else(|| err(format!("the {attribute} of `{v_name}` must be a constant number, or a parameter expression of known value"), e.span));
             let text = |e: &ast::Expr| match &e.kind {
                 ExprKind::String(s) => Ok(s.clone()),
                 _ => Err(err(format!("the {attribute} of `{v_name}` must be a string"), e.span)),

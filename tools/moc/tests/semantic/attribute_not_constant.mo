@@ -1,6 +1,6 @@
 model M
-  parameter Real p = 1;
-  Real x(min = p);
+  Real y = time;
+  Real x(min = y);
 equation
-  x = 1;
+  x = 2;
 end M;
