@@ -21,6 +21,11 @@
 //!   `final` and protected elements, constants with values (the class-local rules are
 //!   `rules.rs`; docs/language.md lists them all with their sections).
 //! - `assert(…)` equations become the model's [`crate::flat::Assertion`]s.
+//! - The submodules own the rest: `arrays` (arrays to scalars, for-equations), `algorithms`
+//!   (algorithm sections of models), `enumerations`, `connections` and `expandable`
+//!   (connection sets, expandable connectors), `redeclare` (the checks of redeclarations; the
+//!   redeclared classes themselves are [`Scoped`]'s overrides), `hybrid` (events), `evaluate`
+//!   (constant function calls).
 
 use std::collections::HashMap;
 
