@@ -17,7 +17,23 @@ pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut f
         if event_info.is_null() {
             return Err(s.reject(call, "fmi2EventInfo is NULL"));
         }
-        let info = s.new_discrete_states()?;
+        let info = match s.new_discrete_states() {
+            Ok(info) => info,
+            Err(e) => {
+                // The outputs are undefined after an error; a host that reads them anyway is
+                // told to stop, not to iterate again.
+                // SAFETY: a non-NULL pointer to the host's fmi2EventInfo (the FMI contract).
+                *event_info = fmi2EventInfo {
+                    new_discrete_states_needed: fmi2False,
+                    terminate_simulation: fmi2True,
+                    nominals_of_continuous_states_changed: fmi2False,
+                    values_of_continuous_states_changed: fmi2False,
+                    next_event_time_defined: fmi2False,
+                    next_event_time: 0.0,
+                };
+                return Err(e);
+            }
+        };
         let flag = |b: bool| if b { fmi2True } else { fmi2False };
         // SAFETY: a non-NULL pointer to the host's fmi2EventInfo (the FMI contract).
         *event_info = fmi2EventInfo {
