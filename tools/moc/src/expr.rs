@@ -323,6 +323,11 @@ impl Expr {
         }
     }
 
+    /// Whether `time` occurs.
+    pub fn has_time(&self) -> bool {
+        matches!(self, Time) || self.children().iter().any(|c| c.has_time())
+    }
+
     /// The variables that occur, each once, in order of first occurrence.
     pub fn variables(&self) -> Vec<usize> {
         let mut out = Vec::new();

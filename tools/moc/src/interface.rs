@@ -210,11 +210,8 @@ fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> Vec<owned::Dependency> {
         Variability::Discrete => K::Discrete,
         Variability::Continuous => K::Dependent,
     };
-    fn has_time(e: &crate::expr::Expr) -> bool {
-        matches!(e, crate::expr::Expr::Time) || e.children().iter().any(|c| has_time(c))
-    }
     let kind_of_expression = |e: &crate::expr::Expr| {
-        if has_time(e) {
+        if e.has_time() {
             K::Dependent
         } else {
             e.variables().into_iter().map(kind_of_variable).max().unwrap_or(K::Constant)

@@ -85,7 +85,7 @@ pub(super) fn integrated(sorted: &SortedModel) -> Vec<bool> {
 pub(super) fn assignment(names: &Names, i: usize, value: &Expr) -> String {
     let var = |i: usize| names.var(i);
     let model = &names.sorted.model;
-    let located = |z: &Expr| matches!(z, Expr::Time) || z.variables().iter().any(|&w| names.integrated[w]) || has_time(z);
+    let located = |z: &Expr| z.variables().iter().any(|&w| names.integrated[w]) || z.has_time();
     match model.indicators.iter().find(|d| d.relation == i && located(&d.z)) {
         Some(d) => format!(
             "{} = {{ let z = {}; if z == 0.0 && !initial {{ !bools[{}] }} else {{ {} != 0.0 }} }}",
@@ -301,6 +301,3 @@ pub(super) fn methods(sorted: &SortedModel, names: &Names, n_reals: usize) -> St
     out
 }
 
-fn has_time(e: &Expr) -> bool {
-    matches!(e, Expr::Time) || e.children().iter().any(|c| has_time(c))
-}

@@ -725,7 +725,7 @@ impl<'a> Flattener<'a> {
                 let x = self.value(&args[0], names, scope)?;
                 let mut elements = Vec::with_capacity(x.elements.len());
                 // der() of a constant or parameter expression is not defined (section 3.7.4).
-                if x.elements.iter().all(|e| !matches!(e, Expr::Time) && e.variables().iter().all(|&v| self.variables[v].is_parameter()) && !has_time(e)) {
+                if x.elements.iter().all(|e| e.variables().iter().all(|&v| self.variables[v].is_parameter()) && !e.has_time()) {
                     return Err(err(format!("der({}) of a constant or parameter expression: der() is of a continuous-time expression", args[0]), args[0].span));
                 }
                 for element in &x.elements {
@@ -1015,6 +1015,3 @@ fn subscripted_in_equation<'e>(e: &'e ast::Equation, index: &str) -> Option<(&'e
     }
 }
 
-fn has_time(e: &Expr) -> bool {
-    matches!(e, Expr::Time) || e.children().iter().any(|c| has_time(c))
-}

@@ -11,7 +11,7 @@ const MAX_STATEMENTS: usize = 1_000_000;
 
 /// The value of `e` when it has no variables (functions of `functions` evaluated), if finite.
 pub(super) fn constant_value(e: &Expr, functions: &[Function]) -> Option<f64> {
-    if !e.variables().is_empty() || has_time(e) {
+    if !e.variables().is_empty() || e.has_time() {
         return None;
     }
     let budget = std::cell::Cell::new(MAX_STATEMENTS);
@@ -27,9 +27,6 @@ pub(super) fn constant_value(e: &Expr, functions: &[Function]) -> Option<f64> {
     (!failed.get() && value.is_finite()).then_some(value)
 }
 
-fn has_time(e: &Expr) -> bool {
-    matches!(e, Expr::Time) || e.children().iter().any(|c| has_time(c))
-}
 
 /// Runs function `f` on `args`: its output, or `None` when a statement cannot be run.
 fn run(f: &Function, args: &[f64], functions: &[Function], budget: &std::cell::Cell<usize>) -> Option<f64> {

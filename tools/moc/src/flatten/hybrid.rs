@@ -163,7 +163,7 @@ impl<'a> Flattener<'a> {
         for a in [start, interval] {
             let (x, t) = self.with_events(false, |this| this.typed(a, names, scope))?;
             t.numeric("an argument of sample()", a.span)?;
-            if matches!(x, Expr::Time) || x.variables().iter().any(|&i| !self.variables[i].is_parameter()) || has_time(&x) {
+            if x.variables().iter().any(|&i| !self.variables[i].is_parameter()) || x.has_time() {
                 return Err(err("the start and interval of sample() must be parameter expressions (Modelica specification, section 3.7.5)", a.span));
             }
             values.push(x);
@@ -374,6 +374,3 @@ pub(super) fn check_pre(variables: &[Variable], uses: &[(usize, ast::Span)]) -> 
     Ok(())
 }
 
-fn has_time(e: &Expr) -> bool {
-    matches!(e, Expr::Time) || e.children().iter().any(|c| has_time(c))
-}
