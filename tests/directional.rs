@@ -385,7 +385,7 @@ fn table_slopes_match_difference_quotients_of_the_outputs() {
     let root = fmu_build::workspace_root();
     let out = fmu_build::target_dir().join("fmu-tests").join(format!("table-build-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
-    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, true).unwrap();
+    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, &fmu_build::Options::release()).unwrap();
     let dir = unpack(&fmu, "table");
     let md = modeldesc::read(&std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap()).unwrap();
     for u in &md.model_structure.outputs {

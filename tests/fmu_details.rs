@@ -210,7 +210,7 @@ fn every_declared_bound_is_accepted_and_the_next_double_beyond_refused() {
 fn unpacked_table_fmu() -> PathBuf {
     let root = fmu_build::workspace_root();
     let out = fmu_build::target_dir().join("fmu-tests").join(format!("details-table-{}", std::process::id()));
-    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, true)
+    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, &fmu_build::Options::release())
         .unwrap_or_else(|e| panic!("building the table FMU: {e}"));
     let dir = out.join("unpacked");
     let _ = std::fs::remove_dir_all(&dir);

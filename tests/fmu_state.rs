@@ -43,7 +43,7 @@ impl Fmu {
         std::fs::create_dir_all(&dir).unwrap();
         let csv = dir.join("load.csv");
         std::fs::write(&csv, "time [s], M_res [N.m]\n0, 0\n1, 500\n").unwrap();
-        let fmu = fmu_build::build_table_fmu(&csv, "Load", "a load ramp", &dir, true).unwrap();
+        let fmu = fmu_build::build_table_fmu(&csv, "Load", "a load ramp", &dir, &fmu_build::Options::release()).unwrap();
         let unpacked = dir.join("Load");
         let _ = std::fs::remove_dir_all(&unpacked);
         zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap().extract(&unpacked).unwrap();

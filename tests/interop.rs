@@ -19,7 +19,7 @@ fn fmpy_suite() {
         let file = moc::syntax::SourceFile::new(format!("{model}.mo"), std::fs::read_to_string(&path).unwrap());
         moc::build_fmu(&file, None, &hybrid).unwrap_or_else(|e| panic!("moc build {model}: {e}"));
     }
-    let bouncing = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu-tests/interop"), true)
+    let bouncing = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu-tests/interop"), &fmu_build::Options::release())
         .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
     let suite = fmu_build::workspace_root().join("tests/interop");
     let output = std::process::Command::new(&python)

@@ -14,7 +14,7 @@ pub fn tractor_fmu() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
         let out = fmu_build::target_dir().join("fmu");
-        fmu_build::build_tractor_engine(&out, true).unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
+        fmu_build::build_tractor_engine(&out, &fmu_build::Options::release()).unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
     })
 }
 
@@ -35,7 +35,7 @@ pub fn unpacked_tractor_fmu() -> &'static Path {
 pub fn unpacked_bouncing_mass_fmu() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let fmu = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu"), true)
+        let fmu = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release())
             .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
         let dir = fmu_build::target_dir().join("fmu-tests").join(format!("BouncingMass-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);

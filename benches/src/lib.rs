@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 /// Builds `TractorEngine.fmu` (release) into the target directory and returns its path.
 pub fn tractor_fmu() -> PathBuf {
-    fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).expect("building TractorEngine.fmu")
+    fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()).expect("building TractorEngine.fmu")
 }
 
 /// The four inputs a coupled system feeds TractorEngine (omega, c_d, alpha_d, M_res) and the

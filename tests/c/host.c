@@ -1,18 +1,21 @@
 /* A plain C host of an FMI 2.0 Co-Simulation FMU, as an importer written in C would drive it:
- * dlopen() the binary, resolve the functions by name, instantiate with a variadic logger,
- * run an experiment, read an output, provoke one rejected call, clean up.
+ * load the binary (dlopen() on POSIX, LoadLibrary() on Windows), resolve the functions by
+ * name, instantiate with a variadic logger, run an experiment, read an output, provoke one
+ * rejected call, clean up. The same source builds the Linux host and, with mingw-w64, the
+ * Windows one.
  *
  * usage: host LIBRARY GUID RESOURCE_URI OMEGA_VR Y_D_VR
- *   LIBRARY       path of the FMU's shared library (binaries/linux64/<model>.so)
+ *   LIBRARY       path of the FMU's shared library (binaries/linux64/<model>.so,
+ *                 binaries/win64/<model>.dll)
  *   GUID          the guid of its modelDescription.xml
  *   RESOURCE_URI  file:// URI of its resources folder, or "" for none
  *   OMEGA_VR      value reference of the Real input omega (crankshaft speed, rad/s)
  *   Y_D_VR        value reference of the Real output y_d (power-unit displacement, m)
  *
  * Sets omega = 200 rad/s, runs 30 s in steps of 1 ms, prints the largest |y_d| of the last
- * 5 s as "amplitude_y_d=<value>" on stdout. Exit status 0 only if every call returned the
+ * 5 s as "amplitude_y_d=<value>" on stdout (17 significant digits, so that two platforms'
+ * results can be compared to the last bit). Exit status 0 only if every call returned the
  * status expected of it; what went wrong goes to stderr. */
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -20,6 +23,32 @@
 #include <string.h>
 
 #include "fmi2_api.h" /* fmi2-sys/include */
+
+/* Loading a shared library: the platform's three calls behind one small interface. */
+#ifdef _WIN32
+#include <windows.h>
+typedef HMODULE library_handle;
+static library_handle library_open(const char *path) { return LoadLibraryA(path); }
+static void *library_symbol(library_handle library, const char *name) {
+    FARPROC address = GetProcAddress(library, name);
+    void *symbol;
+    memcpy(&symbol, &address, sizeof symbol); /* function pointer → object pointer, as dlsym's */
+    return symbol;
+}
+static int library_close(library_handle library) { return FreeLibrary(library) ? 0 : -1; }
+static const char *library_error(void) {
+    static char text[64];
+    snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
+    return text;
+}
+#else
+#include <dlfcn.h>
+typedef void *library_handle;
+static library_handle library_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *library_symbol(library_handle library, const char *name) { return dlsym(library, name); }
+static int library_close(library_handle library) { return dlclose(library); }
+static const char *library_error(void) { return dlerror(); }
+#endif
 
 /* The functions this host calls, resolved from the library. */
 struct fmu_api {
@@ -84,10 +113,10 @@ static int parse_vr(const char *text, fmi2ValueReference *vr) {
 }
 
 /* Resolves one symbol; a missing one is reported and counted. */
-static void *resolve(void *library, const char *name) {
-    void *symbol = dlsym(library, name);
+static void *resolve(library_handle library, const char *name) {
+    void *symbol = library_symbol(library, name);
     if (symbol == NULL) {
-        fprintf(stderr, "host: %s not exported: %s\n", name, dlerror());
+        fprintf(stderr, "host: %s not exported: %s\n", name, library_error());
         failures++;
     }
     return symbol;
@@ -101,13 +130,13 @@ int main(int argc, char **argv) {
     }
     const char *resources = argv[3][0] != '\0' ? argv[3] : NULL;
 
-    void *library = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    library_handle library = library_open(argv[1]);
     if (library == NULL) {
-        fprintf(stderr, "host: dlopen(%s): %s\n", argv[1], dlerror());
+        fprintf(stderr, "host: cannot load %s: %s\n", argv[1], library_error());
         return 1;
     }
 
-    /* dlsym returns void *; POSIX guarantees it converts to a function pointer. */
+    /* The symbol is a void *; POSIX guarantees it converts to a function pointer. */
     struct fmu_api fmu;
 #define RESOLVE(field) *(void **)(&fmu.field) = resolve(library, "fmi2" #field)
     RESOLVE(GetTypesPlatform);
@@ -124,14 +153,14 @@ int main(int argc, char **argv) {
     RESOLVE(GetRealStatus);
 #undef RESOLVE
     if (failures > 0) {
-        dlclose(library);
+        library_close(library);
         return 1;
     }
 
     if (strcmp(fmu.GetVersion(), "2.0") != 0 || strcmp(fmu.GetTypesPlatform(), "default") != 0) {
         fprintf(stderr, "host: FMI version \"%s\", types platform \"%s\"; expected \"2.0\", \"default\"\n",
                 fmu.GetVersion(), fmu.GetTypesPlatform());
-        dlclose(library);
+        library_close(library);
         return 1;
     }
 
@@ -141,7 +170,7 @@ int main(int argc, char **argv) {
                                       fmi2False, fmi2False);
     if (c == NULL) {
         fprintf(stderr, "host: fmi2Instantiate returned NULL\n");
-        dlclose(library);
+        library_close(library);
         return 1;
     }
 
@@ -194,12 +223,12 @@ int main(int argc, char **argv) {
     }
 
     fmu.FreeInstance(c);
-    if (dlclose(library) != 0) {
-        fprintf(stderr, "host: dlclose: %s\n", dlerror());
+    if (library_close(library) != 0) {
+        fprintf(stderr, "host: closing the library: %s\n", library_error());
         failures++;
     }
 
-    printf("amplitude_y_d=%.9e\n", amplitude);
+    printf("amplitude_y_d=%.17e\n", amplitude);
     fprintf(stderr, "host: %d messages logged, %d failures\n", counts.messages, failures);
     return failures == 0 ? 0 : 1;
 }

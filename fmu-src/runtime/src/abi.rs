@@ -219,19 +219,26 @@ pub unsafe fn instantiate<M: Model>(
 
 /// The folder of a `fmuResourceLocation` URI: `file:///abs/path`, `file:/abs/path` or
 /// `file://localhost/abs/path`, with `%XX` escapes decoded. Other schemes give `None` (the model
-/// then gets no resources), a malformed `file:` URI an error.
+/// then gets no resources), a malformed `file:` URI an error. On Windows the path may start
+/// with a drive (`file:///C:/fmu/resources`) or name a share (`file://server/share/fmu`).
 pub fn resource_dir(uri: &str) -> Result<Option<std::path::PathBuf>, String> {
+    resource_dir_on(uri, cfg!(windows)).map(|path| path.map(std::path::PathBuf::from))
+}
+
+/// [`resource_dir`] as text, for Windows (`windows`) or POSIX paths.
+fn resource_dir_on(uri: &str, windows: bool) -> Result<Option<String>, String> {
     let Some(rest) = uri.strip_prefix("file:") else {
         return Ok(None);
     };
-    let path = if let Some(authority) = rest.strip_prefix("//") {
+    let (share, path) = if let Some(authority) = rest.strip_prefix("//") {
         match authority.find('/') {
-            Some(0) => authority,
-            Some(i) if &authority[..i] == "localhost" => &authority[i..],
+            Some(0) => (None, authority),
+            Some(i) if &authority[..i] == "localhost" => (None, &authority[i..]),
+            Some(i) if windows => (Some(&authority[..i]), &authority[i..]),
             _ => return Err(format!("fmuResourceLocation \"{uri}\" names a remote host; only local file: URIs are supported")),
         }
     } else {
-        rest
+        (None, rest)
     };
     let bytes = path.as_bytes();
     let mut decoded = Vec::with_capacity(bytes.len());
@@ -252,7 +259,16 @@ pub fn resource_dir(uri: &str) -> Result<Option<std::path::PathBuf>, String> {
         i += 1;
     }
     let text = String::from_utf8(decoded).map_err(|_| format!("fmuResourceLocation \"{uri}\" is not UTF-8 after decoding"))?;
-    Ok(Some(std::path::PathBuf::from(text)))
+    if !windows {
+        return Ok(Some(text));
+    }
+    let text = text.replace('/', "\\");
+    Ok(Some(match share {
+        Some(host) => format!("\\\\{host}{text}"),
+        // `\C:\fmu` → `C:\fmu`.
+        None if text.as_bytes().get(2) == Some(&b':') && text.as_bytes()[1].is_ascii_alphabetic() => text[1..].to_owned(),
+        None => text,
+    }))
 }
 
 /// `fmi2FreeInstance`: always frees a live instance, whatever its state, so nothing leaks.
@@ -570,7 +586,7 @@ pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind
 
 #[cfg(test)]
 mod tests {
-    use super::resource_dir;
+    use super::{resource_dir, resource_dir_on};
     use std::path::PathBuf;
 
     #[test]
@@ -582,5 +598,16 @@ mod tests {
         assert_eq!(dir("http://example.com/x"), None);
         assert!(resource_dir("file://server/share").is_err());
         assert!(resource_dir("file:///tmp/%zz").is_err());
+    }
+
+    #[test]
+    fn resource_uris_on_windows() {
+        let dir = |u: &str| resource_dir_on(u, true).unwrap().unwrap();
+        assert_eq!(dir("file:///C:/Users/a%20b/resources"), r"C:\Users\a b\resources");
+        assert_eq!(dir("file:/D:/x"), r"D:\x");
+        assert_eq!(dir("file://localhost/C:/x/"), r"C:\x\");
+        assert_eq!(dir("file://server/share/fmu/resources"), r"\\server\share\fmu\resources");
+        assert_eq!(dir("file:///x/y"), r"\x\y");
+        assert!(resource_dir_on("file://server/share", false).unwrap_err().contains("remote host"));
     }
 }

@@ -1,14 +1,16 @@
 //! The product's FMUs, built from this checkout: the recipes for TractorEngine, BouncingMass
-//! and the table FMUs. A recipe compiles the model's `cdylib` crate of the workspace with cargo
-//! and hands its static interface table, library, documentation and resources to the generic
-//! packager (`fmu-package`), which writes the `.fmu`.
+//! and the table FMUs. A recipe compiles the model's `cdylib` crate of the workspace with cargo,
+//! once per platform of its [`Options`] (the toolchain of each found by
+//! `fmu_package::Toolchain`), and hands its static interface table, libraries, documentation
+//! and resources to the generic packager (`fmu-package`), which writes the `.fmu`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-use fmu_package::{Contents, Interface, Resource};
+use fmu_package::{platform::NoToolchain, Binary, Contents, Interface, Resource, Toolchain};
 use fmu_runtime::ModelInfo;
+
+pub use fmu_package::Platform;
 
 /// What can go wrong while building an FMU.
 #[derive(Debug, thiserror::Error)]
@@ -19,8 +21,12 @@ pub enum Error {
     Zip { path: PathBuf, source: zip::result::ZipError },
     #[error(transparent)]
     Package(#[from] fmu_package::Error),
-    #[error("`cargo build -p {package}` failed ({status})")]
-    Cargo { package: String, status: std::process::ExitStatus },
+    #[error("`cargo build -p {package}` for {platform} failed ({status})")]
+    Cargo { package: String, platform: Platform, status: std::process::ExitStatus },
+    #[error(transparent)]
+    NoToolchain(#[from] NoToolchain),
+    #[error("this machine ({os}, {arch}) is none of the FMU platforms; name them with --platform")]
+    NoHostPlatform { os: &'static str, arch: &'static str },
     #[error("{path}: {message}")]
     Table { path: PathBuf, message: String },
     #[error("cargo built no library at {0}")]
@@ -41,21 +47,32 @@ pub fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"))
 }
 
-/// Compiles the `cdylib` of workspace package `package` and returns the library's path.
-pub fn build_library(package: &str, release: bool) -> Result<PathBuf, Error> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut command = Command::new(cargo);
-    command.current_dir(workspace_root()).args(["build", "--lib", "-p", package]);
-    if release {
-        command.arg("--release");
+/// How the FMUs are built: optimised or not, and for which platforms.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Options {
+    pub release: bool,
+    /// The platforms of `binaries/`, each built once.
+    pub platforms: Vec<Platform>,
+}
+
+impl Options {
+    /// Optimised, for this machine's platform alone: what the tests and studies load.
+    pub fn release() -> Options {
+        Options { release: true, platforms: Platform::host().into_iter().collect() }
     }
-    let status = command.status().map_err(io(Path::new("cargo")))?;
+}
+
+/// Compiles the `cdylib` of workspace package `package` for `platform` and returns the
+/// library's path.
+pub fn build_library(package: &str, release: bool, platform: Platform) -> Result<PathBuf, Error> {
+    let toolchain = Toolchain::find(platform)?;
+    let mut command = toolchain.cargo_build(release);
+    command.current_dir(workspace_root()).args(["-p", package]);
+    let status = command.status().map_err(io(&toolchain.cargo))?;
     if !status.success() {
-        return Err(Error::Cargo { package: package.to_owned(), status });
+        return Err(Error::Cargo { package: package.to_owned(), platform, status });
     }
-    let library = target_dir()
-        .join(if release { "release" } else { "debug" })
-        .join(format!("lib{}.so", package.replace('-', "_")));
+    let library = toolchain.library_path(&target_dir(), release, package);
     if library.is_file() {
         Ok(library)
     } else {
@@ -63,24 +80,32 @@ pub fn build_library(package: &str, release: bool) -> Result<PathBuf, Error> {
     }
 }
 
-/// Packages one of the product's FMUs from its static interface table.
-fn package(info: &ModelInfo, library: &Path, introduction: &str, resources: &[Resource], out_dir: &Path) -> Result<PathBuf, Error> {
+/// Compiles package `package` for every platform of `options` and packages one of the
+/// product's FMUs from its static interface table.
+fn package(package: &str, info: &ModelInfo, introduction: &str, resources: &[Resource], out_dir: &Path, options: &Options) -> Result<PathBuf, Error> {
+    if options.platforms.is_empty() {
+        return Err(Error::NoHostPlatform { os: std::env::consts::OS, arch: std::env::consts::ARCH });
+    }
+    let libraries = options
+        .platforms
+        .iter()
+        .map(|&platform| Ok((platform, build_library(package, options.release, platform)?)))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let binaries: Vec<Binary> = libraries.iter().map(|(platform, library)| Binary { platform: *platform, library }).collect();
     let interface = Interface::from(info);
     let generation_tool = format!("fmu-build {}", env!("CARGO_PKG_VERSION"));
-    let contents = Contents { interface: &interface, library, introduction, resources, generation_tool: &generation_tool };
+    let contents = Contents { interface: &interface, binaries: &binaries, introduction, resources, generation_tool: &generation_tool };
     Ok(fmu_package::write_fmu(&contents, out_dir)?)
 }
 
 /// Builds `TractorEngine.fmu` into `out_dir` (normally `target/fmu`).
-pub fn build_tractor_engine(out_dir: &Path, release: bool) -> Result<PathBuf, Error> {
-    let library = build_library("tractor-engine-fmu", release)?;
-    package(&tractor_engine::interface::INFO, &library, tractor_engine::DOCUMENTATION_HTML, &[], out_dir)
+pub fn build_tractor_engine(out_dir: &Path, options: &Options) -> Result<PathBuf, Error> {
+    package("tractor-engine-fmu", &tractor_engine::interface::INFO, tractor_engine::DOCUMENTATION_HTML, &[], out_dir, options)
 }
 
 /// Builds `BouncingMass.fmu` (the model with state events, see `bouncing_mass`) into `out_dir`.
-pub fn build_bouncing_mass(out_dir: &Path, release: bool) -> Result<PathBuf, Error> {
-    let library = build_library("bouncing-mass-fmu", release)?;
-    package(&bouncing_mass::interface::INFO, &library, BOUNCING_MASS_INTRODUCTION, &[], out_dir)
+pub fn build_bouncing_mass(out_dir: &Path, options: &Options) -> Result<PathBuf, Error> {
+    package("bouncing-mass-fmu", &bouncing_mass::interface::INFO, BOUNCING_MASS_INTRODUCTION, &[], out_dir, options)
 }
 
 const BOUNCING_MASS_INTRODUCTION: &str = "<p>A mass dropped at rest from the height <code>h0</code> onto a \
@@ -93,7 +118,7 @@ the height), located inside each communication step; <code>impacts</code> counts
 /// Builds a table FMU (see `table_model`) named `model_name` from the CSV file `table` into
 /// `out_dir`: a time series when the table's first column is `time`, else a lookup in the
 /// input named by the first column.
-pub fn build_table_fmu(table: &Path, model_name: &str, description: &str, out_dir: &Path, release: bool) -> Result<PathBuf, Error> {
+pub fn build_table_fmu(table: &Path, model_name: &str, description: &str, out_dir: &Path, options: &Options) -> Result<PathBuf, Error> {
     use table_model::interface::{Settings, SETTINGS_FILE, TABLE_FILE};
     let table_bytes = fs::read(table).map_err(io(table))?;
     let text = String::from_utf8(table_bytes.clone())
@@ -106,12 +131,11 @@ pub fn build_table_fmu(table: &Path, model_name: &str, description: &str, out_di
     let guid = table_model::interface::guid(&table_bytes, settings_text.as_bytes());
     let info = table_model::interface::interface(&parsed, &settings, guid)
         .map_err(|message| Error::Table { path: table.to_owned(), message })?;
-    let library = build_library("table-fmu", release)?;
     let resources = [
         Resource { name: TABLE_FILE, bytes: &table_bytes },
         Resource { name: SETTINGS_FILE, bytes: settings_text.as_bytes() },
     ];
-    package(info, &library, TABLE_INTRODUCTION, &resources, out_dir)
+    package("table-fmu", info, TABLE_INTRODUCTION, &resources, out_dir, options)
 }
 
 const TABLE_INTRODUCTION: &str = "<p>The outputs of this FMU are the columns of the table in \

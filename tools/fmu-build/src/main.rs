@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(version, about = "Build FMI 2.0 Co-Simulation FMUs (linux64) on the project's runtime")]
+#[command(version, about = "Build FMI 2.0 Co-Simulation FMUs on the project's runtime")]
 struct Args {
     #[command(subcommand)]
     fmu: Option<Fmu>,
@@ -16,6 +16,11 @@ struct Args {
     /// Build the model library without optimisation.
     #[arg(long, global = true)]
     debug: bool,
+    /// The platforms to put binaries in the FMU for, comma-separated: linux64, win64
+    /// (default: this machine's). win64 on Linux needs a Windows Rust target and mingw-w64
+    /// (see the README).
+    #[arg(long, global = true, value_delimiter = ',')]
+    platform: Vec<fmu_build::Platform>,
 }
 
 #[derive(Subcommand)]
@@ -40,11 +45,17 @@ enum Fmu {
 fn main() -> ExitCode {
     let args = Args::parse();
     let out = args.out.unwrap_or_else(|| fmu_build::target_dir().join("fmu"));
-    let release = !args.debug;
+    let mut options = fmu_build::Options::release();
+    options.release = !args.debug;
+    if !args.platform.is_empty() {
+        options.platforms = args.platform;
+        options.platforms.sort();
+        options.platforms.dedup();
+    }
     let built = match args.fmu.unwrap_or(Fmu::TractorEngine) {
-        Fmu::TractorEngine => fmu_build::build_tractor_engine(&out, release),
-        Fmu::BouncingMass => fmu_build::build_bouncing_mass(&out, release),
-        Fmu::Table { csv, name, description } => fmu_build::build_table_fmu(&csv, &name, &description, &out, release),
+        Fmu::TractorEngine => fmu_build::build_tractor_engine(&out, &options),
+        Fmu::BouncingMass => fmu_build::build_bouncing_mass(&out, &options),
+        Fmu::Table { csv, name, description } => fmu_build::build_table_fmu(&csv, &name, &description, &out, &options),
     };
     match built {
         Ok(path) => {

@@ -31,8 +31,8 @@ fn system(dir: &Path) -> PathBuf {
     std::fs::create_dir_all(&resources).unwrap();
     let table = dir.join("speed.csv");
     std::fs::write(&table, "time [s], omega [rad/s]\n0, 50\n2, 150\n").unwrap();
-    fmu_build::build_table_fmu(&table, "Speed", "speed ramp", &resources, true).unwrap();
-    fmu_build::build_tractor_engine(&resources, true).unwrap();
+    fmu_build::build_table_fmu(&table, "Speed", "speed ramp", &resources, &fmu_build::Options::release()).unwrap();
+    fmu_build::build_tractor_engine(&resources, &fmu_build::Options::release()).unwrap();
     std::fs::write(folder.join("SystemStructure.ssd"), SSD).unwrap();
     folder
 }
@@ -91,7 +91,7 @@ fn cosim_writes_results_and_a_plot_and_names_what_is_wrong() {
     // nor plot.
     std::fs::write(dir.path().join("speed.csv"), "time [s], omega [rad/s]\n0, 50\n1, 50\n1.5, -50\n").unwrap();
     let table = dir.path().join("speed.csv");
-    fmu_build::build_table_fmu(&table, "Speed", "speed ramp", &folder.join("resources"), true).unwrap();
+    fmu_build::build_table_fmu(&table, "Speed", "speed ramp", &folder.join("resources"), &fmu_build::Options::release()).unwrap();
     fails(
         &["cosim", folder_arg, "--step", "0.1", "--output", "failed.csv", "--plot", "failed.png"],
         &["component \"Tractor\" at t = 1", "fmi2SetReal", "\"omega\""],

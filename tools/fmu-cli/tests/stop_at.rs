@@ -147,7 +147,7 @@ fn fmu_cosim_ends_a_system_when_a_component_asks_and_writes_to_stdout() {
     std::fs::copy(stop_at(), folder.join("resources/StopAt.fmu")).unwrap();
     let table = dir.path().join("drive.csv");
     std::fs::write(&table, "time [s], u [m]\n0, 0\n10, 10\n").unwrap();
-    fmu_build::build_table_fmu(&table, "Drive", "a ramp", &folder.join("resources"), true).unwrap();
+    fmu_build::build_table_fmu(&table, "Drive", "a ramp", &folder.join("resources"), &fmu_build::Options::release()).unwrap();
     let ssd = r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"

@@ -2,15 +2,17 @@
 //! ([`cache`]: `<cache>/<version>/models/<model>/`, a path dependency on the runtime's sources
 //! that moc carries and writes out), compiled as a `cdylib` with cargo ([`cargo`]) into the
 //! cache's one shared target folder, so the runtime and nalgebra are compiled once and later
-//! builds are warm, and packaged by `fmu-package` with the model description written from the
-//! same [`Interface`] as the generated code.
+//! builds are warm, once per platform (the toolchain of each found by
+//! `fmu_package::Toolchain`), and packaged by `fmu-package` with the model description written
+//! from the same [`Interface`] as the generated code.
 
 pub mod cache;
 pub mod cargo;
 
 use std::path::{Path, PathBuf};
 
-use fmu_package::Interface;
+use fmu_package::platform::NoToolchain;
+use fmu_package::{Binary, Interface, Platform, Toolchain};
 
 pub use cache::Cache;
 pub use cargo::Progress;
@@ -26,6 +28,15 @@ pub enum BuildError {
     Compile { status: std::process::ExitStatus, crate_dir: PathBuf, stderr: String },
     #[error(transparent)]
     Package(#[from] fmu_package::Error),
+    #[error(transparent)]
+    NoToolchain(#[from] NoToolchain),
+    #[error("no platform to build for: this machine ({os}, {arch}) is none of the FMU platforms; name them with --platform")]
+    NoPlatform { os: &'static str, arch: &'static str },
+}
+
+/// The platforms an FMU is built for when none are named: this machine's.
+pub fn default_platforms() -> Vec<Platform> {
+    Platform::host().into_iter().collect()
 }
 
 /// The FMU's GUID: a hash of the generated source.
@@ -48,8 +59,14 @@ fn manifest(package: &str, runtime: &Path) -> String {
     )
 }
 
-/// Writes, compiles and packages; returns the path of `<out_dir>/<modelIdentifier>.fmu`.
-pub fn build(info: &Interface, source: &str, out_dir: &Path, cache: &Cache, progress: Progress) -> Result<PathBuf, BuildError> {
+/// Writes, compiles for each of `platforms` and packages; returns the path of
+/// `<out_dir>/<modelIdentifier>.fmu`.
+pub fn build(info: &Interface, source: &str, out_dir: &Path, cache: &Cache, platforms: &[Platform], progress: Progress) -> Result<PathBuf, BuildError> {
+    if platforms.is_empty() {
+        return Err(BuildError::NoPlatform { os: std::env::consts::OS, arch: std::env::consts::ARCH });
+    }
+    // Every toolchain first, so that a missing one fails before anything is compiled.
+    let toolchains = platforms.iter().map(|&p| Toolchain::find(p)).collect::<Result<Vec<_>, _>>()?;
     let (runtime, fresh) = cache.runtime()?;
     let crate_dir = cache.crate_dir(&info.model_identifier);
     std::fs::create_dir_all(&crate_dir).map_err(io(&crate_dir))?;
@@ -70,19 +87,26 @@ pub fn build(info: &Interface, source: &str, out_dir: &Path, cache: &Cache, prog
         write("Cargo.lock", cache::LOCK)?;
     }
     let target = cache.target();
-    let what = if fresh || !cache.has_compiled_runtime() {
-        format!("compiling the runtime and {} in {} (first build, about a minute)", info.model_name, cache.root().display())
-    } else {
-        format!("compiling {}", info.model_name)
-    };
-    cargo::build(&crate_dir, &target, &what, progress)?;
-    let library = target.join("release").join(format!("lib{}.so", package.replace('-', "_")));
+    let mut libraries = Vec::new();
+    for toolchain in &toolchains {
+        let platform = toolchain.platform;
+        let what = if toolchain.standard_library != fmu_package::platform::StandardLibrary::Host {
+            format!("compiling {} for {}", info.model_name, toolchain.describe())
+        } else if fresh || !cache.has_compiled_runtime() {
+            format!("compiling the runtime and {} in {} (first build, about a minute)", info.model_name, cache.root().display())
+        } else {
+            format!("compiling {}", info.model_name)
+        };
+        cargo::build(&crate_dir, &target, toolchain, &what, progress)?;
+        libraries.push((platform, toolchain.library_path(&target, true, &package)));
+    }
+    let binaries: Vec<Binary> = libraries.iter().map(|(platform, library)| Binary { platform: *platform, library }).collect();
     let introduction = format!(
         "<p>Compiled by moc from the Modelica model <code>{}</code>. Integrated inside <code>fmi2DoStep</code> by the project's runtime.</p>",
         info.model_name
     );
     let generation_tool = format!("moc {}", env!("CARGO_PKG_VERSION"));
     let contents =
-        fmu_package::Contents { interface: info, library: &library, introduction: &introduction, resources: &[], generation_tool: &generation_tool };
+        fmu_package::Contents { interface: info, binaries: &binaries, introduction: &introduction, resources: &[], generation_tool: &generation_tool };
     Ok(fmu_package::write_fmu(&contents, out_dir)?)
 }

@@ -163,12 +163,17 @@ fn site(file: &SourceFile, origin: flat::Origin) -> String {
     format!("{}:{at}: {text}", file.path.display())
 }
 
-/// Compiles `file` to `<out_dir>/<modelIdentifier>.fmu`, quietly, in the cache the environment
-/// names ([`build::Cache::locate`]).
+/// Compiles `file` to `<out_dir>/<modelIdentifier>.fmu` for this machine's platform, quietly,
+/// in the cache the environment names ([`build::Cache::locate`]).
 pub fn build_fmu(file: &SourceFile, model: Option<&str>, out_dir: &Path) -> Result<std::path::PathBuf, String> {
+    build_fmu_for(file, model, out_dir, &build::default_platforms())
+}
+
+/// [`build_fmu`] with binaries for each of `platforms`.
+pub fn build_fmu_for(file: &SourceFile, model: Option<&str>, out_dir: &Path, platforms: &[fmu_package::Platform]) -> Result<std::path::PathBuf, String> {
     let compiled = compile(file, model).map_err(|d| d.render(file))?;
     let cache = build::Cache::locate().map_err(|e| e.to_string())?;
-    build::build(&compiled.info, &compiled.source, out_dir, &cache, build::Progress::Quiet).map_err(|e| e.to_string())
+    build::build(&compiled.info, &compiled.source, out_dir, &cache, platforms, build::Progress::Quiet).map_err(|e| e.to_string())
 }
 
 /// The flat model as text: variables with their attributes, then the equations.

@@ -31,6 +31,11 @@ enum Command {
         /// Print nothing but the FMU's path and errors (no progress).
         #[arg(short, long)]
         quiet: bool,
+        /// The platforms to put binaries in the FMU for, comma-separated: linux64, win64
+        /// (default: this machine's). win64 on Linux needs a Windows Rust target and
+        /// mingw-w64 (see the README).
+        #[arg(long, value_delimiter = ',')]
+        platform: Vec<fmu_package::Platform>,
     },
     /// Parse and analyse: print the numbers of states, algebraic variables and blocks, and the
     /// size of the largest algebraic loop.
@@ -54,14 +59,23 @@ fn read(path: &PathBuf) -> Result<SourceFile, String> {
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Build { file, model, output, quiet } => {
+        Command::Build { file, model, output, quiet, mut platform } => {
             let source = read(&file)?;
             let compiled = moc::compile(&source, model.as_deref()).map_err(|d| d.render(&source))?;
             let target = output.unwrap_or_else(|| PathBuf::from(format!("{}.fmu", compiled.info.model_identifier)));
             let cache = moc::build::Cache::locate().map_err(|e| format!("error: {e}"))?;
             let progress = if quiet { moc::build::Progress::Quiet } else { moc::build::Progress::Shown };
+            if platform.is_empty() {
+                platform = moc::build::default_platforms();
+            }
+            platform.sort();
+            platform.dedup();
             let dir = tempfile_dir(&target)?;
-            let built = moc::build::build(&compiled.info, &compiled.source, &dir, &cache, progress).map_err(|e| format!("error: {e}"))?;
+            let built = moc::build::build(&compiled.info, &compiled.source, &dir, &cache, &platform, progress);
+            let built = built.map_err(|e| {
+                let _ = std::fs::remove_dir_all(&dir);
+                format!("error: {e}")
+            })?;
             std::fs::rename(&built, &target)
                 .or_else(|_| std::fs::copy(&built, &target).map(|_| ()))
                 .map_err(|e| format!("error: writing {}: {e}", target.display()))?;

@@ -105,7 +105,7 @@ fn the_compiled_fmu_follows_the_analytic_solution() {
     let source = moc::codegen::generate(&sorted, &info);
     let out = tempfile::tempdir().unwrap();
     let cache = moc::build::Cache::locate().unwrap();
-    let fmu_path = moc::build::build(&info, &source, out.path(), &cache, moc::build::Progress::Quiet).unwrap();
+    let fmu_path = moc::build::build(&info, &source, out.path(), &cache, &moc::build::default_platforms(), moc::build::Progress::Quiet).unwrap();
 
     let fmu = fmi_import::Fmu::open(&fmu_path).unwrap();
     let mut instance = fmu.instantiate("oscillator", false).unwrap();

@@ -47,7 +47,7 @@ fn run(fmu: &Fmu, tolerance: Option<f64>) -> Vec<[f64; 11]> {
 /// parallel, and would otherwise write the same archive at once).
 fn hand_written() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).unwrap())
+    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()).unwrap())
 }
 
 fn unit(v: &ScalarVariable) -> Option<&str> {

@@ -36,14 +36,15 @@ pub fn assemble_with(out: &Path, name: &str, schedule: &Path) -> Result<Assemble
     let folder = out.join(name);
     let resources = folder.join("resources");
     std::fs::create_dir_all(&resources).map_err(io(&resources))?;
-    fmu_build::build_tractor_engine(&resources, true)?;
-    fmu_build::build_table_fmu(&src.join("ploughing.csv"), "LoadProfile", "Ploughing cycle with load surges: engine speed and resistance moment", &resources, true)?;
+    let options = fmu_build::Options::release();
+    fmu_build::build_tractor_engine(&resources, &options)?;
+    fmu_build::build_table_fmu(&src.join("ploughing.csv"), "LoadProfile", "Ploughing cycle with load surges: engine speed and resistance moment", &resources, &options)?;
     fmu_build::build_table_fmu(
         schedule,
         "SupportController",
         "Adaptive power-unit support: stiffness and damping scheduled on engine speed",
         &resources,
-        true,
+        &options,
     )?;
     let ssd = folder.join("SystemStructure.ssd");
     std::fs::copy(src.join("SystemStructure.ssd"), &ssd).map_err(io(&ssd))?;

@@ -221,7 +221,7 @@ fn extrapolation(step: f64, reference_step: f64, stop: f64) -> ExitCode {
 }
 
 fn paper_sweep(csv: Option<PathBuf>, figures: Option<PathBuf>) -> ExitCode {
-    let fmu = match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true) {
+    let fmu = match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()) {
         Ok(path) => path,
         Err(e) => {
             eprintln!("studies: building the FMU: {e}");
@@ -266,7 +266,7 @@ fn paper_sweep(csv: Option<PathBuf>, figures: Option<PathBuf>) -> ExitCode {
 fn doe(points: &std::path::Path, out: &std::path::Path, settle: f64, step: f64, fmu: Option<PathBuf>) -> ExitCode {
     let fmu = match fmu {
         Some(path) => path,
-        None => match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true) {
+        None => match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()) {
             Ok(path) => path,
             Err(e) => {
                 eprintln!("studies: building the FMU: {e}");

@@ -25,7 +25,7 @@ fn an_optimised_schedule_becomes_a_table_fmu_and_beats_the_passive_support() {
         assert!(dir.join(name).metadata().map(|m| m.len() > 0).unwrap_or(false), "{name} written");
     }
     let fmu_dir = dir.join("fmu");
-    let controller = fmu_build::build_table_fmu(&written.schedule_csv, "SupportController", "optimised schedule", &fmu_dir, true).unwrap();
+    let controller = fmu_build::build_table_fmu(&written.schedule_csv, "SupportController", "optimised schedule", &fmu_dir, &fmu_build::Options::release()).unwrap();
     let fmu = fmi_import::Fmu::open(&controller).unwrap();
     let reference = |name: &str| fmu.variable(name).unwrap().value_reference;
     let (omega, c_d, alpha_d) = (reference("omega"), reference("c_d"), reference("alpha_d"));

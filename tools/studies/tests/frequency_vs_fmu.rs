@@ -14,7 +14,7 @@ use tractor_engine::TractorEngine;
 /// TractorEngine.fmu, built once for the tests of this file (which run in parallel).
 fn tractor_fmu() -> std::path::PathBuf {
     static FMU: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
-    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true).unwrap()).clone()
+    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()).unwrap()).clone()
 }
 
 const OUTPUTS: [&str; 6] = ["y_d", "phi", "y1", "y2", "F_d", "delta"];

@@ -11,7 +11,7 @@ use std::sync::OnceLock;
 pub fn tractor_engine() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
-        fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), true)
+        fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release())
             .unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
     })
 }

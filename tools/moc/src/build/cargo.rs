@@ -5,8 +5,10 @@
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
-use std::process::{Command, ExitStatus, Stdio};
+use std::process::{ExitStatus, Stdio};
 use std::time::{Duration, Instant};
+
+use fmu_package::Toolchain;
 
 use super::BuildError;
 
@@ -25,20 +27,21 @@ struct Run {
     stderr: String,
 }
 
-/// Compiles the crate in `crate_dir` (release) into `target`; `what` names it for the user.
-pub fn build(crate_dir: &Path, target: &Path, what: &str, progress: Progress) -> Result<(), BuildError> {
+/// Compiles the crate in `crate_dir` (release) with `toolchain` into `target`; `what` names it
+/// for the user.
+pub fn build(crate_dir: &Path, target: &Path, toolchain: &Toolchain, what: &str, progress: Progress) -> Result<(), BuildError> {
     let started = Instant::now();
     if progress == Progress::Shown {
         eprintln!("moc: {what}…");
     }
-    let mut run = cargo(crate_dir, target, true, progress)?;
+    let mut run = cargo(crate_dir, target, toolchain, true, progress)?;
     // Cargo's offline errors remind of the flag ("… you're using offline mode (--offline)",
     // "… but --offline was specified"); then the registry is needed once.
     if !run.status.success() && run.stderr.contains("offline") {
         if progress == Progress::Shown {
             eprintln!("moc: some crates are not in cargo's cache; fetching them from the registry");
         }
-        run = cargo(crate_dir, target, false, progress)?;
+        run = cargo(crate_dir, target, toolchain, false, progress)?;
     }
     if !run.status.success() {
         return Err(BuildError::Compile { status: run.status, crate_dir: crate_dir.to_owned(), stderr: run.stderr });
@@ -49,10 +52,9 @@ pub fn build(crate_dir: &Path, target: &Path, what: &str, progress: Progress) ->
     Ok(())
 }
 
-fn cargo(crate_dir: &Path, target: &Path, offline: bool, progress: Progress) -> Result<Run, BuildError> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut command = Command::new(&cargo);
-    command.current_dir(crate_dir).args(["build", "--release", "--color", "never"]);
+fn cargo(crate_dir: &Path, target: &Path, toolchain: &Toolchain, offline: bool, progress: Progress) -> Result<Run, BuildError> {
+    let mut command = toolchain.cargo_build(true);
+    command.current_dir(crate_dir).args(["--color", "never"]);
     if offline {
         command.arg("--offline");
     }
@@ -65,7 +67,7 @@ fn cargo(crate_dir: &Path, target: &Path, offline: bool, progress: Progress) -> 
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
-        .map_err(|source| BuildError::Io { path: cargo.into(), source })?;
+        .map_err(|source| BuildError::Io { path: toolchain.cargo.clone(), source })?;
     let spinner = (progress == Progress::Shown).then(|| {
         let spinner = indicatif::ProgressBar::new_spinner();
         spinner.enable_steady_tick(Duration::from_millis(120));
