@@ -86,19 +86,14 @@ impl Options {
     }
 }
 
-/// Compiles the `cdylib` of workspace package `package` for `platform` and returns the
+/// Compiles the `cdylib` of workspace package `package` with `toolchain` and returns the
 /// library's path.
-pub fn build_library(package: &str, release: bool, platform: Platform) -> Result<PathBuf, Error> {
-    let toolchain = Toolchain::find(platform)?;
+pub fn build_library(package: &str, release: bool, toolchain: &Toolchain) -> Result<PathBuf, Error> {
     let mut command = toolchain.cargo_build(release);
     command.current_dir(workspace_root()).args(["-p", package]);
     let status = command.status().map_err(io(&toolchain.cargo))?;
     if !status.success() {
-        return Err(Error::Cargo {
-            package: package.to_owned(),
-            platform,
-            status,
-        });
+        return Err(Error::Cargo { package: package.to_owned(), platform: toolchain.platform, status });
     }
     let library = toolchain.library_path(&target_dir(), release, package);
     if library.is_file() {
@@ -124,10 +119,11 @@ fn package(
             arch: std::env::consts::ARCH,
         });
     }
-    let libraries = options
-        .platforms
+    // Every platform's toolchain is found before anything is compiled.
+    let toolchains = options.platforms.iter().map(|&platform| Toolchain::find(platform)).collect::<Result<Vec<_>, _>>()?;
+    let libraries = toolchains
         .iter()
-        .map(|&platform| Ok((platform, build_library(package, options.release, platform)?)))
+        .map(|toolchain| Ok((toolchain.platform, build_library(package, options.release, toolchain)?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let binaries: Vec<Binary> = libraries
         .iter()

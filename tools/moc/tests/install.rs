@@ -4,8 +4,10 @@
 //! `x(0) = 1`: `x(1) = e^-1`.
 //!
 //! The installation is `--debug` so that it reuses the workspace's test build of moc and its
-//! dependencies (`--target-dir`); what is checked — that the binary needs no checkout — does
-//! not depend on the profile.
+//! dependencies (`--target-dir`), and the installed moc compiles into the workspace's target
+//! folder too (`MOC_TARGET_DIR`), reusing the compiled nalgebra; what is checked — that the
+//! binary needs no checkout: the runtime's sources it compiles are the ones it writes into the
+//! fresh cache — depends on neither.
 
 mod common;
 
@@ -56,6 +58,7 @@ fn the_installed_moc_builds_an_fmu_outside_the_checkout() {
         .current_dir(work.path())
         .args(["build", "Decay.mo"])
         .env("MOC_CACHE_DIR", work.path().join("cache"))
+        .env("MOC_TARGET_DIR", fmu_build::target_dir())
         .env_remove("CARGO_TARGET_DIR")
         .output()
         .unwrap();

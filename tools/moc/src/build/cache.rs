@@ -12,9 +12,11 @@
 //!
 //! `<version>` is a hash of everything embedded, so a moc with other runtime sources writes
 //! them beside the old ones and never mixes the two. The cache is `$MOC_CACHE_DIR`, else
-//! `$XDG_CACHE_HOME/moc`, else `~/.cache/moc`. Within this repository `.cargo/config.toml`
-//! sets `MOC_CACHE_DIR` to `target/moc-cache` for what cargo runs (tests, `cargo run -p moc`),
-//! so that test builds stay in the checkout's target folder and warm.
+//! `$XDG_CACHE_HOME/moc`, else `~/.cache/moc`; `$MOC_TARGET_DIR` names another target folder.
+//! Within this repository `.cargo/config.toml` sets `MOC_CACHE_DIR` to `target/moc-cache` and
+//! `MOC_TARGET_DIR` to the workspace's own `target` for what cargo runs (tests, `cargo run -p
+//! moc`), so that test builds stay in the checkout and share the compiled nalgebra and
+//! standard libraries (host and cross) with the workspace's own FMU builds.
 
 use std::path::{Path, PathBuf};
 
@@ -28,10 +30,14 @@ pub use embedded::{CRATES, FILES, LOCK};
 /// The environment variable naming the cache folder.
 pub const CACHE_VARIABLE: &str = "MOC_CACHE_DIR";
 
+/// The environment variable naming another target folder than `<cache>/target`.
+pub const TARGET_VARIABLE: &str = "MOC_TARGET_DIR";
+
 /// A cache folder (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct Cache {
     root: PathBuf,
+    target: PathBuf,
 }
 
 /// A hash of the embedded sources, manifest and lock file: 16 hexadecimal digits.
@@ -69,12 +75,24 @@ impl Cache {
             .or_else(|| nonempty("XDG_CACHE_HOME").map(|d| d.join("moc")))
             .or_else(|| nonempty("HOME").map(|d| d.join(".cache/moc")))
             .map(Cache::at)
+            .map(|cache| match nonempty(TARGET_VARIABLE) {
+                Some(target) => cache.with_target(target),
+                None => cache,
+            })
             .ok_or(BuildError::NoCache)
     }
 
-    /// The cache at `root`.
+    /// The cache at `root`, compiling into `root/target`.
     pub fn at(root: impl Into<PathBuf>) -> Cache {
-        Cache { root: root.into() }
+        let root = root.into();
+        Cache { target: root.join("target"), root }
+    }
+
+    /// This cache compiling into `target` instead: a cargo target folder that may be shared
+    /// with other workspaces (cargo keeps each crate's artifacts apart by a hash of its
+    /// source, features, profile and compiler, and reuses those that agree).
+    pub fn with_target(self, target: impl Into<PathBuf>) -> Cache {
+        Cache { target: target.into(), ..self }
     }
 
     pub fn root(&self) -> &Path {
@@ -83,7 +101,7 @@ impl Cache {
 
     /// The target folder every generated crate is compiled into.
     pub fn target(&self) -> PathBuf {
-        self.root.join("target")
+        self.target.clone()
     }
 
     /// The folder of the generated crate of model `model_identifier`.
