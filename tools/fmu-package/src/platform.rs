@@ -339,7 +339,9 @@ fn candidates(default_cargo: PathBuf) -> Vec<Candidate> {
         (default_rustc, default_cargo, true),
         (system.0, system.1, false),
     ] {
-        if !default && !(rustc.is_file() && cargo.is_file()) {
+        // cargo's own choice is asked wherever it lives; Debian's only where it is installed.
+        let installed = rustc.is_file() && cargo.is_file();
+        if !default && !installed {
             continue;
         }
         let Some(sysroot) = sysroot(&rustc) else {
