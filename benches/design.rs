@@ -18,25 +18,13 @@ fn design(c: &mut Criterion) {
     let mut group = c.benchmark_group("frequency_response");
     group.throughput(Throughput::Elements(omegas.len() as u64));
     group.bench_function("10000_speeds", |b| {
-        b.iter(|| {
-            frequency_response(
-                &model,
-                &[("c_d", 300e3), ("alpha_d", 3000.0)],
-                "omega",
-                &omegas,
-            )
-            .unwrap()
-            .points
-            .len()
-        })
+        b.iter(|| frequency_response(&model, &[("c_d", 300e3), ("alpha_d", 3000.0)], "omega", &omegas).unwrap().points.len())
     });
     group.finish();
     let request = Request::over(50.0, 220.0, 35, Bounds::default(), Objective::default()).unwrap();
     let mut group = c.benchmark_group("schedule");
     group.sample_size(10);
-    group.bench_function("35_speeds", |b| {
-        b.iter(|| optimise(&request).unwrap().len())
-    });
+    group.bench_function("35_speeds", |b| b.iter(|| optimise(&request).unwrap().len()));
     group.finish();
 }
 

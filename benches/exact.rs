@@ -37,10 +37,7 @@ fn exact_step(c: &mut Criterion) {
         })
     });
 
-    for (name, by_exponential) in [
-        ("tractor_new_form_every_step_action", false),
-        ("tractor_new_form_every_step_exponential", true),
-    ] {
+    for (name, by_exponential) in [("tractor_new_form_every_step_action", false), ("tractor_new_form_every_step_exponential", true)] {
         let mut stepper = ExactStepper::new();
         let mut k: u64 = 0;
         group.bench_function(name, |b| {

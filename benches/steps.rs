@@ -24,9 +24,7 @@ fn tractor_engine_step(c: &mut Criterion) {
     group.throughput(Throughput::Elements(1));
     group.bench_function("step_1ms_through_fmi_import", |b| {
         b.iter(|| {
-            instance
-                .set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0])
-                .unwrap();
+            instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
             instance.do_step(k as f64 * h, h).unwrap();
             instance.get_real(&outputs, &mut values).unwrap();
             k += 1;
@@ -39,8 +37,7 @@ fn tractor_engine_step(c: &mut Criterion) {
     group.bench_function("grid_step_1ms_through_fmi_import", |b| {
         b.iter(|| {
             let (t, next) = (clock(k), clock(k + 1));
-            grid.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0])
-                .unwrap();
+            grid.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
             grid.do_step(t, next - t).unwrap();
             grid.get_real(&outputs, &mut values).unwrap();
             k += 1;
@@ -56,9 +53,7 @@ fn field_work_10s(c: &mut Criterion) {
     let mut group = c.benchmark_group("field_work");
     group.sample_size(10);
     group.throughput(Throughput::Elements(10_000));
-    group.bench_function("three_fmus_10s_1ms_jacobi", |b| {
-        b.iter(|| cosim::run(&system, &options).unwrap().len())
-    });
+    group.bench_function("three_fmus_10s_1ms_jacobi", |b| b.iter(|| cosim::run(&system, &options).unwrap().len()));
     group.finish();
 }
 

@@ -41,9 +41,7 @@ impl Engine {
         let mut values = [0.0; 4];
         for _ in 0..STEPS {
             let z1 = 0.01 * (7.0 * self.time).sin();
-            self.instance
-                .set_real(&self.inputs, &[self.speed, 300e3, z1, 5000.0])
-                .unwrap();
+            self.instance.set_real(&self.inputs, &[self.speed, 300e3, z1, 5000.0]).unwrap();
             self.instance.do_step(self.time, h).unwrap();
             self.instance.get_real(&self.outputs, &mut values).unwrap();
             self.time += h;
@@ -58,16 +56,11 @@ fn eight_instances(c: &mut Criterion) {
     let mut group = c.benchmark_group("eight_instances");
     group.sample_size(20);
     group.throughput(Throughput::Elements((INSTANCES * STEPS) as u64));
-    group.bench_function("sequential", |b| {
-        b.iter(|| engines.iter_mut().map(Engine::run).sum::<f64>())
-    });
+    group.bench_function("sequential", |b| b.iter(|| engines.iter_mut().map(Engine::run).sum::<f64>()));
     group.bench_function("eight_threads", |b| {
         b.iter(|| {
             std::thread::scope(|scope| {
-                let handles: Vec<_> = engines
-                    .iter_mut()
-                    .map(|e| scope.spawn(move || e.run()))
-                    .collect();
+                let handles: Vec<_> = engines.iter_mut().map(|e| scope.spawn(move || e.run())).collect();
                 handles.into_iter().map(|h| h.join().unwrap()).sum::<f64>()
             })
         })

@@ -2,8 +2,5 @@
 //! Rust cannot define).
 fn main() {
     println!("cargo:rerun-if-changed=c/logger.c");
-    cc::Build::new()
-        .file("c/logger.c")
-        .warnings(true)
-        .compile("fmu_tests_logger");
+    cc::Build::new().file("c/logger.c").warnings(true).compile("fmu_tests_logger");
 }

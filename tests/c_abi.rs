@@ -55,18 +55,7 @@ impl Host {
 
     fn instantiate_as(&mut self, fmu_type: c_int) -> Component {
         let callbacks = self.log.callbacks();
-        let c = call!(
-            self,
-            fmi2Instantiate(
-                self.name.as_ptr(),
-                fmu_type,
-                self.guid.as_ptr(),
-                null(),
-                &callbacks,
-                0,
-                0
-            )
-        );
+        let c = call!(self, fmi2Instantiate(self.name.as_ptr(), fmu_type, self.guid.as_ptr(), null(), &callbacks, 0, 0));
         assert!(!c.is_null());
         c
     }
@@ -74,10 +63,7 @@ impl Host {
     /// An instance in state StepComplete at t = 0.
     fn initialized(&mut self) -> Component {
         let c = self.instantiate();
-        assert_eq!(
-            call!(self, fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0)),
-            OK
-        );
+        assert_eq!(call!(self, fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 10.0)), OK);
         assert_eq!(call!(self, fmi2EnterInitializationMode(c)), OK);
         assert_eq!(call!(self, fmi2ExitInitializationMode(c)), OK);
         self.log.take();
@@ -101,11 +87,7 @@ impl Host {
         assert_eq!(entry.category, category, "{entry:?}");
         assert_eq!(entry.instance, "bad-input");
         for fragment in fragments {
-            assert!(
-                entry.message.contains(fragment),
-                "message {:?} lacks {fragment:?}",
-                entry.message
-            );
+            assert!(entry.message.contains(fragment), "message {:?} lacks {fragment:?}", entry.message);
         }
     }
 
@@ -130,89 +112,20 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
 
     // fmi2Instantiate: no callbacks, wrong GUID, an unknown fmuType, no name.
     let callbacks = h.log.callbacks();
-    let c = call!(
-        h,
-        fmi2Instantiate(
-            h.name.as_ptr(),
-            CO_SIMULATION,
-            h.guid.as_ptr(),
-            null(),
-            null(),
-            0,
-            0
-        )
-    );
+    let c = call!(h, fmi2Instantiate(h.name.as_ptr(), CO_SIMULATION, h.guid.as_ptr(), null(), null(), 0, 0));
     assert!(c.is_null());
     let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
-    let c = call!(
-        h,
-        fmi2Instantiate(
-            h.name.as_ptr(),
-            CO_SIMULATION,
-            wrong.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0
-        )
-    );
+    let c = call!(h, fmi2Instantiate(h.name.as_ptr(), CO_SIMULATION, wrong.as_ptr(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
-    h.expect(
-        ERROR,
-        ERROR,
-        &["fmi2Instantiate", "fmuGUID", "does not match"],
-    );
-    let c = call!(
-        h,
-        fmi2Instantiate(
-            h.name.as_ptr(),
-            2,
-            h.guid.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0
-        )
-    );
+    h.expect(ERROR, ERROR, &["fmi2Instantiate", "fmuGUID", "does not match"]);
+    let c = call!(h, fmi2Instantiate(h.name.as_ptr(), 2, h.guid.as_ptr(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
-    h.expect(
-        ERROR,
-        ERROR,
-        &[
-            "fmi2Instantiate",
-            "fmuType 2 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)",
-        ],
-    );
-    let c = call!(
-        h,
-        fmi2Instantiate(
-            null(),
-            CO_SIMULATION,
-            h.guid.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0
-        )
-    );
+    h.expect(ERROR, ERROR, &["fmi2Instantiate", "fmuType 2 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"]);
+    let c = call!(h, fmi2Instantiate(null(), CO_SIMULATION, h.guid.as_ptr(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
     let entries = h.log.take();
-    assert!(
-        entries.len() == 1 && entries[0].message.contains("instanceName"),
-        "{entries:?}"
-    );
-    let c = call!(
-        h,
-        fmi2Instantiate(
-            h.name.as_ptr(),
-            CO_SIMULATION,
-            null(),
-            null(),
-            &callbacks,
-            0,
-            0
-        )
-    );
+    assert!(entries.len() == 1 && entries[0].message.contains("instanceName"), "{entries:?}");
+    let c = call!(h, fmi2Instantiate(h.name.as_ptr(), CO_SIMULATION, null(), null(), &callbacks, 0, 0));
     assert!(c.is_null());
     h.expect(ERROR, ERROR, &["fmuGUID is NULL"]);
 
@@ -228,24 +141,14 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     call!(h, fmi2FreeInstance(freed));
     call!(h, fmi2FreeInstance(freed)); // a second free of the same pointer is ignored
     assert_eq!(call!(h, fmi2EnterInitializationMode(freed)), ERROR);
-    assert!(
-        h.log.take().is_empty(),
-        "nothing may be logged through a freed instance"
-    );
+    assert!(h.log.take().is_empty(), "nothing may be logged through a freed instance");
 
     // ----- Instantiated -----
     let c = h.instantiate();
     let unknown = CString::new("logEverything").unwrap();
     let categories = [unknown.as_ptr()];
     let s = call!(h, fmi2SetDebugLogging(c, 1, 1, categories.as_ptr()));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2SetDebugLogging",
-            "unknown log category \"logEverything\"",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2SetDebugLogging", "unknown log category \"logEverything\""]);
     let s = call!(h, fmi2SetDebugLogging(c, 1, 2, null()));
     h.expect(s, ERROR, &["categories is NULL"]);
     let s = call!(h, fmi2SetupExperiment(c, 1, f64::NAN, 0.0, 0, 0.0));
@@ -253,46 +156,17 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let s = call!(h, fmi2SetupExperiment(c, 0, 0.0, 5.0, 1, 1.0));
     h.expect(s, ERROR, &["stopTime 1", "startTime 5"]);
     let s = call!(h, fmi2ExitInitializationMode(c));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2ExitInitializationMode",
-            "not allowed in state Instantiated",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2ExitInitializationMode", "not allowed in state Instantiated"]);
     let s = call!(h, fmi2Terminate(c));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2Terminate", "not allowed in state Instantiated"],
-    );
+    h.expect(s, ERROR, &["fmi2Terminate", "not allowed in state Instantiated"]);
     let mut value = 0.0;
     let s = call!(h, fmi2GetReal(c, &vr::Y_D, 1, &mut value));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetReal", "not allowed in state Instantiated"],
-    );
+    h.expect(s, ERROR, &["fmi2GetReal", "not allowed in state Instantiated"]);
     let mut derivative = 0.0;
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::Y_D, 1, &vr::OMEGA, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2GetDirectionalDerivative",
-            "not allowed in state Instantiated",
-        ],
-    );
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::Y_D, 1, &vr::OMEGA, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "not allowed in state Instantiated"]);
     let s = call!(h, fmi2DoStep(c, 0.0, 1e-3, 1));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2DoStep", "not allowed in state Instantiated"],
-    );
+    h.expect(s, ERROR, &["fmi2DoStep", "not allowed in state Instantiated"]);
     let s = call!(h, fmi2SetReal(c, &vr::Y_D, 1, &1.0));
     h.expect(s, ERROR, &["\"y_d\"", "cannot be set"]);
     let s = call!(h, fmi2SetReal(c, &vr::C_D, 1, &f64::INFINITY));
@@ -307,84 +181,37 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let s = call!(h, fmi2SetString(c, &0, 1, &text.as_ptr()));
     h.expect(s, ERROR, &["no String variable has value reference 0"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::Y_D, 1, &1, &1.0));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2SetRealInputDerivatives",
-            "\"y_d\"",
-            "not a continuous input",
-        ],
-    );
-    let s = call!(
-        h,
-        fmi2SetRealInputDerivatives(c, &vr::OMEGA, 1, null(), &1.0)
-    );
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "\"y_d\"", "not a continuous input"]);
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::OMEGA, 1, null(), &1.0));
     h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "order is NULL"]);
     // FMU state: NULL pointers and handles, a pointer that is no state, bad bytes.
     let s = call!(h, fmi2GetFMUstate(c, null_mut()));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetFMUstate", "pointer to the state handle) is NULL"],
-    );
+    h.expect(s, ERROR, &["fmi2GetFMUstate", "pointer to the state handle) is NULL"]);
     let mut state: *mut c_void = foreign;
     let s = call!(h, fmi2GetFMUstate(c, &mut state));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetFMUstate", "neither NULL nor a live FMU state"],
-    );
+    h.expect(s, ERROR, &["fmi2GetFMUstate", "neither NULL nor a live FMU state"]);
     let s = call!(h, fmi2SetFMUstate(c, null_mut()));
     h.expect(s, ERROR, &["fmi2SetFMUstate", "FMUstate is NULL"]);
     let s = call!(h, fmi2SetFMUstate(c, foreign));
     h.expect(s, ERROR, &["fmi2SetFMUstate", "not a live FMU state"]);
     let s = call!(h, fmi2FreeFMUstate(c, null_mut()));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2FreeFMUstate", "pointer to the state handle) is NULL"],
-    );
+    h.expect(s, ERROR, &["fmi2FreeFMUstate", "pointer to the state handle) is NULL"]);
     let s = call!(h, fmi2FreeFMUstate(c, &mut state));
     h.expect(s, ERROR, &["fmi2FreeFMUstate", "not a live FMU state"]);
     assert_eq!(state, foreign, "a refused free leaves the handle");
     let mut size = 0usize;
     let s = call!(h, fmi2SerializedFMUstateSize(c, null_mut(), &mut size));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SerializedFMUstateSize", "FMUstate is NULL"],
-    );
+    h.expect(s, ERROR, &["fmi2SerializedFMUstateSize", "FMUstate is NULL"]);
     let mut bytes = [0 as c_char; 16];
-    let s = call!(
-        h,
-        fmi2SerializeFMUstate(c, foreign, bytes.as_mut_ptr(), bytes.len())
-    );
+    let s = call!(h, fmi2SerializeFMUstate(c, foreign, bytes.as_mut_ptr(), bytes.len()));
     h.expect(s, ERROR, &["fmi2SerializeFMUstate", "not a live FMU state"]);
     let mut state: *mut c_void = null_mut();
-    let s = call!(
-        h,
-        fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut state)
-    );
+    let s = call!(h, fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut state));
     h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "magic bytes"]);
     let s = call!(h, fmi2DeSerializeFMUstate(c, null(), 16, &mut state));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2DeSerializeFMUstate", "serializedState is NULL"],
-    );
-    let s = call!(
-        h,
-        fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), null_mut())
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2DeSerializeFMUstate",
-            "pointer to the state handle) is NULL",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "serializedState is NULL"]);
+    let s = call!(h, fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), null_mut()));
+    h.expect(s, ERROR, &["fmi2DeSerializeFMUstate", "pointer to the state handle) is NULL"]);
     assert!(state.is_null());
     // A good state in Instantiated, with NULL outputs for its size and bytes.
     let s = call!(h, fmi2GetFMUstate(c, &mut state));
@@ -392,11 +219,7 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let s = call!(h, fmi2SerializedFMUstateSize(c, state, null_mut()));
     h.expect(s, ERROR, &["fmi2SerializedFMUstateSize", "size is NULL"]);
     let s = call!(h, fmi2SerializeFMUstate(c, state, null_mut(), 100));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SerializeFMUstate", "serializedState is NULL"],
-    );
+    h.expect(s, ERROR, &["fmi2SerializeFMUstate", "serializedState is NULL"]);
     assert_eq!(call!(h, fmi2FreeFMUstate(c, &mut state)), OK);
     assert!(state.is_null());
 
@@ -405,47 +228,24 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     assert_eq!(call!(h, fmi2SetupExperiment(c, 1, 1e-9, 0.0, 1, 1.0)), OK);
     assert_eq!(call!(h, fmi2EnterInitializationMode(c)), OK);
     let s = call!(h, fmi2EnterInitializationMode(c));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2EnterInitializationMode",
-            "not allowed in state InitializationMode",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2EnterInitializationMode", "not allowed in state InitializationMode"]);
     assert_eq!(h.real(c, vr::C_D), 300e3);
     // A parameter that makes the model impossible: exit refuses, with the reason.
     assert_eq!(call!(h, fmi2SetReal(c, &vr::J0, 1, &10.0)), OK);
     let s = call!(h, fmi2ExitInitializationMode(c));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2ExitInitializationMode", "J0 = 10 kg.m2 is too small"],
-    );
+    h.expect(s, ERROR, &["fmi2ExitInitializationMode", "J0 = 10 kg.m2 is too small"]);
     assert_eq!(call!(h, fmi2SetReal(c, &vr::J0, 1, &3500.0)), OK);
     assert_eq!(call!(h, fmi2ExitInitializationMode(c)), OK);
 
     // ----- StepComplete -----
     let s = call!(h, fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetupExperiment", "not allowed in state StepComplete"],
-    );
+    h.expect(s, ERROR, &["fmi2SetupExperiment", "not allowed in state StepComplete"]);
     let s = call!(h, fmi2SetReal(c, &vr::M_D, 1, &400.0));
-    h.expect(
-        s,
-        ERROR,
-        &["\"m_d\"", "cannot be set in state StepComplete"],
-    );
+    h.expect(s, ERROR, &["\"m_d\"", "cannot be set in state StepComplete"]);
     let bad = [vr::OMEGA, 999];
     let mut values = [0.0; 2];
     let s = call!(h, fmi2GetReal(c, bad.as_ptr(), 2, values.as_mut_ptr()));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetReal", "no Real variable has value reference 999"],
-    );
+    h.expect(s, ERROR, &["fmi2GetReal", "no Real variable has value reference 999"]);
     let s = call!(h, fmi2GetReal(c, bad.as_ptr(), 2, null_mut()));
     h.expect(s, ERROR, &["value is NULL"]);
     let s = call!(h, fmi2SetReal(c, null(), 1, &1.0));
@@ -454,11 +254,7 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let pair = [vr::OMEGA, vr::C_D];
     let s = call!(h, fmi2SetReal(c, pair.as_ptr(), 2, nan_and_good.as_ptr()));
     h.expect(s, ERROR, &["\"omega\"", "NaN"]);
-    assert_eq!(
-        h.real(c, vr::C_D),
-        300e3,
-        "a rejected SetReal must set none of its values"
-    );
+    assert_eq!(h.real(c, vr::C_D), 300e3, "a rejected SetReal must set none of its values");
     let mut integer: c_int = 0;
     let s = call!(h, fmi2GetInteger(c, &7, 1, &mut integer));
     h.expect(s, ERROR, &["no Integer variable has value reference 7"]);
@@ -469,211 +265,59 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let s = call!(h, fmi2GetString(c, &0, 1, &mut string));
     h.expect(s, ERROR, &["no String variable has value reference 0"]);
     let mut derivative = -7.0;
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, null(), 1, &vr::OMEGA, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "vUnknown_ref is NULL"],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::OMEGA, 1, null(), &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "dvKnown is NULL"],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::OMEGA, 1, &1.0, null_mut())
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "dvUnknown is NULL"],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &999, 1, &vr::OMEGA, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2GetDirectionalDerivative",
-            "no Real variable has value reference 999",
-        ],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &999, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2GetDirectionalDerivative",
-            "known: no Real variable has value reference 999",
-        ],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::Y1, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "\"y1\"", "is an output"],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::M_D, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "\"m_d\"", "parameter"],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::OMEGA, 1, &vr::C_D, 1, &1.0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "\"omega\"", "is an input"],
-    );
-    let s = call!(
-        h,
-        fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::OMEGA, 1, &f64::NAN, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDirectionalDerivative", "seed NaN", "\"omega\""],
-    );
-    assert_eq!(
-        derivative, -7.0,
-        "a rejected fmi2GetDirectionalDerivative must write nothing"
-    );
+    let s = call!(h, fmi2GetDirectionalDerivative(c, null(), 1, &vr::OMEGA, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "vUnknown_ref is NULL"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::OMEGA, 1, null(), &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "dvKnown is NULL"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::OMEGA, 1, &1.0, null_mut()));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "dvUnknown is NULL"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &999, 1, &vr::OMEGA, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "no Real variable has value reference 999"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &999, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "known: no Real variable has value reference 999"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::Y1, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "\"y1\"", "is an output"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::M_D, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "\"m_d\"", "parameter"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::OMEGA, 1, &vr::C_D, 1, &1.0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "\"omega\"", "is an input"]);
+    let s = call!(h, fmi2GetDirectionalDerivative(c, &vr::F_U, 1, &vr::OMEGA, 1, &f64::NAN, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetDirectionalDerivative", "seed NaN", "\"omega\""]);
+    assert_eq!(derivative, -7.0, "a rejected fmi2GetDirectionalDerivative must write nothing");
     // The derivative of a state's output with respect to that state is 1.
-    assert_eq!(
-        call!(
-            h,
-            fmi2GetDirectionalDerivative(c, &vr::Y_D, 1, &vr::Y_D, 1, &1.0, &mut derivative)
-        ),
-        OK
-    );
+    assert_eq!(call!(h, fmi2GetDirectionalDerivative(c, &vr::Y_D, 1, &vr::Y_D, 1, &1.0, &mut derivative)), OK);
     assert_eq!(derivative, 1.0);
     derivative = 7.0;
-    let s = call!(
-        h,
-        fmi2GetRealOutputDerivatives(c, &vr::OMEGA, 1, &1, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetRealOutputDerivatives", "\"omega\"", "not an output"],
-    );
-    let s = call!(
-        h,
-        fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &0, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetRealOutputDerivatives", "order 0 is not allowed"],
-    );
-    let s = call!(
-        h,
-        fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &2, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetRealOutputDerivatives", "order 2 is not supported"],
-    );
-    let s = call!(
-        h,
-        fmi2GetRealOutputDerivatives(c, &999, 1, &1, &mut derivative)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2GetRealOutputDerivatives",
-            "no Real variable has value reference 999",
-        ],
-    );
-    let s = call!(
-        h,
-        fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &1, null_mut())
-    );
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::OMEGA, 1, &1, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "\"omega\"", "not an output"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &0, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "order 0 is not allowed"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &2, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "order 2 is not supported"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &999, 1, &1, &mut derivative));
+    h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "no Real variable has value reference 999"]);
+    let s = call!(h, fmi2GetRealOutputDerivatives(c, &vr::Y_D, 1, &1, null_mut()));
     h.expect(s, ERROR, &["fmi2GetRealOutputDerivatives", "value is NULL"]);
     assert_eq!(derivative, 7.0, "a rejected call writes nothing");
-    let s = call!(
-        h,
-        fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &1, &f64::NAN)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2SetRealInputDerivatives",
-            "\"M_res\"",
-            "not a finite number",
-        ],
-    );
+    let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &1, &f64::NAN));
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "\"M_res\"", "not a finite number"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &2, &1.0));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetRealInputDerivatives", "order 2 is not supported"],
-    );
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "order 2 is not supported"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::M_RES, 1, &0, &1.0));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetRealInputDerivatives", "order 0 is not allowed"],
-    );
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "order 0 is not allowed"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, &999, 1, &1, &1.0));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2SetRealInputDerivatives",
-            "no Real variable has value reference 999",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "no Real variable has value reference 999"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, null(), 1, &1, &1.0));
     h.expect(s, ERROR, &["fmi2SetRealInputDerivatives", "vr is NULL"]);
     let s = call!(h, fmi2SetRealInputDerivatives(c, &vr::C_D, 1, &1, &-1e9));
-    assert_eq!(
-        s, OK,
-        "a derivative is checked against the range when the step uses it"
-    );
+    assert_eq!(s, OK, "a derivative is checked against the range when the step uses it");
     let s = call!(h, fmi2DoStep(c, 0.0, 1e-3, 1));
     h.expect(s, ERROR, &["fmi2DoStep", "\"c_d\"", "outside its range"]);
-    assert_eq!(
-        call!(h, fmi2SetRealInputDerivatives(c, &vr::C_D, 1, &1, &0.0)),
-        OK
-    );
+    assert_eq!(call!(h, fmi2SetRealInputDerivatives(c, &vr::C_D, 1, &1, &0.0)), OK);
     let s = call!(h, fmi2CancelStep(c));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2CancelStep", "not allowed in state StepComplete"],
-    );
+    h.expect(s, ERROR, &["fmi2CancelStep", "not allowed in state StepComplete"]);
     let s = call!(h, fmi2DoStep(c, 0.5, 1e-3, 1));
-    h.expect(
-        s,
-        ERROR,
-        &["currentCommunicationPoint 0.5 is not the FMU's time 0"],
-    );
+    h.expect(s, ERROR, &["currentCommunicationPoint 0.5 is not the FMU's time 0"]);
     let s = call!(h, fmi2DoStep(c, 0.0, 0.0, 1));
     h.expect(s, ERROR, &["communicationStepSize 0 must be positive"]);
     let s = call!(h, fmi2DoStep(c, 0.0, -1e-3, 1));
@@ -686,25 +330,13 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     let s = call!(h, fmi2GetStatus(c, 0, &mut status));
     h.expect(s, DISCARD, &["fmi2DoStepStatus is not available"]);
     let s = call!(h, fmi2GetIntegerStatus(c, 2, &mut integer));
-    h.expect(
-        s,
-        DISCARD,
-        &["fmi2LastSuccessfulTime as an Integer is not available"],
-    );
+    h.expect(s, DISCARD, &["fmi2LastSuccessfulTime as an Integer is not available"]);
     let s = call!(h, fmi2GetStringStatus(c, 1, &mut string));
-    h.expect(
-        s,
-        DISCARD,
-        &["fmi2PendingStatus as a String is not available"],
-    );
+    h.expect(s, DISCARD, &["fmi2PendingStatus as a String is not available"]);
     let s = call!(h, fmi2GetRealStatus(c, 2, null_mut()));
     h.expect(s, ERROR, &["value is NULL"]);
     let s = call!(h, fmi2GetBooleanStatus(c, 2, &mut flag));
-    h.expect(
-        s,
-        DISCARD,
-        &["fmi2LastSuccessfulTime as a Boolean is not available"],
-    );
+    h.expect(s, DISCARD, &["fmi2LastSuccessfulTime as a Boolean is not available"]);
 
     // After all that the instance steps normally and reports its state.
     assert_eq!(call!(h, fmi2DoStep(c, 0.0, 0.5, 1)), OK);
@@ -718,24 +350,10 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     // itself an output: dy_d/dt = y_d_dot.
     let mut rates = [0.0; 2];
     let pair = [vr::Y_D, vr::PHI];
-    assert_eq!(
-        call!(
-            h,
-            fmi2GetRealOutputDerivatives(c, pair.as_ptr(), 2, [1, 1].as_ptr(), rates.as_mut_ptr())
-        ),
-        OK
-    );
+    assert_eq!(call!(h, fmi2GetRealOutputDerivatives(c, pair.as_ptr(), 2, [1, 1].as_ptr(), rates.as_mut_ptr())), OK);
     let (y_d_dot, phi_dot) = (h.real(c, vr::Y_D_DOT), h.real(c, vr::PHI_DOT));
-    assert!(
-        (rates[0] - y_d_dot).abs() <= 1e-6 * y_d_dot.abs(),
-        "{} vs {y_d_dot}",
-        rates[0]
-    );
-    assert!(
-        (rates[1] - phi_dot).abs() <= 1e-6 * phi_dot.abs(),
-        "{} vs {phi_dot}",
-        rates[1]
-    );
+    assert!((rates[0] - y_d_dot).abs() <= 1e-6 * y_d_dot.abs(), "{} vs {y_d_dot}", rates[0]);
+    assert!((rates[1] - phi_dot).abs() <= 1e-6 * phi_dot.abs(), "{} vs {phi_dot}", rates[1]);
     assert!(h.log.take().is_empty());
 
     // ----- Terminated -----
@@ -756,19 +374,12 @@ fn every_exported_function_rejects_bad_input_and_the_process_survives() {
     assert_eq!(call!(h, fmi2SetDebugLogging(c, 1, 0, null())), OK);
     assert_eq!(call!(h, fmi2DoStep(c, 0.0, 0.1, 1)), OK);
     let entries = h.log.take();
-    assert!(
-        entries
-            .iter()
-            .any(|e| e.category == "logSolver" && e.message.contains("exact discretization")),
-        "{entries:?}"
-    );
+    assert!(entries.iter().any(|e| e.category == "logSolver" && e.message.contains("exact discretization")), "{entries:?}");
     call!(h, fmi2FreeInstance(c));
 
     model_exchange_rejects_bad_input(&mut h);
 
-    let missing: Vec<&str> = fmu_runtime::exported_functions()
-        .filter(|f| !h.covered.contains(f))
-        .collect();
+    let missing: Vec<&str> = fmu_runtime::exported_functions().filter(|f| !h.covered.contains(f)).collect();
     assert!(missing.is_empty(), "functions never called: {missing:?}");
 }
 
@@ -783,44 +394,17 @@ fn model_exchange_rejects_bad_input(h: &mut Host) {
 
     // ----- Instantiated -----
     let s = call!(h, fmi2GetDerivatives(c, b, nx));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDerivatives", "not allowed in state Instantiated"],
-    );
+    h.expect(s, ERROR, &["fmi2GetDerivatives", "not allowed in state Instantiated"]);
     let s = call!(h, fmi2SetTime(c, 0.0));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetTime", "not allowed in state Instantiated"],
-    );
+    h.expect(s, ERROR, &["fmi2SetTime", "not allowed in state Instantiated"]);
     let s = call!(h, fmi2GetNominalsOfContinuousStates(c, null_mut(), nx));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetNominalsOfContinuousStates", "x_nominal is NULL"],
-    );
+    h.expect(s, ERROR, &["fmi2GetNominalsOfContinuousStates", "x_nominal is NULL"]);
     let s = call!(h, fmi2GetNominalsOfContinuousStates(c, b, nx + 1));
-    h.expect(
-        s,
-        ERROR,
-        &[&format!(
-            "nx = {}, but the model has {nx} continuous states",
-            nx + 1
-        )],
-    );
+    h.expect(s, ERROR, &[&format!("nx = {}, but the model has {nx} continuous states", nx + 1)]);
     assert_eq!(call!(h, fmi2GetNominalsOfContinuousStates(c, b, nx)), OK);
     assert!(buffer[..nx].iter().all(|&n| n > 0.0), "{buffer:?}");
     let s = call!(h, fmi2DoStep(c, 0.0, 1e-3, 1));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2DoStep",
-            "a Co-Simulation function",
-            "instantiated for Model Exchange",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2DoStep", "a Co-Simulation function", "instantiated for Model Exchange"]);
 
     // ----- InitializationMode -----
     assert_eq!(call!(h, fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)), OK);
@@ -829,149 +413,58 @@ fn model_exchange_rejects_bad_input(h: &mut Host) {
     h.expect(s, ERROR, &["fmi2GetContinuousStates", "x is NULL"]);
     let mut z = [0.0];
     let s = call!(h, fmi2GetEventIndicators(c, z.as_mut_ptr(), 1));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2GetEventIndicators",
-            "ni = 1, but the model has 0 event indicators",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2GetEventIndicators", "ni = 1, but the model has 0 event indicators"]);
     assert_eq!(call!(h, fmi2GetEventIndicators(c, null_mut(), 0)), OK);
     let s = call!(h, fmi2EnterEventMode(c));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2EnterEventMode",
-            "not allowed in state InitializationMode",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2EnterEventMode", "not allowed in state InitializationMode"]);
     assert_eq!(call!(h, fmi2ExitInitializationMode(c)), OK);
 
     // ----- EventMode -----
     let s = call!(h, fmi2SetContinuousStates(c, b, nx));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetContinuousStates", "not allowed in state EventMode"],
-    );
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", "not allowed in state EventMode"]);
     let (mut enter, mut terminate) = (7, 7);
-    let s = call!(
-        h,
-        fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2CompletedIntegratorStep",
-            "not allowed in state EventMode",
-        ],
-    );
+    let s = call!(h, fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate));
+    h.expect(s, ERROR, &["fmi2CompletedIntegratorStep", "not allowed in state EventMode"]);
     let s = call!(h, fmi2NewDiscreteStates(c, null_mut()));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2NewDiscreteStates", "fmi2EventInfo is NULL"],
-    );
-    let mut info = EventInfo {
-        new_discrete_states_needed: 7,
-        next_event_time_defined: 7,
-        ..Default::default()
-    };
+    h.expect(s, ERROR, &["fmi2NewDiscreteStates", "fmi2EventInfo is NULL"]);
+    let mut info = EventInfo { new_discrete_states_needed: 7, next_event_time_defined: 7, ..Default::default() };
     assert_eq!(call!(h, fmi2NewDiscreteStates(c, &mut info)), OK);
-    assert_eq!(
-        info,
-        EventInfo::default(),
-        "no events: nothing needed, no time event"
-    );
+    assert_eq!(info, EventInfo::default(), "no events: nothing needed, no time event");
     let s = call!(h, fmi2SetReal(c, &vr::M_D, 1, &400.0));
     h.expect(s, ERROR, &["\"m_d\"", "cannot be set in state EventMode"]);
     assert_eq!(call!(h, fmi2EnterContinuousTimeMode(c)), OK);
 
     // ----- ContinuousTimeMode -----
     let s = call!(h, fmi2EnterContinuousTimeMode(c));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2EnterContinuousTimeMode",
-            "not allowed in state ContinuousTimeMode",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2EnterContinuousTimeMode", "not allowed in state ContinuousTimeMode"]);
     let s = call!(h, fmi2NewDiscreteStates(c, &mut info));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2NewDiscreteStates",
-            "not allowed in state ContinuousTimeMode",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2NewDiscreteStates", "not allowed in state ContinuousTimeMode"]);
     let mut x0 = vec![0.0; nx];
-    assert_eq!(
-        call!(h, fmi2GetContinuousStates(c, x0.as_mut_ptr(), nx)),
-        OK
-    );
+    assert_eq!(call!(h, fmi2GetContinuousStates(c, x0.as_mut_ptr(), nx)), OK);
     let mut dx0 = vec![0.0; nx];
     assert_eq!(call!(h, fmi2GetDerivatives(c, dx0.as_mut_ptr(), nx)), OK);
     let s = call!(h, fmi2SetTime(c, f64::NAN));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetTime", "time NaN is not a finite number"],
-    );
+    h.expect(s, ERROR, &["fmi2SetTime", "time NaN is not a finite number"]);
     let mut bad = x0.clone();
     bad[2] = f64::NAN;
     let s = call!(h, fmi2SetContinuousStates(c, bad.as_ptr(), nx));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetContinuousStates", "x[2] = NaN", "\"y_d\""],
-    );
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", "x[2] = NaN", "\"y_d\""]);
     let s = call!(h, fmi2SetContinuousStates(c, x0.as_ptr(), nx - 1));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetContinuousStates", &format!("nx = {}", nx - 1)],
-    );
+    h.expect(s, ERROR, &["fmi2SetContinuousStates", &format!("nx = {}", nx - 1)]);
     let s = call!(h, fmi2SetContinuousStates(c, null(), nx));
     h.expect(s, ERROR, &["fmi2SetContinuousStates", "x is NULL"]);
     buffer.fill(7.0);
     let s = call!(h, fmi2GetDerivatives(c, buffer.as_mut_ptr(), nx + 1));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2GetDerivatives", &format!("nx = {}", nx + 1)],
-    );
-    assert!(
-        buffer.iter().all(|&v| v == 7.0),
-        "a rejected call writes nothing"
-    );
+    h.expect(s, ERROR, &["fmi2GetDerivatives", &format!("nx = {}", nx + 1)]);
+    assert!(buffer.iter().all(|&v| v == 7.0), "a rejected call writes nothing");
     let s = call!(h, fmi2GetDerivatives(c, null_mut(), nx));
     h.expect(s, ERROR, &["fmi2GetDerivatives", "derivatives is NULL"]);
-    let s = call!(
-        h,
-        fmi2CompletedIntegratorStep(c, 1, null_mut(), &mut terminate)
-    );
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2CompletedIntegratorStep", "enterEventMode is NULL"],
-    );
+    let s = call!(h, fmi2CompletedIntegratorStep(c, 1, null_mut(), &mut terminate));
+    h.expect(s, ERROR, &["fmi2CompletedIntegratorStep", "enterEventMode is NULL"]);
     let s = call!(h, fmi2CompletedIntegratorStep(c, 1, &mut enter, null_mut()));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2CompletedIntegratorStep", "terminateSimulation is NULL"],
-    );
+    h.expect(s, ERROR, &["fmi2CompletedIntegratorStep", "terminateSimulation is NULL"]);
     let s = call!(h, fmi2SetReal(c, &vr::M_D, 1, &400.0));
-    h.expect(
-        s,
-        ERROR,
-        &["\"m_d\"", "cannot be set in state ContinuousTimeMode"],
-    );
+    h.expect(s, ERROR, &["\"m_d\"", "cannot be set in state ContinuousTimeMode"]);
     let s = call!(h, fmi2GetRealStatus(c, 2, &mut 0.0));
     h.expect(s, ERROR, &["fmi2GetRealStatus", "a Co-Simulation function"]);
     // Nothing changed: the same state and the same derivatives.
@@ -981,13 +474,7 @@ fn model_exchange_rejects_bad_input(h: &mut Host) {
     let mut dx = vec![0.0; nx];
     assert_eq!(call!(h, fmi2GetDerivatives(c, dx.as_mut_ptr(), nx)), OK);
     assert_eq!(dx, dx0);
-    assert_eq!(
-        call!(
-            h,
-            fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate)
-        ),
-        OK
-    );
+    assert_eq!(call!(h, fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate)), OK);
     assert_eq!((enter, terminate), (0, 0));
     // A state the host sets is what fmi2GetReal reports on.
     let mut moved = x0.clone();
@@ -1002,44 +489,22 @@ fn model_exchange_rejects_bad_input(h: &mut Host) {
     buffer.fill(7.0);
     let s = call!(h, fmi2GetDerivatives(c, buffer.as_mut_ptr(), nx));
     h.expect(s, DISCARD, &["fmi2GetDerivatives", "the derivative \"der("]);
-    assert!(
-        buffer.iter().all(|&v| v == 7.0),
-        "a discarded call writes nothing"
-    );
+    assert!(buffer.iter().all(|&v| v == 7.0), "a discarded call writes nothing");
     assert_eq!(call!(h, fmi2EnterEventMode(c)), OK);
 
     // ----- Terminated -----
     assert_eq!(call!(h, fmi2Terminate(c)), OK);
     let s = call!(h, fmi2SetTime(c, 1.0));
-    h.expect(
-        s,
-        ERROR,
-        &["fmi2SetTime", "not allowed in state Terminated"],
-    );
+    h.expect(s, ERROR, &["fmi2SetTime", "not allowed in state Terminated"]);
     assert_eq!(call!(h, fmi2Reset(c)), OK);
     let s = call!(h, fmi2GetContinuousStates(c, x.as_mut_ptr(), nx));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2GetContinuousStates",
-            "not allowed in state Instantiated",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2GetContinuousStates", "not allowed in state Instantiated"]);
     call!(h, fmi2FreeInstance(c));
 
     // A Model Exchange function on a Co-Simulation instance.
     let c = h.initialized();
     let s = call!(h, fmi2SetTime(c, 1.0));
-    h.expect(
-        s,
-        ERROR,
-        &[
-            "fmi2SetTime",
-            "a Model Exchange function",
-            "instantiated for Co-Simulation",
-        ],
-    );
+    h.expect(s, ERROR, &["fmi2SetTime", "a Model Exchange function", "instantiated for Co-Simulation"]);
     call!(h, fmi2FreeInstance(c));
     assert!(h.log.take().is_empty());
 }
@@ -1082,9 +547,5 @@ fn instances_in_one_process_are_independent() {
 fn the_fmu_binary_links_no_xml_zip_or_importer_code() {
     let binary = fmu_tests::unpacked_tractor_fmu().join("binaries/linux64/TractorEngine.so");
     let foreign = fmu_tests::foreign_crates_in(&binary);
-    assert!(
-        foreign.is_empty(),
-        "{} contains code of {foreign:?}",
-        binary.display()
-    );
+    assert!(foreign.is_empty(), "{} contains code of {foreign:?}", binary.display());
 }

@@ -15,15 +15,8 @@ const STEP_NS: i64 = 1_000_000;
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(|h| h.trim_matches('"').to_owned())
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
-        .collect();
+    let header = lines.next().unwrap().split(',').map(|h| h.trim_matches('"').to_owned()).collect();
+    let rows = lines.map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect()).collect();
     (header, rows)
 }
 
@@ -43,23 +36,13 @@ fn ours(system: &Path, algorithm: Algorithm) -> Results {
 
 /// Largest difference over the run, relative to the column's largest magnitude.
 fn worst_difference<A: AsRef<[f64]>, B: AsRef<[f64]>>(a: &[A], b: &[B], column: usize) -> f64 {
-    let scale = a
-        .iter()
-        .map(|r| r.as_ref()[column].abs())
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x.as_ref()[column] - y.as_ref()[column]).abs())
-        .fold(0.0, f64::max)
-        / scale
+    let scale = a.iter().map(|r| r.as_ref()[column].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    a.iter().zip(b).map(|(x, y)| (x.as_ref()[column] - y.as_ref()[column]).abs()).fold(0.0, f64::max) / scale
 }
 
 #[test]
 fn libcosim_and_our_master_agree_on_the_field_work_system() {
-    let out = fmu_build::target_dir()
-        .join("fmu-tests")
-        .join(format!("cosim-{}", std::process::id()));
+    let out = fmu_build::target_dir().join("fmu-tests").join(format!("cosim-{}", std::process::id()));
     let assembled = field_work::assemble(&out).unwrap();
     let python = fmu_tests::python_env();
 
@@ -94,40 +77,20 @@ fn libcosim_and_our_master_agree_on_the_field_work_system() {
     for (k, name) in results.names.iter().enumerate() {
         let diff = worst_difference(mine, &theirs, k + 1);
         println!("{name}: largest relative difference {diff:e}");
-        let differing = mine
-            .iter()
-            .zip(&theirs)
-            .filter(|(m, t)| m[k + 1].to_bits() != t[k + 1].to_bits())
-            .count();
-        assert_eq!(
-            differing,
-            0,
-            "{name}: {differing} of {} values differ, by up to {diff:e} relative",
-            mine.len()
-        );
+        let differing = mine.iter().zip(&theirs).filter(|(m, t)| m[k + 1].to_bits() != t[k + 1].to_bits()).count();
+        assert_eq!(differing, 0, "{name}: {differing} of {} values differ, by up to {diff:e} relative", mine.len());
     }
     // The system does something: the load surges reach the supports and the power unit.
     let c_d = results.column("SupportController.c_d").unwrap();
-    assert!(
-        c_d.iter().cloned().fold(f64::INFINITY, f64::min) < 3.3e5
-            && c_d.iter().cloned().fold(0.0, f64::max) > 3.4e5
-    );
+    assert!(c_d.iter().cloned().fold(f64::INFINITY, f64::min) < 3.3e5 && c_d.iter().cloned().fold(0.0, f64::max) > 3.4e5);
     let y_d = results.column("TractorEngine.y_d").unwrap();
     assert!(y_d.iter().map(|v| v.abs()).fold(0.0, f64::max) > 1e-4);
 
     // Gauss–Seidel: a different order, so not the same numbers, but the same motion.
     let gs = ours(&assembled.folder, Algorithm::GaussSeidel);
-    let y = results
-        .names
-        .iter()
-        .position(|n| n == "TractorEngine.y_d")
-        .unwrap()
-        + 1;
+    let y = results.names.iter().position(|n| n == "TractorEngine.y_d").unwrap() + 1;
     let gs_rows: Vec<&[f64]> = gs.rows().collect();
     let diff = worst_difference(&rows, &gs_rows, y);
-    assert!(
-        diff > 0.0 && diff < 0.05,
-        "Gauss-Seidel vs Jacobi on y_d: {diff:e}"
-    );
+    assert!(diff > 0.0 && diff < 0.05, "Gauss-Seidel vs Jacobi on y_d: {diff:e}");
     std::fs::remove_dir_all(&out).ok();
 }

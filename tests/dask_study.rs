@@ -26,15 +26,10 @@ omega,c_d,alpha_d
 90,350e3,4000
 ";
 
-const SETTINGS: SteadyState = SteadyState {
-    settle_time: 4.0,
-    step: 1e-3,
-};
+const SETTINGS: SteadyState = SteadyState { settle_time: 4.0, step: 1e-3 };
 
 fn work_dir(name: &str) -> PathBuf {
-    let dir = fmu_build::target_dir()
-        .join("fmu-tests")
-        .join(format!("dask-study-{name}-{}", std::process::id()));
+    let dir = fmu_build::target_dir().join("fmu-tests").join(format!("dask-study-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -53,12 +48,7 @@ fn dask(python: &Path, points: &Path, out: &Path, fmu: &Path) -> (bool, String, 
         .args(["--points".as_ref(), points.as_os_str()])
         .args(["--out".as_ref(), out.as_os_str()])
         .args(["--fmu".as_ref(), fmu.as_os_str()])
-        .args([
-            "--settle",
-            &SETTINGS.settle_time.to_string(),
-            "--step",
-            &SETTINGS.step.to_string(),
-        ])
+        .args(["--settle", &SETTINGS.settle_time.to_string(), "--step", &SETTINGS.step.to_string()])
         .output()
         .expect("running examples/dask-study/study.py");
     (
@@ -71,13 +61,7 @@ fn dask(python: &Path, points: &Path, out: &Path, fmu: &Path) -> (bool, String, 
 fn rows(csv: &str) -> (String, Vec<Vec<f64>>) {
     let mut lines = csv.lines();
     let header = lines.next().expect("a header").to_owned();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|c| c.parse().unwrap_or_else(|_| panic!("{c:?} in {l:?}")))
-                .collect()
-        })
-        .collect();
+    let rows = lines.map(|l| l.split(',').map(|c| c.parse().unwrap_or_else(|_| panic!("{c:?} in {l:?}"))).collect()).collect();
     (header, rows)
 }
 
@@ -91,8 +75,7 @@ fn dask_study_agrees_with_the_local_run() {
 
     let local_csv = dir.join("local.csv");
     let start = Instant::now();
-    let summary = doe::run_file(&points, &local_csv, fmu, SETTINGS, false)
-        .unwrap_or_else(|e| panic!("local study: {e}"));
+    let summary = doe::run_file(&points, &local_csv, fmu, SETTINGS, false).unwrap_or_else(|e| panic!("local study: {e}"));
     let local_seconds = start.elapsed().as_secs_f64();
     assert_eq!(summary.points, 8);
     assert_eq!(summary.steps_per_point, 4000);
@@ -108,10 +91,7 @@ fn dask_study_agrees_with_the_local_run() {
     let remote = std::fs::read_to_string(&dask_csv).unwrap();
     let (local_header, local_rows) = rows(&local);
     let (dask_header, dask_rows) = rows(&remote);
-    assert_eq!(
-        local_header,
-        "omega,c_d,alpha_d,amplitude_y_d,phase_y_d,amplitude_F_d,phase_F_d"
-    );
+    assert_eq!(local_header, "omega,c_d,alpha_d,amplitude_y_d,phase_y_d,amplitude_F_d,phase_F_d");
     assert_eq!(dask_header, local_header);
     assert_eq!(local_rows.len(), 8);
     assert_eq!(dask_rows.len(), 8);
@@ -136,10 +116,7 @@ fn dask_study_agrees_with_the_local_run() {
          (script, cluster start included); max relative difference local vs Dask {worst:e}, {bitwise} of {total} values bit for bit",
         SETTINGS.settle_time, SETTINGS.step
     );
-    assert!(
-        worst <= 1e-12,
-        "local and Dask results differ by {worst:e} relative"
-    );
+    assert!(worst <= 1e-12, "local and Dask results differ by {worst:e} relative");
     // Both write numbers as Rust's `{}` does: the files are the same text.
     assert_eq!(remote, local, "the two result files differ as text");
 }
@@ -150,93 +127,39 @@ fn bad_points_fail_on_both_sides_with_the_same_message_and_write_nothing() {
     let fmu = fmu_tests::tractor_fmu();
     let dir = work_dir("bad");
     let cases: [(&str, &str, &str); 5] = [
-        (
-            "unknown",
-            "omega,c_dd\n100,3e5\n",
-            ":1: column 2: unknown variable c_dd: TractorEngine has no variable of that name",
-        ),
-        (
-            "output",
-            "# outputs cannot be set\nomega,y_d\n100,0\n",
-            ":2: column 2: y_d cannot be set (causality output, variability continuous)",
-        ),
-        (
-            "number",
-            "omega,c_d\n100,3e5\n120,3e5x\n",
-            ":3: column 2 (c_d): \"3e5x\" is not a number",
-        ),
-        (
-            "empty",
-            "# nothing\nomega,c_d\n",
-            ":2: the study has no points: a header and no rows",
-        ),
-        (
-            "count",
-            "omega,c_d\n100\n",
-            ":2: expected 2 values (omega, c_d), found 1",
-        ),
+        ("unknown", "omega,c_dd\n100,3e5\n", ":1: column 2: unknown variable c_dd: TractorEngine has no variable of that name"),
+        ("output", "# outputs cannot be set\nomega,y_d\n100,0\n", ":2: column 2: y_d cannot be set (causality output, variability continuous)"),
+        ("number", "omega,c_d\n100,3e5\n120,3e5x\n", ":3: column 2 (c_d): \"3e5x\" is not a number"),
+        ("empty", "# nothing\nomega,c_d\n", ":2: the study has no points: a header and no rows"),
+        ("count", "omega,c_d\n100\n", ":2: expected 2 values (omega, c_d), found 1"),
     ];
     for (name, text, expected) in cases {
         let points = dir.join(format!("{name}.csv"));
         std::fs::write(&points, text).unwrap();
         let local_out = dir.join(format!("{name}-local.csv"));
-        let error = doe::run_file(&points, &local_out, fmu, SETTINGS, false)
-            .expect_err(name)
-            .to_string();
-        assert!(
-            error.starts_with(&format!("{}{expected}", points.display())),
-            "{name}: {error}"
-        );
-        assert!(
-            !local_out.exists(),
-            "{name}: the local run wrote {}",
-            local_out.display()
-        );
+        let error = doe::run_file(&points, &local_out, fmu, SETTINGS, false).expect_err(name).to_string();
+        assert!(error.starts_with(&format!("{}{expected}", points.display())), "{name}: {error}");
+        assert!(!local_out.exists(), "{name}: the local run wrote {}", local_out.display());
 
         let dask_out = dir.join(format!("{name}-dask.csv"));
         let (ok, stdout, stderr) = dask(&python, &points, &dask_out, fmu);
         assert!(!ok, "{name}: study.py accepted it:\n{stdout}");
         assert_eq!(stderr.trim_end(), format!("study.py: {error}"), "{name}");
-        assert!(
-            !dask_out.exists(),
-            "{name}: study.py wrote {}",
-            dask_out.display()
-        );
+        assert!(!dask_out.exists(), "{name}: study.py wrote {}", dask_out.display());
     }
     // Settings: the same check on both sides.
     let points = dir.join("good.csv");
     std::fs::write(&points, "omega\n100\n").unwrap();
-    let bad = SteadyState {
-        settle_time: 4.0,
-        step: 0.0,
-    };
-    let error = doe::run_file(&points, &dir.join("out.csv"), fmu, bad, false)
-        .expect_err("step 0")
-        .to_string();
-    assert_eq!(
-        error,
-        "the step must be a positive number of seconds, not 0"
-    );
+    let bad = SteadyState { settle_time: 4.0, step: 0.0 };
+    let error = doe::run_file(&points, &dir.join("out.csv"), fmu, bad, false).expect_err("step 0").to_string();
+    assert_eq!(error, "the step must be a positive number of seconds, not 0");
     let output = Command::new(&python)
         .arg(script())
-        .args([
-            "--points".as_ref(),
-            points.as_os_str(),
-            "--out".as_ref(),
-            dir.join("out.csv").as_os_str(),
-        ])
-        .args([
-            "--fmu".as_ref(),
-            fmu.as_os_str(),
-            "--step".as_ref(),
-            "0".as_ref(),
-        ])
+        .args(["--points".as_ref(), points.as_os_str(), "--out".as_ref(), dir.join("out.csv").as_os_str()])
+        .args(["--fmu".as_ref(), fmu.as_os_str(), "--step".as_ref(), "0".as_ref()])
         .output()
         .unwrap();
     assert!(!output.status.success());
-    assert_eq!(
-        String::from_utf8_lossy(&output.stderr).trim_end(),
-        format!("study.py: {error}")
-    );
+    assert_eq!(String::from_utf8_lossy(&output.stderr).trim_end(), format!("study.py: {error}"));
     assert!(!dir.join("out.csv").exists());
 }

@@ -18,18 +18,12 @@ const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
 
 fn api() -> Api {
-    Api::load(&fmu_tests::unpacked_bouncing_mass_fmu().join("binaries/linux64/BouncingMass.so"))
-        .unwrap()
+    Api::load(&fmu_tests::unpacked_bouncing_mass_fmu().join("binaries/linux64/BouncingMass.so")).unwrap()
 }
 
 /// The defaults of the model description.
 fn defaults(v_rest: f64) -> Parameters {
-    Parameters {
-        h0: 1.0,
-        e: 0.5,
-        g: 9.81,
-        v_rest,
-    }
+    Parameters { h0: 1.0, e: 0.5, g: 9.81, v_rest }
 }
 
 /// The analytic height at `t` of a mass dropped at t = 0, and the number of impacts until then.
@@ -61,15 +55,7 @@ fn initialized(api: &Api, log: &Log, v_rest: f64) -> Component {
     // SAFETY: the library's functions called with valid strings, callbacks that outlive the
     // instance, and arrays of the lengths passed.
     unsafe {
-        let c = (api.fmi2Instantiate)(
-            name.as_ptr(),
-            CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0,
-        );
+        let c = (api.fmi2Instantiate)(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0);
         assert!(!c.is_null());
         assert_eq!((api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, 2.0), OK);
         assert_eq!((api.fmi2EnterInitializationMode)(c), OK);
@@ -89,10 +75,7 @@ fn get_real(api: &Api, c: Component, vr: u32) -> f64 {
 fn get_impacts(api: &Api, c: Component) -> i32 {
     let mut value = -1;
     // SAFETY: one value reference, one value.
-    assert_eq!(
-        unsafe { (api.fmi2GetInteger)(c, &vr::IMPACTS, 1, &mut value) },
-        OK
-    );
+    assert_eq!(unsafe { (api.fmi2GetInteger)(c, &vr::IMPACTS, 1, &mut value) }, OK);
     value
 }
 
@@ -100,25 +83,17 @@ fn get_impacts(api: &Api, c: Component) -> i32 {
 fn impact_times_and_heights_match_the_closed_form_at_every_step_size() {
     let api = api();
     let p = defaults(0.01);
-    let total = (1..)
-        .find(|&k| impact_time(&p, k).1 < p.v_rest)
-        .expect("the rebounds decay") as i32;
+    let total = (1..).find(|&k| impact_time(&p, k).1 < p.v_rest).expect("the rebounds decay") as i32;
     for step in [1e-3, 1e-2, 0.1] {
         let log = Log::new();
         let c = initialized(&api, &log, p.v_rest);
         let steps = (2.0f64 / step).round() as usize;
-        let (mut worst_time, mut worst_height, mut most_in_one_step): (f64, f64, i32) =
-            (0.0, 0.0, 0);
+        let (mut worst_time, mut worst_height, mut most_in_one_step): (f64, f64, i32) = (0.0, 0.0, 0);
         let mut impacts = 0;
         for i in 0..steps {
             let t = i as f64 * step;
             // SAFETY: a live instance.
-            assert_eq!(
-                unsafe { (api.fmi2DoStep)(c, t, step, 1) },
-                OK,
-                "step {step} at t = {t}: {:?}",
-                log.take()
-            );
+            assert_eq!(unsafe { (api.fmi2DoStep)(c, t, step, 1) }, OK, "step {step} at t = {t}: {:?}", log.take());
             let now = get_impacts(&api, c);
             if now > impacts {
                 let (analytic, _) = impact_time(&p, now as u32);
@@ -133,27 +108,15 @@ fn impact_times_and_heights_match_the_closed_form_at_every_step_size() {
         eprintln!("step {step}: {impacts} impacts, impact times within {worst_time:.1e} s, heights within {worst_height:.1e} m, up to {most_in_one_step} impacts in one step");
         assert_eq!(impacts, total, "step {step}");
         // Measured: at most 8e-12 s; 1e-10 s leaves a margin of ten.
-        assert!(
-            worst_time <= 1e-10,
-            "step {step}: impact times off by {worst_time:e} s"
-        );
-        assert!(
-            worst_height <= 1e-9,
-            "step {step}: heights off by {worst_height:e} m"
-        );
+        assert!(worst_time <= 1e-10, "step {step}: impact times off by {worst_time:e} s");
+        assert!(worst_height <= 1e-9, "step {step}: heights off by {worst_height:e} m");
         if step >= 1e-2 {
             // The later rebounds last 14 ms, 7 ms, ...: several impacts fall into one step.
-            assert!(
-                most_in_one_step >= 2,
-                "step {step}: at most {most_in_one_step} impacts in one step"
-            );
+            assert!(most_in_one_step >= 2, "step {step}: at most {most_in_one_step} impacts in one step");
         }
         let mut resting = 0;
         // SAFETY: one value reference, one value.
-        assert_eq!(
-            unsafe { (api.fmi2GetBoolean)(c, &vr::RESTING, 1, &mut resting) },
-            OK
-        );
+        assert_eq!(unsafe { (api.fmi2GetBoolean)(c, &vr::RESTING, 1, &mut resting) }, OK);
         assert_eq!(resting, 1, "step {step}: the mass rests at the end");
         // SAFETY: a live instance, freed once.
         unsafe { (api.fmi2FreeInstance)(c) };
@@ -182,32 +145,18 @@ fn accumulating_impacts_end_in_discard_at_the_accumulation_time() {
     assert_eq!(status, DISCARD, "the ideal ball must not reach t = {t}");
     let messages = log.take();
     assert!(
-        messages.iter().any(|m| m.status == DISCARD
-            && m.message
-                .contains("more than 1000 events in one communication step")),
+        messages.iter().any(|m| m.status == DISCARD && m.message.contains("more than 1000 events in one communication step")),
         "{messages:?}"
     );
     let mut last = f64::NAN;
     let mut terminated = -1;
     // SAFETY: a live instance, one value each.
     unsafe {
-        assert_eq!(
-            (api.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut last),
-            OK
-        );
-        assert_eq!(
-            (api.fmi2GetBooleanStatus)(c, TERMINATED, &mut terminated),
-            OK
-        );
+        assert_eq!((api.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut last), OK);
+        assert_eq!((api.fmi2GetBooleanStatus)(c, TERMINATED, &mut terminated), OK);
     }
-    eprintln!(
-        "ideal ball: discarded at {last} s after {} impacts; accumulation time {limit} s",
-        get_impacts(&api, c)
-    );
-    assert!(
-        (last - limit).abs() < 1e-6 && last > t,
-        "stopped at {last}, impacts accumulate at {limit}"
-    );
+    eprintln!("ideal ball: discarded at {last} s after {} impacts; accumulation time {limit} s", get_impacts(&api, c));
+    assert!((last - limit).abs() < 1e-6 && last > t, "stopped at {last}, impacts accumulate at {limit}");
     assert_eq!(terminated, 0, "a discarded step is not a termination");
     assert!(get_impacts(&api, c) > 1000);
     // SAFETY: a live instance, freed once.
@@ -216,15 +165,8 @@ fn accumulating_impacts_end_in_discard_at_the_accumulation_time() {
 
 #[test]
 fn the_model_description_counts_the_event_indicator() {
-    let xml = std::fs::read_to_string(
-        fmu_tests::unpacked_bouncing_mass_fmu().join("modelDescription.xml"),
-    )
-    .unwrap();
-    assert!(
-        xml.contains("numberOfEventIndicators=\"1\""),
-        "{}",
-        &xml[..400]
-    );
+    let xml = std::fs::read_to_string(fmu_tests::unpacked_bouncing_mass_fmu().join("modelDescription.xml")).unwrap();
+    assert!(xml.contains("numberOfEventIndicators=\"1\""), "{}", &xml[..400]);
 }
 
 /// Found by the call fuzzer: a communication step of 5e-324 s (the smallest subnormal) made
@@ -251,10 +193,7 @@ fn a_subnormal_communication_step_returns() {
     let (status, entries, h_before, h_after) = receiver
         .recv_timeout(std::time::Duration::from_secs(30))
         .expect("fmi2DoStep(0, 5e-324) did not return within 30 s");
-    assert!(
-        status == OK || status == DISCARD,
-        "status {status}: {entries:?}"
-    );
+    assert!(status == OK || status == DISCARD, "status {status}: {entries:?}");
     if status == DISCARD {
         assert_eq!(entries.len(), 1, "{entries:?}");
         assert!(entries[0].message.contains("fmi2DoStep"), "{entries:?}");

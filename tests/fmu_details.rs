@@ -31,22 +31,13 @@ struct Packaged {
 
 fn packaged() -> [Packaged; 2] {
     [
-        Packaged {
-            dir: fmu_tests::unpacked_tractor_fmu(),
-            identifier: "TractorEngine",
-            info: &tractor_engine::interface::INFO,
-        },
-        Packaged {
-            dir: fmu_tests::unpacked_bouncing_mass_fmu(),
-            identifier: "BouncingMass",
-            info: &bouncing_mass::interface::INFO,
-        },
+        Packaged { dir: fmu_tests::unpacked_tractor_fmu(), identifier: "TractorEngine", info: &tractor_engine::interface::INFO },
+        Packaged { dir: fmu_tests::unpacked_bouncing_mass_fmu(), identifier: "BouncingMass", info: &bouncing_mass::interface::INFO },
     ]
 }
 
 fn description(dir: &Path) -> ModelDescription {
-    let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-        .expect("the FMU has a model description");
+    let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("the FMU has a model description");
     modeldesc::read(&xml).expect("the model description reads")
 }
 
@@ -66,33 +57,16 @@ impl Instance {
         Instance::with_resources(library, guid, None)
     }
 
-    fn with_resources(
-        library: &Path,
-        guid: &str,
-        resources: Option<&str>,
-    ) -> Result<Instance, String> {
+    fn with_resources(library: &Path, guid: &str, resources: Option<&str>) -> Result<Instance, String> {
         let api = Api::load(library)?;
         let log = Log::new();
         let callbacks = log.callbacks();
-        let (name, guid) = (
-            CString::new("details").unwrap(),
-            CString::new(guid).unwrap(),
-        );
+        let (name, guid) = (CString::new("details").unwrap(), CString::new(guid).unwrap());
         let location = resources.map(|r| CString::new(r).unwrap());
         let location_ptr = location.as_ref().map_or(null(), |l| l.as_ptr());
         // SAFETY: valid strings (or NULL for the location) and callbacks that outlive the
         // instance (the log is kept with it).
-        let c = unsafe {
-            (api.fmi2Instantiate)(
-                name.as_ptr(),
-                1,
-                guid.as_ptr(),
-                location_ptr,
-                &callbacks,
-                0,
-                0,
-            )
-        };
+        let c = unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), location_ptr, &callbacks, 0, 0) };
         if c.is_null() {
             let messages: Vec<String> = log.take().into_iter().map(|e| e.message).collect();
             return Err(messages.join("\n"));
@@ -122,11 +96,7 @@ impl Instance {
         let mut value = f64::NAN;
         // SAFETY: one value reference and room for one value.
         let status = unsafe { (self.api.fmi2GetReal)(self.c, &vr, 1, &mut value) };
-        (
-            status,
-            value.to_bits(),
-            self.log.take().into_iter().map(|e| e.message).collect(),
-        )
+        (status, value.to_bits(), self.log.take().into_iter().map(|e| e.message).collect())
     }
 }
 
@@ -142,37 +112,18 @@ fn the_packaged_guid_is_the_one_derived_from_the_interface() {
     for p in packaged() {
         let md = description(p.dir);
         let derived = fmu_runtime::guid::interface_guid(p.info);
-        assert_eq!(
-            md.guid,
-            fmu_runtime::guid::as_str(&derived),
-            "{}",
-            p.identifier
-        );
+        assert_eq!(md.guid, fmu_runtime::guid::as_str(&derived), "{}", p.identifier);
         assert_eq!(md.guid, p.info.guid, "{}", p.identifier);
-        assert!(
-            Instance::new(&binary(&p), &md.guid).is_ok(),
-            "{}: its own GUID is accepted",
-            p.identifier
-        );
+        assert!(Instance::new(&binary(&p), &md.guid).is_ok(), "{}: its own GUID is accepted", p.identifier);
     }
 }
 
 #[test]
 fn a_stale_model_description_is_refused_at_instantiation() {
     let p = &packaged()[0];
-    let message = Instance::new(&binary(p), OLD_TRACTOR_GUID)
-        .err()
-        .expect("the old GUID is refused");
-    assert!(
-        message.contains("fmi2Instantiate")
-            && message.contains(OLD_TRACTOR_GUID)
-            && message.contains(p.info.guid),
-        "{message}"
-    );
-    assert!(
-        message.contains("modelDescription.xml belongs to another build"),
-        "{message}"
-    );
+    let message = Instance::new(&binary(p), OLD_TRACTOR_GUID).err().expect("the old GUID is refused");
+    assert!(message.contains("fmi2Instantiate") && message.contains(OLD_TRACTOR_GUID) && message.contains(p.info.guid), "{message}");
+    assert!(message.contains("modelDescription.xml belongs to another build"), "{message}");
 }
 
 /// `YYYY-MM-DDThh:mm:ssZ` with plausible fields.
@@ -181,41 +132,18 @@ fn is_utc_date(s: &str) -> bool {
     let digits = |r: std::ops::Range<usize>| r.clone().all(|i| b[i].is_ascii_digit());
     let number = |r: std::ops::Range<usize>| s[r].parse::<u32>().unwrap();
     b.len() == 20
-        && digits(0..4)
-        && b[4] == b'-'
-        && digits(5..7)
-        && b[7] == b'-'
-        && digits(8..10)
-        && b[10] == b'T'
-        && digits(11..13)
-        && b[13] == b':'
-        && digits(14..16)
-        && b[16] == b':'
-        && digits(17..19)
-        && b[19] == b'Z'
-        && (1..=12).contains(&number(5..7))
-        && (1..=31).contains(&number(8..10))
-        && number(11..13) < 24
-        && number(14..16) < 60
-        && number(17..19) < 60
+        && digits(0..4) && b[4] == b'-' && digits(5..7) && b[7] == b'-' && digits(8..10) && b[10] == b'T'
+        && digits(11..13) && b[13] == b':' && digits(14..16) && b[16] == b':' && digits(17..19) && b[19] == b'Z'
+        && (1..=12).contains(&number(5..7)) && (1..=31).contains(&number(8..10))
+        && number(11..13) < 24 && number(14..16) < 60 && number(17..19) < 60
 }
 
 #[test]
 fn every_model_description_has_a_generation_date_in_utc() {
     for p in packaged() {
-        let date = description(p.dir)
-            .generation_date_and_time
-            .unwrap_or_default();
-        assert!(
-            is_utc_date(&date),
-            "{}: generationDateAndTime \"{date}\"",
-            p.identifier
-        );
-        assert!(
-            date.as_str() >= "2024-01-01T00:00:00Z",
-            "{}: {date} is before this code was written",
-            p.identifier
-        );
+        let date = description(p.dir).generation_date_and_time.unwrap_or_default();
+        assert!(is_utc_date(&date), "{}: generationDateAndTime \"{date}\"", p.identifier);
+        assert!(date.as_str() >= "2024-01-01T00:00:00Z", "{}: {date} is before this code was written", p.identifier);
     }
 }
 
@@ -246,95 +174,47 @@ fn every_declared_bound_is_accepted_and_the_next_double_beyond_refused() {
             if !settable || (real.min.is_none() && real.max.is_none()) {
                 continue;
             }
-            let bounds = [
-                real.min.map(|lo| (lo, next_down(lo))),
-                real.max.map(|hi| (hi, next_up(hi))),
-            ];
+            let bounds = [real.min.map(|lo| (lo, next_down(lo))), real.max.map(|hi| (hi, next_up(hi)))];
             for (bound, beyond) in bounds.into_iter().flatten() {
                 let i = Instance::in_initialization_mode(&binary(&p), &md.guid);
                 let what = format!("{}.{} = {bound:e}", p.identifier, v.name);
-                assert_eq!(
-                    i.set(v.value_reference, bound),
-                    OK,
-                    "{what}: the declared bound is refused: {:?}",
-                    i.log.take()
-                );
+                assert_eq!(i.set(v.value_reference, bound), OK, "{what}: the declared bound is refused: {:?}", i.log.take());
                 let before = i.answer(v.value_reference);
                 if before.0 == OK {
                     assert_eq!(f64::from_bits(before.1), bound, "{what}");
                     read_back += 1;
                 } else {
                     // Only a rule across variables may refuse a value inside its declared range.
-                    assert!(
-                        before
-                            .2
-                            .iter()
-                            .any(|m| m.contains("must be less than") || m.contains("must exceed")),
-                        "{what}: {:?}",
-                        before.2
-                    );
+                    assert!(before.2.iter().any(|m| m.contains("must be less than") || m.contains("must exceed")), "{what}: {:?}", before.2);
                     eprintln!("{what}: accepted, but refused with the defaults of the other variables: {:?}", before.2);
                 }
                 if !beyond.is_finite() {
                     continue;
                 }
-                assert_eq!(
-                    i.set(v.value_reference, beyond),
-                    ERROR,
-                    "{what}: the next double {beyond:e} is accepted"
-                );
+                assert_eq!(i.set(v.value_reference, beyond), ERROR, "{what}: the next double {beyond:e} is accepted");
                 let log = i.log.take();
-                let message = log
-                    .iter()
-                    .find(|e| e.status == ERROR)
-                    .map(|e| e.message.clone())
-                    .unwrap_or_default();
-                assert!(
-                    message.contains("fmi2SetReal")
-                        && message.contains(&format!("\"{}\"", v.name))
-                        && message.contains("outside its range"),
-                    "{what}: the refusal of {beyond:e} says {message:?}"
-                );
-                assert_eq!(
-                    i.answer(v.value_reference),
-                    before,
-                    "{what}: the refused value changed the instance"
-                );
+                let message = log.iter().find(|e| e.status == ERROR).map(|e| e.message.clone()).unwrap_or_default();
+                assert!(message.contains("fmi2SetReal") && message.contains(&format!("\"{}\"", v.name)) && message.contains("outside its range"),
+                    "{what}: the refusal of {beyond:e} says {message:?}");
+                assert_eq!(i.answer(v.value_reference), before, "{what}: the refused value changed the instance");
                 bounds_checked += 1;
             }
         }
     }
     // TractorEngine bounds 17 parameters and inputs from below, BouncingMass some of its own.
-    assert!(
-        bounds_checked >= 17,
-        "only {bounds_checked} declared bounds found"
-    );
-    assert!(
-        read_back * 4 >= bounds_checked * 3,
-        "only {read_back} of {bounds_checked} bounds could be read back"
-    );
+    assert!(bounds_checked >= 17, "only {bounds_checked} declared bounds found");
+    assert!(read_back * 4 >= bounds_checked * 3, "only {read_back} of {bounds_checked} bounds could be read back");
 }
 
 /// The field-work example's support schedule as a table FMU, built and unpacked; its folder.
 fn unpacked_table_fmu() -> PathBuf {
     let root = fmu_build::workspace_root();
-    let out = fmu_build::target_dir()
-        .join("fmu-tests")
-        .join(format!("details-table-{}", std::process::id()));
-    let fmu = fmu_build::build_table_fmu(
-        &root.join("examples/field-work/support-schedule.csv"),
-        "SupportController",
-        "schedule",
-        &out,
-        &fmu_build::Options::release(),
-    )
-    .unwrap_or_else(|e| panic!("building the table FMU: {e}"));
+    let out = fmu_build::target_dir().join("fmu-tests").join(format!("details-table-{}", std::process::id()));
+    let fmu = fmu_build::build_table_fmu(&root.join("examples/field-work/support-schedule.csv"), "SupportController", "schedule", &out, &fmu_build::Options::release())
+        .unwrap_or_else(|e| panic!("building the table FMU: {e}"));
     let dir = out.join("unpacked");
     let _ = std::fs::remove_dir_all(&dir);
-    zip::ZipArchive::new(std::fs::File::open(fmu).unwrap())
-        .unwrap()
-        .extract(&dir)
-        .unwrap();
+    zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap().extract(&dir).unwrap();
     dir
 }
 
@@ -347,23 +227,13 @@ fn a_table_fmu_refused_for_its_resource_location_instantiates_later_in_the_same_
     // Held for the whole test, so that every instantiation below meets the same library image
     // (and its cache), whatever the dynamic loader does when an instance's handle is closed.
     let _image = Api::load(&library).unwrap();
-    for bad in [
-        None,
-        Some("http://example.com/SupportController/resources"),
-        Some("file:///no/such/folder"),
-    ] {
-        let why = Instance::with_resources(&library, &md.guid, bad)
-            .err()
-            .unwrap_or_else(|| panic!("{bad:?} accepted"));
+    for bad in [None, Some("http://example.com/SupportController/resources"), Some("file:///no/such/folder")] {
+        let why = Instance::with_resources(&library, &md.guid, bad).err().unwrap_or_else(|| panic!("{bad:?} accepted"));
         assert!(why.contains("fmi2Instantiate"), "{bad:?}: {why}");
-        assert!(
-            why.contains("file: URI") || why.contains("cannot read"),
-            "{bad:?}: {why}"
-        );
+        assert!(why.contains("file: URI") || why.contains("cannot read"), "{bad:?}: {why}");
     }
     for _ in 0..2 {
-        let i = Instance::with_resources(&library, &md.guid, Some(&file_uri))
-            .expect("the good location after bad ones");
+        let i = Instance::with_resources(&library, &md.guid, Some(&file_uri)).expect("the good location after bad ones");
         // SAFETY: a live component.
         unsafe {
             assert_eq!((i.api.fmi2SetupExperiment)(i.c, 0, 0.0, 0.0, 0, 0.0), OK);

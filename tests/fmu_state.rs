@@ -18,17 +18,7 @@ const STEP: f64 = 1e-3;
 
 /// Every output of TractorEngine: y1, y2, phi, y_d, their velocities, F_d, F_u, delta.
 const OUTPUTS: [u32; 11] = [
-    vr::Y1,
-    vr::Y2,
-    vr::PHI,
-    vr::Y_D,
-    vr::Y1_DOT,
-    vr::Y2_DOT,
-    vr::PHI_DOT,
-    vr::Y_D_DOT,
-    vr::F_D,
-    vr::F_U,
-    vr::DELTA,
+    vr::Y1, vr::Y2, vr::PHI, vr::Y_D, vr::Y1_DOT, vr::Y2_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::F_D, vr::F_U, vr::DELTA,
 ];
 
 type State = *mut c_void;
@@ -44,42 +34,21 @@ struct Fmu {
 impl Fmu {
     fn tractor() -> Fmu {
         let binary = fmu_tests::unpacked_tractor_fmu().join("binaries/linux64/TractorEngine.so");
-        Fmu {
-            api: Api::load(&binary).unwrap(),
-            log: Log::new(),
-            guid: CString::new(INFO.guid).unwrap(),
-            resources: None,
-        }
+        Fmu { api: Api::load(&binary).unwrap(), log: Log::new(), guid: CString::new(INFO.guid).unwrap(), resources: None }
     }
 
     /// A table FMU (a load profile) built by fmu-build and unpacked.
     fn table() -> Fmu {
-        let dir = fmu_build::target_dir()
-            .join("fmu-tests")
-            .join(format!("fmu-state-{}", std::process::id()));
+        let dir = fmu_build::target_dir().join("fmu-tests").join(format!("fmu-state-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let csv = dir.join("load.csv");
         std::fs::write(&csv, "time [s], M_res [N.m]\n0, 0\n1, 500\n").unwrap();
-        let fmu = fmu_build::build_table_fmu(
-            &csv,
-            "Load",
-            "a load ramp",
-            &dir,
-            &fmu_build::Options::release(),
-        )
-        .unwrap();
+        let fmu = fmu_build::build_table_fmu(&csv, "Load", "a load ramp", &dir, &fmu_build::Options::release()).unwrap();
         let unpacked = dir.join("Load");
         let _ = std::fs::remove_dir_all(&unpacked);
-        zip::ZipArchive::new(std::fs::File::open(fmu).unwrap())
-            .unwrap()
-            .extract(&unpacked)
-            .unwrap();
+        zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap().extract(&unpacked).unwrap();
         let description = std::fs::read_to_string(unpacked.join("modelDescription.xml")).unwrap();
-        let guid = description
-            .split("guid=\"")
-            .nth(1)
-            .and_then(|rest| rest.split('"').next())
-            .expect("a guid attribute");
+        let guid = description.split("guid=\"").nth(1).and_then(|rest| rest.split('"').next()).expect("a guid attribute");
         let resources = format!("file://{}", unpacked.join("resources").display());
         Fmu {
             api: Api::load(&unpacked.join("binaries/linux64/Load.so")).unwrap(),
@@ -92,23 +61,10 @@ impl Fmu {
     fn instantiate(&self) -> Component {
         let callbacks = self.log.callbacks();
         let name = CString::new("state").unwrap();
-        let resources = self
-            .resources
-            .as_ref()
-            .map_or(std::ptr::null(), |r| r.as_ptr());
+        let resources = self.resources.as_ref().map_or(std::ptr::null(), |r| r.as_ptr());
         // SAFETY: the FMU's own function, with live C strings and callbacks that outlive the
         // instance (the log is boxed in `self`).
-        let c = unsafe {
-            (self.api.fmi2Instantiate)(
-                name.as_ptr(),
-                CO_SIMULATION,
-                self.guid.as_ptr(),
-                resources,
-                &callbacks,
-                0,
-                0,
-            )
-        };
+        let c = unsafe { (self.api.fmi2Instantiate)(name.as_ptr(), CO_SIMULATION, self.guid.as_ptr(), resources, &callbacks, 0, 0) };
         assert!(!c.is_null(), "instantiate: {:?}", self.log.take());
         c
     }
@@ -136,10 +92,7 @@ impl Fmu {
     fn outputs(&self, c: Component) -> [f64; OUTPUTS.len()] {
         let mut y = [0.0; OUTPUTS.len()];
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-        assert_eq!(
-            unsafe { (self.api.fmi2GetReal)(c, OUTPUTS.as_ptr(), OUTPUTS.len(), y.as_mut_ptr()) },
-            OK
-        );
+        assert_eq!(unsafe { (self.api.fmi2GetReal)(c, OUTPUTS.as_ptr(), OUTPUTS.len(), y.as_mut_ptr()) }, OK);
         y
     }
 
@@ -163,11 +116,7 @@ impl Fmu {
                 8000 => self.set(c, vr::C_D, 280e3),
                 _ => {}
             }
-            let (t, h) = if grid {
-                (clock(i), clock(i + 1) - clock(i))
-            } else {
-                (i as f64 * STEP, STEP)
-            };
+            let (t, h) = if grid { (clock(i), clock(i + 1) - clock(i)) } else { (i as f64 * STEP, STEP) };
             // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
             let s = unsafe { (self.api.fmi2DoStep)(c, t, h, 1) };
             assert_eq!(s, OK, "step {i}: {:?}", self.log.take());
@@ -199,24 +148,14 @@ impl Fmu {
     fn get_state(&self, c: Component) -> State {
         let mut state: State = null_mut();
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-        assert_eq!(
-            unsafe { (self.api.fmi2GetFMUstate)(c, &mut state) },
-            OK,
-            "{:?}",
-            self.log.take()
-        );
+        assert_eq!(unsafe { (self.api.fmi2GetFMUstate)(c, &mut state) }, OK, "{:?}", self.log.take());
         assert!(!state.is_null());
         state
     }
 
     fn set_state(&self, c: Component, state: State) {
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-        assert_eq!(
-            unsafe { (self.api.fmi2SetFMUstate)(c, state) },
-            OK,
-            "{:?}",
-            self.log.take()
-        );
+        assert_eq!(unsafe { (self.api.fmi2SetFMUstate)(c, state) }, OK, "{:?}", self.log.take());
     }
 
     fn free_state(&self, c: Component, mut state: State) {
@@ -228,32 +167,17 @@ impl Fmu {
     fn serialize(&self, c: Component, state: State) -> Vec<u8> {
         let mut size = 0usize;
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-        assert_eq!(
-            unsafe { (self.api.fmi2SerializedFMUstateSize)(c, state, &mut size) },
-            OK
-        );
+        assert_eq!(unsafe { (self.api.fmi2SerializedFMUstateSize)(c, state, &mut size) }, OK);
         let mut bytes = vec![0u8; size];
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-        assert_eq!(
-            unsafe {
-                (self.api.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr() as *mut c_char, size)
-            },
-            OK
-        );
+        assert_eq!(unsafe { (self.api.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr() as *mut c_char, size) }, OK);
         bytes
     }
 
     /// `fmi2DeSerializeFMUstate` into `*state`; the status.
     fn deserialize_into(&self, c: Component, bytes: &[u8], state: &mut State) -> c_int {
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-        unsafe {
-            (self.api.fmi2DeSerializeFMUstate)(
-                c,
-                bytes.as_ptr() as *const c_char,
-                bytes.len(),
-                state,
-            )
-        }
+        unsafe { (self.api.fmi2DeSerializeFMUstate)(c, bytes.as_ptr() as *const c_char, bytes.len(), state) }
     }
 
     /// Checks a status and that exactly one error message was logged naming `fragments`.
@@ -262,17 +186,9 @@ impl Fmu {
         let entries = self.log.take();
         assert_eq!(status, ERROR, "{entries:?}");
         assert_eq!(entries.len(), 1, "one message expected, got {entries:?}");
-        assert_eq!(
-            (entries[0].status, entries[0].category.as_str()),
-            (ERROR, "logStatusError"),
-            "{entries:?}"
-        );
+        assert_eq!((entries[0].status, entries[0].category.as_str()), (ERROR, "logStatusError"), "{entries:?}");
         for fragment in fragments {
-            assert!(
-                entries[0].message.contains(fragment),
-                "message {:?} lacks {fragment:?}",
-                entries[0].message
-            );
+            assert!(entries[0].message.contains(fragment), "message {:?} lacks {fragment:?}", entries[0].message);
         }
     }
 
@@ -293,28 +209,15 @@ fn replay_is_bitwise_identical(parameters: &[(u32, f64)], grid: bool) {
     assert_eq!(original.len(), 5000 * OUTPUTS.len());
 
     fmu.set_state(c, state);
-    assert_eq!(
-        fmu.run_on(c, 5000, 10000, grid),
-        original,
-        "same instance, parameters {parameters:?}"
-    );
+    assert_eq!(fmu.run_on(c, 5000, 10000, grid), original, "same instance, parameters {parameters:?}");
 
     let bytes = fmu.serialize(c, state);
     fmu.free_state(c, state);
     let fresh = fmu.initialized(parameters);
     let mut restored: State = null_mut();
-    assert_eq!(
-        fmu.deserialize_into(fresh, &bytes, &mut restored),
-        OK,
-        "{:?}",
-        fmu.log.take()
-    );
+    assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
     fmu.set_state(fresh, restored);
-    assert_eq!(
-        fmu.run_on(fresh, 5000, 10000, grid),
-        original,
-        "fresh instance from bytes, parameters {parameters:?}"
-    );
+    assert_eq!(fmu.run_on(fresh, 5000, 10000, grid), original, "fresh instance from bytes, parameters {parameters:?}");
     // The bytes of a state of the fresh instance taken now equal those of the original now.
     let (a, b) = (fmu.get_state(c), fmu.get_state(fresh));
     assert_eq!(fmu.serialize(c, a), fmu.serialize(fresh, b));
@@ -343,24 +246,13 @@ fn replay_is_bitwise_identical_where_the_form_changes_every_step() {
         let state = fmu.get_state(c);
         let original = fmu.changing_run(c, take_at, 1000, 600);
         fmu.set_state(c, state);
-        assert!(
-            fmu.changing_run(c, take_at, 1000, 600) == original,
-            "same instance, state at step {take_at}"
-        );
+        assert!(fmu.changing_run(c, take_at, 1000, 600) == original, "same instance, state at step {take_at}");
         let bytes = fmu.serialize(c, state);
         let fresh = fmu.initialized(&[(vr::OMEGA, 150.0)]);
         let mut restored: State = null_mut();
-        assert_eq!(
-            fmu.deserialize_into(fresh, &bytes, &mut restored),
-            OK,
-            "{:?}",
-            fmu.log.take()
-        );
+        assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
         fmu.set_state(fresh, restored);
-        assert!(
-            fmu.changing_run(fresh, take_at, 1000, 600) == original,
-            "fresh instance, state at step {take_at}"
-        );
+        assert!(fmu.changing_run(fresh, take_at, 1000, 600) == original, "fresh instance, state at step {take_at}");
         for (instance, s) in [(c, state), (fresh, restored)] {
             fmu.free_state(instance, s);
         }
@@ -448,18 +340,10 @@ fn corrupted_serialized_states_are_refused_and_change_nothing() {
         assert_eq!(over, target, "trial {trial}: the handle is kept");
     }
     assert!(kinds.iter().all(|&k| k > 250), "{kinds:?}");
-    assert_eq!(
-        fmu.serialize(c, target),
-        target_bytes,
-        "a refused deserialization changes the state it would overwrite"
-    );
+    assert_eq!(fmu.serialize(c, target), target_bytes, "a refused deserialization changes the state it would overwrite");
     assert_eq!(fmu.outputs(c), before, "the instance is unchanged");
     let now = fmu.get_state(c);
-    assert_eq!(
-        fmu.serialize(c, now),
-        good,
-        "the instance's state is bit for bit what it was"
-    );
+    assert_eq!(fmu.serialize(c, now), good, "the instance's state is bit for bit what it was");
     // And the good bytes still restore.
     let mut restored: State = null_mut();
     assert_eq!(fmu.deserialize_into(c, &good, &mut restored), OK);
@@ -513,26 +397,12 @@ fn freed_foreign_and_other_fmus_states_are_refused() {
     tractor.expect_error(s, &["fmi2SetFMUstate", "not a live FMU state"]);
     let mut bytes = vec![0u8; 64];
     // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-    let s = unsafe {
-        (tractor.api.fmi2SerializeFMUstate)(
-            c,
-            table_state,
-            bytes.as_mut_ptr() as *mut c_char,
-            bytes.len(),
-        )
-    };
+    let s = unsafe { (tractor.api.fmi2SerializeFMUstate)(c, table_state, bytes.as_mut_ptr() as *mut c_char, bytes.len()) };
     tractor.expect_error(s, &["fmi2SerializeFMUstate", "not a live FMU state"]);
     // ... and its bytes name the other model.
     let mut from_table: State = null_mut();
     let s = tractor.deserialize_into(c, &table_bytes, &mut from_table);
-    tractor.expect_error(
-        s,
-        &[
-            "fmi2DeSerializeFMUstate",
-            "serialized by model \"Load\"",
-            "not by this FMU \"TractorEngine\"",
-        ],
-    );
+    tractor.expect_error(s, &["fmi2DeSerializeFMUstate", "serialized by model \"Load\"", "not by this FMU \"TractorEngine\""]);
     assert!(from_table.is_null());
     // The other way round, too.
     let tractor_state = tractor.get_state(c);
@@ -543,22 +413,8 @@ fn freed_foreign_and_other_fmus_states_are_refused() {
 
     // Serialization into a buffer of the wrong size.
     // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-    let s = unsafe {
-        (tractor.api.fmi2SerializeFMUstate)(
-            c,
-            tractor_state,
-            bytes.as_mut_ptr() as *mut c_char,
-            bytes.len(),
-        )
-    };
-    tractor.expect_error(
-        s,
-        &[
-            "fmi2SerializeFMUstate",
-            "size is 64 bytes",
-            "fmi2SerializedFMUstateSize",
-        ],
-    );
+    let s = unsafe { (tractor.api.fmi2SerializeFMUstate)(c, tractor_state, bytes.as_mut_ptr() as *mut c_char, bytes.len()) };
+    tractor.expect_error(s, &["fmi2SerializeFMUstate", "size is 64 bytes", "fmi2SerializedFMUstateSize"]);
 
     assert_eq!(tractor.outputs(c), before, "refused calls change nothing");
     tractor.free_state(c, tractor_state);
@@ -613,10 +469,7 @@ fn a_state_carries_the_state_machine_and_can_be_overwritten_and_shared() {
     // Back to Instantiated: setting up is allowed again.
     fmu.set_state(c, instantiated);
     // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
-    assert_eq!(
-        unsafe { (fmu.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0) },
-        OK
-    );
+    assert_eq!(unsafe { (fmu.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
     // A state of one instance restores in another instance of the same FMU.
     let other = fmu.initialized(&[]);
     fmu.set_state(other, state);
@@ -642,15 +495,7 @@ impl Fmu {
         let name = CString::new("state-me").unwrap();
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe {
-            let c = (self.api.fmi2Instantiate)(
-                name.as_ptr(),
-                MODEL_EXCHANGE,
-                self.guid.as_ptr(),
-                std::ptr::null(),
-                &callbacks,
-                0,
-                0,
-            );
+            let c = (self.api.fmi2Instantiate)(name.as_ptr(), MODEL_EXCHANGE, self.guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
             assert!(!c.is_null(), "instantiate: {:?}", self.log.take());
             assert_eq!((self.api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
             assert_eq!((self.api.fmi2EnterInitializationMode)(c), OK);
@@ -670,26 +515,17 @@ impl Fmu {
         let (mut x, mut dx) = ([0.0; STATES], [0.0; STATES]);
         // SAFETY: the FMU's own function on a live instance (or handle) of it, with arrays as long as passed.
         unsafe {
-            assert_eq!(
-                (self.api.fmi2GetContinuousStates)(c, x.as_mut_ptr(), STATES),
-                OK
-            );
+            assert_eq!((self.api.fmi2GetContinuousStates)(c, x.as_mut_ptr(), STATES), OK);
             for i in from..to {
                 if i % 700 == 0 {
                     self.set(c, vr::M_RES, 100.0 * (i as f64).sin());
                 }
-                assert_eq!(
-                    (self.api.fmi2GetDerivatives)(c, dx.as_mut_ptr(), STATES),
-                    OK
-                );
+                assert_eq!((self.api.fmi2GetDerivatives)(c, dx.as_mut_ptr(), STATES), OK);
                 for (xi, di) in x.iter_mut().zip(dx) {
                     *xi += 1e-4 * di;
                 }
                 assert_eq!((self.api.fmi2SetTime)(c, (i + 1) as f64 * 1e-4), OK);
-                assert_eq!(
-                    (self.api.fmi2SetContinuousStates)(c, x.as_ptr(), STATES),
-                    OK
-                );
+                assert_eq!((self.api.fmi2SetContinuousStates)(c, x.as_ptr(), STATES), OK);
                 bits.extend(x.map(f64::to_bits));
                 bits.extend(self.outputs(c).map(f64::to_bits));
             }
@@ -710,27 +546,14 @@ fn model_exchange_states_restore_time_states_and_inputs() {
     let state = fmu.get_state(c);
     let original = fmu.euler(c, 2000, 4000);
     fmu.set_state(c, state);
-    assert_eq!(
-        fmu.euler(c, 2000, 4000),
-        original,
-        "same Model Exchange instance"
-    );
+    assert_eq!(fmu.euler(c, 2000, 4000), original, "same Model Exchange instance");
 
     let bytes = fmu.serialize(c, state);
     let fresh = fmu.continuous_time();
     let mut restored: State = null_mut();
-    assert_eq!(
-        fmu.deserialize_into(fresh, &bytes, &mut restored),
-        OK,
-        "{:?}",
-        fmu.log.take()
-    );
+    assert_eq!(fmu.deserialize_into(fresh, &bytes, &mut restored), OK, "{:?}", fmu.log.take());
     fmu.set_state(fresh, restored);
-    assert_eq!(
-        fmu.euler(fresh, 2000, 4000),
-        original,
-        "fresh Model Exchange instance from bytes"
-    );
+    assert_eq!(fmu.euler(fresh, 2000, 4000), original, "fresh Model Exchange instance from bytes");
 
     let cs = fmu.initialized(&[]);
     let mut in_cs: State = null_mut();

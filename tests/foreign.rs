@@ -23,50 +23,28 @@ fn python_runtime(python: &Path) -> (PathBuf, PathBuf) {
         ])
         .output()
         .expect("running the interop python");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let text = String::from_utf8(output.stdout).unwrap();
     let mut lines = text.lines();
     let library = PathBuf::from(lines.next().unwrap());
     let home = PathBuf::from(lines.next().unwrap());
-    assert!(
-        library.is_file(),
-        "the interpreter's shared library {} is missing: pythonfmu FMUs cannot be hosted",
-        library.display()
-    );
+    assert!(library.is_file(), "the interpreter's shared library {} is missing: pythonfmu FMUs cannot be hosted", library.display());
     (library, home)
 }
 
 #[test]
 fn a_pythonfmu_fmu_runs_through_our_master() {
     let python = fmu_tests::python_env();
-    let out = fmu_build::target_dir()
-        .join("fmu-tests")
-        .join(format!("foreign-{}", std::process::id()));
+    let out = fmu_build::target_dir().join("fmu-tests").join(format!("foreign-{}", std::process::id()));
     let field_work = studies::field_work::assemble(&out).unwrap();
     let system_dir = out.join("foreign");
     let resources = system_dir.join("resources");
     std::fs::create_dir_all(&resources).unwrap();
-    for name in [
-        "LoadProfile.fmu",
-        "SupportController.fmu",
-        "TractorEngine.fmu",
-    ] {
-        std::fs::copy(
-            field_work.folder.join("resources").join(name),
-            resources.join(name),
-        )
-        .unwrap();
+    for name in ["LoadProfile.fmu", "SupportController.fmu", "TractorEngine.fmu"] {
+        std::fs::copy(field_work.folder.join("resources").join(name), resources.join(name)).unwrap();
     }
     let root = fmu_build::workspace_root();
-    std::fs::copy(
-        root.join("tests/interop/foreign-system.ssd"),
-        system_dir.join("SystemStructure.ssd"),
-    )
-    .unwrap();
+    std::fs::copy(root.join("tests/interop/foreign-system.ssd"), system_dir.join("SystemStructure.ssd")).unwrap();
     let pythonfmu = python.parent().unwrap().join("pythonfmu");
     let status = Command::new(&pythonfmu)
         .args(["build", "-f"])
@@ -81,10 +59,7 @@ fn a_pythonfmu_fmu_runs_through_our_master() {
     let (library, home) = python_runtime(&python);
     // SAFETY: loading the Python runtime runs its initialisers, which have no preconditions.
     let runtime = unsafe {
-        libloading::os::unix::Library::open(
-            Some(&library),
-            libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL,
-        )
+        libloading::os::unix::Library::open(Some(&library), libloading::os::unix::RTLD_NOW | libloading::os::unix::RTLD_GLOBAL)
     }
     .unwrap_or_else(|e| panic!("loading {}: {e}", library.display()));
     std::mem::forget(runtime); // the FMU's interpreter lives as long as the process
@@ -96,14 +71,9 @@ fn a_pythonfmu_fmu_runs_through_our_master() {
         stop: Some(10.0),
         step: 1e-3,
         algorithm: Algorithm::Jacobi,
-        record: [
-            "LoadProfile.omega",
-            "SpeedSensor.omega_measured",
-            "SupportController.c_d",
-            "TractorEngine.y_d",
-        ]
-        .map(String::from)
-        .to_vec(),
+        record: ["LoadProfile.omega", "SpeedSensor.omega_measured", "SupportController.c_d", "TractorEngine.y_d"]
+            .map(String::from)
+            .to_vec(),
         progress: false,
         extrapolate_inputs: false,
     };
@@ -117,39 +87,18 @@ fn a_pythonfmu_fmu_runs_through_our_master() {
     assert_eq!(expected, omega[0], "the sensor starts at the speed");
     for k in 1..omega.len() {
         expected = omega[k - 1] + (expected - omega[k - 1]) * decay;
-        assert!(
-            (measured[k] - expected).abs() <= 1e-9 * expected.abs(),
-            "step {k}: {} vs {expected}",
-            measured[k]
-        );
+        assert!((measured[k] - expected).abs() <= 1e-9 * expected.abs(), "step {k}: {} vs {expected}", measured[k]);
     }
     // Its output reached the controller (the schedule read at the measured, lagging speed).
     let schedule = |w: f64| -> f64 {
-        let points = [
-            (0.0, 250e3),
-            (100.0, 250e3),
-            (150.0, 300e3),
-            (200.0, 350e3),
-            (260.0, 350e3),
-        ];
-        let i = points
-            .iter()
-            .rposition(|p| p.0 <= w)
-            .unwrap()
-            .min(points.len() - 2);
+        let points = [(0.0, 250e3), (100.0, 250e3), (150.0, 300e3), (200.0, 350e3), (260.0, 350e3)];
+        let i = points.iter().rposition(|p| p.0 <= w).unwrap().min(points.len() - 2);
         let ((x0, y0), (x1, y1)) = (points[i], points[i + 1]);
         y0 + (y1 - y0) * ((w - x0) / (x1 - x0)).clamp(0.0, 1.0)
     };
     for k in 2..c_d.len() {
-        assert!(
-            (c_d[k] - schedule(measured[k - 1])).abs() <= 1e-6 * c_d[k],
-            "step {k}"
-        );
+        assert!((c_d[k] - schedule(measured[k - 1])).abs() <= 1e-6 * c_d[k], "step {k}");
     }
-    assert!(results
-        .column("TractorEngine.y_d")
-        .unwrap()
-        .iter()
-        .all(|v| v.is_finite()));
+    assert!(results.column("TractorEngine.y_d").unwrap().iter().all(|v| v.is_finite()));
     std::fs::remove_dir_all(&out).ok();
 }

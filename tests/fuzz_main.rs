@@ -12,12 +12,10 @@ fn main() {
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let value = |args: &mut dyn Iterator<Item = String>| -> u64 {
-            args.next()
-                .and_then(|v| v.replace('_', "").parse().ok())
-                .unwrap_or_else(|| {
-                    eprintln!("{arg} needs a number");
-                    std::process::exit(2)
-                })
+            args.next().and_then(|v| v.replace('_', "").parse().ok()).unwrap_or_else(|| {
+                eprintln!("{arg} needs a number");
+                std::process::exit(2)
+            })
         };
         match arg.as_str() {
             "--calls" => calls = value(&mut args),
@@ -30,14 +28,8 @@ fn main() {
         }
     }
     let (binary, info) = match model.as_str() {
-        "tractor" => (
-            fmu_tests::unpacked_tractor_fmu().join("binaries/linux64/TractorEngine.so"),
-            &tractor_engine::interface::INFO,
-        ),
-        "bouncing" => (
-            fmu_tests::unpacked_bouncing_mass_fmu().join("binaries/linux64/BouncingMass.so"),
-            &bouncing_mass::interface::INFO,
-        ),
+        "tractor" => (fmu_tests::unpacked_tractor_fmu().join("binaries/linux64/TractorEngine.so"), &tractor_engine::interface::INFO),
+        "bouncing" => (fmu_tests::unpacked_bouncing_mass_fmu().join("binaries/linux64/BouncingMass.so"), &bouncing_mass::interface::INFO),
         other => {
             eprintln!("unknown model \"{other}\": tractor or bouncing");
             std::process::exit(2);

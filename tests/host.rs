@@ -16,14 +16,7 @@ pub type CallbackFunctions = fmi2CallbackFunctions;
 
 extern "C" {
     /// The C logger of `c/logger.c`.
-    fn fmu_tests_logger(
-        env: *mut c_void,
-        instance: Str,
-        status: c_int,
-        category: Str,
-        message: Str,
-        ...
-    );
+    fn fmu_tests_logger(env: *mut c_void, instance: Str, status: c_int, category: Str, message: Str, ...);
 }
 
 /// `fmi2EventInfo` of Model Exchange.
@@ -58,13 +51,7 @@ unsafe fn text(s: Str) -> String {
     }
 }
 
-unsafe extern "C" fn record(
-    context: *mut c_void,
-    instance: Str,
-    status: c_int,
-    category: Str,
-    message: Str,
-) {
+unsafe extern "C" fn record(context: *mut c_void, instance: Str, status: c_int, category: Str, message: Str) {
     let log = &*(context as *const Log);
     log.entries.lock().unwrap().push(LogEntry {
         instance: text(instance),
@@ -78,10 +65,7 @@ impl Log {
     pub fn new() -> Box<Log> {
         let mut log = Box::new(Log {
             entries: Mutex::new(Vec::new()),
-            environment: LogEnvironment {
-                record,
-                context: std::ptr::null_mut(),
-            },
+            environment: LogEnvironment { record, context: std::ptr::null_mut() },
         });
         log.environment.context = &*log as *const Log as *mut c_void;
         log

@@ -69,9 +69,7 @@ fn reference(u: u32, u0: f64, r: f64) -> Vec<Vec<f64>> {
     let mut x = s.continuous_state().to_vec();
     let mut states = vec![x.clone()];
     for k in 0..100 {
-        dopri
-            .integrate(f, k as f64 * 0.01, (k + 1) as f64 * 0.01, &mut x)
-            .unwrap();
+        dopri.integrate(f, k as f64 * 0.01, (k + 1) as f64 * 0.01, &mut x).unwrap();
         states.push(x.clone());
     }
     states
@@ -80,10 +78,7 @@ fn reference(u: u32, u0: f64, r: f64) -> Vec<Vec<f64>> {
 /// Largest difference of the power unit's displacement and the frame's pitch (states 2 and 1).
 fn distance(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .map(|(p, q)| ((p[2] - q[2]).abs() / 1e-3).max((p[1] - q[1]).abs() / 1e-3))
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(p, q)| ((p[2] - q[2]).abs() / 1e-3).max((p[1] - q[1]).abs() / 1e-3)).fold(0.0, f64::max)
 }
 
 fn check_ramp(u: u32, u0: f64, r: f64, exact_tolerance: f64) {
@@ -91,24 +86,12 @@ fn check_ramp(u: u32, u0: f64, r: f64, exact_tolerance: f64) {
     let held = run(u, u0, r, 0.01, false);
     let fine = run(u, u0, r, 1e-4, false);
     let independent = reference(u, u0, r);
-    let (ramp_err, held_err) = (
-        distance(&ramped, &independent),
-        distance(&held, &independent),
-    );
+    let (ramp_err, held_err) = (distance(&ramped, &independent), distance(&held, &independent));
     let (ramp_fine, held_fine) = (distance(&ramped, &fine), distance(&held, &fine));
     eprintln!("input {u}: vs reference ramp {ramp_err:.3e}, held {held_err:.3e}; vs 0.1 ms held: ramp {ramp_fine:.3e}, held {held_fine:.3e}");
-    assert!(
-        ramp_err < exact_tolerance,
-        "ramped 10 ms run off the reference by {ramp_err:e}"
-    );
-    assert!(
-        held_err > 100.0 * ramp_err,
-        "held {held_err:e} vs ramped {ramp_err:e}"
-    );
-    assert!(
-        ramp_fine < held_fine / 10.0,
-        "against the 0.1 ms run: ramp {ramp_fine:e}, held {held_fine:e}"
-    );
+    assert!(ramp_err < exact_tolerance, "ramped 10 ms run off the reference by {ramp_err:e}");
+    assert!(held_err > 100.0 * ramp_err, "held {held_err:e} vs ramped {ramp_err:e}");
+    assert!(ramp_fine < held_fine / 10.0, "against the 0.1 ms run: ramp {ramp_fine:e}, held {held_fine:e}");
 }
 
 #[test]
@@ -139,44 +122,27 @@ fn output_derivatives_match_differences_of_outputs_in_time() {
     let omega_rate = 40.0;
     let mut s = started(vr::OMEGA, 150.0);
     s.do_step(0.0, 0.3).unwrap();
-    s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate])
-        .unwrap();
+    s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate]).unwrap();
     let mut rates = [0.0; 5];
-    s.get_real_output_derivatives(&outputs, &[1; 5], &mut rates)
-        .unwrap();
+    s.get_real_output_derivatives(&outputs, &[1; 5], &mut rates).unwrap();
     let mut y = [[0.0; 5]; 3];
     s.get_real(&outputs, &mut y[0]).unwrap();
     let delta = 1e-5;
     for (k, values) in y.iter_mut().enumerate().skip(1) {
-        s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate])
-            .unwrap();
+        s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate]).unwrap();
         s.do_step(0.3 + (k - 1) as f64 * delta, delta).unwrap();
         s.get_real(&outputs, values).unwrap();
     }
     for i in 0..5 {
         let difference = (-3.0 * y[0][i] + 4.0 * y[1][i] - y[2][i]) / (2.0 * delta);
-        assert!(
-            (rates[i] - difference).abs() < 1e-4 * difference.abs(),
-            "output {}: {} vs {difference}",
-            outputs[i],
-            rates[i]
-        );
+        assert!((rates[i] - difference).abs() < 1e-4 * difference.abs(), "output {}: {} vs {difference}", outputs[i], rates[i]);
     }
     // The input derivative counts: F_u = U·(kω)²·sin(kθ) moves with ω̇ too.
-    s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[0.0])
-        .unwrap();
+    s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[0.0]).unwrap();
     let mut without = [0.0];
-    s.get_real_output_derivatives(&[vr::F_U], &[1], &mut without)
-        .unwrap();
-    s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate])
-        .unwrap();
+    s.get_real_output_derivatives(&[vr::F_U], &[1], &mut without).unwrap();
+    s.set_real_input_derivatives(&[vr::OMEGA], &[1], &[omega_rate]).unwrap();
     let mut with = [0.0];
-    s.get_real_output_derivatives(&[vr::F_U], &[1], &mut with)
-        .unwrap();
-    assert!(
-        (with[0] - without[0]).abs() > 1e-3 * without[0].abs().max(1.0),
-        "{} vs {}",
-        with[0],
-        without[0]
-    );
+    s.get_real_output_derivatives(&[vr::F_U], &[1], &mut with).unwrap();
+    assert!((with[0] - without[0]).abs() > 1e-3 * without[0].abs().max(1.0), "{} vs {}", with[0], without[0]);
 }

@@ -16,8 +16,7 @@ pub fn tractor_fmu() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
         let out = fmu_build::target_dir().join("fmu");
-        fmu_build::build_tractor_engine(&out, &fmu_build::Options::release())
-            .unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
+        fmu_build::build_tractor_engine(&out, &fmu_build::Options::release()).unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
     })
 }
 
@@ -25,15 +24,10 @@ pub fn tractor_fmu() -> &'static Path {
 pub fn unpacked_tractor_fmu() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = fmu_build::target_dir()
-            .join("fmu-tests")
-            .join(format!("TractorEngine-{}", std::process::id()));
+        let dir = fmu_build::target_dir().join("fmu-tests").join(format!("TractorEngine-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let file = std::fs::File::open(tractor_fmu()).expect("the FMU exists");
-        zip::ZipArchive::new(file)
-            .expect("the FMU is a zip archive")
-            .extract(&dir)
-            .expect("unpacking the FMU");
+        zip::ZipArchive::new(file).expect("the FMU is a zip archive").extract(&dir).expect("unpacking the FMU");
         dir
     })
 }
@@ -43,20 +37,12 @@ pub fn unpacked_tractor_fmu() -> &'static Path {
 pub fn unpacked_bouncing_mass_fmu() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let fmu = fmu_build::build_bouncing_mass(
-            &fmu_build::target_dir().join("fmu"),
-            &fmu_build::Options::release(),
-        )
-        .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
-        let dir = fmu_build::target_dir()
-            .join("fmu-tests")
-            .join(format!("BouncingMass-{}", std::process::id()));
+        let fmu = fmu_build::build_bouncing_mass(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release())
+            .unwrap_or_else(|e| panic!("building BouncingMass.fmu: {e}"));
+        let dir = fmu_build::target_dir().join("fmu-tests").join(format!("BouncingMass-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let file = std::fs::File::open(fmu).expect("the FMU exists");
-        zip::ZipArchive::new(file)
-            .expect("the FMU is a zip archive")
-            .extract(&dir)
-            .expect("unpacking the FMU");
+        zip::ZipArchive::new(file).expect("the FMU is a zip archive").extract(&dir).expect("unpacking the FMU");
         dir
     })
 }
@@ -72,13 +58,10 @@ pub fn python_env() -> PathBuf {
             let root = fmu_build::workspace_root();
             let venv = root.join(".venv-interop");
             let requirements = root.join("tests/interop/requirements.txt");
-            let wanted =
-                std::fs::read_to_string(&requirements).expect("tests/interop/requirements.txt");
+            let wanted = std::fs::read_to_string(&requirements).expect("tests/interop/requirements.txt");
             let stamp = venv.join("installed-requirements.txt");
             let python = venv.join("bin/python");
-            if std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str())
-                && python.is_file()
-            {
+            if std::fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) && python.is_file() {
                 return python;
             }
             let run = |program: &Path, args: &[&str]| {
@@ -86,29 +69,10 @@ pub fn python_env() -> PathBuf {
                     .args(args)
                     .status()
                     .unwrap_or_else(|e| panic!("cannot run {}: {e}", program.display()));
-                assert!(
-                    status.success(),
-                    "{} {} failed: {status}",
-                    program.display(),
-                    args.join(" ")
-                );
+                assert!(status.success(), "{} {} failed: {status}", program.display(), args.join(" "));
             };
-            run(
-                Path::new("python3"),
-                &["-m", "venv", venv.to_str().unwrap()],
-            );
-            run(
-                &python,
-                &[
-                    "-m",
-                    "pip",
-                    "install",
-                    "--quiet",
-                    "--disable-pip-version-check",
-                    "-r",
-                    requirements.to_str().unwrap(),
-                ],
-            );
+            run(Path::new("python3"), &["-m", "venv", venv.to_str().unwrap()]);
+            run(&python, &["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r", requirements.to_str().unwrap()]);
             std::fs::write(&stamp, wanted).expect("writing the requirements stamp");
             python
         })

@@ -35,14 +35,7 @@ struct Pad {
     omega: f64,
 }
 
-const PAD: Pad = Pad {
-    m: 120.0,
-    k: 4.7e5,
-    x_p: 0.5e-3,
-    d: 400.0,
-    f0: 12.0,
-    omega: 75.0,
-};
+const PAD: Pad = Pad { m: 120.0, k: 4.7e5, x_p: 0.5e-3, d: 400.0, f0: 12.0, omega: 75.0 };
 
 impl Pad {
     /// `(ẋ, v̇)` of the model's equations.
@@ -77,18 +70,13 @@ impl Pad {
 
 /// Compiles `source` (a variant of the pad isolator) with moc and unpacks the FMU.
 fn compile(source: &str, name: &str) -> PathBuf {
-    let out = fmu_build::target_dir()
-        .join("fmu-tests")
-        .join(format!("{name}-{}", std::process::id()));
+    let out = fmu_build::target_dir().join("fmu-tests").join(format!("{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     std::fs::create_dir_all(&out).unwrap();
     let file = moc::syntax::SourceFile::new("PadIsolator.mo", source.to_owned());
     let fmu = moc::build_fmu(&file, None, &out).unwrap_or_else(|e| panic!("moc build {name}: {e}"));
     let dir = out.join("unpacked");
-    zip::ZipArchive::new(std::fs::File::open(fmu).unwrap())
-        .unwrap()
-        .extract(&dir)
-        .unwrap();
+    zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap().extract(&dir).unwrap();
     dir
 }
 
@@ -100,28 +88,20 @@ fn model_source() -> String {
 /// communication steps and returns `(x, v)` at every communication point, and the nominals the
 /// FMU declares for them.
 fn simulate(dir: &Path, steps: usize) -> (Vec<[f64; 2]>, [Option<f64>; 2]) {
-    let md = modeldesc::read(&std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap())
-        .unwrap();
+    let md = modeldesc::read(&std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap()).unwrap();
     let identifier = &md.co_simulation.as_ref().unwrap().model_identifier;
     let api = Api::load(&dir.join(format!("binaries/linux64/{identifier}.so"))).unwrap();
     let reals: BTreeMap<&str, (u32, Option<f64>)> = md
         .model_variables
         .iter()
-        .filter_map(|v| {
-            v.as_real()
-                .map(|r| (v.name.as_str(), (v.value_reference, r.nominal)))
-        })
+        .filter_map(|v| v.as_real().map(|r| (v.name.as_str(), (v.value_reference, r.nominal))))
         .collect();
     let vrs = [reals["x"].0, reals["v"].0];
     let log = Log::new();
-    let (name, guid) = (
-        CString::new("pad").unwrap(),
-        CString::new(md.guid.clone()).unwrap(),
-    );
+    let (name, guid) = (CString::new("pad").unwrap(), CString::new(md.guid.clone()).unwrap());
     let callbacks = log.callbacks();
     // SAFETY: valid NUL-terminated strings and callbacks that outlive the instance.
-    let c: Component =
-        unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0) };
+    let c: Component = unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0) };
     assert!(!c.is_null());
     let mut out = Vec::with_capacity(steps + 1);
     let mut y = [0.0; 2];
@@ -133,16 +113,8 @@ fn simulate(dir: &Path, steps: usize) -> (Vec<[f64; 2]>, [Option<f64>; 2]) {
         assert_eq!((api.fmi2GetReal)(c, vrs.as_ptr(), 2, y.as_mut_ptr()), OK);
         out.push(y);
         for k in 0..steps {
-            let (t, t_next) = (
-                k as f64 * STOP / steps as f64,
-                (k + 1) as f64 * STOP / steps as f64,
-            );
-            assert_eq!(
-                (api.fmi2DoStep)(c, t, t_next - t, 1),
-                OK,
-                "step at t = {t}: {:?}",
-                log.take()
-            );
+            let (t, t_next) = (k as f64 * STOP / steps as f64, (k + 1) as f64 * STOP / steps as f64);
+            assert_eq!((api.fmi2DoStep)(c, t, t_next - t, 1), OK, "step at t = {t}: {:?}", log.take());
             assert_eq!((api.fmi2GetReal)(c, vrs.as_ptr(), 2, y.as_mut_ptr()), OK);
             out.push(y);
         }
@@ -154,14 +126,8 @@ fn simulate(dir: &Path, steps: usize) -> (Vec<[f64; 2]>, [Option<f64>; 2]) {
 /// The largest error of each state relative to its range over the run.
 fn relative_errors(run: &[[f64; 2]], reference: &[[f64; 2]]) -> [f64; 2] {
     std::array::from_fn(|i| {
-        let (lo, hi) = reference.iter().fold((f64::MAX, f64::MIN), |(lo, hi), y| {
-            (lo.min(y[i]), hi.max(y[i]))
-        });
-        let error = run
-            .iter()
-            .zip(reference)
-            .map(|(a, b)| (a[i] - b[i]).abs())
-            .fold(0.0, f64::max);
+        let (lo, hi) = reference.iter().fold((f64::MAX, f64::MIN), |(lo, hi), y| (lo.min(y[i]), hi.max(y[i])));
+        let error = run.iter().zip(reference).map(|(a, b)| (a[i] - b[i]).abs()).fold(0.0, f64::max);
         error / (hi - lo)
     })
 }
@@ -174,12 +140,7 @@ fn errors_on_the_grids(dir: &Path, label: &str) -> Vec<[f64; 2]> {
             let reference = PAD.reference(steps, REFERENCE_SUBSTEPS * GRIDS[1] / steps);
             let (run, _) = simulate(dir, steps);
             let errors = relative_errors(&run, &reference);
-            println!(
-                "{label}, {} ms steps: largest error / range: x {:.3e}, v {:.3e}",
-                1e3 * STOP / steps as f64,
-                errors[0],
-                errors[1]
-            );
+            println!("{label}, {} ms steps: largest error / range: x {:.3e}, v {:.3e}", 1e3 * STOP / steps as f64, errors[0], errors[1]);
             errors
         })
         .collect()
@@ -188,73 +149,37 @@ fn errors_on_the_grids(dir: &Path, label: &str) -> Vec<[f64; 2]> {
 #[test]
 fn the_reference_is_converged() {
     let steps = GRIDS[1];
-    let (fine, finer) = (
-        PAD.reference(steps, REFERENCE_SUBSTEPS),
-        PAD.reference(steps, 2 * REFERENCE_SUBSTEPS),
-    );
+    let (fine, finer) = (PAD.reference(steps, REFERENCE_SUBSTEPS), PAD.reference(steps, 2 * REFERENCE_SUBSTEPS));
     let change = relative_errors(&fine, &finer);
-    assert!(
-        change.iter().all(|&c| c < 1e-12),
-        "halving the RK4 step changes the reference by {change:?} of the ranges"
-    );
-    let amplitude = PAD
-        .reference(GRIDS[0], REFERENCE_SUBSTEPS / 5)
-        .iter()
-        .map(|y| y[0].abs())
-        .fold(0.0, f64::max);
+    assert!(change.iter().all(|&c| c < 1e-12), "halving the RK4 step changes the reference by {change:?} of the ranges");
+    let amplitude = PAD.reference(GRIDS[0], REFERENCE_SUBSTEPS / 5).iter().map(|y| y[0].abs()).fold(0.0, f64::max);
     println!("largest deflection {amplitude:.3e} m");
-    assert!(
-        (0.5e-4..2e-4).contains(&amplitude),
-        "the deflection reaches {amplitude} m, not about 0.1 mm"
-    );
+    assert!((0.5e-4..2e-4).contains(&amplitude), "the deflection reaches {amplitude} m, not about 0.1 mm");
 }
 
 #[test]
 fn a_tenth_of_a_millimetre_without_nominal_is_integrated_to_its_own_scale() {
     let dir = compile(&model_source(), "pad-isolator");
-    assert_eq!(
-        simulate(&dir, 1).1,
-        [None, None],
-        "the example declares no nominal for x and v"
-    );
+    assert_eq!(simulate(&dir, 1).1, [None, None], "the example declares no nominal for x and v");
     let errors = errors_on_the_grids(&dir, "no nominal");
-    assert!(
-        errors.iter().flatten().all(|&e| e <= 1e-5),
-        "errors {errors:?} of the ranges exceed 1e-5"
-    );
+    assert!(errors.iter().flatten().all(|&e| e <= 1e-5), "errors {errors:?} of the ranges exceed 1e-5");
 }
 
 /// The example with `nominal` declared on x and v, as a model of another name (the shared
 /// libraries of the variants are loaded into one process).
 fn with_nominals(x: &str, v: &str, name: &str) -> String {
     model_source()
-        .replace(
-            "output Real x(unit = \"m\",",
-            &format!("output Real x(unit = \"m\", nominal = {x},"),
-        )
-        .replace(
-            "output Real v(unit = \"m/s\",",
-            &format!("output Real v(unit = \"m/s\", nominal = {v},"),
-        )
+        .replace("output Real x(unit = \"m\",", &format!("output Real x(unit = \"m\", nominal = {x},"))
+        .replace("output Real v(unit = \"m/s\",", &format!("output Real v(unit = \"m/s\", nominal = {v},"))
         .replace("PadIsolator", name)
 }
 
 #[test]
 fn a_declared_nominal_is_the_error_scale() {
-    let dir = compile(
-        &with_nominals("1e-4", "1e-2", "PadIsolatorNominal"),
-        "pad-isolator-nominal",
-    );
-    assert_eq!(
-        simulate(&dir, 1).1,
-        [Some(1e-4), Some(1e-2)],
-        "the nominals reach modelDescription.xml"
-    );
+    let dir = compile(&with_nominals("1e-4", "1e-2", "PadIsolatorNominal"), "pad-isolator-nominal");
+    assert_eq!(simulate(&dir, 1).1, [Some(1e-4), Some(1e-2)], "the nominals reach modelDescription.xml");
     let errors = errors_on_the_grids(&dir, "nominal 1e-4 m, 1e-2 m/s");
-    assert!(
-        errors.iter().flatten().all(|&e| e <= 1e-5),
-        "errors {errors:?} of the ranges exceed 1e-5"
-    );
+    assert!(errors.iter().flatten().all(|&e| e <= 1e-5), "errors {errors:?} of the ranges exceed 1e-5");
 }
 
 #[test]
@@ -262,13 +187,7 @@ fn nominal_one_is_the_wrong_scale_for_this_state() {
     // A declared nominal of 1 is the scale an undeclared state had before the running
     // magnitude (and the one importers assume): on the longer steps the error is hundreds of
     // times larger, which is what the running scale repairs.
-    let dir = compile(
-        &with_nominals("1", "1", "PadIsolatorUnit"),
-        "pad-isolator-unit",
-    );
+    let dir = compile(&with_nominals("1", "1", "PadIsolatorUnit"), "pad-isolator-unit");
     let errors = errors_on_the_grids(&dir, "nominal 1 m, 1 m/s");
-    assert!(
-        errors[1].iter().chain(&errors[2]).all(|&e| e > 1e-4),
-        "errors {errors:?}: nominal 1 was expected to be too coarse"
-    );
+    assert!(errors[1].iter().chain(&errors[2]).all(|&e| e > 1e-4), "errors {errors:?}: nominal 1 was expected to be too coarse");
 }

@@ -56,18 +56,7 @@ struct Reference {
 fn reference() -> Reference {
     let (m_tr, m_d, l, m1, d) = (3900.0, 430.0, 2.45, 1560.0, 1.0);
     let a = l * m1 / m_tr;
-    Reference {
-        m_f: m_tr - m_d,
-        m_d,
-        j0: 3500.0,
-        x_f: -m_d * d / (m_tr - m_d),
-        a,
-        b: l - a,
-        d,
-        c1: 400e3,
-        c2: 800e3,
-        c_d: 300e3,
-    }
+    Reference { m_f: m_tr - m_d, m_d, j0: 3500.0, x_f: -m_d * d / (m_tr - m_d), a, b: l - a, d, c1: 400e3, c2: 800e3, c_d: 300e3 }
 }
 
 /// Stiffness matrix from the potential energy, by hand: V = ½c1(y_c + bφ)² + ½c2(y_c − aφ)²
@@ -134,11 +123,7 @@ proptest! {
 fn energy(s: &mut TractorSlave) -> f64 {
     let r = reference();
     let q = Vector3::new(get(s, vr::Y_C), get(s, vr::PHI), get(s, vr::Y_D));
-    let v = Vector3::new(
-        get(s, vr::Y_C_DOT),
-        get(s, vr::PHI_DOT),
-        get(s, vr::Y_D_DOT),
-    );
+    let v = Vector3::new(get(s, vr::Y_C_DOT), get(s, vr::PHI_DOT), get(s, vr::Y_D_DOT));
     let coupling = r.m_f * r.x_f;
     let m = Matrix3::new(r.m_f, coupling, 0.0, coupling, r.j0, 0.0, 0.0, 0.0, r.m_d);
     0.5 * v.dot(&(m * v)) + 0.5 * q.dot(&(reference_stiffness(&r) * q))
@@ -147,24 +132,13 @@ fn energy(s: &mut TractorSlave) -> f64 {
 /// Undamped, unforced: release the tractor from the equilibrium of a 20 mm bump under the
 /// front wheels and check T + V over 10 s.
 fn energy_drift(integrator: Integrator, tolerance: Option<f64>) -> f64 {
-    let undamped = [
-        (vr::ALPHA1, 0.0),
-        (vr::ALPHA2, 0.0),
-        (vr::ALPHA_D, 0.0),
-        (vr::U, 0.0),
-        (vr::Z1, 0.02),
-    ];
+    let undamped = [(vr::ALPHA1, 0.0), (vr::ALPHA2, 0.0), (vr::ALPHA_D, 0.0), (vr::U, 0.0), (vr::Z1, 0.02)];
     let mut s = slave(&undamped, integrator, tolerance);
     s.set_real(&[vr::Z1], &[0.0]).unwrap();
     let e0 = energy(&mut s);
-    assert!(
-        e0 > 1.0,
-        "the released tractor must carry energy, got {e0} J"
-    );
+    assert!(e0 > 1.0, "the released tractor must carry energy, got {e0} J");
     let mut worst: f64 = 0.0;
-    run(&mut s, 0.01, 10.0, |s, _| {
-        worst = worst.max((energy(s) - e0).abs() / e0)
-    });
+    run(&mut s, 0.01, 10.0, |s, _| worst = worst.max((energy(s) - e0).abs() / e0));
     worst.max((energy(&mut s) - e0).abs() / e0)
 }
 
@@ -182,10 +156,7 @@ fn energy_is_conserved_without_damping_and_forcing_runge_kutta() {
 
 /// K⁻¹F for a pitch moment, with K written out by hand.
 fn reference_deflection(m_res: f64) -> Vector3<f64> {
-    reference_stiffness(&reference())
-        .lu()
-        .solve(&Vector3::new(0.0, m_res, 0.0))
-        .unwrap()
+    reference_stiffness(&reference()).lu().solve(&Vector3::new(0.0, m_res, 0.0)).unwrap()
 }
 
 fn coordinates(s: &mut TractorSlave) -> Vector3<f64> {
@@ -201,10 +172,7 @@ fn constant_resistance_moment_gives_static_deflection_without_drift() {
         s.set_real(&[vr::M_RES], &[8000.0]).unwrap();
         run(&mut s, 0.05, 60.0, |_, _| {});
         let settled = coordinates(&mut s);
-        assert!(
-            (settled - expected).norm() < 1e-9 * expected.norm(),
-            "{integrator:?}: {settled} vs {expected}"
-        );
+        assert!((settled - expected).norm() < 1e-9 * expected.norm(), "{integrator:?}: {settled} vs {expected}");
         // ... and stays there.
         let t = s.time();
         for i in 0..200 {
@@ -214,22 +182,12 @@ fn constant_resistance_moment_gives_static_deflection_without_drift() {
         let drift = (later - settled).norm() / expected.norm();
         assert!(drift < 1e-10, "{integrator:?} drifts by {drift:e}");
         // Applied before initialization: the FMU starts in that equilibrium.
-        let mut s = slave(
-            &[(vr::U, 0.0), (vr::M_RES, 8000.0)],
-            integrator,
-            Some(1e-10),
-        );
+        let mut s = slave(&[(vr::U, 0.0), (vr::M_RES, 8000.0)], integrator, Some(1e-10));
         let start = coordinates(&mut s);
-        assert!(
-            (start - expected).norm() < 1e-12 * expected.norm(),
-            "{integrator:?}: start {start}"
-        );
+        assert!((start - expected).norm() < 1e-12 * expected.norm(), "{integrator:?}: start {start}");
         run(&mut s, 0.1, 100.0, |_, _| {});
         let drift = (coordinates(&mut s) - expected).norm() / expected.norm();
-        assert!(
-            drift < 1e-10,
-            "{integrator:?}: drift {drift:e} from the start"
-        );
+        assert!(drift < 1e-10, "{integrator:?}: drift {drift:e} from the start");
     }
 }
 
@@ -242,17 +200,8 @@ fn varied_run(integrator: Integrator, tolerance: Option<f64>, h: f64) -> Vec<[f6
         let z1 = if (1.0..1.3).contains(&t) { 0.015 } else { 0.0 };
         let m_res = if t > 3.0 { 6000.0 } else { 0.0 };
         let c_d = if t > 4.0 { 250e3 } else { 300e3 };
-        s.set_real(
-            &[vr::OMEGA, vr::Z1, vr::M_RES, vr::C_D],
-            &[omega, z1, m_res, c_d],
-        )
-        .unwrap();
-        out.push([
-            get(s, vr::Y_D),
-            get(s, vr::PHI),
-            get(s, vr::Y1),
-            get(s, vr::F_D),
-        ]);
+        s.set_real(&[vr::OMEGA, vr::Z1, vr::M_RES, vr::C_D], &[omega, z1, m_res, c_d]).unwrap();
+        out.push([get(s, vr::Y_D), get(s, vr::PHI), get(s, vr::Y1), get(s, vr::F_D)]);
     });
     out
 }
@@ -262,11 +211,7 @@ fn max_relative_difference(a: &[[f64; 4]], b: &[[f64; 4]]) -> f64 {
     (0..4)
         .map(|k| {
             let scale = a.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
-            a.iter()
-                .zip(b)
-                .map(|(x, y)| (x[k] - y[k]).abs())
-                .fold(0.0, f64::max)
-                / scale
+            a.iter().zip(b).map(|(x, y)| (x[k] - y[k]).abs()).fold(0.0, f64::max) / scale
         })
         .fold(0.0, f64::max)
 }
@@ -281,18 +226,10 @@ fn exact_and_runge_kutta_paths_agree() {
 
 /// Constant inputs: the state at 10 s does not depend on the communication step.
 fn state_at_10s(integrator: Integrator, h: f64) -> Vector3<f64> {
-    let mut s = slave(
-        &[(vr::OMEGA, 120.0), (vr::Z2, 0.01)],
-        integrator,
-        Some(1e-11),
-    );
+    let mut s = slave(&[(vr::OMEGA, 120.0), (vr::Z2, 0.01)], integrator, Some(1e-11));
     s.set_real(&[vr::Z2], &[0.0]).unwrap();
     run(&mut s, h, 10.0, |_, _| {});
-    Vector3::new(
-        get(&mut s, vr::Y_D),
-        get(&mut s, vr::PHI),
-        get(&mut s, vr::Y_D_DOT),
-    )
+    Vector3::new(get(&mut s, vr::Y_D), get(&mut s, vr::PHI), get(&mut s, vr::Y_D_DOT))
 }
 
 #[test]
@@ -303,12 +240,7 @@ fn large_and_small_communication_steps_agree() {
             let large = state_at_10s(integrator, h);
             for k in 0..3 {
                 let diff = (large[k] - small[k]).abs() / small[k].abs();
-                assert!(
-                    diff < 1e-8,
-                    "{integrator:?} h = {h}: component {k}: {} vs {} ({diff:e})",
-                    large[k],
-                    small[k]
-                );
+                assert!(diff < 1e-8, "{integrator:?} h = {h}: component {k}: {} vs {} ({diff:e})", large[k], small[k]);
             }
         }
     }
@@ -317,14 +249,8 @@ fn large_and_small_communication_steps_agree() {
 #[test]
 fn exponentials_are_formed_only_for_forms_that_last() {
     let mut s = slave(&[], Integrator::Automatic, None);
-    run(&mut s, 1e-3, 1.0, |s, t| {
-        s.set_real(&[vr::OMEGA], &[100.0 + 50.0 * t]).unwrap()
-    });
-    assert_eq!(
-        s.exponentials_computed(),
-        0,
-        "a new speed at every step: the action of e^(Ah), no e^(Ah)"
-    );
+    run(&mut s, 1e-3, 1.0, |s, t| s.set_real(&[vr::OMEGA], &[100.0 + 50.0 * t]).unwrap());
+    assert_eq!(s.exponentials_computed(), 0, "a new speed at every step: the action of e^(Ah), no e^(Ah)");
     let t = s.time();
     s.set_real(&[vr::C_D], &[250e3]).unwrap();
     s.do_step(t, 1e-3).unwrap();
@@ -336,11 +262,7 @@ fn exponentials_are_formed_only_for_forms_that_last() {
         let t = s.time();
         s.do_step(t, 1e-3).unwrap();
     }
-    assert_eq!(
-        s.exponentials_computed(),
-        1,
-        "the same supports and speed for 100 steps: one e^(Ah), reused"
-    );
+    assert_eq!(s.exponentials_computed(), 1, "the same supports and speed for 100 steps: one e^(Ah), reused");
 }
 
 /// The field-work situation: support stiffness, damping and engine speed change at every step.
@@ -384,12 +306,7 @@ fn action_and_matrix_paths_agree_when_supports_and_speed_change_every_step() {
     for i in 0..6 {
         let relative = difference[i] / range[i];
         eprintln!("state {i}: action vs matrix path {relative:.1e} of its range");
-        assert!(
-            relative <= 1e-12,
-            "state {i}: largest difference {:e} of {:e} ({relative:e})",
-            difference[i],
-            range[i]
-        );
+        assert!(relative <= 1e-12, "state {i}: largest difference {:e} of {:e} ({relative:e})", difference[i], range[i]);
     }
 }
 
@@ -403,27 +320,14 @@ fn changing_supports_and_speed_match_a_tight_runge_kutta_run() {
         let mut out = Vec::new();
         run(&mut s, 1e-3, 3.0, |s, t| {
             let w = (2.0 * t).sin();
-            let values = [
-                300e3 + 50e3 * w,
-                3000.0 - 500.0 * w,
-                150.0 + 40.0 * (1.3 * t).sin(),
-            ];
-            s.set_real(&[vr::C_D, vr::ALPHA_D, vr::OMEGA], &values)
-                .unwrap();
-            out.push([
-                get(s, vr::Y_D),
-                get(s, vr::PHI),
-                get(s, vr::Y1),
-                get(s, vr::F_D),
-            ]);
+            let values = [300e3 + 50e3 * w, 3000.0 - 500.0 * w, 150.0 + 40.0 * (1.3 * t).sin()];
+            s.set_real(&[vr::C_D, vr::ALPHA_D, vr::OMEGA], &values).unwrap();
+            out.push([get(s, vr::Y_D), get(s, vr::PHI), get(s, vr::Y1), get(s, vr::F_D)]);
         });
         (out, s.exponentials_computed())
     };
     let (exact, exponentials) = changing(Integrator::Automatic, None);
-    assert_eq!(
-        exponentials, 0,
-        "every step by the action of the exponential"
-    );
+    assert_eq!(exponentials, 0, "every step by the action of the exponential");
     let (reference, _) = changing(Integrator::RungeKutta, Some(1e-12));
     let diff = max_relative_difference(&exact, &reference);
     eprintln!("action steps vs Dormand-Prince at rtol 1e-12: {diff:.1e} of the range");
@@ -451,10 +355,7 @@ fn steps_on_a_host_clock_reuse_the_exponential() {
     let (y_max, f_max) = (amplitude(0), amplitude(1));
     let nanoseconds = |k: u64| (k * 1_000_000) as f64 / 1e9;
     let float_grid = |k: u64| k as f64 * 1e-3;
-    for (name, clock) in [
-        ("nanosecond clock", &nanoseconds as &dyn Fn(u64) -> f64),
-        ("float grid", &float_grid),
-    ] {
+    for (name, clock) in [("nanosecond clock", &nanoseconds as &dyn Fn(u64) -> f64), ("float grid", &float_grid)] {
         let mut s = slave(&values, Integrator::Automatic, None);
         let mut off_nominal = 0;
         let (mut dy, mut df): (f64, f64) = (0.0, 0.0);
@@ -464,26 +365,13 @@ fn steps_on_a_host_clock_reuse_the_exponential() {
             off_nominal += usize::from(h != 1e-3);
             s.do_step(t0, h).unwrap();
             assert_eq!(s.time().to_bits(), (t0 + h).to_bits(), "{name}: step {k}");
-            assert_eq!(
-                s.last_successful_time().unwrap().to_bits(),
-                (t0 + h).to_bits()
-            );
+            assert_eq!(s.last_successful_time().unwrap().to_bits(), (t0 + h).to_bits());
             dy = dy.max((get(&mut s, vr::Y_D) - reference[0]).abs());
             df = df.max((get(&mut s, vr::F_D) - reference[1]).abs());
         }
-        assert!(
-            off_nominal > 20_000,
-            "{name}: only {off_nominal} steps differ from 1e-3"
-        );
-        assert_eq!(
-            s.exponentials_computed(),
-            1,
-            "{name}: {off_nominal} steps off 1e-3 must reuse e^(Ah)"
-        );
-        assert!(
-            dy <= 1e-12 * y_max && df <= 1e-12 * f_max,
-            "{name}: y_d off by {dy:e} of {y_max:e}, F_d by {df:e} of {f_max:e}"
-        );
+        assert!(off_nominal > 20_000, "{name}: only {off_nominal} steps differ from 1e-3");
+        assert_eq!(s.exponentials_computed(), 1, "{name}: {off_nominal} steps off 1e-3 must reuse e^(Ah)");
+        assert!(dy <= 1e-12 * y_max && df <= 1e-12 * f_max, "{name}: y_d off by {dy:e} of {y_max:e}, F_d by {df:e} of {f_max:e}");
     }
 }
 
@@ -508,34 +396,17 @@ fn nonlinear_support_runs_on_runge_kutta_and_hardens() {
     // A strong cubic term (c_d3·δ³ comparable to c_d·δ at δ ≈ 0.7 mm) changes the response;
     // its correctness is checked by energy conservation below.
     let (hard, s) = amplitude(&[(vr::C_D3, 1e12)], 50.0);
-    assert_eq!(
-        s.exponentials_computed(),
-        0,
-        "a non-linear support must not use the exact path"
-    );
-    assert!(
-        (hard - linear).abs() > 0.03 * linear,
-        "linear {linear}, hardening {hard}"
-    );
+    assert_eq!(s.exponentials_computed(), 0, "a non-linear support must not use the exact path");
+    assert!((hard - linear).abs() > 0.03 * linear, "linear {linear}, hardening {hard}");
     // A negligible cubic term gives the linear answer.
     let (weak, _) = amplitude(&[(vr::C_D3, 1e3)], 50.0);
-    assert!(
-        (weak - linear).abs() < 1e-6 * linear,
-        "linear {linear}, weak cubic {weak}"
-    );
+    assert!((weak - linear).abs() < 1e-6 * linear, "linear {linear}, weak cubic {weak}");
 }
 
 #[test]
 fn energy_is_conserved_with_a_nonlinear_support() {
     let c3 = 1e13;
-    let undamped = [
-        (vr::ALPHA1, 0.0),
-        (vr::ALPHA2, 0.0),
-        (vr::ALPHA_D, 0.0),
-        (vr::U, 0.0),
-        (vr::Z1, 0.03),
-        (vr::C_D3, c3),
-    ];
+    let undamped = [(vr::ALPHA1, 0.0), (vr::ALPHA2, 0.0), (vr::ALPHA_D, 0.0), (vr::U, 0.0), (vr::Z1, 0.03), (vr::C_D3, c3)];
     let mut s = slave(&undamped, Integrator::Automatic, Some(1e-12));
     s.set_real(&[vr::Z1], &[0.0]).unwrap();
     let total = |s: &mut TractorSlave| {
@@ -550,10 +421,7 @@ fn energy_is_conserved_with_a_nonlinear_support() {
         quartic = quartic.max(0.25 * c3 * delta.powi(4) / e0);
         worst = worst.max((total(s) - e0).abs() / e0);
     });
-    assert!(
-        quartic > 1e-3,
-        "the cubic term must matter in this test ({quartic:e} of the energy)"
-    );
+    assert!(quartic > 1e-3, "the cubic term must matter in this test ({quartic:e} of the energy)");
     assert!(worst < 1e-9, "relative energy drift {worst:e}");
 }
 
@@ -563,11 +431,7 @@ fn impossible_step_is_discarded_with_last_successful_time() {
     let mut s = slave(&[(vr::C_D, 1e15)], Integrator::RungeKutta, Some(1e-8));
     let err = s.do_step(0.0, 10.0).unwrap_err();
     assert_eq!(err.status, Status::Discard, "{err}");
-    assert!(
-        err.message.contains("last successful time"),
-        "{}",
-        err.message
-    );
+    assert!(err.message.contains("last successful time"), "{}", err.message);
     let t = s.last_successful_time().unwrap();
     assert!(t > 0.0 && t < 10.0, "last successful time {t}");
     assert_eq!(s.time(), t);

@@ -69,22 +69,12 @@ impl Fmu {
         let api = Api::load(&binary).unwrap();
         let log = Log::new();
         let callbacks = log.callbacks();
-        let (name, guid) = (
-            CString::new("robust").unwrap(),
-            CString::new(INFO.guid).unwrap(),
-        );
+        let (name, guid) = (CString::new("robust").unwrap(), CString::new(INFO.guid).unwrap());
         // SAFETY: valid C strings and callbacks that outlive the instance (the log is boxed
         // and kept in the returned value).
-        let c = unsafe {
-            (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0)
-        };
+        let c = unsafe { (api.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0) };
         assert!(!c.is_null());
-        Fmu {
-            api,
-            log,
-            c,
-            _watchdog: Watchdog::start(test),
-        }
+        Fmu { api, log, c, _watchdog: Watchdog::start(test) }
     }
 
     /// An instance in state StepComplete at t = 0 (start 0, no stop time).
@@ -97,17 +87,9 @@ impl Fmu {
     fn initialize_expecting(&self, exit: c_int) {
         // SAFETY: a live instance of this library.
         unsafe {
-            assert_eq!(
-                (self.api.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 0, 0.0),
-                OK
-            );
+            assert_eq!((self.api.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 0, 0.0), OK);
             assert_eq!((self.api.fmi2EnterInitializationMode)(self.c), OK);
-            assert_eq!(
-                (self.api.fmi2ExitInitializationMode)(self.c),
-                exit,
-                "{:?}",
-                self.log.take()
-            );
+            assert_eq!((self.api.fmi2ExitInitializationMode)(self.c), exit, "{:?}", self.log.take());
         }
     }
 
@@ -127,8 +109,7 @@ impl Fmu {
         let vrs: Vec<u32> = (0..REALS).collect();
         let mut values = vec![0.0; vrs.len()];
         // SAFETY: both arrays hold `len` elements.
-        let status =
-            unsafe { (self.api.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        let status = unsafe { (self.api.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (status, values)
     }
 
@@ -137,21 +118,11 @@ impl Fmu {
     #[track_caller]
     fn expect_rejected(&self, status: c_int, fragments: &[&str]) -> LogEntry {
         let entries = self.log.take();
-        assert!(
-            status == ERROR || status == DISCARD,
-            "status {status}, log {entries:?}"
-        );
+        assert!(status == ERROR || status == DISCARD, "status {status}, log {entries:?}");
         assert_eq!(entries.len(), 1, "{entries:?}");
         let e = entries.into_iter().next().unwrap();
         assert_eq!(e.status, status);
-        assert_eq!(
-            e.category,
-            if status == ERROR {
-                "logStatusError"
-            } else {
-                "logStatusDiscard"
-            }
-        );
+        assert_eq!(e.category, if status == ERROR { "logStatusError" } else { "logStatusDiscard" });
         for f in fragments {
             assert!(e.message.contains(f), "{:?} lacks {f:?}", e.message);
         }
@@ -170,12 +141,7 @@ impl Fmu {
 
     fn reset_is_ok(&self) {
         // SAFETY: a live instance.
-        assert_eq!(
-            unsafe { (self.api.fmi2Reset)(self.c) },
-            OK,
-            "{:?}",
-            self.log.take()
-        );
+        assert_eq!(unsafe { (self.api.fmi2Reset)(self.c) }, OK, "{:?}", self.log.take());
     }
 }
 
@@ -245,12 +211,7 @@ fn non_finite_outputs_are_never_reported_ok() {
     let s = f.set(&[(vr::OMEGA, 1e200)]);
     f.expect_rejected(s, &["fmi2SetReal", "\"F_u\"", "nothing was changed"]);
     assert_eq!(f.reals().1, before, "a rejected call changes nothing");
-    assert_eq!(
-        f.step(0.0, 0.001),
-        OK,
-        "the instance goes on with the old speed: {:?}",
-        f.log.take()
-    );
+    assert_eq!(f.step(0.0, 0.001), OK, "the instance goes on with the old speed: {:?}", f.log.take());
 
     let f = Fmu::instantiated("huge speed before initialization");
     assert_eq!(f.set(&[(vr::OMEGA, 1e300)]), OK); // nothing is calculated before initialization
@@ -273,12 +234,7 @@ fn a_rejected_initialization_names_the_variable_and_can_be_repeated() {
         let (status, _) = f.reals();
         f.expect_rejected(status, &["fmi2GetReal", "\"F_u\""]);
         assert_eq!(f.set(&[(vr::OMEGA, 150.0)]), OK);
-        assert_eq!(
-            (f.api.fmi2ExitInitializationMode)(f.c),
-            OK,
-            "{:?}",
-            f.log.take()
-        );
+        assert_eq!((f.api.fmi2ExitInitializationMode)(f.c), OK, "{:?}", f.log.take());
     }
     assert_eq!(f.step(0.0, 0.01), OK);
     f.assert_readable_and_finite();
@@ -320,10 +276,7 @@ fn the_stop_time_slack_does_not_grow_with_the_step() {
 fn switching_debug_logging_off_keeps_the_status_messages() {
     let f = Fmu::initialized("logging");
     // SAFETY: a live instance; no categories.
-    assert_eq!(
-        unsafe { (f.api.fmi2SetDebugLogging)(f.c, 0, 0, null()) },
-        OK
-    );
+    assert_eq!(unsafe { (f.api.fmi2SetDebugLogging)(f.c, 0, 0, null()) }, OK);
     let s = f.step(3.0, 0.1);
     f.expect_rejected(s, &["fmi2DoStep", "currentCommunicationPoint"]);
     let s = f.set(&[(vr::OMEGA, f64::NAN)]);
@@ -332,10 +285,7 @@ fn switching_debug_logging_off_keeps_the_status_messages() {
     let name = CString::new("logStatusError").unwrap();
     let names = [name.as_ptr()];
     // SAFETY: one valid category name.
-    assert_eq!(
-        unsafe { (f.api.fmi2SetDebugLogging)(f.c, 0, 1, names.as_ptr()) },
-        OK
-    );
+    assert_eq!(unsafe { (f.api.fmi2SetDebugLogging)(f.c, 0, 1, names.as_ptr()) }, OK);
     assert_eq!(f.step(3.0, 0.1), ERROR);
     assert!(f.log.take().is_empty());
 }
@@ -349,12 +299,7 @@ fn a_value_the_model_refuses_is_outside_its_declared_range() {
     let s = f.set(&[(vr::C_D, 0.0)]);
     f.expect_rejected(s, &["fmi2SetReal", "\"c_d\"", "outside its range"]);
     assert_eq!(f.reals().1, before);
-    assert_eq!(
-        f.set(&[(vr::C_D, f64::MIN_POSITIVE)]),
-        OK,
-        "{:?}",
-        f.log.take()
-    );
+    assert_eq!(f.set(&[(vr::C_D, f64::MIN_POSITIVE)]), OK, "{:?}", f.log.take());
     assert_eq!(f.step(0.0, 0.01), OK, "{:?}", f.log.take());
     f.assert_readable_and_finite();
 }
@@ -371,48 +316,21 @@ fn a_directional_derivative_at_the_edge_of_the_valid_range_is_not_fatal() {
     unsafe {
         assert_eq!((f.api.fmi2SetupExperiment)(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!((f.api.fmi2EnterInitializationMode)(f.c), OK);
-        assert_eq!(
-            f.set(&[
-                (vr::M1, f64::MIN_POSITIVE),
-                (vr::M_D, 1.1565656803354361e-132),
-                (vr::Z2, 1000.0)
-            ]),
-            OK
-        );
+        assert_eq!(f.set(&[(vr::M1, f64::MIN_POSITIVE), (vr::M_D, 1.1565656803354361e-132), (vr::Z2, 1000.0)]), OK);
         let unknowns = [vr::DER_Y_D, vr::Y1_DOT, vr::Y_C];
         let mut derivative = [0.0; 3];
         for seed in [-1e-310, 1.0] {
-            let s = (f.api.fmi2GetDirectionalDerivative)(
-                f.c,
-                unknowns.as_ptr(),
-                3,
-                &vr::M_D,
-                1,
-                &seed,
-                derivative.as_mut_ptr(),
-            );
+            let s = (f.api.fmi2GetDirectionalDerivative)(f.c, unknowns.as_ptr(), 3, &vr::M_D, 1, &seed, derivative.as_mut_ptr());
             let entries = f.log.take();
             assert!(s == OK || s == ERROR, "status {s}: {entries:?}");
             if s == OK {
                 assert!(derivative.iter().all(|d| d.is_finite()), "{derivative:?}");
             } else {
-                assert!(
-                    entries.len() == 1
-                        && entries[0].message.contains("fmi2GetDirectionalDerivative"),
-                    "{entries:?}"
-                );
+                assert!(entries.len() == 1 && entries[0].message.contains("fmi2GetDirectionalDerivative"), "{entries:?}");
             }
         }
-        assert_eq!(
-            f.set(&[(vr::M1, 1560.0), (vr::M_D, 430.0), (vr::Z2, 0.0)]),
-            OK
-        );
-        assert_eq!(
-            (f.api.fmi2ExitInitializationMode)(f.c),
-            OK,
-            "{:?}",
-            f.log.take()
-        );
+        assert_eq!(f.set(&[(vr::M1, 1560.0), (vr::M_D, 430.0), (vr::Z2, 0.0)]), OK);
+        assert_eq!((f.api.fmi2ExitInitializationMode)(f.c), OK, "{:?}", f.log.take());
     }
     f.assert_readable_and_finite();
 }

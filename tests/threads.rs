@@ -31,15 +31,7 @@ fn run(api: &Api, k: usize) -> Vec<u64> {
     // strings, one-element arrays for n = 1, and a component used only on this thread and only
     // until it is freed; `callbacks` and `log` outlive the instance.
     unsafe {
-        let c = (api.fmi2Instantiate)(
-            name.as_ptr(),
-            CO_SIMULATION,
-            guid.as_ptr(),
-            null(),
-            &callbacks,
-            0,
-            0,
-        );
+        let c = (api.fmi2Instantiate)(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0);
         assert!(!c.is_null(), "instance {k}: {:?}", log.take());
         assert_eq!((api.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, STOP), OK);
         assert_eq!((api.fmi2EnterInitializationMode)(c), OK);
@@ -59,24 +51,13 @@ fn run(api: &Api, k: usize) -> Vec<u64> {
             let t = i as f64 * STEP;
             let z1 = 0.01 * (2.0 * std::f64::consts::PI * frequency * t).sin();
             assert_eq!((api.fmi2SetReal)(c, &vr::Z1, 1, &z1), OK);
-            assert_eq!(
-                (api.fmi2DoStep)(c, t, STEP, 1),
-                OK,
-                "instance {k} at t = {t}: {:?}",
-                log.take()
-            );
-            assert_eq!(
-                (api.fmi2GetReal)(c, outputs.as_ptr(), 3, values.as_mut_ptr()),
-                OK
-            );
+            assert_eq!((api.fmi2DoStep)(c, t, STEP, 1), OK, "instance {k} at t = {t}: {:?}", log.take());
+            assert_eq!((api.fmi2GetReal)(c, outputs.as_ptr(), 3, values.as_mut_ptr()), OK);
             trace.extend(values.map(f64::to_bits));
         }
         (api.fmi2FreeInstance)(c);
     }
-    assert!(
-        log.take().iter().all(|e| e.status == OK),
-        "instance {k} logged a problem"
-    );
+    assert!(log.take().iter().all(|e| e.status == OK), "instance {k} logged a problem");
     trace
 }
 
@@ -100,20 +81,11 @@ fn eight_instances_on_eight_threads_equal_a_sequential_run_bit_for_bit() {
     });
     for k in 0..INSTANCES {
         assert_eq!(parallel[k].len(), sequential[k].len());
-        let first = parallel[k]
-            .iter()
-            .zip(&sequential[k])
-            .position(|(a, b)| a != b);
-        assert_eq!(
-            first, None,
-            "instance {k} differs from its sequential run at value {first:?}"
-        );
+        let first = parallel[k].iter().zip(&sequential[k]).position(|(a, b)| a != b);
+        assert_eq!(first, None, "instance {k} differs from its sequential run at value {first:?}");
     }
     // The scenarios really differ, so equality above is not trivially true.
     for k in 1..INSTANCES {
-        assert_ne!(
-            sequential[k], sequential[0],
-            "instance {k} ran the same scenario as instance 0"
-        );
+        assert_ne!(sequential[k], sequential[0], "instance {k} ran the same scenario as instance 0");
     }
 }

@@ -5,24 +5,17 @@
 //! only that loop, N times (for `perf record`).
 
 fn main() {
-    let iterations: u32 = std::env::args()
-        .nth(1)
-        .map_or(2_000_000, |n| n.parse().expect("a number of iterations"));
+    let iterations: u32 = std::env::args().nth(1).map_or(2_000_000, |n| n.parse().expect("a number of iterations"));
     let only = std::env::args().nth(2);
     let runs = |name: &str| only.as_deref().is_none_or(|o| o == name);
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
     let (inputs, outputs) = benchmarks::tractor_references(&fmu);
     let mut instance = benchmarks::stepping_instance(&fmu, "call-costs");
-    let per_call =
-        |started: std::time::Instant| started.elapsed().as_nanos() as f64 / iterations as f64;
-    instance
-        .set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0])
-        .unwrap();
+    let per_call = |started: std::time::Instant| started.elapsed().as_nanos() as f64 / iterations as f64;
+    instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
     let started = std::time::Instant::now();
     for _ in 0..if runs("set") { iterations } else { 0 } {
-        instance
-            .set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0])
-            .unwrap();
+        instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
     }
     let set = per_call(started);
     let mut values = [0.0; 4];

@@ -12,9 +12,7 @@ fn main() {
         Some("grid") => true,
         Some(other) => panic!("unknown mode {other:?}: constant or grid"),
     };
-    let iterations: u64 = args
-        .next()
-        .map_or(10_000_000, |n| n.parse().expect("a number of iterations"));
+    let iterations: u64 = args.next().map_or(10_000_000, |n| n.parse().expect("a number of iterations"));
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
     let (inputs, outputs) = benchmarks::tractor_references(&fmu);
     let mut instance = benchmarks::stepping_instance(&fmu, "hot-loop");
@@ -25,19 +23,13 @@ fn main() {
     let mut t = 0.0;
     for k in 0..iterations {
         let h = if grid { clock(k + 1) - clock(k) } else { 1e-3 };
-        instance
-            .set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0])
-            .unwrap();
+        instance.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
         instance.do_step(t, h).unwrap();
         instance.get_real(&outputs, &mut values).unwrap();
         t = if grid { clock(k + 1) } else { t + h };
         sum += values[0];
     }
     let elapsed = start.elapsed();
-    println!(
-        "{} iterations ({}), {:.1} ns per iteration (checksum {sum:e})",
-        iterations,
-        if grid { "grid h" } else { "constant h" },
-        elapsed.as_nanos() as f64 / iterations as f64
-    );
+    println!("{} iterations ({}), {:.1} ns per iteration (checksum {sum:e})",
+        iterations, if grid { "grid h" } else { "constant h" }, elapsed.as_nanos() as f64 / iterations as f64);
 }

@@ -4,47 +4,28 @@ use std::path::PathBuf;
 
 /// Builds `TractorEngine.fmu` (release) into the target directory and returns its path.
 pub fn tractor_fmu() -> PathBuf {
-    fmu_build::build_tractor_engine(
-        &fmu_build::target_dir().join("fmu"),
-        &fmu_build::Options::release(),
-    )
-    .expect("building TractorEngine.fmu")
+    fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()).expect("building TractorEngine.fmu")
 }
 
 /// The four inputs a coupled system feeds TractorEngine (omega, c_d, alpha_d, M_res) and the
 /// four outputs it reads (y_d, phi, F_d, y1): value references of the set + step + get loop.
 pub fn tractor_references(fmu: &fmi_import::Fmu) -> ([u32; 4], [u32; 4]) {
-    let reference = |name: &str| {
-        fmu.variable(name)
-            .expect("a TractorEngine variable")
-            .value_reference
-    };
-    (
-        ["omega", "c_d", "alpha_d", "M_res"].map(reference),
-        ["y_d", "phi", "F_d", "y1"].map(reference),
-    )
+    let reference = |name: &str| fmu.variable(name).expect("a TractorEngine variable").value_reference;
+    (["omega", "c_d", "alpha_d", "M_res"].map(reference), ["y_d", "phi", "F_d", "y1"].map(reference))
 }
 
 /// An instance of `fmu` initialized at t = 0 with its start values, ready to step.
 pub fn stepping_instance(fmu: &fmi_import::Fmu, name: &str) -> fmi_import::Instance {
     let mut instance = fmu.instantiate(name, false).expect("instantiating");
-    instance
-        .setup_experiment(None, 0.0, None)
-        .expect("fmi2SetupExperiment");
-    instance
-        .enter_initialization_mode()
-        .expect("fmi2EnterInitializationMode");
-    instance
-        .exit_initialization_mode()
-        .expect("fmi2ExitInitializationMode");
+    instance.setup_experiment(None, 0.0, None).expect("fmi2SetupExperiment");
+    instance.enter_initialization_mode().expect("fmi2EnterInitializationMode");
+    instance.exit_initialization_mode().expect("fmi2ExitInitializationMode");
     instance
 }
 
 /// Assembles the field-work system and returns its SSP folder.
 pub fn field_work() -> PathBuf {
-    studies::field_work::assemble(&fmu_build::target_dir().join("benchmarks"))
-        .expect("assembling field-work")
-        .folder
+    studies::field_work::assemble(&fmu_build::target_dir().join("benchmarks")).expect("assembling field-work").folder
 }
 
 /// The field-work run every benchmark times: 10 s in 1 ms Jacobi steps, the variables of the
@@ -55,10 +36,7 @@ pub fn field_work_options() -> cosim::Options {
         stop: Some(10.0),
         step: 1e-3,
         algorithm: cosim::Algorithm::Jacobi,
-        record: studies::field_work::RECORDED
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
+        record: studies::field_work::RECORDED.iter().map(|s| s.to_string()).collect(),
         progress: false,
         extrapolate_inputs: false,
     }

@@ -127,12 +127,10 @@ pub type fmi2CallbackLogger = Option<
     ),
 >;
 /// calloc-like: `nobj` zero-initialised objects of `size` bytes each.
-pub type fmi2CallbackAllocateMemory =
-    Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
+pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>;
 /// Called when an asynchronous `fmi2DoStep` ends; NULL when the host steps synchronously.
-pub type fmi2StepFinished =
-    Option<unsafe extern "C" fn(env: fmi2ComponentEnvironment, status: fmi2Status)>;
+pub type fmi2StepFinished = Option<unsafe extern "C" fn(env: fmi2ComponentEnvironment, status: fmi2Status)>;
 
 /// `fmi2CallbackFunctions`, handed to `fmi2Instantiate` by address. The FMU may keep the
 /// pointer, so the host keeps the table alive (and in place) until `fmi2FreeInstance`. The
@@ -170,12 +168,8 @@ pub struct fmi2EventInfo {
 
 pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
 pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
-pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status;
+pub type fmi2SetDebugLoggingTYPE =
+    unsafe extern "C" fn(c: fmi2Component, logging_on: fmi2Boolean, n_categories: usize, categories: *const fmi2String) -> fmi2Status;
 
 pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
     instance_name: fmi2String,
@@ -201,76 +195,33 @@ pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(c: fmi2Component)
 pub type fmi2TerminateTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
 pub type fmi2ResetTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
 
-pub type fmi2GetRealTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status;
-pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status;
-pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status;
-pub type fmi2GetStringTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status;
+pub type fmi2GetRealTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status;
+pub type fmi2GetIntegerTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status;
+pub type fmi2GetBooleanTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status;
+pub type fmi2GetStringTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status;
 
-pub type fmi2SetRealTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status;
-pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status;
-pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status;
-pub type fmi2SetStringTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status;
+pub type fmi2SetRealTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status;
+pub type fmi2SetIntegerTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status;
+pub type fmi2SetBooleanTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status;
+pub type fmi2SetStringTYPE =
+    unsafe extern "C" fn(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status;
 
-pub type fmi2GetFMUstateTYPE =
-    unsafe extern "C" fn(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
-pub type fmi2SetFMUstateTYPE =
-    unsafe extern "C" fn(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status;
-pub type fmi2FreeFMUstateTYPE =
-    unsafe extern "C" fn(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
+pub type fmi2GetFMUstateTYPE = unsafe extern "C" fn(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
+pub type fmi2SetFMUstateTYPE = unsafe extern "C" fn(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status;
+pub type fmi2FreeFMUstateTYPE = unsafe extern "C" fn(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status;
 pub type fmi2SerializedFMUstateSizeTYPE =
     unsafe extern "C" fn(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status;
-pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status;
-pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    bytes: *const fmi2Byte,
-    size: usize,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status;
+pub type fmi2SerializeFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status;
+pub type fmi2DeSerializeFMUstateTYPE =
+    unsafe extern "C" fn(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status;
 
 pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
     c: fmi2Component,
@@ -285,8 +236,7 @@ pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
 // ----- Functions of Model Exchange --------------------------------------------------------
 
 pub type fmi2EnterEventModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-pub type fmi2NewDiscreteStatesTYPE =
-    unsafe extern "C" fn(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status;
+pub type fmi2NewDiscreteStatesTYPE = unsafe extern "C" fn(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status;
 pub type fmi2EnterContinuousTimeModeTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
 pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
     c: fmi2Component,
@@ -295,17 +245,11 @@ pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status;
 pub type fmi2SetTimeTYPE = unsafe extern "C" fn(c: fmi2Component, time: fmi2Real) -> fmi2Status;
-pub type fmi2SetContinuousStatesTYPE =
-    unsafe extern "C" fn(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status;
-pub type fmi2GetDerivativesTYPE =
-    unsafe extern "C" fn(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status;
-pub type fmi2GetEventIndicatorsTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    event_indicators: *mut fmi2Real,
-    ni: usize,
-) -> fmi2Status;
-pub type fmi2GetContinuousStatesTYPE =
-    unsafe extern "C" fn(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status;
+pub type fmi2SetContinuousStatesTYPE = unsafe extern "C" fn(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status;
+pub type fmi2GetDerivativesTYPE = unsafe extern "C" fn(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status;
+pub type fmi2GetEventIndicatorsTYPE =
+    unsafe extern "C" fn(c: fmi2Component, event_indicators: *mut fmi2Real, ni: usize) -> fmi2Status;
+pub type fmi2GetContinuousStatesTYPE = unsafe extern "C" fn(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status;
 pub type fmi2GetNominalsOfContinuousStatesTYPE =
     unsafe extern "C" fn(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status;
 
@@ -332,20 +276,12 @@ pub type fmi2DoStepTYPE = unsafe extern "C" fn(
     no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status;
 pub type fmi2CancelStepTYPE = unsafe extern "C" fn(c: fmi2Component) -> fmi2Status;
-pub type fmi2GetStatusTYPE =
-    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
-pub type fmi2GetRealStatusTYPE =
-    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
-pub type fmi2GetIntegerStatusTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status;
-pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status;
+pub type fmi2GetStatusTYPE = unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status;
+pub type fmi2GetRealStatusTYPE = unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status;
+pub type fmi2GetIntegerStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status;
+pub type fmi2GetBooleanStatusTYPE =
+    unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status;
 pub type fmi2GetStringStatusTYPE =
     unsafe extern "C" fn(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status;
 
@@ -353,57 +289,25 @@ pub type fmi2GetStringStatusTYPE =
 
 /// The functions every FMI 2.0 FMU exports, whatever its kind.
 pub const COMMON_FUNCTIONS: &[&str] = &[
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
     "fmi2GetDirectionalDerivative",
 ];
 
 /// The functions an FMU for Model Exchange exports besides [`COMMON_FUNCTIONS`].
 pub const MODEL_EXCHANGE_FUNCTIONS: &[&str] = &[
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
+    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
+    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
 ];
 
 /// The functions an FMU for Co-Simulation exports besides [`COMMON_FUNCTIONS`].
 pub const CO_SIMULATION_FUNCTIONS: &[&str] = &[
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
+    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
+    "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
 ];
 
@@ -416,24 +320,14 @@ mod tests {
     #[cfg(target_pointer_width = "64")]
     fn struct_layouts_match_c() {
         assert_eq!(core::mem::size_of::<fmi2CallbackFunctions>(), 5 * 8);
-        assert_eq!(
-            core::mem::offset_of!(fmi2CallbackFunctions, component_environment),
-            32
-        );
+        assert_eq!(core::mem::offset_of!(fmi2CallbackFunctions, component_environment), 32);
         assert_eq!(core::mem::size_of::<fmi2EventInfo>(), 5 * 4 + 4 + 8);
         assert_eq!(core::mem::offset_of!(fmi2EventInfo, next_event_time), 24);
     }
 
     #[test]
     fn statuses_round_trip_through_c() {
-        for s in [
-            Status::Ok,
-            Status::Warning,
-            Status::Discard,
-            Status::Error,
-            Status::Fatal,
-            Status::Pending,
-        ] {
+        for s in [Status::Ok, Status::Warning, Status::Discard, Status::Error, Status::Fatal, Status::Pending] {
             assert_eq!(Status::from_c(s as fmi2Status), Some(s));
         }
         assert_eq!(Status::from_c(42), None);
@@ -443,13 +337,6 @@ mod tests {
     #[test]
     fn function_lists_are_the_standards_counts() {
         // FMI 2.0: 25 common functions, 10 for Model Exchange, 9 for Co-Simulation.
-        assert_eq!(
-            (
-                COMMON_FUNCTIONS.len(),
-                MODEL_EXCHANGE_FUNCTIONS.len(),
-                CO_SIMULATION_FUNCTIONS.len()
-            ),
-            (25, 10, 9)
-        );
+        assert_eq!((COMMON_FUNCTIONS.len(), MODEL_EXCHANGE_FUNCTIONS.len(), CO_SIMULATION_FUNCTIONS.len()), (25, 10, 9));
     }
 }

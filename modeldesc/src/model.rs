@@ -32,42 +32,22 @@ pub struct ModelDescription {
     pub model_name: String,
     #[serde(rename = "@guid")]
     pub guid: String,
-    #[serde(
-        rename = "@description",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     #[serde(rename = "@author", default, skip_serializing_if = "Option::is_none")]
     pub author: Option<String>,
     #[serde(rename = "@version", default, skip_serializing_if = "Option::is_none")]
     pub version: Option<String>,
-    #[serde(
-        rename = "@copyright",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@copyright", default, skip_serializing_if = "Option::is_none")]
     pub copyright: Option<String>,
     #[serde(rename = "@license", default, skip_serializing_if = "Option::is_none")]
     pub license: Option<String>,
-    #[serde(
-        rename = "@generationTool",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@generationTool", default, skip_serializing_if = "Option::is_none")]
     pub generation_tool: Option<String>,
     /// Kept as text; the standard asks for the form `2009-12-08T14:33:22Z`.
-    #[serde(
-        rename = "@generationDateAndTime",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@generationDateAndTime", default, skip_serializing_if = "Option::is_none")]
     pub generation_date_and_time: Option<String>,
-    #[serde(
-        rename = "@variableNamingConvention",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@variableNamingConvention", default, skip_serializing_if = "Option::is_none")]
     pub variable_naming_convention: Option<VariableNamingConvention>,
     #[serde(
         rename = "@numberOfEventIndicators",
@@ -77,51 +57,19 @@ pub struct ModelDescription {
     )]
     pub number_of_event_indicators: Option<u32>,
 
-    #[serde(
-        rename = "ModelExchange",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "ModelExchange", default, skip_serializing_if = "Option::is_none")]
     pub model_exchange: Option<ModelExchange>,
-    #[serde(
-        rename = "CoSimulation",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "CoSimulation", default, skip_serializing_if = "Option::is_none")]
     pub co_simulation: Option<CoSimulation>,
-    #[serde(
-        rename = "UnitDefinitions",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "unit_list"
-    )]
+    #[serde(rename = "UnitDefinitions", default, skip_serializing_if = "Vec::is_empty", with = "unit_list")]
     pub unit_definitions: Vec<Unit>,
-    #[serde(
-        rename = "TypeDefinitions",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "type_list"
-    )]
+    #[serde(rename = "TypeDefinitions", default, skip_serializing_if = "Vec::is_empty", with = "type_list")]
     pub type_definitions: Vec<SimpleType>,
-    #[serde(
-        rename = "LogCategories",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "category_list"
-    )]
+    #[serde(rename = "LogCategories", default, skip_serializing_if = "Vec::is_empty", with = "category_list")]
     pub log_categories: Vec<Category>,
-    #[serde(
-        rename = "DefaultExperiment",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "DefaultExperiment", default, skip_serializing_if = "Option::is_none")]
     pub default_experiment: Option<DefaultExperiment>,
-    #[serde(
-        rename = "VendorAnnotations",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "tool_list"
-    )]
+    #[serde(rename = "VendorAnnotations", default, skip_serializing_if = "Vec::is_empty", with = "tool_list")]
     pub vendor_annotations: Vec<Tool>,
     /// The `ScalarVariable`s in document order; `ModelStructure` refers to
     /// them by 1-based index (see [`ModelDescription::variable`]).
@@ -140,11 +88,7 @@ wrapped_list!(
     crate::model::Tool,
     "Tool"
 );
-wrapped_list!(
-    variable_list,
-    crate::variables::ScalarVariable,
-    "ScalarVariable"
-);
+wrapped_list!(variable_list, crate::variables::ScalarVariable, "ScalarVariable");
 wrapped_list!(file_list, crate::model::SourceFile, "File");
 
 impl Default for ModelDescription {
@@ -198,9 +142,7 @@ impl ModelDescription {
 
     /// The variable at a 1-based `ModelStructure` index.
     pub fn variable(&self, index: usize) -> Option<&ScalarVariable> {
-        index
-            .checked_sub(1)
-            .and_then(|i| self.model_variables.get(i))
+        index.checked_sub(1).and_then(|i| self.model_variables.get(i))
     }
 
     /// The 1-based index of the variable with this name.
@@ -245,62 +187,22 @@ pub enum VariableNamingConvention {
 pub struct ModelExchange {
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: String,
-    #[serde(
-        rename = "@needsExecutionTool",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@needsExecutionTool", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub needs_execution_tool: Option<bool>,
-    #[serde(
-        rename = "@completedIntegratorStepNotNeeded",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@completedIntegratorStepNotNeeded", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub completed_integrator_step_not_needed: Option<bool>,
-    #[serde(
-        rename = "@canBeInstantiatedOnlyOncePerProcess",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_be_instantiated_only_once_per_process: Option<bool>,
-    #[serde(
-        rename = "@canNotUseMemoryManagementFunctions",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canNotUseMemoryManagementFunctions", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_not_use_memory_management_functions: Option<bool>,
-    #[serde(
-        rename = "@canGetAndSetFMUstate",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canGetAndSetFMUstate", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_get_and_set_fmu_state: Option<bool>,
-    #[serde(
-        rename = "@canSerializeFMUstate",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canSerializeFMUstate", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_serialize_fmu_state: Option<bool>,
-    #[serde(
-        rename = "@providesDirectionalDerivative",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@providesDirectionalDerivative", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub provides_directional_derivative: Option<bool>,
     /// `SourceFiles/File`; empty means no `SourceFiles` element.
-    #[serde(
-        rename = "SourceFiles",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "file_list"
-    )]
+    #[serde(rename = "SourceFiles", default, skip_serializing_if = "Vec::is_empty", with = "file_list")]
     pub source_files: Vec<SourceFile>,
 }
 
@@ -318,12 +220,10 @@ impl ModelExchange {
         self.completed_integrator_step_not_needed.unwrap_or(false)
     }
     pub fn can_be_instantiated_only_once_per_process(&self) -> bool {
-        self.can_be_instantiated_only_once_per_process
-            .unwrap_or(false)
+        self.can_be_instantiated_only_once_per_process.unwrap_or(false)
     }
     pub fn can_not_use_memory_management_functions(&self) -> bool {
-        self.can_not_use_memory_management_functions
-            .unwrap_or(false)
+        self.can_not_use_memory_management_functions.unwrap_or(false)
     }
     pub fn can_get_and_set_fmu_state(&self) -> bool {
         self.can_get_and_set_fmu_state.unwrap_or(false)
@@ -345,84 +245,29 @@ impl ModelExchange {
 pub struct CoSimulation {
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: String,
-    #[serde(
-        rename = "@needsExecutionTool",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@needsExecutionTool", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub needs_execution_tool: Option<bool>,
-    #[serde(
-        rename = "@canHandleVariableCommunicationStepSize",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_handle_variable_communication_step_size: Option<bool>,
-    #[serde(
-        rename = "@canInterpolateInputs",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canInterpolateInputs", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_interpolate_inputs: Option<bool>,
-    #[serde(
-        rename = "@maxOutputDerivativeOrder",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@maxOutputDerivativeOrder", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub max_output_derivative_order: Option<u32>,
     /// Spelled as in the standard (`canRunAsynchronuously`).
-    #[serde(
-        rename = "@canRunAsynchronuously",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canRunAsynchronuously", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_run_asynchronuously: Option<bool>,
-    #[serde(
-        rename = "@canBeInstantiatedOnlyOncePerProcess",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_be_instantiated_only_once_per_process: Option<bool>,
-    #[serde(
-        rename = "@canNotUseMemoryManagementFunctions",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canNotUseMemoryManagementFunctions", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_not_use_memory_management_functions: Option<bool>,
-    #[serde(
-        rename = "@canGetAndSetFMUstate",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canGetAndSetFMUstate", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_get_and_set_fmu_state: Option<bool>,
-    #[serde(
-        rename = "@canSerializeFMUstate",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@canSerializeFMUstate", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub can_serialize_fmu_state: Option<bool>,
-    #[serde(
-        rename = "@providesDirectionalDerivative",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@providesDirectionalDerivative", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub provides_directional_derivative: Option<bool>,
     /// `SourceFiles/File`; empty means no `SourceFiles` element.
-    #[serde(
-        rename = "SourceFiles",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "file_list"
-    )]
+    #[serde(rename = "SourceFiles", default, skip_serializing_if = "Vec::is_empty", with = "file_list")]
     pub source_files: Vec<SourceFile>,
 }
 
@@ -437,8 +282,7 @@ impl CoSimulation {
         self.needs_execution_tool.unwrap_or(false)
     }
     pub fn can_handle_variable_communication_step_size(&self) -> bool {
-        self.can_handle_variable_communication_step_size
-            .unwrap_or(false)
+        self.can_handle_variable_communication_step_size.unwrap_or(false)
     }
     pub fn can_interpolate_inputs(&self) -> bool {
         self.can_interpolate_inputs.unwrap_or(false)
@@ -450,12 +294,10 @@ impl CoSimulation {
         self.can_run_asynchronuously.unwrap_or(false)
     }
     pub fn can_be_instantiated_only_once_per_process(&self) -> bool {
-        self.can_be_instantiated_only_once_per_process
-            .unwrap_or(false)
+        self.can_be_instantiated_only_once_per_process.unwrap_or(false)
     }
     pub fn can_not_use_memory_management_functions(&self) -> bool {
-        self.can_not_use_memory_management_functions
-            .unwrap_or(false)
+        self.can_not_use_memory_management_functions.unwrap_or(false)
     }
     pub fn can_get_and_set_fmu_state(&self) -> bool {
         self.can_get_and_set_fmu_state.unwrap_or(false)
@@ -487,46 +329,22 @@ impl SourceFile {
 pub struct Category {
     #[serde(rename = "@name")]
     pub name: String,
-    #[serde(
-        rename = "@description",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
 }
 
 /// `DefaultExperiment`: suggested settings for a first simulation run.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct DefaultExperiment {
-    #[serde(
-        rename = "@startTime",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@startTime", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub start_time: Option<f64>,
-    #[serde(
-        rename = "@stopTime",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@stopTime", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub stop_time: Option<f64>,
     /// Relative tolerance.
-    #[serde(
-        rename = "@tolerance",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@tolerance", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub tolerance: Option<f64>,
     /// For co-simulation, the preferred communication step size.
-    #[serde(
-        rename = "@stepSize",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@stepSize", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub step_size: Option<f64>,
 }
 

@@ -14,28 +14,13 @@ use crate::xml::attr::{self, wrapped_list};
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct ModelStructure {
     /// Every variable with causality output, once.
-    #[serde(
-        rename = "Outputs",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "unknown_list"
-    )]
+    #[serde(rename = "Outputs", default, skip_serializing_if = "Vec::is_empty", with = "unknown_list")]
     pub outputs: Vec<Unknown>,
     /// The state derivatives; their order defines the state vector.
-    #[serde(
-        rename = "Derivatives",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "unknown_list"
-    )]
+    #[serde(rename = "Derivatives", default, skip_serializing_if = "Vec::is_empty", with = "unknown_list")]
     pub derivatives: Vec<Unknown>,
     /// The unknowns of Initialization Mode, in ascending index order.
-    #[serde(
-        rename = "InitialUnknowns",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "unknown_list"
-    )]
+    #[serde(rename = "InitialUnknowns", default, skip_serializing_if = "Vec::is_empty", with = "unknown_list")]
     pub initial_unknowns: Vec<Unknown>,
 }
 
@@ -50,20 +35,10 @@ pub struct Unknown {
     /// `None`: the attribute is absent, so the unknown depends on all knowns.
     /// `Some(vec![])`: present but empty, so it depends on none.
     /// Otherwise the 1-based indices of the knowns, ascending.
-    #[serde(
-        rename = "@dependencies",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_list"
-    )]
+    #[serde(rename = "@dependencies", default, skip_serializing_if = "Option::is_none", with = "attr::opt_list")]
     pub dependencies: Option<Vec<usize>>,
     /// One entry per element of `dependencies` when present.
-    #[serde(
-        rename = "@dependenciesKind",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_list"
-    )]
+    #[serde(rename = "@dependenciesKind", default, skip_serializing_if = "Option::is_none", with = "attr::opt_list")]
     pub dependencies_kind: Option<Vec<DependencyKind>>,
 }
 

@@ -12,11 +12,7 @@ pub struct SimpleType {
     /// Unique among the type definitions and different from every variable name.
     #[serde(rename = "@name")]
     pub name: String,
-    #[serde(
-        rename = "@description",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     /// The one `Real`, `Integer`, `Boolean`, `String` or `Enumeration` child.
     #[serde(rename = "$value")]
@@ -75,46 +71,17 @@ pub struct RealType {
     #[serde(rename = "@unit", default, skip_serializing_if = "Option::is_none")]
     pub unit: Option<String>,
     /// Name of a `DisplayUnit` of `unit`.
-    #[serde(
-        rename = "@displayUnit",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@displayUnit", default, skip_serializing_if = "Option::is_none")]
     pub display_unit: Option<String>,
-    #[serde(
-        rename = "@relativeQuantity",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@relativeQuantity", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub relative_quantity: Option<bool>,
-    #[serde(
-        rename = "@min",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub min: Option<f64>,
-    #[serde(
-        rename = "@max",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub max: Option<f64>,
-    #[serde(
-        rename = "@nominal",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@nominal", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub nominal: Option<f64>,
-    #[serde(
-        rename = "@unbounded",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@unbounded", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub unbounded: Option<bool>,
 }
 
@@ -132,19 +99,9 @@ impl RealType {
 pub struct IntegerType {
     #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
-    #[serde(
-        rename = "@min",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub min: Option<i32>,
-    #[serde(
-        rename = "@max",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub max: Option<i32>,
 }
 
@@ -172,11 +129,7 @@ pub struct Item {
     pub name: String,
     #[serde(rename = "@value", with = "attr::num")]
     pub value: i32,
-    #[serde(
-        rename = "@description",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
 }
 

@@ -44,77 +44,27 @@ impl Unit {
 /// kelvin (`K`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct BaseUnit {
-    #[serde(
-        rename = "@kg",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@kg", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub kg: Option<i32>,
-    #[serde(
-        rename = "@m",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@m", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub m: Option<i32>,
-    #[serde(
-        rename = "@s",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@s", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub s: Option<i32>,
     /// Exponent of ampere (`A`).
-    #[serde(
-        rename = "@A",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@A", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub a: Option<i32>,
     /// Exponent of kelvin (`K`).
-    #[serde(
-        rename = "@K",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@K", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub k: Option<i32>,
-    #[serde(
-        rename = "@mol",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@mol", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub mol: Option<i32>,
-    #[serde(
-        rename = "@cd",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@cd", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub cd: Option<i32>,
-    #[serde(
-        rename = "@rad",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@rad", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub rad: Option<i32>,
-    #[serde(
-        rename = "@factor",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@factor", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub factor: Option<f64>,
-    #[serde(
-        rename = "@offset",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@offset", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub offset: Option<f64>,
 }
 
@@ -122,10 +72,8 @@ impl BaseUnit {
     /// The exponents in the order kg, m, s, A, K, mol, cd, rad, with absent
     /// ones as 0.
     pub fn exponents(&self) -> [i32; 8] {
-        [
-            self.kg, self.m, self.s, self.a, self.k, self.mol, self.cd, self.rad,
-        ]
-        .map(|e| e.unwrap_or(0))
+        [self.kg, self.m, self.s, self.a, self.k, self.mol, self.cd, self.rad]
+            .map(|e| e.unwrap_or(0))
     }
     pub fn factor(&self) -> f64 {
         self.factor.unwrap_or(1.0)
@@ -141,19 +89,9 @@ pub struct DisplayUnit {
     /// Unique among the display units of the same unit.
     #[serde(rename = "@name")]
     pub name: String,
-    #[serde(
-        rename = "@factor",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@factor", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub factor: Option<f64>,
-    #[serde(
-        rename = "@offset",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@offset", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub offset: Option<f64>,
 }
 

@@ -104,9 +104,7 @@ pub fn allowed_initials(causality: Causality, variability: Variability) -> &'sta
     match (causality, variability) {
         (C::Output | C::Local, V::Constant) | (C::Parameter, V::Fixed | V::Tunable) => &[I::Exact],
         (C::CalculatedParameter | C::Local, V::Fixed | V::Tunable) => &[I::Approx, I::Calculated],
-        (C::Output | C::Local, V::Discrete | V::Continuous) => {
-            &[I::Exact, I::Approx, I::Calculated]
-        }
+        (C::Output | C::Local, V::Discrete | V::Continuous) => &[I::Exact, I::Approx, I::Calculated],
         _ => &[],
     }
 }
@@ -117,10 +115,8 @@ pub fn is_allowed_combination(causality: Causality, variability: Variability) ->
     use Variability as V;
     matches!(
         (causality, variability),
-        (
-            C::Parameter | C::CalculatedParameter | C::Local,
-            V::Fixed | V::Tunable
-        ) | (C::Input | C::Output | C::Local, V::Discrete | V::Continuous)
+        (C::Parameter | C::CalculatedParameter | C::Local, V::Fixed | V::Tunable)
+            | (C::Input | C::Output | C::Local, V::Discrete | V::Continuous)
             | (C::Output | C::Local, V::Constant)
             | (C::Independent, V::Continuous)
     )
@@ -135,23 +131,11 @@ pub struct ScalarVariable {
     /// Handle used by the C API; shared only by alias variables of the same base type.
     #[serde(rename = "@valueReference", with = "attr::num")]
     pub value_reference: u32,
-    #[serde(
-        rename = "@description",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
-    #[serde(
-        rename = "@causality",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@causality", default, skip_serializing_if = "Option::is_none")]
     pub causality: Option<Causality>,
-    #[serde(
-        rename = "@variability",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@variability", default, skip_serializing_if = "Option::is_none")]
     pub variability: Option<Variability>,
     #[serde(rename = "@initial", default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<Initial>,
@@ -166,23 +150,14 @@ pub struct ScalarVariable {
     #[serde(rename = "$value")]
     pub kind: VariableKind,
     /// The `Annotations/Tool` elements; empty means no `Annotations` element.
-    #[serde(
-        rename = "Annotations",
-        default,
-        skip_serializing_if = "Vec::is_empty",
-        with = "tool_list"
-    )]
+    #[serde(rename = "Annotations", default, skip_serializing_if = "Vec::is_empty", with = "tool_list")]
     pub annotations: Vec<Tool>,
 }
 
 impl ScalarVariable {
     /// A variable with the given name, value reference and type, and all
     /// optional attributes absent (so: local, continuous).
-    pub fn new(
-        name: impl Into<String>,
-        value_reference: u32,
-        kind: impl Into<VariableKind>,
-    ) -> Self {
+    pub fn new(name: impl Into<String>, value_reference: u32, kind: impl Into<VariableKind>) -> Self {
         ScalarVariable {
             name: name.into(),
             value_reference,
@@ -228,8 +203,7 @@ impl ScalarVariable {
 
     /// `canHandleMultipleSetPerTimeInstant`, defaulting to true.
     pub fn can_handle_multiple_set_per_time_instant(&self) -> bool {
-        self.can_handle_multiple_set_per_time_instant
-            .unwrap_or(true)
+        self.can_handle_multiple_set_per_time_instant.unwrap_or(true)
     }
 
     /// Whether the type-specific element carries a `start` attribute.
@@ -339,78 +313,30 @@ impl From<EnumerationVariable> for VariableKind {
 /// `ScalarVariable/Real`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct RealVariable {
-    #[serde(
-        rename = "@declaredType",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@declaredType", default, skip_serializing_if = "Option::is_none")]
     pub declared_type: Option<String>,
     #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
     #[serde(rename = "@unit", default, skip_serializing_if = "Option::is_none")]
     pub unit: Option<String>,
-    #[serde(
-        rename = "@displayUnit",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@displayUnit", default, skip_serializing_if = "Option::is_none")]
     pub display_unit: Option<String>,
-    #[serde(
-        rename = "@relativeQuantity",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@relativeQuantity", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub relative_quantity: Option<bool>,
-    #[serde(
-        rename = "@min",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub min: Option<f64>,
-    #[serde(
-        rename = "@max",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub max: Option<f64>,
-    #[serde(
-        rename = "@nominal",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@nominal", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub nominal: Option<f64>,
-    #[serde(
-        rename = "@unbounded",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@unbounded", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub unbounded: Option<bool>,
-    #[serde(
-        rename = "@start",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_f64"
-    )]
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none", with = "attr::opt_f64")]
     pub start: Option<f64>,
     /// 1-based index of the variable this one is the time derivative of.
-    #[serde(
-        rename = "@derivative",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@derivative", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub derivative: Option<usize>,
-    #[serde(
-        rename = "@reinit",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@reinit", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub reinit: Option<bool>,
 }
 
@@ -436,63 +362,31 @@ impl RealVariable {
 /// `ScalarVariable/Integer`.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct IntegerVariable {
-    #[serde(
-        rename = "@declaredType",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@declaredType", default, skip_serializing_if = "Option::is_none")]
     pub declared_type: Option<String>,
     #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
-    #[serde(
-        rename = "@min",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub min: Option<i32>,
-    #[serde(
-        rename = "@max",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub max: Option<i32>,
-    #[serde(
-        rename = "@start",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub start: Option<i32>,
 }
 
 /// `ScalarVariable/Boolean`.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct BooleanVariable {
-    #[serde(
-        rename = "@declaredType",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@declaredType", default, skip_serializing_if = "Option::is_none")]
     pub declared_type: Option<String>,
-    #[serde(
-        rename = "@start",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_bool"
-    )]
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none", with = "attr::opt_bool")]
     pub start: Option<bool>,
 }
 
 /// `ScalarVariable/String`.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct StringVariable {
-    #[serde(
-        rename = "@declaredType",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@declaredType", default, skip_serializing_if = "Option::is_none")]
     pub declared_type: Option<String>,
     #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
     pub start: Option<String>,
@@ -503,34 +397,15 @@ pub struct StringVariable {
 /// that files missing it can still be read and reported by the validator.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct EnumerationVariable {
-    #[serde(
-        rename = "@declaredType",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(rename = "@declaredType", default, skip_serializing_if = "Option::is_none")]
     pub declared_type: Option<String>,
     #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
-    #[serde(
-        rename = "@min",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub min: Option<i32>,
-    #[serde(
-        rename = "@max",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub max: Option<i32>,
-    #[serde(
-        rename = "@start",
-        default,
-        skip_serializing_if = "Option::is_none",
-        with = "attr::opt_num"
-    )]
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none", with = "attr::opt_num")]
     pub start: Option<i32>,
 }
 
@@ -542,38 +417,16 @@ mod tests {
     fn initial_defaults_follow_the_standard_table() {
         use Causality as C;
         use Variability as V;
-        assert_eq!(
-            default_initial(C::Parameter, V::Fixed),
-            Some(Initial::Exact)
-        );
-        assert_eq!(
-            default_initial(C::CalculatedParameter, V::Tunable),
-            Some(Initial::Calculated)
-        );
+        assert_eq!(default_initial(C::Parameter, V::Fixed), Some(Initial::Exact));
+        assert_eq!(default_initial(C::CalculatedParameter, V::Tunable), Some(Initial::Calculated));
         assert_eq!(default_initial(C::Local, V::Constant), Some(Initial::Exact));
-        assert_eq!(
-            default_initial(C::Output, V::Continuous),
-            Some(Initial::Calculated)
-        );
+        assert_eq!(default_initial(C::Output, V::Continuous), Some(Initial::Calculated));
         assert_eq!(default_initial(C::Input, V::Continuous), None);
         assert_eq!(default_initial(C::Independent, V::Continuous), None);
         assert_eq!(default_initial(C::Parameter, V::Continuous), None);
         // Every default is itself an allowed value.
-        for c in [
-            C::Parameter,
-            C::CalculatedParameter,
-            C::Input,
-            C::Output,
-            C::Local,
-            C::Independent,
-        ] {
-            for v in [
-                V::Constant,
-                V::Fixed,
-                V::Tunable,
-                V::Discrete,
-                V::Continuous,
-            ] {
+        for c in [C::Parameter, C::CalculatedParameter, C::Input, C::Output, C::Local, C::Independent] {
+            for v in [V::Constant, V::Fixed, V::Tunable, V::Discrete, V::Continuous] {
                 if let Some(i) = default_initial(c, v) {
                     assert!(allowed_initials(c, v).contains(&i));
                     assert!(is_allowed_combination(c, v));

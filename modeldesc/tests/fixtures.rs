@@ -19,22 +19,13 @@ fn spring_damper_reads_as_written_by_hand() {
     let md = read(SPRING_DAMPER).unwrap();
     assert_eq!(md.fmi_version, "2.0");
     assert_eq!(md.model_name, "Examples.SpringDamper");
-    assert_eq!(
-        md.variable_naming_convention,
-        Some(VariableNamingConvention::Structured)
-    );
+    assert_eq!(md.variable_naming_convention, Some(VariableNamingConvention::Structured));
     assert_eq!(md.number_of_event_indicators, Some(0));
 
     let me = md.model_exchange.as_ref().unwrap();
     assert_eq!(me.model_identifier, "SpringDamper");
     assert_eq!(me.completed_integrator_step_not_needed, Some(true));
-    assert_eq!(
-        me.source_files,
-        vec![
-            SourceFile::new("spring_damper.c"),
-            SourceFile::new("solver/euler.c")
-        ]
-    );
+    assert_eq!(me.source_files, vec![SourceFile::new("spring_damper.c"), SourceFile::new("solver/euler.c")]);
     let cs = md.co_simulation.as_ref().unwrap();
     assert_eq!(cs.can_run_asynchronuously, Some(false));
     assert_eq!(cs.max_output_derivative_order, Some(0));
@@ -42,41 +33,21 @@ fn spring_damper_reads_as_written_by_hand() {
 
     assert_eq!(md.unit_definitions.len(), 10);
     let rad_s = md.unit("rad/s").unwrap();
-    assert_eq!(
-        rad_s.base_unit.as_ref().unwrap().exponents(),
-        [0, 0, -1, 0, 0, 0, 0, 1]
-    );
-    assert_eq!(
-        rad_s.display_unit("rpm").unwrap().factor,
-        Some(9.549296585513721)
-    );
+    assert_eq!(rad_s.base_unit.as_ref().unwrap().exponents(), [0, 0, -1, 0, 0, 0, 0, 1]);
+    assert_eq!(rad_s.display_unit("rpm").unwrap().factor, Some(9.549296585513721));
     assert_eq!(rad_s.display_unit("deg/s").unwrap().offset, None);
 
     let mode = md.simple_type("DampingMode").unwrap();
-    let SimpleTypeKind::Enumeration(items) = &mode.kind else {
-        panic!("{mode:?}")
-    };
+    let SimpleTypeKind::Enumeration(items) = &mode.kind else { panic!("{mode:?}") };
     assert_eq!(items.item(2).unwrap().name, "quadratic");
-    assert_eq!(
-        md.simple_type("Flag").unwrap().kind,
-        SimpleTypeKind::Boolean
-    );
+    assert_eq!(md.simple_type("Flag").unwrap().kind, SimpleTypeKind::Boolean);
 
-    assert_eq!(
-        md.log_categories[1],
-        Category {
-            name: "logStatusWarning".into(),
-            description: None
-        }
-    );
+    assert_eq!(md.log_categories[1], Category { name: "logStatusWarning".into(), description: None });
     let experiment = md.default_experiment.as_ref().unwrap();
     assert_eq!(experiment.tolerance, Some(1e-6));
     assert_eq!(
         md.vendor_annotations,
-        vec![Tool::new(
-            "modeldesc-fixture",
-            r#"<Layout><Icon file="icon.png" size="64"/></Layout>"#
-        )]
+        vec![Tool::new("modeldesc-fixture", r#"<Layout><Icon file="icon.png" size="64"/></Layout>"#)]
     );
 
     assert_eq!(md.model_variables.len(), 17);
@@ -86,30 +57,13 @@ fn spring_damper_reads_as_written_by_hand() {
     let v = md.variable(3).unwrap();
     assert_eq!(v.variability, None);
     assert_eq!(v.variability(), Variability::Continuous);
-    assert_eq!(
-        v.as_real().unwrap().declared_type.as_deref(),
-        Some("Velocity")
-    );
-    assert_eq!(
-        md.variable(5).unwrap().as_real().unwrap().derivative,
-        Some(3)
-    );
+    assert_eq!(v.as_real().unwrap().declared_type.as_deref(), Some("Velocity"));
+    assert_eq!(md.variable(5).unwrap().as_real().unwrap().derivative, Some(3));
     let k = md.variable(6).unwrap();
     assert_eq!(k.initial(), Some(Initial::Exact));
-    assert_eq!(
-        k.annotations,
-        vec![Tool::new(
-            "Editor",
-            r#"<Dialog tab="Parameters" group="Spring"/>"#
-        )]
-    );
-    assert!(!md
-        .variable(9)
-        .unwrap()
-        .can_handle_multiple_set_per_time_instant());
-    let VariableKind::String(label) = &md.variable(15).unwrap().kind else {
-        panic!()
-    };
+    assert_eq!(k.annotations, vec![Tool::new("Editor", r#"<Dialog tab="Parameters" group="Spring"/>"#)]);
+    assert!(!md.variable(9).unwrap().can_handle_multiple_set_per_time_instant());
+    let VariableKind::String(label) = &md.variable(15).unwrap().kind else { panic!() };
     assert_eq!(label.start.as_deref(), Some("spring & damper"));
     assert_eq!(md.index_of("g"), Some(17));
 
@@ -118,11 +72,7 @@ fn spring_damper_reads_as_written_by_hand() {
     assert_eq!(structure.outputs[3], Unknown::with_dependencies(13, vec![]));
     assert_eq!(
         structure.derivatives[1].dependencies_kind,
-        Some(vec![
-            DependencyKind::Fixed,
-            DependencyKind::Tunable,
-            DependencyKind::Fixed
-        ])
+        Some(vec![DependencyKind::Fixed, DependencyKind::Tunable, DependencyKind::Fixed])
     );
     assert_eq!(structure.initial_unknowns[2], Unknown::new(10));
     assert!(structure.initial_unknowns[2].depends_on_all());
@@ -134,24 +84,14 @@ fn exporter_style_reads_despite_its_layout() {
     let md = read(EXPORTER_STYLE).unwrap();
     assert_eq!(md.model_name, "Plant.Heater");
     let cs = md.co_simulation.as_ref().unwrap();
-    assert_eq!(
-        cs.can_not_use_memory_management_functions,
-        Some(true),
-        "1 is true"
-    );
+    assert_eq!(cs.can_not_use_memory_management_functions, Some(true), "1 is true");
     assert_eq!(cs.can_get_and_set_fmu_state, Some(false), "0 is false");
     assert_eq!(cs.can_interpolate_inputs, None);
     assert_eq!(cs.source_files, vec![SourceFile::new("Plant_Heater.c")]);
     assert!(md.model_exchange.is_none());
-    assert_eq!(
-        md.unit("J/K").unwrap().base_unit.as_ref().unwrap().k,
-        Some(-1)
-    );
+    assert_eq!(md.unit("J/K").unwrap().base_unit.as_ref().unwrap().k, Some(-1));
     assert_eq!(md.unit("K").unwrap().display_units[0].offset, Some(-273.15));
-    assert_eq!(
-        md.default_experiment.as_ref().unwrap().tolerance,
-        Some(1e-4)
-    );
+    assert_eq!(md.default_experiment.as_ref().unwrap().tolerance, Some(1e-4));
 
     // Annotation content is kept byte for byte, comments and whitespace included.
     let tool = &md.vendor_annotations[0];
@@ -164,25 +104,16 @@ fn exporter_style_reads_despite_its_layout() {
     assert_eq!(md.vendor_annotations[1], Tool::new("Empty", ""));
     let on = md.variable(4).unwrap();
     assert_eq!(on.kind, VariableKind::Boolean(BooleanVariable::default()));
-    assert_eq!(
-        on.annotations[0].content,
-        "\n          <Plot color=\"red\"/>\n        "
-    );
+    assert_eq!(on.annotations[0].content, "\n          <Plot color=\"red\"/>\n        ");
 
     let room_c = md.variable(5).unwrap();
     assert_eq!(room_c.as_real().unwrap().start, Some(1e5));
-    assert_eq!(
-        md.model_structure.outputs[0].dependencies_kind,
-        Some(vec![DependencyKind::Constant])
-    );
+    assert_eq!(md.model_structure.outputs[0].dependencies_kind, Some(vec![DependencyKind::Constant]));
 }
 
 #[test]
 fn fixtures_are_valid() {
-    for (name, xml) in [
-        ("spring_damper", SPRING_DAMPER),
-        ("exporter_style", EXPORTER_STYLE),
-    ] {
+    for (name, xml) in [("spring_damper", SPRING_DAMPER), ("exporter_style", EXPORTER_STYLE)] {
         let md = read(xml).unwrap();
         if let Err(errors) = validate(&md) {
             let listed: Vec<String> = errors.iter().map(ToString::to_string).collect();
@@ -196,14 +127,9 @@ fn fixtures_round_trip() {
     for xml in [SPRING_DAMPER, EXPORTER_STYLE] {
         let md = read(xml).unwrap();
         let written = write(&md).unwrap();
-        assert!(written
-            .starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription "));
+        assert!(written.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription "));
         assert_eq!(read(&written).unwrap(), md);
-        assert_eq!(
-            write(&read(&written).unwrap()).unwrap(),
-            written,
-            "writing is stable"
-        );
+        assert_eq!(write(&read(&written).unwrap()).unwrap(), written, "writing is stable");
     }
 }
 
@@ -255,37 +181,16 @@ fn a_description_built_in_code_writes_and_validates() {
         ScalarVariable::new("k", 0, RealVariable::with_start(2.0))
             .with_causality(Causality::Parameter)
             .with_variability(Variability::Fixed),
-        ScalarVariable::new(
-            "u",
-            1,
-            RealVariable {
-                unit: Some("V".into()),
-                start: Some(0.0),
-                ..Default::default()
-            },
-        )
-        .with_causality(Causality::Input),
-        ScalarVariable::new(
-            "y",
-            2,
-            RealVariable {
-                unit: Some("V".into()),
-                ..Default::default()
-            },
-        )
-        .with_causality(Causality::Output),
+        ScalarVariable::new("u", 1, RealVariable { unit: Some("V".into()), start: Some(0.0), ..Default::default() })
+            .with_causality(Causality::Input),
+        ScalarVariable::new("y", 2, RealVariable { unit: Some("V".into()), ..Default::default() })
+            .with_causality(Causality::Output),
     ];
     md.model_structure.outputs = vec![Unknown::with_dependencies(3, vec![2])];
     md.model_structure.initial_unknowns = vec![Unknown::with_dependencies(3, vec![1, 2])];
     validate(&md).unwrap();
     let xml = write(&md).unwrap();
-    assert!(
-        xml.contains(r#"<ScalarVariable name="y" valueReference="2" causality="output">"#),
-        "{xml}"
-    );
-    assert!(
-        xml.contains(r#"<Unknown index="3" dependencies="2"/>"#),
-        "{xml}"
-    );
+    assert!(xml.contains(r#"<ScalarVariable name="y" valueReference="2" causality="output">"#), "{xml}");
+    assert!(xml.contains(r#"<Unknown index="3" dependencies="2"/>"#), "{xml}");
     assert_eq!(read(&xml).unwrap(), md);
 }

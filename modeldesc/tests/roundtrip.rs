@@ -27,17 +27,7 @@ fn opt_text() -> impl Strategy<Value = Option<String>> {
 fn float() -> impl Strategy<Value = f64> {
     prop_oneof![
         any::<f64>().prop_filter("finite", |x| x.is_finite()),
-        prop::sample::select(vec![
-            0.0,
-            -0.0,
-            0.1,
-            1.0 / 3.0,
-            1e-7,
-            1e16,
-            5e-324,
-            f64::MAX,
-            -273.15
-        ]),
+        prop::sample::select(vec![0.0, -0.0, 0.1, 1.0 / 3.0, 1e-7, 1e16, 5e-324, f64::MAX, -273.15]),
         -1e6..1e6f64,
     ]
 }
@@ -60,9 +50,8 @@ fn fragment() -> impl Strategy<Value = String> {
         "[a-z]{1,4}".prop_map(|n| format!("<{n} k=\"v &quot;q&quot;\" j='1'/>")),
     ];
     leaf.prop_recursive(3, 12, 3, |inner| {
-        ("[a-z]{1,4}", vec(inner, 0..3), "[ \n]{0,3}").prop_map(|(name, children, ws)| {
-            format!("{ws}<{name}>{}</{name} >{ws}", children.concat())
-        })
+        ("[a-z]{1,4}", vec(inner, 0..3), "[ \n]{0,3}")
+            .prop_map(|(name, children, ws)| format!("{ws}<{name}>{}</{name} >{ws}", children.concat()))
     })
 }
 
@@ -73,15 +62,7 @@ fn tool() -> impl Strategy<Value = Tool> {
 fn model_exchange() -> impl Strategy<Value = ModelExchange> {
     (
         text(),
-        (
-            opt_bool(),
-            opt_bool(),
-            opt_bool(),
-            opt_bool(),
-            opt_bool(),
-            opt_bool(),
-            opt_bool(),
-        ),
+        (opt_bool(), opt_bool(), opt_bool(), opt_bool(), opt_bool(), opt_bool(), opt_bool()),
         vec(text().prop_map(SourceFile::new), 0..3),
     )
         .prop_map(|(model_identifier, flags, source_files)| ModelExchange {
@@ -100,13 +81,7 @@ fn model_exchange() -> impl Strategy<Value = ModelExchange> {
 fn co_simulation() -> impl Strategy<Value = CoSimulation> {
     (
         text(),
-        (
-            opt_bool(),
-            opt_bool(),
-            opt_bool(),
-            option::of(any::<u32>()),
-            opt_bool(),
-        ),
+        (opt_bool(), opt_bool(), opt_bool(), option::of(any::<u32>()), opt_bool()),
         (opt_bool(), opt_bool(), opt_bool(), opt_bool(), opt_bool()),
         vec(text().prop_map(SourceFile::new), 0..3),
     )
@@ -134,33 +109,13 @@ fn unit() -> impl Strategy<Value = Unit> {
         opt_float(),
         opt_float(),
     )
-        .prop_map(
-            |((kg, m, s, a), (k, mol, cd, rad), factor, offset)| BaseUnit {
-                kg,
-                m,
-                s,
-                a,
-                k,
-                mol,
-                cd,
-                rad,
-                factor,
-                offset,
-            },
-        );
-    let display =
-        (text(), opt_float(), opt_float()).prop_map(|(name, factor, offset)| DisplayUnit {
-            name,
-            factor,
-            offset,
+        .prop_map(|((kg, m, s, a), (k, mol, cd, rad), factor, offset)| BaseUnit {
+            kg, m, s, a, k, mol, cd, rad, factor, offset,
         });
-    (text(), option::of(base), vec(display, 0..3)).prop_map(|(name, base_unit, display_units)| {
-        Unit {
-            name,
-            base_unit,
-            display_units,
-        }
-    })
+    let display = (text(), opt_float(), opt_float())
+        .prop_map(|(name, factor, offset)| DisplayUnit { name, factor, offset });
+    (text(), option::of(base), vec(display, 0..3))
+        .prop_map(|(name, base_unit, display_units)| Unit { name, base_unit, display_units })
 }
 
 fn real_type() -> impl Strategy<Value = RealType> {
@@ -168,130 +123,55 @@ fn real_type() -> impl Strategy<Value = RealType> {
         (opt_text(), opt_text(), opt_text(), opt_bool()),
         (opt_float(), opt_float(), opt_float(), opt_bool()),
     )
-        .prop_map(
-            |(
-                (quantity, unit, display_unit, relative_quantity),
-                (min, max, nominal, unbounded),
-            )| {
-                RealType {
-                    quantity,
-                    unit,
-                    display_unit,
-                    relative_quantity,
-                    min,
-                    max,
-                    nominal,
-                    unbounded,
-                }
-            },
-        )
+        .prop_map(|((quantity, unit, display_unit, relative_quantity), (min, max, nominal, unbounded))| {
+            RealType { quantity, unit, display_unit, relative_quantity, min, max, nominal, unbounded }
+        })
 }
 
 fn simple_type() -> impl Strategy<Value = SimpleType> {
-    let item = (text(), any::<i32>(), opt_text()).prop_map(|(name, value, description)| Item {
-        name,
-        value,
-        description,
-    });
+    let item = (text(), any::<i32>(), opt_text())
+        .prop_map(|(name, value, description)| Item { name, value, description });
     let kind = prop_oneof![
         real_type().prop_map(SimpleTypeKind::Real),
-        (
-            opt_text(),
-            option::of(any::<i32>()),
-            option::of(any::<i32>())
-        )
-            .prop_map(|(quantity, min, max)| SimpleTypeKind::Integer(IntegerType {
-                quantity,
-                min,
-                max
-            })),
+        (opt_text(), option::of(any::<i32>()), option::of(any::<i32>()))
+            .prop_map(|(quantity, min, max)| SimpleTypeKind::Integer(IntegerType { quantity, min, max })),
         Just(SimpleTypeKind::Boolean),
         Just(SimpleTypeKind::String),
-        (opt_text(), vec(item, 0..4)).prop_map(|(quantity, items)| SimpleTypeKind::Enumeration(
-            EnumerationType { quantity, items }
-        )),
+        (opt_text(), vec(item, 0..4))
+            .prop_map(|(quantity, items)| SimpleTypeKind::Enumeration(EnumerationType { quantity, items })),
     ];
-    (text(), opt_text(), kind).prop_map(|(name, description, kind)| SimpleType {
-        name,
-        description,
-        kind,
-    })
+    (text(), opt_text(), kind).prop_map(|(name, description, kind)| SimpleType { name, description, kind })
 }
 
 fn variable_kind() -> impl Strategy<Value = VariableKind> {
     let int = || option::of(any::<i32>());
     let real = (
         (opt_text(), opt_text(), opt_text(), opt_text(), opt_bool()),
-        (
-            opt_float(),
-            opt_float(),
-            opt_float(),
-            opt_bool(),
-            opt_float(),
-        ),
-        (
-            option::of(any::<u32>().prop_map(|i| i as usize)),
-            opt_bool(),
-        ),
+        (opt_float(), opt_float(), opt_float(), opt_bool(), opt_float()),
+        (option::of(any::<u32>().prop_map(|i| i as usize)), opt_bool()),
     )
         .prop_map(
-            |(
-                (declared_type, quantity, unit, display_unit, relative_quantity),
-                (min, max, nominal, unbounded, start),
-                (derivative, reinit),
-            )| {
+            |((declared_type, quantity, unit, display_unit, relative_quantity),
+              (min, max, nominal, unbounded, start),
+              (derivative, reinit))| {
                 VariableKind::Real(RealVariable {
-                    declared_type,
-                    quantity,
-                    unit,
-                    display_unit,
-                    relative_quantity,
-                    min,
-                    max,
-                    nominal,
-                    unbounded,
-                    start,
-                    derivative,
-                    reinit,
+                    declared_type, quantity, unit, display_unit, relative_quantity,
+                    min, max, nominal, unbounded, start, derivative, reinit,
                 })
             },
         );
     prop_oneof![
         real,
-        (opt_text(), opt_text(), int(), int(), int()).prop_map(
-            |(declared_type, quantity, min, max, start)| {
-                VariableKind::Integer(IntegerVariable {
-                    declared_type,
-                    quantity,
-                    min,
-                    max,
-                    start,
-                })
-            }
-        ),
-        (opt_text(), opt_bool()).prop_map(|(declared_type, start)| VariableKind::Boolean(
-            BooleanVariable {
-                declared_type,
-                start
-            }
-        )),
-        (opt_text(), opt_text()).prop_map(|(declared_type, start)| VariableKind::String(
-            StringVariable {
-                declared_type,
-                start
-            }
-        )),
-        (opt_text(), opt_text(), int(), int(), int()).prop_map(
-            |(declared_type, quantity, min, max, start)| {
-                VariableKind::Enumeration(EnumerationVariable {
-                    declared_type,
-                    quantity,
-                    min,
-                    max,
-                    start,
-                })
-            }
-        ),
+        (opt_text(), opt_text(), int(), int(), int()).prop_map(|(declared_type, quantity, min, max, start)| {
+            VariableKind::Integer(IntegerVariable { declared_type, quantity, min, max, start })
+        }),
+        (opt_text(), opt_bool())
+            .prop_map(|(declared_type, start)| VariableKind::Boolean(BooleanVariable { declared_type, start })),
+        (opt_text(), opt_text())
+            .prop_map(|(declared_type, start)| VariableKind::String(StringVariable { declared_type, start })),
+        (opt_text(), opt_text(), int(), int(), int()).prop_map(|(declared_type, quantity, min, max, start)| {
+            VariableKind::Enumeration(EnumerationVariable { declared_type, quantity, min, max, start })
+        }),
     ]
 }
 
@@ -314,31 +194,17 @@ fn scalar_variable() -> impl Strategy<Value = ScalarVariable> {
     let initial = prop::sample::select(vec![Initial::Exact, Initial::Approx, Initial::Calculated]);
     (
         (text(), any::<u32>(), opt_text()),
-        (
-            option::of(causality),
-            option::of(variability),
-            option::of(initial),
-            opt_bool(),
-        ),
+        (option::of(causality), option::of(variability), option::of(initial), opt_bool()),
         variable_kind(),
         vec(tool(), 0..2),
     )
         .prop_map(
-            |(
-                (name, value_reference, description),
-                (causality, variability, initial, can_handle_multiple_set_per_time_instant),
-                kind,
-                annotations,
-            )| ScalarVariable {
-                name,
-                value_reference,
-                description,
-                causality,
-                variability,
-                initial,
-                can_handle_multiple_set_per_time_instant,
-                kind,
-                annotations,
+            |((name, value_reference, description),
+              (causality, variability, initial, can_handle_multiple_set_per_time_instant),
+              kind,
+              annotations)| ScalarVariable {
+                name, value_reference, description, causality, variability, initial,
+                can_handle_multiple_set_per_time_instant, kind, annotations,
             },
         )
 }
@@ -352,16 +218,8 @@ fn unknown() -> impl Strategy<Value = Unknown> {
         DependencyKind::Discrete,
     ]);
     let index = || 0..100_000usize;
-    (
-        index(),
-        option::of(vec(index(), 0..4)),
-        option::of(vec(kind, 0..4)),
-    )
-        .prop_map(|(index, dependencies, dependencies_kind)| Unknown {
-            index,
-            dependencies,
-            dependencies_kind,
-        })
+    (index(), option::of(vec(index(), 0..4)), option::of(vec(kind, 0..4)))
+        .prop_map(|(index, dependencies, dependencies_kind)| Unknown { index, dependencies, dependencies_kind })
 }
 
 fn model_description() -> impl Strategy<Value = ModelDescription> {
@@ -371,59 +229,26 @@ fn model_description() -> impl Strategy<Value = ModelDescription> {
     ]));
     let header = (
         (text(), text(), text(), opt_text(), opt_text(), opt_text()),
-        (
-            opt_text(),
-            opt_text(),
-            opt_text(),
-            opt_text(),
-            naming,
-            option::of(any::<u32>()),
-        ),
+        (opt_text(), opt_text(), opt_text(), opt_text(), naming, option::of(any::<u32>())),
     );
     let experiment = (opt_float(), opt_float(), opt_float(), opt_float()).prop_map(
-        |(start_time, stop_time, tolerance, step_size)| DefaultExperiment {
-            start_time,
-            stop_time,
-            tolerance,
-            step_size,
-        },
+        |(start_time, stop_time, tolerance, step_size)| DefaultExperiment { start_time, stop_time, tolerance, step_size },
     );
-    let category =
-        (text(), opt_text()).prop_map(|(name, description)| Category { name, description });
-    let structure = (
-        vec(unknown(), 0..3),
-        vec(unknown(), 0..3),
-        vec(unknown(), 0..3),
-    )
-        .prop_map(|(outputs, derivatives, initial_unknowns)| ModelStructure {
-            outputs,
-            derivatives,
-            initial_unknowns,
-        });
+    let category = (text(), opt_text()).prop_map(|(name, description)| Category { name, description });
+    let structure = (vec(unknown(), 0..3), vec(unknown(), 0..3), vec(unknown(), 0..3)).prop_map(
+        |(outputs, derivatives, initial_unknowns)| ModelStructure { outputs, derivatives, initial_unknowns },
+    );
     (
         header,
         (option::of(model_exchange()), option::of(co_simulation())),
-        (
-            vec(unit(), 0..3),
-            vec(simple_type(), 0..3),
-            vec(category, 0..3),
-        ),
+        (vec(unit(), 0..3), vec(simple_type(), 0..3), vec(category, 0..3)),
         (option::of(experiment), vec(tool(), 0..3)),
         (vec(scalar_variable(), 0..6), structure),
     )
         .prop_map(
             |(
-                (
-                    (fmi_version, model_name, guid, description, author, version),
-                    (
-                        copyright,
-                        license,
-                        generation_tool,
-                        generation_date_and_time,
-                        variable_naming_convention,
-                        number_of_event_indicators,
-                    ),
-                ),
+                ((fmi_version, model_name, guid, description, author, version),
+                 (copyright, license, generation_tool, generation_date_and_time, variable_naming_convention, number_of_event_indicators)),
                 (model_exchange, co_simulation),
                 (unit_definitions, type_definitions, log_categories),
                 (default_experiment, vendor_annotations),
@@ -431,26 +256,11 @@ fn model_description() -> impl Strategy<Value = ModelDescription> {
             )| ModelDescription {
                 // Reading refuses other FMI versions outright.
                 fmi_version: format!("2.{fmi_version}"),
-                model_name,
-                guid,
-                description,
-                author,
-                version,
-                copyright,
-                license,
-                generation_tool,
-                generation_date_and_time,
-                variable_naming_convention,
-                number_of_event_indicators,
-                model_exchange,
-                co_simulation,
-                unit_definitions,
-                type_definitions,
-                log_categories,
-                default_experiment,
-                vendor_annotations,
-                model_variables,
-                model_structure,
+                model_name, guid, description, author, version, copyright, license,
+                generation_tool, generation_date_and_time, variable_naming_convention,
+                number_of_event_indicators, model_exchange, co_simulation,
+                unit_definitions, type_definitions, log_categories, default_experiment,
+                vendor_annotations, model_variables, model_structure,
             },
         )
 }

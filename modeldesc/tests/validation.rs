@@ -14,10 +14,7 @@ fn clean() -> ModelDescription {
 }
 
 fn var<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut ScalarVariable {
-    md.model_variables
-        .iter_mut()
-        .find(|v| v.name == name)
-        .unwrap()
+    md.model_variables.iter_mut().find(|v| v.name == name).unwrap()
 }
 
 fn real<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut RealVariable {
@@ -28,10 +25,7 @@ fn real<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut RealVariable {
 }
 
 fn simple_type<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut SimpleType {
-    md.type_definitions
-        .iter_mut()
-        .find(|t| t.name == name)
-        .unwrap()
+    md.type_definitions.iter_mut().find(|t| t.name == name).unwrap()
 }
 
 fn enumeration<'a>(md: &'a mut ModelDescription, name: &str) -> &'a mut EnumerationType {
@@ -52,21 +46,12 @@ fn expect(rule: Rule, subject: &str, mutate: impl FnOnce(&mut ModelDescription))
         .iter()
         .find(|e| e.rule == rule && e.subject.to_string().contains(subject));
     let Some(hit) = hit else {
-        panic!(
-            "expected [{rule}] about {subject}, got:\n{}",
-            all.join("\n")
-        );
+        panic!("expected [{rule}] about {subject}, got:\n{}", all.join("\n"));
     };
     let text = hit.to_string();
-    assert!(
-        text.contains(subject) && text.ends_with(&format!("[{}]", rule.id())),
-        "{text}"
-    );
+    assert!(text.contains(subject) && text.ends_with(&format!("[{}]", rule.id())), "{text}");
     if let Subject::Variable { index, name } = &hit.subject {
-        assert_eq!(
-            md.variable(*index).map(|v| v.name.as_str()),
-            Some(name.as_str())
-        );
+        assert_eq!(md.variable(*index).map(|v| v.name.as_str()), Some(name.as_str()));
         assert_eq!(hit.variable(), Some((*index, name.as_str())));
     }
 }
@@ -104,9 +89,7 @@ fn errors_read_as_sentences() {
         errors[0].to_string(),
         "variable 6 \"k\": has no start value, which causality=\"parameter\" requires [start-required]"
     );
-    assert!(Rule::StartRequired
-        .description()
-        .starts_with("A start value is required"));
+    assert!(Rule::StartRequired.description().starts_with("A start value is required"));
 }
 
 rule_tests! {
@@ -284,13 +267,9 @@ rule_tests! {
 
 #[test]
 fn dependency_kinds_other_than_dependent_need_a_real_unknown() {
-    expect(
-        Rule::DependencyKindValue,
-        "variable 14 \"saturated\"",
-        |md| {
-            md.model_structure.outputs[4].dependencies_kind = Some(vec![DependencyKind::Constant]);
-        },
-    );
+    expect(Rule::DependencyKindValue, "variable 14 \"saturated\"", |md| {
+        md.model_structure.outputs[4].dependencies_kind = Some(vec![DependencyKind::Constant]);
+    });
 }
 
 #[test]
@@ -302,24 +281,16 @@ fn calculated_parameters_may_not_be_exact() {
 
 #[test]
 fn outputs_lists_only_outputs() {
-    expect(
-        Rule::Outputs,
-        "ModelStructure/Outputs entry 6 (variable 6 \"k\")",
-        |md| {
-            md.model_structure.outputs.push(Unknown::new(6));
-        },
-    );
+    expect(Rule::Outputs, "ModelStructure/Outputs entry 6 (variable 6 \"k\")", |md| {
+        md.model_structure.outputs.push(Unknown::new(6));
+    });
 }
 
 #[test]
 fn initial_unknowns_lists_nothing_else() {
-    expect(
-        Rule::InitialUnknowns,
-        "ModelStructure/InitialUnknowns entry 6 (variable 17 \"g\")",
-        |md| {
-            md.model_structure.initial_unknowns.push(Unknown::new(17));
-        },
-    );
+    expect(Rule::InitialUnknowns, "ModelStructure/InitialUnknowns entry 6 (variable 17 \"g\")", |md| {
+        md.model_structure.initial_unknowns.push(Unknown::new(17));
+    });
 }
 
 #[test]
@@ -341,9 +312,6 @@ fn enumerations_share_value_references_with_integers() {
         let bounces = var(md, "bounces");
         bounces.value_reference = 0;
         bounces.initial = Some(Initial::Exact);
-        bounces.kind = VariableKind::Integer(IntegerVariable {
-            start: Some(0),
-            ..Default::default()
-        });
+        bounces.kind = VariableKind::Integer(IntegerVariable { start: Some(0), ..Default::default() });
     });
 }

@@ -15,75 +15,25 @@ use super::{call, nothing, Call, EventInfo, Fuzzer, Generator, DISCARD, OK};
 
 /// Every generator; [`super::run`] picks among them uniformly.
 pub const GENERATORS: &[Generator] = &[
-    instantiate,
-    free_instance,
-    setup_experiment,
-    enter_initialization_mode,
-    exit_initialization_mode,
-    terminate,
-    reset,
-    get_real,
-    get_integer,
-    get_boolean,
-    get_string,
-    set_real,
-    set_real,
-    set_real,
-    set_integer,
-    set_boolean,
-    set_string,
-    do_step,
-    do_step,
-    do_step,
-    do_step,
-    do_step,
-    do_step,
-    do_step,
-    do_step,
-    get_real,
-    set_real,
-    cancel_step,
-    get_status,
-    get_real_status,
-    get_integer_status,
-    get_boolean_status,
-    get_string_status,
-    set_debug_logging,
-    get_fmu_state,
-    set_fmu_state,
-    free_fmu_state,
-    serialize_fmu_state,
-    deserialize_fmu_state,
-    get_directional_derivative,
-    set_real_input_derivatives,
-    get_real_output_derivatives,
-    enter_event_mode,
-    new_discrete_states,
-    enter_continuous_time_mode,
-    completed_integrator_step,
-    set_time,
-    set_continuous_states,
-    get_derivatives,
-    get_event_indicators,
-    get_continuous_states,
-    get_nominals_of_continuous_states,
+    instantiate, free_instance, setup_experiment, enter_initialization_mode, exit_initialization_mode,
+    terminate, reset, get_real, get_integer, get_boolean, get_string, set_real, set_real, set_real,
+    set_integer, set_boolean, set_string, do_step, do_step, do_step, do_step, do_step, do_step,
+    do_step, do_step, get_real, set_real, cancel_step,
+    get_status, get_real_status, get_integer_status, get_boolean_status, get_string_status,
+    set_debug_logging, get_fmu_state, set_fmu_state, free_fmu_state, serialize_fmu_state,
+    deserialize_fmu_state, get_directional_derivative, set_real_input_derivatives,
+    get_real_output_derivatives, enter_event_mode, new_discrete_states, enter_continuous_time_mode,
+    completed_integrator_step, set_time, set_continuous_states, get_derivatives,
+    get_event_indicators, get_continuous_states, get_nominals_of_continuous_states,
 ];
 
 /// `p` to an array of `n` elements, or rarely NULL.
 fn or_null<T>(fz: &mut Fuzzer, v: &[T]) -> *const T {
-    if fz.rng.chance(0.02) {
-        null()
-    } else {
-        v.as_ptr()
-    }
+    if fz.rng.chance(0.02) { null() } else { v.as_ptr() }
 }
 
 fn or_null_mut<T>(fz: &mut Fuzzer, v: &mut [T]) -> *mut T {
-    if fz.rng.chance(0.02) {
-        null_mut()
-    } else {
-        v.as_mut_ptr()
-    }
+    if fz.rng.chance(0.02) { null_mut() } else { v.as_mut_ptr() }
 }
 
 /// Marks a call made on NULL.
@@ -117,10 +67,7 @@ fn instantiate(fz: &mut Fuzzer) -> Option<Call> {
     fz.time = 0.0;
     Some(Call {
         function: "fmi2Instantiate",
-        text: format!(
-            "fmi2Instantiate(variant {variant}, type {kind}) = {}",
-            if c.is_null() { "NULL" } else { "instance" }
-        ),
+        text: format!("fmi2Instantiate(variant {variant}, type {kind}) = {}", if c.is_null() { "NULL" } else { "instance" }),
         status: None,
         without_instance: true,
         changes_when_rejected: false,
@@ -136,40 +83,21 @@ fn free_instance(fz: &mut Fuzzer) -> Option<Call> {
     // SAFETY: the live instance (or NULL), freed once: it is forgotten right after.
     unsafe { f(c) };
     fz.forget_instance();
-    Some(Call {
-        function: "fmi2FreeInstance",
-        text: "fmi2FreeInstance".into(),
-        status: None,
-        without_instance: true,
-        changes_when_rejected: false,
-    })
+    Some(Call { function: "fmi2FreeInstance", text: "fmi2FreeInstance".into(), status: None, without_instance: true, changes_when_rejected: false })
 }
 
 fn setup_experiment(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2SetupExperiment?;
     let comp = fz.component();
-    let (tol_on, tol) = (
-        fz.rng.below(2) as c_int,
-        if fz.rng.chance(0.5) { 1e-6 } else { fz.real() },
-    );
+    let (tol_on, tol) = (fz.rng.below(2) as c_int, if fz.rng.chance(0.5) { 1e-6 } else { fz.real() });
     let start = if fz.rng.chance(0.7) { 0.0 } else { fz.real() };
-    let (stop_on, stop) = (
-        fz.rng.below(2) as c_int,
-        if fz.rng.chance(0.5) { 10.0 } else { fz.real() },
-    );
+    let (stop_on, stop) = (fz.rng.below(2) as c_int, if fz.rng.chance(0.5) { 10.0 } else { fz.real() });
     // SAFETY: a live instance or NULL; plain values.
     let s = unsafe { f(comp.0, tol_on, tol, start, stop_on, stop) };
     if s == OK {
         fz.time = start;
     }
-    on(
-        comp,
-        call(
-            "fmi2SetupExperiment",
-            format!("fmi2SetupExperiment({tol_on}, {tol:e}, {start:e}, {stop_on}, {stop:e})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetupExperiment", format!("fmi2SetupExperiment({tol_on}, {tol:e}, {start:e}, {stop_on}, {stop:e})"), s))
 }
 
 macro_rules! simple {
@@ -182,10 +110,7 @@ macro_rules! simple {
             let comp = fz.component();
             // SAFETY: a live instance or NULL.
             let s = unsafe { f(comp.0) };
-            on(
-                comp,
-                call(stringify!($symbol), stringify!($symbol).into(), s),
-            )
+            on(comp, call(stringify!($symbol), stringify!($symbol).into(), s))
         }
     };
 }
@@ -224,10 +149,7 @@ fn get_real(fz: &mut Fuzzer) -> Option<Call> {
     let (p, v) = (or_null(fz, &refs), or_null_mut(fz, &mut values));
     // SAFETY: both arrays hold `len` elements (or are NULL, which the FMU must refuse).
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call("fmi2GetReal", format!("fmi2GetReal({refs:?})"), s),
-    )
+    on(comp, call("fmi2GetReal", format!("fmi2GetReal({refs:?})"), s))
 }
 
 fn get_integer(fz: &mut Fuzzer) -> Option<Call> {
@@ -238,10 +160,7 @@ fn get_integer(fz: &mut Fuzzer) -> Option<Call> {
     let (p, v) = (or_null(fz, &refs), or_null_mut(fz, &mut values));
     // SAFETY: as in get_real.
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call("fmi2GetInteger", format!("fmi2GetInteger({refs:?})"), s),
-    )
+    on(comp, call("fmi2GetInteger", format!("fmi2GetInteger({refs:?})"), s))
 }
 
 fn get_boolean(fz: &mut Fuzzer) -> Option<Call> {
@@ -252,10 +171,7 @@ fn get_boolean(fz: &mut Fuzzer) -> Option<Call> {
     let (p, v) = (or_null(fz, &refs), or_null_mut(fz, &mut values));
     // SAFETY: as in get_real.
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call("fmi2GetBoolean", format!("fmi2GetBoolean({refs:?})"), s),
-    )
+    on(comp, call("fmi2GetBoolean", format!("fmi2GetBoolean({refs:?})"), s))
 }
 
 fn get_string(fz: &mut Fuzzer) -> Option<Call> {
@@ -266,10 +182,7 @@ fn get_string(fz: &mut Fuzzer) -> Option<Call> {
     let (p, v) = (or_null(fz, &refs), or_null_mut(fz, &mut values));
     // SAFETY: as in get_real.
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call("fmi2GetString", format!("fmi2GetString({refs:?})"), s),
-    )
+    on(comp, call("fmi2GetString", format!("fmi2GetString({refs:?})"), s))
 }
 
 fn set_real(fz: &mut Fuzzer) -> Option<Call> {
@@ -281,38 +194,18 @@ fn set_real(fz: &mut Fuzzer) -> Option<Call> {
     let (p, v) = (or_null(fz, &refs), or_null(fz, &values));
     // SAFETY: both arrays hold `len` elements (or are NULL).
     let s = unsafe { f(comp.0, p, n, v) };
-    on(
-        comp,
-        call(
-            "fmi2SetReal",
-            format!("fmi2SetReal({refs:?}, {values:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetReal", format!("fmi2SetReal({refs:?}, {values:?})"), s))
 }
 
 fn set_integer(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2SetInteger?;
     let comp = fz.component();
     let refs = vrs(fz, fz.n_integers);
-    let values: Vec<c_int> = refs
-        .iter()
-        .map(|_| {
-            fz.rng
-                .pick(&[0, 1, 2, 12, 13, -1, c_int::MIN, c_int::MAX, 5])
-        })
-        .collect();
+    let values: Vec<c_int> = refs.iter().map(|_| fz.rng.pick(&[0, 1, 2, 12, 13, -1, c_int::MIN, c_int::MAX, 5])).collect();
     let (p, v) = (or_null(fz, &refs), or_null(fz, &values));
     // SAFETY: as in set_real.
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call(
-            "fmi2SetInteger",
-            format!("fmi2SetInteger({refs:?}, {values:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetInteger", format!("fmi2SetInteger({refs:?}, {values:?})"), s))
 }
 
 fn set_boolean(fz: &mut Fuzzer) -> Option<Call> {
@@ -323,14 +216,7 @@ fn set_boolean(fz: &mut Fuzzer) -> Option<Call> {
     let (p, v) = (or_null(fz, &refs), or_null(fz, &values));
     // SAFETY: as in set_real.
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call(
-            "fmi2SetBoolean",
-            format!("fmi2SetBoolean({refs:?}, {values:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetBoolean", format!("fmi2SetBoolean({refs:?}, {values:?})"), s))
 }
 
 fn set_string(fz: &mut Fuzzer) -> Option<Call> {
@@ -338,23 +224,11 @@ fn set_string(fz: &mut Fuzzer) -> Option<Call> {
     let comp = fz.component();
     let refs = vrs(fz, 1);
     let text = CString::new("x").unwrap();
-    let values: Vec<*const c_char> = refs
-        .iter()
-        .map(|_| {
-            if fz.rng.chance(0.5) {
-                text.as_ptr()
-            } else {
-                null()
-            }
-        })
-        .collect();
+    let values: Vec<*const c_char> = refs.iter().map(|_| if fz.rng.chance(0.5) { text.as_ptr() } else { null() }).collect();
     let (p, v) = (or_null(fz, &refs), or_null(fz, &values));
     // SAFETY: as in set_real; the strings live over the call.
     let s = unsafe { f(comp.0, p, refs.len(), v) };
-    on(
-        comp,
-        call("fmi2SetString", format!("fmi2SetString({refs:?})"), s),
-    )
+    on(comp, call("fmi2SetString", format!("fmi2SetString({refs:?})"), s))
 }
 
 fn do_step(fz: &mut Fuzzer) -> Option<Call> {
@@ -375,10 +249,7 @@ fn do_step(fz: &mut Fuzzer) -> Option<Call> {
             }
         }
     }
-    let mut c = on(
-        comp,
-        call("fmi2DoStep", format!("fmi2DoStep({t:e}, {h:e})"), s),
-    )?;
+    let mut c = on(comp, call("fmi2DoStep", format!("fmi2DoStep({t:e}, {h:e})"), s))?;
     c.changes_when_rejected = true; // a discarded step leaves the state where it stopped
     Some(c)
 }
@@ -390,21 +261,10 @@ macro_rules! status_query {
             let comp = fz.component();
             let kind = fz.rng.pick(&[0, 1, 2, 3, 4, -1, 99]);
             let mut value: $ty = $init;
-            let p: *mut $ty = if fz.rng.chance(0.05) {
-                null_mut()
-            } else {
-                &mut value
-            };
+            let p: *mut $ty = if fz.rng.chance(0.05) { null_mut() } else { &mut value };
             // SAFETY: a live instance or NULL; one output value or NULL.
             let s = unsafe { f(comp.0, kind, p) };
-            on(
-                comp,
-                call(
-                    stringify!($symbol),
-                    format!("{}(kind {kind})", stringify!($symbol)),
-                    s,
-                ),
-            )
+            on(comp, call(stringify!($symbol), format!("{}(kind {kind})", stringify!($symbol)), s))
         }
     };
 }
@@ -413,12 +273,7 @@ status_query!(get_status, fmi2GetStatus, c_int, 0);
 status_query!(get_real_status, fmi2GetRealStatus, f64, 0.0);
 status_query!(get_integer_status, fmi2GetIntegerStatus, c_int, 0);
 status_query!(get_boolean_status, fmi2GetBooleanStatus, c_int, 0);
-status_query!(
-    get_string_status,
-    fmi2GetStringStatus,
-    *const c_char,
-    null()
-);
+status_query!(get_string_status, fmi2GetStringStatus, *const c_char, null());
 
 fn set_debug_logging(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2SetDebugLogging?;
@@ -432,27 +287,12 @@ fn set_debug_logging(fz: &mut Fuzzer) -> Option<Call> {
     let mut chosen: Vec<*const c_char> = Vec::new();
     for _ in 0..fz.rng.below(3) {
         let i = fz.rng.below(if on_off == 1 { 4 } else { 3 });
-        chosen.push(if fz.rng.chance(0.05) {
-            null()
-        } else {
-            names[i].as_ptr()
-        });
+        chosen.push(if fz.rng.chance(0.05) { null() } else { names[i].as_ptr() });
     }
-    let p = if chosen.is_empty() && fz.rng.chance(0.5) {
-        nothing()
-    } else {
-        chosen.as_ptr()
-    };
+    let p = if chosen.is_empty() && fz.rng.chance(0.5) { nothing() } else { chosen.as_ptr() };
     // SAFETY: `chosen.len()` pointers to C strings (or NULL entries, which the FMU refuses).
     let s = unsafe { f(comp.0, on_off, chosen.len(), p) };
-    on(
-        comp,
-        call(
-            "fmi2SetDebugLogging",
-            format!("fmi2SetDebugLogging({on_off}, {} names)", chosen.len()),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetDebugLogging", format!("fmi2SetDebugLogging({on_off}, {} names)", chosen.len()), s))
 }
 
 fn get_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
@@ -474,11 +314,7 @@ fn set_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
     if fz.c.is_null() {
         return None;
     }
-    let state = if fz.fmu_states.is_empty() || fz.rng.chance(0.1) {
-        null_mut()
-    } else {
-        fz.fmu_states[fz.rng.below(fz.fmu_states.len())]
-    };
+    let state = if fz.fmu_states.is_empty() || fz.rng.chance(0.1) { null_mut() } else { fz.fmu_states[fz.rng.below(fz.fmu_states.len())] };
     // SAFETY: a state this instance returned and has not freed, or NULL.
     let s = unsafe { f(fz.c, state) };
     if s == OK {
@@ -510,10 +346,7 @@ fn free_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
 }
 
 fn serialize_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
-    let (size_of, serialize) = (
-        fz.sym.fmi2SerializedFMUstateSize?,
-        fz.sym.fmi2SerializeFMUstate?,
-    );
+    let (size_of, serialize) = (fz.sym.fmi2SerializedFMUstateSize?, fz.sym.fmi2SerializeFMUstate?);
     if fz.c.is_null() || fz.fmu_states.is_empty() {
         return None;
     }
@@ -522,11 +355,7 @@ fn serialize_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
     // SAFETY: a live state of this instance; one output value.
     let s = unsafe { size_of(fz.c, state, &mut size) };
     if s != OK {
-        return call(
-            "fmi2SerializedFMUstateSize",
-            "fmi2SerializedFMUstateSize".into(),
-            s,
-        );
+        return call("fmi2SerializedFMUstateSize", "fmi2SerializedFMUstateSize".into(), s);
     }
     let size = size.min(1 << 20);
     let given = if fz.rng.chance(0.1) { size / 2 } else { size };
@@ -536,11 +365,7 @@ fn serialize_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
     if s == OK {
         fz.serialized = bytes;
     }
-    call(
-        "fmi2SerializeFMUstate",
-        format!("fmi2SerializeFMUstate({given} of {size} bytes)"),
-        s,
-    )
+    call("fmi2SerializeFMUstate", format!("fmi2SerializeFMUstate({given} of {size} bytes)"), s)
 }
 
 fn deserialize_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
@@ -555,31 +380,16 @@ fn deserialize_fmu_state(fz: &mut Fuzzer) -> Option<Call> {
             bytes[i] ^= 1 << fz.rng.below(8);
         }
         1 => bytes.truncate(fz.rng.below(bytes.len() + 1)),
-        2 => {
-            bytes = (0..fz.rng.below(256))
-                .map(|_| fz.rng.next_u64() as u8)
-                .collect()
-        }
+        2 => bytes = (0..fz.rng.below(256)).map(|_| fz.rng.next_u64() as u8).collect(),
         _ => {}
     }
     let mut state: *mut c_void = null_mut();
     // SAFETY: `len` bytes; one output pointer.
-    let s = unsafe {
-        f(
-            fz.c,
-            bytes.as_ptr() as *const c_char,
-            bytes.len(),
-            &mut state,
-        )
-    };
+    let s = unsafe { f(fz.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut state) };
     if s == OK && !state.is_null() {
         fz.fmu_states.push(state);
     }
-    call(
-        "fmi2DeSerializeFMUstate",
-        format!("fmi2DeSerializeFMUstate({} bytes)", bytes.len()),
-        s,
-    )
+    call("fmi2DeSerializeFMUstate", format!("fmi2DeSerializeFMUstate({} bytes)", bytes.len()), s)
 }
 
 fn get_directional_derivative(fz: &mut Fuzzer) -> Option<Call> {
@@ -589,127 +399,61 @@ fn get_directional_derivative(fz: &mut Fuzzer) -> Option<Call> {
     let knowns = vrs(fz, fz.n_reals);
     let seed: Vec<f64> = knowns.iter().map(|_| fz.real()).collect();
     let mut out = vec![0.0; unknowns.len()];
-    let (pu, pk, ps, po) = (
-        or_null(fz, &unknowns),
-        or_null(fz, &knowns),
-        or_null(fz, &seed),
-        or_null_mut(fz, &mut out),
-    );
+    let (pu, pk, ps, po) = (or_null(fz, &unknowns), or_null(fz, &knowns), or_null(fz, &seed), or_null_mut(fz, &mut out));
     // SAFETY: every array holds as many elements as its count (or is NULL).
     let s = unsafe { f(comp.0, pu, unknowns.len(), pk, knowns.len(), ps, po) };
-    on(
-        comp,
-        call(
-            "fmi2GetDirectionalDerivative",
-            format!("fmi2GetDirectionalDerivative({unknowns:?}, {knowns:?}, {seed:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2GetDirectionalDerivative", format!("fmi2GetDirectionalDerivative({unknowns:?}, {knowns:?}, {seed:?})"), s))
 }
 
 fn set_real_input_derivatives(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2SetRealInputDerivatives?;
     let comp = fz.component();
     let refs = vrs(fz, fz.n_reals);
-    let orders: Vec<c_int> = refs
-        .iter()
-        .map(|_| fz.rng.pick(&[1, 1, 2, 0, -1, 100]))
-        .collect();
+    let orders: Vec<c_int> = refs.iter().map(|_| fz.rng.pick(&[1, 1, 2, 0, -1, 100])).collect();
     let values: Vec<f64> = refs.iter().map(|_| fz.real()).collect();
-    let (p, o, v) = (
-        or_null(fz, &refs),
-        or_null(fz, &orders),
-        or_null(fz, &values),
-    );
+    let (p, o, v) = (or_null(fz, &refs), or_null(fz, &orders), or_null(fz, &values));
     // SAFETY: every array holds `len` elements (or is NULL).
     let s = unsafe { f(comp.0, p, refs.len(), o, v) };
-    on(
-        comp,
-        call(
-            "fmi2SetRealInputDerivatives",
-            format!("fmi2SetRealInputDerivatives({refs:?}, {orders:?}, {values:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetRealInputDerivatives", format!("fmi2SetRealInputDerivatives({refs:?}, {orders:?}, {values:?})"), s))
 }
 
 fn get_real_output_derivatives(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2GetRealOutputDerivatives?;
     let comp = fz.component();
     let refs = vrs(fz, fz.n_reals);
-    let orders: Vec<c_int> = refs
-        .iter()
-        .map(|_| fz.rng.pick(&[1, 1, 2, 0, -1, 100]))
-        .collect();
+    let orders: Vec<c_int> = refs.iter().map(|_| fz.rng.pick(&[1, 1, 2, 0, -1, 100])).collect();
     let mut values = vec![0.0; refs.len()];
-    let (p, o, v) = (
-        or_null(fz, &refs),
-        or_null(fz, &orders),
-        or_null_mut(fz, &mut values),
-    );
+    let (p, o, v) = (or_null(fz, &refs), or_null(fz, &orders), or_null_mut(fz, &mut values));
     // SAFETY: every array holds `len` elements (or is NULL).
     let s = unsafe { f(comp.0, p, refs.len(), o, v) };
-    on(
-        comp,
-        call(
-            "fmi2GetRealOutputDerivatives",
-            format!("fmi2GetRealOutputDerivatives({refs:?}, {orders:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2GetRealOutputDerivatives", format!("fmi2GetRealOutputDerivatives({refs:?}, {orders:?})"), s))
 }
 
 fn new_discrete_states(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2NewDiscreteStates?;
     let comp = fz.component();
     let mut info = EventInfo::default();
-    let p: *mut EventInfo = if fz.rng.chance(0.05) {
-        null_mut()
-    } else {
-        &mut info
-    };
+    let p: *mut EventInfo = if fz.rng.chance(0.05) { null_mut() } else { &mut info };
     // SAFETY: one output struct or NULL.
     let s = unsafe { f(comp.0, p) };
-    on(
-        comp,
-        call("fmi2NewDiscreteStates", "fmi2NewDiscreteStates".into(), s),
-    )
+    on(comp, call("fmi2NewDiscreteStates", "fmi2NewDiscreteStates".into(), s))
 }
 
 fn completed_integrator_step(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2CompletedIntegratorStep?;
     let comp = fz.component();
     let (mut enter, mut terminate) = (0, 0);
-    let pe: *mut c_int = if fz.rng.chance(0.05) {
-        null_mut()
-    } else {
-        &mut enter
-    };
-    let pt: *mut c_int = if fz.rng.chance(0.05) {
-        null_mut()
-    } else {
-        &mut terminate
-    };
+    let pe: *mut c_int = if fz.rng.chance(0.05) { null_mut() } else { &mut enter };
+    let pt: *mut c_int = if fz.rng.chance(0.05) { null_mut() } else { &mut terminate };
     // SAFETY: two output values or NULL.
     let s = unsafe { f(comp.0, fz.rng.below(2) as c_int, pe, pt) };
-    on(
-        comp,
-        call(
-            "fmi2CompletedIntegratorStep",
-            "fmi2CompletedIntegratorStep".into(),
-            s,
-        ),
-    )
+    on(comp, call("fmi2CompletedIntegratorStep", "fmi2CompletedIntegratorStep".into(), s))
 }
 
 fn set_time(fz: &mut Fuzzer) -> Option<Call> {
     let f = fz.sym.fmi2SetTime?;
     let comp = fz.component();
-    let t = if fz.rng.chance(0.5) {
-        fz.time + fz.step()
-    } else {
-        fz.real()
-    };
+    let t = if fz.rng.chance(0.5) { fz.time + fz.step() } else { fz.real() };
     // SAFETY: a live instance or NULL; a plain value.
     let s = unsafe { f(comp.0, t) };
     on(comp, call("fmi2SetTime", format!("fmi2SetTime({t:e})"), s))
@@ -733,14 +477,7 @@ fn set_continuous_states(fz: &mut Fuzzer) -> Option<Call> {
     let p = or_null(fz, &x);
     // SAFETY: `n` values (or NULL).
     let s = unsafe { f(comp.0, p, n) };
-    on(
-        comp,
-        call(
-            "fmi2SetContinuousStates",
-            format!("fmi2SetContinuousStates({x:?})"),
-            s,
-        ),
-    )
+    on(comp, call("fmi2SetContinuousStates", format!("fmi2SetContinuousStates({x:?})"), s))
 }
 
 macro_rules! vector_query {
@@ -754,31 +491,12 @@ macro_rules! vector_query {
             let p = or_null_mut(fz, &mut out);
             // SAFETY: room for `n` values (or NULL).
             let s = unsafe { f(comp.0, p, n) };
-            on(
-                comp,
-                call(
-                    stringify!($symbol),
-                    format!("{}(n = {n})", stringify!($symbol)),
-                    s,
-                ),
-            )
+            on(comp, call(stringify!($symbol), format!("{}(n = {n})", stringify!($symbol)), s))
         }
     };
 }
 
-vector_query!(get_derivatives, fmi2GetDerivatives, |fz| fz
-    .info
-    .states
-    .len());
-vector_query!(get_event_indicators, fmi2GetEventIndicators, |fz| fz
-    .info
-    .event_indicators);
-vector_query!(get_continuous_states, fmi2GetContinuousStates, |fz| fz
-    .info
-    .states
-    .len());
-vector_query!(
-    get_nominals_of_continuous_states,
-    fmi2GetNominalsOfContinuousStates,
-    |fz| fz.info.states.len()
-);
+vector_query!(get_derivatives, fmi2GetDerivatives, |fz| fz.info.states.len());
+vector_query!(get_event_indicators, fmi2GetEventIndicators, |fz| fz.info.event_indicators);
+vector_query!(get_continuous_states, fmi2GetContinuousStates, |fz| fz.info.states.len());
+vector_query!(get_nominals_of_continuous_states, fmi2GetNominalsOfContinuousStates, |fz| fz.info.states.len());

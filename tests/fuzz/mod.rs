@@ -110,20 +110,8 @@ impl Rng {
 
 /// Reals no model is made for.
 const EXTREMES: [f64; 14] = [
-    0.0,
-    -0.0,
-    1e300,
-    -1e300,
-    1e-310,
-    -1e-310,
-    f64::NAN,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    f64::MAX,
-    f64::MIN,
-    f64::MIN_POSITIVE,
-    5e-324,
-    1e154,
+    0.0, -0.0, 1e300, -1e300, 1e-310, -1e-310, f64::NAN, f64::INFINITY, f64::NEG_INFINITY,
+    f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, 1e154,
 ];
 
 /// What a generator did: the call as text, its status (`None` for a void function or one
@@ -159,13 +147,7 @@ pub struct Fuzzer<'a> {
 }
 
 fn call(function: &'static str, text: String, status: c_int) -> Option<Call> {
-    Some(Call {
-        function,
-        text,
-        status: Some(status),
-        without_instance: false,
-        changes_when_rejected: false,
-    })
+    Some(Call { function, text, status: Some(status), without_instance: false, changes_when_rejected: false })
 }
 
 impl<'a> Fuzzer<'a> {
@@ -194,10 +176,7 @@ impl<'a> Fuzzer<'a> {
             3..=6 => {
                 let v = self.info.variables[self.rng.below(self.info.variables.len())];
                 let start = if let Start::Real(s) = v.start { s } else { 1.0 };
-                start
-                    * self
-                        .rng
-                        .pick(&[0.0, 0.5, 0.9, 1.0, 1.1, 2.0, 10.0, -1.0, 1e3])
+                start * self.rng.pick(&[0.0, 0.5, 0.9, 1.0, 1.1, 2.0, 10.0, -1.0, 1e3])
             }
             _ => {
                 let e = self.rng.unit() * 616.0 - 308.0;
@@ -224,9 +203,7 @@ impl<'a> Fuzzer<'a> {
                 .info
                 .variables
                 .iter()
-                .filter(|v| {
-                    v.is_real() && matches!(v.causality, Causality::Input | Causality::Parameter)
-                })
+                .filter(|v| v.is_real() && matches!(v.causality, Causality::Input | Causality::Parameter))
                 .map(|v| v.value_reference)
                 .collect();
             if !settable.is_empty() {
@@ -244,18 +221,7 @@ impl<'a> Fuzzer<'a> {
     /// A step size.
     pub fn step(&mut self) -> f64 {
         match self.rng.below(10) {
-            0 => self.rng.pick(&[
-                0.0,
-                -1e-3,
-                f64::NAN,
-                f64::INFINITY,
-                1e300,
-                1e9,
-                1e-300,
-                5e-324,
-                1e6,
-                -0.0,
-            ]),
+            0 => self.rng.pick(&[0.0, -1e-3, f64::NAN, f64::INFINITY, 1e300, 1e9, 1e-300, 5e-324, 1e6, -0.0]),
             1 => 10f64.powf(self.rng.unit() * 20.0 - 15.0),
             2 => self.rng.pick(&[0.1, 1.0, 10.0]),
             _ => 1e-3,
@@ -308,10 +274,7 @@ pub use generators::GENERATORS;
 /// Runs `calls` generated calls from `seed` against the library and checks the invariants.
 pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Report {
     let mut f = Fuzzer::new(sym, info, seed);
-    let mut report = Report {
-        missing_functions: sym.missing(),
-        ..Report::default()
-    };
+    let mut report = Report { missing_functions: sym.missing(), ..Report::default() };
     let mut history: VecDeque<String> = VecDeque::with_capacity(17);
     let mut before: Option<Vec<f64>> = None;
     let start = Instant::now();
@@ -321,9 +284,7 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
     while report.calls < calls {
         let generator = GENERATORS[f.rng.below(GENERATORS.len())];
         let began = Instant::now();
-        let Some(done) = generator(&mut f) else {
-            continue;
-        };
+        let Some(done) = generator(&mut f) else { continue };
         let took = began.elapsed();
         report.calls += 1;
         let entries = f.log.take();
@@ -332,13 +293,7 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
         }
         history.push_back(format!("{} -> {:?}", done.text, done.status));
         if trace {
-            eprintln!(
-                "{} {} -> {:?} ({:.3} s)",
-                report.calls,
-                done.text,
-                done.status,
-                took.as_secs_f64()
-            );
+            eprintln!("{} {} -> {:?} ({:.3} s)", report.calls, done.text, done.status, took.as_secs_f64());
         }
         let counts = report.statuses.entry(done.function).or_insert([0; 7]);
         counts[done.status.map_or(6, |s| s.clamp(0, 5) as usize)] += 1;
@@ -349,17 +304,9 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
             report.slow_calls.push((done.text.clone(), took));
         }
         let find = |report: &mut Report, invariant: &'static str, detail: String| {
-            let kept = report
-                .findings
-                .iter()
-                .filter(|x| x.invariant == invariant)
-                .count();
+            let kept = report.findings.iter().filter(|x| x.invariant == invariant).count();
             if kept < 5 {
-                report.findings.push(Finding {
-                    invariant,
-                    detail,
-                    history: history.iter().cloned().collect(),
-                });
+                report.findings.push(Finding { invariant, detail, history: history.iter().cloned().collect() });
             } else {
                 *report.findings_dropped.entry(invariant).or_default() += 1;
             }
@@ -367,31 +314,15 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
         let after = f.read_all();
         if let Some(status) = done.status {
             if status == FATAL {
-                find(
-                    &mut report,
-                    "no fmi2Fatal",
-                    format!("{} returned fmi2Fatal: {entries:?}", done.text),
-                );
+                find(&mut report, "no fmi2Fatal", format!("{} returned fmi2Fatal: {entries:?}", done.text));
             }
-            if status != OK && !done.without_instance && !entries.iter().any(|e| e.status == status)
-            {
-                find(
-                    &mut report,
-                    "a message with every non-OK status",
-                    format!("{} returned {status} with log {entries:?}", done.text),
-                );
+            if status != OK && !done.without_instance && !entries.iter().any(|e| e.status == status) {
+                find(&mut report, "a message with every non-OK status", format!("{} returned {status} with log {entries:?}", done.text));
             }
             if status == OK && !done.without_instance {
                 if let Some(values) = &after {
                     if let Some((vr, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                        find(
-                            &mut report,
-                            "finite values after fmi2OK",
-                            format!(
-                                "{} returned OK, then value reference {vr} reads {v}",
-                                done.text
-                            ),
-                        );
+                        find(&mut report, "finite values after fmi2OK", format!("{} returned OK, then value reference {vr} reads {v}", done.text));
                     }
                 }
             }
@@ -399,14 +330,8 @@ pub fn run(sym: &Symbols, info: &'static ModelInfo, calls: u64, seed: u64) -> Re
             if rejected {
                 if let (Some(b), Some(a)) = (&before, &after) {
                     if let Some(vr) = (0..a.len()).find(|&i| a[i].to_bits() != b[i].to_bits()) {
-                        find(
-                            &mut report,
-                            "a rejected call changes nothing",
-                            format!(
-                                "{} returned {status}, and value reference {vr} went from {} to {}",
-                                done.text, b[vr], a[vr]
-                            ),
-                        );
+                        find(&mut report, "a rejected call changes nothing", format!(
+                            "{} returned {status}, and value reference {vr} went from {} to {}", done.text, b[vr], a[vr]));
                     }
                 }
             }
@@ -428,60 +353,20 @@ pub fn render(report: &Report) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let rate = report.calls as f64 / report.elapsed.as_secs_f64();
-    let _ = writeln!(
-        s,
-        "{} calls in {:.1} s ({:.0} calls/s)",
-        report.calls,
-        report.elapsed.as_secs_f64(),
-        rate
-    );
+    let _ = writeln!(s, "{} calls in {:.1} s ({:.0} calls/s)", report.calls, report.elapsed.as_secs_f64(), rate);
     let t = report.totals();
-    let _ = writeln!(
-        s,
-        "statuses: OK {}, Warning {}, Discard {}, Error {}, Fatal {}, Pending {}, none {}",
-        t[0], t[1], t[2], t[3], t[4], t[5], t[6]
-    );
-    let _ = writeln!(
-        s,
-        "{:<34} {:>10} {:>9} {:>10} {:>6} {:>9}",
-        "function", "OK", "Discard", "Error", "Fatal", "none"
-    );
+    let _ = writeln!(s, "statuses: OK {}, Warning {}, Discard {}, Error {}, Fatal {}, Pending {}, none {}", t[0], t[1], t[2], t[3], t[4], t[5], t[6]);
+    let _ = writeln!(s, "{:<34} {:>10} {:>9} {:>10} {:>6} {:>9}", "function", "OK", "Discard", "Error", "Fatal", "none");
     for (name, c) in &report.statuses {
-        let _ = writeln!(
-            s,
-            "{name:<34} {:>10} {:>9} {:>10} {:>6} {:>9}",
-            c[0], c[2], c[3], c[4], c[6]
-        );
+        let _ = writeln!(s, "{name:<34} {:>10} {:>9} {:>10} {:>6} {:>9}", c[0], c[2], c[3], c[4], c[6]);
     }
-    let _ = writeln!(
-        s,
-        "longest call: {:?} ({:.3} s)",
-        report.longest_call.0,
-        report.longest_call.1.as_secs_f64()
-    );
-    let _ = writeln!(
-        s,
-        "calls slower than {SLOW_CALL:?}: {}",
-        report.slow_calls.len()
-    );
+    let _ = writeln!(s, "longest call: {:?} ({:.3} s)", report.longest_call.0, report.longest_call.1.as_secs_f64());
+    let _ = writeln!(s, "calls slower than {SLOW_CALL:?}: {}", report.slow_calls.len());
     for (call, took) in report.slow_calls.iter().take(10) {
         let _ = writeln!(s, "  {call} ({:.2} s)", took.as_secs_f64());
     }
-    let _ = writeln!(
-        s,
-        "functions not exported (not fuzzed): {}",
-        if report.missing_functions.is_empty() {
-            "none".into()
-        } else {
-            report.missing_functions.join(", ")
-        }
-    );
-    let _ = writeln!(
-        s,
-        "findings: {} (+{} not kept)",
-        report.findings.len(),
-        report.findings_dropped.values().sum::<u64>()
-    );
+    let _ = writeln!(s, "functions not exported (not fuzzed): {}", if report.missing_functions.is_empty() { "none".into() } else { report.missing_functions.join(", ") });
+    let _ = writeln!(s, "findings: {} (+{} not kept)", report.findings.len(), report.findings_dropped.values().sum::<u64>());
     for finding in &report.findings {
         let _ = writeln!(s, "- {}: {}", finding.invariant, finding.detail);
         for h in &finding.history {

@@ -4,10 +4,7 @@
 
 fn main() {
     println!("cargo:rerun-if-changed=c/logger.c");
-    cc::Build::new()
-        .file("c/logger.c")
-        .warnings(true)
-        .compile("fmi_import_logger");
+    cc::Build::new().file("c/logger.c").warnings(true).compile("fmi_import_logger");
     let target = std::env::var("TARGET").expect("cargo sets TARGET for build scripts");
     println!("cargo:rustc-env=FMI_IMPORT_TARGET={target}");
 }

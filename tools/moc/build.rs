@@ -17,10 +17,7 @@ const CRATES: [&str; 2] = ["fmi2-sys", "fmu-src/runtime"];
 const PARTS: [&str; 4] = ["Cargo.toml", "build.rs", "src", "include"];
 
 fn files_below(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .collect();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())).map(|e| e.unwrap().path()).collect();
     entries.sort();
     for path in entries {
         if path.is_dir() {
@@ -33,29 +30,15 @@ fn files_below(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// The workspace manifest as the cache's: the same settings, the embedded crates its only members.
 fn cache_manifest(original: &str) -> String {
-    let start = original
-        .find("members = [")
-        .expect("the workspace manifest lists its members as `members = [...]`");
-    let end = start
-        + original[start..]
-            .find(']')
-            .expect("the members list ends with `]`")
-        + 1;
+    let start = original.find("members = [").expect("the workspace manifest lists its members as `members = [...]`");
+    let end = start + original[start..].find(']').expect("the members list ends with `]`") + 1;
     let members: Vec<String> = CRATES.iter().map(|c| format!("{c:?}")).collect();
-    format!(
-        "{}members = [{}]{}",
-        &original[..start],
-        members.join(", "),
-        &original[end..]
-    )
+    format!("{}members = [{}]{}", &original[..start], members.join(", "), &original[end..])
 }
 
 fn main() {
     let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap());
-    let workspace = manifest_dir
-        .join("../..")
-        .canonicalize()
-        .expect("moc lives in tools/moc of the workspace");
+    let workspace = manifest_dir.join("../..").canonicalize().expect("moc lives in tools/moc of the workspace");
     let mut listing = String::from("/// Every embedded file: its path from the workspace root and its bytes.\npub const FILES: &[(&str, &[u8])] = &[\n");
     for krate in CRATES {
         let root = workspace.join(krate);
@@ -71,17 +54,8 @@ fn main() {
             }
         }
         for file in files {
-            let relative = file
-                .strip_prefix(&workspace)
-                .unwrap()
-                .to_str()
-                .expect("UTF-8 file names");
-            writeln!(
-                listing,
-                "    ({relative:?}, include_bytes!({:?})),",
-                file.display().to_string()
-            )
-            .unwrap();
+            let relative = file.strip_prefix(&workspace).unwrap().to_str().expect("UTF-8 file names");
+            writeln!(listing, "    ({relative:?}, include_bytes!({:?})),", file.display().to_string()).unwrap();
         }
     }
     listing.push_str("];\n");

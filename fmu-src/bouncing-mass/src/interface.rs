@@ -3,8 +3,7 @@
 //! `modelDescription.xml`.
 
 use fmu_runtime::{
-    Causality::*, DefaultExperiment, Initial, ModelInfo, Start, Type, Unit, Variability::*,
-    Variable,
+    Causality::*, DefaultExperiment, Initial, ModelInfo, Start, Type, Unit, Variability::*, Variable,
 };
 
 /// Value references of the Real variables.
@@ -27,94 +26,28 @@ pub mod vr {
 /// The continuous state: height and velocity.
 pub const STATES: [u32; 2] = [vr::H, vr::V];
 
-const fn output(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
-    Variable::real(name, vr, Output, Continuous, unit, description)
-        .with_initial(Initial::Calculated)
+const fn output(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Variable {
+    Variable::real(name, vr, Output, Continuous, unit, description).with_initial(Initial::Calculated)
 }
 
-const fn parameter(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> Variable {
-    Variable::real(name, vr, Parameter, Fixed, unit, description)
-        .with_initial(Initial::Exact)
-        .with_start(start)
-        .with_min(0.0)
+const fn parameter(name: &'static str, vr: u32, unit: &'static str, start: f64, description: &'static str) -> Variable {
+    Variable::real(name, vr, Parameter, Fixed, unit, description).with_initial(Initial::Exact).with_start(start).with_min(0.0)
 }
 
 pub static VARIABLES: [Variable; 11] = [
     output("h", vr::H, "m", "Height of the mass above the floor").with_nominal(1.0),
-    output(
-        "v",
-        vr::V,
-        "m/s",
-        "Vertical velocity of the mass (positive upward)",
-    )
-    .with_nominal(1.0),
-    Variable::real("der(h)", vr::DER_H, Local, Continuous, "m/s", "")
-        .with_initial(Initial::Calculated)
-        .derivative_of(vr::H),
-    Variable::real("der(v)", vr::DER_V, Local, Continuous, "m/s2", "")
-        .with_initial(Initial::Calculated)
-        .derivative_of(vr::V),
+    output("v", vr::V, "m/s", "Vertical velocity of the mass (positive upward)").with_nominal(1.0),
+    Variable::real("der(h)", vr::DER_H, Local, Continuous, "m/s", "").with_initial(Initial::Calculated).derivative_of(vr::H),
+    Variable::real("der(v)", vr::DER_V, Local, Continuous, "m/s2", "").with_initial(Initial::Calculated).derivative_of(vr::V),
     // The declared ranges are those of the model's check: h0 and g positive (from the
     // smallest normal double), e in [0, 1].
-    parameter(
-        "h0",
-        vr::H0,
-        "m",
-        1.0,
-        "Height from which the mass is dropped at rest (positive)",
-    )
-    .with_min(f64::MIN_POSITIVE),
-    parameter(
-        "e",
-        vr::E,
-        "1",
-        0.5,
-        "Coefficient of restitution: rebound speed over impact speed, in [0, 1]",
-    )
-    .with_max(1.0),
-    parameter(
-        "g",
-        vr::G,
-        "m/s2",
-        9.81,
-        "Acceleration of gravity (positive)",
-    )
-    .with_min(f64::MIN_POSITIVE),
-    parameter(
-        "v_rest",
-        vr::V_REST,
-        "m/s",
-        0.01,
-        "Rebound speed below which the mass stays on the floor (0: it bounces for ever)",
-    ),
-    Variable::real(
-        "t_impact",
-        vr::T_IMPACT,
-        Output,
-        Discrete,
-        "s",
-        "Time of the last impact (0 before the first)",
-    )
-    .with_initial(Initial::Calculated),
-    Variable::integer(
-        "impacts",
-        vr::IMPACTS,
-        Output,
-        Discrete,
-        "Number of impacts on the floor so far",
-    )
-    .with_initial(Initial::Calculated),
+    parameter("h0", vr::H0, "m", 1.0, "Height from which the mass is dropped at rest (positive)").with_min(f64::MIN_POSITIVE),
+    parameter("e", vr::E, "1", 0.5, "Coefficient of restitution: rebound speed over impact speed, in [0, 1]").with_max(1.0),
+    parameter("g", vr::G, "m/s2", 9.81, "Acceleration of gravity (positive)").with_min(f64::MIN_POSITIVE),
+    parameter("v_rest", vr::V_REST, "m/s", 0.01, "Rebound speed below which the mass stays on the floor (0: it bounces for ever)"),
+    Variable::real("t_impact", vr::T_IMPACT, Output, Discrete, "s", "Time of the last impact (0 before the first)")
+        .with_initial(Initial::Calculated),
+    Variable::integer("impacts", vr::IMPACTS, Output, Discrete, "Number of impacts on the floor so far").with_initial(Initial::Calculated),
     Variable {
         name: "resting",
         value_reference: vr::RESTING,
@@ -128,13 +61,7 @@ pub static VARIABLES: [Variable; 11] = [
 ];
 
 const fn unit(name: &'static str, exponents: [i32; 8]) -> Unit {
-    Unit {
-        name,
-        exponents,
-        factor: 1.0,
-        offset: 0.0,
-        display_units: &[],
-    }
+    Unit { name, exponents, factor: 1.0, offset: 0.0, display_units: &[] }
 }
 
 pub static UNITS: [Unit; 5] = [
@@ -165,7 +92,4 @@ const INTERFACE: ModelInfo = ModelInfo {
 /// The static description of the model, with the GUID derived from everything else in it
 /// ([`fmu_runtime::guid`]): a changed interface gets a new GUID, so a model description of
 /// an earlier build is refused by `fmi2Instantiate`.
-pub static INFO: ModelInfo = ModelInfo {
-    guid: fmu_runtime::derived_guid!(INTERFACE),
-    ..INTERFACE
-};
+pub static INFO: ModelInfo = ModelInfo { guid: fmu_runtime::derived_guid!(INTERFACE), ..INTERFACE };

@@ -41,12 +41,7 @@ pub struct Parameters {
 impl Parameters {
     pub fn from_store(store: &Store) -> Parameters {
         let r = |vr: u32| store.reals[vr as usize];
-        Parameters {
-            h0: r(vr::H0),
-            e: r(vr::E),
-            g: r(vr::G),
-            v_rest: r(vr::V_REST),
-        }
+        Parameters { h0: r(vr::H0), e: r(vr::E), g: r(vr::G), v_rest: r(vr::V_REST) }
     }
 }
 
@@ -77,16 +72,10 @@ impl Model for BouncingMass {
     fn check(&self, store: &Store) -> Result<(), String> {
         let p = Parameters::from_store(store);
         if p.h0.is_nan() || p.h0 < f64::MIN_POSITIVE {
-            return Err(format!(
-                "h0 = {} m: the mass must start above the floor",
-                p.h0
-            ));
+            return Err(format!("h0 = {} m: the mass must start above the floor", p.h0));
         }
         if !(0.0..=1.0).contains(&p.e) {
-            return Err(format!(
-                "e = {}: the coefficient of restitution must be in [0, 1]",
-                p.e
-            ));
+            return Err(format!("e = {}: the coefficient of restitution must be in [0, 1]", p.e));
         }
         if p.g.is_nan() || p.g < f64::MIN_POSITIVE {
             return Err(format!("g = {} m/s2 must be positive", p.g));
@@ -136,12 +125,7 @@ impl Model for BouncingMass {
         z[0] = if resting(store) { 1.0 } else { x[0] };
     }
 
-    fn event_update(
-        &self,
-        store: &mut Store,
-        t: f64,
-        x: &mut [f64],
-    ) -> Result<EventUpdate, String> {
+    fn event_update(&self, store: &mut Store, t: f64, x: &mut [f64]) -> Result<EventUpdate, String> {
         if resting(store) || x[0] > 0.0 || x[1] >= 0.0 {
             return Ok(EventUpdate::default());
         }
@@ -157,10 +141,7 @@ impl Model for BouncingMass {
             x[0] = f64::MIN_POSITIVE;
             x[1] = rebound;
         }
-        Ok(EventUpdate {
-            states_changed: true,
-            ..EventUpdate::default()
-        })
+        Ok(EventUpdate { states_changed: true, ..EventUpdate::default() })
     }
 }
 
@@ -182,12 +163,7 @@ mod tests {
     /// The closed form against a direct sum for e = 1/2: the impacts approach t₁ + 2v₁/g.
     #[test]
     fn impact_times_accumulate_at_the_geometric_limit() {
-        let p = Parameters {
-            h0: 1.0,
-            e: 0.5,
-            g: 9.81,
-            v_rest: 0.0,
-        };
+        let p = Parameters { h0: 1.0, e: 0.5, g: 9.81, v_rest: 0.0 };
         let v1 = (2.0 * 9.81f64).sqrt();
         let (t1, r1) = impact_time(&p, 1);
         assert!((t1 - (2.0 / 9.81f64).sqrt()).abs() < 1e-15 && (r1 - 0.5 * v1).abs() < 1e-15);

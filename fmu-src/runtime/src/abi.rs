@@ -56,11 +56,7 @@ fn status_of(result: FmiResult) -> fmi2Status {
 }
 
 /// Runs `body` on the instance behind `c`, with every C-side check and no unwinding out.
-unsafe fn with_slave<M: Model>(
-    c: fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut Slave<M>) -> FmiResult,
-) -> fmi2Status {
+unsafe fn with_slave<M: Model>(c: fmi2Component, call: Call, body: impl FnOnce(&mut Slave<M>) -> FmiResult) -> fmi2Status {
     let Some(slave) = registry::lookup::<Slave<M>>(c) else {
         // No instance, so no logger to tell: the status is all the host gets.
         return Status::Error as fmi2Status;
@@ -83,13 +79,7 @@ unsafe fn with_slave<M: Model>(
 }
 
 /// A slice from a C array, or an error naming the NULL argument.
-unsafe fn slice<'a, T>(
-    slave: &mut Slave<impl Model>,
-    call: Call,
-    what: &str,
-    ptr: *const T,
-    n: usize,
-) -> FmiResult<&'a [T]> {
+unsafe fn slice<'a, T>(slave: &mut Slave<impl Model>, call: Call, what: &str, ptr: *const T, n: usize) -> FmiResult<&'a [T]> {
     if n == 0 {
         Ok(&[])
     } else if ptr.is_null() {
@@ -99,20 +89,11 @@ unsafe fn slice<'a, T>(
     }
 }
 
-unsafe fn slice_mut<'a, T>(
-    slave: &mut Slave<impl Model>,
-    call: Call,
-    what: &str,
-    ptr: *mut T,
-    n: usize,
-) -> FmiResult<&'a mut [T]> {
+unsafe fn slice_mut<'a, T>(slave: &mut Slave<impl Model>, call: Call, what: &str, ptr: *mut T, n: usize) -> FmiResult<&'a mut [T]> {
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
-        Err(slave.reject(
-            call,
-            format!("{what} is NULL but {n} elements were requested"),
-        ))
+        Err(slave.reject(call, format!("{what} is NULL but {n} elements were requested")))
     } else {
         Ok(std::slice::from_raw_parts_mut(ptr, n))
     }
@@ -120,14 +101,7 @@ unsafe fn slice_mut<'a, T>(
 
 /// The host's logger as a [`LogSink`].
 struct HostLogger {
-    logger: unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    ),
+    logger: unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
 }
@@ -191,11 +165,7 @@ pub unsafe fn instantiate<M: Model>(
         });
         let refuse = |message: String| {
             if let Some(h) = &host {
-                h.send(
-                    Status::Error,
-                    "logStatusError",
-                    &format!("fmi2Instantiate: {message}"),
-                );
+                h.send(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
             }
             std::ptr::null_mut()
         };
@@ -233,21 +203,13 @@ pub unsafe fn instantiate<M: Model>(
         if given != info.guid {
             return refuse(format!("fmuGUID \"{given}\" does not match this binary's \"{}\"; the modelDescription.xml belongs to another build", info.guid));
         }
-        let sink: Option<LogSink> =
-            host.map(|h| Box::new(move |s: Status, c: &str, m: &str| h.send(s, c, m)) as LogSink);
+        let sink: Option<LogSink> = host.map(|h| Box::new(move |s: Status, c: &str, m: &str| h.send(s, c, m)) as LogSink);
         let slave = Slave::with_interface(model, interface, &name, sink, logging_on != fmi2False);
         match registry::register(slave) {
             Ok(c) => c,
             Err(mut slave) => {
-                let message = format!(
-                    "fmi2Instantiate: {} instances of this FMU are alive, as many as it can hold",
-                    registry::CAPACITY
-                );
-                slave.logger.log(
-                    Status::Error,
-                    crate::logging::Category::for_status(Status::Error),
-                    &message,
-                );
+                let message = format!("fmi2Instantiate: {} instances of this FMU are alive, as many as it can hold", registry::CAPACITY);
+                slave.logger.log(Status::Error, crate::logging::Category::for_status(Status::Error), &message);
                 std::ptr::null_mut()
             }
         }
@@ -283,27 +245,20 @@ fn resource_dir_on(uri: &str, windows: bool) -> Result<Option<String>, String> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = path
-                .get(i + 1..i + 3)
-                .and_then(|h| u8::from_str_radix(h, 16).ok());
+            let hex = path.get(i + 1..i + 3).and_then(|h| u8::from_str_radix(h, 16).ok());
             match hex {
                 Some(byte) => {
                     decoded.push(byte);
                     i += 3;
                     continue;
                 }
-                None => {
-                    return Err(format!(
-                        "fmuResourceLocation \"{uri}\" has a malformed %-escape"
-                    ))
-                }
+                None => return Err(format!("fmuResourceLocation \"{uri}\" has a malformed %-escape")),
             }
         }
         decoded.push(bytes[i]);
         i += 1;
     }
-    let text = String::from_utf8(decoded)
-        .map_err(|_| format!("fmuResourceLocation \"{uri}\" is not UTF-8 after decoding"))?;
+    let text = String::from_utf8(decoded).map_err(|_| format!("fmuResourceLocation \"{uri}\" is not UTF-8 after decoding"))?;
     if !windows {
         return Ok(Some(text));
     }
@@ -311,11 +266,7 @@ fn resource_dir_on(uri: &str, windows: bool) -> Result<Option<String>, String> {
     Ok(Some(match share {
         Some(host) => format!("\\\\{host}{text}"),
         // `\C:\fmu` → `C:\fmu`.
-        None if text.as_bytes().get(2) == Some(&b':')
-            && text.as_bytes()[1].is_ascii_alphabetic() =>
-        {
-            text[1..].to_owned()
-        }
+        None if text.as_bytes().get(2) == Some(&b':') && text.as_bytes()[1].is_ascii_alphabetic() => text[1..].to_owned(),
         None => text,
     }))
 }
@@ -327,12 +278,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     }
 }
 
-pub unsafe fn set_debug_logging<M: Model>(
-    c: fmi2Component,
-    on: fmi2Boolean,
-    n: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
+pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
     let call = Call::SetDebugLogging;
     with_slave::<M>(c, call, |s| {
         let pointers = slice(s, call, "categories", categories, n)?;
@@ -365,15 +311,11 @@ pub unsafe fn setup_experiment<M: Model>(
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::EnterInitializationMode, |s| {
-        s.enter_initialization_mode()
-    })
+    with_slave::<M>(c, Call::EnterInitializationMode, |s| s.enter_initialization_mode())
 }
 
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::ExitInitializationMode, |s| {
-        s.exit_initialization_mode()
-    })
+    with_slave::<M>(c, Call::ExitInitializationMode, |s| s.exit_initialization_mode())
 }
 
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
@@ -386,12 +328,7 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 
 /// The instance behind `c` for a call whose usual case is answered without [`with_slave`]
 /// (by code that cannot panic), when `c` is one and the arrays are there.
-unsafe fn usual<'a, M: Model>(
-    c: fmi2Component,
-    n: usize,
-    vr: *const fmi2ValueReference,
-    value: *const f64,
-) -> Option<(&'a mut Slave<M>, &'a [u32])> {
+unsafe fn usual<'a, M: Model>(c: fmi2Component, n: usize, vr: *const fmi2ValueReference, value: *const f64) -> Option<(&'a mut Slave<M>, &'a [u32])> {
     let slave = registry::lookup::<Slave<M>>(c)?;
     if n == 0 || vr.is_null() || value.is_null() {
         return None;
@@ -401,12 +338,7 @@ unsafe fn usual<'a, M: Model>(
     Some((&mut *slave, std::slice::from_raw_parts(vr, n)))
 }
 
-pub unsafe fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
     if let Some((slave, vrs)) = usual::<M>(c, n, vr, value) {
         // SAFETY: `value` is not NULL and holds `n` values (FMI 2.0).
         if slave.read_reals(vrs, std::slice::from_raw_parts_mut(value, n)) {
@@ -419,12 +351,7 @@ pub unsafe fn get_real<M: Model>(
 /// `fmi2GetReal` through the general entry: everything [`get_real`]'s usual case does not
 /// answer. A function of its own, so that the usual case saves no registers for it.
 #[inline(never)]
-unsafe fn get_real_any<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+unsafe fn get_real_any<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
     let call = Call::GetReal;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -433,12 +360,7 @@ unsafe fn get_real_any<M: Model>(
     })
 }
 
-pub unsafe fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
+pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
     if let Some((slave, vrs)) = usual::<M>(c, n, vr, value) {
         // SAFETY: `value` is not NULL and holds `n` values (FMI 2.0).
         if slave.reals_unchanged(vrs, std::slice::from_raw_parts(value, n)) {
@@ -450,12 +372,7 @@ pub unsafe fn set_real<M: Model>(
 
 /// `fmi2SetReal` through the general entry (see [`get_real_any`]).
 #[inline(never)]
-unsafe fn set_real_any<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
+unsafe fn set_real_any<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
     let call = Call::SetReal;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -464,12 +381,7 @@ unsafe fn set_real_any<M: Model>(
     })
 }
 
-pub unsafe fn get_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
+pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
     let call = Call::GetInteger;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -478,12 +390,7 @@ pub unsafe fn get_integer<M: Model>(
     })
 }
 
-pub unsafe fn set_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
+pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
     let call = Call::SetInteger;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -492,12 +399,7 @@ pub unsafe fn set_integer<M: Model>(
     })
 }
 
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
     let call = Call::GetBoolean;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -511,12 +413,7 @@ pub unsafe fn get_boolean<M: Model>(
     })
 }
 
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
     let call = Call::SetBoolean;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -526,12 +423,7 @@ pub unsafe fn set_boolean<M: Model>(
     })
 }
 
-pub unsafe fn get_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
+pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
     let call = Call::GetString;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -540,12 +432,7 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
-pub unsafe fn set_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
+pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
     let call = Call::SetString;
     with_slave::<M>(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
@@ -566,36 +453,16 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     with_slave::<M>(c, Call::FreeFmuState, |s| fmu_state::free_c(s, state))
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    with_slave::<M>(c, Call::SerializedFmuStateSize, |s| {
-        fmu_state::size_c(s, state, size)
-    })
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    with_slave::<M>(c, Call::SerializedFmuStateSize, |s| fmu_state::size_c(s, state, size))
 }
 
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    with_slave::<M>(c, Call::SerializeFmuState, |s| {
-        fmu_state::serialize_c(s, state, bytes, size)
-    })
+pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+    with_slave::<M>(c, Call::SerializeFmuState, |s| fmu_state::serialize_c(s, state, bytes, size))
 }
 
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    bytes: *const fmi2Byte,
-    size: usize,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    with_slave::<M>(c, Call::DeSerializeFmuState, |s| {
-        fmu_state::deserialize_c(s, bytes, size, state)
-    })
+pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave::<M>(c, Call::DeSerializeFmuState, |s| fmu_state::deserialize_c(s, bytes, size, state))
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(
@@ -650,12 +517,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     })
 }
 
-pub unsafe fn do_step<M: Model>(
-    c: fmi2Component,
-    point: fmi2Real,
-    step: fmi2Real,
-    _no_set_prior: fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn do_step<M: Model>(c: fmi2Component, point: fmi2Real, step: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
     with_slave::<M>(c, Call::DoStep, |s| s.do_step(point, step))
 }
 
@@ -667,13 +529,7 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// Writes through an output pointer, or rejects a NULL one.
-unsafe fn put<T>(
-    s: &mut Slave<impl Model>,
-    call: Call,
-    what: &str,
-    ptr: *mut T,
-    value: T,
-) -> FmiResult {
+unsafe fn put<T>(s: &mut Slave<impl Model>, call: Call, what: &str, ptr: *mut T, value: T) -> FmiResult {
     if ptr.is_null() {
         return Err(s.reject(call, format!("{what} is NULL")));
     }
@@ -692,21 +548,11 @@ fn kind_name(kind: fmi2StatusKind) -> String {
     }
 }
 
-pub unsafe fn get_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    _value: *mut fmi2Status,
-) -> fmi2Status {
-    with_slave::<M>(c, Call::GetStatus, |s| {
-        Err(s.status_not_available(Call::GetStatus, &kind_name(kind)))
-    })
+pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
+    with_slave::<M>(c, Call::GetStatus, |s| Err(s.status_not_available(Call::GetStatus, &kind_name(kind))))
 }
 
-pub unsafe fn get_real_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     let call = Call::GetRealStatus;
     with_slave::<M>(c, call, |s| {
         if kind != fmi2LastSuccessfulTime {
@@ -717,47 +563,25 @@ pub unsafe fn get_real_status<M: Model>(
     })
 }
 
-pub unsafe fn get_integer_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    _value: *mut fmi2Integer,
-) -> fmi2Status {
+pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
     let call = Call::GetIntegerStatus;
-    with_slave::<M>(c, call, |s| {
-        Err(s.status_not_available(call, &format!("{} as an Integer", kind_name(kind))))
-    })
+    with_slave::<M>(c, call, |s| Err(s.status_not_available(call, &format!("{} as an Integer", kind_name(kind)))))
 }
 
-pub unsafe fn get_boolean_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     let call = Call::GetBooleanStatus;
     with_slave::<M>(c, call, |s| {
         if kind != fmi2Terminated {
             return Err(s.status_not_available(call, &format!("{} as a Boolean", kind_name(kind))));
         }
         let terminated = s.terminated()?;
-        put(
-            s,
-            call,
-            "value",
-            value,
-            if terminated { fmi2True } else { fmi2False },
-        )
+        put(s, call, "value", value, if terminated { fmi2True } else { fmi2False })
     })
 }
 
-pub unsafe fn get_string_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    _value: *mut fmi2String,
-) -> fmi2Status {
+pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
     let call = Call::GetStringStatus;
-    with_slave::<M>(c, call, |s| {
-        Err(s.status_not_available(call, &format!("{} as a String", kind_name(kind))))
-    })
+    with_slave::<M>(c, call, |s| Err(s.status_not_available(call, &format!("{} as a String", kind_name(kind)))))
 }
 
 #[cfg(test)]
@@ -768,10 +592,7 @@ mod tests {
     #[test]
     fn resource_uris() {
         let dir = |u: &str| resource_dir(u).unwrap();
-        assert_eq!(
-            dir("file:///tmp/a%20b/resources"),
-            Some(PathBuf::from("/tmp/a b/resources"))
-        );
+        assert_eq!(dir("file:///tmp/a%20b/resources"), Some(PathBuf::from("/tmp/a b/resources")));
         assert_eq!(dir("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
         assert_eq!(dir("file://localhost/tmp/x"), Some(PathBuf::from("/tmp/x")));
         assert_eq!(dir("http://example.com/x"), None);
@@ -782,19 +603,11 @@ mod tests {
     #[test]
     fn resource_uris_on_windows() {
         let dir = |u: &str| resource_dir_on(u, true).unwrap().unwrap();
-        assert_eq!(
-            dir("file:///C:/Users/a%20b/resources"),
-            r"C:\Users\a b\resources"
-        );
+        assert_eq!(dir("file:///C:/Users/a%20b/resources"), r"C:\Users\a b\resources");
         assert_eq!(dir("file:/D:/x"), r"D:\x");
         assert_eq!(dir("file://localhost/C:/x/"), r"C:\x\");
-        assert_eq!(
-            dir("file://server/share/fmu/resources"),
-            r"\\server\share\fmu\resources"
-        );
+        assert_eq!(dir("file://server/share/fmu/resources"), r"\\server\share\fmu\resources");
         assert_eq!(dir("file:///x/y"), r"\x\y");
-        assert!(resource_dir_on("file://server/share", false)
-            .unwrap_err()
-            .contains("remote host"));
+        assert!(resource_dir_on("file://server/share", false).unwrap_err().contains("remote host"));
     }
 }

@@ -13,6 +13,7 @@ use crate::state_machine::{Call, State};
 use crate::variables::{Type, Variable};
 
 impl<M: Model> Slave<M> {
+
     /// Brings the calculated variables up to date before a read.
     pub(crate) fn refresh(&mut self, call: Call) -> FmiResult {
         if !self.values_stale {
@@ -26,16 +27,9 @@ impl<M: Model> Slave<M> {
             self.time = time;
             self.last_successful_time = last;
         } else {
-            self.model
-                .calculate_values(&mut self.store, self.time, &self.x);
+            self.model.calculate_values(&mut self.store, self.time, &self.x);
             if let Some((name, value)) = self.first_non_finite() {
-                return Err(self.error(
-                    call,
-                    format!(
-                        "the variable {name} is {value}: no finite value at t = {}",
-                        self.time
-                    ),
-                ));
+                return Err(self.error(call, format!("the variable {name} is {value}: no finite value at t = {}", self.time)));
             }
         }
         self.values_stale = false;
@@ -44,37 +38,17 @@ impl<M: Model> Slave<M> {
 
     /// Checks the state, the lengths and every value reference before anything is read or
     /// written, so that a bad one rejects the whole call.
-    pub(crate) fn check_references(
-        &mut self,
-        call: Call,
-        kind: Kind,
-        vrs: &[u32],
-        n_values: usize,
-    ) -> FmiResult {
+    pub(crate) fn check_references(&mut self, call: Call, kind: Kind, vrs: &[u32], n_values: usize) -> FmiResult {
         self.check_state(call)?;
         if vrs.len() != n_values {
-            return Err(self.error(
-                call,
-                format!("{} value references but {} values", vrs.len(), n_values),
-            ));
+            return Err(self.error(call, format!("{} value references but {} values", vrs.len(), n_values)));
         }
-        let real = |vr: u32| {
-            self.index
-                .real_access
-                .get(vr as usize)
-                .is_some_and(|a| a.0 & RealAccess::EXISTS != 0)
-        };
+        let real = |vr: u32| self.index.real_access.get(vr as usize).is_some_and(|a| a.0 & RealAccess::EXISTS != 0);
         if kind == Kind::Real && vrs.iter().all(|&vr| real(vr)) {
             return Ok(());
         }
-        if let Some(&vr) = vrs
-            .iter()
-            .find(|&&vr| self.index.variable(kind, vr).is_none())
-        {
-            return Err(self.error(
-                call,
-                format!("no {} variable has value reference {vr}", kind.name()),
-            ));
+        if let Some(&vr) = vrs.iter().find(|&&vr| self.index.variable(kind, vr).is_none()) {
+            return Err(self.error(call, format!("no {} variable has value reference {vr}", kind.name())));
         }
         Ok(())
     }
@@ -91,10 +65,7 @@ impl<M: Model> Slave<M> {
     /// Checks that every variable may be set in the current state.
     pub(crate) fn check_settable(&mut self, call: Call, kind: Kind, vrs: &[u32]) -> FmiResult {
         for &vr in vrs {
-            let v = self
-                .index
-                .variable(kind, vr)
-                .expect("references checked first");
+            let v = self.index.variable(kind, vr).expect("references checked first");
             if !self.settable_now(v) {
                 let state = self.state.name();
                 return Err(self.error(call, format!(
@@ -120,16 +91,8 @@ impl<M: Model> Slave<M> {
     pub(crate) fn read_reals(&self, vrs: &[u32], values: &mut [f64]) -> bool {
         let reals = self.store.reals.as_slice();
         let access = &self.index.real_access[..reals.len().min(self.index.real_access.len())];
-        let known = |vr: &u32| {
-            access
-                .get(*vr as usize)
-                .is_some_and(|a| a.0 & RealAccess::EXISTS != 0)
-        };
-        if self.values_stale
-            || !Call::GetReal.allowed_in(self.interface, self.state)
-            || vrs.len() != values.len()
-            || !vrs.iter().all(known)
-        {
+        let known = |vr: &u32| access.get(*vr as usize).is_some_and(|a| a.0 & RealAccess::EXISTS != 0);
+        if self.values_stale || !Call::GetReal.allowed_in(self.interface, self.state) || vrs.len() != values.len() || !vrs.iter().all(known) {
             return false;
         }
         for (value, &vr) in values.iter_mut().zip(vrs) {
@@ -219,29 +182,15 @@ impl<M: Model> Slave<M> {
         self.check_references(call, Kind::Real, vrs, values.len())?;
         self.check_settable(call, Kind::Real, vrs)?;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self
-                .index
-                .variable(Kind::Real, vr)
-                .expect("references checked first");
+            let v = self.index.variable(Kind::Real, vr).expect("references checked first");
             if !value.is_finite() {
-                return Err(self.error(
-                    call,
-                    format!("value {value} for \"{}\" is not a finite number", v.name),
-                ));
+                return Err(self.error(call, format!("value {value} for \"{}\" is not a finite number", v.name)));
             }
             if let Type::Real { min, max, unit, .. } = v.ty {
                 if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                    return Err(self.error(
-                        call,
-                        format!(
-                            "value {} {} for \"{}\" is outside its range [{}, {}]",
-                            number(value),
-                            unit.unwrap_or(""),
-                            v.name,
-                            number(min.unwrap_or(f64::NEG_INFINITY)),
-                            number(max.unwrap_or(f64::INFINITY))
-                        ),
-                    ));
+                    return Err(self.error(call, format!(
+                        "value {} {} for \"{}\" is outside its range [{}, {}]", number(value),
+                        unit.unwrap_or(""), v.name, number(min.unwrap_or(f64::NEG_INFINITY)), number(max.unwrap_or(f64::INFINITY)))));
                 }
             }
         }
@@ -265,29 +214,17 @@ impl<M: Model> Slave<M> {
         self.check_references(call, Kind::Integer, vrs, values.len())?;
         self.check_settable(call, Kind::Integer, vrs)?;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self
-                .index
-                .variable(Kind::Integer, vr)
-                .expect("references checked first");
+            let v = self.index.variable(Kind::Integer, vr).expect("references checked first");
             if let Type::Integer { min, max } = v.ty {
                 if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                    return Err(self.error(
-                        call,
-                        format!(
-                            "value {value} for \"{}\" is outside its range [{}, {}]",
-                            v.name,
-                            min.unwrap_or(i32::MIN),
-                            max.unwrap_or(i32::MAX)
-                        ),
-                    ));
+                    return Err(self.error(call, format!(
+                        "value {value} for \"{}\" is outside its range [{}, {}]",
+                        v.name, min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX))));
                 }
             }
         }
         self.save_snapshot();
-        let previous: Vec<i32> = vrs
-            .iter()
-            .map(|&vr| self.store.integers[vr as usize])
-            .collect();
+        let previous: Vec<i32> = vrs.iter().map(|&vr| self.store.integers[vr as usize]).collect();
         for (&vr, &value) in vrs.iter().zip(values) {
             self.store.integers[vr as usize] = value;
         }
@@ -316,10 +253,7 @@ impl<M: Model> Slave<M> {
         self.check_references(call, Kind::Boolean, vrs, values.len())?;
         self.check_settable(call, Kind::Boolean, vrs)?;
         self.save_snapshot();
-        let previous: Vec<bool> = vrs
-            .iter()
-            .map(|&vr| self.store.booleans[vr as usize])
-            .collect();
+        let previous: Vec<bool> = vrs.iter().map(|&vr| self.store.booleans[vr as usize]).collect();
         for (&vr, &value) in vrs.iter().zip(values) {
             self.store.booleans[vr as usize] = value;
         }
@@ -337,9 +271,7 @@ impl<M: Model> Slave<M> {
         self.check_state(call)?;
         match vrs.first() {
             None => Ok(()),
-            Some(vr) => {
-                Err(self.error(call, format!("no String variable has value reference {vr}")))
-            }
+            Some(vr) => Err(self.error(call, format!("no String variable has value reference {vr}"))),
         }
     }
 }

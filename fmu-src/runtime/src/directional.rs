@@ -35,7 +35,7 @@ use crate::logging::Category;
 use crate::model::{LinearForm, Model};
 use crate::slave::{FmiResult, Kind, Slave};
 use crate::state_machine::{Call, State};
-use crate::variables::{Causality, Initial, Store, Type, Variability, Variable};
+use crate::variables::{Causality, Initial, Store, Type, Variable, Variability};
 
 /// Step reduction between rows of Ridders' tableau.
 const RIDDERS_SHRINK: f64 = 1.4;
@@ -76,9 +76,7 @@ enum Method {
 
 fn nominal(v: &Variable) -> f64 {
     match v.ty {
-        Type::Real {
-            nominal: Some(n), ..
-        } => n.abs(),
+        Type::Real { nominal: Some(n), .. } => n.abs(),
         _ => 1.0,
     }
 }
@@ -87,64 +85,33 @@ impl<M: Model> Slave<M> {
     /// `fmi2GetDirectionalDerivative`: writes `dv_unknown = ∂(unknowns)/∂(knowns) · dv_known`.
     /// The rules and the methods are in the module documentation; a rejected call writes
     /// nothing.
-    pub fn get_directional_derivative(
-        &mut self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        dv_known: &[f64],
-        dv_unknown: &mut [f64],
-    ) -> FmiResult {
+    pub fn get_directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> FmiResult {
         let call = Call::GetDirectionalDerivative;
         self.check_state(call)?;
         if unknowns.len() != dv_unknown.len() || knowns.len() != dv_known.len() {
-            return Err(self.error(
-                call,
-                format!(
-                    "{} unknowns with {} results, {} knowns with {} seeds: the lengths must agree",
-                    unknowns.len(),
-                    dv_unknown.len(),
-                    knowns.len(),
-                    dv_known.len()
-                ),
-            ));
+            return Err(self.error(call, format!(
+                "{} unknowns with {} results, {} knowns with {} seeds: the lengths must agree",
+                unknowns.len(), dv_unknown.len(), knowns.len(), dv_known.len())));
         }
         let initializing = self.state == State::InitializationMode;
         let info = self.model.info();
         for &vr in unknowns {
             let Some(v) = self.index.variable(Kind::Real, vr) else {
-                return Err(self.error(
-                    call,
-                    format!("unknown: no Real variable has value reference {vr}"),
-                ));
+                return Err(self.error(call, format!("unknown: no Real variable has value reference {vr}")));
             };
             if let Err(why) = unknown_role(v, info.states.contains(&vr), initializing) {
-                return Err(self.error(
-                    call,
-                    format!("unknown \"{}\" (value reference {vr}) {why}", v.name),
-                ));
+                return Err(self.error(call, format!("unknown \"{}\" (value reference {vr}) {why}", v.name)));
             }
         }
         for (&vr, &seed) in knowns.iter().zip(dv_known) {
             let Some(v) = self.index.variable(Kind::Real, vr) else {
-                return Err(self.error(
-                    call,
-                    format!("known: no Real variable has value reference {vr}"),
-                ));
+                return Err(self.error(call, format!("known: no Real variable has value reference {vr}")));
             };
             if let Err(why) = known_role(v, info.states.contains(&vr), initializing) {
-                return Err(self.error(
-                    call,
-                    format!("known \"{}\" (value reference {vr}) {why}", v.name),
-                ));
+                return Err(self.error(call, format!("known \"{}\" (value reference {vr}) {why}", v.name)));
             }
             if !seed.is_finite() {
-                return Err(self.error(
-                    call,
-                    format!(
-                        "seed {seed} for known \"{}\" is not a finite number",
-                        v.name
-                    ),
-                ));
+                return Err(self.error(call, format!("seed {seed} for known \"{}\" is not a finite number", v.name)));
             }
         }
         self.refresh(call)?;
@@ -152,33 +119,20 @@ impl<M: Model> Slave<M> {
         let mut dx = vec![0.0; self.x.len()];
         let mut d_reals = vec![0.0; self.store.reals.len()];
         for (&vr, &seed) in knowns.iter().zip(dv_known) {
-            match info
-                .states
-                .iter()
-                .position(|&s| s == vr)
-                .filter(|_| !initializing)
-            {
+            match info.states.iter().position(|&s| s == vr).filter(|_| !initializing) {
                 Some(i) => dx[i] += seed,
                 None => d_reals[vr as usize] += seed,
             }
         }
         let mut result = vec![0.0; unknowns.len()];
-        let seed = Seed {
-            dx: &dx,
-            d_reals: &d_reals,
-            initializing,
-        };
+        let seed = Seed { dx: &dx, d_reals: &d_reals, initializing };
         let method = if initializing {
             self.numerical(unknowns, &seed, &mut result)
         } else {
-            self.exact(unknowns, knowns, &dx, &d_reals, &mut result)
-                .unwrap_or_else(|| self.numerical(unknowns, &seed, &mut result))
+            self.exact(unknowns, knowns, &dx, &d_reals, &mut result).unwrap_or_else(|| self.numerical(unknowns, &seed, &mut result))
         };
         if let Some(i) = result.iter().position(|r| !r.is_finite()) {
-            let name = self
-                .index
-                .variable(Kind::Real, unknowns[i])
-                .map_or("?", |v| v.name);
+            let name = self.index.variable(Kind::Real, unknowns[i]).map_or("?", |v| v.name);
             return Err(self.error(call, format!(
                 "the derivative of \"{name}\" is not a finite number at the current point (the model could not be evaluated near it)")));
         }
@@ -198,24 +152,10 @@ impl<M: Model> Slave<M> {
     }
 
     /// The exact methods 1 and 2 of the module documentation, when one applies.
-    fn exact(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        dx: &[f64],
-        d_reals: &[f64],
-        result: &mut [f64],
-    ) -> Option<Method> {
+    fn exact(&self, unknowns: &[u32], knowns: &[u32], dx: &[f64], d_reals: &[f64], result: &mut [f64]) -> Option<Method> {
         let info = self.model.info();
         let mut d_out = vec![0.0; self.store.reals.len()];
-        if self.model.directional_derivative(
-            &self.store,
-            self.time,
-            &self.x,
-            dx,
-            d_reals,
-            &mut d_out,
-        ) {
+        if self.model.directional_derivative(&self.store, self.time, &self.x, dx, d_reals, &mut d_out) {
             for (r, &vr) in result.iter_mut().zip(unknowns) {
                 *r = d_out[vr as usize];
             }
@@ -227,10 +167,7 @@ impl<M: Model> Slave<M> {
         let rows: Option<Vec<usize>> = unknowns
             .iter()
             .map(|&vr| match self.index.variable(Kind::Real, vr)?.ty {
-                Type::Real {
-                    derivative_of: Some(s),
-                    ..
-                } => state_of(s),
+                Type::Real { derivative_of: Some(s), .. } => state_of(s),
                 _ => None,
             })
             .collect();
@@ -239,10 +176,7 @@ impl<M: Model> Slave<M> {
             return None;
         }
         let mut jac = nalgebra::DMatrix::zeros(n, n);
-        let method = if self
-            .model
-            .jacobian(&self.store, self.time, &self.x, &mut jac)
-        {
+        let method = if self.model.jacobian(&self.store, self.time, &self.x, &mut jac) {
             Method::Jacobian
         } else {
             let mut form = LinearForm::zeros(n);
@@ -268,14 +202,7 @@ impl<M: Model> Slave<M> {
 
     /// The unknowns at `point + s·seed`: from the current state outside initialization, through
     /// the model's initial state in it.
-    fn evaluate_at(
-        &self,
-        s: f64,
-        seed: &Seed,
-        unknowns: &[u32],
-        scratch: &mut Store,
-        out: &mut [f64],
-    ) -> bool {
+    fn evaluate_at(&self, s: f64, seed: &Seed, unknowns: &[u32], scratch: &mut Store, out: &mut [f64]) -> bool {
         let (dx, d_reals, initializing) = (seed.dx, seed.d_reals, seed.initializing);
         for ((value, &base), &d) in scratch.reals.iter_mut().zip(&self.store.reals).zip(d_reals) {
             *value = base + s * d;
@@ -313,20 +240,13 @@ impl<M: Model> Slave<M> {
         let mut reach = 0.0f64;
         for (i, &vr) in info.states.iter().enumerate() {
             if dx.get(i).is_some_and(|&d| d != 0.0) {
-                let v = self
-                    .index
-                    .variable(Kind::Real, vr)
-                    .expect("states are Real variables");
+                let v = self.index.variable(Kind::Real, vr).expect("states are Real variables");
                 reach = reach.max(dx[i].abs() / self.x[i].abs().max(nominal(v)));
             }
         }
         for (vr, &d) in d_reals.iter().enumerate() {
             if d != 0.0 {
-                let scale = self
-                    .index
-                    .variable(Kind::Real, vr as u32)
-                    .map_or(1.0, nominal)
-                    .max(self.store.reals[vr].abs());
+                let scale = self.index.variable(Kind::Real, vr as u32).map_or(1.0, nominal).max(self.store.reals[vr].abs());
                 reach = reach.max(d.abs() / scale);
             }
         }
@@ -369,13 +289,9 @@ impl<M: Model> Slave<M> {
         // derivative).
         let mut shrunk = 0;
         loop {
-            let found = [
-                Scheme::Central,
-                Scheme::OneSided(1.0),
-                Scheme::OneSided(-1.0),
-            ]
-            .into_iter()
-            .find(|&candidate| difference(candidate, step, &mut previous[0]));
+            let found = [Scheme::Central, Scheme::OneSided(1.0), Scheme::OneSided(-1.0)]
+                .into_iter()
+                .find(|&candidate| difference(candidate, step, &mut previous[0]));
             if let Some(found) = found {
                 scheme = found;
                 break;
@@ -383,9 +299,7 @@ impl<M: Model> Slave<M> {
             shrunk += 1;
             if shrunk == MAX_FIRST_STEP_SHRINKS {
                 result.fill(f64::NAN);
-                return Method::Numerical {
-                    error: f64::INFINITY,
-                };
+                return Method::Numerical { error: f64::INFINITY };
             }
             step /= 10.0;
         }
@@ -402,17 +316,14 @@ impl<M: Model> Slave<M> {
             let mut factor = RIDDERS_SHRINK.powi(order);
             for j in 1..=row {
                 for k in 0..m {
-                    current[j][k] =
-                        (current[j - 1][k] * factor - previous[j - 1][k]) / (factor - 1.0);
+                    current[j][k] = (current[j - 1][k] * factor - previous[j - 1][k]) / (factor - 1.0);
                 }
                 factor *= RIDDERS_SHRINK.powi(order);
                 for k in 0..m {
                     if done[k] {
                         continue;
                     }
-                    let e = (current[j][k] - current[j - 1][k])
-                        .abs()
-                        .max((current[j][k] - previous[j - 1][k]).abs());
+                    let e = (current[j][k] - current[j - 1][k]).abs().max((current[j][k] - previous[j - 1][k]).abs());
                     if e <= error[k] {
                         error[k] = e;
                         result[k] = current[j][k];
@@ -420,9 +331,7 @@ impl<M: Model> Slave<M> {
                 }
             }
             for k in 0..m {
-                if !done[k]
-                    && (current[row][k] - previous[row - 1][k]).abs() >= RIDDERS_SAFE * error[k]
-                {
+                if !done[k] && (current[row][k] - previous[row - 1][k]).abs() >= RIDDERS_SAFE * error[k] {
                     done[k] = true;
                 }
             }
@@ -431,9 +340,7 @@ impl<M: Model> Slave<M> {
                 break;
             }
         }
-        Method::Numerical {
-            error: error.iter().copied().fold(0.0, f64::max),
-        }
+        Method::Numerical { error: error.iter().copied().fold(0.0, f64::max) }
     }
 }
 
@@ -448,9 +355,7 @@ fn unknown_role(v: &Variable, is_state: bool, initializing: bool) -> Result<(), 
         _ if is_state && !initializing && v.causality != Causality::Output => {
             Err("is a continuous state, a known of the derivative, not an unknown")
         }
-        _ if is_state && initializing && v.initial == Some(Initial::Exact) => {
-            Err("is a state with an exact start value, a known during initialization")
-        }
+        _ if is_state && initializing && v.initial == Some(Initial::Exact) => Err("is a state with an exact start value, a known during initialization"),
         _ if v.variability == Variability::Constant => Err("is a constant"),
         _ => Ok(()),
     }
@@ -494,36 +399,13 @@ mod tests {
     }
 
     const VARIABLES: [Variable; 7] = [
-        Variable::real("x0", 0, Causality::Local, Variability::Continuous, "", "")
-            .with_initial(Initial::Calculated),
-        Variable::real("x1", 1, Causality::Local, Variability::Continuous, "", "")
-            .with_initial(Initial::Calculated),
-        Variable::real(
-            "der(x0)",
-            2,
-            Causality::Local,
-            Variability::Continuous,
-            "",
-            "",
-        )
-        .with_initial(Initial::Calculated)
-        .derivative_of(0),
-        Variable::real(
-            "der(x1)",
-            3,
-            Causality::Local,
-            Variability::Continuous,
-            "",
-            "",
-        )
-        .with_initial(Initial::Calculated)
-        .derivative_of(1),
+        Variable::real("x0", 0, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated),
+        Variable::real("x1", 1, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated),
+        Variable::real("der(x0)", 2, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated).derivative_of(0),
+        Variable::real("der(x1)", 3, Causality::Local, Variability::Continuous, "", "").with_initial(Initial::Calculated).derivative_of(1),
         Variable::real("u", 4, Causality::Input, Variability::Continuous, "", "").with_start(1.5),
-        Variable::real("p", 5, Causality::Parameter, Variability::Fixed, "", "")
-            .with_initial(Initial::Exact)
-            .with_start(2.0),
-        Variable::real("y", 6, Causality::Output, Variability::Continuous, "", "")
-            .with_initial(Initial::Calculated),
+        Variable::real("p", 5, Causality::Parameter, Variability::Fixed, "", "").with_initial(Initial::Exact).with_start(2.0),
+        Variable::real("y", 6, Causality::Output, Variability::Continuous, "", "").with_initial(Initial::Calculated),
     ];
 
     static INFO: ModelInfo = ModelInfo {
@@ -535,12 +417,7 @@ mod tests {
         version: "",
         variables: &VARIABLES,
         units: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-8,
-            step_size: 0.1,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-8, step_size: 0.1 },
         states: &[0, 1],
         dependencies: &[],
         event_indicators: 0,
@@ -581,12 +458,7 @@ mod tests {
             form.a[(0, 0)] = -2.0;
             form.b[0] = s.reals[4] * s.reals[4];
             form.b[1] = 5.0;
-            form.harmonic = Some(Harmonic {
-                g: nalgebra::DVector::from_vec(vec![3.0, 0.0]),
-                frequency: 10.0,
-                phase_state: 1,
-                phase_factor: 2.0,
-            });
+            form.harmonic = Some(Harmonic { g: nalgebra::DVector::from_vec(vec![3.0, 0.0]), frequency: 10.0, phase_state: 1, phase_factor: 2.0 });
             true
         }
     }
@@ -594,14 +466,7 @@ mod tests {
     fn slave(linear: bool, initialize: bool) -> (Slave<Test>, Arc<Mutex<Vec<String>>>) {
         let log = Arc::new(Mutex::new(Vec::new()));
         let sink = log.clone();
-        let mut s = Slave::with_model(
-            Test { linear },
-            "t",
-            Some(Box::new(move |_, _, m: &str| {
-                sink.lock().unwrap().push(m.to_owned())
-            })),
-            true,
-        );
+        let mut s = Slave::with_model(Test { linear }, "t", Some(Box::new(move |_, _, m: &str| sink.lock().unwrap().push(m.to_owned()))), true);
         s.set_debug_logging(true, &["logSolver"]).unwrap();
         s.setup_experiment(None, 0.0, None).unwrap();
         s.enter_initialization_mode().unwrap();
@@ -614,18 +479,14 @@ mod tests {
 
     fn derivative(s: &mut Slave<Test>, unknowns: &[u32], known: u32) -> Vec<f64> {
         let mut out = vec![0.0; unknowns.len()];
-        s.get_directional_derivative(unknowns, &[known], &[1.0], &mut out)
-            .unwrap();
+        s.get_directional_derivative(unknowns, &[known], &[1.0], &mut out).unwrap();
         out
     }
 
     #[track_caller]
     fn close(got: &[f64], want: &[f64], tolerance: f64) {
         for (g, w) in got.iter().zip(want) {
-            assert!(
-                (g - w).abs() <= tolerance * w.abs().max(1.0),
-                "got {got:?}, want {want:?}"
-            );
+            assert!((g - w).abs() <= tolerance * w.abs().max(1.0), "got {got:?}, want {want:?}");
         }
     }
 
@@ -634,24 +495,12 @@ mod tests {
         let (mut s, log) = slave(false, true);
         let (x0, x1, u): (f64, f64, f64) = (1.0, 0.3, 1.5);
         close(&derivative(&mut s, &[6, 2, 3], 0), &[u, -2.0, 0.0], 1e-10);
-        close(
-            &derivative(&mut s, &[6, 2, 3], 1),
-            &[x1.exp(), 6.0 * (2.0 * x1).cos(), 0.0],
-            1e-10,
-        );
+        close(&derivative(&mut s, &[6, 2, 3], 1), &[x1.exp(), 6.0 * (2.0 * x1).cos(), 0.0], 1e-10);
         close(&derivative(&mut s, &[6, 2], 4), &[x0, 2.0 * u], 1e-10);
-        assert!(
-            log.lock()
-                .unwrap()
-                .iter()
-                .all(|m| m.contains("numerical differentiation")),
-            "{:?}",
-            log.lock().unwrap()
-        );
+        assert!(log.lock().unwrap().iter().all(|m| m.contains("numerical differentiation")), "{:?}", log.lock().unwrap());
         // A combined seed is the linear combination.
         let mut out = [0.0];
-        s.get_directional_derivative(&[6], &[0, 4], &[2.0, -1.0], &mut out)
-            .unwrap();
+        s.get_directional_derivative(&[6], &[0, 4], &[2.0, -1.0], &mut out).unwrap();
         close(&out, &[2.0 * u - x0], 1e-10);
     }
 
@@ -659,16 +508,8 @@ mod tests {
     fn the_linear_form_gives_the_state_jacobian_with_its_harmonic() {
         let (mut s, log) = slave(true, true);
         let x1: f64 = 0.3;
-        close(
-            &derivative(&mut s, &[2, 3], 1),
-            &[6.0 * (2.0 * x1).cos(), 0.0],
-            1e-15,
-        );
-        assert!(
-            log.lock().unwrap()[0].contains("linear form"),
-            "{:?}",
-            log.lock().unwrap()
-        );
+        close(&derivative(&mut s, &[2, 3], 1), &[6.0 * (2.0 * x1).cos(), 0.0], 1e-15);
+        assert!(log.lock().unwrap()[0].contains("linear form"), "{:?}", log.lock().unwrap());
         // An output is not a derivative: numerical differentiation answers.
         close(&derivative(&mut s, &[6], 1), &[x1.exp()], 1e-10);
     }
@@ -678,22 +519,12 @@ mod tests {
         let (mut s, _) = slave(false, false);
         let u = 1.5;
         // x0 = p/2: y = x0·u + exp(x1), der(x0) = −2·x0 + …
-        close(
-            &derivative(&mut s, &[6, 0, 2], 5),
-            &[u / 2.0, 0.5, -1.0],
-            1e-10,
-        );
+        close(&derivative(&mut s, &[6, 0, 2], 5), &[u / 2.0, 0.5, -1.0], 1e-10);
         close(&derivative(&mut s, &[6, 2], 4), &[1.0, 2.0 * u], 1e-10);
         // The parameter is a known only here.
         s.exit_initialization_mode().unwrap();
-        let e = s
-            .get_directional_derivative(&[6], &[5], &[1.0], &mut [0.0])
-            .unwrap_err();
-        assert!(
-            e.message
-                .contains("parameters are knowns only in initialization mode"),
-            "{e}"
-        );
+        let e = s.get_directional_derivative(&[6], &[5], &[1.0], &mut [0.0]).unwrap_err();
+        assert!(e.message.contains("parameters are knowns only in initialization mode"), "{e}");
     }
 
     #[test]
@@ -701,36 +532,18 @@ mod tests {
         let (mut s, _) = slave(false, true);
         let mut out = [42.0];
         for (unknowns, knowns, seeds, fragment) in [
-            (
-                &[9][..],
-                &[0][..],
-                &[1.0][..],
-                "no Real variable has value reference 9",
-            ),
+            (&[9][..], &[0][..], &[1.0][..], "no Real variable has value reference 9"),
             (&[0], &[1], &[1.0], "is a continuous state"),
             (&[4], &[1], &[1.0], "is an input"),
             (&[6], &[6], &[1.0], "is an output"),
-            (
-                &[6],
-                &[2],
-                &[1.0],
-                "neither a continuous state nor an input",
-            ),
+            (&[6], &[2], &[1.0], "neither a continuous state nor an input"),
             (&[6], &[0], &[f64::INFINITY], "not a finite number"),
         ] {
-            let e = s
-                .get_directional_derivative(unknowns, knowns, seeds, &mut out)
-                .unwrap_err();
-            assert!(
-                e.message.contains(fragment)
-                    && e.message.starts_with("fmi2GetDirectionalDerivative"),
-                "{e}"
-            );
+            let e = s.get_directional_derivative(unknowns, knowns, seeds, &mut out).unwrap_err();
+            assert!(e.message.contains(fragment) && e.message.starts_with("fmi2GetDirectionalDerivative"), "{e}");
             assert_eq!(out, [42.0]);
         }
-        let e = s
-            .get_directional_derivative(&[6], &[0, 1], &[1.0], &mut out)
-            .unwrap_err();
+        let e = s.get_directional_derivative(&[6], &[0, 1], &[1.0], &mut out).unwrap_err();
         assert!(e.message.contains("lengths must agree"), "{e}");
     }
 }

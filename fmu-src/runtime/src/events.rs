@@ -39,10 +39,10 @@
 //! the event with the update applied, `fmi2GetBooleanStatus(fmi2Terminated)` answers true and
 //! `fmi2DoStep` returns `fmi2Discard` (FMI 2.0, section 4.2.3).
 
-use crate::input_derivatives::Ramp;
 use crate::logging::Category;
 use crate::model::Model;
 use crate::slave::{Integrator, Slave, StepWork};
+use crate::input_derivatives::Ramp;
 use crate::solver::{Deadline, Halt, SolverError, Stats};
 
 /// Events (state and time) allowed in one communication step.
@@ -147,10 +147,7 @@ fn domain(z: f64) -> bool {
 }
 
 fn first_change(reference: &[f64], z: &[f64]) -> Option<usize> {
-    reference
-        .iter()
-        .zip(z)
-        .position(|(&r, &v)| domain(r) != domain(v))
+    reference.iter().zip(z).position(|(&r, &v)| domain(r) != domain(v))
 }
 
 /// A stretch of time too short to integrate (below what the integrators can resolve).
@@ -174,9 +171,7 @@ impl Work {
     /// Counts one more round of work; `Err` when the call has used up its time.
     fn round(&mut self, time: f64, limit: std::time::Duration) -> Result<(), StepFailure> {
         self.rounds += 1;
-        self.deadline
-            .check(self.rounds, time, limit)
-            .map_err(StepFailure::Solver)
+        self.deadline.check(self.rounds, time, limit).map_err(StepFailure::Solver)
     }
 }
 
@@ -184,26 +179,15 @@ impl<M: Model> Slave<M> {
     /// Integrates from `t` to `end` (a step of length `step`) as [`Slave::integrate`] does,
     /// handling the model's state and time events on the way (see the module documentation).
     /// A model without indicators and time events goes straight to [`Slave::integrate`].
-    pub(crate) fn integrate_with_events(
-        &mut self,
-        t: f64,
-        end: f64,
-        step: f64,
-        ramp: Option<&Ramp>,
-    ) -> (Result<StepWork, StepFailure>, Option<f64>) {
+    pub(crate) fn integrate_with_events(&mut self, t: f64, end: f64, step: f64, ramp: Option<&Ramp>) -> (Result<StepWork, StepFailure>, Option<f64>) {
         let indicators = self.model.info().event_indicators;
-        let time_event = self
-            .model
-            .next_time_event(&self.store, t)
-            .is_some_and(|te| te <= end);
+        let time_event = self.model.next_time_event(&self.store, t).is_some_and(|te| te <= end);
         if indicators == 0 && !time_event {
             let (outcome, switched) = self.integrate(t, end, step, ramp);
             return (outcome.map_err(StepFailure::Solver), switched);
         }
         if ramp.is_some() {
-            let message =
-                "input derivatives over a step with events are not supported: the inputs are held"
-                    .to_owned();
+            let message = "input derivatives over a step with events are not supported: the inputs are held".to_owned();
             return (Err(StepFailure::Model { time: t, message }), None);
         }
         let mut switched = None;
@@ -211,13 +195,7 @@ impl<M: Model> Slave<M> {
         (outcome, switched)
     }
 
-    fn step_with_events(
-        &mut self,
-        t: f64,
-        end: f64,
-        step: f64,
-        switched: &mut Option<f64>,
-    ) -> Result<StepWork, StepFailure> {
+    fn step_with_events(&mut self, t: f64, end: f64, step: f64, switched: &mut Option<f64>) -> Result<StepWork, StepFailure> {
         self.settle_scale();
         let n_z = self.model.info().event_indicators;
         let n = self.x.len();
@@ -227,8 +205,7 @@ impl<M: Model> Slave<M> {
         }
         ev.x_start.resize(n, 0.0);
         ev.x_probe.resize(n, 0.0);
-        self.model
-            .event_indicators(&self.store, t, &self.x, &mut self.events.z_ref);
+        self.model.event_indicators(&self.store, t, &self.x, &mut self.events.z_ref);
         let mut work = Work::default();
         let mut now = t;
         let mut events = 0;
@@ -236,11 +213,7 @@ impl<M: Model> Slave<M> {
             work.round(now, self.dopri5.max_duration)?;
             // A time event due at `now` (the step before ended within rounding short of it) is
             // handled at once.
-            let time_event = self
-                .model
-                .next_time_event(&self.store, now)
-                .filter(|&te| te <= end)
-                .map(|te| te.max(now));
+            let time_event = self.model.next_time_event(&self.store, now).filter(|&te| te <= end).map(|te| te.max(now));
             let segment_end = time_event.unwrap_or(end);
             let event_time = match self.advance(now, segment_end, step, &mut work, switched)? {
                 Advance::Stiff(at) => {
@@ -266,20 +239,15 @@ impl<M: Model> Slave<M> {
                 }
             };
             if events == MAX_EVENTS_PER_STEP {
-                return Err(StepFailure::TooManyEvents {
-                    time: event_time,
-                    events,
-                });
+                return Err(StepFailure::TooManyEvents { time: event_time, events });
             }
             events += 1;
             self.handle_event(event_time)?;
         }
         Ok(match (*switched, work.explicit, work.implicit) {
-            (Some(at), explicit, implicit) => StepWork::Switched {
-                explicit: explicit.unwrap_or_default(),
-                at,
-                implicit: implicit.unwrap_or_default(),
-            },
+            (Some(at), explicit, implicit) => {
+                StepWork::Switched { explicit: explicit.unwrap_or_default(), at, implicit: implicit.unwrap_or_default() }
+            }
             (None, _, Some(implicit)) => StepWork::Implicit(implicit),
             (None, Some(explicit), None) => StepWork::Explicit(explicit),
             (None, None, None) if work.exact => StepWork::Exact,
@@ -290,14 +258,7 @@ impl<M: Model> Slave<M> {
     /// Integrates from `t0` towards `t1` with the integrator of the module rule in
     /// [`crate::slave`], evaluating the indicators after every internal step; stops at the
     /// first domain change.
-    fn advance(
-        &mut self,
-        t0: f64,
-        t1: f64,
-        step: f64,
-        work: &mut Work,
-        switched: &mut Option<f64>,
-    ) -> Result<Advance, StepFailure> {
+    fn advance(&mut self, t0: f64, t1: f64, step: f64, work: &mut Work, switched: &mut Option<f64>) -> Result<Advance, StepFailure> {
         if t1 - t0 <= negligible(t1, step) {
             return Ok(Advance::Reached);
         }
@@ -308,20 +269,10 @@ impl<M: Model> Slave<M> {
         let implicit = match self.integrator {
             Integrator::RungeKutta => false,
             Integrator::Implicit => true,
-            Integrator::Automatic => {
-                self.model_says_stiff || self.stiff_since.is_some() || switched.is_some()
-            }
+            Integrator::Automatic => self.model_says_stiff || self.stiff_since.is_some() || switched.is_some(),
         };
         let watch = self.integrator == Integrator::Automatic;
-        let Slave {
-            model,
-            store,
-            x,
-            dopri5,
-            rodas,
-            events,
-            ..
-        } = self;
+        let Slave { model, store, x, dopri5, rodas, events, .. } = self;
         let (model, store) = (&*model, &*store);
         let f = |t: f64, x: &[f64], dx: &mut [f64]| model.derivatives(store, t, x, dx);
         let EventState { z_ref, z_new, .. } = events;
@@ -334,20 +285,14 @@ impl<M: Model> Slave<M> {
             changed
         };
         let (stats, halt, stepper, start) = if implicit {
-            let jacobian = |t: f64, x: &[f64], jac: &mut nalgebra::DMatrix<f64>| {
-                model.jacobian(store, t, x, jac)
-            };
+            let jacobian = |t: f64, x: &[f64], jac: &mut nalgebra::DMatrix<f64>| model.jacobian(store, t, x, jac);
             let (stats, halt) = rodas.integrate_observed(f, jacobian, t0, t1, x, observe)?;
             (stats, halt, Stepper::Implicit, rodas.dense_start())
         } else {
             let (stats, halt) = dopri5.integrate_observed(f, t0, t1, x, watch, observe)?;
             (stats, halt, Stepper::Explicit, dopri5.dense_start())
         };
-        let total = if implicit {
-            &mut work.implicit
-        } else {
-            &mut work.explicit
-        };
+        let total = if implicit { &mut work.implicit } else { &mut work.explicit };
         *total.get_or_insert_with(Stats::default) += stats;
         Ok(match halt {
             Halt::End => Advance::Reached,
@@ -355,22 +300,12 @@ impl<M: Model> Slave<M> {
                 *switched = Some(at);
                 Advance::Stiff(at)
             }
-            Halt::Observed(b) => Advance::Crossing {
-                stepper,
-                a: start,
-                b,
-            },
+            Halt::Observed(b) => Advance::Crossing { stepper, a: start, b },
         })
     }
 
     /// The exact stepper on the sub-intervals of [`EXACT_SAMPLES`] per communication step.
-    fn advance_exactly(
-        &mut self,
-        t0: f64,
-        t1: f64,
-        step: f64,
-        work: &mut Work,
-    ) -> Result<Advance, StepFailure> {
+    fn advance_exactly(&mut self, t0: f64, t1: f64, step: f64, work: &mut Work) -> Result<Advance, StepFailure> {
         let sample = step / EXACT_SAMPLES as f64;
         let mut a = t0;
         while a < t1 {
@@ -381,23 +316,15 @@ impl<M: Model> Slave<M> {
             }
             if b <= a {
                 // The sub-interval vanished in rounding: no progress can be made.
-                return Err(StepFailure::Solver(SolverError::StepSizeTooSmall {
-                    time: a,
-                    step: sample,
-                }));
+                return Err(StepFailure::Solver(SolverError::StepSizeTooSmall { time: a, step: sample }));
             }
             self.events.x_start.copy_from_slice(&self.x);
             if !self.x.is_empty() {
                 self.exact.step(&self.form, &mut self.x, b - a, a)?;
             }
-            self.model
-                .event_indicators(&self.store, b, &self.x, &mut self.events.z_new);
+            self.model.event_indicators(&self.store, b, &self.x, &mut self.events.z_new);
             if first_change(&self.events.z_ref, &self.events.z_new).is_some() {
-                return Ok(Advance::Crossing {
-                    stepper: Stepper::Exact,
-                    a,
-                    b,
-                });
+                return Ok(Advance::Crossing { stepper: Stepper::Exact, a, b });
             }
             self.events.z_ref.copy_from_slice(&self.events.z_new);
             a = b;
@@ -447,18 +374,13 @@ impl<M: Model> Slave<M> {
             let slow = width > 0.5 * widths[0];
             widths = [widths[1], width];
             let secant = b - fb * (b - a) / (fb - fa);
-            let mut c = if !slow && secant.is_finite() && secant > a && secant < b {
-                secant
-            } else {
-                0.5 * (a + b)
-            };
+            let mut c = if !slow && secant.is_finite() && secant > a && secant < b { secant } else { 0.5 * (a + b) };
             c = c.clamp(a + 0.25 * tol, b - 0.25 * tol);
             if self.state_at(stepper, start, c).is_err() {
                 break; // an exact step that cannot be evaluated: settle for the bracket
             }
             let ev = &mut self.events;
-            self.model
-                .event_indicators(&self.store, c, &ev.x_probe, &mut ev.z_probe);
+            self.model.event_indicators(&self.store, c, &ev.x_probe, &mut ev.z_probe);
             match first_change(&reference, &ev.z_probe) {
                 None => {
                     a = c;
@@ -514,10 +436,7 @@ impl<M: Model> Slave<M> {
                 Ok(update) if !update.iterate => break,
                 Ok(_) if iterations == MAX_EVENT_ITERATIONS => {
                     (self.store, self.x) = (store, x);
-                    return Err(StepFailure::EventIteration {
-                        time: t,
-                        iterations,
-                    });
+                    return Err(StepFailure::EventIteration { time: t, iterations });
                 }
                 Ok(_) => {}
             }
@@ -526,8 +445,7 @@ impl<M: Model> Slave<M> {
         self.ask_for_form();
         self.dopri5.restart();
         self.rodas.restart();
-        self.model
-            .event_indicators(&self.store, t, &self.x, &mut self.events.z_ref);
+        self.model.event_indicators(&self.store, t, &self.x, &mut self.events.z_ref);
         Ok(())
     }
 }

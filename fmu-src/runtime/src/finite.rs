@@ -67,8 +67,8 @@ fn all_finite(values: &[f64]) -> bool {
 #[target_feature(enable = "avx")]
 unsafe fn all_finite_avx(values: &[f64]) -> bool {
     use std::arch::x86_64::{
-        __m256i, _mm256_castpd_si256, _mm256_loadu_pd, _mm256_loadu_si256, _mm256_maskload_pd,
-        _mm256_or_pd, _mm256_setzero_pd, _mm256_sub_pd, _mm256_testz_si256,
+        __m256i, _mm256_castpd_si256, _mm256_loadu_pd, _mm256_loadu_si256, _mm256_maskload_pd, _mm256_or_pd,
+        _mm256_setzero_pd, _mm256_sub_pd, _mm256_testz_si256,
     };
     // Lane masks for a tail of 0 to 3 values: the sign bit of each lane read.
     const TAIL: [[i64; 4]; 4] = [[0, 0, 0, 0], [-1, 0, 0, 0], [-1, -1, 0, 0], [-1, -1, -1, 0]];
@@ -76,12 +76,7 @@ unsafe fn all_finite_avx(values: &[f64]) -> bool {
     let mut eights = values.chunks_exact(8);
     for eight in &mut eights {
         // SAFETY: `eight` holds eight f64, the 64 bytes the two unaligned loads read.
-        let (v, w) = unsafe {
-            (
-                _mm256_loadu_pd(eight.as_ptr()),
-                _mm256_loadu_pd(eight.as_ptr().add(4)),
-            )
-        };
+        let (v, w) = unsafe { (_mm256_loadu_pd(eight.as_ptr()), _mm256_loadu_pd(eight.as_ptr().add(4))) };
         even = _mm256_or_pd(even, _mm256_sub_pd(v, v));
         odd = _mm256_or_pd(odd, _mm256_sub_pd(w, w));
     }
@@ -118,10 +113,7 @@ fn all_finite_scan(values: &[f64]) -> bool {
     let lanes = chunks.by_ref().fold([0u64; 2], |lanes, chunk| {
         [lanes[0] | residue(chunk[0]), lanes[1] | residue(chunk[1])]
     });
-    let rest = chunks
-        .remainder()
-        .iter()
-        .fold(0, |acc, &v| acc | residue(v));
+    let rest = chunks.remainder().iter().fold(0, |acc, &v| acc | residue(v));
     (lanes[0] | lanes[1] | rest) == 0
 }
 
@@ -141,16 +133,8 @@ impl<M: Model> Slave<M> {
     #[cold]
     #[inline(never)]
     fn describe_non_finite(&self) -> Option<(String, f64)> {
-        let (vr, &value) = self
-            .store
-            .reals
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !v.is_finite())?;
-        let name = self
-            .index
-            .variable(Kind::Real, vr as u32)
-            .map_or("<no variable>", |v| v.name);
+        let (vr, &value) = self.store.reals.iter().enumerate().find(|(_, v)| !v.is_finite())?;
+        let name = self.index.variable(Kind::Real, vr as u32).map_or("<no variable>", |v| v.name);
         Some(match self.model.origin(vr as u32) {
             Some(origin) => (format!("\"{name}\" (computed by {origin})"), value),
             None => (format!("\"{name}\""), value),
@@ -221,8 +205,7 @@ impl<M: Model> Slave<M> {
             self.x = x;
             self.time = self.start_time;
         }
-        self.model
-            .calculate_values(&mut self.store, self.time, &self.x);
+        self.model.calculate_values(&mut self.store, self.time, &self.x);
         if let Some((name, value)) = self.first_non_finite() {
             self.restore_snapshot();
             return Err(self.error(call, format!(
@@ -249,13 +232,8 @@ mod tests {
     fn the_scan_finds_every_non_finite_value_at_every_position() {
         for scan in [all_finite as fn(&[f64]) -> bool, all_finite_scan] {
             for n in 0..19 {
-                let mut values: Vec<f64> = (0..n)
-                    .map(|i| f64::MAX * if i % 2 == 0 { 1.0 } else { -1.0 })
-                    .collect();
-                assert!(
-                    scan(&values),
-                    "{n} finite values, the largest magnitudes included"
-                );
+                let mut values: Vec<f64> = (0..n).map(|i| f64::MAX * if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+                assert!(scan(&values), "{n} finite values, the largest magnitudes included");
                 for i in 0..n {
                     for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                         let keep = values[i];

@@ -40,11 +40,11 @@ use std::sync::Mutex;
 use crate::ffi::{fmi2Byte, fmi2FMUstate};
 use crate::logging::Category;
 use crate::model::Model;
-use crate::model_exchange::EventIteration;
 use crate::slave::{FmiResult, Integrator, Slave};
 use crate::solver::dopri5::Dopri5;
-use crate::solver::rodas::Rodas;
 use crate::solver::step_clock::StepClock;
+use crate::solver::rodas::Rodas;
+use crate::model_exchange::EventIteration;
 use crate::state_machine::{Call, Interface, State};
 use crate::variables::Store;
 
@@ -116,9 +116,7 @@ impl<M: Model> Slave<M> {
     /// `fmi2GetFMUstate` into an existing state, reusing its memory.
     pub fn get_fmu_state_into(&mut self, state: &mut FmuState) -> FmiResult {
         self.check_state(Call::GetFmuState)?;
-        self.debug(Category::Calls, || {
-            "fmi2GetFMUstate (overwriting a state)".into()
-        });
+        self.debug(Category::Calls, || "fmi2GetFMUstate (overwriting a state)".into());
         *state = self.snapshot();
         Ok(())
     }
@@ -129,13 +127,7 @@ impl<M: Model> Slave<M> {
         let call = Call::SetFmuState;
         self.check_state(call)?;
         self.check_belongs(call, state)?;
-        self.debug(Category::Calls, || {
-            format!(
-                "fmi2SetFMUstate (t = {}, state {})",
-                state.time,
-                state.machine.name()
-            )
-        });
+        self.debug(Category::Calls, || format!("fmi2SetFMUstate (t = {}, state {})", state.time, state.machine.name()));
         self.restore(state);
         Ok(())
     }
@@ -172,9 +164,7 @@ impl<M: Model> Slave<M> {
         self.check_state(call)?;
         match format::decode(bytes, self.model.info()) {
             Ok(state) => {
-                self.debug(Category::Calls, || {
-                    format!("fmi2DeSerializeFMUstate ({} bytes)", bytes.len())
-                });
+                self.debug(Category::Calls, || format!("fmi2DeSerializeFMUstate ({} bytes)", bytes.len()));
                 Ok(state)
             }
             Err(why) => Err(self.error(call, why)),
@@ -185,36 +175,21 @@ impl<M: Model> Slave<M> {
     fn check_belongs(&mut self, call: Call, state: &FmuState) -> FmiResult {
         let info = self.model.info();
         if state.guid != info.guid {
-            return Err(self.error(
-                call,
-                format!(
+            return Err(self.error(call, format!(
                 "the FMU state belongs to model \"{}\" (GUID {}), not to this FMU \"{}\" (GUID {})",
-                state.model_identifier, state.guid, info.model_identifier, info.guid),
-            ));
+                state.model_identifier, state.guid, info.model_identifier, info.guid)));
         }
         let (nr, ni, nb) = info.store_sizes();
-        let (sr, si, sb) = (
-            state.store.reals.len(),
-            state.store.integers.len(),
-            state.store.booleans.len(),
-        );
+        let (sr, si, sb) = (state.store.reals.len(), state.store.integers.len(), state.store.booleans.len());
         if (sr, si, sb, state.x.len()) != (nr, ni, nb, self.x.len()) {
-            return Err(self.error(
-                call,
-                format!(
+            return Err(self.error(call, format!(
                 "the FMU state holds {sr} Real, {si} Integer, {sb} Boolean values and {} states, \
-                 this FMU has {nr}, {ni}, {nb} and {}", state.x.len(), self.x.len()),
-            ));
+                 this FMU has {nr}, {ni}, {nb} and {}", state.x.len(), self.x.len())));
         }
         if state.interface != self.interface {
-            return Err(self.error(
-                call,
-                format!(
-                    "the FMU state was taken from an instance for {}, but this instance is for {}",
-                    state.interface.name(),
-                    self.interface.name()
-                ),
-            ));
+            return Err(self.error(call, format!(
+                "the FMU state was taken from an instance for {}, but this instance is for {}",
+                state.interface.name(), self.interface.name())));
         }
         Ok(())
     }
@@ -287,8 +262,7 @@ impl<M: Model> Slave<M> {
         let continues = if self.form_valid {
             self.form_is_linear && self.exact.continues_with(&self.form)
         } else {
-            self.linear_form_of_store()
-                .is_some_and(|form| self.exact.continues_with(&form))
+            self.linear_form_of_store().is_some_and(|form| self.exact.continues_with(&form))
         };
         if !continues {
             self.exact.forget_last_form();
@@ -299,8 +273,7 @@ impl<M: Model> Slave<M> {
     /// The model's linear form for the current values, under `Automatic`.
     fn linear_form_of_store(&self) -> Option<crate::model::LinearForm> {
         let mut form = crate::model::LinearForm::zeros(self.x.len());
-        (self.integrator == Integrator::Automatic && self.model.linear_form(&self.store, &mut form))
-            .then_some(form)
+        (self.integrator == Integrator::Automatic && self.model.linear_form(&self.store, &mut form)).then_some(form)
     }
 }
 
@@ -310,9 +283,7 @@ impl<M: Model> Slave<M> {
 static LIVE_STATES: Mutex<Vec<usize>> = Mutex::new(Vec::new());
 
 fn live_states() -> std::sync::MutexGuard<'static, Vec<usize>> {
-    LIVE_STATES
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner())
+    LIVE_STATES.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 fn is_live(handle: fmi2FMUstate) -> bool {
@@ -343,19 +314,12 @@ fn release(handle: fmi2FMUstate) -> bool {
 }
 
 /// The state behind a handle, or an error naming what is wrong with it.
-fn state_of<'a, M: Model>(
-    s: &mut Slave<M>,
-    call: Call,
-    handle: fmi2FMUstate,
-) -> FmiResult<&'a mut FmuState> {
+fn state_of<'a, M: Model>(s: &mut Slave<M>, call: Call, handle: fmi2FMUstate) -> FmiResult<&'a mut FmuState> {
     if handle.is_null() {
         return Err(s.reject(call, "FMUstate is NULL"));
     }
     if !is_live(handle) {
-        return Err(s.reject(
-            call,
-            "FMUstate is not a live FMU state of this FMU (freed, or made by another library)",
-        ));
+        return Err(s.reject(call, "FMUstate is not a live FMU state of this FMU (freed, or made by another library)"));
     }
     // SAFETY: a live handle points to the `FmuState` boxed in `register`, which stays allocated
     // until `fmi2FreeFMUstate`; the host may use a state from one thread at a time (FMI 2.0).
@@ -363,11 +327,7 @@ fn state_of<'a, M: Model>(
 }
 
 /// `*out` on entry: NULL (a new state is wanted) or a live state to overwrite.
-unsafe fn existing<'a, M: Model>(
-    s: &mut Slave<M>,
-    call: Call,
-    out: *mut fmi2FMUstate,
-) -> FmiResult<Option<&'a mut FmuState>> {
+unsafe fn existing<'a, M: Model>(s: &mut Slave<M>, call: Call, out: *mut fmi2FMUstate) -> FmiResult<Option<&'a mut FmuState>> {
     if out.is_null() {
         return Err(s.reject(call, "FMUstate (the pointer to the state handle) is NULL"));
     }
@@ -430,11 +390,7 @@ pub(crate) unsafe fn free_c<M: Model>(s: &mut Slave<M>, out: *mut fmi2FMUstate) 
 }
 
 /// `fmi2SerializedFMUstateSize` behind the C ABI.
-pub(crate) unsafe fn size_c<M: Model>(
-    s: &mut Slave<M>,
-    handle: fmi2FMUstate,
-    size: *mut usize,
-) -> FmiResult {
+pub(crate) unsafe fn size_c<M: Model>(s: &mut Slave<M>, handle: fmi2FMUstate, size: *mut usize) -> FmiResult {
     let call = Call::SerializedFmuStateSize;
     s.check_call(call)?;
     let state = state_of(s, call, handle)?;
@@ -449,12 +405,7 @@ pub(crate) unsafe fn size_c<M: Model>(
 
 /// `fmi2SerializeFMUstate` behind the C ABI: `size` must be what `fmi2SerializedFMUstateSize`
 /// said.
-pub(crate) unsafe fn serialize_c<M: Model>(
-    s: &mut Slave<M>,
-    handle: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
-    size: usize,
-) -> FmiResult {
+pub(crate) unsafe fn serialize_c<M: Model>(s: &mut Slave<M>, handle: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> FmiResult {
     let call = Call::SerializeFmuState;
     s.check_call(call)?;
     let state = state_of(s, call, handle)?;
@@ -473,12 +424,7 @@ pub(crate) unsafe fn serialize_c<M: Model>(
 }
 
 /// `fmi2DeSerializeFMUstate` behind the C ABI.
-pub(crate) unsafe fn deserialize_c<M: Model>(
-    s: &mut Slave<M>,
-    bytes: *const fmi2Byte,
-    size: usize,
-    out: *mut fmi2FMUstate,
-) -> FmiResult {
+pub(crate) unsafe fn deserialize_c<M: Model>(s: &mut Slave<M>, bytes: *const fmi2Byte, size: usize, out: *mut fmi2FMUstate) -> FmiResult {
     let call = Call::DeSerializeFmuState;
     s.check_call(call)?;
     if bytes.is_null() {

@@ -27,8 +27,7 @@
 //! layout of [`crate::content_guid`].
 
 use crate::variables::{
-    Causality, Dependency, DependencyKind, Initial, ModelInfo, Start, Type, Unit, Variability,
-    Variable,
+    Causality, Dependency, DependencyKind, Initial, ModelInfo, Start, Type, Unit, Variability, Variable,
 };
 
 /// Length of a GUID in text form: braces, 32 hex digits, four hyphens.
@@ -45,10 +44,7 @@ struct Hasher {
 
 impl Hasher {
     const fn new() -> Hasher {
-        Hasher {
-            a: 0xcbf2_9ce4_8422_2325,
-            b: 0x6c62_272e_07bb_0142,
-        }
+        Hasher { a: 0xcbf2_9ce4_8422_2325, b: 0x6c62_272e_07bb_0142 }
     }
 
     const fn byte(mut self, x: u8) -> Hasher {
@@ -121,26 +117,14 @@ impl Hasher {
     }
 
     const fn variable(self, v: &Variable) -> Hasher {
-        let mut h = self
-            .str(v.name)
-            .u64(v.value_reference as u64)
-            .str(v.description);
-        h = h
-            .byte(causality_tag(v.causality))
-            .byte(variability_tag(v.variability));
+        let mut h = self.str(v.name).u64(v.value_reference as u64).str(v.description);
+        h = h.byte(causality_tag(v.causality)).byte(variability_tag(v.variability));
         h = match v.initial {
             Some(i) => h.byte(1).byte(initial_tag(i)),
             None => h.byte(0),
         };
         h = match v.ty {
-            Type::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-                nominal,
-                derivative_of,
-            } => h
+            Type::Real { unit, display_unit, min, max, nominal, derivative_of } => h
                 .byte(1)
                 .opt_str(unit)
                 .opt_str(display_unit)
@@ -166,10 +150,7 @@ impl Hasher {
             h = h.u64(u.exponents[i] as i64 as u64);
             i += 1;
         }
-        h = h
-            .f64(u.factor)
-            .f64(u.offset)
-            .u64(u.display_units.len() as u64);
+        h = h.f64(u.factor).f64(u.offset).u64(u.display_units.len() as u64);
         let mut j = 0;
         while j < u.display_units.len() {
             let d = &u.display_units[j];
@@ -180,10 +161,7 @@ impl Hasher {
     }
 
     const fn dependency(self, d: &Dependency) -> Hasher {
-        let mut h = self
-            .u64(d.unknown as u64)
-            .u32s(d.on)
-            .u64(d.kinds.len() as u64);
+        let mut h = self.u64(d.unknown as u64).u32s(d.on).u64(d.kinds.len() as u64);
         let mut i = 0;
         while i < d.kinds.len() {
             h = h.byte(kind_tag(d.kinds[i]));
@@ -254,11 +232,7 @@ pub const fn interface_guid(info: &ModelInfo) -> [u8; GUID_LEN] {
         i += 1;
     }
     let e = info.default_experiment;
-    h = h
-        .f64(e.start_time)
-        .f64(e.stop_time)
-        .f64(e.tolerance)
-        .f64(e.step_size);
+    h = h.f64(e.start_time).f64(e.stop_time).f64(e.tolerance).f64(e.step_size);
     h = h.u32s(info.states).u64(info.dependencies.len() as u64);
     i = 0;
     while i < info.dependencies.len() {
@@ -319,23 +293,11 @@ mod tests {
     use crate::Causality::*;
     use crate::Variability::*;
 
-    static UNITS: [Unit; 1] = [Unit {
-        name: "m",
-        exponents: [0, 1, 0, 0, 0, 0, 0, 0],
-        factor: 1.0,
-        offset: 0.0,
-        display_units: &[DisplayUnit {
-            name: "mm",
-            factor: 1000.0,
-            offset: 0.0,
-        }],
-    }];
+    static UNITS: [Unit; 1] =
+        [Unit { name: "m", exponents: [0, 1, 0, 0, 0, 0, 0, 0], factor: 1.0, offset: 0.0, display_units: &[DisplayUnit { name: "mm", factor: 1000.0, offset: 0.0 }] }];
     static VARIABLES: [Variable; 2] = [
-        Variable::real("x", 0, Output, Continuous, "m", "position")
-            .with_initial(Initial::Calculated),
-        Variable::real("k", 1, Parameter, Fixed, "m", "gain")
-            .with_initial(Initial::Exact)
-            .with_start(2.0),
+        Variable::real("x", 0, Output, Continuous, "m", "position").with_initial(Initial::Calculated),
+        Variable::real("k", 1, Parameter, Fixed, "m", "gain").with_initial(Initial::Exact).with_start(2.0),
     ];
     const BASE: ModelInfo = ModelInfo {
         model_name: "M",
@@ -346,21 +308,13 @@ mod tests {
         version: "1",
         variables: &VARIABLES,
         units: &UNITS,
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-6,
-            step_size: 1e-3,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-6, step_size: 1e-3 },
         states: &[],
         dependencies: &[],
         event_indicators: 0,
         internal_slots: (0, 0, 0),
     };
-    static DERIVED: ModelInfo = ModelInfo {
-        guid: derived_guid!(BASE),
-        ..BASE
-    };
+    static DERIVED: ModelInfo = ModelInfo { guid: derived_guid!(BASE), ..BASE };
 
     fn guid(info: &ModelInfo) -> String {
         as_str(&interface_guid(info)).to_owned()
@@ -371,116 +325,45 @@ mod tests {
         assert_eq!(DERIVED.guid, guid(&BASE));
         assert_eq!(guid(&DERIVED), guid(&BASE));
         let g = DERIVED.guid.as_bytes();
-        assert_eq!(
-            (g.len(), g[0], g[9], g[14], g[19], g[24], g[37]),
-            (38, b'{', b'-', b'-', b'-', b'-', b'}')
-        );
-        assert!(DERIVED.guid[1..37]
-            .chars()
-            .all(|c| c == '-' || c.is_ascii_hexdigit() && !c.is_ascii_uppercase()));
+        assert_eq!((g.len(), g[0], g[9], g[14], g[19], g[24], g[37]), (38, b'{', b'-', b'-', b'-', b'-', b'}'));
+        assert!(DERIVED.guid[1..37].chars().all(|c| c == '-' || c.is_ascii_hexdigit() && !c.is_ascii_uppercase()));
     }
 
     #[test]
     fn the_layout_is_that_of_content_guid() {
         // The same two FNV-1a bases over no bytes at all give the offset bases themselves.
-        assert_eq!(
-            as_str(&guid_text(0xcbf2_9ce4_8422_2325, 0x6c62_272e_07bb_0142)),
-            crate::content_guid(b"")
-        );
+        assert_eq!(as_str(&guid_text(0xcbf2_9ce4_8422_2325, 0x6c62_272e_07bb_0142)), crate::content_guid(b""));
     }
 
     #[test]
     fn every_described_field_changes_the_guid() {
         let base = guid(&BASE);
         static START: [Variable; 2] = [VARIABLES[0], VARIABLES[1].with_start(2.5)];
-        static NAME: [Variable; 2] = [
-            VARIABLES[0],
-            Variable {
-                name: "kk",
-                ..VARIABLES[1]
-            },
-        ];
-        static VR: [Variable; 2] = [
-            VARIABLES[0],
-            Variable {
-                value_reference: 2,
-                ..VARIABLES[1]
-            },
-        ];
-        static CAUSALITY: [Variable; 2] = [
-            Variable {
-                causality: Local,
-                ..VARIABLES[0]
-            },
-            VARIABLES[1],
-        ];
+        static NAME: [Variable; 2] = [VARIABLES[0], Variable { name: "kk", ..VARIABLES[1] }];
+        static VR: [Variable; 2] = [VARIABLES[0], Variable { value_reference: 2, ..VARIABLES[1] }];
+        static CAUSALITY: [Variable; 2] = [Variable { causality: Local, ..VARIABLES[0] }, VARIABLES[1]];
         static MIN: [Variable; 2] = [VARIABLES[0], VARIABLES[1].with_min(0.0)];
         static DISPLAY: [Variable; 2] = [VARIABLES[0].with_display_unit("mm"), VARIABLES[1]];
         static ONE: [Variable; 1] = [VARIABLES[0]];
-        static SCALE: [Unit; 1] = [Unit {
-            factor: 2.0,
-            ..UNITS[0]
-        }];
+        static SCALE: [Unit; 1] = [Unit { factor: 2.0, ..UNITS[0] }];
         let variants = [
-            ModelInfo {
-                variables: &START,
-                ..BASE
-            },
-            ModelInfo {
-                variables: &NAME,
-                ..BASE
-            },
-            ModelInfo {
-                variables: &VR,
-                ..BASE
-            },
-            ModelInfo {
-                variables: &CAUSALITY,
-                ..BASE
-            },
-            ModelInfo {
-                variables: &MIN,
-                ..BASE
-            },
-            ModelInfo {
-                variables: &DISPLAY,
-                ..BASE
-            },
-            ModelInfo {
-                variables: &ONE,
-                ..BASE
-            },
-            ModelInfo {
-                units: &SCALE,
-                ..BASE
-            },
-            ModelInfo {
-                version: "2",
-                ..BASE
-            },
-            ModelInfo {
-                states: &[0],
-                ..BASE
-            },
-            ModelInfo {
-                event_indicators: 1,
-                ..BASE
-            },
-            ModelInfo {
-                default_experiment: DefaultExperiment {
-                    stop_time: 2.0,
-                    ..BASE.default_experiment
-                },
-                ..BASE
-            },
+            ModelInfo { variables: &START, ..BASE },
+            ModelInfo { variables: &NAME, ..BASE },
+            ModelInfo { variables: &VR, ..BASE },
+            ModelInfo { variables: &CAUSALITY, ..BASE },
+            ModelInfo { variables: &MIN, ..BASE },
+            ModelInfo { variables: &DISPLAY, ..BASE },
+            ModelInfo { variables: &ONE, ..BASE },
+            ModelInfo { units: &SCALE, ..BASE },
+            ModelInfo { version: "2", ..BASE },
+            ModelInfo { states: &[0], ..BASE },
+            ModelInfo { event_indicators: 1, ..BASE },
+            ModelInfo { default_experiment: DefaultExperiment { stop_time: 2.0, ..BASE.default_experiment }, ..BASE },
         ];
         let mut seen = vec![base];
         for (i, v) in variants.iter().enumerate() {
             let g = guid(v);
-            assert!(
-                !seen.contains(&g),
-                "variant {i} gives a GUID seen before: {g}"
-            );
+            assert!(!seen.contains(&g), "variant {i} gives a GUID seen before: {g}");
             seen.push(g);
         }
     }

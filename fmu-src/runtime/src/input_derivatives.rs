@@ -71,10 +71,7 @@ impl InputDerivatives {
 
     /// The derivative currently set for input `vr` (zero when none).
     pub(crate) fn slope(&self, vr: u32) -> f64 {
-        self.slopes
-            .iter()
-            .find(|(v, _)| *v == vr)
-            .map_or(0.0, |&(_, d)| d)
+        self.slopes.iter().find(|(v, _)| *v == vr).map_or(0.0, |&(_, d)| d)
     }
 }
 
@@ -106,16 +103,8 @@ pub(crate) struct RampedStore<'a> {
 }
 
 impl<'a> RampedStore<'a> {
-    pub(crate) fn new(
-        store: &'a Store,
-        ramp: Option<&'a Ramp>,
-        derivatives: &'a InputDerivatives,
-    ) -> RampedStore<'a> {
-        RampedStore {
-            store,
-            ramp,
-            scratch: &derivatives.scratch,
-        }
+    pub(crate) fn new(store: &'a Store, ramp: Option<&'a Ramp>, derivatives: &'a InputDerivatives) -> RampedStore<'a> {
+        RampedStore { store, ramp, scratch: &derivatives.scratch }
     }
 
     /// Runs `body` with the store at time `t`.
@@ -139,25 +128,14 @@ impl<M: Model> Slave<M> {
     }
 
     /// `fmi2SetRealInputDerivatives`. Checked whole before anything is stored.
-    pub fn set_real_input_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        values: &[f64],
-    ) -> FmiResult {
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> FmiResult {
         let call = Call::SetRealInputDerivatives;
         self.check_references(call, Kind::Real, vrs, values.len())?;
         if orders.len() != vrs.len() {
-            return Err(self.error(
-                call,
-                format!("{} value references but {} orders", vrs.len(), orders.len()),
-            ));
+            return Err(self.error(call, format!("{} value references but {} orders", vrs.len(), orders.len())));
         }
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            let v = self
-                .index
-                .variable(Kind::Real, vr)
-                .expect("references checked first");
+            let v = self.index.variable(Kind::Real, vr).expect("references checked first");
             if v.causality != Causality::Input || v.variability != Variability::Continuous {
                 return Err(self.error(call, format!(
                     "variable \"{}\" (causality {:?}, variability {:?}) is not a continuous input; only their derivatives can be set",
@@ -167,13 +145,7 @@ impl<M: Model> Slave<M> {
                 return Err(self.error(call, format!("derivative of \"{}\": {why}", v.name)));
             }
             if !value.is_finite() {
-                return Err(self.error(
-                    call,
-                    format!(
-                        "derivative {value} of \"{}\" is not a finite number",
-                        v.name
-                    ),
-                ));
+                return Err(self.error(call, format!("derivative {value} of \"{}\" is not a finite number", v.name)));
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
@@ -187,25 +159,14 @@ impl<M: Model> Slave<M> {
     }
 
     /// `fmi2GetRealOutputDerivatives`: first derivatives of outputs at the FMU's time.
-    pub fn get_real_output_derivatives(
-        &mut self,
-        vrs: &[u32],
-        orders: &[i32],
-        values: &mut [f64],
-    ) -> FmiResult {
+    pub fn get_real_output_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &mut [f64]) -> FmiResult {
         let call = Call::GetRealOutputDerivatives;
         self.check_references(call, Kind::Real, vrs, values.len())?;
         if orders.len() != vrs.len() {
-            return Err(self.error(
-                call,
-                format!("{} value references but {} orders", vrs.len(), orders.len()),
-            ));
+            return Err(self.error(call, format!("{} value references but {} orders", vrs.len(), orders.len())));
         }
         for (&vr, &order) in vrs.iter().zip(orders) {
-            let v = self
-                .index
-                .variable(Kind::Real, vr)
-                .expect("references checked first");
+            let v = self.index.variable(Kind::Real, vr).expect("references checked first");
             if v.causality != Causality::Output {
                 return Err(self.error(call, format!(
                     "variable \"{}\" (causality {:?}) is not an output; only derivatives of outputs are provided",
@@ -219,13 +180,7 @@ impl<M: Model> Slave<M> {
         let rates = self.real_rates();
         if let Some(&vr) = vrs.iter().find(|&&vr| !rates[vr as usize].is_finite()) {
             let name = self.index.variable(Kind::Real, vr).map_or("?", |v| v.name);
-            return Err(self.error(
-                call,
-                format!(
-                    "the derivative of \"{name}\" is not a finite number at t = {}",
-                    self.time
-                ),
-            ));
+            return Err(self.error(call, format!("the derivative of \"{name}\" is not a finite number at t = {}", self.time)));
         }
         for (value, &vr) in values.iter_mut().zip(vrs) {
             *value = rates[vr as usize];
@@ -255,19 +210,12 @@ impl<M: Model> Slave<M> {
                     *r += s * d;
                 }
             }
-            let xs: Vec<f64> = if move_state {
-                x.iter().zip(&dx).map(|(xi, di)| xi + s * di).collect()
-            } else {
-                x.clone()
-            };
+            let xs: Vec<f64> = if move_state { x.iter().zip(&dx).map(|(xi, di)| xi + s * di).collect() } else { x.clone() };
             self.model.calculate_values(&mut shifted, t + s, &xs);
             shifted.reals
         };
         let mut out = vec![0.0; nr];
-        if self
-            .model
-            .directional_derivative(store, t, x, &dx, &du, &mut out)
-        {
+        if self.model.directional_derivative(store, t, x, &dx, &du, &mut out) {
             // ∂y/∂t: exactly zero when time does not enter the calculated values.
             let later = at(eps, false);
             for ((o, l), y) in out.iter_mut().zip(&later).zip(&store.reals) {
@@ -290,29 +238,16 @@ impl<M: Model> Slave<M> {
         if self.input_derivatives.slopes.is_empty() {
             return Ok(None);
         }
-        let inputs: Vec<(u32, f64, f64)> = self
-            .input_derivatives
-            .slopes
-            .iter()
-            .map(|&(vr, du)| (vr, self.store.reals[vr as usize], du))
-            .collect();
-        let ramp = Ramp {
-            t0,
-            inputs,
-            slope_of_b: None,
-        };
+        let inputs: Vec<(u32, f64, f64)> =
+            self.input_derivatives.slopes.iter().map(|&(vr, du)| (vr, self.store.reals[vr as usize], du)).collect();
+        let ramp = Ramp { t0, inputs, slope_of_b: None };
         let mut end = self.store.clone();
         ramp.apply(&mut end, t0 + step);
         for &(vr, u0, du) in &ramp.inputs {
-            let v = self
-                .index
-                .variable(Kind::Real, vr)
-                .expect("slopes hold Real inputs");
+            let v = self.index.variable(Kind::Real, vr).expect("slopes hold Real inputs");
             let value = end.reals[vr as usize];
             let outside = match v.ty {
-                Type::Real { min, max, .. } => {
-                    min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi)
-                }
+                Type::Real { min, max, .. } => min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi),
                 _ => false,
             };
             if !value.is_finite() || outside {
@@ -322,10 +257,7 @@ impl<M: Model> Slave<M> {
             }
         }
         if let Err(why) = self.model.check(&end) {
-            return Err(self.error(
-                call,
-                format!("with the input ramps at the end of the step: {why}"),
-            ));
+            return Err(self.error(call, format!("with the input ramps at the end of the step: {why}")));
         }
         *self.input_derivatives.scratch.borrow_mut() = Some(self.store.clone());
         Ok(Some(ramp))
@@ -346,10 +278,7 @@ impl<M: Model> Slave<M> {
             self.model.linear_form(&store, &mut form).then_some(form)
         };
         let base = &self.form;
-        let (Some(end), Some(mid), Some(quarter)) = (form_at(1.0), form_at(0.5), form_at(0.25))
-        else {
-            return;
-        };
+        let (Some(end), Some(mid), Some(quarter)) = (form_at(1.0), form_at(0.5), form_at(0.25)) else { return };
         let same = |f: &LinearForm| f.a == base.a && f.harmonic == base.harmonic;
         if !(same(&end) && same(&mid) && same(&quarter)) {
             return;

@@ -16,30 +16,12 @@ use crate::variables::LogCategory;
 
 /// The log categories of every FMU on this runtime, in model-description order.
 pub const LOG_CATEGORIES: &[LogCategory] = &[
-    LogCategory {
-        name: "logStatusWarning",
-        description: "Messages explaining an fmi2Warning",
-    },
-    LogCategory {
-        name: "logStatusDiscard",
-        description: "Messages explaining an fmi2Discard",
-    },
-    LogCategory {
-        name: "logStatusError",
-        description: "Messages explaining an fmi2Error",
-    },
-    LogCategory {
-        name: "logStatusFatal",
-        description: "Messages explaining an fmi2Fatal",
-    },
-    LogCategory {
-        name: "logCalls",
-        description: "Each FMI function call with its arguments",
-    },
-    LogCategory {
-        name: "logSolver",
-        description: "Integrator used and its work in each communication step",
-    },
+    LogCategory { name: "logStatusWarning", description: "Messages explaining an fmi2Warning" },
+    LogCategory { name: "logStatusDiscard", description: "Messages explaining an fmi2Discard" },
+    LogCategory { name: "logStatusError", description: "Messages explaining an fmi2Error" },
+    LogCategory { name: "logStatusFatal", description: "Messages explaining an fmi2Fatal" },
+    LogCategory { name: "logCalls", description: "Each FMI function call with its arguments" },
+    LogCategory { name: "logSolver", description: "Integrator used and its work in each communication step" },
 ];
 
 /// Index of a category in [`LOG_CATEGORIES`].
@@ -132,11 +114,7 @@ mod tests {
     use super::*;
 
     fn switches(logger: &Logger) -> Vec<bool> {
-        LOG_CATEGORIES
-            .iter()
-            .enumerate()
-            .map(|(i, _)| logger.enabled[i])
-            .collect()
+        LOG_CATEGORIES.iter().enumerate().map(|(i, _)| logger.enabled[i]).collect()
     }
 
     #[test]
@@ -152,31 +130,17 @@ mod tests {
     fn a_status_category_goes_off_only_when_named() {
         let mut logger = Logger::new(None, false);
         assert_eq!(switches(&logger), [true, true, true, true, false, false]);
-        logger
-            .set_categories(false, &["logStatusError", "logSolver"])
-            .unwrap();
+        logger.set_categories(false, &["logStatusError", "logSolver"]).unwrap();
         assert_eq!(switches(&logger), [true, true, false, true, false, false]);
-        assert_eq!(
-            logger.set_categories(true, &["logCalls", "noSuchCategory"]),
-            Err("noSuchCategory")
-        );
-        assert_eq!(
-            switches(&logger),
-            [true, true, false, true, false, false],
-            "a rejected call changes nothing"
-        );
+        assert_eq!(logger.set_categories(true, &["logCalls", "noSuchCategory"]), Err("noSuchCategory"));
+        assert_eq!(switches(&logger), [true, true, false, true, false, false], "a rejected call changes nothing");
     }
 
     #[test]
     fn messages_reach_the_sink_of_enabled_categories() {
         let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
         let sink = seen.clone();
-        let mut logger = Logger::new(
-            Some(Box::new(move |_, c: &str, m: &str| {
-                sink.lock().unwrap().push(format!("{c}: {m}"))
-            })),
-            false,
-        );
+        let mut logger = Logger::new(Some(Box::new(move |_, c: &str, m: &str| sink.lock().unwrap().push(format!("{c}: {m}")))), false);
         logger.set_categories(false, &[]).unwrap();
         logger.log(Status::Error, Category::StatusError, "bad");
         logger.log(Status::Ok, Category::Calls, "hidden");

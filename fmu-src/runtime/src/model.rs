@@ -70,11 +70,7 @@ pub struct EventUpdate {
 impl LinearForm {
     /// A zero form of dimension `n`, to be filled by [`Model::linear_form`].
     pub fn zeros(n: usize) -> LinearForm {
-        LinearForm {
-            a: DMatrix::zeros(n, n),
-            b: DVector::zeros(n),
-            harmonic: None,
-        }
+        LinearForm { a: DMatrix::zeros(n, n), b: DVector::zeros(n), harmonic: None }
     }
 }
 
@@ -119,12 +115,7 @@ pub trait Model: Sized + 'static {
     /// (after [`Model::calculate_values`]): `Err(message)` for the first violated one of error
     /// level, which fails the call (`fmi2Error`); a violated one of warning level is handed to
     /// `warn` and logged, and the call goes on. The default has none.
-    fn check_assertions(
-        &self,
-        _store: &Store,
-        _t: f64,
-        _warn: &mut dyn FnMut(&str),
-    ) -> Result<(), String> {
+    fn check_assertions(&self, _store: &Store, _t: f64, _warn: &mut dyn FnMut(&str)) -> Result<(), String> {
         Ok(())
     }
 
@@ -223,12 +214,7 @@ pub trait Model: Sized + 'static {
     /// times), and after the last call asks for [`Model::linear_form`] and
     /// [`Model::is_stiff`] again. `Err` rejects the event: the step ends there with
     /// `fmi2Discard`.
-    fn event_update(
-        &self,
-        _store: &mut Store,
-        _t: f64,
-        _x: &mut [f64],
-    ) -> Result<EventUpdate, String> {
+    fn event_update(&self, _store: &mut Store, _t: f64, _x: &mut [f64]) -> Result<EventUpdate, String> {
         Ok(EventUpdate::default())
     }
 }

@@ -100,21 +100,11 @@ impl<M: Model> Slave<M> {
     }
 
     /// Rejects an array whose length is not the model's count of `what`.
-    fn check_length(
-        &mut self,
-        call: Call,
-        argument: &str,
-        given: usize,
-        expected: usize,
-        what: &str,
-    ) -> FmiResult {
+    fn check_length(&mut self, call: Call, argument: &str, given: usize, expected: usize, what: &str) -> FmiResult {
         if given == expected {
             Ok(())
         } else {
-            Err(self.error(
-                call,
-                format!("{argument} = {given}, but the model has {expected} {what}"),
-            ))
+            Err(self.error(call, format!("{argument} = {given}, but the model has {expected} {what}")))
         }
     }
 
@@ -132,10 +122,7 @@ impl<M: Model> Slave<M> {
         info.variables
             .iter()
             .find(|v| matches!(v.ty, Type::Real { derivative_of: Some(s), .. } if s == state))
-            .map_or_else(
-                || format!("der({})", self.state_name(i)),
-                |v| v.name.to_owned(),
-            )
+            .map_or_else(|| format!("der({})", self.state_name(i)), |v| v.name.to_owned())
     }
 
     /// `fmi2EnterEventMode`: time stands still; a new event iteration begins.
@@ -164,10 +151,7 @@ impl<M: Model> Slave<M> {
         };
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let (name, value) = (self.state_name(i), x[i]);
-            return Err(self.error(
-                call,
-                format!("the event update at t = {t} set state \"{name}\" to {value}"),
-            ));
+            return Err(self.error(call, format!("the event update at t = {t} set state \"{name}\" to {value}")));
         }
         if let (true, Some(reason)) = (update.terminate, update.reason) {
             self.logger.log(Status::Warning, Category::StatusWarning, &format!("fmi2NewDiscreteStates: at t = {t} the model terminates the simulation: {reason}"));
@@ -175,12 +159,7 @@ impl<M: Model> Slave<M> {
         let next_event_time = self.model.next_time_event(&store, t);
         if let Some(next) = next_event_time {
             if !(next.is_finite() && next > t) {
-                return Err(self.error(
-                    call,
-                    format!(
-                        "the model's next time event {next} is not a finite time after t = {t}"
-                    ),
-                ));
+                return Err(self.error(call, format!("the model's next time event {next} is not a finite time after t = {t}")));
             }
         }
         self.store = store;
@@ -188,11 +167,7 @@ impl<M: Model> Slave<M> {
         self.values_stale = true;
         self.form_valid = false;
         self.event_iteration.pending = update.iterate;
-        self.event_iteration.updates = if update.iterate {
-            self.event_iteration.updates + 1
-        } else {
-            0
-        };
+        self.event_iteration.updates = if update.iterate { self.event_iteration.updates + 1 } else { 0 };
         let info = EventInfo {
             new_discrete_states_needed: update.iterate,
             terminate_simulation: update.terminate,
@@ -200,9 +175,7 @@ impl<M: Model> Slave<M> {
             values_of_continuous_states_changed: update.states_changed,
             next_event_time,
         };
-        self.debug(Category::Calls, || {
-            format!("fmi2NewDiscreteStates at t = {t}: {info:?}")
-        });
+        self.debug(Category::Calls, || format!("fmi2NewDiscreteStates at t = {t}: {info:?}"));
         Ok(info)
     }
 
@@ -211,11 +184,8 @@ impl<M: Model> Slave<M> {
         let call = Call::EnterContinuousTimeMode;
         self.check_state(call)?;
         if self.event_iteration.pending {
-            return Err(self.error(
-                call,
-                "the event iteration is not finished: the last fmi2NewDiscreteStates \
-                returned newDiscreteStatesNeeded = fmi2True, so call it again first",
-            ));
+            return Err(self.error(call, "the event iteration is not finished: the last fmi2NewDiscreteStates \
+                returned newDiscreteStatesNeeded = fmi2True, so call it again first"));
         }
         self.debug(Category::Calls, || "fmi2EnterContinuousTimeMode".into());
         self.state = State::ContinuousTimeMode;
@@ -224,10 +194,7 @@ impl<M: Model> Slave<M> {
 
     /// `fmi2CompletedIntegratorStep`: models on this runtime have no step events and never ask
     /// to terminate between events.
-    pub fn completed_integrator_step(
-        &mut self,
-        no_set_fmu_state_prior: bool,
-    ) -> FmiResult<IntegratorStepOutcome> {
+    pub fn completed_integrator_step(&mut self, no_set_fmu_state_prior: bool) -> FmiResult<IntegratorStepOutcome> {
         let call = Call::CompletedIntegratorStep;
         self.check_state(call)?;
         let t = self.time;
@@ -266,10 +233,7 @@ impl<M: Model> Slave<M> {
         self.check_length(call, "nx", x.len(), self.x.len(), "continuous states")?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let (name, value) = (self.state_name(i), x[i]);
-            return Err(self.error(
-                call,
-                format!("x[{i}] = {value} for state \"{name}\" is not a finite number"),
-            ));
+            return Err(self.error(call, format!("x[{i}] = {value} for state \"{name}\" is not a finite number")));
         }
         if self.x != x {
             self.x.copy_from_slice(x);
@@ -294,13 +258,7 @@ impl<M: Model> Slave<M> {
     pub fn get_nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> FmiResult {
         let call = Call::GetNominalsOfContinuousStates;
         self.check_state(call)?;
-        self.check_length(
-            call,
-            "nx",
-            nominals.len(),
-            self.x.len(),
-            "continuous states",
-        )?;
+        self.check_length(call, "nx", nominals.len(), self.x.len(), "continuous states")?;
         nominals.copy_from_slice(&self.model.info().state_nominals());
         Ok(())
     }
@@ -312,16 +270,11 @@ impl<M: Model> Slave<M> {
         self.check_length(call, "nx", dx.len(), self.x.len(), "continuous states")?;
         self.check_changed_inputs(call)?;
         let mut derivatives = vec![0.0; self.x.len()];
-        self.model
-            .derivatives(&self.store, self.time, &self.x, &mut derivatives);
+        self.model.derivatives(&self.store, self.time, &self.x, &mut derivatives);
         if let Some(i) = derivatives.iter().position(|v| !v.is_finite()) {
             let (name, value, t) = (self.derivative_name(i), derivatives[i], self.time);
-            return Err(self.fail(
-                call,
-                Status::Discard,
-                format!(
-                "the derivative \"{name}\" is {value} at t = {t} for the current state and inputs"),
-            ));
+            return Err(self.fail(call, Status::Discard, format!(
+                "the derivative \"{name}\" is {value} at t = {t} for the current state and inputs")));
         }
         dx.copy_from_slice(&derivatives);
         Ok(())
@@ -340,15 +293,10 @@ impl<M: Model> Slave<M> {
         self.refresh(call)?;
         self.check_changed_inputs(call)?;
         let mut indicators = vec![0.0; expected];
-        self.model
-            .event_indicators(&self.store, self.time, &self.x, &mut indicators);
+        self.model.event_indicators(&self.store, self.time, &self.x, &mut indicators);
         if let Some(i) = indicators.iter().position(|v| !v.is_finite()) {
             let (value, t) = (indicators[i], self.time);
-            return Err(self.fail(
-                call,
-                Status::Discard,
-                format!("event indicator {i} is {value} at t = {t}"),
-            ));
+            return Err(self.fail(call, Status::Discard, format!("event indicator {i} is {value} at t = {t}")));
         }
         z.copy_from_slice(&indicators);
         Ok(())

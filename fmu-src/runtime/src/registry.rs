@@ -87,16 +87,10 @@ fn entry_of<T: 'static>(i: usize) -> Option<*mut Entry<T>> {
 
 /// Registers `value` and returns its component, or gives it back when every slot is taken.
 pub(crate) fn register<T: 'static>(value: T) -> Result<*mut c_void, T> {
-    let entry = Box::into_raw(Box::new(Entry {
-        tag: TypeId::of::<T>(),
-        value,
-    })) as *mut c_void;
+    let entry = Box::into_raw(Box::new(Entry { tag: TypeId::of::<T>(), value })) as *mut c_void;
     for _ in 0..CAPACITY {
         let i = CURSOR.fetch_add(1, Ordering::Relaxed) % CAPACITY;
-        if SLOTS[i]
-            .compare_exchange(null_mut(), entry, Ordering::Release, Ordering::Relaxed)
-            .is_ok()
-        {
+        if SLOTS[i].compare_exchange(null_mut(), entry, Ordering::Release, Ordering::Relaxed).is_ok() {
             return Ok(&SLOTS[i] as *const Slot as *mut c_void);
         }
     }
@@ -119,14 +113,7 @@ pub(crate) fn lookup<T: 'static>(c: *const c_void) -> Option<*mut T> {
 pub(crate) fn unregister<T: 'static>(c: *const c_void) -> Option<T> {
     let i = slot_index(c)?;
     let entry = entry_of::<T>(i)?;
-    SLOTS[i]
-        .compare_exchange(
-            entry as *mut c_void,
-            null_mut(),
-            Ordering::AcqRel,
-            Ordering::Relaxed,
-        )
-        .ok()?;
+    SLOTS[i].compare_exchange(entry as *mut c_void, null_mut(), Ordering::AcqRel, Ordering::Relaxed).ok()?;
     // SAFETY: the compare-and-swap took the only published pointer to this box out of the
     // registry, so no later lookup can reach it and this is its one owner again.
     let entry = unsafe { Box::from_raw(entry) };
@@ -148,10 +135,7 @@ mod tests {
         let c = register(7u32).unwrap();
         // SAFETY: `c` is live, so the pointer `lookup` gives is valid until `unregister(c)`.
         assert_eq!(lookup::<u32>(c).map(|p| unsafe { *p }), Some(7));
-        assert!(
-            lookup::<u32>((c as usize + 1) as *const c_void).is_none(),
-            "inside a slot, not at its start"
-        );
+        assert!(lookup::<u32>((c as usize + 1) as *const c_void).is_none(), "inside a slot, not at its start");
         // Another type's instance.
         assert!(lookup::<u64>(c).is_none());
         assert!(unregister::<u64>(c).is_none());
@@ -169,15 +153,10 @@ mod tests {
                 scope.spawn(move || {
                     barrier.wait();
                     for round in 0..2000u64 {
-                        let mine: Vec<_> = (0..8u64)
-                            .map(|k| register((t, round, k)).unwrap())
-                            .collect();
+                        let mine: Vec<_> = (0..8u64).map(|k| register((t, round, k)).unwrap()).collect();
                         for (k, &c) in mine.iter().enumerate() {
                             // SAFETY: `c` is live (this thread registered it and frees it below).
-                            assert_eq!(
-                                lookup::<(u64, u64, u64)>(c).map(|p| unsafe { *p }),
-                                Some((t, round, k as u64))
-                            );
+                            assert_eq!(lookup::<(u64, u64, u64)>(c).map(|p| unsafe { *p }), Some((t, round, k as u64)));
                         }
                         for &c in &mine {
                             assert!(unregister::<(u64, u64, u64)>(c).is_some());

@@ -33,10 +33,10 @@
 //! that does not apply, takes the general path (`any_step`). Both end in the same
 //! `complete_step`, so they give the same bits and refuse the same steps.
 
-use crate::events::StepFailure;
 use crate::ffi::Status;
-use crate::finite::Snapshot;
 use crate::input_derivatives::{InputDerivatives, Ramp, RampedStore};
+use crate::events::StepFailure;
+use crate::finite::Snapshot;
 use crate::logging::{Category, LogSink, Logger};
 use crate::model::{LinearForm, Model};
 use crate::solver::dopri5::Dopri5;
@@ -104,11 +104,7 @@ pub(crate) enum StepWork {
     Explicit(Stats),
     Implicit(Stats),
     /// Dormand–Prince until stiffness was found at `at`, RODAS from there.
-    Switched {
-        explicit: Stats,
-        at: f64,
-        implicit: Stats,
-    },
+    Switched { explicit: Stats, at: f64, implicit: Stats },
 }
 
 /// The three value stores of FMI 2.0.
@@ -173,19 +169,10 @@ impl VariableIndex {
             let flag = |on: bool, bit: u8| if on { bit } else { 0 };
             let flags = RealAccess::EXISTS
                 | flag(v.settable_while_stepping(), RealAccess::SETTABLE_STEPPING)
-                | flag(
-                    v.settable_during_initialization(),
-                    RealAccess::SETTABLE_INITIALIZING,
-                )
-                | flag(
-                    crate::model_exchange::settable_in_continuous_time_mode(v),
-                    RealAccess::SETTABLE_CONTINUOUS_TIME,
-                );
+                | flag(v.settable_during_initialization(), RealAccess::SETTABLE_INITIALIZING)
+                | flag(crate::model_exchange::settable_in_continuous_time_mode(v), RealAccess::SETTABLE_CONTINUOUS_TIME);
             let (min, max) = match v.ty {
-                crate::variables::Type::Real { min, max, .. } => (
-                    min.unwrap_or(f64::NEG_INFINITY),
-                    max.unwrap_or(f64::INFINITY),
-                ),
+                crate::variables::Type::Real { min, max, .. } => (min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY)),
                 _ => (f64::NEG_INFINITY, f64::INFINITY),
             };
             *access = (flags, min, max);
@@ -258,12 +245,7 @@ impl<M: Model + Default> Slave<M> {
 
 impl<M: Model> Slave<M> {
     /// `fmi2Instantiate`: a slave of `model` in state `Instantiated` with the start values.
-    pub fn with_model(
-        model: M,
-        instance_name: &str,
-        sink: Option<LogSink>,
-        logging_on: bool,
-    ) -> Slave<M> {
+    pub fn with_model(model: M, instance_name: &str, sink: Option<LogSink>, logging_on: bool) -> Slave<M> {
         let info = model.info();
         let n = info.states.len();
         let mut slave = Slave {
@@ -297,9 +279,7 @@ impl<M: Model> Slave<M> {
             model,
             events: Default::default(),
         };
-        slave.debug(Category::Calls, || {
-            format!("fmi2Instantiate(\"{instance_name}\")")
-        });
+        slave.debug(Category::Calls, || format!("fmi2Instantiate(\"{instance_name}\")"));
         slave
     }
 
@@ -355,15 +335,9 @@ impl<M: Model> Slave<M> {
     }
 
     /// Logs `message` under the category of `status` and returns the error.
-    pub(crate) fn fail(
-        &mut self,
-        call: Call,
-        status: Status,
-        message: impl Into<String>,
-    ) -> Box<FmiError> {
+    pub(crate) fn fail(&mut self, call: Call, status: Status, message: impl Into<String>) -> Box<FmiError> {
         let message = format!("{}: {}", call.name(), message.into());
-        self.logger
-            .log(status, Category::for_status(status), &message);
+        self.logger.log(status, Category::for_status(status), &message);
         Box::new(FmiError { status, message })
     }
 
@@ -384,14 +358,8 @@ impl<M: Model> Slave<M> {
     #[cold]
     fn wrong_state(&mut self, call: Call) -> Box<FmiError> {
         if call.allowed_states(self.interface) == 0 {
-            let (own, other) = (
-                self.interface.name(),
-                call.interface().map_or("other", |i| i.name()),
-            );
-            self.error(
-                call,
-                format!("a {other} function, not available to an instance instantiated for {own}"),
-            )
+            let (own, other) = (self.interface.name(), call.interface().map_or("other", |i| i.name()));
+            self.error(call, format!("a {other} function, not available to an instance instantiated for {own}"))
         } else {
             let state = self.state.name();
             self.error(call, format!("not allowed in state {state}"))
@@ -412,11 +380,7 @@ impl<M: Model> Slave<M> {
     /// Marks the instance `Fatal` after an internal failure (a caught panic).
     pub fn enter_fatal(&mut self, call: Call, what: &str) -> Box<FmiError> {
         self.state = State::Fatal;
-        self.fail(
-            call,
-            Status::Fatal,
-            format!("internal error, the instance is unusable: {what}"),
-        )
+        self.fail(call, Status::Fatal, format!("internal error, the instance is unusable: {what}"))
     }
 
     // ----- setup ---------------------------------------------------------------------------
@@ -429,28 +393,14 @@ impl<M: Model> Slave<M> {
             Ok(()) => Ok(()),
             Err(name) => {
                 let name = name.to_owned();
-                Err(self.error(
-                    call,
-                    format!(
-                        "unknown log category \"{name}\"; the FMU declares {}",
-                        crate::logging::LOG_CATEGORIES
-                            .iter()
-                            .map(|c| c.name)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ))
+                Err(self.error(call, format!("unknown log category \"{name}\"; the FMU declares {}",
+                    crate::logging::LOG_CATEGORIES.iter().map(|c| c.name).collect::<Vec<_>>().join(", "))))
             }
         }
     }
 
     /// `fmi2SetupExperiment`.
-    pub fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> FmiResult {
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult {
         let call = Call::SetupExperiment;
         self.check_state(call)?;
         if let Some(tol) = tolerance {
@@ -459,19 +409,11 @@ impl<M: Model> Slave<M> {
             }
         }
         if !start_time.is_finite() {
-            return Err(self.error(
-                call,
-                format!("startTime {start_time} is not a finite number"),
-            ));
+            return Err(self.error(call, format!("startTime {start_time} is not a finite number")));
         }
         if let Some(stop) = stop_time {
             if !stop.is_finite() || stop < start_time {
-                return Err(self.error(
-                    call,
-                    format!(
-                        "stopTime {stop} must be a finite number not before startTime {start_time}"
-                    ),
-                ));
+                return Err(self.error(call, format!("stopTime {stop} must be a finite number not before startTime {start_time}")));
             }
         }
         self.debug(Category::Calls, || format!("fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start_time}, stopTime={stop_time:?})"));
@@ -505,10 +447,7 @@ impl<M: Model> Slave<M> {
         let atol = scale::initial_tolerances(rtol, &scale::declared_nominals(info), &self.x);
         self.rodas = Rodas::new(rtol, atol.clone());
         self.dopri5 = Dopri5::new(rtol, atol);
-        (self.rodas.follows, self.dopri5.follows) = (
-            scale::follows_magnitude(info),
-            scale::follows_magnitude(info),
-        );
+        (self.rodas.follows, self.dopri5.follows) = (scale::follows_magnitude(info), scale::follows_magnitude(info));
         self.peak = scale::Peak::new(&self.dopri5.follows);
         self.stiff_since = None;
         self.form = LinearForm::zeros(n);
@@ -531,23 +470,15 @@ impl<M: Model> Slave<M> {
         if let Err(why) = self.model.initial_state(&self.store, &mut x) {
             return Err(self.error(call, why));
         }
-        let previous = (
-            std::mem::replace(&mut self.x, x),
-            self.time,
-            self.last_successful_time,
-        );
+        let previous = (std::mem::replace(&mut self.x, x), self.time, self.last_successful_time);
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
-        if let Err(why) = self
-            .model
-            .initial_update(&mut self.store, self.time, &mut self.x)
-        {
+        if let Err(why) = self.model.initial_update(&mut self.store, self.time, &mut self.x) {
             (self.x, self.time, self.last_successful_time) = previous;
             self.values_stale = true;
             return Err(self.error(call, format!("at the initial state, {why}")));
         }
-        self.model
-            .calculate_values(&mut self.store, self.time, &self.x);
+        self.model.calculate_values(&mut self.store, self.time, &self.x);
         if let Some((name, value)) = self.first_non_finite() {
             (self.x, self.time, self.last_successful_time) = previous;
             self.values_stale = true;
@@ -620,8 +551,7 @@ impl<M: Model> Slave<M> {
     fn mapped_step(&mut self, t: f64, step: f64) -> Option<FmiResult> {
         let end = t + step;
         let usual = Call::DoStep.allowed_in(self.interface, self.state)
-            && (t == self.time
-                || (t - self.time).abs() <= TIME_SLACK * self.time.abs().max(t.abs()))
+            && (t == self.time || (t - self.time).abs() <= TIME_SLACK * self.time.abs().max(t.abs()))
             && step > 0.0
             && end.is_finite()
             && self.stop_time.is_none_or(|stop| end <= stop)
@@ -631,24 +561,13 @@ impl<M: Model> Slave<M> {
             && self.input_derivatives.slopes.is_empty()
             && self.model.info().event_indicators == 0
             && !self.logger.is_enabled(Category::Solver);
-        if !usual
-            || self
-                .model
-                .next_time_event(&self.store, t)
-                .is_some_and(|te| te <= end)
-        {
+        if !usual || self.model.next_time_event(&self.store, t).is_some_and(|te| te <= end) {
             return None;
         }
         if self.snapshot.x_mut().len() != self.x.len() {
             self.save_state(); // sized once; the product hands back the start state below
         }
-        let stepped = self.exact.advance_mapped(
-            &mut self.x,
-            step,
-            t,
-            &self.store.trig,
-            self.snapshot.x_mut(),
-        )?;
+        let stepped = self.exact.advance_mapped(&mut self.x, step, t, &self.store.trig, self.snapshot.x_mut())?;
         self.peak.observe(&self.x);
         Some(match stepped {
             Ok(_) => self.complete_step(t, end, StepWork::Exact),
@@ -665,27 +584,15 @@ impl<M: Model> Slave<M> {
             return Err(self.error(call, format!("currentCommunicationPoint {t} and communicationStepSize {step} must be finite numbers")));
         }
         if step <= 0.0 {
-            return Err(self.error(
-                call,
-                format!("communicationStepSize {step} must be positive"),
-            ));
+            return Err(self.error(call, format!("communicationStepSize {step} must be positive")));
         }
         if (t - self.time).abs() > TIME_SLACK * self.time.abs().max(t.abs()) {
             let now = self.time;
-            return Err(self.error(
-                call,
-                format!("currentCommunicationPoint {t} is not the FMU's time {now}"),
-            ));
+            return Err(self.error(call, format!("currentCommunicationPoint {t} is not the FMU's time {now}")));
         }
         if let Some(stop) = self.stop_time {
             if t + step > stop + TIME_SLACK * stop.abs() {
-                return Err(self.error(
-                    call,
-                    format!(
-                        "a step to {} goes past the stopTime {stop} set in fmi2SetupExperiment",
-                        t + step
-                    ),
-                ));
+                return Err(self.error(call, format!("a step to {} goes past the stopTime {stop} set in fmi2SetupExperiment", t + step)));
             }
         }
         let inputs_changed = self.inputs_changed;
@@ -741,13 +648,9 @@ impl<M: Model> Slave<M> {
             self.values_stale = self.first_non_finite().is_some();
             self.form_valid = false;
             self.state = State::StepFailed;
-            return Err(self.fail(
-                call,
-                Status::Discard,
-                format!(
+            return Err(self.fail(call, Status::Discard, format!(
                 "step {t} -> {end} not completed: the variable {name} would be {value} at its end; \
-                 the FMU stays at t = {t}"),
-            ));
+                 the FMU stays at t = {t}")));
         }
         if let Err(message) = self.assertions(call, end) {
             self.restore_state();
@@ -772,13 +675,7 @@ impl<M: Model> Slave<M> {
     #[inline]
     pub(crate) fn assertions(&mut self, call: Call, t: f64) -> Result<(), String> {
         let logger = &mut self.logger;
-        let mut warn = |message: &str| {
-            logger.log(
-                Status::Warning,
-                Category::StatusWarning,
-                &format!("{}: {message}", call.name()),
-            )
-        };
+        let mut warn = |message: &str| logger.log(Status::Warning, Category::StatusWarning, &format!("{}: {message}", call.name()));
         self.model.check_assertions(&self.store, t, &mut warn)
     }
 
@@ -819,8 +716,7 @@ impl<M: Model> Slave<M> {
     pub(crate) fn ask_for_form(&mut self) {
         let automatic = self.integrator == Integrator::Automatic;
         self.form_is_linear = automatic && self.model.linear_form(&self.store, &mut self.form);
-        self.model_says_stiff =
-            automatic && !self.form_is_linear && self.model.is_stiff(&self.store);
+        self.model_says_stiff = automatic && !self.form_is_linear && self.model.is_stiff(&self.store);
         self.form_valid = true;
         self.exact.form_changed();
     }
@@ -829,34 +725,18 @@ impl<M: Model> Slave<M> {
     /// rule in the module documentation chooses. Also returns the time at which `Automatic`
     /// found the run stiff, when that happened in this step. With input `ramp`s the step is exact
     /// only when they enter the linear form affinely (`input_derivatives`).
-    pub(crate) fn integrate(
-        &mut self,
-        t: f64,
-        end: f64,
-        step: f64,
-        ramp: Option<&Ramp>,
-    ) -> (Result<StepWork, SolverError>, Option<f64>) {
+    pub(crate) fn integrate(&mut self, t: f64, end: f64, step: f64, ramp: Option<&Ramp>) -> (Result<StepWork, SolverError>, Option<f64>) {
         if self.x.is_empty() {
             return (Ok(StepWork::Nothing), None); // nothing to integrate: outputs are functions of time and inputs
         }
         if self.form_is_linear {
             match ramp {
                 None => {
-                    let stepped =
-                        self.exact
-                            .step_sharing(&self.form, &mut self.x, step, t, &self.store.trig);
+                    let stepped = self.exact.step_sharing(&self.form, &mut self.x, step, t, &self.store.trig);
                     return (stepped.map(|()| StepWork::Exact), None);
                 }
-                Some(Ramp {
-                    slope_of_b: Some(b1),
-                    ..
-                }) => {
-                    return (
-                        self.exact
-                            .step_with_ramp(&self.form, b1, &mut self.x, step, t)
-                            .map(|()| StepWork::Exact),
-                        None,
-                    )
+                Some(Ramp { slope_of_b: Some(b1), .. }) => {
+                    return (self.exact.step_with_ramp(&self.form, b1, &mut self.x, step, t).map(|()| StepWork::Exact), None)
                 }
                 Some(_) => {} // the ramp changes A or the harmonic: integrate it as a non-linear model
             }
@@ -864,35 +744,19 @@ impl<M: Model> Slave<M> {
         self.settle_scale();
         let model = &self.model;
         let store = RampedStore::new(&self.store, ramp, &self.input_derivatives);
-        let f =
-            |t: f64, x: &[f64], dx: &mut [f64]| store.with(t, |s| model.derivatives(s, t, x, dx));
-        let jacobian = |t: f64, x: &[f64], jac: &mut nalgebra::DMatrix<f64>| {
-            store.with(t, |s| model.jacobian(s, t, x, jac))
-        };
+        let f = |t: f64, x: &[f64], dx: &mut [f64]| store.with(t, |s| model.derivatives(s, t, x, dx));
+        let jacobian = |t: f64, x: &[f64], jac: &mut nalgebra::DMatrix<f64>| store.with(t, |s| model.jacobian(s, t, x, jac));
         let implicit = match self.integrator {
             Integrator::RungeKutta => {
-                return (
-                    self.dopri5
-                        .integrate(f, t, end, &mut self.x)
-                        .map(StepWork::Explicit),
-                    None,
-                );
+                return (self.dopri5.integrate(f, t, end, &mut self.x).map(StepWork::Explicit), None);
             }
             Integrator::Implicit => true,
             Integrator::Automatic => self.model_says_stiff || self.stiff_since.is_some(),
         };
         if implicit {
-            return (
-                self.rodas
-                    .integrate(f, jacobian, t, end, &mut self.x)
-                    .map(StepWork::Implicit),
-                None,
-            );
+            return (self.rodas.integrate(f, jacobian, t, end, &mut self.x).map(StepWork::Implicit), None);
         }
-        match self
-            .dopri5
-            .integrate_watching_stiffness(f, t, end, &mut self.x)
-        {
+        match self.dopri5.integrate_watching_stiffness(f, t, end, &mut self.x) {
             Err(e) => (Err(e), None),
             Ok((explicit, None)) => (Ok(StepWork::Explicit(explicit)), None),
             Ok((explicit, Some(at))) => {
@@ -901,14 +765,7 @@ impl<M: Model> Slave<M> {
                 } else {
                     Ok(Stats::default())
                 };
-                (
-                    implicit.map(|implicit| StepWork::Switched {
-                        explicit,
-                        at,
-                        implicit,
-                    }),
-                    Some(at),
-                )
+                (implicit.map(|implicit| StepWork::Switched { explicit, at, implicit }), Some(at))
             }
         }
     }
@@ -937,11 +794,7 @@ impl<M: Model> Slave<M> {
     pub fn status_not_available(&mut self, call: Call, what: &str) -> Box<FmiError> {
         match self.check_state(call) {
             Err(e) => e,
-            Ok(()) => self.fail(
-                call,
-                Status::Discard,
-                format!("{what} is not available: this FMU does not run asynchronous steps"),
-            ),
+            Ok(()) => self.fail(call, Status::Discard, format!("{what} is not available: this FMU does not run asynchronous steps")),
         }
     }
 

@@ -206,10 +206,8 @@ impl Call {
 
     /// The co-simulation table (FMI 2.0, section 4.2.4).
     fn co_simulation_states(self) -> u16 {
-        const ANY_LIVE: u16 =
-            INSTANTIATED | INIT | COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
-        const STATEFUL: u16 =
-            INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
+        const ANY_LIVE: u16 = INSTANTIATED | INIT | COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
+        const STATEFUL: u16 = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
         const AFTER_INIT_START: u16 = INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
         match self {
             Call::SetDebugLogging => ANY_LIVE,
@@ -217,16 +215,12 @@ impl Call {
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
             Call::ExitInitializationMode => INIT,
             Call::Terminate => COMPLETE | FAILED,
-            Call::GetReal
-            | Call::GetInteger
-            | Call::GetBoolean
-            | Call::GetString
-            | Call::GetDirectionalDerivative => AFTER_INIT_START,
-            Call::SetReal
-            | Call::SetInteger
-            | Call::SetBoolean
-            | Call::SetString
-            | Call::SetRealInputDerivatives => INSTANTIATED | INIT | COMPLETE,
+            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString | Call::GetDirectionalDerivative => {
+                AFTER_INIT_START
+            }
+            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString | Call::SetRealInputDerivatives => {
+                INSTANTIATED | INIT | COMPLETE
+            }
             Call::GetFmuState
             | Call::SetFmuState
             | Call::FreeFmuState
@@ -263,15 +257,9 @@ impl Call {
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
             Call::ExitInitializationMode => INIT,
             Call::Terminate => EVENT | CONTINUOUS,
-            Call::GetReal
-            | Call::GetInteger
-            | Call::GetBoolean
-            | Call::GetString
-            | Call::GetDirectionalDerivative => READABLE,
+            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString | Call::GetDirectionalDerivative => READABLE,
             // Which variables may be set depends on the state as well (checked per variable).
-            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                INSTANTIATED | INIT | EVENT | CONTINUOUS
-            }
+            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => INSTANTIATED | INIT | EVENT | CONTINUOUS,
             Call::GetFmuState
             | Call::SetFmuState
             | Call::FreeFmuState
@@ -284,9 +272,7 @@ impl Call {
             Call::SetTime => EVENT | CONTINUOUS,
             Call::GetEventIndicators | Call::GetContinuousStates => READABLE,
             Call::GetDerivatives => EVENT | CONTINUOUS | TERMINATED | ERROR,
-            Call::GetNominalsOfContinuousStates => {
-                INSTANTIATED | EVENT | CONTINUOUS | TERMINATED | ERROR
-            }
+            Call::GetNominalsOfContinuousStates => INSTANTIATED | EVENT | CONTINUOUS | TERMINATED | ERROR,
             Call::SetRealInputDerivatives
             | Call::GetRealOutputDerivatives
             | Call::DoStep
@@ -314,51 +300,19 @@ mod tests {
     const ME: Interface = Interface::ModelExchange;
 
     const ALL_CALLS: [Call; 41] = [
-        Call::SetDebugLogging,
-        Call::FreeInstance,
-        Call::SetupExperiment,
-        Call::EnterInitializationMode,
-        Call::ExitInitializationMode,
-        Call::Terminate,
-        Call::Reset,
-        Call::GetReal,
-        Call::GetInteger,
-        Call::GetBoolean,
-        Call::GetString,
-        Call::SetReal,
-        Call::SetInteger,
-        Call::SetBoolean,
-        Call::SetString,
-        Call::GetFmuState,
-        Call::SetFmuState,
-        Call::FreeFmuState,
-        Call::SerializedFmuStateSize,
-        Call::SerializeFmuState,
-        Call::DeSerializeFmuState,
-        Call::GetDirectionalDerivative,
-        Call::SetRealInputDerivatives,
-        Call::GetRealOutputDerivatives,
-        Call::DoStep,
-        Call::CancelStep,
-        Call::GetStatus,
-        Call::GetRealStatus,
-        Call::GetIntegerStatus,
-        Call::GetBooleanStatus,
-        Call::GetStringStatus,
-        Call::EnterEventMode,
-        Call::NewDiscreteStates,
-        Call::EnterContinuousTimeMode,
-        Call::CompletedIntegratorStep,
-        Call::SetTime,
-        Call::SetContinuousStates,
-        Call::GetDerivatives,
-        Call::GetEventIndicators,
-        Call::GetContinuousStates,
-        Call::GetNominalsOfContinuousStates,
+        Call::SetDebugLogging, Call::FreeInstance, Call::SetupExperiment, Call::EnterInitializationMode,
+        Call::ExitInitializationMode, Call::Terminate, Call::Reset, Call::GetReal, Call::GetInteger,
+        Call::GetBoolean, Call::GetString, Call::SetReal, Call::SetInteger, Call::SetBoolean, Call::SetString,
+        Call::GetFmuState, Call::SetFmuState, Call::FreeFmuState, Call::SerializedFmuStateSize,
+        Call::SerializeFmuState, Call::DeSerializeFmuState, Call::GetDirectionalDerivative,
+        Call::SetRealInputDerivatives, Call::GetRealOutputDerivatives, Call::DoStep, Call::CancelStep,
+        Call::GetStatus, Call::GetRealStatus, Call::GetIntegerStatus, Call::GetBooleanStatus,
+        Call::GetStringStatus, Call::EnterEventMode, Call::NewDiscreteStates, Call::EnterContinuousTimeMode,
+        Call::CompletedIntegratorStep, Call::SetTime, Call::SetContinuousStates, Call::GetDerivatives,
+        Call::GetEventIndicators, Call::GetContinuousStates, Call::GetNominalsOfContinuousStates,
     ];
 
-    const CS_STATES: u16 =
-        INSTANTIATED | INIT | COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
+    const CS_STATES: u16 = INSTANTIATED | INIT | COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
     const ME_STATES: u16 = INSTANTIATED | INIT | EVENT | CONTINUOUS | TERMINATED | ERROR;
 
     #[test]
@@ -437,12 +391,7 @@ mod tests {
             (Call::FreeInstance, State::Instantiated),
         ];
         for (call, state) in sequence {
-            assert!(
-                call.allowed_in(ME, state),
-                "{} in {}",
-                call.name(),
-                state.name()
-            );
+            assert!(call.allowed_in(ME, state), "{} in {}", call.name(), state.name());
         }
     }
 

@@ -127,10 +127,7 @@ impl Variable {
             causality,
             variability,
             initial: None,
-            ty: Type::Integer {
-                min: None,
-                max: None,
-            },
+            ty: Type::Integer { min: None, max: None },
             start: Start::None,
         }
     }
@@ -151,11 +148,7 @@ impl Variable {
     }
 
     pub const fn with_display_unit(mut self, display: &'static str) -> Variable {
-        if let Type::Real {
-            ref mut display_unit,
-            ..
-        } = self.ty
-        {
+        if let Type::Real { ref mut display_unit, .. } = self.ty {
             *display_unit = Some(display);
         }
         self
@@ -176,21 +169,14 @@ impl Variable {
     }
 
     pub const fn with_nominal(mut self, value: f64) -> Variable {
-        if let Type::Real {
-            ref mut nominal, ..
-        } = self.ty
-        {
+        if let Type::Real { ref mut nominal, .. } = self.ty {
             *nominal = Some(value);
         }
         self
     }
 
     pub const fn with_integer_range(mut self, lo: i32, hi: i32) -> Variable {
-        if let Type::Integer {
-            ref mut min,
-            ref mut max,
-        } = self.ty
-        {
+        if let Type::Integer { ref mut min, ref mut max } = self.ty {
             *min = Some(lo);
             *max = Some(hi);
         }
@@ -199,11 +185,7 @@ impl Variable {
 
     /// Marks this Real variable as the time derivative of the Real variable `state`.
     pub const fn derivative_of(mut self, state: u32) -> Variable {
-        if let Type::Real {
-            ref mut derivative_of,
-            ..
-        } = self.ty
-        {
+        if let Type::Real { ref mut derivative_of, .. } = self.ty {
             *derivative_of = Some(state);
         }
         self
@@ -217,10 +199,8 @@ impl Variable {
     pub fn settable_during_initialization(&self) -> bool {
         match self.causality {
             Causality::Input | Causality::Parameter => self.variability != Variability::Constant,
-            _ => {
-                matches!(self.initial, Some(Initial::Exact) | Some(Initial::Approx))
-                    && self.variability != Variability::Constant
-            }
+            _ => matches!(self.initial, Some(Initial::Exact) | Some(Initial::Approx))
+                && self.variability != Variability::Constant,
         }
     }
 
@@ -338,9 +318,7 @@ pub struct ModelInfo {
 
 impl ModelInfo {
     fn find(&self, is_type: fn(&Type) -> bool, vr: u32) -> Option<&'static Variable> {
-        self.variables
-            .iter()
-            .find(|v| is_type(&v.ty) && v.value_reference == vr)
+        self.variables.iter().find(|v| is_type(&v.ty) && v.value_reference == vr)
     }
 
     pub fn real(&self, vr: u32) -> Option<&'static Variable> {
@@ -386,9 +364,7 @@ impl ModelInfo {
         self.states
             .iter()
             .map(|&vr| match self.real(vr).map(|v| v.ty) {
-                Some(Type::Real {
-                    nominal: Some(n), ..
-                }) => n,
+                Some(Type::Real { nominal: Some(n), .. }) => n,
                 _ => 1.0,
             })
             .collect()
@@ -436,12 +412,7 @@ impl Store {
     /// A store holding the start values of `info` (zero where a variable has none).
     pub fn with_start_values(info: &ModelInfo) -> Store {
         let (nr, ni, nb) = info.store_sizes();
-        let mut store = Store {
-            reals: vec![0.0; nr],
-            integers: vec![0; ni],
-            booleans: vec![false; nb],
-            trig: SinCosMemo::default(),
-        };
+        let mut store = Store { reals: vec![0.0; nr], integers: vec![0; ni], booleans: vec![false; nb], trig: SinCosMemo::default() };
         for v in info.variables {
             let i = v.value_reference as usize;
             match v.start {
@@ -465,18 +436,7 @@ impl Store {
 /// The same content always gives the same GUID, and a model description is refused by a
 /// binary built from other content.
 pub fn content_guid(bytes: &[u8]) -> String {
-    let fnv1a = |basis: u64| {
-        bytes.iter().fold(basis, |h, &b| {
-            (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-        })
-    };
+    let fnv1a = |basis: u64| bytes.iter().fold(basis, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3));
     let (a, b) = (fnv1a(0xcbf2_9ce4_8422_2325), fnv1a(0x6c62_272e_07bb_0142));
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        a >> 32,
-        (a >> 16) & 0xffff,
-        a & 0xffff,
-        b >> 48,
-        b & 0xffff_ffff_ffff
-    )
+    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
 }

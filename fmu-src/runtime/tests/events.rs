@@ -14,29 +14,13 @@ use std::cell::RefCell;
 use std::path::Path;
 
 use fmu_runtime::{
-    Causality, DefaultExperiment, EventUpdate, Integrator, LinearForm, Model, ModelInfo, Slave,
-    Status, Store, Variability, Variable,
+    Causality, DefaultExperiment, EventUpdate, Integrator, LinearForm, Model, ModelInfo, Slave, Status, Store, Variability,
+    Variable,
 };
 
 static VARIABLES: [Variable; 2] = [
-    Variable::real(
-        "x",
-        0,
-        Causality::Output,
-        Variability::Continuous,
-        "m",
-        "position",
-    )
-    .with_start(0.0),
-    Variable::real(
-        "v",
-        1,
-        Causality::Output,
-        Variability::Continuous,
-        "m/s",
-        "velocity",
-    )
-    .with_start(0.0),
+    Variable::real("x", 0, Causality::Output, Variability::Continuous, "m", "position").with_start(0.0),
+    Variable::real("v", 1, Causality::Output, Variability::Continuous, "m/s", "velocity").with_start(0.0),
 ];
 
 const fn info(name: &'static str, event_indicators: usize) -> ModelInfo {
@@ -49,12 +33,7 @@ const fn info(name: &'static str, event_indicators: usize) -> ModelInfo {
         version: "1",
         variables: &VARIABLES,
         units: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-10,
-            step_size: 1e-2,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-10, step_size: 1e-2 },
         states: &[0, 1],
         dependencies: &[],
         event_indicators,
@@ -83,13 +62,7 @@ struct Stop {
 
 impl Stop {
     fn new(linear: bool) -> Stop {
-        Stop {
-            omega: 40.0,
-            e: 0.8,
-            linear,
-            iterate_forever: false,
-            impacts: RefCell::new(Vec::new()),
-        }
+        Stop { omega: 40.0, e: 0.8, linear, iterate_forever: false, impacts: RefCell::new(Vec::new()) }
     }
 
     /// The k-th impact time (k from 0).
@@ -136,16 +109,8 @@ impl Model for Stop {
     fn event_indicators(&self, _store: &Store, _t: f64, x: &[f64], z: &mut [f64]) {
         z[0] = x[0];
     }
-    fn event_update(
-        &self,
-        _store: &mut Store,
-        t: f64,
-        x: &mut [f64],
-    ) -> Result<EventUpdate, String> {
-        let mut update = EventUpdate {
-            iterate: self.iterate_forever,
-            ..EventUpdate::default()
-        };
+    fn event_update(&self, _store: &mut Store, t: f64, x: &mut [f64]) -> Result<EventUpdate, String> {
+        let mut update = EventUpdate { iterate: self.iterate_forever, ..EventUpdate::default() };
         if x[0] <= 0.0 && x[1] < 0.0 {
             // At the stop, leaving it: the smallest positive position keeps the indicator in
             // the domain it leaves the stop into.
@@ -168,12 +133,7 @@ struct Kicks {
 
 impl Kicks {
     fn new(linear: bool) -> Kicks {
-        Kicks {
-            period: 0.0137,
-            linear,
-            terminate_after: None,
-            kicks: RefCell::new(Vec::new()),
-        }
+        Kicks { period: 0.0137, linear, terminate_after: None, kicks: RefCell::new(Vec::new()) }
     }
 
     fn kick(&self, k: usize) -> f64 {
@@ -213,20 +173,11 @@ impl Model for Kicks {
         }
         Some(self.kick(k))
     }
-    fn event_update(
-        &self,
-        _store: &mut Store,
-        t: f64,
-        x: &mut [f64],
-    ) -> Result<EventUpdate, String> {
+    fn event_update(&self, _store: &mut Store, t: f64, x: &mut [f64]) -> Result<EventUpdate, String> {
         x[1] += 1.0;
         let mut kicks = self.kicks.borrow_mut();
         kicks.push(t);
-        Ok(EventUpdate {
-            states_changed: true,
-            terminate: Some(kicks.len()) == self.terminate_after,
-            ..EventUpdate::default()
-        })
+        Ok(EventUpdate { states_changed: true, terminate: Some(kicks.len()) == self.terminate_after, ..EventUpdate::default() })
     }
 }
 
@@ -239,9 +190,7 @@ const INTEGRATORS: [(Integrator, bool, &str); 3] = [
 fn initialized<M: Model>(model: M, integrator: Integrator, stop_time: f64) -> Slave<M> {
     let mut slave = Slave::with_model(model, "events", None, false);
     slave.set_integrator(integrator);
-    slave
-        .setup_experiment(Some(1e-10), 0.0, Some(stop_time))
-        .unwrap();
+    slave.setup_experiment(Some(1e-10), 0.0, Some(stop_time)).unwrap();
     slave.enter_initialization_mode().unwrap();
     slave.exit_initialization_mode().unwrap();
     slave
@@ -257,46 +206,24 @@ fn impacts_against_a_stop_are_at_the_analytic_times() {
             let mut most_in_one_step = 0;
             for i in 0..steps {
                 let before = slave.model().impacts.borrow().len();
-                slave
-                    .do_step(i as f64 * step, step)
-                    .unwrap_or_else(|e| panic!("{name}, step {step}: {e}"));
-                most_in_one_step =
-                    most_in_one_step.max(slave.model().impacts.borrow().len() - before);
+                slave.do_step(i as f64 * step, step).unwrap_or_else(|e| panic!("{name}, step {step}: {e}"));
+                most_in_one_step = most_in_one_step.max(slave.model().impacts.borrow().len() - before);
             }
             let model = slave.model();
             let impacts = model.impacts.borrow();
-            let worst = impacts
-                .iter()
-                .enumerate()
-                .map(|(k, &t)| (t - model.impact(k)).abs())
-                .fold(0.0, f64::max);
-            eprintln!(
-                "{name}, step {step}: {} impacts within {worst:.1e} s of the analytic times",
-                impacts.len()
-            );
+            let worst = impacts.iter().enumerate().map(|(k, &t)| (t - model.impact(k)).abs()).fold(0.0, f64::max);
+            eprintln!("{name}, step {step}: {} impacts within {worst:.1e} s of the analytic times", impacts.len());
             let expected = (0..).take_while(|&k| model.impact(k) <= t_end).count();
-            assert_eq!(
-                impacts.len(),
-                expected,
-                "{name}, step {step}: impacts {impacts:?}"
-            );
+            assert_eq!(impacts.len(), expected, "{name}, step {step}: impacts {impacts:?}");
             for (k, &t) in impacts.iter().enumerate() {
-                assert!(
-                    (t - model.impact(k)).abs() <= 1e-9,
-                    "{name}, step {step}: impact {k} at {t}, analytic {}",
-                    model.impact(k)
-                );
+                assert!((t - model.impact(k)).abs() <= 1e-9, "{name}, step {step}: impact {k} at {t}, analytic {}", model.impact(k));
             }
             if step == 0.1 {
                 // Impacts are π/ω = 0.0785 s apart: some step of 0.1 s holds two.
                 assert_eq!(most_in_one_step, 2, "{name}");
             }
             let x = slave.continuous_state()[0];
-            assert!(
-                (x - model.position(t_end)).abs() < 1e-7,
-                "{name}, step {step}: x = {x}, analytic {}",
-                model.position(t_end)
-            );
+            assert!((x - model.position(t_end)).abs() < 1e-7, "{name}, step {step}: x = {x}, analytic {}", model.position(t_end));
         }
     }
 }
@@ -309,27 +236,15 @@ fn time_events_land_exactly() {
             let mut slave = initialized(Kicks::new(linear), integrator, t_end);
             let steps = (t_end / step).round() as usize;
             for i in 0..steps {
-                slave
-                    .do_step(i as f64 * step, step)
-                    .unwrap_or_else(|e| panic!("{name}, step {step}: {e}"));
+                slave.do_step(i as f64 * step, step).unwrap_or_else(|e| panic!("{name}, step {step}: {e}"));
             }
             let model = slave.model();
             let kicks = model.kicks.borrow();
-            let expected: Vec<f64> = (1..)
-                .map(|k| model.kick(k))
-                .take_while(|&t| t <= slave.time())
-                .collect();
-            assert_eq!(
-                *kicks, expected,
-                "{name}, step {step}: time events at exactly k·T"
-            );
+            let expected: Vec<f64> = (1..).map(|k| model.kick(k)).take_while(|&t| t <= slave.time()).collect();
+            assert_eq!(*kicks, expected, "{name}, step {step}: time events at exactly k·T");
             let t = slave.time();
             let x = t + expected.iter().map(|&tk| t - tk).sum::<f64>();
-            assert!(
-                (slave.continuous_state()[0] - x).abs() < 1e-12,
-                "{name}, step {step}: {} vs {x}",
-                slave.continuous_state()[0]
-            );
+            assert!((slave.continuous_state()[0] - x).abs() < 1e-12, "{name}, step {step}: {} vs {x}", slave.continuous_state()[0]);
         }
     }
 }
@@ -343,19 +258,13 @@ fn terminate_ends_the_step_at_the_event() {
         assert!(!slave.terminated().unwrap());
         let e = slave.do_step(0.0, 0.1).unwrap_err();
         assert_eq!(e.status, Status::Discard, "{name}: {e}");
-        assert!(
-            e.message.contains("terminated the simulation"),
-            "{name}: {e}"
-        );
+        assert!(e.message.contains("terminated the simulation"), "{name}: {e}");
         let at = 3.0 * 0.0137;
         assert_eq!(slave.last_successful_time().unwrap(), at, "{name}");
         assert!(slave.terminated().unwrap(), "{name}");
         let x = slave.continuous_state();
         // Moved at 1, 2, 3 m/s between the kicks, and kicked to 4 m/s at the end.
-        assert!(
-            (x[0] - 0.0137 * 6.0).abs() < 1e-12 && x[1] == 4.0,
-            "{name}: {x:?}"
-        );
+        assert!((x[0] - 0.0137 * 6.0).abs() < 1e-12 && x[1] == 4.0, "{name}: {x:?}");
     }
 }
 
@@ -367,10 +276,7 @@ fn endless_event_iteration_is_discarded_at_the_event() {
         let mut slave = initialized(model, integrator, 1.0);
         let e = slave.do_step(0.0, 0.1).unwrap_err();
         assert_eq!(e.status, Status::Discard, "{name}: {e}");
-        assert!(
-            e.message.contains("did not settle after 100 updates"),
-            "{name}: {e}"
-        );
+        assert!(e.message.contains("did not settle after 100 updates"), "{name}: {e}");
         let at = slave.last_successful_time().unwrap();
         assert!((at - slave.model().impact(0)).abs() < 1e-9, "{name}: {at}");
         // The state is that before the update: at the stop, still moving into it.

@@ -12,9 +12,7 @@ use std::sync::{Arc, Mutex};
 
 use fmu_runtime::logging::LogSink;
 use fmu_runtime::variables::{Causality::*, Initial, Variability::*};
-use fmu_runtime::{
-    DefaultExperiment, LinearForm, Model, ModelInfo, Slave, Status, Store, Variable,
-};
+use fmu_runtime::{DefaultExperiment, LinearForm, Model, ModelInfo, Slave, Status, Store, Variable};
 
 const X: u32 = 0;
 const U: u32 = 1;
@@ -27,19 +25,11 @@ const C: f64 = 0.5;
 const X0: f64 = 1.0;
 
 static VARIABLES: [Variable; 5] = [
-    Variable::real("x", X, Local, Continuous, "1", "state")
-        .with_initial(Initial::Exact)
-        .with_start(X0),
-    Variable::real("u", U, Input, Continuous, "1", "input")
-        .with_start(1.0)
-        .with_min(0.0),
+    Variable::real("x", X, Local, Continuous, "1", "state").with_initial(Initial::Exact).with_start(X0),
+    Variable::real("u", U, Input, Continuous, "1", "input").with_start(1.0).with_min(0.0),
     Variable::real("y", Y, Output, Continuous, "1", "output").with_initial(Initial::Calculated),
-    Variable::real("der(x)", DER_X, Local, Continuous, "1", "")
-        .with_initial(Initial::Calculated)
-        .derivative_of(X),
-    Variable::real("p", P, Parameter, Fixed, "1", "parameter")
-        .with_initial(Initial::Exact)
-        .with_start(1.0),
+    Variable::real("der(x)", DER_X, Local, Continuous, "1", "").with_initial(Initial::Calculated).derivative_of(X),
+    Variable::real("p", P, Parameter, Fixed, "1", "parameter").with_initial(Initial::Exact).with_start(1.0),
 ];
 
 const fn info(name: &'static str) -> ModelInfo {
@@ -52,12 +42,7 @@ const fn info(name: &'static str) -> ModelInfo {
         version: "1",
         variables: &VARIABLES,
         units: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-8,
-            step_size: 0.01,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-8, step_size: 0.01 },
         states: &[X],
         dependencies: &[],
         event_indicators: 0,
@@ -139,9 +124,7 @@ type Messages = Arc<Mutex<Vec<(Status, String)>>>;
 fn started<M: Model + Default>(tolerance: f64) -> (Slave<M>, Messages) {
     let messages: Messages = Arc::default();
     let sink = messages.clone();
-    let sink: LogSink = Box::new(move |status, _category: &str, message: &str| {
-        sink.lock().unwrap().push((status, message.to_owned()))
-    });
+    let sink: LogSink = Box::new(move |status, _category: &str, message: &str| sink.lock().unwrap().push((status, message.to_owned())));
     let mut s = Slave::<M>::new("test", Some(sink), false);
     s.setup_experiment(Some(tolerance), 0.0, None).unwrap();
     s.enter_initialization_mode().unwrap();
@@ -180,11 +163,7 @@ fn a_ramp_on_the_exact_path_is_integrated_exactly() {
     let (mut s, _) = started::<Lag>(1e-8);
     run(&mut s, u0, r, 0.1, 1.0, true);
     let x = get(&mut s, X);
-    assert!(
-        (x - lag_exact(u0, r, 1.0)).abs() < 1e-13,
-        "{x} vs {}",
-        lag_exact(u0, r, 1.0)
-    );
+    assert!((x - lag_exact(u0, r, 1.0)).abs() < 1e-13, "{x} vs {}", lag_exact(u0, r, 1.0));
     // After the step the input holds the ramp's end value and its derivative is consumed.
     assert!((get(&mut s, U) - (u0 + r * 1.0)).abs() < 1e-13);
     assert_eq!(s.input_derivative(U), 0.0);
@@ -217,11 +196,7 @@ fn output_derivative_includes_the_input_derivative() {
     s.get_real_output_derivatives(&[Y], &[1], &mut dy).unwrap();
     let x = get(&mut s, X);
     let expected = -A * x + 2.0 + C * 4.0;
-    assert!(
-        (dy[0] - expected).abs() < 1e-7 * expected.abs(),
-        "{} vs {expected}",
-        dy[0]
-    );
+    assert!((dy[0] - expected).abs() < 1e-7 * expected.abs(), "{} vs {expected}", dy[0]);
 }
 
 #[test]
@@ -231,18 +206,10 @@ fn a_ramp_leaving_the_input_range_rejects_the_step() {
     let before = (s.continuous_state().to_vec(), s.time());
     let e = s.do_step(0.0, 0.1).unwrap_err();
     assert_eq!(e.status, Status::Error);
-    assert!(
-        e.message.contains("\"u\"") && e.message.contains("range"),
-        "{}",
-        e.message
-    );
+    assert!(e.message.contains("\"u\"") && e.message.contains("range"), "{}", e.message);
     assert_eq!((s.continuous_state().to_vec(), s.time()), before);
     assert_eq!(messages.lock().unwrap().len(), 1);
-    assert_eq!(
-        s.input_derivative(U),
-        -20.0,
-        "a rejected step keeps the derivative"
-    );
+    assert_eq!(s.input_derivative(U), -20.0, "a rejected step keeps the derivative");
 }
 
 #[test]
@@ -259,42 +226,19 @@ fn bad_input_derivatives_are_rejected_and_change_nothing() {
         (&[U], &[1], &[f64::NAN], "not a finite number"),
     ];
     for (i, (vrs, orders, values, why)) in cases.iter().enumerate() {
-        let e = s
-            .set_real_input_derivatives(vrs, orders, values)
-            .unwrap_err();
+        let e = s.set_real_input_derivatives(vrs, orders, values).unwrap_err();
         assert_eq!(e.status, Status::Error);
-        assert!(
-            e.message.starts_with("fmi2SetRealInputDerivatives") && e.message.contains(why),
-            "{}",
-            e.message
-        );
-        assert_eq!(
-            messages.lock().unwrap().len(),
-            i + 1,
-            "one message per rejected call"
-        );
+        assert!(e.message.starts_with("fmi2SetRealInputDerivatives") && e.message.contains(why), "{}", e.message);
+        assert_eq!(messages.lock().unwrap().len(), i + 1, "one message per rejected call");
         assert_eq!(s.input_derivative(U), 1.5, "nothing changed");
     }
-    let e = s
-        .set_real_input_derivatives(&[U], &[1, 1], &[1.0])
-        .unwrap_err();
+    let e = s.set_real_input_derivatives(&[U], &[1, 1], &[1.0]).unwrap_err();
     assert_eq!(e.status, Status::Error);
     // Output derivatives: not an output, bad orders.
     let mut v = [7.0];
-    for (vr, order, why) in [
-        (U, 1, "not an output"),
-        (99, 1, "value reference 99"),
-        (Y, 0, "order 0"),
-        (Y, 2, "order 2"),
-    ] {
-        let e = s
-            .get_real_output_derivatives(&[vr], &[order], &mut v)
-            .unwrap_err();
-        assert!(
-            e.message.starts_with("fmi2GetRealOutputDerivatives") && e.message.contains(why),
-            "{}",
-            e.message
-        );
+    for (vr, order, why) in [(U, 1, "not an output"), (99, 1, "value reference 99"), (Y, 0, "order 0"), (Y, 2, "order 2")] {
+        let e = s.get_real_output_derivatives(&[vr], &[order], &mut v).unwrap_err();
+        assert!(e.message.starts_with("fmi2GetRealOutputDerivatives") && e.message.contains(why), "{}", e.message);
         assert_eq!(v[0], 7.0);
     }
 }

@@ -10,9 +10,7 @@ use std::path::Path;
 
 use fmu_runtime::logging::LogSink;
 use fmu_runtime::variables::{Causality::*, Initial, Variability::*};
-use fmu_runtime::{
-    DefaultExperiment, LinearForm, Model, ModelInfo, Slave, Status, Store, Variable,
-};
+use fmu_runtime::{DefaultExperiment, LinearForm, Model, ModelInfo, Slave, Status, Store, Variable};
 
 const X: u32 = 0;
 const Y: u32 = 1;
@@ -20,14 +18,9 @@ const DER_X: u32 = 2;
 const GAIN: f64 = 1e300;
 
 static VARIABLES: [Variable; 3] = [
-    Variable::real("x", X, Local, Continuous, "1", "state")
-        .with_initial(Initial::Exact)
-        .with_start(1.0)
-        .with_nominal(1.0),
+    Variable::real("x", X, Local, Continuous, "1", "state").with_initial(Initial::Exact).with_start(1.0).with_nominal(1.0),
     Variable::real("y", Y, Output, Continuous, "1", "1e300 x").with_initial(Initial::Calculated),
-    Variable::real("der(x)", DER_X, Local, Continuous, "1", "")
-        .with_initial(Initial::Calculated)
-        .derivative_of(X),
+    Variable::real("der(x)", DER_X, Local, Continuous, "1", "").with_initial(Initial::Calculated).derivative_of(X),
 ];
 
 static GROWTH: ModelInfo = ModelInfo {
@@ -39,12 +32,7 @@ static GROWTH: ModelInfo = ModelInfo {
     version: "1",
     variables: &VARIABLES,
     units: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 30.0,
-        tolerance: 1e-8,
-        step_size: 1.0,
-    },
+    default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 30.0, tolerance: 1e-8, step_size: 1.0 },
     states: &[X],
     dependencies: &[],
     event_indicators: 0,
@@ -91,20 +79,10 @@ fn run_until_refused(mut s: Slave<Growth>) -> (Status, String, f64, u64, u64) {
     for k in 0..30 {
         let before = s.continuous_state()[0];
         if let Err(e) = s.do_step(k as f64, 1.0) {
-            assert_eq!(
-                s.continuous_state()[0].to_bits(),
-                before.to_bits(),
-                "the state is the step's start"
-            );
+            assert_eq!(s.continuous_state()[0].to_bits(), before.to_bits(), "the state is the step's start");
             let mut y = [0.0];
             s.get_real(&[Y], &mut y).unwrap();
-            return (
-                e.status,
-                e.message,
-                s.time(),
-                s.continuous_state()[0].to_bits(),
-                y[0].to_bits(),
-            );
+            return (e.status, e.message, s.time(), s.continuous_state()[0].to_bits(), y[0].to_bits());
         }
     }
     panic!("no step refused");

@@ -106,10 +106,7 @@ mod problems {
         let b = (-vp0 - l1 * (1.0 - xp0)) / (l2 - l1);
         let a = 1.0 - xp0 - b;
         let [xp, vp] = particular(t);
-        [
-            xp + a * (l1 * t).exp() + b * (l2 * t).exp(),
-            vp + a * l1 * (l1 * t).exp() + b * l2 * (l2 * t).exp(),
-        ]
+        [xp + a * (l1 * t).exp() + b * (l2 * t).exp(), vp + a * l1 * (l1 * t).exp() + b * l2 * (l2 * t).exp()]
     }
 
     /// A unit mass on a spring of 10⁶ N/m with a damper of 10⁶ N·s/m, forced by `C·sin t`: an
@@ -169,10 +166,7 @@ fn atol(p: &Problem, rtol: f64) -> Vec<f64> {
 
 /// Largest relative deviation from the reference over the components.
 fn relative_error(p: &Problem, y: &[f64]) -> f64 {
-    y.iter()
-        .zip(&p.reference)
-        .map(|(y, r)| ((y - r) / r).abs())
-        .fold(0.0, f64::max)
+    y.iter().zip(&p.reference).map(|(y, r)| ((y - r) / r).abs()).fold(0.0, f64::max)
 }
 
 /// The implicit method on `p` at `rtol`, with the problem's Jacobian or finite differences.
@@ -197,19 +191,12 @@ fn the_spring_solution_solves_its_equation() {
     // Central differences with a step well inside the fast mode's time scale of 1 µs.
     for t in [1e-6, 1e-5, 1e-3, 0.5, 3.0, 10.0] {
         let dt = 1e-10;
-        let (a, b) = (
-            problems::spring_solution(t - dt),
-            problems::spring_solution(t + dt),
-        );
+        let (a, b) = (problems::spring_solution(t - dt), problems::spring_solution(t + dt));
         let mut f = [0.0; 2];
         (p.f)(t, &problems::spring_solution(t), &mut f);
         for i in 0..2 {
             let derivative = (b[i] - a[i]) / (2.0 * dt);
-            assert!(
-                (derivative - f[i]).abs() < 1e-5 * f[i].abs().max(1.0),
-                "t {t}, component {i}: {derivative} vs {}",
-                f[i]
-            );
+            assert!((derivative - f[i]).abs() < 1e-5 * f[i].abs().max(1.0), "t {t}, component {i}: {derivative} vs {}", f[i]);
         }
     }
 }
@@ -220,16 +207,8 @@ fn implicit_method_meets_the_tolerance_on_every_problem() {
         for analytic in [true, false] {
             let (y, stats) = implicit(&p, 1e-6, analytic);
             let error = relative_error(&p, &y);
-            eprintln!(
-                "{} (analytic Jacobian: {analytic}): relative error {error:.2e}, {stats:?}",
-                p.name
-            );
-            assert!(
-                error < 1e-4,
-                "{}: {y:?} vs {:?}, relative error {error:e}",
-                p.name,
-                p.reference
-            );
+            eprintln!("{} (analytic Jacobian: {analytic}): relative error {error:.2e}, {stats:?}", p.name);
+            assert!(error < 1e-4, "{}: {y:?} vs {:?}, relative error {error:e}", p.name, p.reference);
         }
     }
 }
@@ -242,43 +221,18 @@ fn implicit_method_meets_the_tolerance_on_every_problem() {
 fn error_falls_with_the_tolerance() {
     for p in problems::all() {
         let tolerances = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9];
-        let errors: Vec<f64> = tolerances
-            .iter()
-            .map(|&tol| relative_error(&p, &implicit(&p, tol, true).0))
-            .collect();
-        let (xs, ys): (Vec<f64>, Vec<f64>) = tolerances
-            .iter()
-            .zip(&errors)
-            .map(|(t, e)| (t.log10(), e.log10()))
-            .unzip();
+        let errors: Vec<f64> = tolerances.iter().map(|&tol| relative_error(&p, &implicit(&p, tol, true).0)).collect();
+        let (xs, ys): (Vec<f64>, Vec<f64>) = tolerances.iter().zip(&errors).map(|(t, e)| (t.log10(), e.log10())).unzip();
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
         let (mx, my) = (mean(&xs), mean(&ys));
-        let slope = xs
-            .iter()
-            .zip(&ys)
-            .map(|(x, y)| (x - mx) * (y - my))
-            .sum::<f64>()
+        let slope = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
             / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
-        eprintln!(
-            "{}: relative errors {:?} at rtol 1e-4 ... 1e-9; fitted slope {slope:.2}",
-            p.name,
-            errors
-                .iter()
-                .map(|e| format!("{e:.1e}"))
-                .collect::<Vec<_>>()
-        );
+        eprintln!("{}: relative errors {:?} at rtol 1e-4 ... 1e-9; fitted slope {slope:.2}",
+            p.name, errors.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>());
         for (&tol, &error) in tolerances.iter().zip(&errors) {
-            assert!(
-                error < 100.0 * tol,
-                "{} at rtol {tol:e}: relative error {error:e}",
-                p.name
-            );
+            assert!(error < 100.0 * tol, "{} at rtol {tol:e}: relative error {error:e}", p.name);
         }
-        assert!(
-            (0.7..1.3).contains(&slope),
-            "{}: slope {slope}, errors {errors:?}",
-            p.name
-        );
+        assert!((0.7..1.3).contains(&slope), "{}: slope {slope}, errors {errors:?}", p.name);
     }
 }
 
@@ -296,16 +250,9 @@ fn explicit_pair_needs_over_100_times_the_steps() {
         let explicit_stats = dopri5.integrate(p.f, 0.0, p.t_end, &mut y).unwrap();
         let steps = |s: &Stats| (s.accepted + s.rejected) as f64;
         let ratio = steps(&explicit_stats) / steps(&implicit_stats);
-        eprintln!(
-            "{}: Dormand-Prince {explicit_stats:?}, Rodas {implicit_stats:?}, ratio {ratio:.0}",
-            p.name
-        );
+        eprintln!("{}: Dormand-Prince {explicit_stats:?}, Rodas {implicit_stats:?}, ratio {ratio:.0}", p.name);
         assert!(ratio > 100.0, "{}: ratio {ratio}", p.name);
-        assert!(
-            relative_error(&p, &y) < 1e-3 && relative_error(&p, &y_implicit) < 1e-4,
-            "{}: {y:?}, {y_implicit:?}",
-            p.name
-        );
+        assert!(relative_error(&p, &y) < 1e-3 && relative_error(&p, &y_implicit) < 1e-4, "{}: {y:?}, {y_implicit:?}", p.name);
     }
 }
 
@@ -327,9 +274,7 @@ mod kinetics {
 
     use fmu_runtime::logging::LogSink;
     use fmu_runtime::variables::{Causality::*, Initial, Variability::*};
-    use fmu_runtime::{
-        DefaultExperiment, Integrator, Model, ModelInfo, Slave, Status, Store, Variable,
-    };
+    use fmu_runtime::{DefaultExperiment, Integrator, Model, ModelInfo, Slave, Status, Store, Variable};
     use nalgebra::DMatrix;
 
     use super::problems;
@@ -354,15 +299,11 @@ mod kinetics {
     }
 
     const fn rate(name: &'static str, vr: u32, start: f64) -> Variable {
-        Variable::real(name, vr, Parameter, Fixed, "1/s", "Rate constant")
-            .with_initial(Initial::Exact)
-            .with_start(start)
+        Variable::real(name, vr, Parameter, Fixed, "1/s", "Rate constant").with_initial(Initial::Exact).with_start(start)
     }
 
     const fn derivative(name: &'static str, vr: u32, of: u32) -> Variable {
-        Variable::real(name, vr, Local, Continuous, "1/s", "")
-            .with_initial(Initial::Calculated)
-            .derivative_of(of)
+        Variable::real(name, vr, Local, Continuous, "1/s", "").with_initial(Initial::Calculated).derivative_of(of)
     }
 
     static VARIABLES: [Variable; 9] = [
@@ -386,12 +327,7 @@ mod kinetics {
         version: "1",
         variables: &VARIABLES,
         units: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 40.0,
-            tolerance: 1e-6,
-            step_size: 0.4,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 40.0, tolerance: 1e-6, step_size: 0.4 },
         states: &[vr::Y1, vr::Y2, vr::Y3],
         dependencies: &[],
         event_indicators: 0,
@@ -410,11 +346,7 @@ mod kinetics {
     }
 
     fn rates(store: &Store) -> [f64; 3] {
-        [
-            store.reals[vr::K1 as usize],
-            store.reals[vr::K2 as usize],
-            store.reals[vr::K3 as usize],
-        ]
+        [store.reals[vr::K1 as usize], store.reals[vr::K2 as usize], store.reals[vr::K3 as usize]]
     }
 
     impl Model for Robertson {
@@ -450,14 +382,7 @@ mod kinetics {
         fn calculate_values(&self, store: &mut Store, t: f64, x: &[f64]) {
             let mut dx = [0.0; 3];
             self.derivatives(store, t, x, &mut dx);
-            for (i, (vr, der)) in [
-                (vr::Y1, vr::DER_Y1),
-                (vr::Y2, vr::DER_Y2),
-                (vr::Y3, vr::DER_Y3),
-            ]
-            .into_iter()
-            .enumerate()
-            {
+            for (i, (vr, der)) in [(vr::Y1, vr::DER_Y1), (vr::Y2, vr::DER_Y2), (vr::Y3, vr::DER_Y3)].into_iter().enumerate() {
                 store.reals[vr as usize] = x[i];
                 store.reals[der as usize] = dx[i];
             }
@@ -478,18 +403,11 @@ mod kinetics {
     pub type Log = Arc<Mutex<Vec<(Status, String, String)>>>;
 
     /// An initialized slave of `model` with `rates` set, logging everything into the returned log.
-    pub fn slave(
-        model: Robertson,
-        integrator: Integrator,
-        rates: [f64; 3],
-    ) -> (Slave<Robertson>, Log) {
+    pub fn slave(model: Robertson, integrator: Integrator, rates: [f64; 3]) -> (Slave<Robertson>, Log) {
         let log: Log = Arc::default();
         let sink_log = log.clone();
         let sink: LogSink = Box::new(move |status, category, message| {
-            sink_log
-                .lock()
-                .unwrap()
-                .push((status, category.to_owned(), message.to_owned()))
+            sink_log.lock().unwrap().push((status, category.to_owned(), message.to_owned()))
         });
         let mut s = Slave::with_model(model, "robertson", Some(sink), true);
         s.set_integrator(integrator);
@@ -504,8 +422,7 @@ mod kinetics {
     pub fn run(s: &mut Slave<Robertson>, h: f64, t_end: f64) -> Vec<f64> {
         let n = (t_end / h).round() as usize;
         for i in 0..n {
-            s.do_step(i as f64 * h, h)
-                .unwrap_or_else(|e| panic!("step {i}: {e}"));
+            s.do_step(i as f64 * h, h).unwrap_or_else(|e| panic!("step {i}: {e}"));
         }
         let mut y = vec![0.0; 3];
         s.get_real(&[vr::Y1, vr::Y2, vr::Y3], &mut y).unwrap();
@@ -513,12 +430,7 @@ mod kinetics {
     }
 
     pub fn messages(log: &Log, category: &str) -> Vec<String> {
-        log.lock()
-            .unwrap()
-            .iter()
-            .filter(|(_, c, _)| c == category)
-            .map(|(_, _, m)| m.clone())
-            .collect()
+        log.lock().unwrap().iter().filter(|(_, c, _)| c == category).map(|(_, _, m)| m.clone()).collect()
     }
 }
 
@@ -535,32 +447,15 @@ mod through_slave {
     fn implicit_integration_matches_the_reference() {
         let reference = problems::robertson();
         for analytic in [true, false] {
-            let (mut s, log) = slave(
-                Robertson {
-                    analytic,
-                    ..Default::default()
-                },
-                Integrator::Implicit,
-                RATES,
-            );
+            let (mut s, log) = slave(Robertson { analytic, ..Default::default() }, Integrator::Implicit, RATES);
             let y = run(&mut s, 0.4, 40.0);
             let error = relative_error(&reference, &y);
             eprintln!("Slave, Implicit, analytic Jacobian {analytic}: relative error {error:.2e}");
             assert!(error < 1e-4, "{y:?}: relative error {error:e}");
             let solver = messages(&log, "logSolver");
             assert_eq!(solver.len(), 100);
-            let source = if analytic {
-                "Jacobians (the model's)"
-            } else {
-                "Jacobians (finite differences)"
-            };
-            assert!(
-                solver
-                    .iter()
-                    .all(|m| m.contains(": Rodas,") && m.contains(source)),
-                "{:?}",
-                &solver[..2]
-            );
+            let source = if analytic { "Jacobians (the model's)" } else { "Jacobians (finite differences)" };
+            assert!(solver.iter().all(|m| m.contains(": Rodas,") && m.contains(source)), "{:?}", &solver[..2]);
             assert_eq!(s.stiffness_detected_at(), None);
         }
     }
@@ -569,66 +464,29 @@ mod through_slave {
     fn automatic_switches_to_the_implicit_method_and_logs_it() {
         let reference = problems::robertson();
         for analytic in [true, false] {
-            let (mut s, log) = slave(
-                Robertson {
-                    analytic,
-                    ..Default::default()
-                },
-                Integrator::Automatic,
-                RATES,
-            );
+            let (mut s, log) = slave(Robertson { analytic, ..Default::default() }, Integrator::Automatic, RATES);
             let y = run(&mut s, 0.4, 40.0);
             let error = relative_error(&reference, &y);
-            let at = s
-                .stiffness_detected_at()
-                .expect("Automatic must find Robertson stiff");
+            let at = s.stiffness_detected_at().expect("Automatic must find Robertson stiff");
             eprintln!("Slave, Automatic, analytic Jacobian {analytic}: switched at t = {at:e}, relative error {error:.2e}");
             assert!(error < 1e-4, "{y:?}: relative error {error:e}");
-            assert!(
-                at < 0.4,
-                "the switch comes in the first communication step, not at {at}"
-            );
+            assert!(at < 0.4, "the switch comes in the first communication step, not at {at}");
             let solver = messages(&log, "logSolver");
-            let switches: Vec<_> = solver
-                .iter()
-                .filter(|m| m.contains("stiffness detected"))
-                .collect();
+            let switches: Vec<_> = solver.iter().filter(|m| m.contains("stiffness detected")).collect();
             assert_eq!(switches.len(), 1, "{solver:?}");
-            assert!(
-                switches[0].contains(&format!("t = {at}")) && switches[0].contains("Rodas"),
-                "{}",
-                switches[0]
-            );
-            assert!(
-                solver.iter().any(|m| m.contains("Dormand-Prince, ")
-                    && m.contains(&format!("to t = {at}, then Rodas"))),
-                "{solver:?}"
-            );
-            assert!(solver
-                .iter()
-                .skip_while(|m| !m.contains("stiffness detected"))
-                .skip(2)
-                .all(|m| m.contains(": Rodas,")));
+            assert!(switches[0].contains(&format!("t = {at}")) && switches[0].contains("Rodas"), "{}", switches[0]);
+            assert!(solver.iter().any(|m| m.contains("Dormand-Prince, ") && m.contains(&format!("to t = {at}, then Rodas"))), "{solver:?}");
+            assert!(solver.iter().skip_while(|m| !m.contains("stiffness detected")).skip(2).all(|m| m.contains(": Rodas,")));
         }
     }
 
     #[test]
     fn a_model_that_says_it_is_stiff_starts_implicit() {
-        let (mut s, log) = slave(
-            Robertson {
-                analytic: true,
-                says_stiff: true,
-                nan_after: None,
-            },
-            Integrator::Automatic,
-            RATES,
-        );
+        let (mut s, log) = slave(Robertson { analytic: true, says_stiff: true, nan_after: None }, Integrator::Automatic, RATES);
         let y = run(&mut s, 0.4, 40.0);
         assert!(relative_error(&problems::robertson(), &y) < 1e-4);
         assert_eq!(s.stiffness_detected_at(), None);
-        assert!(messages(&log, "logSolver")
-            .iter()
-            .all(|m| m.contains(": Rodas,")));
+        assert!(messages(&log, "logSolver").iter().all(|m| m.contains(": Rodas,")));
     }
 
     /// With slow rates the kinetics are not stiff: `Automatic` keeps Dormand–Prince throughout,
@@ -639,16 +497,11 @@ mod through_slave {
         let (mut s, log) = slave(Robertson::default(), Integrator::Automatic, mild);
         let y = run(&mut s, 0.4, 40.0);
         assert_eq!(s.stiffness_detected_at(), None);
-        assert!(messages(&log, "logSolver")
-            .iter()
-            .all(|m| m.contains(": Dormand-Prince,")));
+        assert!(messages(&log, "logSolver").iter().all(|m| m.contains(": Dormand-Prince,")));
         let (mut implicit, _) = slave(Robertson::default(), Integrator::Implicit, mild);
         let y_implicit = run(&mut implicit, 0.4, 40.0);
         for (a, b) in y.iter().zip(&y_implicit) {
-            assert!(
-                (a - b).abs() < 1e-5 * a.abs().max(1e-3),
-                "{y:?} vs {y_implicit:?}"
-            );
+            assert!((a - b).abs() < 1e-5 * a.abs().max(1e-3), "{y:?} vs {y_implicit:?}");
         }
     }
 
@@ -658,44 +511,25 @@ mod through_slave {
         let (mut s, log) = slave(Robertson::default(), Integrator::RungeKutta, RATES);
         s.do_step(0.0, 0.4).unwrap();
         assert_eq!(s.stiffness_detected_at(), None);
-        assert!(messages(&log, "logSolver")
-            .iter()
-            .all(|m| m.contains(": Dormand-Prince,") && !m.contains("Rodas")));
+        assert!(messages(&log, "logSolver").iter().all(|m| m.contains(": Dormand-Prince,") && !m.contains("Rodas")));
     }
 
     #[test]
     fn non_finite_derivative_gives_discard_with_the_last_successful_time() {
         for integrator in [Integrator::Implicit, Integrator::Automatic] {
-            let model = Robertson {
-                analytic: true,
-                says_stiff: false,
-                nan_after: Some(1.7),
-            };
+            let model = Robertson { analytic: true, says_stiff: false, nan_after: Some(1.7) };
             let (mut s, log) = slave(model, integrator, RATES);
             s.do_step(0.0, 1.0).unwrap();
             let err = s.do_step(1.0, 1.0).unwrap_err();
             assert_eq!(err.status, Status::Discard, "{err}");
-            assert!(
-                err.message.contains("NaN or infinite")
-                    && err.message.contains("last successful time"),
-                "{}",
-                err.message
-            );
+            assert!(err.message.contains("NaN or infinite") && err.message.contains("last successful time"), "{}", err.message);
             let t = s.last_successful_time().unwrap();
-            assert!(
-                t > 1.0 && t <= 1.7,
-                "{integrator:?}: last successful time {t}"
-            );
+            assert!(t > 1.0 && t <= 1.7, "{integrator:?}: last successful time {t}");
             assert_eq!(s.time(), t);
             let mut y = [0.0; 3];
             s.get_real(&[vr::Y1, vr::Y2, vr::Y3], &mut y).unwrap();
-            assert!(
-                y.iter().all(|v| v.is_finite()) && (y.iter().sum::<f64>() - 1.0).abs() < 1e-6,
-                "{y:?}"
-            );
-            assert!(messages(&log, "logStatusDiscard")
-                .iter()
-                .any(|m| m.contains("fmi2DoStep")));
+            assert!(y.iter().all(|v| v.is_finite()) && (y.iter().sum::<f64>() - 1.0).abs() < 1e-6, "{y:?}");
+            assert!(messages(&log, "logStatusDiscard").iter().any(|m| m.contains("fmi2DoStep")));
             assert!(s.do_step(t, 0.1).is_err(), "no step after a discarded one");
         }
     }

@@ -39,11 +39,7 @@ pub struct TableModel {
 pub fn load(resources: &Path) -> Result<(Table, Settings, String), String> {
     let (table_bytes, settings_bytes) = read(resources)?;
     let (table, settings) = parse(&table_bytes, &settings_bytes)?;
-    Ok((
-        table,
-        settings,
-        interface::guid(&table_bytes, &settings_bytes),
-    ))
+    Ok((table, settings, interface::guid(&table_bytes, &settings_bytes)))
 }
 
 /// The bytes of the two resource files.
@@ -57,10 +53,8 @@ fn read(resources: &Path) -> Result<(Vec<u8>, Vec<u8>), String> {
 
 /// The table and the settings from the bytes of their files.
 fn parse(table_bytes: &[u8], settings_bytes: &[u8]) -> Result<(Table, Settings), String> {
-    let table_text =
-        std::str::from_utf8(table_bytes).map_err(|_| format!("{TABLE_FILE} is not UTF-8"))?;
-    let settings_text =
-        std::str::from_utf8(settings_bytes).map_err(|_| format!("{SETTINGS_FILE} is not UTF-8"))?;
+    let table_text = std::str::from_utf8(table_bytes).map_err(|_| format!("{TABLE_FILE} is not UTF-8"))?;
+    let settings_text = std::str::from_utf8(settings_bytes).map_err(|_| format!("{SETTINGS_FILE} is not UTF-8"))?;
     let table = Table::parse(table_text).map_err(|e| format!("{TABLE_FILE}: {e}"))?;
     let settings = Settings::parse(settings_text)?;
     Ok((table, settings))
@@ -80,14 +74,11 @@ impl Model for TableModel {
     /// Reads the resource files at each instantiation and reuses the table and interface of
     /// an earlier instance with the same content, parsing and leaking only new content.
     fn instantiate(resources: Option<&Path>) -> Result<Self, String> {
-        let resources = resources
-            .ok_or("a table FMU needs its resources: fmuResourceLocation must be a file: URI")?;
+        let resources = resources.ok_or("a table FMU needs its resources: fmuResourceLocation must be a file: URI")?;
         let (table_bytes, settings_bytes) = read(resources)?;
         let guid = interface::guid(&table_bytes, &settings_bytes);
         // A panic elsewhere while the lock was held leaves the list itself intact.
-        let mut loaded = LOADED
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut loaded = LOADED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let (table, info) = match loaded.iter().find(|(g, _, _)| *g == guid) {
             Some(&(_, table, info)) => (table, info),
             None => {
@@ -98,12 +89,7 @@ impl Model for TableModel {
                 (table, info)
             }
         };
-        Ok(TableModel {
-            table,
-            info,
-            time_table: interface::is_time_table(table),
-            last_row: Cell::new(0),
-        })
+        Ok(TableModel { table, info, time_table: interface::is_time_table(table), last_row: Cell::new(0) })
     }
 
     fn info(&self) -> &'static ModelInfo {
@@ -121,11 +107,7 @@ impl Model for TableModel {
     fn derivatives(&self, _store: &Store, _t: f64, _x: &[f64], _dx: &mut [f64]) {}
 
     fn calculate_values(&self, store: &mut Store, t: f64, _x: &[f64]) {
-        let (at, first_output) = if self.time_table {
-            (t, 0)
-        } else {
-            (store.reals[0], 1)
-        };
+        let (at, first_output) = if self.time_table { (t, 0) } else { (store.reals[0], 1) };
         let place = self.table.locate(at, self.last_row.get());
         if let table::Place::Within(row) = place {
             self.last_row.set(row);
@@ -136,15 +118,7 @@ impl Model for TableModel {
 
     /// The outputs' change is the table's slope times the change of the lookup input (nothing
     /// for a time table, which has no inputs).
-    fn directional_derivative(
-        &self,
-        store: &Store,
-        _t: f64,
-        _x: &[f64],
-        _dx: &[f64],
-        d_reals: &[f64],
-        d_out: &mut [f64],
-    ) -> bool {
+    fn directional_derivative(&self, store: &Store, _t: f64, _x: &[f64], _dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {
         if self.time_table {
             return true;
         }

@@ -47,26 +47,17 @@ fn column(header: &str, line: usize) -> Result<Column, String> {
             let close = header.rfind(']').filter(|&c| c > open && c == header.len() - 1).ok_or_else(|| {
                 format!("line {line}: column header \"{header}\" opens a unit with '[' but does not end with ']'")
             })?;
-            (
-                header[..open].trim(),
-                Some(header[open + 1..close].trim().to_owned()).filter(|u| !u.is_empty()),
-            )
+            (header[..open].trim(), Some(header[open + 1..close].trim().to_owned()).filter(|u| !u.is_empty()))
         }
         None => (header, None),
     };
     let valid = !name.is_empty()
-        && name
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     if !valid {
         return Err(format!("line {line}: column name \"{name}\" must be a letter or '_' followed by letters, digits or '_'"));
     }
-    Ok(Column {
-        name: name.to_owned(),
-        unit,
-    })
+    Ok(Column { name: name.to_owned(), unit })
 }
 
 impl Table {
@@ -77,22 +68,14 @@ impl Table {
             .enumerate()
             .map(|(i, l)| (i + 1, l.trim()))
             .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let (header_line, header) = lines
-            .next()
-            .ok_or("the table is empty: a header line and at least two rows are needed")?;
-        let mut headers = header
-            .split(',')
-            .map(|h| column(h, header_line))
-            .collect::<Result<Vec<_>, _>>()?;
+        let (header_line, header) = lines.next().ok_or("the table is empty: a header line and at least two rows are needed")?;
+        let mut headers = header.split(',').map(|h| column(h, header_line)).collect::<Result<Vec<_>, _>>()?;
         if headers.len() < 2 {
             return Err(format!("line {header_line}: the header names {} column; an abscissa and at least one value column are needed", headers.len()));
         }
         for (i, c) in headers.iter().enumerate() {
             if headers[..i].iter().any(|d| d.name == c.name) {
-                return Err(format!(
-                    "line {header_line}: column \"{}\" appears twice",
-                    c.name
-                ));
+                return Err(format!("line {header_line}: column \"{}\" appears twice", c.name));
             }
         }
         let abscissa = headers.remove(0);
@@ -101,50 +84,28 @@ impl Table {
         for (line, row) in lines {
             let cells: Vec<&str> = row.split(',').map(str::trim).collect();
             if cells.len() != headers.len() + 1 {
-                return Err(format!(
-                    "line {line}: {} values, but the header names {} columns",
-                    cells.len(),
-                    headers.len() + 1
-                ));
+                return Err(format!("line {line}: {} values, but the header names {} columns", cells.len(), headers.len() + 1));
             }
             let mut numbers = Vec::with_capacity(cells.len());
-            for (cell, name) in cells
-                .iter()
-                .zip(std::iter::once(&abscissa.name).chain(headers.iter().map(|c| &c.name)))
-            {
-                let v: f64 = cell.parse().map_err(|_| {
-                    format!("line {line}: \"{cell}\" in column \"{name}\" is not a number")
-                })?;
+            for (cell, name) in cells.iter().zip(std::iter::once(&abscissa.name).chain(headers.iter().map(|c| &c.name))) {
+                let v: f64 = cell.parse().map_err(|_| format!("line {line}: \"{cell}\" in column \"{name}\" is not a number"))?;
                 if !v.is_finite() {
-                    return Err(format!(
-                        "line {line}: {cell} in column \"{name}\" is not a finite number"
-                    ));
+                    return Err(format!("line {line}: {cell} in column \"{name}\" is not a finite number"));
                 }
                 numbers.push(v);
             }
             if let Some(&last) = x.last() {
                 if numbers[0] <= last {
-                    return Err(format!(
-                        "line {line}: {} = {} does not increase from {last}",
-                        abscissa.name, numbers[0]
-                    ));
+                    return Err(format!("line {line}: {} = {} does not increase from {last}", abscissa.name, numbers[0]));
                 }
             }
             x.push(numbers[0]);
             values.push(numbers[1..].to_vec());
         }
         if x.len() < 2 {
-            return Err(format!(
-                "the table has {} row(s); at least two are needed to interpolate",
-                x.len()
-            ));
+            return Err(format!("the table has {} row(s); at least two are needed to interpolate", x.len()));
         }
-        Ok(Table {
-            abscissa,
-            columns: headers,
-            x,
-            values,
-        })
+        Ok(Table { abscissa, columns: headers, x, values })
     }
 
     /// Column `column` at abscissa `at`: linear between rows, held beyond the ends.
@@ -195,8 +156,7 @@ impl Table {
             Place::After => out.copy_from_slice(&self.values[self.x.len() - 1]),
             Place::Within(i) => {
                 let w = self.weight(i, at);
-                for ((o, &y0), &y1) in out.iter_mut().zip(&self.values[i]).zip(&self.values[i + 1])
-                {
+                for ((o, &y0), &y1) in out.iter_mut().zip(&self.values[i]).zip(&self.values[i + 1]) {
                     *o = y0 + (y1 - y0) * w;
                 }
             }
@@ -229,20 +189,8 @@ mod tests {
     #[test]
     fn parses_names_units_and_rows() {
         let t = Table::parse(PROFILE).unwrap();
-        assert_eq!(
-            t.abscissa,
-            Column {
-                name: "time".into(),
-                unit: Some("s".into())
-            }
-        );
-        assert_eq!(
-            t.columns[1],
-            Column {
-                name: "M_res".into(),
-                unit: Some("N.m".into())
-            }
-        );
+        assert_eq!(t.abscissa, Column { name: "time".into(), unit: Some("s".into()) });
+        assert_eq!(t.columns[1], Column { name: "M_res".into(), unit: Some("N.m".into()) });
         assert_eq!(t.x, vec![0.0, 1.0, 3.0]);
         assert_eq!(t.values[2], vec![200.0, -1000.0]);
     }
@@ -286,10 +234,7 @@ mod tests {
             if let Place::Within(i) = expected {
                 near = i;
             }
-            assert_eq!(
-                t.value(0, at, expected).to_bits(),
-                t.interpolate(0, at).to_bits()
-            );
+            assert_eq!(t.value(0, at, expected).to_bits(), t.interpolate(0, at).to_bits());
             let mut all = [f64::NAN];
             t.values_at(at, expected, &mut all);
             assert_eq!(all[0].to_bits(), t.interpolate(0, at).to_bits());
@@ -303,11 +248,7 @@ mod tests {
         assert_eq!(t.slope(0, -1.0), 0.0);
         assert_eq!(t.slope(0, 0.0), 100.0);
         assert_eq!(t.slope(0, 0.5), 100.0);
-        assert_eq!(
-            t.slope(0, 1.0),
-            0.0,
-            "the segment starting at the breakpoint"
-        );
+        assert_eq!(t.slope(0, 1.0), 0.0, "the segment starting at the breakpoint");
         assert_eq!(t.slope(1, 1.0), -1000.0);
         assert_eq!(t.slope(1, 3.0), 0.0, "held after the last row");
         // Against the difference quotient of the interpolation inside a segment.
@@ -322,23 +263,11 @@ mod tests {
             ("", "empty"),
             ("time\n0\n1\n", "at least one value column"),
             ("time, y\n0, 1\n", "at least two are needed"),
-            (
-                "time, y\n0, 1\n0, 2\n",
-                "line 3: time = 0 does not increase from 0",
-            ),
-            (
-                "time, y\n0, 1\n1, x\n",
-                "line 3: \"x\" in column \"y\" is not a number",
-            ),
-            (
-                "time, y\n0, 1\n1, 2, 3\n",
-                "line 3: 3 values, but the header names 2 columns",
-            ),
+            ("time, y\n0, 1\n0, 2\n", "line 3: time = 0 does not increase from 0"),
+            ("time, y\n0, 1\n1, x\n", "line 3: \"x\" in column \"y\" is not a number"),
+            ("time, y\n0, 1\n1, 2, 3\n", "line 3: 3 values, but the header names 2 columns"),
             ("time, y y\n0, 1\n1, 2\n", "column name \"y y\""),
-            (
-                "time, y, y\n0, 1, 1\n1, 2, 2\n",
-                "column \"y\" appears twice",
-            ),
+            ("time, y, y\n0, 1, 1\n1, 2, 2\n", "column \"y\" appears twice"),
             ("time, y [m\n0, 1\n1, 2\n", "does not end with ']'"),
             ("time, y\n0, 1\n1, inf\n", "not a finite number"),
         ];

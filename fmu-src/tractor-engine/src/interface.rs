@@ -6,8 +6,8 @@
 //! to that.
 
 use fmu_runtime::{
-    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo,
-    Start, Type, Unit, Variability::*, Variable,
+    Causality::*, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, Initial, ModelInfo, Start, Type, Unit,
+    Variability::*, Variable,
 };
 
 /// Value references of the Real variables.
@@ -79,15 +79,7 @@ pub mod vr {
 
 /// The continuous state vector: frame bounce and pitch, power-unit displacement, their
 /// velocities, and the crank angle.
-pub const STATES: [u32; 7] = [
-    vr::Y_C,
-    vr::PHI,
-    vr::Y_D,
-    vr::Y_C_DOT,
-    vr::PHI_DOT,
-    vr::Y_D_DOT,
-    vr::THETA,
-];
+pub const STATES: [u32; 7] = [vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA];
 
 /// The smallest value of a quantity that must be positive (a mass, a length, a stiffness): the
 /// smallest normal double. The declared `min` of such a variable, and the bound
@@ -107,32 +99,15 @@ pub const MIN_LEVER_ARM: f64 = 1e-3;
 /// 200 rad/s with the default parameters (see docs/model.md, "Excitation").
 pub const IMBALANCE: f64 = 0.2326;
 
-const fn input(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> Variable {
+const fn input(name: &'static str, vr: u32, unit: &'static str, start: f64, description: &'static str) -> Variable {
     Variable::real(name, vr, Input, Continuous, unit, description).with_start(start)
 }
 
-const fn output(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
-    Variable::real(name, vr, Output, Continuous, unit, description)
-        .with_initial(Initial::Calculated)
+const fn output(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Variable {
+    Variable::real(name, vr, Output, Continuous, unit, description).with_initial(Initial::Calculated)
 }
 
-const fn local(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
+const fn local(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Variable {
     Variable::real(name, vr, Local, Continuous, unit, description).with_initial(Initial::Calculated)
 }
 
@@ -140,26 +115,12 @@ const fn derivative(name: &'static str, vr: u32, of: u32, unit: &'static str) ->
     local(name, vr, unit, "").derivative_of(of)
 }
 
-const fn parameter(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> Variable {
-    Variable::real(name, vr, Parameter, Fixed, unit, description)
-        .with_initial(Initial::Exact)
-        .with_start(start)
+const fn parameter(name: &'static str, vr: u32, unit: &'static str, start: f64, description: &'static str) -> Variable {
+    Variable::real(name, vr, Parameter, Fixed, unit, description).with_initial(Initial::Exact).with_start(start)
 }
 
-const fn calculated(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
-    Variable::real(name, vr, CalculatedParameter, Fixed, unit, description)
-        .with_initial(Initial::Calculated)
+const fn calculated(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> Variable {
+    Variable::real(name, vr, CalculatedParameter, Fixed, unit, description).with_initial(Initial::Calculated)
 }
 
 /// Every variable of the FMU, in model-description order.
@@ -230,26 +191,12 @@ pub static VARIABLES: [Variable; 49] = [
     },
 ];
 
-const fn unit(
-    name: &'static str,
-    exponents: [i32; 8],
-    display_units: &'static [DisplayUnit],
-) -> Unit {
-    Unit {
-        name,
-        exponents,
-        factor: 1.0,
-        offset: 0.0,
-        display_units,
-    }
+const fn unit(name: &'static str, exponents: [i32; 8], display_units: &'static [DisplayUnit]) -> Unit {
+    Unit { name, exponents, factor: 1.0, offset: 0.0, display_units }
 }
 
 const fn display(name: &'static str, factor: f64) -> DisplayUnit {
-    DisplayUnit {
-        name,
-        factor,
-        offset: 0.0,
-    }
+    DisplayUnit { name, factor, offset: 0.0 }
 }
 
 /// Units, with SI base-unit exponents in the order kg, m, s, A, K, mol, cd, rad.
@@ -257,16 +204,8 @@ pub static UNITS: [Unit; 14] = [
     unit("m", [0, 1, 0, 0, 0, 0, 0, 0], &[display("mm", 1000.0)]),
     unit("m/s", [0, 1, -1, 0, 0, 0, 0, 0], &[]),
     unit("m/s2", [0, 1, -2, 0, 0, 0, 0, 0], &[]),
-    unit(
-        "rad",
-        [0, 0, 0, 0, 0, 0, 0, 1],
-        &[display("deg", 180.0 / std::f64::consts::PI)],
-    ),
-    unit(
-        "rad/s",
-        [0, 0, -1, 0, 0, 0, 0, 1],
-        &[display("rpm", 30.0 / std::f64::consts::PI)],
-    ),
+    unit("rad", [0, 0, 0, 0, 0, 0, 0, 1], &[display("deg", 180.0 / std::f64::consts::PI)]),
+    unit("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], &[display("rpm", 30.0 / std::f64::consts::PI)]),
     unit("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], &[]),
     unit("N", [1, 1, -2, 0, 0, 0, 0, 0], &[display("kN", 1e-3)]),
     unit("N/m", [1, 0, -2, 0, 0, 0, 0, 0], &[display("kN/m", 1e-3)]),
@@ -283,57 +222,22 @@ const F: DependencyKind = DependencyKind::Fixed;
 const D: DependencyKind = DependencyKind::Dependent;
 
 const fn step(unknown: u32, on: &'static [u32], kinds: &'static [DependencyKind]) -> Dependency {
-    Dependency {
-        unknown,
-        on,
-        kinds,
-        integers: &[],
-        initial: false,
-    }
+    Dependency { unknown, on, kinds, integers: &[], initial: false }
 }
 
-const fn init(
-    unknown: u32,
-    on: &'static [u32],
-    kinds: &'static [DependencyKind],
-    integers: &'static [u32],
-) -> Dependency {
-    Dependency {
-        unknown,
-        on,
-        kinds,
-        integers,
-        initial: true,
-    }
+const fn init(unknown: u32, on: &'static [u32], kinds: &'static [DependencyKind], integers: &'static [u32]) -> Dependency {
+    Dependency { unknown, on, kinds, integers, initial: true }
 }
 
 /// Knowns of the accelerations of the frame, `(ÿ_c, φ̈)`: the mass matrix is block-diagonal
 /// (the power unit's mass is not coupled), so the imbalance (ω, θ) reaches only `ÿ_d`, and the
 /// frame's loads (z1, z2, M_res) only the frame.
 const FRAME_ACCELERATION: [u32; 11] = [
-    vr::C_D,
-    vr::ALPHA_D,
-    vr::M_RES,
-    vr::Z1,
-    vr::Z2,
-    vr::Y_C,
-    vr::PHI,
-    vr::Y_D,
-    vr::Y_C_DOT,
-    vr::PHI_DOT,
-    vr::Y_D_DOT,
+    vr::C_D, vr::ALPHA_D, vr::M_RES, vr::Z1, vr::Z2,
+    vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT,
 ];
 const FRAME_ACCELERATION_KINDS: [DependencyKind; 11] = [D, D, F, F, F, D, D, D, D, D, D];
-const SUPPORT_FORCE: [u32; 8] = [
-    vr::C_D,
-    vr::ALPHA_D,
-    vr::Y_C,
-    vr::PHI,
-    vr::Y_D,
-    vr::Y_C_DOT,
-    vr::PHI_DOT,
-    vr::Y_D_DOT,
-];
+const SUPPORT_FORCE: [u32; 8] = [vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT];
 
 /// The model structure, from the equations in [`crate::mechanics`]: outputs and derivatives
 /// on the states and inputs (kinds: `constant` for identities, `fixed` for factors of
@@ -358,43 +262,15 @@ pub static DEPENDENCIES: [Dependency; 25] = [
     step(vr::DER_Y_C, &[vr::Y_C_DOT], &[C]),
     step(vr::DER_PHI, &[vr::PHI_DOT], &[C]),
     step(vr::DER_Y_D, &[vr::Y_D_DOT], &[C]),
-    step(
-        vr::DER_Y_C_DOT,
-        &FRAME_ACCELERATION,
-        &FRAME_ACCELERATION_KINDS,
-    ),
-    step(
-        vr::DER_PHI_DOT,
-        &FRAME_ACCELERATION,
-        &FRAME_ACCELERATION_KINDS,
-    ),
-    step(
-        vr::DER_Y_D_DOT,
-        &[
-            vr::OMEGA,
-            vr::C_D,
-            vr::ALPHA_D,
-            vr::Y_C,
-            vr::PHI,
-            vr::Y_D,
-            vr::Y_C_DOT,
-            vr::PHI_DOT,
-            vr::Y_D_DOT,
-            vr::THETA,
-        ],
-        &[D; 10],
-    ),
+    step(vr::DER_Y_C_DOT, &FRAME_ACCELERATION, &FRAME_ACCELERATION_KINDS),
+    step(vr::DER_PHI_DOT, &FRAME_ACCELERATION, &FRAME_ACCELERATION_KINDS),
+    step(vr::DER_Y_D_DOT, &[vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::Y_C, vr::PHI, vr::Y_D, vr::Y_C_DOT, vr::PHI_DOT, vr::Y_D_DOT, vr::THETA], &[D; 10]),
     step(vr::DER_THETA, &[vr::OMEGA], &[C]),
     // Initialization. With `start_steady` the states start on the periodic steady state, a
     // function of every input and parameter; so the states, the outputs and the derivatives
     // at initialization are left undeclared ("depends on all knowns"), except those the
     // steady start does not change: the crank angle, its rate and the imbalance force.
-    init(
-        vr::F_U,
-        &[vr::OMEGA, vr::U, vr::THETA_0],
-        &[D, D, D],
-        &[vr::K],
-    ),
+    init(vr::F_U, &[vr::OMEGA, vr::U, vr::THETA_0], &[D, D, D], &[vr::K]),
     init(vr::THETA, &[vr::THETA_0], &[C], &[]),
     init(vr::DER_THETA, &[vr::OMEGA], &[C], &[]),
     init(vr::M2, &[vr::M_TR, vr::M1], &[C, C], &[]),
@@ -423,10 +299,7 @@ const INTERFACE: ModelInfo = ModelInfo {
 /// The static description of the model, with the GUID derived from everything else in it
 /// ([`fmu_runtime::guid`]): a changed interface gets a new GUID, so a model description of
 /// an earlier build is refused by `fmi2Instantiate`.
-pub static INFO: ModelInfo = ModelInfo {
-    guid: fmu_runtime::derived_guid!(INTERFACE),
-    ..INTERFACE
-};
+pub static INFO: ModelInfo = ModelInfo { guid: fmu_runtime::derived_guid!(INTERFACE), ..INTERFACE };
 
 #[cfg(test)]
 mod tests {
@@ -435,58 +308,30 @@ mod tests {
 
     #[test]
     fn value_references_are_dense() {
-        let reals: Vec<u32> = VARIABLES
-            .iter()
-            .filter(|v| v.is_real())
-            .map(|v| v.value_reference)
-            .collect();
+        let reals: Vec<u32> = VARIABLES.iter().filter(|v| v.is_real()).map(|v| v.value_reference).collect();
         assert_eq!(reals, (0..reals.len() as u32).collect::<Vec<_>>());
         assert_eq!(reals.len(), vr::REAL_COUNT);
-        let integers: Vec<u32> = VARIABLES
-            .iter()
-            .filter(|v| matches!(v.ty, Type::Integer { .. }))
-            .map(|v| v.value_reference)
-            .collect();
+        let integers: Vec<u32> =
+            VARIABLES.iter().filter(|v| matches!(v.ty, Type::Integer { .. })).map(|v| v.value_reference).collect();
         assert_eq!(integers, vec![vr::K]);
     }
 
     #[test]
     fn the_guid_is_derived_from_the_interface() {
-        assert_eq!(
-            INFO.guid,
-            fmu_runtime::guid::as_str(&fmu_runtime::guid::interface_guid(&INFO))
-        );
+        assert_eq!(INFO.guid, fmu_runtime::guid::as_str(&fmu_runtime::guid::interface_guid(&INFO)));
         let mut changed = VARIABLES;
         changed[vr::C_D as usize] = changed[vr::C_D as usize].with_start(250e3);
-        let other = ModelInfo {
-            variables: Box::leak(Box::new(changed)),
-            ..INFO
-        };
-        assert_ne!(
-            fmu_runtime::guid::interface_guid(&other),
-            fmu_runtime::guid::interface_guid(&INFO)
-        );
+        let other = ModelInfo { variables: Box::leak(Box::new(changed)), ..INFO };
+        assert_ne!(fmu_runtime::guid::interface_guid(&other), fmu_runtime::guid::interface_guid(&INFO));
     }
 
     #[test]
     fn every_unit_used_is_defined() {
         for v in &VARIABLES {
-            if let Type::Real {
-                unit: Some(u),
-                display_unit,
-                ..
-            } = v.ty
-            {
-                let unit = UNITS
-                    .iter()
-                    .find(|x| x.name == u)
-                    .unwrap_or_else(|| panic!("{}: unit {u}", v.name));
+            if let Type::Real { unit: Some(u), display_unit, .. } = v.ty {
+                let unit = UNITS.iter().find(|x| x.name == u).unwrap_or_else(|| panic!("{}: unit {u}", v.name));
                 if let Some(d) = display_unit {
-                    assert!(
-                        unit.display_units.iter().any(|x| x.name == d),
-                        "{}: display unit {d}",
-                        v.name
-                    );
+                    assert!(unit.display_units.iter().any(|x| x.name == d), "{}: display unit {d}", v.name);
                 }
             }
         }

@@ -23,6 +23,7 @@ pub const DOCUMENTATION_HTML: &str = include_str!("documentation.html");
 use fmu_runtime::{Harmonic, LinearForm, Model, ModelInfo, Store};
 use nalgebra::Vector3;
 
+
 use interface::vr;
 use mechanics::{InputChange, Tractor};
 
@@ -35,11 +36,7 @@ pub struct TractorEngine {
 
 fn coordinates(x: &[f64]) -> (Vector3<f64>, Vector3<f64>, f64) {
     let x: &[f64; 7] = x.try_into().expect("TractorEngine has seven states");
-    (
-        Vector3::new(x[0], x[1], x[2]),
-        Vector3::new(x[3], x[4], x[5]),
-        x[6],
-    )
+    (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]), x[6])
 }
 
 impl TractorEngine {
@@ -54,8 +51,7 @@ impl TractorEngine {
                 "start_steady = true needs a linear support: with c_d3 = {} N/m3 the periodic motion is not unique; set c_d3 = 0 or start from rest",
                 s.reals[vr::C_D3 as usize]));
         }
-        fmu_runtime::solver::steady::periodic_steady_state(&form, x)
-            .map_err(|why| format!("start_steady = true: {why}"))
+        fmu_runtime::solver::steady::periodic_steady_state(&form, x).map_err(|why| format!("start_steady = true: {why}"))
     }
 }
 
@@ -72,48 +68,25 @@ impl Model for TractorEngine {
     /// property test holds the two together). Across variables: `m_d < m_tr`, `m1 < m_tr`, and a
     /// positive-definite mass matrix (`J0 > m_f·x_f²`).
     fn check(&self, s: &Store) -> Result<(), String> {
-        let reals: &[f64; vr::REAL_COUNT] = s
-            .reals
-            .as_slice()
-            .try_into()
-            .expect("the store holds TractorEngine's Reals");
+        let reals: &[f64; vr::REAL_COUNT] = s.reals.as_slice().try_into().expect("the store holds TractorEngine's Reals");
         let r = |v: u32| reals[v as usize];
         let positive = [
-            ("m_tr", vr::M_TR),
-            ("m_d", vr::M_D),
-            ("L", vr::L),
-            ("m1", vr::M1),
-            ("J0", vr::J0),
-            ("c1", vr::C1),
-            ("c2", vr::C2),
-            ("c_d", vr::C_D),
+            ("m_tr", vr::M_TR), ("m_d", vr::M_D), ("L", vr::L), ("m1", vr::M1), ("J0", vr::J0),
+            ("c1", vr::C1), ("c2", vr::C2), ("c_d", vr::C_D),
         ];
         for (name, v) in positive {
             if r(v).is_nan() || r(v) < interface::POSITIVE {
-                return Err(format!(
-                    "{name} = {} must be positive (at least {:e})",
-                    r(v),
-                    interface::POSITIVE
-                ));
+                return Err(format!("{name} = {} must be positive (at least {:e})", r(v), interface::POSITIVE));
             }
         }
         for (name, v) in [("l_g", vr::L_G), ("l_s", vr::L_S)] {
             if r(v).is_nan() || r(v) < interface::MIN_LEVER_ARM {
-                return Err(format!(
-                    "{name} = {} m must be at least {} m: a lever arm about the hinge",
-                    r(v),
-                    interface::MIN_LEVER_ARM
-                ));
+                return Err(format!("{name} = {} m must be at least {} m: a lever arm about the hinge", r(v), interface::MIN_LEVER_ARM));
             }
         }
         let non_negative = [
-            ("alpha1", vr::ALPHA1),
-            ("alpha2", vr::ALPHA2),
-            ("alpha_d", vr::ALPHA_D),
-            ("U", vr::U),
-            ("c_d3", vr::C_D3),
-            ("omega", vr::OMEGA),
-            ("h", vr::H),
+            ("alpha1", vr::ALPHA1), ("alpha2", vr::ALPHA2), ("alpha_d", vr::ALPHA_D),
+            ("U", vr::U), ("c_d3", vr::C_D3), ("omega", vr::OMEGA), ("h", vr::H),
         ];
         for (name, v) in non_negative {
             if r(v).is_nan() || r(v) < 0.0 {
@@ -121,18 +94,10 @@ impl Model for TractorEngine {
             }
         }
         if r(vr::M_D) >= r(vr::M_TR) {
-            return Err(format!(
-                "m_d = {} kg must be less than the tractor's mass m_tr = {} kg",
-                r(vr::M_D),
-                r(vr::M_TR)
-            ));
+            return Err(format!("m_d = {} kg must be less than the tractor's mass m_tr = {} kg", r(vr::M_D), r(vr::M_TR)));
         }
         if r(vr::M1) >= r(vr::M_TR) {
-            return Err(format!(
-                "m1 = {} kg must be less than the tractor's mass m_tr = {} kg",
-                r(vr::M1),
-                r(vr::M_TR)
-            ));
+            return Err(format!("m1 = {} kg must be less than the tractor's mass m_tr = {} kg", r(vr::M1), r(vr::M_TR)));
         }
         let ((m_f, x_f), j0) = (Tractor::frame(s), r(vr::J0));
         let schur = mechanics::schur_complement(m_f, x_f, j0);
@@ -172,34 +137,13 @@ impl Model for TractorEngine {
         let (q, q_dot, theta) = coordinates(x);
         // Through the store's memo: the exact stepper starts the next step from this phase.
         let imbalance = tractor.imbalance_amplitude() * s.sin_cos(tractor.order * theta).0;
-        let (q_ddot, support_force, support_deflection) =
-            tractor.accelerations_and_support_force(&q, &q_dot, imbalance);
-        let dx = [
-            q_dot[0],
-            q_dot[1],
-            q_dot[2],
-            q_ddot[0],
-            q_ddot[1],
-            q_ddot[2],
-            tractor.omega,
-        ];
-        let r: &mut [f64; vr::REAL_COUNT] = s
-            .reals
-            .as_mut_slice()
-            .try_into()
-            .expect("the store holds TractorEngine's Reals");
+        let (q_ddot, support_force, support_deflection) = tractor.accelerations_and_support_force(&q, &q_dot, imbalance);
+        let dx = [q_dot[0], q_dot[1], q_dot[2], q_ddot[0], q_ddot[1], q_ddot[2], tractor.omega];
+        let r: &mut [f64; vr::REAL_COUNT] = s.reals.as_mut_slice().try_into().expect("the store holds TractorEngine's Reals");
         for (&state, &value) in interface::STATES.iter().zip(x) {
             r[state as usize] = value;
         }
-        let derivatives = [
-            vr::DER_Y_C,
-            vr::DER_PHI,
-            vr::DER_Y_D,
-            vr::DER_Y_C_DOT,
-            vr::DER_PHI_DOT,
-            vr::DER_Y_D_DOT,
-            vr::DER_THETA,
-        ];
+        let derivatives = [vr::DER_Y_C, vr::DER_PHI, vr::DER_Y_D, vr::DER_Y_C_DOT, vr::DER_PHI_DOT, vr::DER_Y_D_DOT, vr::DER_THETA];
         for (&der, &value) in derivatives.iter().zip(&dx) {
             r[der as usize] = value;
         }
@@ -218,52 +162,23 @@ impl Model for TractorEngine {
 
     /// Exact forward-mode derivative for changes of the state and the inputs. A change of a
     /// parameter is declined (the runtime then differentiates numerically).
-    fn directional_derivative(
-        &self,
-        s: &Store,
-        _t: f64,
-        x: &[f64],
-        dx: &[f64],
-        d_reals: &[f64],
-        d_out: &mut [f64],
-    ) -> bool {
+    fn directional_derivative(&self, s: &Store, _t: f64, x: &[f64], dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {
         let inputs = [vr::OMEGA, vr::C_D, vr::ALPHA_D, vr::M_RES, vr::Z1, vr::Z2];
-        let parameter_changed = d_reals
-            .iter()
-            .enumerate()
-            .any(|(i, &d)| d != 0.0 && !inputs.contains(&(i as u32)));
+        let parameter_changed = d_reals.iter().enumerate().any(|(i, &d)| d != 0.0 && !inputs.contains(&(i as u32)));
         if parameter_changed {
             return false;
         }
         let tractor = Tractor::from_store(s);
         let d = |v: u32| d_reals[v as usize];
-        let du = InputChange {
-            omega: d(vr::OMEGA),
-            c_d: d(vr::C_D),
-            alpha_d: d(vr::ALPHA_D),
-            m_res: d(vr::M_RES),
-            z1: d(vr::Z1),
-            z2: d(vr::Z2),
-        };
+        let du = InputChange { omega: d(vr::OMEGA), c_d: d(vr::C_D), alpha_d: d(vr::ALPHA_D), m_res: d(vr::M_RES), z1: d(vr::Z1), z2: d(vr::Z2) };
         let (q, q_dot, theta) = coordinates(x);
         let (dq, dq_dot, dtheta) = coordinates(dx);
-        let (dq_ddot, d_force, d_imbalance) =
-            tractor.tangent((&q, &q_dot, theta), (&dq, &dq_dot, dtheta), &du);
+        let (dq_ddot, d_force, d_imbalance) = tractor.tangent((&q, &q_dot, theta), (&dq, &dq_dot, dtheta), &du);
         for (i, &state) in interface::STATES.iter().enumerate() {
             d_out[state as usize] = dx[i];
         }
-        let derivatives = [
-            vr::DER_Y_C,
-            vr::DER_PHI,
-            vr::DER_Y_D,
-            vr::DER_Y_C_DOT,
-            vr::DER_PHI_DOT,
-            vr::DER_Y_D_DOT,
-            vr::DER_THETA,
-        ];
-        let d_derivatives = [
-            dq_dot[0], dq_dot[1], dq_dot[2], dq_ddot[0], dq_ddot[1], dq_ddot[2], du.omega,
-        ];
+        let derivatives = [vr::DER_Y_C, vr::DER_PHI, vr::DER_Y_D, vr::DER_Y_C_DOT, vr::DER_PHI_DOT, vr::DER_Y_D_DOT, vr::DER_THETA];
+        let d_derivatives = [dq_dot[0], dq_dot[1], dq_dot[2], dq_ddot[0], dq_ddot[1], dq_ddot[2], du.omega];
         for (&der, &value) in derivatives.iter().zip(&d_derivatives) {
             d_out[der as usize] = value;
         }
@@ -293,11 +208,7 @@ impl Model for TractorEngine {
             return false;
         }
         let springs = t.springs();
-        let solved = [
-            t.solve_mass(&springs[0].0),
-            t.solve_mass(&springs[1].0),
-            t.solve_mass(&springs[2].0),
-        ];
+        let solved = [t.solve_mass(&springs[0].0), t.solve_mass(&springs[1].0), t.solve_mass(&springs[2].0)];
         let a = form.a.as_mut_slice(); // 7×7, column-major
         a.fill(0.0);
         for i in 0..3 {
@@ -314,9 +225,7 @@ impl Model for TractorEngine {
             }
         }
         form.b.fill(0.0);
-        form.b
-            .rows_mut(3, 3)
-            .copy_from(&t.solve_mass(&t.static_force()));
+        form.b.rows_mut(3, 3).copy_from(&t.solve_mass(&t.static_force()));
         form.b[6] = t.omega;
         let harmonic = form.harmonic.get_or_insert_with(|| Harmonic {
             g: nalgebra::DVector::zeros(7),

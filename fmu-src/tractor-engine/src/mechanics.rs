@@ -100,13 +100,7 @@ impl Frame {
         let [m_tr, m_d, l, m1, d, l_s, l_g] = p;
         let m_f = m_tr - m_d;
         let a = l * m1 / m_tr;
-        Frame {
-            m_f,
-            a,
-            b: l - a,
-            x_f: -m_d * d / m_f,
-            lambda: l_s / l_g,
-        }
+        Frame { m_f, a, b: l - a, x_f: -m_d * d / m_f, lambda: l_s / l_g }
     }
 }
 
@@ -146,19 +140,9 @@ impl Tractor {
     /// [`Tractor::from_store`], the frame's part through `memo`.
     #[inline]
     pub fn from_store_with(s: &Store, memo: &FrameMemo) -> Tractor {
-        let reals: &[f64; vr::REAL_COUNT] = s
-            .reals
-            .as_slice()
-            .try_into()
-            .expect("the store holds TractorEngine's Reals");
+        let reals: &[f64; vr::REAL_COUNT] = s.reals.as_slice().try_into().expect("the store holds TractorEngine's Reals");
         let r = |v: u32| reals[v as usize];
-        let Frame {
-            m_f,
-            a,
-            b,
-            x_f,
-            lambda,
-        } = memo.frame(reals);
+        let Frame { m_f, a, b, x_f, lambda } = memo.frame(reals);
         Tractor {
             m_f,
             m_d: r(vr::M_D),
@@ -208,18 +192,12 @@ impl Tractor {
     /// The three springs and dampers as `(e, c, α)`: the front and rear tyres and the support,
     /// each contributing `c·e·eᵀ` to `K` and `α·e·eᵀ` to `C`.
     pub fn springs(&self) -> [(Vector3<f64>, f64, f64); 3] {
-        [
-            (self.e1(), self.c1, self.alpha1),
-            (self.e2(), self.c2, self.alpha2),
-            (self.support_gradient(), self.c_d, self.alpha_d),
-        ]
+        [(self.e1(), self.c1, self.alpha1), (self.e2(), self.c2, self.alpha2), (self.support_gradient(), self.c_d, self.alpha_d)]
     }
 
     pub fn mass(&self) -> Matrix3<f64> {
         let coupling = self.m_f * self.x_f;
-        Matrix3::new(
-            self.m_f, coupling, 0.0, coupling, self.j0, 0.0, 0.0, 0.0, self.m_d,
-        )
+        Matrix3::new(self.m_f, coupling, 0.0, coupling, self.j0, 0.0, 0.0, 0.0, self.m_d)
     }
 
     /// Stiffness matrix of the linear part of the supports.
@@ -230,9 +208,7 @@ impl Tractor {
 
     pub fn damping(&self) -> Matrix3<f64> {
         let (e1, e2, g) = (self.e1(), self.e2(), self.support_gradient());
-        e1 * e1.transpose() * self.alpha1
-            + e2 * e2.transpose() * self.alpha2
-            + g * g.transpose() * self.alpha_d
+        e1 * e1.transpose() * self.alpha1 + e2 * e2.transpose() * self.alpha2 + g * g.transpose() * self.alpha_d
     }
 
     /// Support deflection `δ` for the coordinates `q`.
@@ -247,9 +223,7 @@ impl Tractor {
 
     /// The generalized force of the ground inputs and the resistance moment.
     pub fn static_force(&self) -> Vector3<f64> {
-        self.e1() * (self.c1 * self.z1)
-            + self.e2() * (self.c2 * self.z2)
-            + Vector3::new(0.0, self.m_res, 0.0)
+        self.e1() * (self.c1 * self.z1) + self.e2() * (self.c2 * self.z2) + Vector3::new(0.0, self.m_res, 0.0)
     }
 
     /// Force of the power unit's support on the frame, upward: `c_d·δ + α_d·δ̇ + c_d3·δ³`.
@@ -260,28 +234,14 @@ impl Tractor {
     }
 
     /// Generalized accelerations `q̈` at crank angle `theta`.
-    pub fn accelerations(
-        &self,
-        q: &Vector3<f64>,
-        q_dot: &Vector3<f64>,
-        theta: f64,
-    ) -> Vector3<f64> {
-        self.accelerations_with_excitation(
-            q,
-            q_dot,
-            self.imbalance_amplitude() * (self.order * theta).sin(),
-        )
+    pub fn accelerations(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, theta: f64) -> Vector3<f64> {
+        self.accelerations_with_excitation(q, q_dot, self.imbalance_amplitude() * (self.order * theta).sin())
     }
 
     /// [`Tractor::accelerations`] with the imbalance force `F_u` given. The support, tyre and
     /// damper forces as sums over the three springs and dampers (`e·c·(e·q)`), without forming
     /// the matrices, and the mass matrix solved by its block structure.
-    pub fn accelerations_with_excitation(
-        &self,
-        q: &Vector3<f64>,
-        q_dot: &Vector3<f64>,
-        imbalance: f64,
-    ) -> Vector3<f64> {
+    pub fn accelerations_with_excitation(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> Vector3<f64> {
         self.accelerations_and_support_force(q, q_dot, imbalance).0
     }
 
@@ -294,18 +254,10 @@ impl Tractor {
     /// the loads' third entry) are left out instead of multiplied, which gives the values of the
     /// vector form (the same products and sums in the same order; only the sign of a zero
     /// result can differ) in about half the instructions.
-    pub fn accelerations_and_support_force(
-        &self,
-        q: &Vector3<f64>,
-        q_dot: &Vector3<f64>,
-        imbalance: f64,
-    ) -> (Vector3<f64>, f64, f64) {
+    pub fn accelerations_and_support_force(&self, q: &Vector3<f64>, q_dot: &Vector3<f64>, imbalance: f64) -> (Vector3<f64>, f64, f64) {
         let (a, b) = (self.a, self.b);
         let g = [-self.lambda, -self.d * self.lambda, self.lambda];
-        let (delta, rate) = (
-            g[0] * q[0] + g[1] * q[1] + g[2] * q[2],
-            g[0] * q_dot[0] + g[1] * q_dot[1] + g[2] * q_dot[2],
-        );
+        let (delta, rate) = (g[0] * q[0] + g[1] * q[1] + g[2] * q[2], g[0] * q_dot[0] + g[1] * q_dot[1] + g[2] * q_dot[2]);
         let support = self.c_d * delta + self.alpha_d * rate + self.c_d3 * delta.powi(3);
         let front = self.c1 * (q[0] + b * q[1]) + self.alpha1 * (q_dot[0] + b * q_dot[1]);
         let rear = self.c2 * (q[0] + -a * q[1]) + self.alpha2 * (q_dot[0] + -a * q_dot[1]);
@@ -335,12 +287,7 @@ impl Tractor {
 
     /// The exact first-order change `(∂q̈, ∂F_d, ∂F_u)` at `(q, q̇, θ)` for a change `(dq, dq̇,
     /// dθ)` of the state and `du` of the inputs (the formulas are in the module documentation).
-    pub fn tangent(
-        &self,
-        x: (&Vector3<f64>, &Vector3<f64>, f64),
-        dx: (&Vector3<f64>, &Vector3<f64>, f64),
-        du: &InputChange,
-    ) -> (Vector3<f64>, f64, f64) {
+    pub fn tangent(&self, x: (&Vector3<f64>, &Vector3<f64>, f64), dx: (&Vector3<f64>, &Vector3<f64>, f64), du: &InputChange) -> (Vector3<f64>, f64, f64) {
         let ((q, q_dot, theta), (dq, dq_dot, dtheta)) = (x, dx);
         let g = self.support_gradient();
         let (delta, rate) = (g.dot(q), g.dot(q_dot));
@@ -349,19 +296,12 @@ impl Tractor {
         let d_imbalance = self.imbalance
             * self.order
             * self.order
-            * (2.0 * self.omega * k_theta.sin() * du.omega
-                + self.omega * self.omega * self.order * k_theta.cos() * dtheta);
-        let d_load = self.e1() * (self.c1 * du.z1)
-            + self.e2() * (self.c2 * du.z2)
-            + Vector3::new(0.0, du.m_res, d_imbalance);
-        let d_support =
-            3.0 * self.c_d3 * delta * delta * d_delta + delta * du.c_d + rate * du.alpha_d;
+            * (2.0 * self.omega * k_theta.sin() * du.omega + self.omega * self.omega * self.order * k_theta.cos() * dtheta);
+        let d_load = self.e1() * (self.c1 * du.z1) + self.e2() * (self.c2 * du.z2) + Vector3::new(0.0, du.m_res, d_imbalance);
+        let d_support = 3.0 * self.c_d3 * delta * delta * d_delta + delta * du.c_d + rate * du.alpha_d;
         let d_rhs = d_load - g * d_support - self.stiffness() * dq - self.damping() * dq_dot;
         let d_q_ddot = self.solve_mass(&d_rhs);
-        let d_force = (self.c_d + 3.0 * self.c_d3 * delta * delta) * d_delta
-            + self.alpha_d * d_rate
-            + delta * du.c_d
-            + rate * du.alpha_d;
+        let d_force = (self.c_d + 3.0 * self.c_d3 * delta * delta) * d_delta + self.alpha_d * d_rate + delta * du.c_d + rate * du.alpha_d;
         (d_q_ddot, d_force, d_imbalance)
     }
 
@@ -392,11 +332,7 @@ mod tests {
     #[test]
     fn the_static_equilibrium_balances_the_static_loads() {
         let mut store = Store::with_start_values(&crate::interface::INFO);
-        for (m_res, z1, z2, c_d3) in [
-            (0.0, 0.0, 0.0, 0.0),
-            (2500.0, 0.01, -0.02, 0.0),
-            (-4000.0, -0.03, 0.005, 1e12),
-        ] {
+        for (m_res, z1, z2, c_d3) in [(0.0, 0.0, 0.0, 0.0), (2500.0, 0.01, -0.02, 0.0), (-4000.0, -0.03, 0.005, 1e12)] {
             store.reals[vr::M_RES as usize] = m_res;
             store.reals[vr::Z1 as usize] = z1;
             store.reals[vr::Z2 as usize] = z2;
@@ -404,13 +340,9 @@ mod tests {
             let t = Tractor::from_store(&store);
             let q = t.static_equilibrium();
             let delta = t.support_deflection(&q);
-            let residual = t.stiffness() * q + t.support_gradient() * (t.c_d3 * delta.powi(3))
-                - t.static_force();
+            let residual = t.stiffness() * q + t.support_gradient() * (t.c_d3 * delta.powi(3)) - t.static_force();
             let scale = t.static_force().norm().max(t.c1 * 1e-3);
-            assert!(
-                residual.norm() <= 1e-12 * scale,
-                "M_res = {m_res}: residual {residual}"
-            );
+            assert!(residual.norm() <= 1e-12 * scale, "M_res = {m_res}: residual {residual}");
             assert!(delta.abs() <= 1e-15, "δ = {delta}");
         }
     }
@@ -425,26 +357,14 @@ mod tests {
         store.reals[vr::Z1 as usize] = 0.01;
         store.reals[vr::C_D3 as usize] = 1e9;
         let t = Tractor::from_store(&store);
-        let (q, q_dot, theta) = (
-            Vector3::new(2e-3, -1e-3, 4e-3),
-            Vector3::new(0.05, -0.2, 0.3),
-            1.1,
-        );
+        let (q, q_dot, theta) = (Vector3::new(2e-3, -1e-3, 4e-3), Vector3::new(0.05, -0.2, 0.3), 1.1);
         let delta = t.support_deflection(&q);
         let excitation = Vector3::new(0.0, 0.0, t.imbalance_amplitude() * (t.order * theta).sin());
-        let rhs = t.static_force() + excitation
-            - t.support_gradient() * (t.c_d3 * delta.powi(3))
-            - t.stiffness() * q
-            - t.damping() * q_dot;
+        let rhs = t.static_force() + excitation - t.support_gradient() * (t.c_d3 * delta.powi(3)) - t.stiffness() * q - t.damping() * q_dot;
         let expected = t.mass().cholesky().unwrap().solve(&rhs);
         let got = t.accelerations(&q, &q_dot, theta);
         for i in 0..3 {
-            assert!(
-                (got[i] - expected[i]).abs() <= 1e-13 * expected.amax(),
-                "{i}: {} vs {}",
-                got[i],
-                expected[i]
-            );
+            assert!((got[i] - expected[i]).abs() <= 1e-13 * expected.amax(), "{i}: {} vs {}", got[i], expected[i]);
         }
     }
 
@@ -458,18 +378,12 @@ mod tests {
         store.reals[vr::L_S as usize] = 0.7;
         store.reals[vr::D as usize] = 0.8;
         let t = Tractor::from_store(&store);
-        let (q, q_dot) = (
-            Vector3::new(2e-3, -1e-3, 4e-3),
-            Vector3::new(0.05, -0.2, 0.3),
-        );
+        let (q, q_dot) = (Vector3::new(2e-3, -1e-3, 4e-3), Vector3::new(0.05, -0.2, 0.3));
         let (_, force, delta) = t.accelerations_and_support_force(&q, &q_dot, 123.0);
         assert_eq!(delta.to_bits(), t.support_deflection(&q).to_bits());
         assert_eq!(force.to_bits(), t.support_force(&q, &q_dot).to_bits());
         let lambda = 0.7 / 0.45;
-        assert!(
-            (delta - lambda * (q[2] - q[0] - 0.8 * q[1])).abs() <= 1e-15,
-            "δ = {delta}"
-        );
+        assert!((delta - lambda * (q[2] - q[0] - 0.8 * q[1])).abs() <= 1e-15, "δ = {delta}");
     }
 
     /// The linear form (built from three mass solves) against the textbook blocks `−M⁻¹K`,
@@ -491,10 +405,7 @@ mod tests {
         let inverse = t.mass().try_inverse().unwrap();
         let (k, c) = (-(inverse * t.stiffness()), -(inverse * t.damping()));
         let close = |got: f64, expected: f64, scale: f64, what: &str| {
-            assert!(
-                (got - expected).abs() <= 1e-13 * scale,
-                "{what}: {got} vs {expected}"
-            );
+            assert!((got - expected).abs() <= 1e-13 * scale, "{what}: {got} vs {expected}");
         };
         for i in 0..3 {
             for j in 0..3 {
@@ -508,17 +419,9 @@ mod tests {
         let g = inverse * Vector3::new(0.0, 0.0, t.imbalance_amplitude());
         for i in 0..3 {
             close(form.b[3 + i], b[i], b.amax(), "M⁻¹·Q");
-            close(
-                form.harmonic.as_ref().unwrap().g[3 + i],
-                g[i],
-                g.amax(),
-                "M⁻¹·e3·F",
-            );
+            close(form.harmonic.as_ref().unwrap().g[3 + i], g[i], g.amax(), "M⁻¹·e3·F");
         }
-        assert_eq!(
-            (form.b[6], form.harmonic.as_ref().unwrap().frequency),
-            (t.omega, t.order * t.omega)
-        );
+        assert_eq!((form.b[6], form.harmonic.as_ref().unwrap().frequency), (t.omega, t.order * t.omega));
         assert!(form.a.row(6).iter().all(|&v| v == 0.0));
     }
 }

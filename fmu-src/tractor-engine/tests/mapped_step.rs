@@ -29,13 +29,11 @@ fn compare_paths(clock: impl Fn(u64) -> f64) {
     let messages = Arc::new(Mutex::new(Vec::<String>::new()));
     let sink = {
         let messages = Arc::clone(&messages);
-        Box::new(
-            move |_: fmu_runtime::Status, category: &str, message: &str| {
-                if category == "logSolver" {
-                    messages.lock().unwrap().push(message.to_owned());
-                }
-            },
-        )
+        Box::new(move |_: fmu_runtime::Status, category: &str, message: &str| {
+            if category == "logSolver" {
+                messages.lock().unwrap().push(message.to_owned());
+            }
+        })
     };
     let mut logging: Slave<TractorEngine> = Slave::new("logging", Some(sink), true);
     logging.set_debug_logging(true, &["logSolver"]).unwrap();
@@ -51,36 +49,19 @@ fn compare_paths(clock: impl Fn(u64) -> f64) {
             _ => [150.0, 250e3, 6000.0],
         };
         for s in [&mut quiet, &mut logging] {
-            s.set_real(&[vr::OMEGA, vr::C_D, vr::ALPHA_D], &inputs)
-                .unwrap();
+            s.set_real(&[vr::OMEGA, vr::C_D, vr::ALPHA_D], &inputs).unwrap();
             s.do_step(clock(k), clock(k + 1) - clock(k)).unwrap();
         }
-        assert_eq!(
-            quiet.continuous_state(),
-            logging.continuous_state(),
-            "state after step {k}"
-        );
+        assert_eq!(quiet.continuous_state(), logging.continuous_state(), "state after step {k}");
         let (mut a, mut b) = ([0.0; 5], [0.0; 5]);
         quiet.get_real(&outputs, &mut a).unwrap();
         logging.get_real(&outputs, &mut b).unwrap();
-        assert_eq!(
-            a.map(f64::to_bits),
-            b.map(f64::to_bits),
-            "outputs after step {k}"
-        );
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "outputs after step {k}");
         assert_eq!(quiet.time(), logging.time());
     }
     let messages = messages.lock().unwrap();
-    assert_eq!(
-        messages.len(),
-        steps as usize,
-        "the logging instance reports every step"
-    );
-    assert!(
-        messages.iter().all(|m| m.ends_with("exact discretization")),
-        "{:?}",
-        &messages[..3]
-    );
+    assert_eq!(messages.len(), steps as usize, "the logging instance reports every step");
+    assert!(messages.iter().all(|m| m.ends_with("exact discretization")), "{:?}", &messages[..3]);
     // The stop time holds on both paths: a step past it is refused.
     assert!(quiet.do_step(clock(steps), 0.01).is_err());
     assert!(logging.do_step(clock(steps), 0.01).is_err());

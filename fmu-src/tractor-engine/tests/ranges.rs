@@ -40,11 +40,7 @@ fn cross_rules_hold(s: &Store) -> bool {
 fn any_value() -> impl Strategy<Value = f64> {
     let spread = (-308.0f64..308.0, any::<bool>()).prop_map(|(e, negative)| {
         let m = 10f64.powf(e);
-        if negative {
-            -m
-        } else {
-            m
-        }
+        if negative { -m } else { m }
     });
     prop_oneof![
         Just(0.0),
@@ -59,15 +55,7 @@ fn any_value() -> impl Strategy<Value = f64> {
 }
 
 fn next_up(x: f64) -> f64 {
-    if x == f64::MAX {
-        x
-    } else if x == 0.0 {
-        f64::from_bits(1)
-    } else if x > 0.0 {
-        f64::from_bits(x.to_bits() + 1)
-    } else {
-        f64::from_bits(x.to_bits() - 1)
-    }
+    if x == f64::MAX { x } else if x == 0.0 { f64::from_bits(1) } else if x > 0.0 { f64::from_bits(x.to_bits() + 1) } else { f64::from_bits(x.to_bits() - 1) }
 }
 
 fn next_down(x: f64) -> f64 {
@@ -123,26 +111,14 @@ proptest! {
 /// refuses it too when it arrives by another way (a start value, a Rust caller).
 #[test]
 fn the_bounds_of_positive_quantities_agree() {
-    for v in settable()
-        .into_iter()
-        .filter(|v| matches!(v.ty, Type::Real { min: Some(_), .. }))
-    {
+    for v in settable().into_iter().filter(|v| matches!(v.ty, Type::Real { min: Some(_), .. })) {
         let (lo, _) = range(v);
         let mut store = Store::with_start_values(&INFO);
         store.reals[v.value_reference as usize] = next_down(lo);
-        assert!(
-            TractorEngine::default().check(&store).is_err(),
-            "{} = {:e} below its min passes the check",
-            v.name,
-            next_down(lo)
-        );
+        assert!(TractorEngine::default().check(&store).is_err(), "{} = {:e} below its min passes the check", v.name, next_down(lo));
         store.reals[v.value_reference as usize] = lo;
         if cross_rules_hold(&store) {
-            assert!(
-                TractorEngine::default().check(&store).is_ok(),
-                "{} = {lo:e} (its min) fails the check",
-                v.name
-            );
+            assert!(TractorEngine::default().check(&store).is_ok(), "{} = {lo:e} (its min) fails the check", v.name);
         }
     }
 }

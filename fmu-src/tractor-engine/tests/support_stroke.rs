@@ -42,13 +42,7 @@ fn get(s: &mut Slave<TractorEngine>, v: u32) -> f64 {
 /// `λ·(y_d − y_frame)`, the frame's displacement `d` ahead of the centre of mass from the
 /// axles: `y2` at `−a`, `y1` at `b = L − a`.
 fn stroke_from_the_axles(s: &mut Slave<TractorEngine>) -> f64 {
-    let (y1, y2, y_d, a, l) = (
-        get(s, vr::Y1),
-        get(s, vr::Y2),
-        get(s, vr::Y_D),
-        get(s, vr::A),
-        get(s, vr::L),
-    );
+    let (y1, y2, y_d, a, l) = (get(s, vr::Y1), get(s, vr::Y2), get(s, vr::Y_D), get(s, vr::A), get(s, vr::L));
     let frame = y2 + (a + D) * (y1 - y2) / l;
     L_S / L_G * (y_d - frame)
 }
@@ -58,45 +52,23 @@ fn stroke_from_the_axles(s: &mut Slave<TractorEngine>) -> f64 {
 /// of the support's stiffness between steps moves the force, not the stroke.
 #[test]
 fn delta_is_the_stroke_of_the_geometry() {
-    let mut s = initialized(&[
-        (vr::M_RES, 3000.0),
-        (vr::Z1, 0.01),
-        (vr::Z2, -0.004),
-        (vr::OMEGA, 120.0),
-    ]);
+    let mut s = initialized(&[(vr::M_RES, 3000.0), (vr::Z1, 0.01), (vr::Z2, -0.004), (vr::OMEGA, 120.0)]);
     let (delta, y_d) = (get(&mut s, vr::DELTA), get(&mut s, vr::Y_D));
-    assert!(
-        y_d.abs() > 1e-3,
-        "the static loads displace the power unit: y_d = {y_d}"
-    );
-    assert!(
-        delta.abs() <= 1e-12 * y_d.abs(),
-        "undeflected at the static equilibrium: δ = {delta}"
-    );
+    assert!(y_d.abs() > 1e-3, "the static loads displace the power unit: y_d = {y_d}");
+    assert!(delta.abs() <= 1e-12 * y_d.abs(), "undeflected at the static equilibrium: δ = {delta}");
     let mut largest: f64 = 0.0;
     for n in 0..400 {
         s.do_step(n as f64 * 1e-3, 1e-3).unwrap();
         let (delta, expected) = (get(&mut s, vr::DELTA), stroke_from_the_axles(&mut s));
         // The axles' displacements are about 1e-2 m, the stroke about 1e-4 m: the
         // interpolation loses 1e-16·1e-2 to rounding.
-        assert!(
-            (delta - expected).abs() <= 1e-16 + 1e-9 * expected.abs(),
-            "t = {}: delta {delta}, geometry {expected}",
-            s.time()
-        );
+        assert!((delta - expected).abs() <= 1e-16 + 1e-9 * expected.abs(), "t = {}: delta {delta}, geometry {expected}", s.time());
         largest = largest.max(delta.abs());
     }
-    assert!(
-        largest > 1e-5,
-        "the support must move in this test: largest stroke {largest:e} m"
-    );
+    assert!(largest > 1e-5, "the support must move in this test: largest stroke {largest:e} m");
     let (delta, force) = (get(&mut s, vr::DELTA), get(&mut s, vr::F_D));
     s.set_real(&[vr::C_D], &[200e3]).unwrap();
-    assert_eq!(
-        get(&mut s, vr::DELTA).to_bits(),
-        delta.to_bits(),
-        "the stroke is continuous"
-    );
+    assert_eq!(get(&mut s, vr::DELTA).to_bits(), delta.to_bits(), "the stroke is continuous");
     assert!(get(&mut s, vr::F_D) != force, "the force jumps");
 }
 
@@ -105,12 +77,7 @@ fn delta_is_the_stroke_of_the_geometry() {
 #[test]
 fn without_damping_the_force_is_the_spring_of_the_stroke() {
     for c_d3 in [0.0, 2e12] {
-        let mut s = initialized(&[
-            (vr::ALPHA_D, 0.0),
-            (vr::C_D3, c_d3),
-            (vr::OMEGA, 60.0),
-            (vr::C_D, 250e3),
-        ]);
+        let mut s = initialized(&[(vr::ALPHA_D, 0.0), (vr::C_D3, c_d3), (vr::OMEGA, 60.0), (vr::C_D, 250e3)]);
         let (mut peak, mut cubic): (f64, f64) = (0.0, 0.0);
         let mut worst: f64 = 0.0;
         for n in 0..600 {
@@ -121,16 +88,10 @@ fn without_damping_the_force_is_the_spring_of_the_stroke() {
             cubic = cubic.max((c_d3 * delta.powi(3)).abs());
         }
         // The same products as the model's, in another order: rounding of a force of 1e2 N.
-        assert!(
-            worst <= 1e-12 * peak,
-            "c_d3 = {c_d3:e}: F_d off c_d·δ + c_d3·δ³ by {worst:e} N (peak {peak:e} N)"
-        );
+        assert!(worst <= 1e-12 * peak, "c_d3 = {c_d3:e}: F_d off c_d·δ + c_d3·δ³ by {worst:e} N (peak {peak:e} N)");
         assert!(peak > 10.0, "peak force {peak} N");
         if c_d3 > 0.0 {
-            assert!(
-                cubic > 0.1 * peak,
-                "the cubic term must matter: {cubic:e} N of {peak:e} N"
-            );
+            assert!(cubic > 0.1 * peak, "the cubic term must matter: {cubic:e} N of {peak:e} N");
         }
     }
 }
@@ -161,18 +122,12 @@ fn the_damper_sees_the_rate_of_the_stroke() {
         strokes.push(delta);
         dampers.push(force - c_d * delta);
         let mut rate = [0.0];
-        s.get_real_output_derivatives(&[vr::DELTA], &[1], &mut rate)
-            .unwrap();
+        s.get_real_output_derivatives(&[vr::DELTA], &[1], &mut rate).unwrap();
         reported.push(rate[0]);
     }
-    let rates: Vec<f64> = (1..steps)
-        .map(|n| (strokes[n + 1] - strokes[n - 1]) / (2.0 * h))
-        .collect();
+    let rates: Vec<f64> = (1..steps).map(|n| (strokes[n + 1] - strokes[n - 1]) / (2.0 * h)).collect();
     let largest = rates.iter().fold(0.0f64, |m, r| m.max(r.abs()));
-    assert!(
-        largest > 1e-2,
-        "the support must move: largest rate {largest:e} m/s"
-    );
+    assert!(largest > 1e-2, "the support must move: largest rate {largest:e} m/s");
     let (mut worst_force, mut worst_rate): (f64, f64) = (0.0, 0.0);
     for (i, rate) in rates.iter().enumerate() {
         let n = i + 1;
@@ -180,14 +135,8 @@ fn the_damper_sees_the_rate_of_the_stroke() {
         worst_rate = worst_rate.max((reported[n] - rate).abs() / largest);
     }
     println!("largest rate {largest:.3e} m/s; F_d − c_d·δ − α_d·δ̇: {worst_force:.2e}, output derivative: {worst_rate:.2e} of α_d·max|δ̇|");
-    assert!(
-        worst_force <= 2e-5,
-        "F_d − c_d·δ differs from α_d·dδ/dt by {worst_force:e} of its peak"
-    );
-    assert!(
-        worst_rate <= 2e-5,
-        "the output derivative of delta differs from dδ/dt by {worst_rate:e} of its peak"
-    );
+    assert!(worst_force <= 2e-5, "F_d − c_d·δ differs from α_d·dδ/dt by {worst_force:e} of its peak");
+    assert!(worst_rate <= 2e-5, "the output derivative of delta differs from dδ/dt by {worst_rate:e} of its peak");
 }
 
 /// From rest, the imbalance `U·ω²·sin θ` first pushes the power unit up: its end of the support
@@ -198,19 +147,8 @@ fn pushed_up_the_support_extends() {
     // A quarter of a period: the force is upward all along.
     let quarter = std::f64::consts::FRAC_PI_2 / 100.0;
     s.do_step(0.0, quarter).unwrap();
-    let (delta, force, y_d) = (
-        get(&mut s, vr::DELTA),
-        get(&mut s, vr::F_D),
-        get(&mut s, vr::Y_D),
-    );
-    assert!(
-        y_d > 0.0 && delta > 0.0 && force > 0.0,
-        "y_d = {y_d}, δ = {delta}, F_d = {force}"
-    );
+    let (delta, force, y_d) = (get(&mut s, vr::DELTA), get(&mut s, vr::F_D), get(&mut s, vr::Y_D));
+    assert!(y_d > 0.0 && delta > 0.0 && force > 0.0, "y_d = {y_d}, δ = {delta}, F_d = {force}");
     // The frame has barely moved: the stroke is nearly λ times the power unit's rise.
-    assert!(
-        (delta / (L_S / L_G * y_d) - 1.0).abs() < 0.1,
-        "δ = {delta}, λ·y_d = {}",
-        L_S / L_G * y_d
-    );
+    assert!((delta / (L_S / L_G * y_d) - 1.0).abs() < 0.1, "δ = {delta}, λ·y_d = {}", L_S / L_G * y_d);
 }

@@ -148,9 +148,7 @@ fn starts(set: &[(usize, &ScalarVariable)], report: &mut Report) {
 }
 
 fn units(set: &[(usize, &ScalarVariable)], facts: &Facts, report: &mut Report) {
-    let Some(&(first_index, first)) = set.first() else {
-        return;
-    };
+    let Some(&(first_index, first)) = set.first() else { return };
     if first.as_real().is_none() {
         return;
     }
@@ -158,8 +156,7 @@ fn units(set: &[(usize, &ScalarVariable)], facts: &Facts, report: &mut Report) {
     for &(index, v) in &set[1..] {
         let unit = facts.unit_of(v);
         if unit != expected {
-            let show =
-                |u: Option<&str>| u.map_or("no unit".to_owned(), |u| format!("unit \"{u}\""));
+            let show = |u: Option<&str>| u.map_or("no unit".to_owned(), |u| format!("unit \"{u}\""));
             report.variable(
                 Rule::AliasUnit,
                 index,

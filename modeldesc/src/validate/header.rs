@@ -98,20 +98,13 @@ fn units(md: &ModelDescription, report: &mut Report) {
             name: unit.name.clone(),
         };
         if !seen.insert(unit.name.as_str()) {
-            report.add(
-                Rule::DuplicateUnit,
-                subject.clone(),
-                "is defined more than once",
-            );
+            report.add(Rule::DuplicateUnit, subject.clone(), "is defined more than once");
         }
         if let Some(base) = &unit.base_unit {
             non_finite(
                 report,
                 &subject,
-                &[
-                    ("BaseUnit factor", base.factor),
-                    ("BaseUnit offset", base.offset),
-                ],
+                &[("BaseUnit factor", base.factor), ("BaseUnit offset", base.offset)],
             );
         }
         let mut display_names = HashSet::new();
@@ -136,19 +129,12 @@ fn units(md: &ModelDescription, report: &mut Report) {
 }
 
 fn types(md: &ModelDescription, report: &mut Report) {
-    let variable_names: HashSet<&str> =
-        md.model_variables.iter().map(|v| v.name.as_str()).collect();
+    let variable_names: HashSet<&str> = md.model_variables.iter().map(|v| v.name.as_str()).collect();
     let mut seen = HashSet::new();
     for t in &md.type_definitions {
-        let subject = Subject::SimpleType {
-            name: t.name.clone(),
-        };
+        let subject = Subject::SimpleType { name: t.name.clone() };
         if !seen.insert(t.name.as_str()) {
-            report.add(
-                Rule::DuplicateType,
-                subject.clone(),
-                "is defined more than once",
-            );
+            report.add(Rule::DuplicateType, subject.clone(), "is defined more than once");
         }
         if variable_names.contains(t.name.as_str()) {
             report.add(
@@ -167,19 +153,11 @@ fn type_attributes(md: &ModelDescription, t: &SimpleType, subject: &Subject, rep
             non_finite(
                 report,
                 subject,
-                &[
-                    ("min", real.min),
-                    ("max", real.max),
-                    ("nominal", real.nominal),
-                ],
+                &[("min", real.min), ("max", real.max), ("nominal", real.nominal)],
             );
             if let (Some(min), Some(max)) = (real.min, real.max) {
                 if min > max {
-                    report.add(
-                        Rule::MinAboveMax,
-                        subject.clone(),
-                        format!("min {min} is greater than max {max}"),
-                    );
+                    report.add(Rule::MinAboveMax, subject.clone(), format!("min {min} is greater than max {max}"));
                 }
             }
             match (&real.unit, &real.display_unit) {
@@ -212,11 +190,7 @@ fn type_attributes(md: &ModelDescription, t: &SimpleType, subject: &Subject, rep
         SimpleTypeKind::Integer(int) => {
             if let (Some(min), Some(max)) = (int.min, int.max) {
                 if min > max {
-                    report.add(
-                        Rule::MinAboveMax,
-                        subject.clone(),
-                        format!("min {min} is greater than max {max}"),
-                    );
+                    report.add(Rule::MinAboveMax, subject.clone(), format!("min {min} is greater than max {max}"));
                 }
             }
         }

@@ -83,24 +83,13 @@ pub enum Subject {
     Model,
     ModelExchange,
     CoSimulation,
-    Unit {
-        name: String,
-    },
-    SimpleType {
-        name: String,
-    },
-    Category {
-        name: String,
-    },
+    Unit { name: String },
+    SimpleType { name: String },
+    Category { name: String },
     DefaultExperiment,
-    VendorAnnotation {
-        tool: String,
-    },
+    VendorAnnotation { tool: String },
     /// A `ScalarVariable`, by 1-based index and name.
-    Variable {
-        index: usize,
-        name: String,
-    },
+    Variable { index: usize, name: String },
     /// An `Unknown` of `ModelStructure`, by list and 1-based position in it,
     /// with the variable it refers to when its index is valid.
     Unknown {
@@ -265,13 +254,7 @@ impl Report {
         });
     }
 
-    fn variable(
-        &mut self,
-        rule: Rule,
-        index: usize,
-        variable: &ScalarVariable,
-        message: impl Into<String>,
-    ) {
+    fn variable(&mut self, rule: Rule, index: usize, variable: &ScalarVariable, message: impl Into<String>) {
         let subject = Subject::Variable {
             index,
             name: variable.name.clone(),
@@ -328,12 +311,10 @@ impl<'a> Facts<'a> {
     /// The unit of a Real variable: its own, or else its declared type's.
     fn unit_of<'r>(&'r self, variable: &'r ScalarVariable) -> Option<&'r str> {
         let real = variable.as_real()?;
-        real.unit
-            .as_deref()
-            .or_else(|| match self.declared_type(variable).map(|t| &t.kind) {
-                Some(SimpleTypeKind::Real(t)) => t.unit.as_deref(),
-                _ => None,
-            })
+        real.unit.as_deref().or_else(|| match self.declared_type(variable).map(|t| &t.kind) {
+            Some(SimpleTypeKind::Real(t)) => t.unit.as_deref(),
+            _ => None,
+        })
     }
 
     fn is_state(&self, index: usize) -> bool {

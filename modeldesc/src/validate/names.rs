@@ -153,22 +153,8 @@ mod tests {
     #[test]
     fn names_outside_the_grammar_are_rejected() {
         for name in [
-            "",
-            "1x",
-            "a..b",
-            "a.",
-            "a[]",
-            "a[1, 2]",
-            "a b",
-            "der(x",
-            "der(x,)",
-            "der(der(x))",
-            "''",
-            "'unterminated",
-            "'bad\\q'",
-            "x)",
-            "a[1]b",
-            "π",
+            "", "1x", "a..b", "a.", "a[]", "a[1, 2]", "a b", "der(x", "der(x,)", "der(der(x))",
+            "''", "'unterminated", "'bad\\q'", "x)", "a[1]b", "π",
         ] {
             assert!(!is_structured_name(name), "{name}");
         }

@@ -89,9 +89,7 @@ fn entry(
         }
     }
 
-    let Some(kinds) = &unknown.dependencies_kind else {
-        return;
-    };
+    let Some(kinds) = &unknown.dependencies_kind else { return };
     match &unknown.dependencies {
         None => report.add(
             Rule::DependenciesKind,
@@ -111,10 +109,7 @@ fn entry(
     }
     if list == UnknownList::InitialUnknowns {
         if let Some(kind) = kinds.iter().find(|k| {
-            matches!(
-                k,
-                DependencyKind::Fixed | DependencyKind::Tunable | DependencyKind::Discrete
-            )
+            matches!(k, DependencyKind::Fixed | DependencyKind::Tunable | DependencyKind::Discrete)
         }) {
             report.add(
                 Rule::DependencyKindValue,
@@ -139,9 +134,7 @@ fn entry(
 
 /// Whether the variable at `index` is a known for the unknowns of `list`.
 fn is_known(md: &ModelDescription, facts: &Facts, list: UnknownList, index: usize) -> bool {
-    let Some(v) = md.variable(index) else {
-        return false;
-    };
+    let Some(v) = md.variable(index) else { return false };
     match v.causality() {
         Causality::Input | Causality::Independent => true,
         _ if list == UnknownList::InitialUnknowns => v.initial() == Some(Initial::Exact),
@@ -153,18 +146,13 @@ fn outputs(md: &ModelDescription, report: &mut Report) {
     let list = UnknownList::Outputs;
     let mut listed = HashSet::new();
     for (i, unknown) in md.model_structure.outputs.iter().enumerate() {
-        let Some(v) = md.variable(unknown.index) else {
-            continue;
-        };
+        let Some(v) = md.variable(unknown.index) else { continue };
         let at = || subject(md, list, i + 1, unknown.index);
         if v.causality() != Causality::Output {
             report.add(
                 Rule::Outputs,
                 at(),
-                format!(
-                    "is listed in Outputs but has causality=\"{}\"",
-                    v.causality()
-                ),
+                format!("is listed in Outputs but has causality=\"{}\"", v.causality()),
             );
         }
         if !listed.insert(unknown.index) {
@@ -187,18 +175,13 @@ fn derivatives(md: &ModelDescription, report: &mut Report) {
     let list = UnknownList::Derivatives;
     let mut listed = HashSet::new();
     for (i, unknown) in md.model_structure.derivatives.iter().enumerate() {
-        let Some(v) = md.variable(unknown.index) else {
-            continue;
-        };
+        let Some(v) = md.variable(unknown.index) else { continue };
         let at = || subject(md, list, i + 1, unknown.index);
         match v.as_real() {
             None => report.add(
                 Rule::Derivatives,
                 at(),
-                format!(
-                    "is listed in Derivatives but is {}, not Real",
-                    v.kind.type_name()
-                ),
+                format!("is listed in Derivatives but is {}, not Real", v.kind.type_name()),
             ),
             Some(real) if real.derivative.is_none() => report.add(
                 Rule::Derivatives,
@@ -216,11 +199,7 @@ fn derivatives(md: &ModelDescription, report: &mut Report) {
             Some(_) => {}
         }
         if !listed.insert(unknown.index) {
-            report.add(
-                Rule::Derivatives,
-                at(),
-                "is listed in Derivatives more than once",
-            );
+            report.add(Rule::Derivatives, at(), "is listed in Derivatives more than once");
         }
     }
 }
@@ -245,9 +224,7 @@ fn expected_initial_unknowns(md: &ModelDescription) -> BTreeMap<usize, &'static 
         }
     }
     for unknown in &md.model_structure.derivatives {
-        let Some(real) = md.variable(unknown.index).and_then(|v| v.as_real()) else {
-            continue;
-        };
+        let Some(real) = md.variable(unknown.index).and_then(|v| v.as_real()) else { continue };
         if calculated(unknown.index) {
             expected
                 .entry(unknown.index)

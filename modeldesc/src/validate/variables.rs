@@ -36,10 +36,7 @@ pub(super) fn check(md: &ModelDescription, facts: &Facts, report: &mut Report) {
                     Rule::IndependentNotReal,
                     index,
                     v,
-                    format!(
-                        "has causality=\"independent\" but is {}",
-                        v.kind.type_name()
-                    ),
+                    format!("has causality=\"independent\" but is {}", v.kind.type_name()),
                 );
             }
         }
@@ -71,11 +68,7 @@ fn names(md: &ModelDescription, report: &mut Report) {
         }
         match convention {
             VariableNamingConvention::Flat => {
-                for (c, what) in [
-                    ('\r', "a carriage return"),
-                    ('\n', "a line feed"),
-                    ('\t', "a tab"),
-                ] {
+                for (c, what) in [('\r', "a carriage return"), ('\n', "a line feed"), ('\t', "a tab")] {
                     if v.name.contains(c) {
                         report.variable(
                             Rule::FlatName,
@@ -104,19 +97,12 @@ fn names(md: &ModelDescription, report: &mut Report) {
 fn kinds(v: &ScalarVariable, index: usize, report: &mut Report) {
     let (causality, variability) = (v.causality(), v.variability());
     if variability == Variability::Continuous && !is_real(v) {
-        let how = if v.variability.is_none() {
-            " (the default)"
-        } else {
-            ""
-        };
+        let how = if v.variability.is_none() { " (the default)" } else { "" };
         report.variable(
             Rule::ContinuousNonReal,
             index,
             v,
-            format!(
-                "is {} but has variability \"continuous\"{how}",
-                v.kind.type_name()
-            ),
+            format!("is {} but has variability \"continuous\"{how}", v.kind.type_name()),
         );
     }
     if !is_allowed_combination(causality, variability) {
@@ -184,11 +170,7 @@ fn start(v: &ScalarVariable, index: usize, report: &mut Report) {
             );
         }
     } else if initial == Some(Initial::Calculated) && has_start {
-        let how = if v.initial.is_none() {
-            " (the default here)"
-        } else {
-            ""
-        };
+        let how = if v.initial.is_none() { " (the default here)" } else { "" };
         report.variable(
             Rule::StartForbidden,
             index,
@@ -235,13 +217,7 @@ fn declared_type(v: &ScalarVariable, index: usize, facts: &Facts, report: &mut R
     }
 }
 
-fn units(
-    md: &ModelDescription,
-    v: &ScalarVariable,
-    index: usize,
-    facts: &Facts,
-    report: &mut Report,
-) {
+fn units(md: &ModelDescription, v: &ScalarVariable, index: usize, facts: &Facts, report: &mut Report) {
     let Some(real) = v.as_real() else { return };
     if let Some(unit) = &real.unit {
         if facts.unit(unit).is_none() {
@@ -254,9 +230,7 @@ fn units(
             return;
         }
     }
-    let Some(display) = &real.display_unit else {
-        return;
-    };
+    let Some(display) = &real.display_unit else { return };
     match facts.unit_of(v) {
         None => report.variable(
             Rule::DisplayUnitWithoutUnit,
@@ -271,9 +245,7 @@ fn units(
                         Rule::UndefinedDisplayUnit,
                         index,
                         v,
-                        format!(
-                            "has displayUnit \"{display}\", which unit \"{unit}\" does not define"
-                        ),
+                        format!("has displayUnit \"{display}\", which unit \"{unit}\" does not define"),
                     );
                 }
             }
@@ -287,12 +259,7 @@ fn ranges(v: &ScalarVariable, index: usize, facts: &Facts, report: &mut Report) 
     let declared = facts.declared_type(v).map(|t| &t.kind);
     let (own_bounds, min, max, start) = match &v.kind {
         VariableKind::Real(r) => {
-            for (attribute, value) in [
-                ("min", r.min),
-                ("max", r.max),
-                ("nominal", r.nominal),
-                ("start", r.start),
-            ] {
+            for (attribute, value) in [("min", r.min), ("max", r.max), ("nominal", r.nominal), ("start", r.start)] {
                 if let Some(x) = value.filter(|x| !x.is_finite()) {
                     report.variable(
                         Rule::NonFiniteNumber,
@@ -306,12 +273,7 @@ fn ranges(v: &ScalarVariable, index: usize, facts: &Facts, report: &mut Report) 
                 Some(SimpleTypeKind::Real(t)) => (t.min, t.max),
                 _ => (None, None),
             };
-            (
-                r.min.is_some() || r.max.is_some(),
-                r.min.or(type_min),
-                r.max.or(type_max),
-                r.start,
-            )
+            (r.min.is_some() || r.max.is_some(), r.min.or(type_min), r.max.or(type_max), r.start)
         }
         VariableKind::Integer(int) => {
             let (type_min, type_max) = match declared {
@@ -351,11 +313,7 @@ fn ranges(v: &ScalarVariable, index: usize, facts: &Facts, report: &mut Report) 
                 Rule::StartOutOfRange,
                 index,
                 v,
-                format!(
-                    "has start {s} outside min {} and max {}",
-                    bound(min),
-                    bound(max)
-                ),
+                format!("has start {s} outside min {} and max {}", bound(min), bound(max)),
             );
         }
     }
@@ -363,13 +321,7 @@ fn ranges(v: &ScalarVariable, index: usize, facts: &Facts, report: &mut Report) 
 
 /// `derivative`, `reinit` and `canHandleMultipleSetPerTimeInstant`, and
 /// the causality of states.
-fn real_attributes(
-    md: &ModelDescription,
-    v: &ScalarVariable,
-    index: usize,
-    facts: &Facts,
-    report: &mut Report,
-) {
+fn real_attributes(md: &ModelDescription, v: &ScalarVariable, index: usize, facts: &Facts, report: &mut Report) {
     let model_exchange = md.model_exchange.is_some();
     if v.can_handle_multiple_set_per_time_instant.is_some() {
         if v.causality() != Causality::Input {
@@ -393,10 +345,7 @@ fn real_attributes(
             Rule::StateCausality,
             index,
             v,
-            format!(
-                "is a continuous-time state but has causality=\"{}\"",
-                v.causality()
-            ),
+            format!("is a continuous-time state but has causality=\"{}\"", v.causality()),
         );
     }
     let Some(real) = v.as_real() else { return };

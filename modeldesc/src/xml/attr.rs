@@ -94,9 +94,7 @@ pub mod opt_f64 {
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(
-        deserializer: D,
-    ) -> Result<Option<f64>, D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<f64>, D::Error> {
         let text = text(deserializer)?;
         parse_f64(&text).map(Some).map_err(D::Error::custom)
     }
@@ -106,19 +104,14 @@ pub mod opt_f64 {
 pub mod opt_bool {
     use super::*;
 
-    pub fn serialize<S: Serializer>(
-        value: &Option<bool>,
-        serializer: S,
-    ) -> Result<S::Ok, S::Error> {
+    pub fn serialize<S: Serializer>(value: &Option<bool>, serializer: S) -> Result<S::Ok, S::Error> {
         match value {
             Some(v) => serializer.serialize_str(if *v { "true" } else { "false" }),
             None => serializer.serialize_none(),
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(
-        deserializer: D,
-    ) -> Result<Option<bool>, D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<bool>, D::Error> {
         let text = text(deserializer)?;
         parse_bool(&text).map(Some).map_err(D::Error::custom)
     }
@@ -128,16 +121,11 @@ pub mod opt_bool {
 pub mod num {
     use super::*;
 
-    pub fn serialize<T: Display, S: Serializer>(
-        value: &T,
-        serializer: S,
-    ) -> Result<S::Ok, S::Error> {
+    pub fn serialize<T: Display, S: Serializer>(value: &T, serializer: S) -> Result<S::Ok, S::Error> {
         serializer.collect_str(value)
     }
 
-    pub fn deserialize<'de, T: FromStr, D: Deserializer<'de>>(
-        deserializer: D,
-    ) -> Result<T, D::Error> {
+    pub fn deserialize<'de, T: FromStr, D: Deserializer<'de>>(deserializer: D) -> Result<T, D::Error> {
         let text = text(deserializer)?;
         parse_number(&text)
     }
@@ -243,18 +231,7 @@ mod tests {
 
     #[test]
     fn floats_round_trip_and_stay_readable() {
-        for v in [
-            0.0,
-            -0.0,
-            1.0,
-            0.1,
-            2.0 / 3.0,
-            1e-7,
-            1e300,
-            -5e-324,
-            f64::MAX,
-            123456.789,
-        ] {
+        for v in [0.0, -0.0, 1.0, 0.1, 2.0 / 3.0, 1e-7, 1e300, -5e-324, f64::MAX, 123456.789] {
             let text = format_f64(v);
             assert_eq!(parse_f64(&text).unwrap().to_bits(), v.to_bits(), "{text}");
         }

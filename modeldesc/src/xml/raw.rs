@@ -82,9 +82,9 @@ pub(super) fn prepare(xml: &str) -> Result<Prepared, Error> {
                     Some("VendorAnnotations" | "Annotations")
                 );
                 if name == "Tool" && in_annotations && !is_empty {
-                    let span = reader.read_to_end(e.name()).map_err(|err| {
-                        syntax_error(xml, reader.error_position(), err.to_string())
-                    })?;
+                    let span = reader
+                        .read_to_end(e.name())
+                        .map_err(|err| syntax_error(xml, reader.error_position(), err.to_string()))?;
                     let (start, end) = (span.start as usize, span.end as usize);
                     let escaped = escape_as_text(&xml[start..end]);
                     out.push_str(&xml[copied_up_to..start]);
@@ -183,9 +183,7 @@ pub(super) fn check_fragment(tool: &str, content: &str) -> Result<(), Error> {
                 t.unescape().map_err(|e| invalid(e.to_string()))?;
             }
             Ok(Event::Decl(_) | Event::DocType(_)) => {
-                return Err(invalid(
-                    "it contains an XML declaration or DOCTYPE".to_owned(),
-                ));
+                return Err(invalid("it contains an XML declaration or DOCTYPE".to_owned()));
             }
             Ok(Event::Eof) => {
                 return if depth == 0 {
@@ -296,9 +294,7 @@ mod tests {
                    <Tool name=\"t\"> <a x='1'>&amp;</a> </Tool></VendorAnnotations>\
                    <ModelVariables/></fmiModelDescription>";
         let prepared = prepare(xml).unwrap();
-        assert!(prepared
-            .text
-            .contains("&#32;&lt;a&#32;x='1'&gt;&amp;amp;&lt;/a&gt;&#32;"));
+        assert!(prepared.text.contains("&#32;&lt;a&#32;x='1'&gt;&amp;amp;&lt;/a&gt;&#32;"));
         let after_prepared = prepared.text.find("</Tool>").unwrap();
         let after_original = xml.find("</Tool>").unwrap();
         assert_eq!(prepared.original_offset(after_prepared), after_original);
@@ -323,8 +319,6 @@ mod tests {
         assert!(done.contains("b=\"x&#10;y\""));
         assert!(done.contains("<c><raw>\n</raw></c>\n</a>"));
         let bad = finish("<a b=\"\u{1}\"/>", &p, &[]).unwrap_err();
-        assert!(
-            matches!(bad, Error::UnrepresentableCharacter { ref element, code: 1 } if element == "a")
-        );
+        assert!(matches!(bad, Error::UnrepresentableCharacter { ref element, code: 1 } if element == "a"));
     }
 }

@@ -51,27 +51,17 @@ pub use system::System;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     #[error("{}: {source}", .path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error(transparent)]
     Ssp(#[from] ssp::SspError),
     #[error("{}: {message}", .file.display())]
     System { file: PathBuf, message: String },
     #[error("component \"{component}\": {source}")]
-    Component {
-        component: String,
-        source: fmi_import::Error,
-    },
+    Component { component: String, source: fmi_import::Error },
     #[error("no variable \"{name}\" to record (names are Component.variable)")]
     UnknownVariable { name: String },
     #[error("component \"{component}\" at t = {time} s: {source}")]
-    Simulation {
-        component: String,
-        time: f64,
-        source: fmi_import::Error,
-    },
+    Simulation { component: String, time: f64, source: fmi_import::Error },
     #[error("{0}")]
     Options(String),
 }

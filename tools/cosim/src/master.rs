@@ -144,11 +144,7 @@ impl<'a> Runner<'a> {
     /// Wraps an FMU's error with the component and the time.
     fn fail(&self, component: usize, time: f64) -> impl Fn(fmi_import::Error) -> Error + 'a {
         let system: &'a System = self.system;
-        move |source| Error::Simulation {
-            component: system.components[component].name.clone(),
-            time,
-            source,
-        }
+        move |source| Error::Simulation { component: system.components[component].name.clone(), time, source }
     }
 
     /// Copies the current outputs feeding component `c` into its inputs.
@@ -163,11 +159,7 @@ impl<'a> Runner<'a> {
             }
         };
         for (i, f) in node.real_feeds.iter().enumerate() {
-            node.real_in.values[i] = if f.from == c {
-                node.real_out.values[f.source]
-            } else {
-                source(f.from).real_out.values[f.source]
-            };
+            node.real_in.values[i] = if f.from == c { node.real_out.values[f.source] } else { source(f.from).real_out.values[f.source] };
         }
         let gauss_seidel = self.gauss_seidel;
         for (&i, value) in node.ramped_inputs.iter().zip(node.ramped_values.iter_mut()) {
@@ -183,18 +175,10 @@ impl<'a> Runner<'a> {
             };
         }
         for (i, f) in node.integer_feeds.iter().enumerate() {
-            node.integer_in.values[i] = if f.from == c {
-                node.integer_out.values[f.source]
-            } else {
-                source(f.from).integer_out.values[f.source]
-            };
+            node.integer_in.values[i] = if f.from == c { node.integer_out.values[f.source] } else { source(f.from).integer_out.values[f.source] };
         }
         for (i, f) in node.boolean_feeds.iter().enumerate() {
-            node.boolean_in.values[i] = if f.from == c {
-                node.boolean_out.values[f.source]
-            } else {
-                source(f.from).boolean_out.values[f.source]
-            };
+            node.boolean_in.values[i] = if f.from == c { node.boolean_out.values[f.source] } else { source(f.from).boolean_out.values[f.source] };
         }
     }
 
@@ -207,11 +191,7 @@ impl<'a> Runner<'a> {
             }
             if !node.ramped_vrs.is_empty() {
                 let orders = &node.orders[..node.ramped_vrs.len()];
-                instance.set_real_input_derivatives(
-                    &node.ramped_vrs,
-                    orders,
-                    &node.ramped_values,
-                )?;
+                instance.set_real_input_derivatives(&node.ramped_vrs, orders, &node.ramped_values)?;
             }
             if !node.integer_in.vrs.is_empty() {
                 instance.set_integer(&node.integer_in.vrs, &node.integer_in.values)?;
@@ -264,14 +244,8 @@ impl<'a> Runner<'a> {
         let instance = &mut self.instances[c];
         match instance.do_step(t, h) {
             Ok(()) => Ok(None),
-            Err(error)
-                if error.status() == Some(fmi_import::Status::Discard)
-                    && instance.terminate_requested().unwrap_or(false) =>
-            {
-                let reached = instance
-                    .last_successful_time()
-                    .ok()
-                    .filter(|r| r.is_finite() && *r >= t && *r <= t + h);
+            Err(error) if error.status() == Some(fmi_import::Status::Discard) && instance.terminate_requested().unwrap_or(false) => {
+                let reached = instance.last_successful_time().ok().filter(|r| r.is_finite() && *r >= t && *r <= t + h);
                 Ok(Some(reached.unwrap_or(t)))
             }
             Err(error) => Err(self.fail(c, t)(error)),
@@ -285,11 +259,7 @@ impl<'a> Runner<'a> {
             return Ok(());
         }
         let orders = &node.orders[..node.rate_vrs.len()];
-        let result = self.instances[c].get_real_output_derivatives(
-            &node.rate_vrs,
-            orders,
-            &mut node.rate_values,
-        );
+        let result = self.instances[c].get_real_output_derivatives(&node.rate_vrs, orders, &mut node.rate_values);
         for (&slot, &rate) in node.rate_slots.iter().zip(&node.rate_values) {
             node.real_out_rate[slot] = rate;
         }
@@ -316,9 +286,7 @@ impl<'a> Runner<'a> {
 fn nanoseconds(seconds: f64, what: &str) -> Result<i64, Error> {
     let ns = (seconds * 1e9).round();
     if !ns.is_finite() || ns.abs() > 9.0e18 {
-        return Err(Error::Options(format!(
-            "{what} {seconds} s is out of range"
-        )));
+        return Err(Error::Options(format!("{what} {seconds} s is out of range")));
     }
     Ok(ns as i64)
 }
@@ -331,25 +299,15 @@ fn seconds(ns: i64) -> f64 {
 pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
     let start = options.start.or(system.start_time).unwrap_or(0.0);
     let stop = options.stop.or(system.stop_time).ok_or_else(|| {
-        Error::Options(
-            "no stop time: give one, or a DefaultExperiment stopTime in the system".into(),
-        )
+        Error::Options("no stop time: give one, or a DefaultExperiment stopTime in the system".into())
     })?;
-    let (start_ns, stop_ns, step_ns) = (
-        nanoseconds(start, "start time")?,
-        nanoseconds(stop, "stop time")?,
-        nanoseconds(options.step, "step")?,
-    );
+    let (start_ns, stop_ns, step_ns) =
+        (nanoseconds(start, "start time")?, nanoseconds(stop, "stop time")?, nanoseconds(options.step, "step")?);
     if step_ns <= 0 {
-        return Err(Error::Options(format!(
-            "the step must be at least 1 ns, not {} s",
-            options.step
-        )));
+        return Err(Error::Options(format!("the step must be at least 1 ns, not {} s", options.step)));
     }
     if stop_ns <= start_ns {
-        return Err(Error::Options(format!(
-            "the stop time {stop} s must come after the start time {start} s"
-        )));
+        return Err(Error::Options(format!("the stop time {stop} s must come after the start time {start} s")));
     }
 
     // Wire the ports.
@@ -360,49 +318,29 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
                 let source = nodes[link.from].real_out.slot(link.from_reference);
                 let node = &mut nodes[link.to];
                 node.real_in.slot(link.to_reference);
-                node.real_feeds.push(Feed {
-                    from: link.from,
-                    source,
-                });
+                node.real_feeds.push(Feed { from: link.from, source });
             }
             BaseType::Integer => {
                 let source = nodes[link.from].integer_out.slot(link.from_reference);
                 let node = &mut nodes[link.to];
                 node.integer_in.slot(link.to_reference);
-                node.integer_feeds.push(Feed {
-                    from: link.from,
-                    source,
-                });
+                node.integer_feeds.push(Feed { from: link.from, source });
             }
             BaseType::Boolean => {
                 let source = nodes[link.from].boolean_out.slot(link.from_reference);
                 let node = &mut nodes[link.to];
                 node.boolean_in.slot(link.to_reference);
-                node.boolean_feeds.push(Feed {
-                    from: link.from,
-                    source,
-                });
+                node.boolean_feeds.push(Feed { from: link.from, source });
             }
             BaseType::String => unreachable!("System::load refuses String connections"),
         }
     }
     if options.extrapolate_inputs {
         let capability = |c: usize| {
-            let cs = system.components[c]
-                .fmu
-                .description()
-                .co_simulation
-                .as_ref();
-            (
-                cs.is_some_and(|cs| cs.max_output_derivative_order() >= 1),
-                cs.is_some_and(|cs| cs.can_interpolate_inputs()),
-            )
+            let cs = system.components[c].fmu.description().co_simulation.as_ref();
+            (cs.is_some_and(|cs| cs.max_output_derivative_order() >= 1), cs.is_some_and(|cs| cs.can_interpolate_inputs()))
         };
-        for link in system
-            .links
-            .iter()
-            .filter(|l| l.base_type == BaseType::Real)
-        {
+        for link in system.links.iter().filter(|l| l.base_type == BaseType::Real) {
             let (provides, _) = capability(link.from);
             let (_, interpolates) = capability(link.to);
             if !(provides && interpolates) {
@@ -424,11 +362,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
             }
         }
     }
-    let names = if options.record.is_empty() {
-        system.outputs()
-    } else {
-        options.record.clone()
-    };
+    let names = if options.record.is_empty() { system.outputs() } else { options.record.clone() };
     let mut columns = Vec::with_capacity(names.len());
     for name in &names {
         let (component, base, vr) = system.resolve(name)?;
@@ -438,33 +372,17 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
             BaseType::Integer => node.integer_out.slot(vr),
             _ => node.boolean_out.slot(vr),
         };
-        columns.push(Column {
-            component,
-            base,
-            slot,
-        });
+        columns.push(Column { component, base, slot });
     }
     for (c, component) in system.components.iter().enumerate() {
         for b in component.bindings.iter().filter(|b| b.is_input) {
-            if system
-                .links
-                .iter()
-                .any(|l| l.to == c && l.to_reference == b.value_reference)
-            {
+            if system.links.iter().any(|l| l.to == c && l.to_reference == b.value_reference) {
                 return Err(Error::Options(format!(
-                    "input \"{}.{}\" is both connected and bound to a parameter value",
-                    component.name, b.name
-                )));
+                    "input \"{}.{}\" is both connected and bound to a parameter value", component.name, b.name)));
             }
-            if system
-                .feeds
-                .iter()
-                .any(|f| f.component == c && f.value_reference == b.value_reference)
-            {
+            if system.feeds.iter().any(|f| f.component == c && f.value_reference == b.value_reference) {
                 return Err(Error::Options(format!(
-                    "input \"{}.{}\" is both fed by a signal and bound to a value",
-                    component.name, b.name
-                )));
+                    "input \"{}.{}\" is both fed by a signal and bound to a value", component.name, b.name)));
             }
         }
     }
@@ -475,8 +393,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
     if (stop_ns - start_ns) % step_ns != 0 && (stop_ns - start_ns) > step_ns {
         let fixed = system.components.iter().find(|c| {
             let cs = c.fmu.description().co_simulation.as_ref();
-            !cs.and_then(|cs| cs.can_handle_variable_communication_step_size)
-                .unwrap_or(false)
+            !cs.and_then(|cs| cs.can_handle_variable_communication_step_size).unwrap_or(false)
         });
         if let Some(component) = fixed {
             return Err(Error::Options(format!(
@@ -491,11 +408,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         let instance = component
             .fmu
             .instantiate(&component.name, component.logging_on)
-            .map_err(|source| Error::Simulation {
-                component: component.name.clone(),
-                time: start,
-                source,
-            })?;
+            .map_err(|source| Error::Simulation { component: component.name.clone(), time: start, source })?;
         instances.push(instance);
     }
     for node in &mut nodes {
@@ -503,12 +416,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         node.orders = vec![1; node.rate_vrs.len().max(node.ramped_vrs.len())];
     }
     let gauss_seidel = options.algorithm == Algorithm::GaussSeidel;
-    let mut r = Runner {
-        system,
-        instances,
-        nodes,
-        gauss_seidel,
-    };
+    let mut r = Runner { system, instances, nodes, gauss_seidel };
     let n = system.components.len();
 
     // Initialization, as libcosim does it.
@@ -518,9 +426,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         for b in bindings.iter().filter(|b| !b.is_input) {
             set_binding(&mut r.instances[c], b.value_reference, &b.value).map_err(&fail)?;
         }
-        r.instances[c]
-            .setup_experiment(system.tolerance, start, Some(stop))
-            .map_err(&fail)?;
+        r.instances[c].setup_experiment(system.tolerance, start, Some(stop)).map_err(&fail)?;
         r.instances[c].enter_initialization_mode().map_err(&fail)?;
     }
     for c in 0..n {
@@ -532,8 +438,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
             r.set_inputs(c, start)?;
             if sweep == 0 {
                 for b in system.components[c].bindings.iter().filter(|b| b.is_input) {
-                    set_binding(&mut r.instances[c], b.value_reference, &b.value)
-                        .map_err(r.fail(c, start))?;
+                    set_binding(&mut r.instances[c], b.value_reference, &b.value).map_err(r.fail(c, start))?;
                 }
                 r.apply_signals(c, start)?;
             }
@@ -547,9 +452,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
     }
     for c in 0..n {
         r.set_inputs(c, start)?;
-        r.instances[c]
-            .exit_initialization_mode()
-            .map_err(r.fail(c, start))?;
+        r.instances[c].exit_initialization_mode().map_err(r.fail(c, start))?;
         r.read_outputs(c, start)?;
         r.read_output_rates(c, start)?;
     }
@@ -563,10 +466,8 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
         indicatif::ProgressBar::hidden()
     };
     progress.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} steps, {elapsed} elapsed, {eta} left",
-        )
-        .expect("a valid template"),
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {elapsed} elapsed, {eta} left")
+            .expect("a valid template"),
     );
     for k in 0..steps {
         let t = seconds(start_ns + k * step_ns);
@@ -597,10 +498,7 @@ pub fn run(system: &System, options: &Options) -> Result<Results, Error> {
                 r.read_outputs(c, reached)?;
             }
             r.record(&mut results, reached, &columns);
-            results.ended = Some(Ending {
-                component: system.components[ended_by].name.clone(),
-                time: reached,
-            });
+            results.ended = Some(Ending { component: system.components[ended_by].name.clone(), time: reached });
             break;
         }
         r.record(&mut results, t_next, &columns);

@@ -32,11 +32,7 @@ impl Results {
     /// No rows yet, with room for `capacity` rows.
     pub fn new(names: Vec<String>, capacity: usize) -> Results {
         let values = Vec::with_capacity(capacity * (names.len() + 1));
-        Results {
-            names,
-            values,
-            ended: None,
-        }
+        Results { names, values, ended: None }
     }
 
     /// The given rows (each `[time, values...]`, one more number than `names`).
@@ -64,11 +60,7 @@ impl Results {
 
     /// Appends the row `[time, values...]`.
     pub fn push(&mut self, row: &[f64]) {
-        assert_eq!(
-            row.len(),
-            self.width(),
-            "a row has the time and one value per name"
-        );
+        assert_eq!(row.len(), self.width(), "a row has the time and one value per name");
         self.values.extend_from_slice(row);
     }
 
@@ -103,8 +95,7 @@ impl Results {
     /// The CSV text; numbers as [`number`] writes them.
     pub fn to_csv(&self) -> String {
         let mut csv = Vec::new();
-        self.write_csv_to(&mut csv, &self.names)
-            .expect("writing to memory");
+        self.write_csv_to(&mut csv, &self.names).expect("writing to memory");
         String::from_utf8(csv).expect("the CSV is UTF-8")
     }
 
@@ -159,10 +150,7 @@ mod tests {
         r.push_with(|row| row.copy_from_slice(&[0.5, 3.0, 4.0]));
         assert_eq!((r.len(), r.width()), (2, 3));
         assert_eq!(r.row(1), [0.5, 3.0, 4.0]);
-        assert_eq!(
-            r.rows().collect::<Vec<_>>(),
-            [[0.0, 1.0, 2.0], [0.5, 3.0, 4.0]]
-        );
+        assert_eq!(r.rows().collect::<Vec<_>>(), [[0.0, 1.0, 2.0], [0.5, 3.0, 4.0]]);
         assert_eq!(r.column("b"), Some(vec![2.0, 4.0]));
         assert_eq!(r.times(), [0.0, 0.5]);
         assert_eq!(Results::from_rows(r.names.clone(), r.rows()), r);

@@ -33,36 +33,20 @@ pub struct Signal {
 impl Signal {
     /// A signal from rows of `time` and `values`; the reason when they do not make one (not the
     /// same length, empty, not finite, time decreasing).
-    pub fn new(
-        time: Vec<f64>,
-        values: Vec<f64>,
-        interpolation: Interpolation,
-    ) -> Result<Signal, String> {
+    pub fn new(time: Vec<f64>, values: Vec<f64>, interpolation: Interpolation) -> Result<Signal, String> {
         if time.len() != values.len() {
             return Err(format!("{} times but {} values", time.len(), values.len()));
         }
         if time.is_empty() {
             return Err("no rows".into());
         }
-        if let Some(k) = time
-            .iter()
-            .zip(&values)
-            .position(|(t, v)| !(t.is_finite() && v.is_finite()))
-        {
+        if let Some(k) = time.iter().zip(&values).position(|(t, v)| !(t.is_finite() && v.is_finite())) {
             return Err(format!("row {} is not finite", k + 1));
         }
         if let Some(k) = time.windows(2).position(|w| w[1] < w[0]) {
-            return Err(format!(
-                "the time of row {} is before that of row {}",
-                k + 2,
-                k + 1
-            ));
+            return Err(format!("the time of row {} is before that of row {}", k + 2, k + 1));
         }
-        Ok(Signal {
-            time,
-            values,
-            interpolation,
-        })
+        Ok(Signal { time, values, interpolation })
     }
 
     pub fn interpolation(&self) -> Interpolation {
@@ -117,12 +101,7 @@ mod tests {
 
     #[test]
     fn linear_between_rows_held_outside_and_the_later_row_at_a_jump() {
-        let s = Signal::new(
-            vec![1.0, 2.0, 2.0, 4.0],
-            vec![10.0, 20.0, 50.0, 70.0],
-            Interpolation::Linear,
-        )
-        .unwrap();
+        let s = Signal::new(vec![1.0, 2.0, 2.0, 4.0], vec![10.0, 20.0, 50.0, 70.0], Interpolation::Linear).unwrap();
         assert_eq!(s.at(0.0), 10.0);
         assert_eq!(s.at(1.5), 15.0);
         assert_eq!(s.at(2.0), 50.0);
@@ -132,12 +111,7 @@ mod tests {
 
     #[test]
     fn held_signals_keep_the_last_row_at_or_before_the_time() {
-        let s = Signal::new(
-            vec![0.0, 1.0, 3.0],
-            vec![5.0, 6.0, 8.0],
-            Interpolation::Hold,
-        )
-        .unwrap();
+        let s = Signal::new(vec![0.0, 1.0, 3.0], vec![5.0, 6.0, 8.0], Interpolation::Hold).unwrap();
         assert_eq!(s.at(-1.0), 5.0);
         assert_eq!(s.at(0.999), 5.0);
         assert_eq!(s.at(1.0), 6.0);
@@ -147,18 +121,9 @@ mod tests {
 
     #[test]
     fn bad_rows_are_refused() {
-        assert_eq!(
-            Signal::new(vec![0.0], vec![], Interpolation::Linear).unwrap_err(),
-            "1 times but 0 values"
-        );
-        assert_eq!(
-            Signal::new(vec![], vec![], Interpolation::Linear).unwrap_err(),
-            "no rows"
-        );
-        assert_eq!(
-            Signal::new(vec![0.0, f64::NAN], vec![1.0, 2.0], Interpolation::Hold).unwrap_err(),
-            "row 2 is not finite"
-        );
+        assert_eq!(Signal::new(vec![0.0], vec![], Interpolation::Linear).unwrap_err(), "1 times but 0 values");
+        assert_eq!(Signal::new(vec![], vec![], Interpolation::Linear).unwrap_err(), "no rows");
+        assert_eq!(Signal::new(vec![0.0, f64::NAN], vec![1.0, 2.0], Interpolation::Hold).unwrap_err(), "row 2 is not finite");
         assert_eq!(
             Signal::new(vec![1.0, 0.0], vec![1.0, 2.0], Interpolation::Hold).unwrap_err(),
             "the time of row 2 is before that of row 1"

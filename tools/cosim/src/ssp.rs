@@ -101,18 +101,12 @@ impl<'a> Parser<'a> {
         let before = &self.text[..position];
         let line = before.matches('\n').count() + 1;
         let column = position - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-        SspError {
-            file: self.file.to_owned(),
-            line,
-            column,
-            message: message.into(),
-        }
+        SspError { file: self.file.to_owned(), line, column, message: message.into() }
     }
 
     fn attribute(&self, e: &BytesStart, name: &str) -> Result<Option<String>, SspError> {
         for attribute in e.attributes() {
-            let attribute =
-                attribute.map_err(|err| self.error(format!("malformed attribute: {err}")))?;
+            let attribute = attribute.map_err(|err| self.error(format!("malformed attribute: {err}")))?;
             if attribute.key.local_name().as_ref() == name.as_bytes() {
                 let value = attribute
                     .unescape_value()
@@ -124,8 +118,7 @@ impl<'a> Parser<'a> {
     }
 
     fn required(&self, e: &BytesStart, element: &str, name: &str) -> Result<String, SspError> {
-        self.attribute(e, name)?
-            .ok_or_else(|| self.error(format!("{element} has no {name} attribute")))
+        self.attribute(e, name)?.ok_or_else(|| self.error(format!("{element} has no {name} attribute")))
     }
 
     fn number(&self, e: &BytesStart, element: &str, name: &str) -> Result<Option<f64>, SspError> {
@@ -137,18 +130,12 @@ impl<'a> Parser<'a> {
                 .ok()
                 .filter(|v| v.is_finite())
                 .map(Some)
-                .ok_or_else(|| {
-                    self.error(format!(
-                        "{element} {name}=\"{text}\" is not a finite number"
-                    ))
-                }),
+                .ok_or_else(|| self.error(format!("{element} {name}=\"{text}\" is not a finite number"))),
         }
     }
 
     fn next(&mut self) -> Result<Event<'a>, SspError> {
-        self.reader
-            .read_event()
-            .map_err(|err| self.error(format!("malformed XML: {err}")))
+        self.reader.read_event().map_err(|err| self.error(format!("malformed XML: {err}")))
     }
 
     /// Skips the content of the element just opened (for annotations).
@@ -162,26 +149,11 @@ impl<'a> Parser<'a> {
 }
 
 /// Where an `ssv:Parameter` value may be read from.
-fn parameter_value(
-    p: &Parser,
-    e: &BytesStart,
-    kind: &str,
-    parameter: &str,
-) -> Result<Value, SspError> {
+fn parameter_value(p: &Parser, e: &BytesStart, kind: &str, parameter: &str) -> Result<Value, SspError> {
     let text = p.required(e, kind, "value")?;
-    let bad = || {
-        p.error(format!(
-            "parameter \"{parameter}\": {kind} value \"{text}\" is not valid"
-        ))
-    };
+    let bad = || p.error(format!("parameter \"{parameter}\": {kind} value \"{text}\" is not valid"));
     Ok(match kind {
-        "Real" => Value::Real(
-            text.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(bad)?,
-        ),
+        "Real" => Value::Real(text.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(bad)?),
         "Integer" | "Enumeration" => Value::Integer(text.trim().parse().map_err(|_| bad())?),
         "Boolean" => Value::Boolean(match text.trim() {
             "true" | "1" => true,
@@ -189,11 +161,7 @@ fn parameter_value(
             _ => return Err(bad()),
         }),
         "String" => Value::String(text),
-        other => {
-            return Err(p.error(format!(
-                "parameter \"{parameter}\": type {other} is not supported"
-            )))
-        }
+        other => return Err(p.error(format!("parameter \"{parameter}\": type {other} is not supported"))),
     })
 }
 
@@ -208,14 +176,9 @@ fn parameters(p: &mut Parser, until: &[u8]) -> Result<Vec<Parameter>, SspError> 
                 current = Some(p.required(&e, "ssv:Parameter", "name")?);
             }
             Event::Start(e) | Event::Empty(e)
-                if matches!(
-                    local_name(&e).as_str(),
-                    "Real" | "Integer" | "Boolean" | "String" | "Enumeration"
-                ) =>
+                if matches!(local_name(&e).as_str(), "Real" | "Integer" | "Boolean" | "String" | "Enumeration") =>
             {
-                let name = current
-                    .clone()
-                    .ok_or_else(|| p.error("a value outside ssv:Parameter"))?;
+                let name = current.clone().ok_or_else(|| p.error("a value outside ssv:Parameter"))?;
                 let value = parameter_value(p, &e, &local_name(&e), &name)?;
                 out.push(Parameter { name, value });
             }
@@ -238,9 +201,7 @@ fn parameter_file(path: &Path) -> Result<Vec<Parameter>, SspError> {
     let mut p = Parser::new(path, &text);
     loop {
         match p.next()? {
-            Event::Start(e) if local_name(&e) == "ParameterSet" => {
-                return parameters(&mut p, b"ParameterSet")
-            }
+            Event::Start(e) if local_name(&e) == "ParameterSet" => return parameters(&mut p, b"ParameterSet"),
             Event::Eof => return Err(p.error("no ssv:ParameterSet in the file")),
             _ => {}
         }
@@ -277,9 +238,7 @@ impl SystemStructure {
                         "SystemStructureDescription" => {
                             let version = p.attribute(e, "version")?.unwrap_or_default();
                             if !version.starts_with("1.") {
-                                return Err(p.error(format!(
-                                    "SSP version \"{version}\" is not supported (1.0 is)"
-                                )));
+                                return Err(p.error(format!("SSP version \"{version}\" is not supported (1.0 is)")));
                             }
                             structure = Some(SystemStructure {
                                 name: p.required(e, "ssd:SystemStructureDescription", "name")?,
@@ -290,9 +249,7 @@ impl SystemStructure {
                             });
                         }
                         "System" => {
-                            let s = structure.as_mut().ok_or_else(|| {
-                                p.error("ssd:System outside ssd:SystemStructureDescription")
-                            })?;
+                            let s = structure.as_mut().ok_or_else(|| p.error("ssd:System outside ssd:SystemStructureDescription"))?;
                             if depth_in_system > 0 {
                                 return Err(p.error("unsupported: a nested ssd:System (only flat systems of FMUs are supported)"));
                             }
@@ -303,9 +260,7 @@ impl SystemStructure {
                             let source = p.required(e, "ssd:Component", "source")?;
                             if let Some(kind) = p.attribute(e, "type")? {
                                 if kind != "application/x-fmu-sharedlibrary" {
-                                    return Err(p.error(format!(
-                                        "component type \"{kind}\" is not supported (only FMUs)"
-                                    )));
+                                    return Err(p.error(format!("component type \"{kind}\" is not supported (only FMUs)")));
                                 }
                             }
                             let c = Component {
@@ -315,11 +270,7 @@ impl SystemStructure {
                                 parameters: Vec::new(),
                             };
                             if empty {
-                                structure
-                                    .as_mut()
-                                    .ok_or_else(|| p.error("ssd:Component outside a system"))?
-                                    .components
-                                    .push(c);
+                                structure.as_mut().ok_or_else(|| p.error("ssd:Component outside a system"))?.components.push(c);
                             } else {
                                 component = Some(c);
                             }
@@ -337,9 +288,7 @@ impl SystemStructure {
                         }
                         "ParameterBinding" => {
                             let c = component.as_mut().ok_or_else(|| p.error("unsupported: a parameter binding on the system (bind parameters on components)"))?;
-                            if p.attribute(e, "prefix")?
-                                .is_some_and(|prefix| !prefix.is_empty())
-                            {
+                            if p.attribute(e, "prefix")?.is_some_and(|prefix| !prefix.is_empty()) {
                                 return Err(p.error("unsupported: ssd:ParameterBinding prefix"));
                             }
                             if let Some(source) = p.attribute(e, "source")? {
@@ -352,34 +301,21 @@ impl SystemStructure {
                                 }
                             } else if !empty {
                                 let values = parameters(&mut p, b"ParameterBinding")?;
-                                component
-                                    .as_mut()
-                                    .expect("checked above")
-                                    .parameters
-                                    .extend(values);
+                                component.as_mut().expect("checked above").parameters.extend(values);
                             }
                         }
                         "ParameterMapping" | "SignalDictionaries" | "SignalDictionary" => {
                             return Err(p.error(format!("unsupported: ssd:{name}")));
                         }
                         "Connection" => {
-                            let s = structure
-                                .as_mut()
-                                .ok_or_else(|| p.error("ssd:Connection outside a system"))?;
-                            let (start, end) = (
-                                p.attribute(e, "startElement")?,
-                                p.attribute(e, "endElement")?,
-                            );
+                            let s = structure.as_mut().ok_or_else(|| p.error("ssd:Connection outside a system"))?;
+                            let (start, end) = (p.attribute(e, "startElement")?, p.attribute(e, "endElement")?);
                             let (Some(start_element), Some(end_element)) = (start, end) else {
                                 return Err(p.error("unsupported: a connection to a system-level connector (startElement and endElement are needed)"));
                             };
                             s.connections.push(Connection {
                                 start_element,
-                                start_connector: p.required(
-                                    e,
-                                    "ssd:Connection",
-                                    "startConnector",
-                                )?,
+                                start_connector: p.required(e, "ssd:Connection", "startConnector")?,
                                 end_element,
                                 end_connector: p.required(e, "ssd:Connection", "endConnector")?,
                             });
@@ -388,11 +324,7 @@ impl SystemStructure {
                             }
                         }
                         "DefaultExperiment" => {
-                            let s = structure.as_mut().ok_or_else(|| {
-                                p.error(
-                                    "ssd:DefaultExperiment outside ssd:SystemStructureDescription",
-                                )
-                            })?;
+                            let s = structure.as_mut().ok_or_else(|| p.error("ssd:DefaultExperiment outside ssd:SystemStructureDescription"))?;
                             s.default_experiment = Some(DefaultExperiment {
                                 start_time: p.number(e, "ssd:DefaultExperiment", "startTime")?,
                                 stop_time: p.number(e, "ssd:DefaultExperiment", "stopTime")?,
@@ -407,14 +339,8 @@ impl SystemStructure {
                 }
                 Event::End(ref e) => match e.local_name().as_ref() {
                     b"Component" => {
-                        let c = component
-                            .take()
-                            .ok_or_else(|| p.error("unbalanced ssd:Component"))?;
-                        structure
-                            .as_mut()
-                            .ok_or_else(|| p.error("ssd:Component outside a system"))?
-                            .components
-                            .push(c);
+                        let c = component.take().ok_or_else(|| p.error("unbalanced ssd:Component"))?;
+                        structure.as_mut().ok_or_else(|| p.error("ssd:Component outside a system"))?.components.push(c);
                     }
                     b"System" => depth_in_system = 0,
                     _ => {}
@@ -480,90 +406,30 @@ mod tests {
         assert_eq!((s.name.as_str(), s.system_name.as_str()), ("Test", "Sys"));
         assert_eq!(s.components.len(), 2);
         assert_eq!(s.components[0].source, PathBuf::from("/x/resources/A.fmu"));
-        assert_eq!(
-            s.components[0].connectors,
-            vec![Connector {
-                name: "y".into(),
-                kind: "output".into()
-            }]
-        );
+        assert_eq!(s.components[0].connectors, vec![Connector { name: "y".into(), kind: "output".into() }]);
         assert_eq!(
             s.components[0].parameters,
             vec![
-                Parameter {
-                    name: "k".into(),
-                    value: Value::Real(2.5)
-                },
-                Parameter {
-                    name: "n".into(),
-                    value: Value::Integer(3)
-                },
-                Parameter {
-                    name: "on".into(),
-                    value: Value::Boolean(true)
-                },
+                Parameter { name: "k".into(), value: Value::Real(2.5) },
+                Parameter { name: "n".into(), value: Value::Integer(3) },
+                Parameter { name: "on".into(), value: Value::Boolean(true) },
             ]
         );
-        assert_eq!(
-            s.connections[0],
-            Connection {
-                start_element: "a".into(),
-                start_connector: "y".into(),
-                end_element: "b".into(),
-                end_connector: "u".into()
-            }
-        );
-        assert_eq!(
-            s.default_experiment,
-            Some(DefaultExperiment {
-                start_time: Some(0.0),
-                stop_time: Some(2.5)
-            })
-        );
+        assert_eq!(s.connections[0], Connection { start_element: "a".into(), start_connector: "y".into(), end_element: "b".into(), end_connector: "u".into() });
+        assert_eq!(s.default_experiment, Some(DefaultExperiment { start_time: Some(0.0), stop_time: Some(2.5) }));
     }
 
     #[test]
     fn unsupported_and_broken_descriptions_are_refused_with_a_position() {
         let cases = [
-            (
-                SSD.replace("version=\"1.0\">", "version=\"2.0\">"),
-                "4:",
-                "SSP version \"2.0\"",
-            ),
-            (
-                SSD.replace(
-                    "<ssd:Elements>",
-                    "<ssd:Elements><ssd:System name=\"inner\"/>",
-                ),
-                "",
-                "nested ssd:System",
-            ),
-            (
-                SSD.replace("startElement=\"a\" ", ""),
-                "",
-                "system-level connector",
-            ),
-            (
-                SSD.replace("<ssv:Real value=\"2.5\"/>", "<ssv:Real value=\"x\"/>"),
-                "",
-                "parameter \"k\": Real value \"x\"",
-            ),
-            (
-                SSD.replace("name=\"b\"", "name=\"a\""),
-                "",
-                "two components are named \"a\"",
-            ),
-            (
-                SSD.replace("stopTime=\"2.5\"", "stopTime=\"soon\""),
-                "",
-                "stopTime=\"soon\"",
-            ),
+            (SSD.replace("version=\"1.0\">", "version=\"2.0\">"), "4:", "SSP version \"2.0\""),
+            (SSD.replace("<ssd:Elements>", "<ssd:Elements><ssd:System name=\"inner\"/>"), "", "nested ssd:System"),
+            (SSD.replace("startElement=\"a\" ", ""), "", "system-level connector"),
+            (SSD.replace("<ssv:Real value=\"2.5\"/>", "<ssv:Real value=\"x\"/>"), "", "parameter \"k\": Real value \"x\""),
+            (SSD.replace("name=\"b\"", "name=\"a\""), "", "two components are named \"a\""),
+            (SSD.replace("stopTime=\"2.5\"", "stopTime=\"soon\""), "", "stopTime=\"soon\""),
             (SSD.replace("</ssd:System>", ""), "", "malformed XML"),
-            (
-                SSD.replace("source=\"resources/B.fmu\"", ""),
-                "",
-                "ssd:Component has no source attribute",
-            ),
+            (SSD.replace("source=\"resources/B.fmu\"", ""), "", "ssd:Component has no source attribute"),
         ];
         for (text, prefix, expected) in cases {
             let err = SystemStructure::parse(Path::new("s.ssd"), &text).unwrap_err();

@@ -59,30 +59,17 @@ pub struct System {
     _unpacked: Option<tempfile::TempDir>,
 }
 
-fn find<'a>(
-    fmu: &'a Fmu,
-    component: &str,
-    variable: &str,
-    file: &Path,
-) -> Result<&'a ScalarVariable, Error> {
+fn find<'a>(fmu: &'a Fmu, component: &str, variable: &str, file: &Path) -> Result<&'a ScalarVariable, Error> {
     fmu.variable(variable).map_err(|_| Error::System {
         file: file.to_owned(),
-        message: format!(
-            "component \"{component}\" ({}) has no variable \"{variable}\"",
-            fmu.path().display()
-        ),
+        message: format!("component \"{component}\" ({}) has no variable \"{variable}\"", fmu.path().display()),
     })
 }
 
 /// A binding of `value` to `name` of `fmu` (component `component`), checked: the variable
 /// exists, is a parameter or an input, and has the value's type.
 fn binding(fmu: &Fmu, component: &str, name: &str, value: &Value) -> Result<Binding, String> {
-    let v = fmu.variable(name).map_err(|_| {
-        format!(
-            "component \"{component}\" ({}) has no variable \"{name}\"",
-            fmu.path().display()
-        )
-    })?;
+    let v = fmu.variable(name).map_err(|_| format!("component \"{component}\" ({}) has no variable \"{name}\"", fmu.path().display()))?;
     let base = BaseType::of(&v.kind);
     let matches = matches!(
         (value, base),
@@ -94,45 +81,25 @@ fn binding(fmu: &Fmu, component: &str, name: &str, value: &Value) -> Result<Bind
     if !matches {
         return Err(format!("parameter \"{name}\" of component \"{component}\" is bound to a value of another type than its {base} variable"));
     }
-    if matches!(
-        v.causality(),
-        Causality::Output
-            | Causality::Local
-            | Causality::CalculatedParameter
-            | Causality::Independent
-    ) {
+    if matches!(v.causality(), Causality::Output | Causality::Local | Causality::CalculatedParameter | Causality::Independent) {
         return Err(format!(
             "\"{name}\" of component \"{component}\" is a {} {}: only parameters and inputs can be bound",
             v.variability(),
             v.causality()
         ));
     }
-    Ok(Binding {
-        name: name.to_owned(),
-        value_reference: v.value_reference,
-        value: value.clone(),
-        is_input: v.causality() == Causality::Input,
-    })
+    Ok(Binding { name: name.to_owned(), value_reference: v.value_reference, value: value.clone(), is_input: v.causality() == Causality::Input })
 }
 
 impl System {
     /// A system of one component, `fmu`, named after its model, without connections; start
     /// and stop time and tolerance from the FMU's default experiment.
     pub fn single(fmu: Fmu) -> System {
-        let experiment = fmu
-            .description()
-            .default_experiment
-            .clone()
-            .unwrap_or_default();
+        let experiment = fmu.description().default_experiment.clone().unwrap_or_default();
         let name = fmu.description().model_name.clone();
         System {
             name: name.clone(),
-            components: vec![Component {
-                name,
-                fmu,
-                bindings: Vec::new(),
-                logging_on: false,
-            }],
+            components: vec![Component { name, fmu, bindings: Vec::new(), logging_on: false }],
             links: Vec::new(),
             start_time: experiment.start_time,
             stop_time: experiment.stop_time,
@@ -147,9 +114,7 @@ impl System {
     pub fn bind(&mut self, component: usize, variable: &str, value: Value) -> Result<(), Error> {
         let c = &mut self.components[component];
         let binding = binding(&c.fmu, &c.name, variable, &value).map_err(Error::Options)?;
-        c.bindings.retain(|b| {
-            b.value_reference != binding.value_reference || b.is_input != binding.is_input
-        });
+        c.bindings.retain(|b| b.value_reference != binding.value_reference || b.is_input != binding.is_input);
         c.bindings.push(binding);
         Ok(())
     }
@@ -159,169 +124,86 @@ impl System {
     pub fn feed(&mut self, component: usize, variable: &str, signal: Signal) -> Result<(), Error> {
         let c = &self.components[component];
         let qualified = format!("{}.{variable}", c.name);
-        let v = c
-            .fmu
-            .variable(variable)
-            .map_err(|_| Error::UnknownVariable {
-                name: qualified.clone(),
-            })?;
+        let v = c.fmu.variable(variable).map_err(|_| Error::UnknownVariable { name: qualified.clone() })?;
         let base_type = BaseType::of(&v.kind);
-        let refuse = |why: &str| {
-            Err(Error::Options(format!(
-                "cannot feed a signal into \"{qualified}\": {why}"
-            )))
-        };
+        let refuse = |why: &str| Err(Error::Options(format!("cannot feed a signal into \"{qualified}\": {why}")));
         if v.causality() != Causality::Input {
-            return refuse(&format!(
-                "it is not an input but a {:?} variable",
-                v.causality()
-            ));
+            return refuse(&format!("it is not an input but a {:?} variable", v.causality()));
         }
         if base_type == BaseType::String {
             return refuse("it is a String input");
         }
         let vr = v.value_reference;
-        if self
-            .links
-            .iter()
-            .any(|l| l.to == component && l.to_reference == vr && l.base_type == base_type)
-        {
+        if self.links.iter().any(|l| l.to == component && l.to_reference == vr && l.base_type == base_type) {
             return refuse("it is connected");
         }
-        if self.feeds.iter().any(|f| {
-            f.component == component && f.value_reference == vr && f.base_type == base_type
-        }) {
+        if self.feeds.iter().any(|f| f.component == component && f.value_reference == vr && f.base_type == base_type) {
             return refuse("it is fed already");
         }
-        self.feeds.push(Feed {
-            component,
-            name: variable.to_owned(),
-            base_type,
-            value_reference: vr,
-            signal,
-        });
+        self.feeds.push(Feed { component, name: variable.to_owned(), base_type, value_reference: vr, signal });
         Ok(())
     }
 
     /// Loads a system from an `.ssd` file, a folder holding `SystemStructure.ssd`, or an
     /// `.ssp` archive.
     pub fn load(path: &Path) -> Result<System, Error> {
-        let io = |e: std::io::Error| Error::Io {
-            path: path.to_owned(),
-            source: e,
-        };
+        let io = |e: std::io::Error| Error::Io { path: path.to_owned(), source: e };
         let (ssd, unpacked) = if path.is_dir() {
             (path.join("SystemStructure.ssd"), None)
         } else if path.extension().is_some_and(|e| e == "ssp") {
-            let dir = tempfile::Builder::new()
-                .prefix("cosim-ssp-")
-                .tempdir()
-                .map_err(io)?;
+            let dir = tempfile::Builder::new().prefix("cosim-ssp-").tempdir().map_err(io)?;
             let file = std::fs::File::open(path).map_err(io)?;
             zip::ZipArchive::new(file)
                 .and_then(|mut archive| archive.extract(dir.path()))
-                .map_err(|e| Error::System {
-                    file: path.to_owned(),
-                    message: format!("not a readable SSP archive: {e}"),
-                })?;
+                .map_err(|e| Error::System { file: path.to_owned(), message: format!("not a readable SSP archive: {e}") })?;
             (dir.path().join("SystemStructure.ssd"), Some(dir))
         } else {
             (path.to_owned(), None)
         };
         let structure = SystemStructure::read(&ssd)?;
-        let shown: PathBuf = if unpacked.is_some() {
-            path.join("SystemStructure.ssd")
-        } else {
-            ssd.clone()
-        };
+        let shown: PathBuf = if unpacked.is_some() { path.join("SystemStructure.ssd") } else { ssd.clone() };
         let mut components = Vec::new();
         for c in &structure.components {
-            let fmu = Fmu::open(&c.source).map_err(|source| Error::Component {
-                component: c.name.clone(),
-                source,
-            })?;
+            let fmu = Fmu::open(&c.source).map_err(|source| Error::Component { component: c.name.clone(), source })?;
             let mut bindings = Vec::new();
             for p in &c.parameters {
-                let binding =
-                    binding(&fmu, &c.name, &p.name, &p.value).map_err(|message| Error::System {
-                        file: shown.clone(),
-                        message,
-                    })?;
+                let binding = binding(&fmu, &c.name, &p.name, &p.value).map_err(|message| Error::System { file: shown.clone(), message })?;
                 bindings.push(binding);
             }
-            components.push(Component {
-                name: c.name.clone(),
-                fmu,
-                bindings,
-                logging_on: false,
-            });
+            components.push(Component { name: c.name.clone(), fmu, bindings, logging_on: false });
         }
         let index = |name: &str| components.iter().position(|c| c.name == name);
         let mut links = Vec::new();
         for connection in &structure.connections {
-            let unknown = |name: &str| Error::System {
-                file: shown.clone(),
-                message: format!(
-                    "a connection names component \"{name}\", which the system does not have"
-                ),
-            };
-            let from = index(&connection.start_element)
-                .ok_or_else(|| unknown(&connection.start_element))?;
-            let to =
-                index(&connection.end_element).ok_or_else(|| unknown(&connection.end_element))?;
+            let unknown = |name: &str| Error::System { file: shown.clone(), message: format!("a connection names component \"{name}\", which the system does not have") };
+            let from = index(&connection.start_element).ok_or_else(|| unknown(&connection.start_element))?;
+            let to = index(&connection.end_element).ok_or_else(|| unknown(&connection.end_element))?;
             let (fc, tc) = (&components[from], &components[to]);
             let out = find(&fc.fmu, &fc.name, &connection.start_connector, &shown)?;
             let input = find(&tc.fmu, &tc.name, &connection.end_connector, &shown)?;
-            if !matches!(
-                out.causality(),
-                Causality::Output | Causality::CalculatedParameter | Causality::Parameter
-            ) {
+            if !matches!(out.causality(), Causality::Output | Causality::CalculatedParameter | Causality::Parameter) {
                 return Err(Error::System {
                     file: shown.clone(),
-                    message: format!(
-                        "a connection starts at \"{}.{}\", which is a {:?} variable, not an output",
-                        fc.name,
-                        out.name,
-                        out.causality()
-                    ),
+                    message: format!("a connection starts at \"{}.{}\", which is a {:?} variable, not an output", fc.name, out.name, out.causality()),
                 });
             }
             if input.causality() != Causality::Input {
                 return Err(Error::System {
                     file: shown.clone(),
-                    message: format!(
-                        "a connection ends at \"{}.{}\", which is a {:?} variable, not an input",
-                        tc.name,
-                        input.name,
-                        input.causality()
-                    ),
+                    message: format!("a connection ends at \"{}.{}\", which is a {:?} variable, not an input", tc.name, input.name, input.causality()),
                 });
             }
             let (a, b) = (BaseType::of(&out.kind), BaseType::of(&input.kind));
             if a != b || a == BaseType::String {
                 return Err(Error::System {
                     file: shown.clone(),
-                    message: format!(
-                        "\"{}.{}\" ({a}) cannot feed \"{}.{}\" ({b})",
-                        fc.name, out.name, tc.name, input.name
-                    ),
+                    message: format!("\"{}.{}\" ({a}) cannot feed \"{}.{}\" ({b})", fc.name, out.name, tc.name, input.name),
                 });
             }
-            if links.iter().any(|l: &Link| {
-                l.to == to && l.to_reference == input.value_reference && l.base_type == b
-            }) {
-                return Err(Error::System {
-                    file: shown.clone(),
-                    message: format!("input \"{}.{}\" is connected twice", tc.name, input.name),
-                });
+            if links.iter().any(|l: &Link| l.to == to && l.to_reference == input.value_reference && l.base_type == b) {
+                return Err(Error::System { file: shown.clone(), message: format!("input \"{}.{}\" is connected twice", tc.name, input.name) });
             }
-            links.push(Link {
-                base_type: a,
-                from,
-                from_reference: out.value_reference,
-                to,
-                to_reference: input.value_reference,
-            });
+            links.push(Link { base_type: a, from, from_reference: out.value_reference, to, to_reference: input.value_reference });
         }
         let experiment = structure.default_experiment.unwrap_or_default();
         Ok(System {
@@ -344,19 +226,12 @@ impl System {
     /// Resolves `"Component.variable"` for recording; the variable name may itself contain
     /// dots (`Component.der(x)`, `Component.a.b`).
     pub fn resolve(&self, qualified: &str) -> Result<(usize, BaseType, u32), Error> {
-        let unknown = || Error::UnknownVariable {
-            name: qualified.to_owned(),
-        };
+        let unknown = || Error::UnknownVariable { name: qualified.to_owned() };
         let (component, variable) = qualified.split_once('.').ok_or_else(unknown)?;
         let c = self.component(component).ok_or_else(unknown)?;
-        let v = self.components[c]
-            .fmu
-            .variable(variable)
-            .map_err(|_| unknown())?;
+        let v = self.components[c].fmu.variable(variable).map_err(|_| unknown())?;
         if matches!(v.kind, VariableKind::String(_)) {
-            return Err(Error::UnknownVariable {
-                name: format!("{qualified} (String variables cannot be recorded)"),
-            });
+            return Err(Error::UnknownVariable { name: format!("{qualified} (String variables cannot be recorded)") });
         }
         Ok((c, BaseType::of(&v.kind), v.value_reference))
     }

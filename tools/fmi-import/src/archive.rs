@@ -13,10 +13,7 @@ use crate::error::Error;
 const MODEL_DESCRIPTION: &str = "modelDescription.xml";
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
-        path: path.to_owned(),
-        source,
-    }
+    move |source| Error::Io { path: path.to_owned(), source }
 }
 
 fn open_zip(path: &Path) -> Result<zip::ZipArchive<fs::File>, Error> {
@@ -26,14 +23,8 @@ fn open_zip(path: &Path) -> Result<zip::ZipArchive<fs::File>, Error> {
 
 fn zip_error(path: &Path, source: zip::result::ZipError) -> Error {
     match source {
-        zip::result::ZipError::Io(source) => Error::Io {
-            path: path.to_owned(),
-            source,
-        },
-        source => Error::NotAZip {
-            path: path.to_owned(),
-            source,
-        },
+        zip::result::ZipError::Io(source) => Error::Io { path: path.to_owned(), source },
+        source => Error::NotAZip { path: path.to_owned(), source },
     }
 }
 
@@ -42,18 +33,11 @@ fn zip_error(path: &Path, source: zip::result::ZipError) -> Error {
 pub(crate) fn unpack(path: &Path) -> Result<tempfile::TempDir, Error> {
     let mut archive = open_zip(path)?;
     if archive.index_for_name(MODEL_DESCRIPTION).is_none() {
-        return Err(Error::NoModelDescription {
-            path: path.to_owned(),
-        });
+        return Err(Error::NoModelDescription { path: path.to_owned() });
     }
-    let dir = tempfile::Builder::new()
-        .prefix("fmi-import-")
-        .tempdir()
-        .map_err(io(&std::env::temp_dir()))?;
+    let dir = tempfile::Builder::new().prefix("fmi-import-").tempdir().map_err(io(&std::env::temp_dir()))?;
     // Entries with absolute paths or `..` are refused by `extract`.
-    archive
-        .extract(dir.path())
-        .map_err(|source| zip_error(path, source))?;
+    archive.extract(dir.path()).map_err(|source| zip_error(path, source))?;
     Ok(dir)
 }
 
@@ -62,19 +46,14 @@ pub(crate) fn unpack(path: &Path) -> Result<tempfile::TempDir, Error> {
 pub(crate) fn read_description(fmu: &Path, root: &Path) -> Result<ModelDescription, Error> {
     let file = root.join(MODEL_DESCRIPTION);
     if !file.is_file() {
-        return Err(Error::NoModelDescription {
-            path: fmu.to_owned(),
-        });
+        return Err(Error::NoModelDescription { path: fmu.to_owned() });
     }
     let xml = fs::read_to_string(&file).map_err(io(&file))?;
     parse(fmu, &xml)
 }
 
 fn parse(fmu: &Path, xml: &str) -> Result<ModelDescription, Error> {
-    modeldesc::read(xml).map_err(|source| Error::ModelDescription {
-        path: fmu.to_owned(),
-        source,
-    })
+    modeldesc::read(xml).map_err(|source| Error::ModelDescription { path: fmu.to_owned(), source })
 }
 
 /// What an FMU file holds, read without unpacking it or loading its binary.
@@ -99,9 +78,7 @@ impl Contents {
             let mut entry = match archive.by_name(MODEL_DESCRIPTION) {
                 Ok(entry) => entry,
                 Err(zip::result::ZipError::FileNotFound) => {
-                    return Err(Error::NoModelDescription {
-                        path: path.to_owned(),
-                    })
+                    return Err(Error::NoModelDescription { path: path.to_owned() })
                 }
                 Err(source) => return Err(zip_error(path, source)),
             };
@@ -167,10 +144,9 @@ pub(crate) const PLATFORM: &str = if cfg!(all(target_os = "linux", target_pointe
 
 /// `binaries/<platform>/<modelIdentifier>.<so|dylib|dll>`, relative to the FMU's root.
 pub(crate) fn binary_path(model_identifier: &str) -> PathBuf {
-    Path::new("binaries").join(PLATFORM).join(format!(
-        "{model_identifier}.{}",
-        std::env::consts::DLL_EXTENSION
-    ))
+    Path::new("binaries")
+        .join(PLATFORM)
+        .join(format!("{model_identifier}.{}", std::env::consts::DLL_EXTENSION))
 }
 
 /// `path` as a `file:` URI (RFC 8089), bytes outside the unreserved set and
@@ -182,10 +158,7 @@ pub(crate) fn file_uri(path: &Path) -> String {
         uri.push('/'); // a Windows drive letter: file:///C:/...
     }
     for byte in text.bytes() {
-        if byte.is_ascii_alphanumeric()
-            || b"-._~/".contains(&byte)
-            || (byte == b':' && cfg!(windows))
-        {
+        if byte.is_ascii_alphanumeric() || b"-._~/".contains(&byte) || (byte == b':' && cfg!(windows)) {
             uri.push(byte as char);
         } else {
             uri.push_str(&format!("%{byte:02X}"));
@@ -200,22 +173,13 @@ mod tests {
 
     #[test]
     fn uris_encode_what_is_not_unreserved() {
-        assert_eq!(
-            file_uri(Path::new("/tmp/a b/résumé")),
-            "file:///tmp/a%20b/r%C3%A9sum%C3%A9"
-        );
+        assert_eq!(file_uri(Path::new("/tmp/a b/résumé")), "file:///tmp/a%20b/r%C3%A9sum%C3%A9");
         assert_eq!(file_uri(Path::new("/x/resources")), "file:///x/resources");
     }
 
     #[test]
     fn platforms_are_the_folders_under_binaries() {
-        let names = [
-            "modelDescription.xml",
-            "binaries/linux64/M.so",
-            "binaries/win64/M.dll",
-            "binaries/",
-            "binaries/linux64/",
-        ];
+        let names = ["modelDescription.xml", "binaries/linux64/M.so", "binaries/win64/M.dll", "binaries/", "binaries/linux64/"];
         assert_eq!(platforms(names.into_iter()), ["linux64", "win64"]);
     }
 }

@@ -104,17 +104,11 @@ impl fmt::Display for Messages<'_> {
 pub enum Error {
     /// Reading or unpacking a file failed.
     #[error("{}: {source}", .path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
 
     /// The `.fmu` file is not a zip archive (or a damaged one).
     #[error("{} is not an FMU: not a readable zip archive ({source})", .path.display())]
-    NotAZip {
-        path: PathBuf,
-        source: zip::result::ZipError,
-    },
+    NotAZip { path: PathBuf, source: zip::result::ZipError },
 
     /// The archive or folder has no `modelDescription.xml` at its root.
     #[error("{} is not an FMU: it has no modelDescription.xml at its root", .path.display())]
@@ -122,10 +116,7 @@ pub enum Error {
 
     /// `modelDescription.xml` could not be read as an FMI 2.0 model description.
     #[error("{}: modelDescription.xml: {source}", .path.display())]
-    ModelDescription {
-        path: PathBuf,
-        source: modeldesc::Error,
-    },
+    ModelDescription { path: PathBuf, source: modeldesc::Error },
 
     /// The FMU does not implement Co-Simulation.
     #[error("{} has no CoSimulation element: model {model} is not a Co-Simulation FMU", .path.display())]
@@ -145,35 +136,19 @@ pub enum Error {
 
     /// The dynamic loader refused the binary.
     #[error("{}: cannot load {}: {source}", .path.display(), .library.display())]
-    LoadLibrary {
-        path: PathBuf,
-        library: PathBuf,
-        source: libloading::Error,
-    },
+    LoadLibrary { path: PathBuf, library: PathBuf, source: libloading::Error },
 
     /// The binary does not export a function the importer needs.
     #[error("{}: {} does not export {symbol}", .path.display(), .library.display())]
-    MissingSymbol {
-        path: PathBuf,
-        library: PathBuf,
-        symbol: &'static str,
-    },
+    MissingSymbol { path: PathBuf, library: PathBuf, symbol: &'static str },
 
     /// The binary is built for other FMI C types or another FMI version.
     #[error("{}: {} is incompatible: {what}", .path.display(), .library.display())]
-    Incompatible {
-        path: PathBuf,
-        library: PathBuf,
-        what: String,
-    },
+    Incompatible { path: PathBuf, library: PathBuf, what: String },
 
     /// `fmi2Instantiate` returned NULL.
     #[error("fmi2Instantiate refused instance \"{instance}\" of {model}{}", Messages(.messages))]
-    Instantiation {
-        instance: String,
-        model: String,
-        messages: Vec<Message>,
-    },
+    Instantiation { instance: String, model: String, messages: Vec<Message> },
 
     /// No variable of this name in the model description.
     #[error("{model} has no variable \"{name}\"")]
@@ -181,11 +156,7 @@ pub enum Error {
 
     /// The variable exists but has another type than the call is for.
     #[error("\"{name}\" is a {found} variable, not {expected}")]
-    WrongType {
-        name: String,
-        expected: BaseType,
-        found: &'static str,
-    },
+    WrongType { name: String, expected: BaseType, found: &'static str },
 
     /// The variable's causality and variability do not allow the operation now.
     #[error("cannot set \"{name}\": it is a {variability} {causality} variable, and {allowed}")]
@@ -201,28 +172,16 @@ pub enum Error {
     /// `fmi2Pending` (the importer makes no asynchronous calls) or a code
     /// outside the standard.
     #[error("{function} on instance \"{instance}\" returned {status}{}", Messages(.messages))]
-    Fmu {
-        function: &'static str,
-        status: Status,
-        instance: String,
-        messages: Vec<Message>,
-    },
+    Fmu { function: &'static str, status: Status, instance: String, messages: Vec<Message> },
 
     /// A call was not made because an earlier call on the same FMU returned
     /// `fmi2Fatal`, after which FMI 2.0 allows no call on any of its instances.
     #[error("{function} not called on instance \"{instance}\": an earlier call on this FMU returned fmi2Fatal")]
-    AfterFatal {
-        function: &'static str,
-        instance: String,
-    },
+    AfterFatal { function: &'static str, instance: String },
 
     /// The slices of value references and values differ in length.
     #[error("{function}: {value_references} value references but {values} values")]
-    LengthMismatch {
-        function: &'static str,
-        value_references: usize,
-        values: usize,
-    },
+    LengthMismatch { function: &'static str, value_references: usize, values: usize },
 
     /// A string to pass to the FMU contains a NUL character.
     #[error("{what} contains a NUL character, which a C string cannot hold")]

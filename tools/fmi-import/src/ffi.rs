@@ -62,14 +62,7 @@ pub type GetBooleanStatus = sys::fmi2GetBooleanStatusTYPE;
 extern "C" {
     /// The variadic logger of `c/logger.c`; its `componentEnvironment` must
     /// be NULL or point at a [`crate::logging::Route`].
-    pub fn fmi_import_logger(
-        env: ComponentEnvironment,
-        instance: FmiString,
-        status: Status,
-        category: FmiString,
-        message: FmiString,
-        ...
-    );
+    pub fn fmi_import_logger(env: ComponentEnvironment, instance: FmiString, status: Status, category: FmiString, message: FmiString, ...);
 
     /// The C library's allocator, handed to FMUs as `allocateMemory` and `freeMemory`.
     pub fn calloc(count: usize, size: usize) -> *mut c_void;

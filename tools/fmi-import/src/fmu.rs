@@ -71,10 +71,7 @@ impl Fmu {
     /// Opens the already unpacked FMU in folder `path` (left in place).
     pub fn open_dir(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let root = path.canonicalize().map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let root = path.canonicalize().map_err(|source| Error::Io { path: path.to_owned(), source })?;
         Fmu::load(path, root, None)
     }
 
@@ -82,48 +79,26 @@ impl Fmu {
         let description = archive::read_description(path, &root)?;
         if let Err(problems) = modeldesc::validate(&description) {
             for problem in problems {
-                log::warn!(
-                    "{}: modelDescription.xml breaks an FMI 2.0 rule: {problem}",
-                    path.display()
-                );
+                log::warn!("{}: modelDescription.xml breaks an FMI 2.0 rule: {problem}", path.display());
             }
         }
         let Some(co_simulation) = &description.co_simulation else {
-            return Err(Error::NoCoSimulation {
-                path: path.to_owned(),
-                model: description.model_name.clone(),
-            });
+            return Err(Error::NoCoSimulation { path: path.to_owned(), model: description.model_name.clone() });
         };
         let model_identifier = co_simulation.model_identifier.clone();
-        if model_identifier.is_empty()
-            || model_identifier.contains(['/', '\\'])
-            || model_identifier.starts_with('.')
-        {
-            return Err(Error::InvalidModelIdentifier {
-                path: path.to_owned(),
-                identifier: model_identifier,
-            });
+        if model_identifier.is_empty() || model_identifier.contains(['/', '\\']) || model_identifier.starts_with('.') {
+            return Err(Error::InvalidModelIdentifier { path: path.to_owned(), identifier: model_identifier });
         }
         let library = archive::binary_path(&model_identifier);
         if !root.join(&library).is_file() {
-            return Err(Error::MissingBinary {
-                path: path.to_owned(),
-                binary: library,
-            });
+            return Err(Error::MissingBinary { path: path.to_owned(), binary: library });
         }
         let api = Api::load(path, &root, &library)?;
-        let nul = |what: &str| Error::NulInString {
-            what: what.to_owned(),
-        };
+        let nul = |what: &str| Error::NulInString { what: what.to_owned() };
         let guid = CString::new(description.guid.clone()).map_err(|_| nul("the GUID"))?;
-        let resource_uri = CString::new(archive::file_uri(&root.join("resources")))
-            .map_err(|_| nul("the resource location"))?;
-        let by_name = description
-            .model_variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.name.clone(), i))
-            .collect();
+        let resource_uri =
+            CString::new(archive::file_uri(&root.join("resources"))).map_err(|_| nul("the resource location"))?;
+        let by_name = description.model_variables.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         Ok(Fmu {
             shared: Arc::new(Shared {
                 api,
@@ -183,11 +158,7 @@ impl Fmu {
 
     /// The variables of one causality, in the order of the model description.
     pub fn variables_with(&self, causality: Causality) -> impl Iterator<Item = &ScalarVariable> {
-        self.shared
-            .description
-            .model_variables
-            .iter()
-            .filter(move |v| v.causality() == causality)
+        self.shared.description.model_variables.iter().filter(move |v| v.causality() == causality)
     }
 
     /// The variable called `name` as a handle of value type `T`, to resolve

@@ -59,20 +59,11 @@ impl std::fmt::Debug for Instance {
 }
 
 impl Instance {
-    pub(crate) fn new(
-        shared: Arc<Shared>,
-        name: &str,
-        logging_on: bool,
-    ) -> Result<Instance, Error> {
+    pub(crate) fn new(shared: Arc<Shared>, name: &str, logging_on: bool) -> Result<Instance, Error> {
         if shared.fatal.load(Ordering::SeqCst) {
-            return Err(Error::AfterFatal {
-                function: "fmi2Instantiate",
-                instance: name.to_owned(),
-            });
+            return Err(Error::AfterFatal { function: "fmi2Instantiate", instance: name.to_owned() });
         }
-        let c_name = CString::new(name).map_err(|_| Error::NulInString {
-            what: format!("instance name {name:?}"),
-        })?;
+        let c_name = CString::new(name).map_err(|_| Error::NulInString { what: format!("instance name {name:?}") })?;
         let host = NonNull::from(Box::leak(Box::new(Host {
             log: Log::new(name),
             route: Log::route_to(std::ptr::null()),
@@ -114,13 +105,7 @@ impl Instance {
             });
         }
         log.drain("fmi2Instantiate", Status::Ok);
-        Ok(Instance {
-            component,
-            host,
-            phase: Phase::Instantiated,
-            failed: false,
-            shared,
-        })
+        Ok(Instance { component, host, phase: Phase::Instantiated, failed: false, shared })
     }
 
     /// The instance name given to `fmi2Instantiate`.
@@ -130,9 +115,7 @@ impl Instance {
 
     /// The FMU this is an instance of.
     pub fn fmu(&self) -> Fmu {
-        Fmu {
-            shared: self.shared.clone(),
-        }
+        Fmu { shared: self.shared.clone() }
     }
 
     /// Where the instance is in the Co-Simulation state machine.
@@ -149,16 +132,9 @@ impl Instance {
     /// nothing logged before or during the call, `fmi2OK` — is three loads and a comparison
     /// around the call; everything else goes through [`Instance::finish_call`].
     #[inline(always)] // the hot path of every host loop
-    fn call(
-        &mut self,
-        function: &'static str,
-        c_call: impl FnOnce(&Api, ffi::Component) -> c_int,
-    ) -> Result<Status, Error> {
+    fn call(&mut self, function: &'static str, c_call: impl FnOnce(&Api, ffi::Component) -> c_int) -> Result<Status, Error> {
         if self.shared.fatal.load(Ordering::SeqCst) {
-            return Err(Error::AfterFatal {
-                function,
-                instance: self.name().to_owned(),
-            });
+            return Err(Error::AfterFatal { function, instance: self.name().to_owned() });
         }
         // Anything logged outside a call (by a thread of the FMU) goes out first.
         if self.log().pending() {
@@ -191,48 +167,24 @@ impl Instance {
         }
     }
 
-    fn fmu_error(
-        &self,
-        function: &'static str,
-        status: Status,
-        messages: Vec<crate::Message>,
-    ) -> Error {
-        Error::Fmu {
-            function,
-            status,
-            instance: self.name().to_owned(),
-            messages,
-        }
+    fn fmu_error(&self, function: &'static str, status: Status, messages: Vec<crate::Message>) -> Error {
+        Error::Fmu { function, status, instance: self.name().to_owned(), messages }
     }
 
     /// `fmi2SetDebugLogging`: turns debug logging on or off, for the given
     /// categories or (empty slice) for all.
-    pub fn set_debug_logging(
-        &mut self,
-        logging_on: bool,
-        categories: &[&str],
-    ) -> Result<(), Error> {
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Result<(), Error> {
         let categories = c_strings(categories, "a log category")?;
         let pointers: Vec<*const c_char> = categories.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: the live component of this instance and `pointers.len()` NUL-terminated strings, kept alive by `categories` across the call.
         self.call("fmi2SetDebugLogging", |api, c| unsafe {
-            (api.set_debug_logging)(
-                c,
-                c_int::from(logging_on),
-                pointers.len(),
-                pointers.as_ptr(),
-            )
+            (api.set_debug_logging)(c, c_int::from(logging_on), pointers.len(), pointers.as_ptr())
         })?;
         Ok(())
     }
 
     /// `fmi2SetupExperiment`. `None` leaves the tolerance or stop time undefined.
-    pub fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start: f64,
-        stop: Option<f64>,
-    ) -> Result<(), Error> {
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), Error> {
         // SAFETY: the live component of this instance; the other arguments are plain values.
         self.call("fmi2SetupExperiment", |api, c| unsafe {
             (api.setup_experiment)(
@@ -249,18 +201,14 @@ impl Instance {
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: the live component of this instance; the other arguments are plain values.
-        self.call("fmi2EnterInitializationMode", |api, c| unsafe {
-            (api.enter_initialization_mode)(c)
-        })?;
+        self.call("fmi2EnterInitializationMode", |api, c| unsafe { (api.enter_initialization_mode)(c) })?;
         self.phase = Phase::Initialization;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: the live component of this instance; the other arguments are plain values.
-        self.call("fmi2ExitInitializationMode", |api, c| unsafe {
-            (api.exit_initialization_mode)(c)
-        })?;
+        self.call("fmi2ExitInitializationMode", |api, c| unsafe { (api.exit_initialization_mode)(c) })?;
         self.phase = Phase::Stepping;
         Ok(())
     }
@@ -288,9 +236,7 @@ impl Instance {
     #[inline(always)]
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Result<(), Error> {
         // SAFETY: the live component of this instance; the other arguments are plain values.
-        self.call("fmi2DoStep", |api, c| unsafe {
-            (api.do_step)(c, current_communication_point, step, ffi::TRUE)
-        })?;
+        self.call("fmi2DoStep", |api, c| unsafe { (api.do_step)(c, current_communication_point, step, ffi::TRUE) })?;
         Ok(())
     }
 
@@ -298,9 +244,7 @@ impl Instance {
     pub fn last_successful_time(&mut self) -> Result<f64, Error> {
         let mut time = f64::NAN;
         // SAFETY: the live component of this instance and a pointer to a local the FMU writes one value to.
-        self.call("fmi2GetRealStatus", |api, c| unsafe {
-            (api.get_real_status)(c, ffi::LAST_SUCCESSFUL_TIME, &mut time)
-        })?;
+        self.call("fmi2GetRealStatus", |api, c| unsafe { (api.get_real_status)(c, ffi::LAST_SUCCESSFUL_TIME, &mut time) })?;
         Ok(time)
     }
 
@@ -309,9 +253,7 @@ impl Instance {
     pub fn terminate_requested(&mut self) -> Result<bool, Error> {
         let mut terminated = 0;
         // SAFETY: the live component of this instance and a pointer to a local the FMU writes one value to.
-        self.call("fmi2GetBooleanStatus", |api, c| unsafe {
-            (api.get_boolean_status)(c, ffi::TERMINATED, &mut terminated)
-        })?;
+        self.call("fmi2GetBooleanStatus", |api, c| unsafe { (api.get_boolean_status)(c, ffi::TERMINATED, &mut terminated) })?;
         Ok(terminated != 0)
     }
 
@@ -322,12 +264,7 @@ impl Instance {
         same_length("fmi2GetReal", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetReal", |api, c| unsafe {
-            (api.get_real)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                values.as_mut_ptr(),
-            )
+            (api.get_real)(c, value_references.as_ptr(), value_references.len(), values.as_mut_ptr())
         })?;
         Ok(())
     }
@@ -337,12 +274,7 @@ impl Instance {
         same_length("fmi2SetReal", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetReal", |api, c| unsafe {
-            (api.set_real)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                values.as_ptr(),
-            )
+            (api.set_real)(c, value_references.as_ptr(), value_references.len(), values.as_ptr())
         })?;
         Ok(())
     }
@@ -350,32 +282,13 @@ impl Instance {
     /// `fmi2SetRealInputDerivatives`: the `orders[i]`-th time derivatives of Real inputs at
     /// the current communication point, for the coming step (the FMU declares
     /// `canInterpolateInputs="true"` when it uses them).
-    pub fn set_real_input_derivatives(
-        &mut self,
-        value_references: &[u32],
-        orders: &[i32],
-        values: &[f64],
-    ) -> Result<(), Error> {
-        same_length(
-            "fmi2SetRealInputDerivatives",
-            value_references,
-            values.len(),
-        )?;
-        same_length(
-            "fmi2SetRealInputDerivatives",
-            value_references,
-            orders.len(),
-        )?;
+    pub fn set_real_input_derivatives(&mut self, value_references: &[u32], orders: &[i32], values: &[f64]) -> Result<(), Error> {
+        same_length("fmi2SetRealInputDerivatives", value_references, values.len())?;
+        same_length("fmi2SetRealInputDerivatives", value_references, orders.len())?;
         self.call("fmi2SetRealInputDerivatives", |api, c| {
             // SAFETY: three arrays of the length passed, alive for the call.
             unsafe {
-                (api.set_real_input_derivatives)(
-                    c,
-                    value_references.as_ptr(),
-                    value_references.len(),
-                    orders.as_ptr(),
-                    values.as_ptr(),
-                )
+                (api.set_real_input_derivatives)(c, value_references.as_ptr(), value_references.len(), orders.as_ptr(), values.as_ptr())
             }
         })?;
         Ok(())
@@ -383,53 +296,25 @@ impl Instance {
 
     /// `fmi2GetRealOutputDerivatives`: the `orders[i]`-th time derivatives of Real outputs at
     /// the FMU's current time (up to the FMU's `maxOutputDerivativeOrder`).
-    pub fn get_real_output_derivatives(
-        &mut self,
-        value_references: &[u32],
-        orders: &[i32],
-        values: &mut [f64],
-    ) -> Result<(), Error> {
-        same_length(
-            "fmi2GetRealOutputDerivatives",
-            value_references,
-            values.len(),
-        )?;
-        same_length(
-            "fmi2GetRealOutputDerivatives",
-            value_references,
-            orders.len(),
-        )?;
+    pub fn get_real_output_derivatives(&mut self, value_references: &[u32], orders: &[i32], values: &mut [f64]) -> Result<(), Error> {
+        same_length("fmi2GetRealOutputDerivatives", value_references, values.len())?;
+        same_length("fmi2GetRealOutputDerivatives", value_references, orders.len())?;
         self.call("fmi2GetRealOutputDerivatives", |api, c| {
             // SAFETY: three arrays of the length passed, alive for the call; the FMU writes only
             // `values`.
             unsafe {
-                (api.get_real_output_derivatives)(
-                    c,
-                    value_references.as_ptr(),
-                    value_references.len(),
-                    orders.as_ptr(),
-                    values.as_mut_ptr(),
-                )
+                (api.get_real_output_derivatives)(c, value_references.as_ptr(), value_references.len(), orders.as_ptr(), values.as_mut_ptr())
             }
         })?;
         Ok(())
     }
 
     /// Integer and Enumeration variables.
-    pub fn get_integer(
-        &mut self,
-        value_references: &[u32],
-        values: &mut [i32],
-    ) -> Result<(), Error> {
+    pub fn get_integer(&mut self, value_references: &[u32], values: &mut [i32]) -> Result<(), Error> {
         same_length("fmi2GetInteger", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetInteger", |api, c| unsafe {
-            (api.get_integer)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                values.as_mut_ptr(),
-            )
+            (api.get_integer)(c, value_references.as_ptr(), value_references.len(), values.as_mut_ptr())
         })?;
         Ok(())
     }
@@ -438,31 +323,17 @@ impl Instance {
         same_length("fmi2SetInteger", value_references, values.len())?;
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetInteger", |api, c| unsafe {
-            (api.set_integer)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                values.as_ptr(),
-            )
+            (api.set_integer)(c, value_references.as_ptr(), value_references.len(), values.as_ptr())
         })?;
         Ok(())
     }
 
-    pub fn get_boolean(
-        &mut self,
-        value_references: &[u32],
-        values: &mut [bool],
-    ) -> Result<(), Error> {
+    pub fn get_boolean(&mut self, value_references: &[u32], values: &mut [bool]) -> Result<(), Error> {
         same_length("fmi2GetBoolean", value_references, values.len())?;
         let mut raw = vec![0 as ffi::Boolean; values.len()];
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetBoolean", |api, c| unsafe {
-            (api.get_boolean)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                raw.as_mut_ptr(),
-            )
+            (api.get_boolean)(c, value_references.as_ptr(), value_references.len(), raw.as_mut_ptr())
         })?;
         for (value, raw) in values.iter_mut().zip(raw) {
             *value = raw != 0;
@@ -475,12 +346,7 @@ impl Instance {
         let raw: Vec<ffi::Boolean> = values.iter().map(|&v| ffi::Boolean::from(v)).collect();
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetBoolean", |api, c| unsafe {
-            (api.set_boolean)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                raw.as_ptr(),
-            )
+            (api.set_boolean)(c, value_references.as_ptr(), value_references.len(), raw.as_ptr())
         })?;
         Ok(())
     }
@@ -491,18 +357,10 @@ impl Instance {
         let mut raw: Vec<ffi::FmiString> = vec![std::ptr::null(); value_references.len()];
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2GetString", |api, c| unsafe {
-            (api.get_string)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                raw.as_mut_ptr(),
-            )
+            (api.get_string)(c, value_references.as_ptr(), value_references.len(), raw.as_mut_ptr())
         })?;
         // SAFETY: the FMU returned NUL-terminated strings (or NULL), valid until its next call.
-        Ok(raw
-            .into_iter()
-            .map(|s| unsafe { c_text(s) }.unwrap_or_default())
-            .collect())
+        Ok(raw.into_iter().map(|s| unsafe { c_text(s) }.unwrap_or_default()).collect())
     }
 
     pub fn set_string(&mut self, value_references: &[u32], values: &[&str]) -> Result<(), Error> {
@@ -511,12 +369,7 @@ impl Instance {
         let pointers: Vec<ffi::FmiString> = strings.iter().map(|s| s.as_ptr()).collect();
         // SAFETY: the live component of this instance; both arrays hold `value_references.len()` elements (checked above or allocated so), as FMI 2.0 requires of `nvr`.
         self.call("fmi2SetString", |api, c| unsafe {
-            (api.set_string)(
-                c,
-                value_references.as_ptr(),
-                value_references.len(),
-                pointers.as_ptr(),
-            )
+            (api.set_string)(c, value_references.as_ptr(), value_references.len(), pointers.as_ptr())
         })?;
         Ok(())
     }
@@ -615,10 +468,7 @@ impl Sealed for bool {
 
 impl Sealed for String {
     fn get_one(instance: &mut Instance, value_reference: u32) -> Result<String, Error> {
-        Ok(instance
-            .get_string(&[value_reference])?
-            .pop()
-            .unwrap_or_default())
+        Ok(instance.get_string(&[value_reference])?.pop().unwrap_or_default())
     }
     fn set_one(instance: &mut Instance, value_reference: u32, value: String) -> Result<(), Error> {
         instance.set_string(&[value_reference], &[&value])
@@ -630,10 +480,7 @@ impl Drop for Instance {
         if self.shared.fatal.load(Ordering::SeqCst) {
             // FMI 2.0 allows no call after fmi2Fatal, not even fmi2FreeInstance. The host
             // data stays allocated too: the FMU may still hold pointers into it.
-            log::warn!(
-                "{}: not freed, because a call on its FMU returned fmi2Fatal",
-                self.name()
-            );
+            log::warn!("{}: not freed, because a call on its FMU returned fmi2Fatal", self.name());
             return;
         }
         if self.phase == Phase::Stepping && !self.failed {
@@ -648,29 +495,17 @@ impl Drop for Instance {
     }
 }
 
-fn same_length(
-    function: &'static str,
-    value_references: &[u32],
-    values: usize,
-) -> Result<(), Error> {
+fn same_length(function: &'static str, value_references: &[u32], values: usize) -> Result<(), Error> {
     if value_references.len() == values {
         Ok(())
     } else {
-        Err(Error::LengthMismatch {
-            function,
-            value_references: value_references.len(),
-            values,
-        })
+        Err(Error::LengthMismatch { function, value_references: value_references.len(), values })
     }
 }
 
 fn c_strings(texts: &[&str], what: &str) -> Result<Vec<CString>, Error> {
     texts
         .iter()
-        .map(|t| {
-            CString::new(*t).map_err(|_| Error::NulInString {
-                what: format!("{what} {t:?}"),
-            })
-        })
+        .map(|t| CString::new(*t).map_err(|_| Error::NulInString { what: format!("{what} {t:?}") }))
         .collect()
 }

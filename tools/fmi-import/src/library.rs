@@ -69,30 +69,20 @@ impl Api {
         let full = root.join(library);
         // SAFETY: loading runs the library's initialisers; that is what
         // opening an FMU means, and the caller chose to trust this one.
-        let loaded =
-            unsafe { libloading::Library::new(&full) }.map_err(|source| Error::LoadLibrary {
-                path: fmu.to_owned(),
-                library: library.to_owned(),
-                source,
-            })?;
+        let loaded = unsafe { libloading::Library::new(&full) }.map_err(|source| Error::LoadLibrary {
+            path: fmu.to_owned(),
+            library: library.to_owned(),
+            source,
+        })?;
         // SAFETY: FMI 2.0 fixes the signature of every symbol of these names.
         let api = unsafe { Api::resolve(loaded) }.map_err(|symbol| Error::MissingSymbol {
             path: fmu.to_owned(),
             library: library.to_owned(),
             symbol,
         })?;
-        let incompatible = |what: String| Error::Incompatible {
-            path: fmu.to_owned(),
-            library: library.to_owned(),
-            what,
-        };
+        let incompatible = |what: String| Error::Incompatible { path: fmu.to_owned(), library: library.to_owned(), what };
         // SAFETY: both functions take no arguments and return a static C string (or, if broken, NULL).
-        let (platform, version) = unsafe {
-            (
-                c_text((api.get_types_platform)()),
-                c_text((api.get_version)()),
-            )
-        };
+        let (platform, version) = unsafe { (c_text((api.get_types_platform)()), c_text((api.get_version)())) };
         if platform.as_deref() != Some("default") {
             return Err(incompatible(format!(
                 "fmi2GetTypesPlatform returned {}, but this importer uses the \"default\" platform types",
@@ -100,10 +90,7 @@ impl Api {
             )));
         }
         if !version.as_deref().is_some_and(|v| v.starts_with("2.")) {
-            return Err(incompatible(format!(
-                "fmi2GetVersion returned {}, not an FMI 2.x version",
-                quoted(&version)
-            )));
+            return Err(incompatible(format!("fmi2GetVersion returned {}, not an FMI 2.x version", quoted(&version))));
         }
         Ok(api)
     }

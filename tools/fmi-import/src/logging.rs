@@ -34,11 +34,7 @@ pub(crate) struct Log {
 
 impl Log {
     pub fn new(instance: &str) -> Log {
-        Log {
-            instance: instance.to_owned(),
-            messages: Mutex::new(Vec::new()),
-            pending: AtomicBool::new(false),
-        }
+        Log { instance: instance.to_owned(), messages: Mutex::new(Vec::new()), pending: AtomicBool::new(false) }
     }
 
     /// A route to the log at `owner`, which must stay at its address for as
@@ -72,8 +68,7 @@ impl Log {
         if !self.pending.swap(false, Ordering::Acquire) {
             return Vec::new();
         }
-        let messages =
-            std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()));
+        let messages = std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()));
         for message in &messages {
             let mut level = message.status.log_level();
             if call_status == Status::Warning {
@@ -102,10 +97,7 @@ unsafe extern "C" fn deliver(
         };
         match (owner as *const Log).as_ref() {
             Some(log) => {
-                log.messages
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .push(message);
+                log.messages.lock().unwrap_or_else(|e| e.into_inner()).push(message);
                 log.pending.store(true, Ordering::Release);
             }
             None => log::log!(message.status.log_level(), "{message}"),

@@ -57,8 +57,7 @@ pub(crate) mod sealed {
     /// The per-type calls behind [`super::Value`]; implemented in `instance.rs`.
     pub trait Sealed: Sized {
         fn get_one(instance: &mut Instance, value_reference: u32) -> Result<Self, Error>;
-        fn set_one(instance: &mut Instance, value_reference: u32, value: Self)
-            -> Result<(), Error>;
+        fn set_one(instance: &mut Instance, value_reference: u32, value: Self) -> Result<(), Error>;
     }
 }
 
@@ -184,9 +183,7 @@ pub(crate) fn settable(
     let input = causality == Causality::Input;
     let non_constant = variability != Variability::Constant;
     let allowed = match phase {
-        Phase::Instantiated => {
-            input || (non_constant && matches!(initial, Some(Initial::Exact | Initial::Approx)))
-        }
+        Phase::Instantiated => input || (non_constant && matches!(initial, Some(Initial::Exact | Initial::Approx))),
         Phase::Initialization => input || (non_constant && initial == Some(Initial::Exact)),
         Phase::Stepping => {
             input || (causality == Causality::Parameter && variability == Variability::Tunable)
@@ -214,12 +211,7 @@ mod tests {
 
     #[test]
     fn outputs_are_never_settable_when_calculated() {
-        for phase in [
-            Phase::Instantiated,
-            Phase::Initialization,
-            Phase::Stepping,
-            Phase::Terminated,
-        ] {
+        for phase in [Phase::Instantiated, Phase::Initialization, Phase::Stepping, Phase::Terminated] {
             assert!(settable(C::Output, V::Continuous, Some(Initial::Calculated), phase).is_err());
         }
     }
@@ -241,19 +233,7 @@ mod tests {
         }
         assert!(settable(C::Input, V::Continuous, None, Phase::Terminated).is_err());
         // A start value of a state (a local with initial="approx") only before initialization.
-        assert!(settable(
-            C::Local,
-            V::Continuous,
-            Some(Initial::Approx),
-            Phase::Instantiated
-        )
-        .is_ok());
-        assert!(settable(
-            C::Local,
-            V::Continuous,
-            Some(Initial::Approx),
-            Phase::Initialization
-        )
-        .is_err());
+        assert!(settable(C::Local, V::Continuous, Some(Initial::Approx), Phase::Instantiated).is_ok());
+        assert!(settable(C::Local, V::Continuous, Some(Initial::Approx), Phase::Initialization).is_err());
     }
 }

@@ -35,10 +35,7 @@ fn not_a_zip() {
     std::fs::write(&path, "this is not a zip archive").unwrap();
     let error = open_err(&path);
     assert!(matches!(error, Error::NotAZip { .. }), "{error:?}");
-    assert!(error.to_string().starts_with(&format!(
-        "{} is not an FMU: not a readable zip archive",
-        path.display()
-    )));
+    assert!(error.to_string().starts_with(&format!("{} is not an FMU: not a readable zip archive", path.display())));
     assert!(matches!(Contents::read(&path), Err(Error::NotAZip { .. })));
 }
 
@@ -48,52 +45,25 @@ fn a_zip_without_model_description() {
     let path = dir.path().join("Empty.fmu");
     common::write_zip(&path, &[("documentation/index.html", b"<html/>")]);
     let error = open_err(&path);
-    assert!(
-        matches!(&error, Error::NoModelDescription { path: p } if *p == path),
-        "{error:?}"
-    );
-    assert_eq!(
-        error.to_string(),
-        format!(
-            "{} is not an FMU: it has no modelDescription.xml at its root",
-            path.display()
-        )
-    );
-    assert!(matches!(
-        Contents::read(&path),
-        Err(Error::NoModelDescription { .. })
-    ));
+    assert!(matches!(&error, Error::NoModelDescription { path: p } if *p == path), "{error:?}");
+    assert_eq!(error.to_string(), format!("{} is not an FMU: it has no modelDescription.xml at its root", path.display()));
+    assert!(matches!(Contents::read(&path), Err(Error::NoModelDescription { .. })));
     // The same for an unpacked folder.
     let error = Fmu::open_dir(dir.path()).unwrap_err();
-    assert!(
-        matches!(error, Error::NoModelDescription { .. }),
-        "{error:?}"
-    );
+    assert!(matches!(error, Error::NoModelDescription { .. }), "{error:?}");
 }
 
 #[test]
 fn malformed_xml() {
     let dir = temp();
     let path = dir.path().join("Malformed.fmu");
-    common::write_zip(
-        &path,
-        &[(
-            "modelDescription.xml",
-            b"<fmiModelDescription fmiVersion=\"2.0\"><Model",
-        )],
-    );
+    common::write_zip(&path, &[("modelDescription.xml", b"<fmiModelDescription fmiVersion=\"2.0\"><Model")]);
     let error = open_err(&path);
     assert!(
         matches!(&error, Error::ModelDescription { path: p, source: fmi_import::modeldesc::Error::Syntax { .. } } if *p == path),
         "{error:?}"
     );
-    assert!(
-        error.to_string().starts_with(&format!(
-            "{}: modelDescription.xml: malformed XML",
-            path.display()
-        )),
-        "{error}"
-    );
+    assert!(error.to_string().starts_with(&format!("{}: modelDescription.xml: malformed XML", path.display())), "{error}");
 }
 
 #[test]
@@ -106,14 +76,8 @@ fn no_co_simulation_element() {
     );
     common::write_zip(&path, &[("modelDescription.xml", xml.as_bytes())]);
     let error = open_err(&path);
-    assert!(
-        matches!(&error, Error::NoCoSimulation { model, .. } if model == "Probe"),
-        "{error:?}"
-    );
-    assert!(
-        error.to_string().contains("not a Co-Simulation FMU"),
-        "{error}"
-    );
+    assert!(matches!(&error, Error::NoCoSimulation { model, .. } if model == "Probe"), "{error:?}");
+    assert!(error.to_string().contains("not a Co-Simulation FMU"), "{error}");
 }
 
 #[test]
@@ -121,23 +85,12 @@ fn missing_binary() {
     let dir = temp();
     let path = dir.path().join("Sourceless.fmu");
     let xml = common::probe_description(common::PROBE_GUID);
-    common::write_zip(
-        &path,
-        &[
-            ("modelDescription.xml", xml.as_bytes()),
-            ("binaries/win64/Probe.dll", b"MZ"),
-        ],
-    );
+    common::write_zip(&path, &[("modelDescription.xml", xml.as_bytes()), ("binaries/win64/Probe.dll", b"MZ")]);
     let error = open_err(&path);
-    assert!(
-        matches!(&error, Error::MissingBinary { binary, .. } if binary == Path::new("binaries/linux64/Probe.so"))
-    );
+    assert!(matches!(&error, Error::MissingBinary { binary, .. } if binary == Path::new("binaries/linux64/Probe.so")));
     assert_eq!(
         error.to_string(),
-        format!(
-            "{} has no binary for this platform: binaries/linux64/Probe.so is missing",
-            path.display()
-        )
+        format!("{} has no binary for this platform: binaries/linux64/Probe.so is missing", path.display())
     );
     // Describing it needs no binary.
     let contents = Contents::read(&path).unwrap();
@@ -150,21 +103,10 @@ fn a_binary_that_is_not_a_library() {
     let dir = temp();
     let path = dir.path().join("Garbage.fmu");
     let xml = common::probe_description(common::PROBE_GUID);
-    common::write_zip(
-        &path,
-        &[
-            ("modelDescription.xml", xml.as_bytes()),
-            ("binaries/linux64/Probe.so", b"\x7fELF garbage"),
-        ],
-    );
+    common::write_zip(&path, &[("modelDescription.xml", xml.as_bytes()), ("binaries/linux64/Probe.so", b"\x7fELF garbage")]);
     let error = open_err(&path);
     assert!(matches!(error, Error::LoadLibrary { .. }), "{error:?}");
-    assert!(
-        error
-            .to_string()
-            .contains("cannot load binaries/linux64/Probe.so"),
-        "{error}"
-    );
+    assert!(error.to_string().contains("cannot load binaries/linux64/Probe.so"), "{error}");
 }
 
 #[test]
@@ -172,36 +114,18 @@ fn a_binary_missing_a_symbol() {
     let dir = temp();
     let path = common::probe_fmu(dir.path(), common::PROBE_GUID, &["PROBE_OMIT_DO_STEP"]);
     let error = open_err(&path);
-    assert!(
-        matches!(&error, Error::MissingSymbol { symbol: "fmi2DoStep", library, .. }
-        if library == Path::new("binaries/linux64/Probe.so")),
-        "{error:?}"
-    );
-    assert_eq!(
-        error.to_string(),
-        format!(
-            "{}: binaries/linux64/Probe.so does not export fmi2DoStep",
-            path.display()
-        )
-    );
+    assert!(matches!(&error, Error::MissingSymbol { symbol: "fmi2DoStep", library, .. }
+        if library == Path::new("binaries/linux64/Probe.so")), "{error:?}");
+    assert_eq!(error.to_string(), format!("{}: binaries/linux64/Probe.so does not export fmi2DoStep", path.display()));
 }
 
 #[test]
 fn a_binary_of_another_types_platform() {
     let dir = temp();
-    let path = common::probe_fmu(
-        dir.path(),
-        common::PROBE_GUID,
-        &["PROBE_TYPES_PLATFORM=\"other\""],
-    );
+    let path = common::probe_fmu(dir.path(), common::PROBE_GUID, &["PROBE_TYPES_PLATFORM=\"other\""]);
     let error = open_err(&path);
     assert!(matches!(error, Error::Incompatible { .. }), "{error:?}");
-    assert!(
-        error
-            .to_string()
-            .contains("fmi2GetTypesPlatform returned \"other\""),
-        "{error}"
-    );
+    assert!(error.to_string().contains("fmi2GetTypesPlatform returned \"other\""), "{error}");
 }
 
 #[test]
@@ -216,59 +140,26 @@ fn a_wrong_guid_is_refused_at_instantiation_with_the_fmus_message() {
                 let xml = String::from_utf8(bytes).unwrap();
                 let start = xml.find("guid=\"").unwrap() + 6;
                 let end = start + xml[start..].find('"').unwrap();
-                let changed = format!(
-                    "{}{{00000000-0000-0000-0000-000000000000}}{}",
-                    &xml[..start],
-                    &xml[end..]
-                );
+                let changed = format!("{}{{00000000-0000-0000-0000-000000000000}}{}", &xml[..start], &xml[end..]);
                 (name, changed.into_bytes())
             } else {
                 (name, bytes)
             }
         })
         .collect();
-    let borrowed: Vec<(&str, &[u8])> = entries
-        .iter()
-        .map(|(n, b)| (n.as_str(), b.as_slice()))
-        .collect();
+    let borrowed: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
     common::write_zip(&path, &borrowed);
     let fmu = Fmu::open(&path).unwrap();
     let error = fmu.instantiate("stranger", false).unwrap_err();
-    let Error::Instantiation {
-        instance,
-        model,
-        messages,
-    } = &error
-    else {
-        panic!("{error:?}")
-    };
-    assert_eq!(
-        (instance.as_str(), model.as_str()),
-        ("stranger", "TractorEngine")
-    );
-    assert!(
-        messages
-            .iter()
-            .any(|m| m.text.contains("{00000000-0000-0000-0000-000000000000}")),
-        "{messages:?}"
-    );
-    assert!(
-        error
-            .to_string()
-            .starts_with("fmi2Instantiate refused instance \"stranger\" of TractorEngine: "),
-        "{error}"
-    );
+    let Error::Instantiation { instance, model, messages } = &error else { panic!("{error:?}") };
+    assert_eq!((instance.as_str(), model.as_str()), ("stranger", "TractorEngine"));
+    assert!(messages.iter().any(|m| m.text.contains("{00000000-0000-0000-0000-000000000000}")), "{messages:?}");
+    assert!(error.to_string().starts_with("fmi2Instantiate refused instance \"stranger\" of TractorEngine: "), "{error}");
 
     // The C FMU formats its message's arguments through the logger shim.
     let probe = common::probe_fmu(dir.path(), "{another}", &[]);
-    let error = Fmu::open(&probe)
-        .unwrap()
-        .instantiate("p", false)
-        .unwrap_err();
-    assert_eq!(
-        error.messages()[0].text,
-        "wrong GUID {another} (type 1), this is Probe {probe-0001}"
-    );
+    let error = Fmu::open(&probe).unwrap().instantiate("p", false).unwrap_err();
+    assert_eq!(error.messages()[0].text, "wrong GUID {another} (type 1), this is Probe {probe-0001}");
 }
 
 #[test]
@@ -276,13 +167,7 @@ fn unsafe_entry_names_are_refused() {
     let dir = temp();
     let path = dir.path().join("Slip.fmu");
     let xml = common::probe_description(common::PROBE_GUID);
-    common::write_zip(
-        &path,
-        &[
-            ("modelDescription.xml", xml.as_bytes()),
-            ("../../escaped.txt", b"x"),
-        ],
-    );
+    common::write_zip(&path, &[("modelDescription.xml", xml.as_bytes()), ("../../escaped.txt", b"x")]);
     let error = open_err(&path);
     assert!(matches!(error, Error::NotAZip { .. }), "{error:?}");
     assert!(!dir.path().parent().unwrap().join("escaped.txt").exists());
@@ -292,14 +177,9 @@ fn unsafe_entry_names_are_refused() {
 fn a_model_identifier_that_is_a_path_is_refused() {
     let dir = temp();
     let path = dir.path().join("Escape.fmu");
-    let xml = common::probe_description(common::PROBE_GUID).replace(
-        r#"modelIdentifier="Probe""#,
-        r#"modelIdentifier="../../lib/Probe""#,
-    );
+    let xml = common::probe_description(common::PROBE_GUID)
+        .replace(r#"modelIdentifier="Probe""#, r#"modelIdentifier="../../lib/Probe""#);
     common::write_zip(&path, &[("modelDescription.xml", xml.as_bytes())]);
     let error = open_err(&path);
-    assert!(
-        matches!(&error, Error::InvalidModelIdentifier { identifier, .. } if identifier == "../../lib/Probe"),
-        "{error:?}"
-    );
+    assert!(matches!(&error, Error::InvalidModelIdentifier { identifier, .. } if identifier == "../../lib/Probe"), "{error:?}");
 }

@@ -14,12 +14,7 @@ fn open_files() -> usize {
 fn instances_and_handles_free_everything_they_hold() {
     let path = common::tractor_engine();
     // Warm up once, so lazily opened files of the process are counted from the start.
-    drop(
-        Fmu::open(path)
-            .unwrap()
-            .instantiate("warm-up", false)
-            .unwrap(),
-    );
+    drop(Fmu::open(path).unwrap().instantiate("warm-up", false).unwrap());
     let files_before = open_files();
 
     let fmu = Fmu::open(path).unwrap();
@@ -35,21 +30,14 @@ fn instances_and_handles_free_everything_they_hold() {
             instance.do_step(0.0, 1e-3).unwrap();
         }
     }
-    assert_eq!(
-        open_files(),
-        files_before,
-        "1000 instances leaked file handles"
-    );
+    assert_eq!(open_files(), files_before, "1000 instances leaked file handles");
 
     // An instance keeps the FMU alive after every handle is dropped.
     let clone = fmu.clone();
     let mut last = clone.instantiate("last", false).unwrap();
     drop(fmu);
     drop(clone);
-    assert!(
-        unpacked.is_dir(),
-        "the folder stays while an instance lives"
-    );
+    assert!(unpacked.is_dir(), "the folder stays while an instance lives");
     last.setup_experiment(None, 0.0, None).unwrap();
     drop(last);
     assert!(!unpacked.exists(), "{} is left behind", unpacked.display());

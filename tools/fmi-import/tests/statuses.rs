@@ -24,8 +24,7 @@ fn live_instances(fmu: &Fmu) -> i32 {
     // SAFETY: the probe's library is loaded already, so no initialiser runs again.
     let library = unsafe { libloading::Library::new(fmu.library_path()) }.unwrap();
     // SAFETY: probe.c defines `int probe_live_instances(void)`.
-    let count: libloading::Symbol<unsafe extern "C" fn() -> i32> =
-        unsafe { library.get(b"probe_live_instances\0") }.unwrap();
+    let count: libloading::Symbol<unsafe extern "C" fn() -> i32> = unsafe { library.get(b"probe_live_instances\0") }.unwrap();
     // SAFETY: no arguments; it reads one static counter of the probe.
     unsafe { count() }
 }
@@ -51,12 +50,7 @@ fn a_warning_is_ok_and_its_messages_go_to_log_as_warnings() {
     let records = common::captured::containing("warned (fmi2DoStep)");
     assert_eq!(records.len(), 1, "{records:?}");
     assert_eq!(records[0].0, log::Level::Warn);
-    assert!(
-        records[0]
-            .1
-            .ends_with("[logStatusWarning] u = 250 is large"),
-        "{records:?}"
-    );
+    assert!(records[0].1.ends_with("[logStatusWarning] u = 250 is large"), "{records:?}");
 }
 
 #[test]
@@ -70,11 +64,7 @@ fn an_error_carries_the_formatted_message() {
         error.to_string(),
         "fmi2DoStep on instance \"negative\" returned fmi2Error: [logStatusError] u = -1.5 is negative (step at t = 0)"
     );
-    assert_eq!(
-        error.messages().len(),
-        1,
-        "only the failing call's messages"
-    );
+    assert_eq!(error.messages().len(), 1, "only the failing call's messages");
 }
 
 #[test]
@@ -97,10 +87,7 @@ fn a_status_outside_the_standard_is_an_error() {
     let (_fmu, mut instance) = probe(&dir, "odd", 13.0);
     let error = instance.do_step(0.0, 0.1).unwrap_err();
     assert_eq!(error.status(), Some(Status::Invalid(42)));
-    assert_eq!(
-        error.to_string(),
-        "fmi2DoStep on instance \"odd\" returned status 42 (not an fmi2Status)"
-    );
+    assert_eq!(error.to_string(), "fmi2DoStep on instance \"odd\" returned status 42 (not an fmi2Status)");
 }
 
 #[test]
@@ -109,25 +96,10 @@ fn after_fatal_no_call_is_made_on_any_instance() {
     let (fmu, mut doomed) = probe(&dir, "doomed", 666.0);
     let mut other = fmu.instantiate("bystander", false).unwrap();
     assert_eq!(live_instances(&fmu), 2);
-    assert_eq!(
-        doomed.do_step(0.0, 0.1).unwrap_err().status(),
-        Some(Status::Fatal)
-    );
+    assert_eq!(doomed.do_step(0.0, 0.1).unwrap_err().status(), Some(Status::Fatal));
     let error = other.setup_experiment(None, 0.0, None).unwrap_err();
-    assert!(
-        matches!(
-            error,
-            Error::AfterFatal {
-                function: "fmi2SetupExperiment",
-                ..
-            }
-        ),
-        "{error:?}"
-    );
-    assert!(matches!(
-        fmu.instantiate("late", false),
-        Err(Error::AfterFatal { .. })
-    ));
+    assert!(matches!(error, Error::AfterFatal { function: "fmi2SetupExperiment", .. }), "{error:?}");
+    assert!(matches!(fmu.instantiate("late", false), Err(Error::AfterFatal { .. })));
     drop(doomed);
     drop(other);
     // FMI 2.0 forbids even fmi2FreeInstance after fmi2Fatal.
@@ -156,29 +128,14 @@ fn all_four_base_types_round_trip_and_instances_are_freed() {
         // While stepping: the tunable Boolean yes, the fixed Integer and String no.
         instance.set_boolean_by_name("flag", false).unwrap();
         assert!(!instance.get_boolean_by_name("flag").unwrap());
-        assert!(matches!(
-            instance.set_integer_by_name("n", 1),
-            Err(Error::NotSettable { .. })
-        ));
-        assert!(matches!(
-            instance.set_string_by_name("label", "x"),
-            Err(Error::NotSettable { .. })
-        ));
-        assert!(matches!(
-            instance.set_real_by_name("x", 1.0),
-            Err(Error::NotSettable { .. })
-        ));
-        assert!(matches!(
-            instance.set_string(&[4], &["a\0b"]),
-            Err(Error::NulInString { .. })
-        ));
+        assert!(matches!(instance.set_integer_by_name("n", 1), Err(Error::NotSettable { .. })));
+        assert!(matches!(instance.set_string_by_name("label", "x"), Err(Error::NotSettable { .. })));
+        assert!(matches!(instance.set_real_by_name("x", 1.0), Err(Error::NotSettable { .. })));
+        assert!(matches!(instance.set_string(&[4], &["a\0b"]), Err(Error::NulInString { .. })));
         let mut flags = [true, true];
         instance.get_boolean(&[3, 3], &mut flags).unwrap();
         assert_eq!(flags, [false, false]);
-        assert_eq!(
-            instance.get_string(&[4, 4]).unwrap(),
-            ["tractor ß", "tractor ß"]
-        );
+        assert_eq!(instance.get_string(&[4, 4]).unwrap(), ["tractor ß", "tractor ß"]);
         // An unknown value reference is the FMU's to refuse.
         let error = instance.get_real(&[99], &mut [0.0]).unwrap_err();
         assert_eq!(error.messages()[0].text, "no Real with value reference 99");

@@ -26,19 +26,10 @@ fn opens_with_the_model_description_and_a_file_uri() {
     let fmu = open();
     assert_eq!(fmu.description().model_name, "TractorEngine");
     assert_eq!(fmu.model_identifier(), "TractorEngine");
-    assert!(fmu
-        .library_path()
-        .ends_with("binaries/linux64/TractorEngine.so"));
-    assert!(
-        fmu.resource_uri().starts_with("file:///"),
-        "{}",
-        fmu.resource_uri()
-    );
+    assert!(fmu.library_path().ends_with("binaries/linux64/TractorEngine.so"));
+    assert!(fmu.resource_uri().starts_with("file:///"), "{}", fmu.resource_uri());
     assert!(fmu.resource_uri().ends_with("/resources"));
-    let inputs: Vec<&str> = fmu
-        .variables_with(Causality::Input)
-        .map(|v| v.name.as_str())
-        .collect();
+    let inputs: Vec<&str> = fmu.variables_with(Causality::Input).map(|v| v.name.as_str()).collect();
     assert_eq!(inputs, ["omega", "c_d", "alpha_d", "M_res", "z1", "z2"]);
     assert_eq!(fmu.variable("y_d").unwrap().value_reference, 9);
 }
@@ -56,10 +47,7 @@ fn runs_with_inputs_set_by_name_and_outputs_read_by_name() {
         instance.do_step(n as f64 * h, h).unwrap();
         largest = largest.max((instance.get_real_by_name("y_d").unwrap() - y_d_0).abs());
     }
-    assert!(
-        largest > 1e-6 && largest < 1e-2,
-        "power unit moves by {largest} m"
-    );
+    assert!(largest > 1e-6 && largest < 1e-2, "power unit moves by {largest} m");
     assert_eq!(instance.get_real_by_name("omega").unwrap(), 150.0);
     assert!((instance.last_successful_time().unwrap() - 0.5).abs() < 1e-12);
     assert!(!instance.terminate_requested().unwrap());
@@ -74,30 +62,17 @@ fn a_step_at_the_wrong_time_is_an_error_with_the_fmus_message() {
     instance.do_step(0.0, 0.01).unwrap();
     let error = instance.do_step(0.5, 0.01).unwrap_err();
     match &error {
-        Error::Fmu {
-            function,
-            status,
-            instance,
-            messages,
-        } => {
+        Error::Fmu { function, status, instance, messages } => {
             assert_eq!(*function, "fmi2DoStep");
             assert_eq!(*status, Status::Error);
             assert_eq!(instance, "late");
-            assert!(
-                messages
-                    .iter()
-                    .any(|m| m.text.contains("is not the FMU's time")),
-                "{messages:?}"
-            );
+            assert!(messages.iter().any(|m| m.text.contains("is not the FMU's time")), "{messages:?}");
             assert!(messages.iter().all(|m| m.status == Status::Error));
         }
         other => panic!("expected an FMU error, got {other:?}"),
     }
     let text = error.to_string();
-    assert!(
-        text.starts_with("fmi2DoStep on instance \"late\" returned fmi2Error: "),
-        "{text}"
-    );
+    assert!(text.starts_with("fmi2DoStep on instance \"late\" returned fmi2Error: "), "{text}");
     assert!(text.contains("is not the FMU's time"), "{text}");
     // The messages belong to the failing call only.
     assert!(instance.get_real_by_name("y_d").is_ok());
@@ -108,9 +83,7 @@ fn setting_an_output_names_the_variable_and_the_rule() {
     let fmu = open();
     let mut instance = fmu.instantiate("outputs", false).unwrap();
     let error = instance.set_real_by_name("y_d", 1.0).unwrap_err();
-    assert!(
-        matches!(&error, Error::NotSettable { name, causality: Causality::Output, .. } if name == "y_d")
-    );
+    assert!(matches!(&error, Error::NotSettable { name, causality: Causality::Output, .. } if name == "y_d"));
     assert_eq!(
         error.to_string(),
         "cannot set \"y_d\": it is a continuous output variable, and before initialization only inputs \
@@ -123,22 +96,14 @@ fn fixed_parameters_can_be_set_before_but_not_after_initialization() {
     let fmu = open();
     let parameter = fmu
         .variables_with(Causality::Parameter)
-        .find(|v| {
-            v.variability() == fmi_import::modeldesc::Variability::Fixed && v.as_real().is_some()
-        })
+        .find(|v| v.variability() == fmi_import::modeldesc::Variability::Fixed && v.as_real().is_some())
         .expect("TractorEngine has fixed Real parameters")
         .name
         .clone();
     let mut instance = fmu.instantiate("parameters", false).unwrap();
     let value = instance.get_real_by_name(&parameter);
     // FMI 2.0 allows fmi2GetReal only after fmi2EnterInitializationMode; the FMU may refuse.
-    let start = fmu
-        .variable(&parameter)
-        .unwrap()
-        .as_real()
-        .unwrap()
-        .start
-        .unwrap();
+    let start = fmu.variable(&parameter).unwrap().as_real().unwrap().start.unwrap();
     if let Ok(value) = value {
         assert_eq!(value, start);
     }
@@ -148,16 +113,8 @@ fn fixed_parameters_can_be_set_before_but_not_after_initialization() {
     instance.exit_initialization_mode().unwrap();
     assert_eq!(instance.get_real_by_name(&parameter).unwrap(), start * 1.01);
     let error = instance.set_real_by_name(&parameter, start).unwrap_err();
-    assert!(
-        error
-            .to_string()
-            .contains("while stepping only inputs and tunable parameters can be set"),
-        "{error}"
-    );
-    assert!(
-        error.to_string().contains(&format!("\"{parameter}\"")),
-        "{error}"
-    );
+    assert!(error.to_string().contains("while stepping only inputs and tunable parameters can be set"), "{error}");
+    assert!(error.to_string().contains(&format!("\"{parameter}\"")), "{error}");
 }
 
 #[test]
@@ -168,31 +125,17 @@ fn unknown_names_and_wrong_types_are_errors_naming_the_variable() {
     assert!(matches!(&error, Error::UnknownVariable { name, .. } if name == "omgea"));
     assert_eq!(error.to_string(), "TractorEngine has no variable \"omgea\"");
     let error = instance.set_integer_by_name("omega", 1).unwrap_err();
-    assert!(
-        matches!(&error, Error::WrongType { name, expected: BaseType::Integer, found: "Real" } if name == "omega")
-    );
-    assert_eq!(
-        error.to_string(),
-        "\"omega\" is a Real variable, not Integer"
-    );
-    assert!(matches!(
-        fmu.var::<bool>("c_d"),
-        Err(Error::WrongType { .. })
-    ));
-    assert!(matches!(
-        fmu.variable("nothing"),
-        Err(Error::UnknownVariable { .. })
-    ));
+    assert!(matches!(&error, Error::WrongType { name, expected: BaseType::Integer, found: "Real" } if name == "omega"));
+    assert_eq!(error.to_string(), "\"omega\" is a Real variable, not Integer");
+    assert!(matches!(fmu.var::<bool>("c_d"), Err(Error::WrongType { .. })));
+    assert!(matches!(fmu.variable("nothing"), Err(Error::UnknownVariable { .. })));
 }
 
 #[test]
 fn resolved_vars_and_value_references_agree_with_names() {
     let fmu = open();
     let omega = fmu.var::<f64>("omega").unwrap();
-    let outputs: Vec<u32> = fmu
-        .variables_with(Causality::Output)
-        .map(|v| v.value_reference)
-        .collect();
+    let outputs: Vec<u32> = fmu.variables_with(Causality::Output).map(|v| v.value_reference).collect();
     let y_d = fmu.var::<f64>("y_d").unwrap();
     assert_eq!(y_d.value_reference(), 9);
     assert_eq!(y_d.causality(), Causality::Output);
@@ -211,19 +154,11 @@ fn resolved_vars_and_value_references_agree_with_names() {
         b.do_step(t, 2e-3).unwrap();
         b.get_real(&outputs, &mut values).unwrap();
         assert_eq!(values[3], b.get(y_d).unwrap());
-        assert_eq!(
-            a.get_real_by_name("y_d").unwrap(),
-            values[3],
-            "instances side by side agree at step {n}"
-        );
+        assert_eq!(a.get_real_by_name("y_d").unwrap(), values[3], "instances side by side agree at step {n}");
     }
     assert!(matches!(
         b.get_real(&outputs, &mut [0.0]),
-        Err(Error::LengthMismatch {
-            function: "fmi2GetReal",
-            values: 1,
-            ..
-        })
+        Err(Error::LengthMismatch { function: "fmi2GetReal", values: 1, .. })
     ));
     // Setting an output through a resolved handle is checked too.
     assert!(matches!(b.set(y_d, 0.0), Err(Error::NotSettable { .. })));
@@ -254,17 +189,11 @@ fn bad_input_is_refused_with_the_fmus_reason_and_debug_logging_reaches_log() {
     let error = instance.set_real_by_name("omega", f64::NAN).unwrap_err();
     assert_eq!(error.status(), Some(Status::Error));
     assert!(!error.messages().is_empty(), "the FMU says why: {error}");
-    assert!(error
-        .messages()
-        .iter()
-        .all(|m| m.category == "logStatusError"));
+    assert!(error.messages().iter().all(|m| m.category == "logStatusError"));
     // With logging on, the FMU's debug categories arrive in the `log` crate, by instance.
     assert!(!common::captured::containing("chatty (fmi2SetupExperiment)").is_empty());
     let errors = common::captured::containing("chatty (fmi2SetReal)");
-    assert!(
-        errors.iter().any(|(level, _)| *level == log::Level::Error),
-        "{errors:?}"
-    );
+    assert!(errors.iter().any(|(level, _)| *level == log::Level::Error), "{errors:?}");
     instance.set_debug_logging(false, &[]).unwrap();
 }
 
@@ -275,8 +204,7 @@ fn instances_and_handles_move_to_other_threads() {
         .map(|k| {
             let fmu = fmu.clone();
             std::thread::spawn(move || {
-                let mut instance =
-                    initialized(&fmu, &format!("thread-{k}"), 100.0 + 50.0 * k as f64);
+                let mut instance = initialized(&fmu, &format!("thread-{k}"), 100.0 + 50.0 * k as f64);
                 for n in 0..200 {
                     instance.do_step(n as f64 * 1e-3, 1e-3).unwrap();
                 }

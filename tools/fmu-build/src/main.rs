@@ -6,10 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(
-    version,
-    about = "Build FMI 2.0 Co-Simulation FMUs on the project's runtime"
-)]
+#[command(version, about = "Build FMI 2.0 Co-Simulation FMUs on the project's runtime")]
 struct Args {
     #[command(subcommand)]
     fmu: Option<Fmu>,
@@ -47,9 +44,7 @@ enum Fmu {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let out = args
-        .out
-        .unwrap_or_else(|| fmu_build::target_dir().join("fmu"));
+    let out = args.out.unwrap_or_else(|| fmu_build::target_dir().join("fmu"));
     let mut options = fmu_build::Options::release();
     options.release = !args.debug;
     if !args.platform.is_empty() {
@@ -60,11 +55,7 @@ fn main() -> ExitCode {
     let built = match args.fmu.unwrap_or(Fmu::TractorEngine) {
         Fmu::TractorEngine => fmu_build::build_tractor_engine(&out, &options),
         Fmu::BouncingMass => fmu_build::build_bouncing_mass(&out, &options),
-        Fmu::Table {
-            csv,
-            name,
-            description,
-        } => fmu_build::build_table_fmu(&csv, &name, &description, &out, &options),
+        Fmu::Table { csv, name, description } => fmu_build::build_table_fmu(&csv, &name, &description, &out, &options),
     };
     match built {
         Ok(path) => {

@@ -67,64 +67,30 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         progress: std::io::stderr().is_terminal(),
         extrapolate_inputs: args.extrapolate_inputs,
     };
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", system.name)));
+    let output = args.output.clone().unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", system.name)));
     let mut csv = Pending::new(&output, "results", ".csv")?;
-    let png = args
-        .plot
-        .as_deref()
-        .map(|png| Pending::new(png, "plot", ".png"))
-        .transpose()?;
+    let png = args.plot.as_deref().map(|png| Pending::new(png, "plot", ".png")).transpose()?;
     if png.as_ref().is_some_and(Pending::is_stdout) {
-        return Err(Failure(
-            "--plot: a plot cannot go to standard output; give a .png file".into(),
-        ));
+        return Err(Failure("--plot: a plot cannot go to standard output; give a .png file".into()));
     }
     let results = ::cosim::run(&system, &options)?;
     csv.write(|out| results.write_csv_to(out, &results.names))?;
     let mut files = vec![csv];
     let mut unlabelled = false;
     if let Some(png) = png {
-        let names = if args.plot_variables.is_empty() {
-            results.names.clone()
-        } else {
-            args.plot_variables.clone()
-        };
+        let names = if args.plot_variables.is_empty() { results.names.clone() } else { args.plot_variables.clone() };
         let path = png.temporary_path().expect("not standard output");
-        unlabelled = plot_results_as(
-            &system,
-            &results,
-            &names,
-            path,
-            &png.path().display().to_string(),
-        )? == plot::Text::Unlabelled;
+        unlabelled = plot_results_as(&system, &results, &names, path, &png.path().display().to_string())? == plot::Text::Unlabelled;
         files.push(png);
     }
     output::commit(files)?;
     // What was written goes to stderr when the results go to stdout.
-    let say = |line: String| {
-        if output == Path::new("-") {
-            eprintln!("{line}")
-        } else {
-            println!("{line}")
-        }
-    };
+    let say = |line: String| if output == Path::new("-") { eprintln!("{line}") } else { println!("{line}") };
     if let Some(ended) = &results.ended {
-        say(format!(
-            "component \"{}\" ended the simulation at t = {} s (fmi2Terminated)",
-            ended.component,
-            number(ended.time)
-        ));
+        say(format!("component \"{}\" ended the simulation at t = {} s (fmi2Terminated)", ended.component, number(ended.time)));
     }
     if output != Path::new("-") {
-        say(format!(
-            "{} communication points of {} variables written to {}",
-            results.len(),
-            results.names.len(),
-            output.display()
-        ));
+        say(format!("{} communication points of {} variables written to {}", results.len(), results.names.len(), output.display()));
     }
     if let Some(png) = &args.plot {
         if unlabelled {
@@ -137,29 +103,15 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 
 /// Draws recorded variables of `results` into `path`, each in the display unit its FMU
 /// declares (else its unit), labelled with it.
-pub fn plot_results(
-    system: &System,
-    results: &Results,
-    names: &[String],
-    path: &Path,
-) -> Result<plot::Text, Failure> {
+pub fn plot_results(system: &System, results: &Results, names: &[String], path: &Path) -> Result<plot::Text, Failure> {
     plot_results_as(system, results, names, path, &path.display().to_string())
 }
 
-fn plot_results_as(
-    system: &System,
-    results: &Results,
-    names: &[String],
-    path: &Path,
-    shown: &str,
-) -> Result<plot::Text, Failure> {
+fn plot_results_as(system: &System, results: &Results, names: &[String], path: &Path, shown: &str) -> Result<plot::Text, Failure> {
     let mut columns = Vec::with_capacity(names.len());
     for name in names {
         let values = results.column(name).ok_or_else(|| {
-            Failure(format!(
-                "cannot plot \"{name}\": it is not recorded (recorded: {})",
-                results.names.join(", ")
-            ))
+            Failure(format!("cannot plot \"{name}\": it is not recorded (recorded: {})", results.names.join(", ")))
         })?;
         let scale = name.split_once('.').and_then(|(component, variable)| {
             let c = &system.components[system.component(component)?];
@@ -167,21 +119,11 @@ fn plot_results_as(
             units::display(c.fmu.description(), v)
         });
         match scale {
-            Some(scale) => columns.push((
-                name.as_str(),
-                Some(scale.unit.clone()),
-                values.iter().map(|&v| scale.show(v)).collect(),
-            )),
+            Some(scale) => columns.push((name.as_str(), Some(scale.unit.clone()), values.iter().map(|&v| scale.show(v)).collect())),
             None => columns.push((name.as_str(), None, values)),
         }
     }
-    let series: Vec<plot::Series> = columns
-        .iter()
-        .map(|(name, unit, values)| plot::Series {
-            name,
-            unit: unit.as_deref(),
-            values,
-        })
-        .collect();
+    let series: Vec<plot::Series> =
+        columns.iter().map(|(name, unit, values)| plot::Series { name, unit: unit.as_deref(), values }).collect();
     plot::plot_as(path, shown, &results.times(), &series)
 }

@@ -29,29 +29,19 @@ pub struct Table {
 
 impl Table {
     pub fn read(path: &Path) -> Result<Table, Failure> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Failure(format!(
-                "{}: cannot read the input file: {e}",
-                path.display()
-            ))
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Failure(format!("{}: cannot read the input file: {e}", path.display())))?;
         Table::parse(path, &text)
     }
 
     pub fn parse(path: &Path, text: &str) -> Result<Table, Failure> {
         let file = path.display();
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, line)| !line.trim().is_empty() && !line.trim_start().starts_with('#'));
+        let mut lines = text.lines().enumerate().filter(|(_, line)| !line.trim().is_empty() && !line.trim_start().starts_with('#'));
         let Some((_, header)) = lines.next() else {
-            return Err(Failure(format!(
-                "{file}: the file is empty; it needs a header line such as \"time\",\"omega\""
-            )));
+            return Err(Failure(format!("{file}: the file is empty; it needs a header line such as \"time\",\"omega\"")));
         };
         let cells = split(header);
-        let (header, units): (Vec<String>, Vec<Option<String>>) =
-            cells.iter().map(|cell| name_and_unit(cell)).unzip();
+        let (header, units): (Vec<String>, Vec<Option<String>>) = cells.iter().map(|cell| name_and_unit(cell)).unzip();
         if header.first().map(String::as_str) != Some("time") {
             return Err(Failure(format!(
                 "{file}: the first column is \"{}\", but it must be \"time\"",
@@ -59,9 +49,7 @@ impl Table {
             )));
         }
         if let Some(unit) = units[0].as_deref().filter(|&u| u != "s") {
-            return Err(Failure(format!(
-                "{file}: the time is in {unit}, but it must be in s"
-            )));
+            return Err(Failure(format!("{file}: the time is in {unit}, but it must be in s")));
         }
         let names = header[1..].to_vec();
         for (i, name) in names.iter().enumerate() {
@@ -72,32 +60,18 @@ impl Table {
                 return Err(Failure(format!("{file}: column \"{name}\" appears twice")));
             }
         }
-        let mut table = Table {
-            path: path.to_owned(),
-            names,
-            units: units[1..].to_vec(),
-            time: Vec::new(),
-            columns: vec![Vec::new(); header.len() - 1],
-        };
+        let mut table = Table { path: path.to_owned(), names, units: units[1..].to_vec(), time: Vec::new(), columns: vec![Vec::new(); header.len() - 1] };
         for (index, line) in lines {
             let at = format!("{file}, line {}", index + 1);
             let fields = split(line);
             if fields.len() != header.len() {
-                return Err(Failure(format!(
-                    "{at}: {} values, but the header has {} columns",
-                    fields.len(),
-                    header.len()
-                )));
+                return Err(Failure(format!("{at}: {} values, but the header has {} columns", fields.len(), header.len())));
             }
             let mut values = Vec::with_capacity(fields.len());
             for (field, name) in fields.iter().zip(&header) {
                 match field.parse::<f64>() {
                     Ok(value) if value.is_finite() => values.push(value),
-                    _ => {
-                        return Err(Failure(format!(
-                            "{at}, column \"{name}\": \"{field}\" is not a finite number"
-                        )))
-                    }
+                    _ => return Err(Failure(format!("{at}, column \"{name}\": \"{field}\" is not a finite number"))),
                 }
             }
             if let Some(&previous) = table.time.last() {
@@ -136,10 +110,7 @@ fn name_and_unit(cell: &str) -> (String, Option<String>) {
     if let Some((name, rest)) = cell.strip_suffix(']').and_then(|c| c.rsplit_once('[')) {
         let unit = rest.trim();
         if !name.trim().is_empty() {
-            return (
-                name.trim().to_owned(),
-                (!unit.is_empty()).then(|| unit.to_owned()),
-            );
+            return (name.trim().to_owned(), (!unit.is_empty()).then(|| unit.to_owned()));
         }
     }
     (cell.to_owned(), None)
@@ -200,26 +171,11 @@ mod tests {
     #[test]
     fn errors_name_the_file_line_and_column() {
         let message = |text: &str| table(text).unwrap_err().0;
-        assert_eq!(
-            message(""),
-            "in.csv: the file is empty; it needs a header line such as \"time\",\"omega\""
-        );
-        assert_eq!(
-            message("t,u\n0,1\n"),
-            "in.csv: the first column is \"t\", but it must be \"time\""
-        );
-        assert_eq!(
-            message("time,u\n0,1\n1,x\n"),
-            "in.csv, line 3, column \"u\": \"x\" is not a finite number"
-        );
-        assert_eq!(
-            message("time,u\n0,1,2\n"),
-            "in.csv, line 2: 3 values, but the header has 2 columns"
-        );
-        assert_eq!(
-            message("time,u\n1,1\n0,1\n"),
-            "in.csv, line 3: time 0 is before the previous row's time 1"
-        );
+        assert_eq!(message(""), "in.csv: the file is empty; it needs a header line such as \"time\",\"omega\"");
+        assert_eq!(message("t,u\n0,1\n"), "in.csv: the first column is \"t\", but it must be \"time\"");
+        assert_eq!(message("time,u\n0,1\n1,x\n"), "in.csv, line 3, column \"u\": \"x\" is not a finite number");
+        assert_eq!(message("time,u\n0,1,2\n"), "in.csv, line 2: 3 values, but the header has 2 columns");
+        assert_eq!(message("time,u\n1,1\n0,1\n"), "in.csv, line 3: time 0 is before the previous row's time 1");
         assert_eq!(message("time,u,u\n"), "in.csv: column \"u\" appears twice");
         assert_eq!(message("time,u\n"), "in.csv has a header but no rows");
     }
@@ -228,15 +184,9 @@ mod tests {
     fn reads_comments_and_units_in_the_header() {
         let t = table("# a cycle\n# of two rows\ntime [s], omega [rad/s], \"M_res [N.m]\", n\n0, 100, 0\n# halfway\n1, 200, 5, 1\n".replace(", 0\n", ", 0, 0\n").as_str()).unwrap();
         assert_eq!(t.names, ["omega", "M_res", "n"]);
-        assert_eq!(
-            t.units,
-            [Some("rad/s".to_owned()), Some("N.m".to_owned()), None]
-        );
+        assert_eq!(t.units, [Some("rad/s".to_owned()), Some("N.m".to_owned()), None]);
         assert_eq!(t.time, [0.0, 1.0]);
         assert_eq!(t.columns[1], [0.0, 5.0]);
-        assert_eq!(
-            table("time [ms],u\n0,1\n").unwrap_err().0,
-            "in.csv: the time is in ms, but it must be in s"
-        );
+        assert_eq!(table("time [ms],u\n0,1\n").unwrap_err().0, "in.csv: the time is in ms, but it must be in s");
     }
 }

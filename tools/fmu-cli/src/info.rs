@@ -40,12 +40,7 @@ pub fn describe(contents: &Contents, all: bool) -> String {
         platforms.insert(0, "c-code".to_owned());
     }
     // An optional attribute the model description leaves out says so.
-    let optional = |value: &Option<String>| {
-        value
-            .clone()
-            .filter(|v| !v.trim().is_empty())
-            .unwrap_or_else(|| "(not given)".to_owned())
-    };
+    let optional = |value: &Option<String>| value.clone().filter(|v| !v.trim().is_empty()).unwrap_or_else(|| "(not given)".to_owned());
 
     let mut out = String::from("\nModel Info\n\n");
     field(&mut out, "FMI Version", &md.fmi_version);
@@ -53,40 +48,15 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     field(&mut out, "Model Name", &md.model_name);
     field(&mut out, "Description", &optional(&md.description));
     field(&mut out, "GUID", &md.guid);
-    field(
-        &mut out,
-        "Platforms",
-        &if platforms.is_empty() {
-            "(none)".to_owned()
-        } else {
-            platforms.join(", ")
-        },
-    );
-    field(
-        &mut out,
-        "Continuous States",
-        &md.number_of_continuous_states().to_string(),
-    );
-    field(
-        &mut out,
-        "Event Indicators",
-        &md.number_of_event_indicators().to_string(),
-    );
+    field(&mut out, "Platforms", &if platforms.is_empty() { "(none)".to_owned() } else { platforms.join(", ") });
+    field(&mut out, "Continuous States", &md.number_of_continuous_states().to_string());
+    field(&mut out, "Event Indicators", &md.number_of_event_indicators().to_string());
     field(&mut out, "Variables", &md.model_variables.len().to_string());
     field(&mut out, "Generation Tool", &optional(&md.generation_tool));
-    field(
-        &mut out,
-        "Generation Date",
-        &optional(&md.generation_date_and_time),
-    );
+    field(&mut out, "Generation Date", &optional(&md.generation_date_and_time));
     if let Some(ex) = &md.default_experiment {
         out.push_str("\nDefault Experiment\n\n");
-        let times = [
-            ("Start Time", ex.start_time),
-            ("Stop Time", ex.stop_time),
-            ("Tolerance", ex.tolerance),
-            ("Step Size", ex.step_size),
-        ];
+        let times = [("Start Time", ex.start_time), ("Stop Time", ex.stop_time), ("Tolerance", ex.tolerance), ("Step Size", ex.step_size)];
         for (label, value) in times {
             if let Some(value) = value {
                 field(&mut out, label, &number(value));
@@ -97,29 +67,13 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     let shown: Vec<&ScalarVariable> = md
         .model_variables
         .iter()
-        .filter(|v| {
-            all || matches!(
-                v.causality(),
-                Causality::Parameter | Causality::Input | Causality::Output
-            )
-        })
+        .filter(|v| all || matches!(v.causality(), Causality::Parameter | Causality::Input | Causality::Output))
         .collect();
     out.push_str(&format!(
         "\nVariables ({})\n\n",
-        if all {
-            "all"
-        } else {
-            "parameter, input, output"
-        }
+        if all { "all" } else { "parameter, input, output" }
     ));
-    let header = [
-        "Name",
-        "Causality",
-        "Variability",
-        "Start",
-        "Unit",
-        "Description",
-    ];
+    let header = ["Name", "Causality", "Variability", "Start", "Unit", "Description"];
     let rows: Vec<[String; 6]> = shown
         .iter()
         .map(|v| {
@@ -157,9 +111,7 @@ pub fn describe(contents: &Contents, all: bool) -> String {
     };
     out.push_str(&format_row(header));
     for row in &rows {
-        out.push_str(&format_row([
-            &row[0], &row[1], &row[2], &row[3], &row[4], &row[5],
-        ]));
+        out.push_str(&format_row([&row[0], &row[1], &row[2], &row[3], &row[4], &row[5]]));
     }
     out
 }
@@ -192,21 +144,11 @@ mod tests {
     fn absent_optional_attributes_say_so() {
         let mut md = ModelDescription::new("M", "{g}");
         md.generation_tool = Some("moc 0.1.0".into());
-        let contents = Contents {
-            model_description: md,
-            platforms: vec!["linux64".into()],
-            has_sources: false,
-        };
+        let contents = Contents { model_description: md, platforms: vec!["linux64".into()], has_sources: false };
         let text = describe(&contents, false);
         assert!(text.contains("  Generation Tool    moc 0.1.0\n"), "{text}");
-        assert!(
-            text.contains("  Generation Date    (not given)\n"),
-            "{text}"
-        );
-        assert!(
-            text.contains("  Description        (not given)\n"),
-            "{text}"
-        );
+        assert!(text.contains("  Generation Date    (not given)\n"), "{text}");
+        assert!(text.contains("  Description        (not given)\n"), "{text}");
         let mut contents = contents;
         contents.model_description.generation_date_and_time = Some("2026-12-15T13:00:00Z".into());
         assert!(describe(&contents, false).contains("  Generation Date    2026-12-15T13:00:00Z\n"));

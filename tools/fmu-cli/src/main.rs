@@ -11,11 +11,7 @@ use clap::{Parser, Subcommand};
 use fmu_cli::{cosim, info, simulate, Failure};
 
 #[derive(Parser)]
-#[command(
-    name = "fmu",
-    version,
-    about = "Describe and simulate FMI 2.0 Co-Simulation FMUs"
-)]
+#[command(name = "fmu", version, about = "Describe and simulate FMI 2.0 Co-Simulation FMUs")]
 struct Cli {
     /// Show the FMUs' informational messages too, not only warnings and errors.
     #[arg(short, long, global = true)]
@@ -64,11 +60,7 @@ impl StderrLogger {
         static QUIET: StderrLogger = StderrLogger { verbose: false };
         static VERBOSE: StderrLogger = StderrLogger { verbose: true };
         if log::set_logger(if verbose { &VERBOSE } else { &QUIET }).is_ok() {
-            log::set_max_level(if verbose {
-                log::LevelFilter::Info
-            } else {
-                log::LevelFilter::Warn
-            });
+            log::set_max_level(if verbose { log::LevelFilter::Info } else { log::LevelFilter::Warn });
         }
     }
 }
@@ -83,11 +75,7 @@ impl log::Log for StderrLogger {
     }
     fn log(&self, record: &log::Record) {
         if self.enabled(record.metadata()) {
-            eprintln!(
-                "{}: {}",
-                record.level().as_str().to_lowercase(),
-                record.args()
-            );
+            eprintln!("{}: {}", record.level().as_str().to_lowercase(), record.args());
         }
     }
     fn flush(&self) {}

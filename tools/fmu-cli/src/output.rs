@@ -22,11 +22,7 @@ impl Pending {
     /// encoder goes by the extension); `what` names the file in messages.
     pub fn new(path: &Path, what: &str, suffix: &str) -> Result<Pending, Failure> {
         if path == Path::new("-") {
-            return Ok(Pending {
-                path: path.to_owned(),
-                temporary: None,
-                buffer: Vec::new(),
-            });
+            return Ok(Pending { path: path.to_owned(), temporary: None, buffer: Vec::new() });
         }
         let folder = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
@@ -40,11 +36,7 @@ impl Pending {
         let temporary = builder
             .tempfile_in(folder)
             .map_err(|e| Failure(format!("{}: cannot write the {what}: {e}", path.display())))?;
-        Ok(Pending {
-            path: path.to_owned(),
-            temporary: Some(temporary),
-            buffer: Vec::new(),
-        })
+        Ok(Pending { path: path.to_owned(), temporary: Some(temporary), buffer: Vec::new() })
     }
 
     pub fn path(&self) -> &Path {
@@ -62,10 +54,7 @@ impl Pending {
     }
 
     /// Writes the content with `write`.
-    pub fn write(
-        &mut self,
-        write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-    ) -> Result<(), Failure> {
+    pub fn write(&mut self, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), Failure> {
         let outcome = match &mut self.temporary {
             Some(file) => {
                 let mut out = std::io::BufWriter::new(file.as_file_mut());
@@ -82,13 +71,7 @@ pub fn commit(files: Vec<Pending>) -> Result<(), Failure> {
     for file in files {
         match file.temporary {
             Some(temporary) => {
-                temporary.persist(&file.path).map_err(|e| {
-                    Failure(format!(
-                        "{}: cannot write: {}",
-                        file.path.display(),
-                        e.error
-                    ))
-                })?;
+                temporary.persist(&file.path).map_err(|e| Failure(format!("{}: cannot write: {}", file.path.display(), e.error)))?;
             }
             None => {
                 let mut out = std::io::stdout().lock();
@@ -114,28 +97,14 @@ mod tests {
         let mut pending = Pending::new(&target, "results", ".csv").unwrap();
         pending.write(|out| out.write_all(b"a\n")).unwrap();
         drop(pending);
-        assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
-            0,
-            "a dropped file leaves nothing"
-        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "a dropped file leaves nothing");
         let mut pending = Pending::new(&target, "results", ".csv").unwrap();
         pending.write(|out| out.write_all(b"a\n")).unwrap();
         commit(vec![pending]).unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "a\n");
         #[cfg(unix)]
-        assert_eq!(
-            std::os::unix::fs::PermissionsExt::mode(
-                &std::fs::metadata(&target).unwrap().permissions()
-            ) & 0o777,
-            0o644
-        );
+        assert_eq!(std::os::unix::fs::PermissionsExt::mode(&std::fs::metadata(&target).unwrap().permissions()) & 0o777, 0o644);
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
-        assert!(Pending::new(
-            &dir.path().join("no/such/folder/out.csv"),
-            "results",
-            ".csv"
-        )
-        .is_err());
+        assert!(Pending::new(&dir.path().join("no/such/folder/out.csv"), "results", ".csv").is_err());
     }
 }

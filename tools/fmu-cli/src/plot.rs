@@ -70,9 +70,7 @@ pub fn font() -> Option<&'static Path> {
             None => FONT_FILES.iter().map(PathBuf::from).collect(),
         };
         for path in candidates {
-            let Ok(bytes) = std::fs::read(&path) else {
-                continue;
-            };
+            let Ok(bytes) = std::fs::read(&path) else { continue };
             // plotters keeps fonts for the life of the program.
             let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
             if register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
@@ -99,10 +97,7 @@ pub fn plot_as(path: &Path, shown: &str, time: &[f64], series: &[Series]) -> Res
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| failed(&e))?;
     let panels = root.split_evenly((series.len().max(1), 1));
-    let (t0, t1) = (
-        time.first().copied().unwrap_or(0.0),
-        time.last().copied().unwrap_or(1.0),
-    );
+    let (t0, t1) = (time.first().copied().unwrap_or(0.0), time.last().copied().unwrap_or(1.0));
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
     const X_LABELS: usize = 10;
     const Y_LABELS: usize = 6;
@@ -115,14 +110,9 @@ pub fn plot_as(path: &Path, shown: &str, time: &[f64], series: &[Series]) -> Res
                 Some(unit) => format!("{} [{unit}]", s.name),
                 None => s.name.to_owned(),
             };
-            builder
-                .caption(caption, ("sans-serif", 18))
-                .x_label_area_size(30)
-                .y_label_area_size(80);
+            builder.caption(caption, ("sans-serif", 18)).x_label_area_size(30).y_label_area_size(80);
         }
-        let mut chart = builder
-            .build_cartesian_2d(t0..t1, low..high)
-            .map_err(|e| failed(&e))?;
+        let mut chart = builder.build_cartesian_2d(t0..t1, low..high).map_err(|e| failed(&e))?;
         let x_decimals = decimals(t1 - t0, X_LABELS);
         let y_decimals = decimals(high - low, Y_LABELS);
         let x_label = move |x: &f64| tick_label(*x, x_decimals);
@@ -136,59 +126,31 @@ pub fn plot_as(path: &Path, shown: &str, time: &[f64], series: &[Series]) -> Res
             }
         } else {
             // The grid without its numbers.
-            mesh.x_label_formatter(&|_| String::new())
-                .y_label_formatter(&|_| String::new());
+            mesh.x_label_formatter(&|_| String::new()).y_label_formatter(&|_| String::new());
         }
         mesh.draw().map_err(|e| failed(&e))?;
         chart
             .plotting_area()
-            .draw(&Rectangle::new(
-                [(t0, low), (t1, high)],
-                BLACK.stroke_width(1),
-            ))
+            .draw(&Rectangle::new([(t0, low), (t1, high)], BLACK.stroke_width(1)))
             .map_err(|e| failed(&e))?;
         let color = COLORS[k % COLORS.len()];
         let pixels = chart.plotting_area().dim_in_pixel().0.max(1) as usize;
-        let points = time
-            .iter()
-            .zip(s.values)
-            .filter(|(t, v)| t.is_finite() && v.is_finite())
-            .count();
+        let points = time.iter().zip(s.values).filter(|(t, v)| t.is_finite() && v.is_finite()).count();
         if points <= pixels {
-            let line = time
-                .iter()
-                .copied()
-                .zip(s.values.iter().copied())
-                .filter(|(t, v)| t.is_finite() && v.is_finite());
-            chart
-                .draw_series(LineSeries::new(line, color.stroke_width(2)))
-                .map_err(|e| failed(&e))?;
+            let line = time.iter().copied().zip(s.values.iter().copied()).filter(|(t, v)| t.is_finite() && v.is_finite());
+            chart.draw_series(LineSeries::new(line, color.stroke_width(2))).map_err(|e| failed(&e))?;
         } else {
             let columns = envelope(time, s.values, t0, t1, pixels);
             let upper = columns.iter().map(|c| (c.time, c.max));
             let lower = columns.iter().rev().map(|c| (c.time, c.min));
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    upper.chain(lower).collect::<Vec<_>>(),
-                    color.filled(),
-                )))
-                .map_err(|e| failed(&e))?;
-            for edge in [
-                columns.iter().map(|c| (c.time, c.max)).collect::<Vec<_>>(),
-                columns.iter().map(|c| (c.time, c.min)).collect(),
-            ] {
-                chart
-                    .draw_series(LineSeries::new(edge, color.stroke_width(1)))
-                    .map_err(|e| failed(&e))?;
+            chart.draw_series(std::iter::once(Polygon::new(upper.chain(lower).collect::<Vec<_>>(), color.filled()))).map_err(|e| failed(&e))?;
+            for edge in [columns.iter().map(|c| (c.time, c.max)).collect::<Vec<_>>(), columns.iter().map(|c| (c.time, c.min)).collect()] {
+                chart.draw_series(LineSeries::new(edge, color.stroke_width(1))).map_err(|e| failed(&e))?;
             }
         }
     }
     root.present().map_err(|e| failed(&e))?;
-    Ok(if text {
-        Text::Labelled
-    } else {
-        Text::Unlabelled
-    })
+    Ok(if text { Text::Labelled } else { Text::Unlabelled })
 }
 
 /// The points of a curve that fall into one pixel column.
@@ -219,13 +181,7 @@ pub fn envelope(time: &[f64], values: &[f64], t0: f64, t1: f64, columns: usize) 
     }
     bins.iter()
         .enumerate()
-        .filter_map(|(c, bin)| {
-            bin.map(|(min, max)| Column {
-                time: t0 + (c as f64 + 0.5) * width,
-                min,
-                max,
-            })
-        })
+        .filter_map(|(c, bin)| bin.map(|(min, max)| Column { time: t0 + (c as f64 + 0.5) * width, min, max }))
         .collect()
 }
 
@@ -243,11 +199,7 @@ pub fn decimals(span: f64, labels: usize) -> usize {
 /// A tick value with at most `decimals` decimals, trailing zeros removed: `2`, `2.5`, `-0.25`.
 pub fn tick_label(value: f64, decimals: usize) -> String {
     let text = format!("{value:.decimals$}");
-    let text = if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        &text
-    };
+    let text = if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { &text };
     if text == "-0" {
         "0".to_owned()
     } else {
@@ -260,9 +212,7 @@ pub fn tick_label(value: f64, decimals: usize) -> String {
 /// The axis range of `values`: their span with 5 % margins (a flat or empty set gets one).
 pub fn range(values: &[f64]) -> (f64, f64) {
     let finite = values.iter().copied().filter(|v| v.is_finite());
-    let (low, high) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-        (l.min(v), h.max(v))
-    });
+    let (low, high) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
     if low > high {
         return (-1.0, 1.0);
     }
@@ -282,19 +232,13 @@ mod tests {
     fn the_envelope_keeps_the_min_and_max_of_each_pixel_column() {
         // A 35 Hz carrier sampled at 1 kHz for 60 s, as the field-work F_d: 60,001 points.
         let time: Vec<f64> = (0..=60_000).map(|k| k as f64 * 1e-3).collect();
-        let values: Vec<f64> = time
-            .iter()
-            .map(|t| (2.0 * std::f64::consts::PI * 35.0 * t).sin() * (1.0 + 0.1 * t))
-            .collect();
+        let values: Vec<f64> = time.iter().map(|t| (2.0 * std::f64::consts::PI * 35.0 * t).sin() * (1.0 + 0.1 * t)).collect();
         let columns = 900;
         let envelope = envelope(&time, &values, 0.0, 60.0, columns);
         assert_eq!(envelope.len(), columns, "every column holds points: no gap");
         for (c, column) in envelope.iter().enumerate() {
             // The raw points of this column, chosen independently: by the column's time interval.
-            let (a, b) = (
-                c as f64 * 60.0 / columns as f64,
-                (c + 1) as f64 * 60.0 / columns as f64,
-            );
+            let (a, b) = (c as f64 * 60.0 / columns as f64, (c + 1) as f64 * 60.0 / columns as f64);
             let inside: Vec<f64> = time
                 .iter()
                 .zip(&values)
@@ -310,28 +254,8 @@ mod tests {
 
     #[test]
     fn the_envelope_skips_empty_columns_and_bad_points() {
-        let envelope = envelope(
-            &[0.0, 0.1, 0.9, 1.0, 2.0],
-            &[1.0, f64::NAN, -2.0, 3.0, 9.0],
-            0.0,
-            1.0,
-            4,
-        );
-        assert_eq!(
-            envelope,
-            [
-                Column {
-                    time: 0.125,
-                    min: 1.0,
-                    max: 1.0
-                },
-                Column {
-                    time: 0.875,
-                    min: -2.0,
-                    max: 3.0
-                }
-            ]
-        );
+        let envelope = envelope(&[0.0, 0.1, 0.9, 1.0, 2.0], &[1.0, f64::NAN, -2.0, 3.0, 9.0], 0.0, 1.0, 4);
+        assert_eq!(envelope, [Column { time: 0.125, min: 1.0, max: 1.0 }, Column { time: 0.875, min: -2.0, max: 3.0 }]);
     }
 
     #[test]

@@ -76,27 +76,19 @@ struct Experiment {
 }
 
 pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
-    let fmu = if args.fmu.is_dir() {
-        Fmu::open_dir(&args.fmu)?
-    } else {
-        Fmu::open(&args.fmu)?
-    };
+    let fmu = if args.fmu.is_dir() { Fmu::open_dir(&args.fmu)? } else { Fmu::open(&args.fmu)? };
     let file = args.fmu.display().to_string();
     let experiment = experiment(&fmu, args)?;
     let mut system = System::single(fmu.clone());
     system.components[0].logging_on = args.debug_logging;
     system.tolerance = args.tolerance.or(system.tolerance);
     for (setting, name, value) in start_values(&fmu, &file, &args.set)? {
-        system
-            .bind(0, &name, value)
-            .map_err(|e| Failure(format!("--set {setting}: {e}")))?;
+        system.bind(0, &name, value).map_err(|e| Failure(format!("--set {setting}: {e}")))?;
     }
     if let Some(path) = &args.input {
         let table = Table::read(path)?;
         for (name, signal) in signals(&fmu, &file, &table)? {
-            system
-                .feed(0, &name, signal)
-                .map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+            system.feed(0, &name, signal).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
         }
     }
     let columns = recorded(&fmu, &file, args)?;
@@ -112,16 +104,9 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
         }
     }
     check_recorded(&fmu, &file, &names, &plotted)?;
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", fmu.description().model_name)));
+    let output = args.output.clone().unwrap_or_else(|| PathBuf::from(format!("{}_out.csv", fmu.description().model_name)));
     let mut csv = Pending::new(&output, "results", ".csv")?;
-    let mut png = args
-        .plot
-        .as_deref()
-        .map(|png| Pending::new(png, "plot", ".png"))
-        .transpose()?;
+    let mut png = args.plot.as_deref().map(|png| Pending::new(png, "plot", ".png")).transpose()?;
 
     let component = &system.components[0].name;
     let options = Options {
@@ -135,10 +120,7 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
     };
     let results = ::cosim::run(&system, &options).map_err(|e| Failure(format!("{file}: {e}")))?;
 
-    let mut written = Results::from_rows(
-        columns.clone(),
-        results.rows().map(|row| &row[..=columns.len()]),
-    );
+    let mut written = Results::from_rows(columns.clone(), results.rows().map(|row| &row[..=columns.len()]));
     written.ended = results.ended.clone();
     csv.write(|out| written.write_csv_to(out, &columns))?;
     let mut files = vec![csv];
@@ -148,10 +130,7 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
     }
     output::commit(files)?;
     if let Some(ended) = &results.ended {
-        eprintln!(
-            "{file}: the FMU ended the simulation at t = {} s (fmi2Terminated)",
-            number(ended.time)
-        );
+        eprintln!("{file}: the FMU ended the simulation at t = {} s (fmi2Terminated)", number(ended.time));
     }
     if verbose && output != Path::new("-") {
         eprintln!("{} rows written to {}", written.len(), output.display());
@@ -160,36 +139,19 @@ pub fn run(args: &Args, verbose: bool) -> Result<(), Failure> {
 }
 
 fn experiment(fmu: &Fmu, args: &Args) -> Result<Experiment, Failure> {
-    let default = fmu
-        .description()
-        .default_experiment
-        .clone()
-        .unwrap_or_default();
+    let default = fmu.description().default_experiment.clone().unwrap_or_default();
     let start = args.start.or(default.start_time).unwrap_or(0.0);
     let stop = args.stop.or(default.stop_time).unwrap_or(start + 1.0);
     if !(start.is_finite() && stop.is_finite() && stop > start) {
-        return Err(Failure(format!(
-            "the stop time {} must be after the start time {}",
-            number(stop),
-            number(start)
-        )));
+        return Err(Failure(format!("the stop time {} must be after the start time {}", number(stop), number(start))));
     }
-    let step = args
-        .step
-        .or(default.step_size)
-        .unwrap_or((stop - start) / 500.0);
+    let step = args.step.or(default.step_size).unwrap_or((stop - start) / 500.0);
     if !(step.is_finite() && step > 0.0) {
-        return Err(Failure(format!(
-            "the step {} must be a positive number",
-            number(step)
-        )));
+        return Err(Failure(format!("the step {} must be a positive number", number(step))));
     }
     let steps = ((stop - start) / step).ceil();
     if steps > 1e8 {
-        return Err(Failure(format!(
-            "{steps} steps of {} are too many for one run",
-            number(step)
-        )));
+        return Err(Failure(format!("{steps} steps of {} are too many for one run", number(step))));
     }
     Ok(Experiment { start, stop, step })
 }
@@ -199,15 +161,8 @@ fn experiment(fmu: &Fmu, args: &Args) -> Result<Experiment, Failure> {
 fn signals(fmu: &Fmu, file: &str, table: &Table) -> Result<Vec<(String, Signal)>, Failure> {
     let csv = table.path.display();
     let md = fmu.description();
-    let inputs: Vec<&str> = fmu
-        .variables_with(Causality::Input)
-        .map(|v| v.name.as_str())
-        .collect();
-    let list = if inputs.is_empty() {
-        "it has none".to_owned()
-    } else {
-        format!("inputs: {}", inputs.join(", "))
-    };
+    let inputs: Vec<&str> = fmu.variables_with(Causality::Input).map(|v| v.name.as_str()).collect();
+    let list = if inputs.is_empty() { "it has none".to_owned() } else { format!("inputs: {}", inputs.join(", ")) };
     table
         .names
         .iter()
@@ -248,44 +203,22 @@ fn recorded(fmu: &Fmu, file: &str, args: &Args) -> Result<Vec<String>, Failure> 
     if !args.variables.is_empty() {
         return Ok(args.variables.iter().map(|n| n.trim().to_owned()).collect());
     }
-    let outputs: Vec<String> = fmu
-        .variables_with(Causality::Output)
-        .filter(|v| !matches!(v.kind, VariableKind::String(_)))
-        .map(|v| v.name.clone())
-        .collect();
+    let outputs: Vec<String> =
+        fmu.variables_with(Causality::Output).filter(|v| !matches!(v.kind, VariableKind::String(_))).map(|v| v.name.clone()).collect();
     if outputs.is_empty() {
-        return Err(Failure(format!(
-            "{file} has no outputs; name the variables to record with --variables"
-        )));
+        return Err(Failure(format!("{file} has no outputs; name the variables to record with --variables")));
     }
     Ok(outputs)
 }
 
 /// Every recorded and plotted name is a variable of the FMU that has numbers.
-fn check_recorded(
-    fmu: &Fmu,
-    file: &str,
-    names: &[String],
-    plotted: &[String],
-) -> Result<(), Failure> {
+fn check_recorded(fmu: &Fmu, file: &str, names: &[String], plotted: &[String]) -> Result<(), Failure> {
     for name in names {
-        let option = if plotted.contains(name) {
-            "--plot-variables"
-        } else {
-            "--variables"
-        };
-        let variable = fmu
-            .variable(name)
-            .map_err(|_| Failure(format!("{option}: {file} has no variable \"{name}\"")))?;
+        let option = if plotted.contains(name) { "--plot-variables" } else { "--variables" };
+        let variable = fmu.variable(name).map_err(|_| Failure(format!("{option}: {file} has no variable \"{name}\"")))?;
         if BaseType::of(&variable.kind) == BaseType::String {
-            let what = if plotted.contains(name) {
-                "plotted"
-            } else {
-                "recorded"
-            };
-            return Err(Failure(format!(
-                "{option}: \"{name}\" is a String variable of {file}, which cannot be {what}"
-            )));
+            let what = if plotted.contains(name) { "plotted" } else { "recorded" };
+            return Err(Failure(format!("{option}: \"{name}\" is a String variable of {file}, which cannot be {what}")));
         }
     }
     Ok(())
@@ -293,35 +226,20 @@ fn check_recorded(
 
 /// The start values from `--set`: the setting as given, the variable's name, and the value
 /// parsed for the variable's type.
-fn start_values(
-    fmu: &Fmu,
-    file: &str,
-    settings: &[String],
-) -> Result<Vec<(String, String, Value)>, Failure> {
+fn start_values(fmu: &Fmu, file: &str, settings: &[String]) -> Result<Vec<(String, String, Value)>, Failure> {
     settings
         .iter()
         .map(|setting| {
             let fail = |why: String| Failure(format!("--set {setting}: {why}"));
-            let (name, text) = setting
-                .split_once('=')
-                .ok_or_else(|| fail("expected NAME=VALUE".into()))?;
+            let (name, text) = setting.split_once('=').ok_or_else(|| fail("expected NAME=VALUE".into()))?;
             let (name, text) = (name.trim(), text.trim());
-            let variable = fmu
-                .variable(name)
-                .map_err(|_| fail(format!("{file} has no variable \"{name}\"")))?;
+            let variable = fmu.variable(name).map_err(|_| fail(format!("{file} has no variable \"{name}\"")))?;
             let not = |what: &str| fail(format!("\"{text}\" is not {what}, which \"{name}\" is"));
             let start = match &variable.kind {
-                VariableKind::Real(_) => {
-                    Value::Real(text.parse().map_err(|_| not("a Real number"))?)
-                }
-                VariableKind::Integer(_) => {
-                    Value::Integer(text.parse().map_err(|_| not("an Integer"))?)
-                }
+                VariableKind::Real(_) => Value::Real(text.parse().map_err(|_| not("a Real number"))?),
+                VariableKind::Integer(_) => Value::Integer(text.parse().map_err(|_| not("an Integer"))?),
                 VariableKind::Enumeration(e) => {
-                    let items = e
-                        .declared_type
-                        .as_deref()
-                        .and_then(|t| fmu.description().simple_type(t));
+                    let items = e.declared_type.as_deref().and_then(|t| fmu.description().simple_type(t));
                     let item = items.and_then(|t| match &t.kind {
                         fmi_import::modeldesc::SimpleTypeKind::Enumeration(e) => {
                             e.items.iter().find(|i| i.name == text).map(|i| i.value)
@@ -330,9 +248,7 @@ fn start_values(
                     });
                     let value = match item {
                         Some(value) => value,
-                        None => text
-                            .parse()
-                            .map_err(|_| not("an item or Integer of the enumeration"))?,
+                        None => text.parse().map_err(|_| not("an item or Integer of the enumeration"))?,
                     };
                     Value::Integer(value)
                 }
@@ -349,49 +265,25 @@ fn start_values(
 }
 
 /// Draws the plotted variables, each in its display unit, into `png`.
-fn draw(
-    fmu: &Fmu,
-    png: &mut Pending,
-    names: &[String],
-    plotted: &[String],
-    results: &Results,
-) -> Result<(), Failure> {
+fn draw(fmu: &Fmu, png: &mut Pending, names: &[String], plotted: &[String], results: &Results) -> Result<(), Failure> {
     let time = results.times();
     let values: Vec<(String, Option<String>, Vec<f64>)> = plotted
         .iter()
         .map(|name| {
-            let column = 1 + names
-                .iter()
-                .position(|n| n == name)
-                .expect("plotted variables are recorded");
+            let column = 1 + names.iter().position(|n| n == name).expect("plotted variables are recorded");
             let raw: Vec<f64> = results.rows().map(|row| row[column]).collect();
-            let scale = fmu
-                .variable(name)
-                .ok()
-                .and_then(|v| units::display(fmu.description(), v));
+            let scale = fmu.variable(name).ok().and_then(|v| units::display(fmu.description(), v));
             match scale {
-                Some(scale) => (
-                    name.clone(),
-                    Some(scale.unit.clone()),
-                    raw.iter().map(|&v| scale.show(v)).collect(),
-                ),
+                Some(scale) => (name.clone(), Some(scale.unit.clone()), raw.iter().map(|&v| scale.show(v)).collect()),
                 None => (name.clone(), None, raw),
             }
         })
         .collect();
-    let series: Vec<plot::Series> = values
-        .iter()
-        .map(|(name, unit, values)| plot::Series {
-            name,
-            unit: unit.as_deref(),
-            values,
-        })
-        .collect();
+    let series: Vec<plot::Series> =
+        values.iter().map(|(name, unit, values)| plot::Series { name, unit: unit.as_deref(), values }).collect();
     let shown = png.path().display().to_string();
     let Some(path) = png.temporary_path() else {
-        return Err(Failure(
-            "--plot: a plot cannot go to standard output; give a .png file".into(),
-        ));
+        return Err(Failure("--plot: a plot cannot go to standard output; give a .png file".into()));
     };
     if plot::plot_as(path, &shown, &time, &series)? == plot::Text::Unlabelled {
         eprintln!("note: {shown} has no text: no font found (install fonts-dejavu-core or set FMU_PLOT_FONT to a .ttf file)");

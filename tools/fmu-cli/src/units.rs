@@ -15,11 +15,7 @@ pub struct Scale {
 
 impl Scale {
     fn identity(unit: &str) -> Scale {
-        Scale {
-            unit: unit.to_owned(),
-            factor: 1.0,
-            offset: 0.0,
-        }
+        Scale { unit: unit.to_owned(), factor: 1.0, offset: 0.0 }
     }
 
     /// A value in the variable's unit, in this one.
@@ -33,10 +29,7 @@ impl Scale {
     }
 }
 
-fn declared<'a>(
-    md: &'a ModelDescription,
-    real: &RealVariable,
-) -> Option<&'a fmi_import::modeldesc::RealType> {
+fn declared<'a>(md: &'a ModelDescription, real: &RealVariable) -> Option<&'a fmi_import::modeldesc::RealType> {
     match &md.simple_type(real.declared_type.as_deref()?)?.kind {
         SimpleTypeKind::Real(t) => Some(t),
         _ => None,
@@ -46,9 +39,7 @@ fn declared<'a>(
 /// The unit of a Real variable, its own or its declared type's.
 pub fn unit(md: &ModelDescription, v: &ScalarVariable) -> Option<String> {
     let real = v.as_real()?;
-    real.unit
-        .clone()
-        .or_else(|| declared(md, real)?.unit.clone())
+    real.unit.clone().or_else(|| declared(md, real)?.unit.clone())
 }
 
 /// The unit to show a Real variable in: its display unit when it declares one that its unit's
@@ -56,17 +47,10 @@ pub fn unit(md: &ModelDescription, v: &ScalarVariable) -> Option<String> {
 pub fn display(md: &ModelDescription, v: &ScalarVariable) -> Option<Scale> {
     let real = v.as_real()?;
     let unit_name = unit(md, v)?;
-    let display_name = real
-        .display_unit
-        .clone()
-        .or_else(|| declared(md, real)?.display_unit.clone());
+    let display_name = real.display_unit.clone().or_else(|| declared(md, real)?.display_unit.clone());
     let shown = display_name.and_then(|name| {
         let d = md.unit(&unit_name)?.display_unit(&name)?;
-        (d.factor() != 0.0 && d.factor().is_finite() && d.offset().is_finite()).then(|| Scale {
-            unit: d.name.clone(),
-            factor: d.factor(),
-            offset: d.offset(),
-        })
+        (d.factor() != 0.0 && d.factor().is_finite() && d.offset().is_finite()).then(|| Scale { unit: d.name.clone(), factor: d.factor(), offset: d.offset() })
     });
     Some(shown.unwrap_or_else(|| Scale::identity(&unit_name)))
 }
@@ -75,37 +59,18 @@ pub fn display(md: &ModelDescription, v: &ScalarVariable) -> Option<Scale> {
 /// unit, or one of the display units its unit's definition lists. The reason when neither.
 pub fn reading(md: &ModelDescription, v: &ScalarVariable, given: &str) -> Result<Scale, String> {
     let Some(unit_name) = unit(md, v) else {
-        return Err(format!(
-            "\"{}\" declares no unit, so values in {given} cannot be checked",
-            v.name
-        ));
+        return Err(format!("\"{}\" declares no unit, so values in {given} cannot be checked", v.name));
     };
     if given == unit_name {
         return Ok(Scale::identity(&unit_name));
     }
     let definition = md.unit(&unit_name);
-    if let Some(d) = definition
-        .and_then(|u| u.display_unit(given))
-        .filter(|d| d.factor() != 0.0)
-    {
-        return Ok(Scale {
-            unit: d.name.clone(),
-            factor: d.factor(),
-            offset: d.offset(),
-        });
+    if let Some(d) = definition.and_then(|u| u.display_unit(given)).filter(|d| d.factor() != 0.0) {
+        return Ok(Scale { unit: d.name.clone(), factor: d.factor(), offset: d.offset() });
     }
-    let display_units: Vec<&str> = definition
-        .map(|u| u.display_units.iter().map(|d| d.name.as_str()).collect())
-        .unwrap_or_default();
-    let others = if display_units.is_empty() {
-        String::new()
-    } else {
-        format!(" or its display units {}", display_units.join(", "))
-    };
-    Err(format!(
-        "the unit {given} is not the unit {unit_name} of \"{}\"{others}",
-        v.name
-    ))
+    let display_units: Vec<&str> = definition.map(|u| u.display_units.iter().map(|d| d.name.as_str()).collect()).unwrap_or_default();
+    let others = if display_units.is_empty() { String::new() } else { format!(" or its display units {}", display_units.join(", ")) };
+    Err(format!("the unit {given} is not the unit {unit_name} of \"{}\"{others}", v.name))
 }
 
 #[cfg(test)]
@@ -116,8 +81,7 @@ mod tests {
     fn description() -> (ModelDescription, ScalarVariable) {
         let mut md = ModelDescription::new("M", "{g}");
         let mut unit = Unit::new("rad/s");
-        unit.display_units
-            .push(DisplayUnit::new("rpm", 30.0 / std::f64::consts::PI, 0.0));
+        unit.display_units.push(DisplayUnit::new("rpm", 30.0 / std::f64::consts::PI, 0.0));
         md.unit_definitions.push(unit);
         let mut real = RealVariable::with_start(1.0);
         real.unit = Some("rad/s".into());
@@ -133,11 +97,7 @@ mod tests {
         assert_eq!(rpm.unit, "rpm");
         assert!((rpm.show(std::f64::consts::PI) - 30.0).abs() < 1e-12);
         assert!((rpm.read(rpm.show(2.5)) - 2.5).abs() < 1e-15);
-        let celsius = Scale {
-            unit: "degC".into(),
-            factor: 1.0,
-            offset: -273.15,
-        };
+        let celsius = Scale { unit: "degC".into(), factor: 1.0, offset: -273.15 };
         assert_eq!(celsius.show(273.15), 0.0);
     }
 
@@ -146,9 +106,6 @@ mod tests {
         let (md, v) = description();
         assert_eq!(reading(&md, &v, "rad/s").unwrap().factor, 1.0);
         assert_eq!(reading(&md, &v, "rpm").unwrap().unit, "rpm");
-        assert_eq!(
-            reading(&md, &v, "Hz").unwrap_err(),
-            "the unit Hz is not the unit rad/s of \"omega\" or its display units rpm"
-        );
+        assert_eq!(reading(&md, &v, "Hz").unwrap_err(), "the unit Hz is not the unit rad/s of \"omega\" or its display units rpm");
     }
 }

@@ -53,8 +53,7 @@ fn stop_at() -> &'static Path {
         use std::io::Write;
         zip.start_file("modelDescription.xml", options).unwrap();
         zip.write_all(DESCRIPTION.as_bytes()).unwrap();
-        zip.start_file("binaries/linux64/StopAt.so", options)
-            .unwrap();
+        zip.start_file("binaries/linux64/StopAt.so", options).unwrap();
         zip.write_all(&std::fs::read(&library).unwrap()).unwrap();
         zip.finish().unwrap();
         std::fs::remove_file(&library).ok();
@@ -63,11 +62,7 @@ fn stop_at() -> &'static Path {
 }
 
 fn fmu(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fmu"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("fmu runs")
+    Command::new(env!("CARGO_BIN_EXE_fmu")).current_dir(dir).args(args).output().expect("fmu runs")
 }
 
 fn text(bytes: &[u8]) -> String {
@@ -77,37 +72,16 @@ fn text(bytes: &[u8]) -> String {
 fn rows(csv: &str) -> (String, Vec<Vec<f64>>) {
     let mut lines = csv.lines();
     let header = lines.next().unwrap().to_owned();
-    (
-        header,
-        lines
-            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-            .collect(),
-    )
+    (header, lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect())
 }
 
 #[test]
 fn simulate_ends_normally_with_the_last_row_when_the_fmu_asks_to_terminate() {
     let dir = tempfile::tempdir().unwrap();
     let path = stop_at().to_str().unwrap();
-    let out = fmu(
-        dir.path(),
-        &[
-            "simulate",
-            path,
-            "--set",
-            "stop_time=6.5",
-            "--variables",
-            "time_reached,steps",
-            "--output",
-            "r.csv",
-        ],
-    );
+    let out = fmu(dir.path(), &["simulate", path, "--set", "stop_time=6.5", "--variables", "time_reached,steps", "--output", "r.csv"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(
-        text(&out.stderr).contains("the FMU ended the simulation at t = 6.5 s"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert!(text(&out.stderr).contains("the FMU ended the simulation at t = 6.5 s"), "{}", text(&out.stderr));
     let (header, rows) = rows(&std::fs::read_to_string(dir.path().join("r.csv")).unwrap());
     assert_eq!(header, r#""time","time_reached","steps""#);
     // 0, 1, ..., 6 in steps of 1 s (the default experiment), then the time the FMU reached.
@@ -123,34 +97,13 @@ fn simulate_ends_normally_with_the_last_row_when_the_fmu_asks_to_terminate() {
 fn a_discard_without_terminated_is_an_error_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let path = stop_at().to_str().unwrap();
-    let out = fmu(
-        dir.path(),
-        &[
-            "simulate",
-            path,
-            "--set",
-            "discard_time=3.5",
-            "--output",
-            "r.csv",
-            "--plot",
-            "r.png",
-        ],
-    );
+    let out = fmu(dir.path(), &["simulate", path, "--set", "discard_time=3.5", "--output", "r.csv", "--plot", "r.png"]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     let err = text(&out.stderr);
-    for needle in [
-        "StopAt",
-        "at t = 3 s",
-        "fmi2DoStep",
-        "fmi2Discard",
-        "cannot step past discard_time = 3.5",
-    ] {
+    for needle in ["StopAt", "at t = 3 s", "fmi2DoStep", "fmi2Discard", "cannot step past discard_time = 3.5"] {
         assert!(err.contains(needle), "{needle:?} missing from {err}");
     }
-    let left: Vec<_> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert!(left.is_empty(), "a failed run leaves no file: {left:?}");
 }
 
@@ -168,18 +121,9 @@ fn the_cosim_api_ends_a_one_component_system_when_its_fmu_asks() {
         extrapolate_inputs: false,
     };
     let results = cosim::run(&system, &options).unwrap();
-    assert_eq!(
-        results.ended,
-        Some(cosim::Ending {
-            component: "StopAt".into(),
-            time: 2.25
-        })
-    );
+    assert_eq!(results.ended, Some(cosim::Ending { component: "StopAt".into(), time: 2.25 }));
     assert_eq!(results.times(), [0.0, 0.5, 1.0, 1.5, 2.0, 2.25]);
-    assert_eq!(
-        results.column("StopAt.time_reached").unwrap(),
-        results.times()
-    );
+    assert_eq!(results.column("StopAt.time_reached").unwrap(), results.times());
 
     // Without a stop time the run goes to the end.
     let system = cosim::System::single(fmi_import::Fmu::open(stop_at()).unwrap());
@@ -192,10 +136,7 @@ fn the_cosim_api_ends_a_one_component_system_when_its_fmu_asks() {
     let mut system = cosim::System::single(fmi_import::Fmu::open(stop_at()).unwrap());
     system.bind(0, "discard_time", Value::Real(1.2)).unwrap();
     let error = cosim::run(&system, &options).unwrap_err().to_string();
-    assert!(
-        error.contains("component \"StopAt\" at t = 1 s") && error.contains("fmi2Discard"),
-        "{error}"
-    );
+    assert!(error.contains("component \"StopAt\" at t = 1 s") && error.contains("fmi2Discard"), "{error}");
 }
 
 #[test]
@@ -206,14 +147,7 @@ fn fmu_cosim_ends_a_system_when_a_component_asks_and_writes_to_stdout() {
     std::fs::copy(stop_at(), folder.join("resources/StopAt.fmu")).unwrap();
     let table = dir.path().join("drive.csv");
     std::fs::write(&table, "time [s], u [m]\n0, 0\n10, 10\n").unwrap();
-    fmu_build::build_table_fmu(
-        &table,
-        "Drive",
-        "a ramp",
-        &folder.join("resources"),
-        &fmu_build::Options::release(),
-    )
-    .unwrap();
+    fmu_build::build_table_fmu(&table, "Drive", "a ramp", &folder.join("resources"), &fmu_build::Options::release()).unwrap();
     let ssd = r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
@@ -236,79 +170,31 @@ fn fmu_cosim_ends_a_system_when_a_component_asks_and_writes_to_stdout() {
   <ssd:DefaultExperiment startTime="0" stopTime="1"/>
 </ssd:SystemStructureDescription>"#;
     std::fs::write(folder.join("SystemStructure.ssd"), ssd).unwrap();
-    let out = fmu(
-        dir.path(),
-        &[
-            "cosim",
-            folder.to_str().unwrap(),
-            "--step",
-            "0.1",
-            "--variables",
-            "Drive.u,Stop.u_out,Stop.time_reached",
-            "--output",
-            "-",
-        ],
-    );
+    let out = fmu(dir.path(), &["cosim", folder.to_str().unwrap(), "--step", "0.1", "--variables", "Drive.u,Stop.u_out,Stop.time_reached", "--output", "-"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(
-        text(&out.stderr).contains("component \"Stop\" ended the simulation at t = 0.35 s"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert!(text(&out.stderr).contains("component \"Stop\" ended the simulation at t = 0.35 s"), "{}", text(&out.stderr));
     let (header, rows) = rows(&text(&out.stdout));
-    assert_eq!(
-        header,
-        r#""time","Drive.u","Stop.u_out","Stop.time_reached""#
-    );
+    assert_eq!(header, r#""time","Drive.u","Stop.u_out","Stop.time_reached""#);
     let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     assert_eq!(times, [0.0, 0.1, 0.2, 0.3, 0.35]);
     assert_eq!(rows.last().unwrap()[3], 0.35);
     assert!(!dir.path().join("-").exists(), "no file named -");
-    assert!(
-        !dir.path().join("Ends_out.csv").exists()
-            && !dir.path().join("EndsSystem_out.csv").exists()
-    );
+    assert!(!dir.path().join("Ends_out.csv").exists() && !dir.path().join("EndsSystem_out.csv").exists());
 }
 
 #[test]
 fn discrete_inputs_are_held_and_continuous_ones_interpolated() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("in.csv"),
-        "# a ramp on both inputs\ntime [s], u, d\n0, 0, 0\n2, 2, 2\n4, 4, 4\n",
-    )
-    .unwrap();
+    std::fs::write(dir.path().join("in.csv"), "# a ramp on both inputs\ntime [s], u, d\n0, 0, 0\n2, 2, 2\n4, 4, 4\n").unwrap();
     let path = stop_at().to_str().unwrap();
-    let out = fmu(
-        dir.path(),
-        &[
-            "simulate",
-            path,
-            "--stop",
-            "4",
-            "--step",
-            "0.5",
-            "--input",
-            "in.csv",
-            "--variables",
-            "u_out,d_out",
-            "--output",
-            "-",
-        ],
-    );
+    let out = fmu(dir.path(), &["simulate", path, "--stop", "4", "--step", "0.5", "--input", "in.csv", "--variables", "u_out,d_out", "--output", "-"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let (_, rows) = rows(&text(&out.stdout));
     assert_eq!(rows.len(), 9);
     for row in &rows {
         let t = row[0];
         assert_eq!(row[1], t, "u interpolated at t = {t}");
-        let held = if t < 2.0 {
-            0.0
-        } else if t < 4.0 {
-            2.0
-        } else {
-            4.0
-        };
+        let held = if t < 2.0 { 0.0 } else if t < 4.0 { 2.0 } else { 4.0 };
         assert_eq!(row[2], held, "d held at t = {t}");
     }
 }

@@ -14,16 +14,11 @@ pub fn civil_from_days(days: i64) -> (i64, u32, u32) {
     let z = days + 719_468; // days since 0000-03-01
     let era = z.div_euclid(146_097);
     let day_of_era = z.rem_euclid(146_097); // 0..=146_096
-    let year_of_era =
-        (day_of_era - day_of_era / 1460 + day_of_era / 36_524 - day_of_era / 146_096) / 365; // 0..=399
+    let year_of_era = (day_of_era - day_of_era / 1460 + day_of_era / 36_524 - day_of_era / 146_096) / 365; // 0..=399
     let day_of_year = day_of_era - (365 * year_of_era + year_of_era / 4 - year_of_era / 100); // 0..=365, from March 1
     let month_from_march = (5 * day_of_year + 2) / 153; // 0..=11
     let day = (day_of_year - (153 * month_from_march + 2) / 5 + 1) as u32;
-    let month = if month_from_march < 10 {
-        month_from_march + 3
-    } else {
-        month_from_march - 9
-    } as u32;
+    let month = if month_from_march < 10 { month_from_march + 3 } else { month_from_march - 9 } as u32;
     let year = year_of_era + era * 400 + i64::from(month <= 2);
     (year, month, day)
 }
@@ -32,11 +27,7 @@ pub fn civil_from_days(days: i64) -> (i64, u32, u32) {
 pub fn iso8601_utc(seconds: i64) -> String {
     let (days, second_of_day) = (seconds.div_euclid(86_400), seconds.rem_euclid(86_400));
     let (year, month, day) = civil_from_days(days);
-    let (h, m, s) = (
-        second_of_day / 3600,
-        second_of_day / 60 % 60,
-        second_of_day % 60,
-    );
+    let (h, m, s) = (second_of_day / 3600, second_of_day / 60 % 60, second_of_day % 60);
     format!("{year:04}-{month:02}-{day:02}T{h:02}:{m:02}:{s:02}Z")
 }
 
@@ -52,9 +43,7 @@ pub fn generation_date_and_time() -> Result<String, String> {
                 .map_err(|_| "the system clock is before 1970".to_owned())?;
             Ok(iso8601_utc(now.as_secs() as i64))
         }
-        Err(std::env::VarError::NotUnicode(_)) => {
-            Err("SOURCE_DATE_EPOCH is not valid UTF-8".into())
-        }
+        Err(std::env::VarError::NotUnicode(_)) => Err("SOURCE_DATE_EPOCH is not valid UTF-8".into()),
     }
 }
 
@@ -68,9 +57,7 @@ pub fn from_source_date_epoch(text: &str) -> Result<String, String> {
         .parse()
         .map_err(|_| format!("SOURCE_DATE_EPOCH = \"{text}\" is not an integer number of seconds since 1970-01-01T00:00:00Z"))?;
     if !(0..=MAX_SECONDS).contains(&seconds) {
-        return Err(format!(
-            "SOURCE_DATE_EPOCH = {seconds} is outside 1970-01-01 .. 9999-12-31"
-        ));
+        return Err(format!("SOURCE_DATE_EPOCH = {seconds} is outside 1970-01-01 .. 9999-12-31"));
     }
     Ok(iso8601_utc(seconds))
 }
@@ -115,16 +102,9 @@ mod tests {
 
     #[test]
     fn source_date_epoch_is_checked() {
-        assert_eq!(
-            from_source_date_epoch("1700000000").unwrap(),
-            "2023-11-14T22:13:20Z"
-        );
-        assert!(from_source_date_epoch("yesterday")
-            .unwrap_err()
-            .contains("not an integer"));
-        assert!(from_source_date_epoch("-5")
-            .unwrap_err()
-            .contains("outside"));
+        assert_eq!(from_source_date_epoch("1700000000").unwrap(), "2023-11-14T22:13:20Z");
+        assert!(from_source_date_epoch("yesterday").unwrap_err().contains("not an integer"));
+        assert!(from_source_date_epoch("-5").unwrap_err().contains("outside"));
         assert!(from_source_date_epoch("").is_err());
     }
 }

@@ -8,14 +8,13 @@
 //! directional derivatives; Model Exchange needs no `fmi2CompletedIntegratorStep` (the runtime
 //! has no step events).
 
-use fmu_runtime as rt;
 use fmu_runtime::logging::LOG_CATEGORIES;
+use fmu_runtime as rt;
 
 use crate::interface::{self as owned, Interface};
 use modeldesc::{
-    BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, IntegerVariable,
-    ModelDescription, ModelExchange, ModelStructure, RealVariable, ScalarVariable, Unit, Unknown,
-    VariableKind,
+    BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, IntegerVariable, ModelDescription,
+    ModelExchange, ModelStructure, RealVariable, ScalarVariable, Unit, Unknown, VariableKind,
 };
 
 fn causality(c: rt::Causality) -> modeldesc::Causality {
@@ -66,11 +65,7 @@ fn unit(u: &owned::Unit) -> Unit {
             factor: (u.factor != 1.0).then_some(u.factor),
             offset: (u.offset != 0.0).then_some(u.offset),
         }),
-        display_units: u
-            .display_units
-            .iter()
-            .map(|d| DisplayUnit::new(&d.name, d.factor, d.offset))
-            .collect(),
+        display_units: u.display_units.iter().map(|d| DisplayUnit::new(&d.name, d.factor, d.offset)).collect(),
     }
 }
 
@@ -85,17 +80,7 @@ fn real_index(info: &Interface, vr: u32) -> usize {
 
 fn scalar_variable(info: &Interface, v: &owned::Variable) -> ScalarVariable {
     let kind = match (&v.ty, v.start) {
-        (
-            owned::Type::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-                nominal,
-                derivative_of,
-            },
-            start,
-        ) => VariableKind::Real(RealVariable {
+        (owned::Type::Real { unit, display_unit, min, max, nominal, derivative_of }, start) => VariableKind::Real(RealVariable {
             unit: unit.clone(),
             display_unit: display_unit.clone(),
             min: *min,
@@ -162,26 +147,15 @@ fn kind(k: rt::DependencyKind) -> modeldesc::DependencyKind {
 /// unknown without a declared dependency gets none (the standard reads that as "depends on
 /// all knowns").
 fn unknown(info: &Interface, index: usize, declared: Option<&owned::Dependency>) -> Unknown {
-    let Some(d) = declared else {
-        return Unknown::new(index);
-    };
+    let Some(d) = declared else { return Unknown::new(index) };
     let kinds = (!d.kinds.is_empty()).then_some(&d.kinds);
-    let mut entries: Vec<(usize, modeldesc::DependencyKind)> =
-        d.on.iter()
-            .enumerate()
-            .map(|(i, &vr)| {
-                (
-                    real_index(info, vr),
-                    kinds.map_or(modeldesc::DependencyKind::Dependent, |k| kind(k[i])),
-                )
-            })
-            .chain(d.integers.iter().map(|&vr| {
-                (
-                    integer_index(info, vr),
-                    modeldesc::DependencyKind::Dependent,
-                )
-            }))
-            .collect();
+    let mut entries: Vec<(usize, modeldesc::DependencyKind)> = d
+        .on
+        .iter()
+        .enumerate()
+        .map(|(i, &vr)| (real_index(info, vr), kinds.map_or(modeldesc::DependencyKind::Dependent, |k| kind(k[i]))))
+        .chain(d.integers.iter().map(|&vr| (integer_index(info, vr), modeldesc::DependencyKind::Dependent)))
+        .collect();
     entries.sort_unstable_by_key(|e| e.0);
     entries.dedup_by_key(|e| e.0);
     let mut u = Unknown::with_dependencies(index, entries.iter().map(|e| e.0).collect());
@@ -198,41 +172,16 @@ fn unknown(info: &Interface, index: usize, declared: Option<&owned::Dependency>)
 /// `initial: true`.
 fn model_structure(info: &Interface) -> ModelStructure {
     let indexed = || info.variables.iter().enumerate().map(|(i, v)| (i + 1, v));
-    let is_derivative = |v: &owned::Variable| {
-        matches!(
-            v.ty,
-            owned::Type::Real {
-                derivative_of: Some(_),
-                ..
-            }
-        )
-    };
+    let is_derivative = |v: &owned::Variable| matches!(v.ty, owned::Type::Real { derivative_of: Some(_), .. });
     let is_state = |v: &owned::Variable| v.is_real() && info.states.contains(&v.value_reference);
-    let calculated = |v: &owned::Variable| {
-        matches!(
-            v.initial,
-            Some(rt::Initial::Approx) | Some(rt::Initial::Calculated)
-        )
-    };
+    let calculated = |v: &owned::Variable| matches!(v.initial, Some(rt::Initial::Approx) | Some(rt::Initial::Calculated));
     let declared = |v: &owned::Variable, initial: bool| {
-        v.is_real()
-            .then(|| {
-                info.dependencies
-                    .iter()
-                    .find(|d| d.unknown == v.value_reference && d.initial == initial)
-            })
-            .flatten()
+        v.is_real().then(|| info.dependencies.iter().find(|d| d.unknown == v.value_reference && d.initial == initial)).flatten()
     };
     let step = |(i, v): (usize, &owned::Variable)| unknown(info, i, declared(v, false));
     ModelStructure {
-        outputs: indexed()
-            .filter(|(_, v)| v.causality == rt::Causality::Output)
-            .map(step)
-            .collect(),
-        derivatives: indexed()
-            .filter(|(_, v)| is_derivative(v))
-            .map(step)
-            .collect(),
+        outputs: indexed().filter(|(_, v)| v.causality == rt::Causality::Output).map(step).collect(),
+        derivatives: indexed().filter(|(_, v)| is_derivative(v)).map(step).collect(),
         initial_unknowns: indexed()
             .filter(|(_, v)| {
                 (v.causality == rt::Causality::Output && calculated(v))
@@ -272,27 +221,18 @@ pub fn model_description(info: &Interface) -> ModelDescription {
         // Structured when every name follows that grammar (FMI 2.0, 2.2.9), so hosts may read
         // the names' structure; flat otherwise (a Modelica quoted name with a `"` or a
         // non-ASCII letter), which keeps every name as the model spells it.
-        variable_naming_convention: Some(
-            if info
-                .variables
-                .iter()
-                .all(|v| modeldesc::is_structured_name(&v.name))
-            {
-                modeldesc::VariableNamingConvention::Structured
-            } else {
-                modeldesc::VariableNamingConvention::Flat
-            },
-        ),
+        variable_naming_convention: Some(if info.variables.iter().all(|v| modeldesc::is_structured_name(&v.name)) {
+            modeldesc::VariableNamingConvention::Structured
+        } else {
+            modeldesc::VariableNamingConvention::Flat
+        }),
         number_of_event_indicators: Some(info.event_indicators as u32),
         model_exchange: Some(model_exchange),
         co_simulation: Some(co_simulation),
         unit_definitions: info.units.iter().map(unit).collect(),
         log_categories: LOG_CATEGORIES
             .iter()
-            .map(|c| Category {
-                name: c.name.to_owned(),
-                description: Some(c.description.to_owned()),
-            })
+            .map(|c| Category { name: c.name.to_owned(), description: Some(c.description.to_owned()) })
             .collect(),
         default_experiment: Some(DefaultExperiment {
             start_time: Some(e.start_time),
@@ -300,11 +240,7 @@ pub fn model_description(info: &Interface) -> ModelDescription {
             tolerance: Some(e.tolerance),
             step_size: Some(e.step_size),
         }),
-        model_variables: info
-            .variables
-            .iter()
-            .map(|v| scalar_variable(info, v))
-            .collect(),
+        model_variables: info.variables.iter().map(|v| scalar_variable(info, v)).collect(),
         model_structure: model_structure(info),
         ..ModelDescription::new(&info.model_name, &info.guid)
     }

@@ -6,10 +6,7 @@ use fmu_runtime::{Causality, Start};
 use crate::interface::{Interface, Type, Variable};
 
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 fn start(v: &Variable) -> String {
@@ -23,11 +20,7 @@ fn start(v: &Variable) -> String {
 
 fn unit(v: &Variable) -> String {
     match &v.ty {
-        Type::Real {
-            unit: Some(u),
-            display_unit: Some(d),
-            ..
-        } => format!("{u} (shown in {d})"),
+        Type::Real { unit: Some(u), display_unit: Some(d), .. } => format!("{u} (shown in {d})"),
         Type::Real { unit: Some(u), .. } => u.clone(),
         _ => String::new(),
     }
@@ -67,12 +60,8 @@ pub fn index_html(info: &Interface, introduction: &str) -> String {
         ("Inputs", |v| v.causality == Causality::Input),
         ("Outputs", |v| v.causality == Causality::Output),
         ("Parameters", |v| v.causality == Causality::Parameter),
-        ("Calculated parameters", |v| {
-            v.causality == Causality::CalculatedParameter
-        }),
-        ("Internal variables (states and derivatives)", |v| {
-            v.causality == Causality::Local
-        }),
+        ("Calculated parameters", |v| v.causality == Causality::CalculatedParameter),
+        ("Internal variables (states and derivatives)", |v| v.causality == Causality::Local),
     ];
     for (title, belongs) in groups {
         let variables: Vec<&Variable> = info.variables.iter().filter(|v| belongs(v)).collect();
@@ -80,16 +69,10 @@ pub fn index_html(info: &Interface, introduction: &str) -> String {
     }
     out.push_str("<h2>Units</h2>\n<table>\n<tr><th>Unit</th><th>SI base units (kg m s A K mol cd rad)</th><th>Display units</th></tr>\n");
     for u in &info.units {
-        let displays: Vec<String> = u
-            .display_units
-            .iter()
-            .map(|d| format!("{} = {} × {}", d.name, d.factor, u.name))
-            .collect();
+        let displays: Vec<String> = u.display_units.iter().map(|d| format!("{} = {} × {}", d.name, d.factor, u.name)).collect();
         out.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{:?}</td><td>{}</td></tr>\n",
-            escape(&u.name),
-            u.exponents,
-            escape(&displays.join(", "))
+            escape(&u.name), u.exponents, escape(&displays.join(", "))
         ));
     }
     out.push_str("</table>\n</body>\n</html>\n");

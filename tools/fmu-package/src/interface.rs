@@ -8,10 +8,7 @@
 //! The enums and plain values (causality, start values, the default experiment, dependency
 //! kinds) are the runtime's own types.
 
-use fmu_runtime::{
-    self as rt, Causality, DefaultExperiment, DependencyKind, Initial, ModelInfo, Start,
-    Variability,
-};
+use fmu_runtime::{self as rt, Causality, DefaultExperiment, DependencyKind, Initial, ModelInfo, Start, Variability};
 
 /// Everything static about a model: identity, interface and defaults
 /// (the fields of `fmu_runtime::ModelInfo`, which documents each).
@@ -105,9 +102,7 @@ impl Interface {
 
     /// The Real variable with value reference `vr`.
     pub fn real(&self, vr: u32) -> Option<&Variable> {
-        self.variables
-            .iter()
-            .find(|v| v.is_real() && v.value_reference == vr)
+        self.variables.iter().find(|v| v.is_real() && v.value_reference == vr)
     }
 
     /// Number of value slots of each type (reals, integers, booleans): those the value
@@ -133,14 +128,7 @@ impl Interface {
 impl From<&rt::Variable> for Variable {
     fn from(v: &rt::Variable) -> Variable {
         let ty = match v.ty {
-            rt::Type::Real {
-                unit,
-                display_unit,
-                min,
-                max,
-                nominal,
-                derivative_of,
-            } => Type::Real {
+            rt::Type::Real { unit, display_unit, min, max, nominal, derivative_of } => Type::Real {
                 unit: unit.map(str::to_owned),
                 display_unit: display_unit.map(str::to_owned),
                 min,
@@ -174,11 +162,7 @@ impl From<&rt::Unit> for Unit {
             display_units: u
                 .display_units
                 .iter()
-                .map(|d| DisplayUnit {
-                    name: d.name.to_owned(),
-                    factor: d.factor,
-                    offset: d.offset,
-                })
+                .map(|d| DisplayUnit { name: d.name.to_owned(), factor: d.factor, offset: d.offset })
                 .collect(),
         }
     }
@@ -186,13 +170,7 @@ impl From<&rt::Unit> for Unit {
 
 impl From<&rt::Dependency> for Dependency {
     fn from(d: &rt::Dependency) -> Dependency {
-        Dependency {
-            unknown: d.unknown,
-            on: d.on.to_vec(),
-            kinds: d.kinds.to_vec(),
-            integers: d.integers.to_vec(),
-            initial: d.initial,
-        }
+        Dependency { unknown: d.unknown, on: d.on.to_vec(), kinds: d.kinds.to_vec(), integers: d.integers.to_vec(), initial: d.initial }
     }
 }
 
@@ -221,15 +199,7 @@ mod tests {
     use super::*;
 
     static VARIABLES: [rt::Variable; 2] = [
-        rt::Variable::real(
-            "x",
-            0,
-            Causality::Output,
-            Variability::Continuous,
-            "m",
-            "position",
-        )
-        .with_display_unit("mm"),
+        rt::Variable::real("x", 0, Causality::Output, Variability::Continuous, "m", "position").with_display_unit("mm"),
         rt::Variable::integer("n", 0, Causality::Parameter, Variability::Fixed, "count"),
     ];
     static INFO: ModelInfo = ModelInfo {
@@ -241,12 +211,7 @@ mod tests {
         version: "1",
         variables: &VARIABLES,
         units: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            tolerance: 1e-6,
-            step_size: 0.01,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-6, step_size: 0.01 },
         states: &[],
         dependencies: &[],
         event_indicators: 0,
@@ -257,24 +222,15 @@ mod tests {
     fn the_owned_interface_keeps_every_field_and_the_store_sizes() {
         let owned = Interface::from(&INFO);
         assert_eq!(owned.store_sizes(), INFO.store_sizes());
-        assert_eq!(
-            owned.variables[0].ty,
-            Type::Real {
-                unit: Some("m".into()),
-                display_unit: Some("mm".into()),
-                min: None,
-                max: None,
-                nominal: None,
-                derivative_of: None
-            }
-        );
-        assert_eq!(
-            (
-                owned.variables[1].name.as_str(),
-                owned.variables[1].description.as_str()
-            ),
-            ("n", "count")
-        );
+        assert_eq!(owned.variables[0].ty, Type::Real {
+            unit: Some("m".into()),
+            display_unit: Some("mm".into()),
+            min: None,
+            max: None,
+            nominal: None,
+            derivative_of: None
+        });
+        assert_eq!((owned.variables[1].name.as_str(), owned.variables[1].description.as_str()), ("n", "count"));
         assert_eq!(owned.internal_slots, (2, 0, 1));
     }
 }

@@ -30,22 +30,13 @@ pub use platform::{Platform, Toolchain};
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     #[error("I/O error on {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("writing the FMU archive {path}: {source}")]
-    Zip {
-        path: PathBuf,
-        source: zip::result::ZipError,
-    },
+    Zip { path: PathBuf, source: zip::result::ZipError },
     #[error("writing modelDescription.xml: {0}")]
     Xml(#[from] modeldesc::Error),
     #[error("the model description of {model} is invalid:\n{}", .errors.iter().map(|e| format!("  - {e}")).collect::<Vec<_>>().join("\n"))]
-    Invalid {
-        model: String,
-        errors: Vec<modeldesc::ValidationError>,
-    },
+    Invalid { model: String, errors: Vec<modeldesc::ValidationError> },
     #[error("the generation date: {0}")]
     GenerationDate(String),
     #[error("an FMU needs at least one binary, and one per platform at most")]
@@ -53,10 +44,7 @@ pub enum Error {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
-        path: path.to_owned(),
-        source,
-    }
+    move |source| Error::Io { path: path.to_owned(), source }
 }
 
 /// A file for the FMU's `resources/` folder.
@@ -91,13 +79,9 @@ pub fn write_fmu(contents: &Contents, out_dir: &Path) -> Result<PathBuf, Error> 
     let info = contents.interface;
     let mut md = description::model_description(info);
     md.generation_tool = Some(contents.generation_tool.to_owned());
-    md.generation_date_and_time =
-        Some(date::generation_date_and_time().map_err(Error::GenerationDate)?);
+    md.generation_date_and_time = Some(date::generation_date_and_time().map_err(Error::GenerationDate)?);
     if let Err(errors) = modeldesc::validate(&md) {
-        return Err(Error::Invalid {
-            model: info.model_name.clone(),
-            errors,
-        });
+        return Err(Error::Invalid { model: info.model_name.clone(), errors });
     }
     let xml = modeldesc::write(&md)?;
     let mut platforms: Vec<Platform> = contents.binaries.iter().map(|b| b.platform).collect();
@@ -109,16 +93,7 @@ pub fn write_fmu(contents: &Contents, out_dir: &Path) -> Result<PathBuf, Error> 
     let binaries = contents
         .binaries
         .iter()
-        .map(|b| {
-            Ok((
-                format!(
-                    "binaries/{}/{}",
-                    b.platform,
-                    b.platform.binary_name(&info.model_identifier)
-                ),
-                fs::read(b.library).map_err(io(b.library))?,
-            ))
-        })
+        .map(|b| Ok((format!("binaries/{}/{}", b.platform, b.platform.binary_name(&info.model_identifier)), fs::read(b.library).map_err(io(b.library))?)))
         .collect::<Result<Vec<_>, Error>>()?;
     let html = documentation::index_html(info, contents.introduction);
     fs::create_dir_all(out_dir).map_err(io(out_dir))?;
@@ -127,26 +102,12 @@ pub fn write_fmu(contents: &Contents, out_dir: &Path) -> Result<PathBuf, Error> 
     let partial = out_dir.join(format!(".{}.fmu.partial", info.model_identifier));
     let file = fs::File::create(&partial).map_err(io(&partial))?;
     let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    let zipped = |e| Error::Zip {
-        path: path.clone(),
-        source: e,
-    };
-    let mut entries: Vec<(String, &[u8])> =
-        vec![("modelDescription.xml".to_owned(), xml.as_bytes())];
-    entries.extend(
-        binaries
-            .iter()
-            .map(|(name, bytes)| (name.clone(), bytes.as_slice())),
-    );
+    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let zipped = |e| Error::Zip { path: path.clone(), source: e };
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".to_owned(), xml.as_bytes())];
+    entries.extend(binaries.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
     entries.push(("documentation/index.html".to_owned(), html.as_bytes()));
-    entries.extend(
-        contents
-            .resources
-            .iter()
-            .map(|r| (format!("resources/{}", r.name), r.bytes)),
-    );
+    entries.extend(contents.resources.iter().map(|r| (format!("resources/{}", r.name), r.bytes)));
     for (name, bytes) in entries {
         zip.start_file(name, options).map_err(zipped)?;
         zip.write_all(bytes).map_err(io(&partial))?;

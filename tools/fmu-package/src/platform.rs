@@ -88,13 +88,10 @@ impl FromStr for Platform {
     type Err = String;
 
     fn from_str(text: &str) -> Result<Platform, String> {
-        Platform::ALL
-            .into_iter()
-            .find(|p| p.name() == text)
-            .ok_or_else(|| {
-                let known: Vec<_> = Platform::ALL.iter().map(|p| p.name()).collect();
-                format!("unknown platform \"{text}\" (known: {})", known.join(", "))
-            })
+        Platform::ALL.into_iter().find(|p| p.name() == text).ok_or_else(|| {
+            let known: Vec<_> = Platform::ALL.iter().map(|p| p.name()).collect();
+            format!("unknown platform \"{text}\" (known: {})", known.join(", "))
+        })
     }
 }
 
@@ -150,69 +147,34 @@ struct Candidate {
 impl Toolchain {
     /// The toolchain for `platform` on this machine (see the module documentation).
     pub fn find(platform: Platform) -> Result<Toolchain, NoToolchain> {
-        let default_cargo = std::env::var_os("CARGO")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| "cargo".into());
+        let default_cargo = std::env::var_os("CARGO").map(PathBuf::from).unwrap_or_else(|| "cargo".into());
         if Platform::host() == Some(platform) {
-            return Ok(Toolchain {
-                platform,
-                cargo: default_cargo,
-                rustc: None,
-                standard_library: StandardLibrary::Host,
-                linker: None,
-            });
+            return Ok(Toolchain { platform, cargo: default_cargo, rustc: None, standard_library: StandardLibrary::Host, linker: None });
         }
         let advice = match platform {
             Platform::Win64 => WINDOWS_ADVICE,
             Platform::Linux64 => "Linux binaries are built on Linux.",
         };
         if platform != Platform::Win64 || Platform::host() != Some(Platform::Linux64) {
-            let found = format!(
-                "building {platform} binaries on {} is not supported",
-                std::env::consts::OS
-            );
-            return Err(NoToolchain {
-                platform,
-                found,
-                advice,
-            });
+            let found = format!("building {platform} binaries on {} is not supported", std::env::consts::OS);
+            return Err(NoToolchain { platform, found, advice });
         }
         let target = platform.rust_target();
         let candidates = candidates(default_cargo);
         let has_std = |c: &Candidate| has_prebuilt_std(&c.sysroot, target);
-        let has_sources =
-            |c: &Candidate| c.sysroot.join("lib/rustlib/src/rust/library/std").is_dir();
+        let has_sources = |c: &Candidate| c.sysroot.join("lib/rustlib/src/rust/library/std").is_dir();
         let chosen = candidates
             .iter()
             .find(|c| has_std(c))
             .map(|c| (c, StandardLibrary::Prebuilt))
-            .or_else(|| {
-                candidates
-                    .iter()
-                    .find(|c| has_sources(c))
-                    .map(|c| (c, StandardLibrary::FromSource))
-            });
+            .or_else(|| candidates.iter().find(|c| has_sources(c)).map(|c| (c, StandardLibrary::FromSource)));
         let Some((candidate, standard_library)) = chosen else {
             let looked: Vec<String> = candidates
                 .iter()
-                .map(|c| {
-                    format!(
-                        "{} (sysroot {}) has neither the {target} standard library nor its sources",
-                        c.rustc.display(),
-                        c.sysroot.display()
-                    )
-                })
+                .map(|c| format!("{} (sysroot {}) has neither the {target} standard library nor its sources", c.rustc.display(), c.sysroot.display()))
                 .collect();
-            let found = if looked.is_empty() {
-                "no rustc answered `--print sysroot`".to_owned()
-            } else {
-                looked.join("; ")
-            };
-            return Err(NoToolchain {
-                platform,
-                found,
-                advice,
-            });
+            let found = if looked.is_empty() { "no rustc answered `--print sysroot`".to_owned() } else { looked.join("; ") };
+            return Err(NoToolchain { platform, found, advice });
         };
         let linker = match std::env::var_os(linker_variable(target)) {
             Some(linker) => PathBuf::from(linker),
@@ -252,9 +214,7 @@ impl Toolchain {
         if self.standard_library == StandardLibrary::FromSource {
             // The release profile unwinds (no panic may cross the C boundary, so the runtime
             // catches them); std is built with both panic runtimes as in a normal sysroot.
-            command
-                .args(["-Zbuild-std=std,panic_abort"])
-                .env("RUSTC_BOOTSTRAP", "1");
+            command.args(["-Zbuild-std=std,panic_abort"]).env("RUSTC_BOOTSTRAP", "1");
         }
         command
     }
@@ -270,34 +230,17 @@ impl Toolchain {
 
     /// The compiled library of `package` built by [`Toolchain::cargo_build`].
     pub fn library_path(&self, target_dir: &Path, release: bool, package: &str) -> PathBuf {
-        self.output_dir(target_dir, release)
-            .join(self.platform.cargo_library_name(package))
+        self.output_dir(target_dir, release).join(self.platform.cargo_library_name(package))
     }
 
     /// One line for the user: what builds this platform's binaries.
     pub fn describe(&self) -> String {
-        let compiler = self
-            .rustc
-            .as_ref()
-            .map(|r| r.display().to_string())
-            .unwrap_or_else(|| "rustc".into());
+        let compiler = self.rustc.as_ref().map(|r| r.display().to_string()).unwrap_or_else(|| "rustc".into());
         match self.standard_library {
-            StandardLibrary::Host => format!(
-                "{}: {} for this machine",
-                self.platform,
-                self.cargo.display()
-            ),
-            StandardLibrary::Prebuilt => format!(
-                "{}: {compiler} for {}",
-                self.platform,
-                self.platform.rust_target()
-            ),
+            StandardLibrary::Host => format!("{}: {} for this machine", self.platform, self.cargo.display()),
+            StandardLibrary::Prebuilt => format!("{}: {compiler} for {}", self.platform, self.platform.rust_target()),
             StandardLibrary::FromSource => {
-                format!(
-                    "{}: {compiler} for {}, its standard library compiled from source",
-                    self.platform,
-                    self.platform.rust_target()
-                )
+                format!("{}: {compiler} for {}, its standard library compiled from source", self.platform, self.platform.rust_target())
             }
         }
     }
@@ -305,16 +248,12 @@ impl Toolchain {
 
 /// `CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER` for `x86_64-pc-windows-gnu`.
 fn linker_variable(target: &str) -> String {
-    format!(
-        "CARGO_TARGET_{}_LINKER",
-        target.to_uppercase().replace('-', "_")
-    )
+    format!("CARGO_TARGET_{}_LINKER", target.to_uppercase().replace('-', "_"))
 }
 
 /// Whether `sysroot` holds the standard library compiled for `target`.
 fn has_prebuilt_std(sysroot: &Path, target: &str) -> bool {
-    let Ok(entries) = std::fs::read_dir(sysroot.join("lib/rustlib").join(target).join("lib"))
-    else {
+    let Ok(entries) = std::fs::read_dir(sysroot.join("lib/rustlib").join(target).join("lib")) else {
         return false;
     };
     entries.filter_map(Result::ok).any(|e| {
@@ -327,45 +266,27 @@ fn has_prebuilt_std(sysroot: &Path, target: &str) -> bool {
 /// The compilers to consider: cargo's default (`$RUSTC` or `rustc`) with the default cargo,
 /// and Debian's `/usr/bin/rustc` with `/usr/bin/cargo`; each once, by sysroot.
 fn candidates(default_cargo: PathBuf) -> Vec<Candidate> {
-    let default_rustc = std::env::var_os("RUSTC")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| "rustc".into());
+    let default_rustc = std::env::var_os("RUSTC").map(PathBuf::from).unwrap_or_else(|| "rustc".into());
     let mut out: Vec<Candidate> = Vec::new();
-    let system = (
-        PathBuf::from("/usr/bin/rustc"),
-        PathBuf::from("/usr/bin/cargo"),
-    );
-    for (rustc, cargo, default) in [
-        (default_rustc, default_cargo, true),
-        (system.0, system.1, false),
-    ] {
+    let system = (PathBuf::from("/usr/bin/rustc"), PathBuf::from("/usr/bin/cargo"));
+    for (rustc, cargo, default) in [(default_rustc, default_cargo, true), (system.0, system.1, false)] {
         // cargo's own choice is asked wherever it lives; Debian's only where it is installed.
         let installed = rustc.is_file() && cargo.is_file();
         if !default && !installed {
             continue;
         }
-        let Some(sysroot) = sysroot(&rustc) else {
-            continue;
-        };
+        let Some(sysroot) = sysroot(&rustc) else { continue };
         if out.iter().any(|c| c.sysroot == sysroot) {
             continue;
         }
-        out.push(Candidate {
-            rustc,
-            default,
-            cargo,
-            sysroot,
-        });
+        out.push(Candidate { rustc, default, cargo, sysroot });
     }
     out
 }
 
 /// `rustc --print sysroot`, or `None` where it cannot be run.
 fn sysroot(rustc: &Path) -> Option<PathBuf> {
-    let output = Command::new(rustc)
-        .args(["--print", "sysroot"])
-        .output()
-        .ok()?;
+    let output = Command::new(rustc).args(["--print", "sysroot"]).output().ok()?;
     if !output.status.success() {
         return None;
     }
@@ -376,9 +297,7 @@ fn sysroot(rustc: &Path) -> Option<PathBuf> {
 /// The first `name` among the folders of `PATH` that is a file.
 fn find_on_path(name: &str) -> Option<PathBuf> {
     let path: OsString = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|dir| dir.join(name))
-        .find(|p| p.is_file())
+    std::env::split_paths(&path).map(|dir| dir.join(name)).find(|p| p.is_file())
 }
 
 #[cfg(test)]
@@ -390,26 +309,11 @@ mod tests {
         for platform in Platform::ALL {
             assert_eq!(platform.name().parse::<Platform>(), Ok(platform));
         }
-        assert!("win32"
-            .parse::<Platform>()
-            .unwrap_err()
-            .contains("known: linux64, win64"));
-        assert_eq!(
-            Platform::Win64.binary_name("TractorEngine"),
-            "TractorEngine.dll"
-        );
-        assert_eq!(
-            Platform::Linux64.cargo_library_name("tractor-engine-fmu"),
-            "libtractor_engine_fmu.so"
-        );
-        assert_eq!(
-            Platform::Win64.cargo_library_name("tractor-engine-fmu"),
-            "tractor_engine_fmu.dll"
-        );
-        assert_eq!(
-            linker_variable("x86_64-pc-windows-gnu"),
-            "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER"
-        );
+        assert!("win32".parse::<Platform>().unwrap_err().contains("known: linux64, win64"));
+        assert_eq!(Platform::Win64.binary_name("TractorEngine"), "TractorEngine.dll");
+        assert_eq!(Platform::Linux64.cargo_library_name("tractor-engine-fmu"), "libtractor_engine_fmu.so");
+        assert_eq!(Platform::Win64.cargo_library_name("tractor-engine-fmu"), "tractor_engine_fmu.dll");
+        assert_eq!(linker_variable("x86_64-pc-windows-gnu"), "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER");
     }
 
     #[test]
@@ -418,15 +322,9 @@ mod tests {
         let toolchain = Toolchain::find(host).unwrap();
         assert_eq!(toolchain.standard_library, StandardLibrary::Host);
         let target = Path::new("/t");
-        assert_eq!(
-            toolchain.library_path(target, true, "a-b"),
-            Path::new("/t/release").join(host.cargo_library_name("a-b"))
-        );
+        assert_eq!(toolchain.library_path(target, true, "a-b"), Path::new("/t/release").join(host.cargo_library_name("a-b")));
         let command = toolchain.cargo_build(true);
-        let args: Vec<_> = command
-            .get_args()
-            .map(|a| a.to_string_lossy().into_owned())
-            .collect();
+        let args: Vec<_> = command.get_args().map(|a| a.to_string_lossy().into_owned()).collect();
         assert_eq!(args, ["build", "--lib", "--release"]);
     }
 
@@ -440,35 +338,13 @@ mod tests {
             linker: Some("/usr/bin/x86_64-w64-mingw32-gcc".into()),
         };
         let command = toolchain.cargo_build(false);
-        let args: Vec<_> = command
-            .get_args()
-            .map(|a| a.to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(
-            args,
-            [
-                "build",
-                "--lib",
-                "--target",
-                "x86_64-pc-windows-gnu",
-                "-Zbuild-std=std,panic_abort"
-            ]
-        );
-        let env: Vec<_> = command
-            .get_envs()
-            .map(|(k, v)| {
-                (
-                    k.to_string_lossy().into_owned(),
-                    v.map(|v| v.to_string_lossy().into_owned()),
-                )
-            })
-            .collect();
+        let args: Vec<_> = command.get_args().map(|a| a.to_string_lossy().into_owned()).collect();
+        assert_eq!(args, ["build", "--lib", "--target", "x86_64-pc-windows-gnu", "-Zbuild-std=std,panic_abort"]);
+        let env: Vec<_> =
+            command.get_envs().map(|(k, v)| (k.to_string_lossy().into_owned(), v.map(|v| v.to_string_lossy().into_owned()))).collect();
         assert!(env.contains(&("RUSTC".into(), Some("/usr/bin/rustc".into()))));
         assert!(env.contains(&("RUSTC_BOOTSTRAP".into(), Some("1".into()))));
-        assert!(env.contains(&(
-            "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER".into(),
-            Some("/usr/bin/x86_64-w64-mingw32-gcc".into())
-        )));
+        assert!(env.contains(&("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER".into(), Some("/usr/bin/x86_64-w64-mingw32-gcc".into()))));
         assert_eq!(
             toolchain.library_path(Path::new("/t"), false, "moc-x"),
             Path::new("/t/x86_64-pc-windows-gnu/debug/moc_x.dll")

@@ -25,10 +25,7 @@ pub enum StructuralError {
     /// Equation and unknown counts differ.
     Count { equations: usize, unknowns: usize },
     /// No perfect matching: these equations and unknowns are left over.
-    Singular {
-        equations: Vec<usize>,
-        unknowns: Vec<usize>,
-    },
+    Singular { equations: Vec<usize>, unknowns: Vec<usize> },
 }
 
 /// `incidence[e]` lists the unknowns (numbered `0..n_unknowns`) equation `e` contains.
@@ -39,17 +36,10 @@ pub fn sort(incidence: &[Vec<usize>], n_unknowns: usize) -> Result<Vec<Block>, S
 /// [`sort`] where equation `e` may be matched only to one of `candidates[e]` (a subset of
 /// `incidence[e]`): an assignment `v := …` only to `v`, say. The order still follows every
 /// unknown an equation contains.
-pub fn sort_with(
-    incidence: &[Vec<usize>],
-    candidates: &[Vec<usize>],
-    n_unknowns: usize,
-) -> Result<Vec<Block>, StructuralError> {
+pub fn sort_with(incidence: &[Vec<usize>], candidates: &[Vec<usize>], n_unknowns: usize) -> Result<Vec<Block>, StructuralError> {
     let n = incidence.len();
     if n != n_unknowns {
-        return Err(StructuralError::Count {
-            equations: n,
-            unknowns: n_unknowns,
-        });
+        return Err(StructuralError::Count { equations: n, unknowns: n_unknowns });
     }
     let matched = matching(candidates, n_unknowns)?;
     // equation → unknown, and unknown → equation.
@@ -57,20 +47,14 @@ pub fn sort_with(
     for (e, &u) in matched.iter().enumerate() {
         solver[u] = e;
     }
-    let dependencies: Vec<Vec<usize>> = incidence
-        .iter()
-        .enumerate()
-        .map(|(e, us)| us.iter().map(|&u| solver[u]).filter(|&d| d != e).collect())
-        .collect();
+    let dependencies: Vec<Vec<usize>> =
+        incidence.iter().enumerate().map(|(e, us)| us.iter().map(|&u| solver[u]).filter(|&d| d != e).collect()).collect();
     Ok(tarjan(&dependencies)
         .into_iter()
         .map(|mut equations| {
             equations.sort_unstable();
             let unknowns = equations.iter().map(|&e| matched[e]).collect();
-            Block {
-                equations,
-                unknowns,
-            }
+            Block { equations, unknowns }
         })
         .collect())
 }
@@ -98,13 +82,8 @@ fn matching(incidence: &[Vec<usize>], n_unknowns: usize) -> Result<Vec<usize>, S
         }
     }
     if !unmatched.is_empty() {
-        let unknowns = (0..n_unknowns)
-            .filter(|&u| owner[u] == usize::MAX)
-            .collect();
-        return Err(StructuralError::Singular {
-            equations: unmatched,
-            unknowns,
-        });
+        let unknowns = (0..n_unknowns).filter(|&u| owner[u] == usize::MAX).collect();
+        return Err(StructuralError::Singular { equations: unmatched, unknowns });
     }
     let mut matched = vec![0; incidence.len()];
     for (u, &e) in owner.iter().enumerate() {
@@ -186,20 +165,11 @@ mod tests {
 
     #[test]
     fn singular_systems_name_the_leftovers() {
-        assert_eq!(
-            sort(&[vec![0], vec![0]], 1),
-            Err(StructuralError::Count {
-                equations: 2,
-                unknowns: 1
-            })
-        );
+        assert_eq!(sort(&[vec![0], vec![0]], 1), Err(StructuralError::Count { equations: 2, unknowns: 1 }));
         // Two equations in u0 only, none in u1.
         assert_eq!(
             sort(&[vec![0], vec![0]], 2),
-            Err(StructuralError::Singular {
-                equations: vec![1],
-                unknowns: vec![1]
-            })
+            Err(StructuralError::Singular { equations: vec![1], unknowns: vec![1] })
         );
     }
 
@@ -214,9 +184,7 @@ mod tests {
     #[test]
     fn long_chains_do_not_overflow() {
         let n = 200_000;
-        let incidence: Vec<Vec<usize>> = (0..n)
-            .map(|i| if i == 0 { vec![0] } else { vec![i, i - 1] })
-            .collect();
+        let incidence: Vec<Vec<usize>> = (0..n).map(|i| if i == 0 { vec![0] } else { vec![i, i - 1] }).collect();
         let blocks = sort(&incidence, n).unwrap();
         assert_eq!(blocks.len(), n);
         assert_eq!(blocks[0].equations, vec![0]);

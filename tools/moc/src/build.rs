@@ -21,27 +21,17 @@ pub use cargo::Progress;
 #[derive(Debug, thiserror::Error)]
 pub enum BuildError {
     #[error("{}: {source}", .path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("no cache folder: set MOC_CACHE_DIR (or XDG_CACHE_HOME or HOME)")]
     NoCache,
     #[error("compiling the generated model failed (cargo {status}); the source is in {}\n{stderr}", .crate_dir.display())]
-    Compile {
-        status: std::process::ExitStatus,
-        crate_dir: PathBuf,
-        stderr: String,
-    },
+    Compile { status: std::process::ExitStatus, crate_dir: PathBuf, stderr: String },
     #[error(transparent)]
     Package(#[from] fmu_package::Error),
     #[error(transparent)]
     NoToolchain(#[from] NoToolchain),
     #[error("no platform to build for: this machine ({os}, {arch}) is none of the FMU platforms; name them with --platform")]
-    NoPlatform {
-        os: &'static str,
-        arch: &'static str,
-    },
+    NoPlatform { os: &'static str, arch: &'static str },
 }
 
 /// The platforms an FMU is built for when none are named: this machine's.
@@ -55,10 +45,7 @@ pub fn guid_of(source: &str) -> String {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError + '_ {
-    move |source| BuildError::Io {
-        path: path.to_owned(),
-        source,
-    }
+    move |source| BuildError::Io { path: path.to_owned(), source }
 }
 
 /// The generated crate's `Cargo.toml`: a `cdylib` on the runtime at `runtime`.
@@ -74,32 +61,16 @@ fn manifest(package: &str, runtime: &Path) -> String {
 
 /// Writes, compiles for each of `platforms` and packages; returns the path of
 /// `<out_dir>/<modelIdentifier>.fmu`.
-pub fn build(
-    info: &Interface,
-    source: &str,
-    out_dir: &Path,
-    cache: &Cache,
-    platforms: &[Platform],
-    progress: Progress,
-) -> Result<PathBuf, BuildError> {
+pub fn build(info: &Interface, source: &str, out_dir: &Path, cache: &Cache, platforms: &[Platform], progress: Progress) -> Result<PathBuf, BuildError> {
     if platforms.is_empty() {
-        return Err(BuildError::NoPlatform {
-            os: std::env::consts::OS,
-            arch: std::env::consts::ARCH,
-        });
+        return Err(BuildError::NoPlatform { os: std::env::consts::OS, arch: std::env::consts::ARCH });
     }
     // Every toolchain first, so that a missing one fails before anything is compiled.
-    let toolchains = platforms
-        .iter()
-        .map(|&p| Toolchain::find(p))
-        .collect::<Result<Vec<_>, _>>()?;
+    let toolchains = platforms.iter().map(|&p| Toolchain::find(p)).collect::<Result<Vec<_>, _>>()?;
     let (runtime, fresh) = cache.runtime()?;
     let crate_dir = cache.crate_dir(&info.model_identifier);
     std::fs::create_dir_all(&crate_dir).map_err(io(&crate_dir))?;
-    let package = format!(
-        "moc-{}",
-        info.model_identifier.to_lowercase().replace('_', "-")
-    );
+    let package = format!("moc-{}", info.model_identifier.to_lowercase().replace('_', "-"));
     let write = |name: &str, text: &str| -> Result<(), BuildError> {
         let path = crate_dir.join(name);
         // Leave unchanged files alone, so that cargo's fingerprints stay valid.
@@ -122,35 +93,20 @@ pub fn build(
         let what = if toolchain.standard_library != fmu_package::platform::StandardLibrary::Host {
             format!("compiling {} for {}", info.model_name, toolchain.describe())
         } else if fresh || !cache.has_compiled_runtime() {
-            format!(
-                "compiling the runtime and {} in {} (first build, about a minute)",
-                info.model_name,
-                cache.root().display()
-            )
+            format!("compiling the runtime and {} in {} (first build, about a minute)", info.model_name, cache.root().display())
         } else {
             format!("compiling {}", info.model_name)
         };
         cargo::build(&crate_dir, &target, toolchain, &what, progress)?;
         libraries.push((platform, toolchain.library_path(&target, true, &package)));
     }
-    let binaries: Vec<Binary> = libraries
-        .iter()
-        .map(|(platform, library)| Binary {
-            platform: *platform,
-            library,
-        })
-        .collect();
+    let binaries: Vec<Binary> = libraries.iter().map(|(platform, library)| Binary { platform: *platform, library }).collect();
     let introduction = format!(
         "<p>Compiled by moc from the Modelica model <code>{}</code>. Integrated inside <code>fmi2DoStep</code> by the project's runtime.</p>",
         info.model_name
     );
     let generation_tool = format!("moc {}", env!("CARGO_PKG_VERSION"));
-    let contents = fmu_package::Contents {
-        interface: info,
-        binaries: &binaries,
-        introduction: &introduction,
-        resources: &[],
-        generation_tool: &generation_tool,
-    };
+    let contents =
+        fmu_package::Contents { interface: info, binaries: &binaries, introduction: &introduction, resources: &[], generation_tool: &generation_tool };
     Ok(fmu_package::write_fmu(&contents, out_dir)?)
 }

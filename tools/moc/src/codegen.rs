@@ -42,11 +42,7 @@ fn number(c: f64) -> String {
     if c.is_nan() {
         "f64::NAN".into()
     } else if c.is_infinite() {
-        if c > 0.0 {
-            "f64::INFINITY".into()
-        } else {
-            "f64::NEG_INFINITY".into()
-        }
+        if c > 0.0 { "f64::INFINITY".into() } else { "f64::NEG_INFINITY".into() }
     } else {
         format!("{c:?}f64")
     }
@@ -82,10 +78,7 @@ fn rust(e: &Expr, var: &dyn Fn(usize) -> String) -> String {
                 other => format!("{a}.{}()", other.name()),
             }
         }
-        Expr::Function(f, args) => format!(
-            "f{f}({})",
-            args.iter().map(r).collect::<Vec<_>>().join(", ")
-        ),
+        Expr::Function(f, args) => format!("f{f}({})", args.iter().map(r).collect::<Vec<_>>().join(", ")),
         Expr::Compare(rel, a, b) => format!("truth({} {} {})", r(a), rel.symbol(), r(b)),
         Expr::And(a, b) => format!("truth({} != 0.0 && {} != 0.0)", r(a), r(b)),
         Expr::Or(a, b) => format!("truth({} != 0.0 || {} != 0.0)", r(a), r(b)),
@@ -105,12 +98,7 @@ fn option_f64(x: Option<f64>) -> String {
 /// The interface as Rust source: the `ModelInfo` static.
 fn info_source(info: &Interface) -> String {
     let mut out = String::new();
-    writeln!(
-        out,
-        "static VARIABLES: [Variable; {}] = [",
-        info.variables.len()
-    )
-    .unwrap();
+    writeln!(out, "static VARIABLES: [Variable; {}] = [", info.variables.len()).unwrap();
     for v in &info.variables {
         let ty = match &v.ty {
             Type::Real { unit, display_unit, min, max, nominal, derivative_of } => format!(
@@ -165,38 +153,16 @@ fn info_source(info: &Interface) -> String {
         let display: Vec<String> = u
             .display_units
             .iter()
-            .map(|d| {
-                format!(
-                    "DisplayUnit {{ name: {}, factor: {}, offset: {} }}",
-                    string(&d.name),
-                    number(d.factor),
-                    number(d.offset)
-                )
-            })
+            .map(|d| format!("DisplayUnit {{ name: {}, factor: {}, offset: {} }}", string(&d.name), number(d.factor), number(d.offset)))
             .collect();
         writeln!(out, "    Unit {{ name: {}, exponents: {:?}, factor: {}, offset: 0.0, display_units: &[{}] }},",
             string(&u.name), u.exponents, number(u.factor), display.join(", ")).unwrap();
     }
     writeln!(out, "];").unwrap();
-    writeln!(
-        out,
-        "static STATES: [u32; {}] = {:?};",
-        info.states.len(),
-        info.states
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "static DEPENDENCIES: [Dependency; {}] = [",
-        info.dependencies.len()
-    )
-    .unwrap();
+    writeln!(out, "static STATES: [u32; {}] = {:?};", info.states.len(), info.states).unwrap();
+    writeln!(out, "static DEPENDENCIES: [Dependency; {}] = [", info.dependencies.len()).unwrap();
     for d in &info.dependencies {
-        let kinds: Vec<String> = d
-            .kinds
-            .iter()
-            .map(|k| format!("DependencyKind::{k:?}"))
-            .collect();
+        let kinds: Vec<String> = d.kinds.iter().map(|k| format!("DependencyKind::{k:?}")).collect();
         writeln!(out, "    Dependency {{ unknown: {}, on: &{:?}, kinds: &[{}], integers: &{:?}, initial: {} }},",
             d.unknown, d.on, kinds.join(", "), d.integers, d.initial).unwrap();
     }
@@ -217,9 +183,7 @@ fn statements(out: &mut String, body: &[Statement], names: &[String], depth: usi
     let var = |i: usize| names[i].clone();
     for s in body {
         match s {
-            Statement::Assign(i, e) => {
-                writeln!(out, "{pad}{} = {};", names[*i], rust(e, &var)).unwrap()
-            }
+            Statement::Assign(i, e) => writeln!(out, "{pad}{} = {};", names[*i], rust(e, &var)).unwrap(),
             Statement::If(branches, otherwise) => {
                 for (k, (c, b)) in branches.iter().enumerate() {
                     let keyword = if k == 0 { "if" } else { "} else if" };
@@ -232,22 +196,9 @@ fn statements(out: &mut String, body: &[Statement], names: &[String], depth: usi
                 }
                 writeln!(out, "{pad}}}").unwrap();
             }
-            Statement::For {
-                index,
-                from,
-                step,
-                to,
-                body,
-            } => {
+            Statement::For { index, from, step, to, body } => {
                 let i = &names[*index];
-                writeln!(
-                    out,
-                    "{pad}{{ let (from, step, to) = ({}, {}, {});",
-                    rust(from, &var),
-                    rust(step, &var),
-                    rust(to, &var)
-                )
-                .unwrap();
+                writeln!(out, "{pad}{{ let (from, step, to) = ({}, {}, {});", rust(from, &var), rust(step, &var), rust(to, &var)).unwrap();
                 writeln!(out, "{pad}let mut k = 0.0f64; loop {{ {i} = from + k * step; if (step > 0.0 && {i} > to) || (step < 0.0 && {i} < to) || step == 0.0 {{ break; }} k += 1.0;").unwrap();
                 statements(out, body, names, depth + 1);
                 writeln!(out, "{pad}}} }}").unwrap();
@@ -257,15 +208,7 @@ fn statements(out: &mut String, body: &[Statement], names: &[String], depth: usi
                 statements(out, body, names, depth + 1);
                 writeln!(out, "{pad}}}").unwrap();
             }
-            Statement::Return => writeln!(
-                out,
-                "{pad}return {};",
-                names
-                    .get(usize::MAX)
-                    .cloned()
-                    .unwrap_or_else(|| "output".into())
-            )
-            .unwrap(),
+            Statement::Return => writeln!(out, "{pad}return {};", names.get(usize::MAX).cloned().unwrap_or_else(|| "output".into())).unwrap(),
             Statement::Break => writeln!(out, "{pad}break;").unwrap(),
         }
     }
@@ -277,9 +220,7 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
     let var = |i: usize| names.var(i);
     for (k, block) in sorted.blocks.iter().enumerate() {
         match block {
-            Solution::Explicit { variable, value }
-                if sorted.model.variables[*variable].is_discrete() =>
-            {
+            Solution::Explicit { variable, value } if sorted.model.variables[*variable].is_discrete() => {
                 if event {
                     writeln!(out, "    {};", hybrid::assignment(names, *variable, value)).unwrap();
                 }
@@ -287,18 +228,10 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
             Solution::Explicit { variable, value } => {
                 writeln!(out, "    {} = {};", names.var(*variable), rust(value, &var)).unwrap();
             }
-            Solution::Linear {
-                unknowns,
-                matrix,
-                rhs,
-            } => {
+            Solution::Linear { unknowns, matrix, rhs } => {
                 let m = unknowns.len();
                 writeln!(out, "    {{ // block {k}: linear system of {m}").unwrap();
-                writeln!(
-                    out,
-                    "        let mut a = [[0.0f64; {m}]; {m}]; let mut b = [0.0f64; {m}];"
-                )
-                .unwrap();
+                writeln!(out, "        let mut a = [[0.0f64; {m}]; {m}]; let mut b = [0.0f64; {m}];").unwrap();
                 for (i, row) in matrix.iter().enumerate() {
                     for (j, e) in row.iter().enumerate() {
                         if e.constant() != Some(0.0) {
@@ -313,11 +246,7 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                 }
                 writeln!(out, "    }}").unwrap();
             }
-            Solution::Nonlinear {
-                unknowns,
-                residuals,
-                jacobian,
-            } => {
+            Solution::Nonlinear { unknowns, residuals, jacobian } => {
                 let m = unknowns.len();
                 writeln!(out, "    {{ // block {k}: non-linear system of {m}, Newton").unwrap();
                 writeln!(out, "        let mut converged = false;").unwrap();
@@ -325,56 +254,29 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                 // iteration does not converge) from points moved by ±1 and 0.1 of their size.
                 let starts: Vec<String> = unknowns.iter().map(|&u| names.var(u)).collect();
                 writeln!(out, "        let start = [{}];", starts.join(", ")).unwrap();
-                writeln!(
-                    out,
-                    "        'attempts: for shift in [0.0f64, 1.0, -1.0, 0.1] {{"
-                )
-                .unwrap();
+                writeln!(out, "        'attempts: for shift in [0.0f64, 1.0, -1.0, 0.1] {{").unwrap();
                 for (c, &u) in unknowns.iter().enumerate() {
-                    writeln!(
-                        out,
-                        "        {} = start[{c}] + shift * start[{c}].abs().max(1.0);",
-                        names.var(u)
-                    )
-                    .unwrap();
+                    writeln!(out, "        {} = start[{c}] + shift * start[{c}].abs().max(1.0);", names.var(u)).unwrap();
                 }
                 // A step that increases the residual is halved (up to 40 times) before the next.
                 writeln!(out, "        let (mut last_norm, mut last_step, mut halvings) = (f64::INFINITY, [0.0f64; {m}], 0);").unwrap();
                 writeln!(out, "        for _ in 0..200 {{").unwrap();
-                writeln!(
-                    out,
-                    "            let mut r = [0.0f64; {m}]; let mut a = [[0.0f64; {m}]; {m}];"
-                )
-                .unwrap();
+                writeln!(out, "            let mut r = [0.0f64; {m}]; let mut a = [[0.0f64; {m}]; {m}];").unwrap();
                 for (i, res) in residuals.iter().enumerate() {
                     writeln!(out, "            r[{i}] = {};", rust(res, &var)).unwrap();
                 }
-                writeln!(
-                    out,
-                    "            let norm = r.iter().map(|x| x * x).sum::<f64>();"
-                )
-                .unwrap();
+                writeln!(out, "            let norm = r.iter().map(|x| x * x).sum::<f64>();").unwrap();
                 writeln!(out, "            if norm > last_norm && halvings < 40 {{").unwrap();
                 for (c, &u) in unknowns.iter().enumerate() {
-                    writeln!(
-                        out,
-                        "                last_step[{c}] *= 0.5; {} += last_step[{c}];",
-                        names.var(u)
-                    )
-                    .unwrap();
+                    writeln!(out, "                last_step[{c}] *= 0.5; {} += last_step[{c}];", names.var(u)).unwrap();
                 }
-                writeln!(
-                    out,
-                    "                halvings += 1; continue;\n            }}"
-                )
-                .unwrap();
+                writeln!(out, "                halvings += 1; continue;\n            }}").unwrap();
                 writeln!(out, "            halvings = 0; last_norm = norm;").unwrap();
                 match jacobian {
                     Some(j) => {
                         for (i, row) in j.iter().enumerate() {
                             for (c, e) in row.iter().enumerate() {
-                                writeln!(out, "            a[{i}][{c}] = {};", rust(e, &var))
-                                    .unwrap();
+                                writeln!(out, "            a[{i}][{c}] = {};", rust(e, &var)).unwrap();
                             }
                         }
                     }
@@ -383,36 +285,19 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
                             let x = names.var(u);
                             writeln!(out, "            {{ let keep = {x}; let dx = 1e-7 * keep.abs().max(1.0); {x} = keep + dx;").unwrap();
                             for (i, res) in residuals.iter().enumerate() {
-                                writeln!(
-                                    out,
-                                    "              a[{i}][{c}] = ({} - r[{i}]) / dx;",
-                                    rust(res, &var)
-                                )
-                                .unwrap();
+                                writeln!(out, "              a[{i}][{c}] = ({} - r[{i}]) / dx;", rust(res, &var)).unwrap();
                             }
                             writeln!(out, "              {x} = keep; }}").unwrap();
                         }
                     }
                 }
                 // Where the Jacobian is singular, a Levenberg–Marquardt step: (JᵀJ + λI)·s = Jᵀr.
-                writeln!(
-                    out,
-                    "            let j = a; let mut step = r; solve(&mut a, &mut step);"
-                )
-                .unwrap();
+                writeln!(out, "            let j = a; let mut step = r; solve(&mut a, &mut step);").unwrap();
                 writeln!(out, "            if !step.iter().all(|s| s.is_finite()) {{").unwrap();
-                writeln!(
-                    out,
-                    "                let mut n = [[0.0f64; {m}]; {m}]; let mut g = [0.0f64; {m}];"
-                )
-                .unwrap();
+                writeln!(out, "                let mut n = [[0.0f64; {m}]; {m}]; let mut g = [0.0f64; {m}];").unwrap();
                 writeln!(out, "                for p in 0..{m} {{ for q in 0..{m} {{ for k in 0..{m} {{ n[p][q] += j[k][p] * j[k][q]; }} }} for k in 0..{m} {{ g[p] += j[k][p] * r[k]; }} }}").unwrap();
                 writeln!(out, "                let scale = (0..{m}).map(|p| n[p][p]).fold(0.0f64, f64::max).max(1e-300);").unwrap();
-                writeln!(
-                    out,
-                    "                for p in 0..{m} {{ n[p][p] += 1e-9 * scale; }}"
-                )
-                .unwrap();
+                writeln!(out, "                for p in 0..{m} {{ n[p][p] += 1e-9 * scale; }}").unwrap();
                 writeln!(out, "                solve(&mut n, &mut g); step = g;").unwrap();
                 writeln!(out, "            }}").unwrap();
                 writeln!(out, "            let mut size = 0.0f64; last_step = step;").unwrap();
@@ -437,35 +322,19 @@ fn blocks(out: &mut String, sorted: &SortedModel, names: &Names, event: bool) {
 /// The residuals of a block, `r(u, w) = 0`, and its unknowns.
 fn residuals(block: &Solution) -> (Vec<usize>, Vec<Expr>) {
     match block {
-        Solution::Explicit { variable, value } => (
-            vec![*variable],
-            vec![Expr::sub(Expr::Var(*variable), value.clone())],
-        ),
-        Solution::Linear {
-            unknowns,
-            matrix,
-            rhs,
-        } => {
+        Solution::Explicit { variable, value } => (vec![*variable], vec![Expr::sub(Expr::Var(*variable), value.clone())]),
+        Solution::Linear { unknowns, matrix, rhs } => {
             let rows = matrix
                 .iter()
                 .zip(rhs)
                 .map(|(row, b)| {
-                    let lhs = row
-                        .iter()
-                        .zip(unknowns)
-                        .fold(Expr::Const(0.0), |acc, (a, &u)| {
-                            Expr::add(acc, Expr::mul(a.clone(), Expr::Var(u)))
-                        });
+                    let lhs = row.iter().zip(unknowns).fold(Expr::Const(0.0), |acc, (a, &u)| Expr::add(acc, Expr::mul(a.clone(), Expr::Var(u))));
                     Expr::sub(lhs, b.clone())
                 })
                 .collect();
             (unknowns.clone(), rows)
         }
-        Solution::Nonlinear {
-            unknowns,
-            residuals,
-            ..
-        } => (unknowns.clone(), residuals.clone()),
+        Solution::Nonlinear { unknowns, residuals, .. } => (unknowns.clone(), residuals.clone()),
     }
 }
 
@@ -474,32 +343,19 @@ fn residuals(block: &Solution) -> (Vec<usize>, Vec<Expr>) {
 /// `∂r/∂u · du = −Σ_w ∂r/∂w · d[w]` (the implicit-function theorem; for an explicit block
 /// `∂r/∂u = 1`). The knowns `w` of a block are the Reals that `varying` admits. `None` when
 /// some partial derivative has no symbolic form.
-fn sensitivities(
-    sorted: &SortedModel,
-    names: &Names,
-    varying: &dyn Fn(usize) -> bool,
-) -> Option<String> {
+fn sensitivities(sorted: &SortedModel, names: &Names, varying: &dyn Fn(usize) -> bool) -> Option<String> {
     let var = |i: usize| names.var(i);
     let mut body = String::new();
     for block in &sorted.blocks {
-        if matches!(block, Solution::Explicit { variable, .. } if sorted.model.variables[*variable].is_discrete())
-        {
+        if matches!(block, Solution::Explicit { variable, .. } if sorted.model.variables[*variable].is_discrete()) {
             continue; // constant between events
         }
         let (unknowns, residuals) = residuals(block);
         let m = unknowns.len();
-        let mut known: Vec<usize> = residuals
-            .iter()
-            .flat_map(|r| r.variables())
-            .filter(|&w| varying(w) && !unknowns.contains(&w))
-            .collect();
+        let mut known: Vec<usize> = residuals.iter().flat_map(|r| r.variables()).filter(|&w| varying(w) && !unknowns.contains(&w)).collect();
         known.sort_unstable();
         known.dedup();
-        writeln!(
-            body,
-            "        {{ let mut a = [[0.0f64; {m}]; {m}]; let mut b = [0.0f64; {m}];"
-        )
-        .unwrap();
+        writeln!(body, "        {{ let mut a = [[0.0f64; {m}]; {m}]; let mut b = [0.0f64; {m}];").unwrap();
         for (i, r) in residuals.iter().enumerate() {
             for (c, &u) in unknowns.iter().enumerate() {
                 let p = differentiate(r, u).ok()?;
@@ -532,40 +388,19 @@ fn jacobian(sorted: &SortedModel, names: &Names, n_reals: usize) -> Option<Strin
     let model = &sorted.model;
     let varying = |i: usize| {
         let v = &model.variables[i];
-        v.ty == FlatType::Real
-            && matches!(
-                v.variability,
-                FlatVariability::Continuous | FlatVariability::Discrete
-            )
-            && v.causality != crate::flat::Causality::Input
+        v.ty == FlatType::Real && matches!(v.variability, FlatVariability::Continuous | FlatVariability::Discrete) && v.causality != crate::flat::Causality::Input
     };
     let body = sensitivities(sorted, names, &varying)?;
     let mut out = String::new();
     writeln!(out, "    fn jacobian(&self, s: &Store, t: f64, x: &[f64], jac: &mut fmu_runtime::nalgebra::DMatrix<f64>) -> bool {{").unwrap();
     writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
-    writeln!(
-        out,
-        "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}"
-    )
-    .unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
     writeln!(out, "        evaluate(&mut v, ints, bools, t);").unwrap();
     writeln!(out, "        for j in 0..STATE_VRS.len() {{").unwrap();
-    writeln!(
-        out,
-        "        let mut d = [0.0f64; {n_reals}]; d[STATE_VRS[j]] = 1.0;"
-    )
-    .unwrap();
+    writeln!(out, "        let mut d = [0.0f64; {n_reals}]; d[STATE_VRS[j]] = 1.0;").unwrap();
     out.push_str(&body);
-    writeln!(
-        out,
-        "        for (k, &i) in DERIVATIVE_VRS.iter().enumerate() {{ jac[(k, j)] = d[i]; }}"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "        }}\n        jac.iter().all(|x| x.is_finite())\n    }}"
-    )
-    .unwrap();
+    writeln!(out, "        for (k, &i) in DERIVATIVE_VRS.iter().enumerate() {{ jac[(k, j)] = d[i]; }}").unwrap();
+    writeln!(out, "        }}\n        jac.iter().all(|x| x.is_finite())\n    }}").unwrap();
     Some(out)
 }
 
@@ -580,27 +415,12 @@ fn directional_derivative(sorted: &SortedModel, names: &Names, n_reals: usize) -
     writeln!(out, "    fn directional_derivative(&self, s: &Store, t: f64, x: &[f64], dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {{").unwrap();
     writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
     writeln!(out, "        parameters(&mut v, ints, bools);").unwrap();
-    writeln!(
-        out,
-        "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}"
-    )
-    .unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
     writeln!(out, "        evaluate(&mut v, ints, bools, t);").unwrap();
-    writeln!(
-        out,
-        "        let mut d = [0.0f64; {n_reals}]; d.copy_from_slice(d_reals);"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "        for (k, &i) in STATE_VRS.iter().enumerate() {{ d[i] = dx[k]; }}"
-    )
-    .unwrap();
+    writeln!(out, "        let mut d = [0.0f64; {n_reals}]; d.copy_from_slice(d_reals);").unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ d[i] = dx[k]; }}").unwrap();
     for &p in &sorted.calculated_parameters {
-        let binding = model.variables[p]
-            .binding
-            .as_ref()
-            .expect("a calculated parameter has a binding");
+        let binding = model.variables[p].binding.as_ref().expect("a calculated parameter has a binding");
         let mut terms = Vec::new();
         for w in binding.variables().into_iter().filter(|&w| real(w)) {
             let partial = differentiate(binding, w).ok()?;
@@ -608,11 +428,7 @@ fn directional_derivative(sorted: &SortedModel, names: &Names, n_reals: usize) -
                 terms.push(format!("{} * d[{}]", rust(&partial, &var), names.vrs[w]));
             }
         }
-        let value = if terms.is_empty() {
-            "0.0f64".to_owned()
-        } else {
-            terms.join(" + ")
-        };
+        let value = if terms.is_empty() { "0.0f64".to_owned() } else { terms.join(" + ") };
         writeln!(out, "        d[{}] = {value};", names.vrs[p]).unwrap();
     }
     out.push_str(&sensitivities(sorted, names, &real)?);
@@ -623,31 +439,18 @@ fn directional_derivative(sorted: &SortedModel, names: &Names, n_reals: usize) -
 
 /// The generated crate's `lib.rs`.
 pub fn generate(sorted: &SortedModel, info: &Interface) -> String {
-    let names = Names {
-        sorted,
-        vrs: crate::interface::value_references(sorted),
-        integrated: hybrid::integrated(sorted),
-    };
+    let names = Names { sorted, vrs: crate::interface::value_references(sorted), integrated: hybrid::integrated(sorted) };
     let var = |i: usize| names.var(i);
     let n_reals = info.store_sizes().0;
     let mut out = String::new();
-    writeln!(
-        out,
-        "//! Generated by moc from model {}. Do not edit: edit the .mo file and rebuild.",
-        sorted.model.name
-    )
-    .unwrap();
+    writeln!(out, "//! Generated by moc from model {}. Do not edit: edit the .mo file and rebuild.", sorted.model.name).unwrap();
     writeln!(out, "#![allow(unused, clippy::all)]").unwrap();
     writeln!(out, "use fmu_runtime::{{Causality, DefaultExperiment, Dependency, DependencyKind, DisplayUnit, EventUpdate, Initial, Model, ModelInfo, Start, Store, Type, Unit, Variability, Variable}};").unwrap();
     out.push_str(&info_source(info));
     out.push_str(RUNTIME_HELPERS);
     for (k, f) in sorted.model.functions.iter().enumerate() {
-        let mut locals: Vec<String> = (0..f.inputs.len() + 1 + f.locals.len())
-            .map(|i| format!("l{i}"))
-            .collect();
-        let args: Vec<String> = (0..f.inputs.len())
-            .map(|i| format!("mut l{i}: f64"))
-            .collect();
+        let mut locals: Vec<String> = (0..f.inputs.len() + 1 + f.locals.len()).map(|i| format!("l{i}")).collect();
+        let args: Vec<String> = (0..f.inputs.len()).map(|i| format!("mut l{i}: f64")).collect();
         writeln!(out, "/// function {}", f.name).unwrap();
         writeln!(out, "fn f{k}({}) -> f64 {{", args.join(", ")).unwrap();
         for i in f.inputs.len()..locals.len() {
@@ -666,24 +469,13 @@ pub fn generate(sorted: &SortedModel, info: &Interface) -> String {
         writeln!(out, "}}").unwrap();
     }
     // Evaluation of calculated parameters and blocks.
-    writeln!(
-        out,
-        "fn parameters(v: &mut [f64; {n_reals}], ints: &[i32], bools: &[bool]) {{"
-    )
-    .unwrap();
+    writeln!(out, "fn parameters(v: &mut [f64; {n_reals}], ints: &[i32], bools: &[bool]) {{").unwrap();
     for &p in &sorted.calculated_parameters {
-        let binding = sorted.model.variables[p]
-            .binding
-            .as_ref()
-            .expect("a calculated parameter has a binding");
+        let binding = sorted.model.variables[p].binding.as_ref().expect("a calculated parameter has a binding");
         writeln!(out, "    {} = {};", names.var(p), rust(binding, &var)).unwrap();
     }
     writeln!(out, "}}").unwrap();
-    writeln!(
-        out,
-        "fn evaluate(v: &mut [f64; {n_reals}], ints: &[i32], bools: &[bool], t: f64) {{"
-    )
-    .unwrap();
+    writeln!(out, "fn evaluate(v: &mut [f64; {n_reals}], ints: &[i32], bools: &[bool], t: f64) {{").unwrap();
     blocks(&mut out, sorted, &names, false);
     writeln!(out, "}}").unwrap();
     let hybrid = sorted.model.is_hybrid();
@@ -693,45 +485,21 @@ pub fn generate(sorted: &SortedModel, info: &Interface) -> String {
     // The Model implementation.
     let state_vrs: Vec<u32> = sorted.states.iter().map(|&x| names.vrs[x]).collect();
     let der_vrs: Vec<u32> = sorted.derivatives.iter().map(|&d| names.vrs[d]).collect();
-    writeln!(
-        out,
-        "const STATE_VRS: [usize; {}] = {:?};",
-        state_vrs.len(),
-        state_vrs.iter().map(|&v| v as usize).collect::<Vec<_>>()
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "const DERIVATIVE_VRS: [usize; {}] = {:?};",
-        der_vrs.len(),
-        der_vrs.iter().map(|&v| v as usize).collect::<Vec<_>>()
-    )
-    .unwrap();
+    writeln!(out, "const STATE_VRS: [usize; {}] = {:?};", state_vrs.len(), state_vrs.iter().map(|&v| v as usize).collect::<Vec<_>>()).unwrap();
+    writeln!(out, "const DERIVATIVE_VRS: [usize; {}] = {:?};", der_vrs.len(), der_vrs.iter().map(|&v| v as usize).collect::<Vec<_>>()).unwrap();
     writeln!(out, "#[derive(Default)]\npub struct Generated;").unwrap();
     writeln!(out, "impl Model for Generated {{").unwrap();
     writeln!(out, "    fn instantiate(_resources: Option<&std::path::Path>) -> Result<Self, String> {{ Ok(Generated) }}").unwrap();
     writeln!(out, "    fn info(&self) -> &'static ModelInfo {{ &INFO }}").unwrap();
-    writeln!(
-        out,
-        "    fn check(&self, _s: &Store) -> Result<(), String> {{ Ok(()) }}"
-    )
-    .unwrap();
+    writeln!(out, "    fn check(&self, _s: &Store) -> Result<(), String> {{ Ok(()) }}").unwrap();
     if !sorted.model.assertions.is_empty() {
         writeln!(out, "    fn check_assertions(&self, s: &Store, t: f64, warn: &mut dyn FnMut(&str)) -> Result<(), String> {{").unwrap();
-        writeln!(
-            out,
-            "        let v = &s.reals; let (ints, bools) = (&s.integers, &s.booleans);"
-        )
-        .unwrap();
+        writeln!(out, "        let v = &s.reals; let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
         for (a, site) in sorted.model.assertions.iter().zip(&sorted.assertion_sites) {
             let condition = rust(&a.condition, &var);
             if a.warning {
                 let text = format!("assertion (a warning) at {site} not met: {}", a.message);
-                writeln!(
-                    out,
-                    "        if !(({condition}) != 0.0) {{ warn({text:?}); }}"
-                )
-                .unwrap();
+                writeln!(out, "        if !(({condition}) != 0.0) {{ warn({text:?}); }}").unwrap();
             } else {
                 let text = format!("the assertion at {site} is violated: {}", a.message);
                 writeln!(out, "        if !(({condition}) != 0.0) {{ return Err(format!(\"{{}} (t = {{t}})\", {text:?})); }}").unwrap();
@@ -740,84 +508,39 @@ pub fn generate(sorted: &SortedModel, info: &Interface) -> String {
         writeln!(out, "        Ok(())\n    }}").unwrap();
         writeln!(out, "    fn has_assertions(&self) -> bool {{ true }}").unwrap();
     }
-    writeln!(
-        out,
-        "    fn origin(&self, vr: u32) -> Option<&'static str> {{\n        match vr {{"
-    )
-    .unwrap();
+    writeln!(out, "    fn origin(&self, vr: u32) -> Option<&'static str> {{\n        match vr {{").unwrap();
     for (i, site) in sorted.sites.iter().enumerate() {
         if let (Some(site), FlatType::Real) = (site, sorted.model.variables[i].ty) {
             writeln!(out, "            {} => Some({site:?}),", names.vrs[i]).unwrap();
         }
     }
     writeln!(out, "            _ => None,\n        }}\n    }}").unwrap();
-    writeln!(
-        out,
-        "    fn initial_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {{"
-    )
-    .unwrap();
+    writeln!(out, "    fn initial_state(&self, s: &Store, x: &mut [f64]) -> Result<(), String> {{").unwrap();
     writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans); let t = 0.0f64;").unwrap();
     writeln!(out, "        parameters(&mut v, ints, bools);").unwrap();
     for (k, &x) in sorted.states.iter().enumerate() {
         let state = &sorted.model.variables[x];
-        let exact = info.variables.iter().any(|iv| {
-            iv.value_reference == names.vrs[x] && iv.is_real() && iv.initial == Some(Initial::Exact)
-        });
-        let assigned = sorted
-            .initial_assignments
-            .iter()
-            .find(|(y, _)| *y == x)
-            .map(|(_, e)| e);
+        let exact = info.variables.iter().any(|iv| iv.value_reference == names.vrs[x] && iv.is_real() && iv.initial == Some(Initial::Exact));
+        let assigned = sorted.initial_assignments.iter().find(|(y, _)| *y == x).map(|(_, e)| e);
         let value = match assigned {
             Some(e) => rust(e, &var),
             None if exact => names.var(x),
-            None => state
-                .start
-                .as_ref()
-                .map_or("0.0f64".into(), |e| rust(e, &var)),
+            None => state.start.as_ref().map_or("0.0f64".into(), |e| rust(e, &var)),
         };
         writeln!(out, "        x[{k}] = {value};").unwrap();
     }
     writeln!(out, "        Ok(())\n    }}").unwrap();
-    writeln!(
-        out,
-        "    fn derivatives(&self, s: &Store, t: f64, x: &[f64], dx: &mut [f64]) {{"
-    )
-    .unwrap();
+    writeln!(out, "    fn derivatives(&self, s: &Store, t: f64, x: &[f64], dx: &mut [f64]) {{").unwrap();
     writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
-    writeln!(
-        out,
-        "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}"
-    )
-    .unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
     writeln!(out, "        evaluate(&mut v, ints, bools, t);").unwrap();
-    writeln!(
-        out,
-        "        for (k, &i) in DERIVATIVE_VRS.iter().enumerate() {{ dx[k] = v[i]; }}"
-    )
-    .unwrap();
+    writeln!(out, "        for (k, &i) in DERIVATIVE_VRS.iter().enumerate() {{ dx[k] = v[i]; }}").unwrap();
     writeln!(out, "    }}").unwrap();
-    writeln!(
-        out,
-        "    fn calculate_values(&self, s: &mut Store, t: f64, x: &[f64]) {{"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals);"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "        {{ let (ints, bools) = (&s.integers, &s.booleans);"
-    )
-    .unwrap();
+    writeln!(out, "    fn calculate_values(&self, s: &mut Store, t: f64, x: &[f64]) {{").unwrap();
+    writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals);").unwrap();
+    writeln!(out, "        {{ let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
     writeln!(out, "        parameters(&mut v, ints, bools);").unwrap();
-    writeln!(
-        out,
-        "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}"
-    )
-    .unwrap();
+    writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
     writeln!(out, "        evaluate(&mut v, ints, bools, t); }}").unwrap();
     writeln!(out, "        s.reals.copy_from_slice(&v);").unwrap();
     writeln!(out, "    }}").unwrap();

@@ -97,12 +97,7 @@ impl Builtin {
 
     pub fn arity(self) -> usize {
         match self {
-            Builtin::Atan2
-            | Builtin::Min
-            | Builtin::Max
-            | Builtin::Mod
-            | Builtin::Rem
-            | Builtin::Div => 2,
+            Builtin::Atan2 | Builtin::Min | Builtin::Max | Builtin::Mod | Builtin::Rem | Builtin::Div => 2,
             _ => 1,
         }
     }
@@ -314,14 +309,7 @@ impl Expr {
         match self {
             Const(_) | Var(_) | Time => vec![],
             Neg(a) | Not(a) => vec![a],
-            Add(a, b)
-            | Sub(a, b)
-            | Mul(a, b)
-            | Div(a, b)
-            | Pow(a, b)
-            | Compare(_, a, b)
-            | And(a, b)
-            | Or(a, b) => vec![a, b],
+            Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) | Pow(a, b) | Compare(_, a, b) | And(a, b) | Or(a, b) => vec![a, b],
             Call(_, args) | Function(_, args) => args.iter().collect(),
             If(c, a, b) => vec![c, a, b],
         }
@@ -354,10 +342,7 @@ impl Expr {
                     out.push(*i)
                 }
             }
-            other => other
-                .children()
-                .iter()
-                .for_each(|c| c.collect_variables(out)),
+            other => other.children().iter().for_each(|c| c.collect_variables(out)),
         }
     }
 
@@ -397,12 +382,7 @@ impl Expr {
     }
 
     /// Numeric value with variables from `value` (user functions through `function`).
-    pub fn eval(
-        &self,
-        value: &dyn Fn(usize) -> f64,
-        time: f64,
-        function: &dyn Fn(usize, &[f64]) -> f64,
-    ) -> f64 {
+    pub fn eval(&self, value: &dyn Fn(usize) -> f64, time: f64, function: &dyn Fn(usize, &[f64]) -> f64) -> f64 {
         let e = |x: &Expr| x.eval(value, time, function);
         let truth = |b: bool| if b { 1.0 } else { 0.0 };
         match self {
@@ -444,14 +424,7 @@ pub struct Display<'a> {
 
 impl fmt::Display for Display<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let sub = |e: &'_ Expr| {
-            Display {
-                expr: e,
-                names: self.names,
-                functions: self.functions,
-            }
-            .to_string()
-        };
+        let sub = |e: &'_ Expr| Display { expr: e, names: self.names, functions: self.functions }.to_string();
         match self.expr {
             Const(c) => write!(f, "{c}"),
             Var(i) => write!(f, "{}", (self.names)(*i)),
@@ -462,18 +435,8 @@ impl fmt::Display for Display<'_> {
             Mul(a, b) => write!(f, "({} * {})", sub(a), sub(b)),
             Div(a, b) => write!(f, "({} / {})", sub(a), sub(b)),
             Pow(a, b) => write!(f, "({} ^ {})", sub(a), sub(b)),
-            Call(g, args) => write!(
-                f,
-                "{}({})",
-                g.name(),
-                args.iter().map(sub).collect::<Vec<_>>().join(", ")
-            ),
-            Function(g, args) => write!(
-                f,
-                "{}({})",
-                (self.functions)(*g),
-                args.iter().map(sub).collect::<Vec<_>>().join(", ")
-            ),
+            Call(g, args) => write!(f, "{}({})", g.name(), args.iter().map(sub).collect::<Vec<_>>().join(", ")),
+            Function(g, args) => write!(f, "{}({})", (self.functions)(*g), args.iter().map(sub).collect::<Vec<_>>().join(", ")),
             Compare(r, a, b) => write!(f, "({} {} {})", sub(a), r.symbol(), sub(b)),
             And(a, b) => write!(f, "({} and {})", sub(a), sub(b)),
             Or(a, b) => write!(f, "({} or {})", sub(a), sub(b)),

@@ -86,13 +86,7 @@ pub struct Variable {
 }
 
 impl Variable {
-    pub fn new(
-        name: impl Into<String>,
-        ty: Type,
-        variability: Variability,
-        causality: Causality,
-        origin: Origin,
-    ) -> Variable {
+    pub fn new(name: impl Into<String>, ty: Type, variability: Variability, causality: Causality, origin: Origin) -> Variable {
         Variable {
             name: name.into(),
             ty,
@@ -116,10 +110,7 @@ impl Variable {
 
     /// A variable moc makes for the events ([`Role`]), not in the FMU's interface.
     pub fn hidden(name: impl Into<String>, ty: Type, role: Role, origin: Origin) -> Variable {
-        Variable {
-            role,
-            ..Variable::new(name, ty, Variability::Discrete, Causality::Local, origin)
-        }
+        Variable { role, ..Variable::new(name, ty, Variability::Discrete, Causality::Local, origin) }
     }
 
     pub fn is_hidden(&self) -> bool {
@@ -133,10 +124,7 @@ impl Variable {
     }
 
     pub fn is_parameter(&self) -> bool {
-        matches!(
-            self.variability,
-            Variability::Parameter | Variability::Constant
-        )
+        matches!(self.variability, Variability::Parameter | Variability::Constant)
     }
 }
 
@@ -156,21 +144,11 @@ pub struct Equation {
 
 impl Equation {
     pub fn residual(residual: Expr, origin: Origin) -> Equation {
-        Equation {
-            residual,
-            origin,
-            assigns: None,
-            in_when: false,
-        }
+        Equation { residual, origin, assigns: None, in_when: false }
     }
 
     pub fn assignment(v: usize, value: Expr, origin: Origin) -> Equation {
-        Equation {
-            residual: Expr::sub(Expr::Var(v), value.clone()),
-            origin,
-            assigns: Some((v, value)),
-            in_when: false,
-        }
+        Equation { residual: Expr::sub(Expr::Var(v), value.clone()), origin, assigns: Some((v, value)), in_when: false }
     }
 }
 
@@ -228,13 +206,7 @@ pub enum Statement {
     Assign(usize, Expr),
     If(Vec<(Expr, Vec<Statement>)>, Vec<Statement>),
     /// `for local in from:step:to loop body end for`.
-    For {
-        index: usize,
-        from: Expr,
-        step: Expr,
-        to: Expr,
-        body: Vec<Statement>,
-    },
+    For { index: usize, from: Expr, step: Expr, to: Expr, body: Vec<Statement> },
     While(Expr, Vec<Statement>),
     Return,
     Break,
@@ -289,36 +261,23 @@ impl FlatModel {
 
     /// Whether the model has events or discrete variables: anything for the event iteration.
     pub fn is_hybrid(&self) -> bool {
-        self.variables.iter().any(|v| {
-            v.is_hidden()
-                || (v.is_discrete() && !v.is_parameter() && v.causality != Causality::Input)
-        })
+        self.variables.iter().any(|v| v.is_hidden() || (v.is_discrete() && !v.is_parameter() && v.causality != Causality::Input))
     }
 
     /// The states: the variables some `der()` refers to, in order of their derivatives.
     pub fn states(&self) -> Vec<usize> {
-        self.variables
-            .iter()
-            .filter_map(|v| v.derivative_of)
-            .collect()
+        self.variables.iter().filter_map(|v| v.derivative_of).collect()
     }
 
     /// The derivative variable of state `x`.
     pub fn derivative(&self, x: usize) -> Option<usize> {
-        self.variables
-            .iter()
-            .position(|v| v.derivative_of == Some(x))
+        self.variables.iter().position(|v| v.derivative_of == Some(x))
     }
 
     /// Renders an expression with this model's names.
     pub fn show(&self, e: &Expr) -> String {
         let names = |i: usize| self.variables[i].name.clone();
         let functions = |i: usize| self.functions[i].name.clone();
-        crate::expr::Display {
-            expr: e,
-            names: &names,
-            functions: &functions,
-        }
-        .to_string()
+        crate::expr::Display { expr: e, names: &names, functions: &functions }.to_string()
     }
 }

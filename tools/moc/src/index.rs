@@ -64,10 +64,7 @@ struct Reduction<'m> {
 
 /// Whether variable `v` is a continuous Real the equations determine (a state or not).
 fn continuous_unknown(v: &Variable) -> bool {
-    v.ty == Type::Real
-        && v.variability == Variability::Continuous
-        && v.causality != Causality::Input
-        && v.role == Role::Declared
+    v.ty == Type::Real && v.variability == Variability::Continuous && v.causality != Causality::Input && v.role == Role::Declared
 }
 
 impl Reduction<'_> {
@@ -79,18 +76,9 @@ impl Reduction<'_> {
         self.model.equations[e].residual.variables()
     }
 
-    fn augment(
-        &mut self,
-        e: usize,
-        colored_e: &mut Vec<usize>,
-        colored_v: &mut HashSet<usize>,
-    ) -> bool {
+    fn augment(&mut self, e: usize, colored_e: &mut Vec<usize>, colored_v: &mut HashSet<usize>) -> bool {
         colored_e.push(e);
-        let vars: Vec<usize> = self
-            .variables_of(e)
-            .into_iter()
-            .filter(|&v| self.eligible(v))
-            .collect();
+        let vars: Vec<usize> = self.variables_of(e).into_iter().filter(|&v| self.eligible(v)).collect();
         if let Some(&v) = vars.iter().find(|v| !self.assign.contains_key(v)) {
             self.assign.insert(v, e);
             return true;
@@ -113,25 +101,10 @@ impl Reduction<'_> {
             return d;
         }
         let base = &self.model.variables[v];
-        let mut d = Variable::new(
-            format!("der({})", base.name),
-            Type::Real,
-            Variability::Continuous,
-            Causality::Local,
-            base.origin,
-        );
+        let mut d = Variable::new(format!("der({})", base.name), Type::Real, Variability::Continuous, Causality::Local, base.origin);
         d.derivative_of = Some(v);
-        d.unit = base.unit.as_ref().map(|u| {
-            if u == "1" {
-                "1/s".into()
-            } else {
-                format!("{u}/s")
-            }
-        });
-        if d.unit
-            .as_deref()
-            .is_some_and(|u| crate::units::parse(u).is_none())
-        {
+        d.unit = base.unit.as_ref().map(|u| if u == "1" { "1/s".into() } else { format!("{u}/s") });
+        if d.unit.as_deref().is_some_and(|u| crate::units::parse(u).is_none()) {
             d.unit = None;
         }
         self.model.variables.push(d);
@@ -149,11 +122,7 @@ impl Reduction<'_> {
         }
         self.differentiations += 1;
         let residual = self.model.equations[e].residual.clone();
-        let fail = |message: String| IndexError {
-            message,
-            equation: e,
-            singular: false,
-        };
+        let fail = |message: String| IndexError { message, equation: e, singular: false };
         let mut total = time_partial(&residual).map_err(|_| fail("the equation calls a user function, which moc cannot differentiate for the index reduction".into()))?;
         for v in residual.variables() {
             if !continuous_unknown(&self.model.variables[v]) {
@@ -203,14 +172,9 @@ impl Reduction<'_> {
                 for &v in &colored_v {
                     let dv = self.derivative_variable(v);
                     let owner = self.assign[&v];
-                    self.assign.insert(
-                        dv,
-                        self.derivative_of_equation[owner]
-                            .expect("the colored equations were differentiated"),
-                    );
+                    self.assign.insert(dv, self.derivative_of_equation[owner].expect("the colored equations were differentiated"));
                 }
-                e = self.derivative_of_equation[e]
-                    .expect("the colored equations were differentiated");
+                e = self.derivative_of_equation[e].expect("the colored equations were differentiated");
             }
         }
         Ok(())
@@ -229,9 +193,7 @@ impl Reduction<'_> {
     /// The dummy derivatives, level by level (see the module documentation).
     fn dummy_derivatives(&mut self) -> Result<Vec<usize>, IndexError> {
         let n = self.model.equations.len();
-        let mut level: Vec<usize> = (0..n)
-            .filter(|&e| self.derivative_of_equation[e].is_none() && self.integral_of[e].is_some())
-            .collect();
+        let mut level: Vec<usize> = (0..n).filter(|&e| self.derivative_of_equation[e].is_none() && self.integral_of[e].is_some()).collect();
         let mut candidates: Option<HashSet<usize>> = None;
         let mut dummies = Vec::new();
         while !level.is_empty() {
@@ -256,17 +218,8 @@ impl Reduction<'_> {
                 singular: true,
             })?;
             dummies.extend(chosen.iter().copied());
-            candidates = Some(
-                chosen
-                    .iter()
-                    .filter_map(|&d| self.model.variables[d].derivative_of)
-                    .collect(),
-            );
-            level = level
-                .iter()
-                .filter_map(|&e| self.integral_of[e])
-                .filter(|&e| self.integral_of[e].is_some())
-                .collect();
+            candidates = Some(chosen.iter().filter_map(|&d| self.model.variables[d].derivative_of).collect());
+            level = level.iter().filter_map(|&e| self.integral_of[e]).filter(|&e| self.integral_of[e].is_some()).collect();
         }
         Ok(dummies)
     }
@@ -276,19 +229,8 @@ impl Reduction<'_> {
 /// set the best in the order of `z`: variables are taken in that order and kept when the
 /// equations can still be matched to all kept ones (the greedy algorithm is optimal here, the
 /// matchable sets being a transversal matroid). The matched variables, or `None`.
-fn match_equations(
-    equations: &[usize],
-    z: &[usize],
-    vars: impl Fn(usize) -> Vec<usize>,
-) -> Option<Vec<usize>> {
-    let incident: Vec<Vec<usize>> = z
-        .iter()
-        .map(|&v| {
-            (0..equations.len())
-                .filter(|&i| vars(equations[i]).contains(&v))
-                .collect()
-        })
-        .collect();
+fn match_equations(equations: &[usize], z: &[usize], vars: impl Fn(usize) -> Vec<usize>) -> Option<Vec<usize>> {
+    let incident: Vec<Vec<usize>> = z.iter().map(|&v| (0..equations.len()).filter(|&i| vars(equations[i]).contains(&v)).collect()).collect();
     let mut owner = vec![usize::MAX; equations.len()]; // equation → index into z
     fn augment(j: usize, incident: &[Vec<usize>], owner: &mut [usize], seen: &mut [bool]) -> bool {
         for &i in &incident[j] {

@@ -30,11 +30,7 @@ pub fn value_references(sorted: &SortedModel) -> Vec<u32> {
     let mut next = [0u32; 3];
     let mut vrs = vec![0; variables.len()];
     for hidden in [false, true] {
-        for (i, v) in variables
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.is_hidden() == hidden)
-        {
+        for (i, v) in variables.iter().enumerate().filter(|(_, v)| v.is_hidden() == hidden) {
             let k = match v.ty {
                 Type::Real => 0,
                 Type::Integer => 1,
@@ -49,19 +45,8 @@ pub fn value_references(sorted: &SortedModel) -> Vec<u32> {
 
 /// The number of hidden variables of each type: the store's internal slots.
 fn internal_slots(sorted: &SortedModel) -> (usize, usize, usize) {
-    let hidden = |ty: Type| {
-        sorted
-            .model
-            .variables
-            .iter()
-            .filter(|v| v.is_hidden() && v.ty == ty)
-            .count()
-    };
-    (
-        hidden(Type::Real),
-        hidden(Type::Integer),
-        hidden(Type::Boolean),
-    )
+    let hidden = |ty: Type| sorted.model.variables.iter().filter(|v| v.is_hidden() && v.ty == ty).count();
+    (hidden(Type::Real), hidden(Type::Integer), hidden(Type::Boolean))
 }
 
 /// Why the interface cannot be built: the variable and what is wrong.
@@ -94,36 +79,19 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<Interface, Interfac
         let is_state = sorted.states.contains(&i);
         let calculated_parameter = sorted.calculated_parameters.contains(&i);
         let (causality, variability, initial) = match (v.variability, v.causality) {
-            (Variability::Constant, _) => (
-                rt::Causality::Local,
-                rt::Variability::Constant,
-                Some(rt::Initial::Exact),
-            ),
-            (Variability::Parameter, _) if calculated_parameter => (
-                rt::Causality::CalculatedParameter,
-                rt::Variability::Fixed,
-                Some(rt::Initial::Calculated),
-            ),
-            (Variability::Parameter, _) => (
-                rt::Causality::Parameter,
-                rt::Variability::Fixed,
-                Some(rt::Initial::Exact),
-            ),
+            (Variability::Constant, _) => (rt::Causality::Local, rt::Variability::Constant, Some(rt::Initial::Exact)),
+            (Variability::Parameter, _) if calculated_parameter => {
+                (rt::Causality::CalculatedParameter, rt::Variability::Fixed, Some(rt::Initial::Calculated))
+            }
+            (Variability::Parameter, _) => (rt::Causality::Parameter, rt::Variability::Fixed, Some(rt::Initial::Exact)),
             (var, Causality::Input) => (rt::Causality::Input, variability_of(var), None),
             (var, c) => {
-                let causality = if c == Causality::Output {
-                    rt::Causality::Output
-                } else {
-                    rt::Causality::Local
-                };
+                let causality = if c == Causality::Output { rt::Causality::Output } else { rt::Causality::Local };
                 let assigned = sorted.initial_assignments.iter().any(|(x, _)| *x == i);
                 // A state starts from its start value (0 when none is given) unless an initial
                 // equation or a start expression of parameters computes it: the host may set it.
-                let exact_state = is_state
-                    && !assigned
-                    && v.start.as_ref().is_none_or(|e| e.constant().is_some());
-                let guessed =
-                    !is_state && constant_value(&v.start).is_some() && newton_unknowns.contains(&i);
+                let exact_state = is_state && !assigned && v.start.as_ref().is_none_or(|e| e.constant().is_some());
+                let guessed = !is_state && constant_value(&v.start).is_some() && newton_unknowns.contains(&i);
                 let initial = if exact_state {
                     rt::Initial::Exact
                 } else if guessed {
@@ -135,21 +103,12 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<Interface, Interfac
             }
         };
         let value = match (v.variability, causality) {
-            (
-                Variability::Constant | Variability::Parameter,
-                rt::Causality::Parameter | rt::Causality::Local,
-            ) => {
+            (Variability::Constant | Variability::Parameter, rt::Causality::Parameter | rt::Causality::Local) => {
                 // Modelica: a parameter without a binding takes its start value (0 by default).
-                Some(
-                    constant_value(&v.binding)
-                        .or_else(|| constant_value(&v.start))
-                        .unwrap_or(0.0),
-                )
+                Some(constant_value(&v.binding).or_else(|| constant_value(&v.start)).unwrap_or(0.0))
             }
             (_, rt::Causality::Input) => Some(constant_value(&v.start).unwrap_or(0.0)),
-            _ if matches!(initial, Some(rt::Initial::Exact | rt::Initial::Approx)) => {
-                Some(constant_value(&v.start).unwrap_or(0.0))
-            }
+            _ if matches!(initial, Some(rt::Initial::Exact | rt::Initial::Approx)) => Some(constant_value(&v.start).unwrap_or(0.0)),
             _ => None,
         };
         let start = match (v.ty, value) {
@@ -167,13 +126,7 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<Interface, Interfac
                             message: format!("unit \"{u}\" of \"{}\" is not an SI unit expression moc understands", v.name),
                         })?;
                         if !units.iter().any(|x| x.name == *u) {
-                            units.push(owned::Unit {
-                                name: u.clone(),
-                                exponents: si.exponents,
-                                factor: si.factor,
-                                offset: 0.0,
-                                display_units: Vec::new(),
-                            });
+                            units.push(owned::Unit { name: u.clone(), exponents: si.exponents, factor: si.factor, offset: 0.0, display_units: Vec::new() });
                         }
                         Some(u.clone())
                     }
@@ -183,16 +136,9 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<Interface, Interfac
                 let display_unit = match (&unit, display_factor(v)) {
                     (Some(u), Some(factor)) => {
                         let name = v.display_unit.clone().unwrap_or_default();
-                        let unit = units
-                            .iter_mut()
-                            .find(|x| x.name == *u)
-                            .expect("the unit was declared above");
+                        let unit = units.iter_mut().find(|x| x.name == *u).expect("the unit was declared above");
                         if !unit.display_units.iter().any(|d| d.name == name) {
-                            unit.display_units.push(owned::DisplayUnit {
-                                name: name.clone(),
-                                factor,
-                                offset: 0.0,
-                            });
+                            unit.display_units.push(owned::DisplayUnit { name: name.clone(), factor, offset: 0.0 });
                         }
                         Some(name)
                     }
@@ -207,10 +153,7 @@ pub fn interface(sorted: &SortedModel, guid: &str) -> Result<Interface, Interfac
                     derivative_of: v.derivative_of.map(|x| vrs[x]),
                 }
             }
-            Type::Integer => owned::Type::Integer {
-                min: v.min.map(|x| x as i32),
-                max: v.max.map(|x| x as i32),
-            },
+            Type::Integer => owned::Type::Integer { min: v.min.map(|x| x as i32), max: v.max.map(|x| x as i32) },
             Type::Boolean => owned::Type::Boolean,
         };
         variables.push(owned::Variable {
@@ -271,11 +214,7 @@ fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> Vec<owned::Dependency> {
         if e.has_time() {
             K::Dependent
         } else {
-            e.variables()
-                .into_iter()
-                .map(kind_of_variable)
-                .max()
-                .unwrap_or(K::Constant)
+            e.variables().into_iter().map(kind_of_variable).max().unwrap_or(K::Constant)
         }
     };
     let mut on: Vec<BTreeMap<usize, K>> = vec![BTreeMap::new(); model.variables.len()];
@@ -307,27 +246,16 @@ fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> Vec<owned::Dependency> {
                 }
                 on[*variable] = map;
             }
-            crate::analysis::Solution::Linear {
-                unknowns,
-                matrix,
-                rhs,
-            } => {
-                let expressions: Vec<&crate::expr::Expr> =
-                    matrix.iter().flatten().chain(rhs.iter()).collect();
+            crate::analysis::Solution::Linear { unknowns, matrix, rhs } => {
+                let expressions: Vec<&crate::expr::Expr> = matrix.iter().flatten().chain(rhs.iter()).collect();
                 implicit_block(&mut on, unknowns, &expressions);
             }
-            crate::analysis::Solution::Nonlinear {
-                unknowns,
-                residuals,
-                ..
-            } => {
+            crate::analysis::Solution::Nonlinear { unknowns, residuals, .. } => {
                 implicit_block(&mut on, unknowns, &residuals.iter().collect::<Vec<_>>());
             }
         }
     }
-    let listed = model.variables.iter().enumerate().filter(|(_, v)| {
-        v.ty == Type::Real && (v.causality == Causality::Output || v.derivative_of.is_some())
-    });
+    let listed = model.variables.iter().enumerate().filter(|(_, v)| v.ty == Type::Real && (v.causality == Causality::Output || v.derivative_of.is_some()));
     listed
         .map(|(i, _)| owned::Dependency {
             unknown: vrs[i],
@@ -341,11 +269,7 @@ fn dependencies(sorted: &SortedModel, vrs: &[u32]) -> Vec<owned::Dependency> {
 
 /// The unknowns of a linear or non-linear block depend on everything its equations use, with
 /// kind `dependent`.
-fn implicit_block(
-    on: &mut [std::collections::BTreeMap<usize, rt::DependencyKind>],
-    unknowns: &[usize],
-    expressions: &[&crate::expr::Expr],
-) {
+fn implicit_block(on: &mut [std::collections::BTreeMap<usize, rt::DependencyKind>], unknowns: &[usize], expressions: &[&crate::expr::Expr]) {
     let mut set = std::collections::BTreeMap::new();
     for e in expressions {
         for w in e.variables() {
@@ -376,11 +300,8 @@ fn unit_factors(v: &crate::flat::Variable) -> Option<(f64, f64)> {
     let unit = crate::units::parse(v.unit.as_deref().filter(|u| !u.is_empty())?)?;
     let display = crate::units::parse(v.display_unit.as_deref().filter(|u| !u.is_empty())?)?;
     let usable = |f: f64| f.is_finite() && f > 0.0;
-    (unit.exponents == display.exponents
-        && unit.factor != display.factor
-        && usable(unit.factor)
-        && usable(display.factor))
-    .then_some((unit.factor, display.factor))
+    (unit.exponents == display.exponents && unit.factor != display.factor && usable(unit.factor) && usable(display.factor))
+        .then_some((unit.factor, display.factor))
 }
 
 /// The factor from a Real's unit to its display unit (`value_display = factor · value`).
@@ -400,17 +321,7 @@ pub fn inferred_nominal(v: &crate::flat::Variable) -> Option<f64> {
 /// character `_`, quotes dropped, `_` first where a digit would start it. The `modelName` keeps
 /// the Modelica spelling.
 pub fn model_identifier(name: &str) -> String {
-    let mut id: String = name
-        .chars()
-        .filter(|&c| c != '\'')
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
+    let mut id: String = name.chars().filter(|&c| c != '\'').map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     if id.is_empty() || id.starts_with(|c: char| c.is_ascii_digit()) {
         id.insert(0, '_');
     }

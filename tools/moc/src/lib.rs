@@ -51,14 +51,10 @@ pub const LIBRARY: &str = include_str!("../library/Modelica.mo");
 /// The text moc compiles for `file`: its own, and the library after it when the file names
 /// `Modelica` without defining it. Spans in the file keep their places; the library's come
 /// after the file's end (see [`library_note`]).
-fn with_library(
-    file: &SourceFile,
-    definition: &syntax::ast::StoredDefinition,
-) -> Option<SourceFile> {
+fn with_library(file: &SourceFile, definition: &syntax::ast::StoredDefinition) -> Option<SourceFile> {
     let defines = definition.classes.iter().any(|c| c.name.text == "Modelica");
     let names = file.text.contains("Modelica.");
-    (names && !defines)
-        .then(|| SourceFile::new(file.path.clone(), format!("{}\n{LIBRARY}", file.text)))
+    (names && !defines).then(|| SourceFile::new(file.path.clone(), format!("{}\n{LIBRARY}", file.text)))
 }
 
 /// A diagnostic that points into the library, rewritten to say so: it is rendered against the
@@ -74,10 +70,7 @@ fn library_note(d: Diagnostic, file: &SourceFile, combined: &SourceFile) -> Diag
     debug_assert!(combined.text.len() > file.text.len());
     let mut moved = d;
     moved.span = Span::default();
-    moved.with_note(format!(
-        "in moc's Modelica library, line {}: {line}",
-        at.line
-    ))
+    moved.with_note(format!("in moc's Modelica library, line {}: {line}", at.line))
 }
 
 /// The dotted name of the class `flatten` compiles when none is named: the file's last class,
@@ -87,18 +80,9 @@ fn default_model(definition: &syntax::ast::StoredDefinition) -> Option<String> {
     let mut class = definition.classes.last()?;
     let mut name = class.name.text.clone();
     while class.kind == ClassKind::Package {
-        let ClassBody::Long { elements, .. } = &class.body else {
-            break;
-        };
+        let ClassBody::Long { elements, .. } = &class.body else { break };
         let Some(inner) = elements.iter().rev().find_map(|e| match e {
-            Element::Class(c)
-                if matches!(
-                    c.kind,
-                    ClassKind::Model | ClassKind::Block | ClassKind::Package
-                ) =>
-            {
-                Some(c)
-            }
+            Element::Class(c) if matches!(c.kind, ClassKind::Model | ClassKind::Block | ClassKind::Package) => Some(c),
             _ => None,
         }) else {
             break;
@@ -115,10 +99,7 @@ pub fn flat(file: &SourceFile, model: Option<&str>) -> Result<flat::FlatModel, D
 }
 
 /// [`flat`], and the source it read: `file` with the library after it, where it is used.
-fn flat_with_library(
-    file: &SourceFile,
-    model: Option<&str>,
-) -> Result<(flat::FlatModel, SourceFile), Diagnostic> {
+fn flat_with_library(file: &SourceFile, model: Option<&str>) -> Result<(flat::FlatModel, SourceFile), Diagnostic> {
     let definition = syntax::parse(file)?;
     let Some(combined) = with_library(file, &definition) else {
         rules::check(&definition)?;
@@ -126,13 +107,10 @@ fn flat_with_library(
     };
     // The compiled class is the file's, never the library's: its last class, or inside a
     // package the package's last model or block (as flatten chooses without the library).
-    let model = model
-        .map(str::to_owned)
-        .or_else(|| default_model(&definition));
+    let model = model.map(str::to_owned).or_else(|| default_model(&definition));
     let all = syntax::parse(&combined).map_err(|d| library_note(d, file, &combined))?;
     rules::check(&all).map_err(|d| library_note(d, file, &combined))?;
-    let flat =
-        flatten::flatten(&all, model.as_deref()).map_err(|d| library_note(d, file, &combined))?;
+    let flat = flatten::flatten(&all, model.as_deref()).map_err(|d| library_note(d, file, &combined))?;
     Ok((flat, combined))
 }
 
@@ -142,17 +120,10 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
     let (flat, combined) = flat_with_library(file, model)?;
     let file = &combined;
     let mut sorted = analysis::analyse(flat).map_err(|e| {
-        let mut d = Diagnostic::error(
-            e.message,
-            e.origins.first().copied().map(span).unwrap_or_default(),
-        );
+        let mut d = Diagnostic::error(e.message, e.origins.first().copied().map(span).unwrap_or_default());
         for other in e.origins.iter().skip(1).take(5) {
             let l = file.location(span(*other).start);
-            d = d.with_note(format!(
-                "also the equation at {}:{}",
-                file.path.display(),
-                l
-            ));
+            d = d.with_note(format!("also the equation at {}:{}", file.path.display(), l));
         }
         library_note(d, user, file)
     })?;
@@ -164,52 +135,27 @@ pub fn compile(file: &SourceFile, model: Option<&str>) -> Result<Compiled, Diagn
             [one] => Some(format!("the equation at {}", site(file, *one))),
             many => {
                 let shown: Vec<String> = many.iter().take(4).map(|&o| site(file, o)).collect();
-                let more = if many.len() > 4 {
-                    format!("; and {} more", many.len() - 4)
-                } else {
-                    String::new()
-                };
-                Some(format!(
-                    "the {} equations of one algebraic loop, at {}{more}",
-                    many.len(),
-                    shown.join("; ")
-                ))
+                let more = if many.len() > 4 { format!("; and {} more", many.len() - 4) } else { String::new() };
+                Some(format!("the {} equations of one algebraic loop, at {}{more}", many.len(), shown.join("; ")))
             }
         })
         .collect();
-    sorted.assertion_sites = sorted
-        .model
-        .assertions
-        .iter()
-        .map(|a| format!("{}:{}", file.path.display(), file.location(a.origin.start)))
-        .collect();
+    sorted.assertion_sites = sorted.model.assertions.iter().map(|a| format!("{}:{}", file.path.display(), file.location(a.origin.start))).collect();
     let interface_error = |e: interface::InterfaceError, sorted: &analysis::SortedModel| {
-        library_note(
-            Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin)),
-            user,
-            file,
-        )
+        library_note(Diagnostic::error(e.message, span(sorted.model.variables[e.variable].origin)), user, file)
     };
     // The GUID is a hash of the generated code, which contains the GUID: generate once with a
     // placeholder, hash, generate again.
-    let mut info = interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}")
-        .map_err(|e| interface_error(e, &sorted))?;
+    let mut info = interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}").map_err(|e| interface_error(e, &sorted))?;
     info.guid = build::guid_of(&codegen::generate(&sorted, &info));
     let source = codegen::generate(&sorted, &info);
-    Ok(Compiled {
-        sorted,
-        info,
-        source,
-    })
+    Ok(Compiled { sorted, info, source })
 }
 
 /// `file:line:column: equation` of an equation, its text on one line (at most 120 characters).
 fn site(file: &SourceFile, origin: flat::Origin) -> String {
     let at = file.location(origin.start);
-    let text = file
-        .text
-        .get(origin.start as usize..origin.end as usize)
-        .unwrap_or("");
+    let text = file.text.get(origin.start as usize..origin.end as usize).unwrap_or("");
     let mut text = text.split_whitespace().collect::<Vec<_>>().join(" ");
     if text.chars().count() > 120 {
         text = text.chars().take(117).collect::<String>() + "...";
@@ -219,32 +165,15 @@ fn site(file: &SourceFile, origin: flat::Origin) -> String {
 
 /// Compiles `file` to `<out_dir>/<modelIdentifier>.fmu` for this machine's platform, quietly,
 /// in the cache the environment names ([`build::Cache::locate`]).
-pub fn build_fmu(
-    file: &SourceFile,
-    model: Option<&str>,
-    out_dir: &Path,
-) -> Result<std::path::PathBuf, String> {
+pub fn build_fmu(file: &SourceFile, model: Option<&str>, out_dir: &Path) -> Result<std::path::PathBuf, String> {
     build_fmu_for(file, model, out_dir, &build::default_platforms())
 }
 
 /// [`build_fmu`] with binaries for each of `platforms`.
-pub fn build_fmu_for(
-    file: &SourceFile,
-    model: Option<&str>,
-    out_dir: &Path,
-    platforms: &[fmu_package::Platform],
-) -> Result<std::path::PathBuf, String> {
+pub fn build_fmu_for(file: &SourceFile, model: Option<&str>, out_dir: &Path, platforms: &[fmu_package::Platform]) -> Result<std::path::PathBuf, String> {
     let compiled = compile(file, model).map_err(|d| d.render(file))?;
     let cache = build::Cache::locate().map_err(|e| e.to_string())?;
-    build::build(
-        &compiled.info,
-        &compiled.source,
-        out_dir,
-        &cache,
-        platforms,
-        build::Progress::Quiet,
-    )
-    .map_err(|e| e.to_string())
+    build::build(&compiled.info, &compiled.source, out_dir, &cache, platforms, build::Progress::Quiet).map_err(|e| e.to_string())
 }
 
 /// The flat model as text: variables with their attributes, then the equations.
@@ -267,22 +196,9 @@ pub fn flat_text(model: &flat::FlatModel) -> String {
                 attributes.push(format!("{name} = {x}"));
             }
         }
-        let binding = v
-            .binding
-            .as_ref()
-            .map(|b| format!(" = {}", model.show(b)))
-            .unwrap_or_default();
-        let attributes = if attributes.is_empty() {
-            String::new()
-        } else {
-            format!("({})", attributes.join(", "))
-        };
-        writeln!(
-            out,
-            "  {:?} {:?} {:?} {}{attributes}{binding};",
-            v.variability, v.causality, v.ty, v.name
-        )
-        .unwrap();
+        let binding = v.binding.as_ref().map(|b| format!(" = {}", model.show(b))).unwrap_or_default();
+        let attributes = if attributes.is_empty() { String::new() } else { format!("({})", attributes.join(", ")) };
+        writeln!(out, "  {:?} {:?} {:?} {}{attributes}{binding};", v.variability, v.causality, v.ty, v.name).unwrap();
     }
     if !model.initial_equations.is_empty() {
         out.push_str("initial equation\n");

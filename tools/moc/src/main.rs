@@ -11,11 +11,7 @@ use clap::{Parser, Subcommand};
 use moc::syntax::SourceFile;
 
 #[derive(Parser)]
-#[command(
-    name = "moc",
-    version,
-    about = "Compile Modelica models to FMI 2.0 Co-Simulation FMUs"
-)]
+#[command(name = "moc", version, about = "Compile Modelica models to FMI 2.0 Co-Simulation FMUs")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -57,46 +53,25 @@ enum Command {
 }
 
 fn read(path: &PathBuf) -> Result<SourceFile, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("error: cannot read {}: {e}", path.display()))?;
     Ok(SourceFile::new(path.clone(), text))
 }
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Build {
-            file,
-            model,
-            output,
-            quiet,
-            mut platform,
-        } => {
+        Command::Build { file, model, output, quiet, mut platform } => {
             let source = read(&file)?;
-            let compiled =
-                moc::compile(&source, model.as_deref()).map_err(|d| d.render(&source))?;
-            let target = output.unwrap_or_else(|| {
-                PathBuf::from(format!("{}.fmu", compiled.info.model_identifier))
-            });
+            let compiled = moc::compile(&source, model.as_deref()).map_err(|d| d.render(&source))?;
+            let target = output.unwrap_or_else(|| PathBuf::from(format!("{}.fmu", compiled.info.model_identifier)));
             let cache = moc::build::Cache::locate().map_err(|e| format!("error: {e}"))?;
-            let progress = if quiet {
-                moc::build::Progress::Quiet
-            } else {
-                moc::build::Progress::Shown
-            };
+            let progress = if quiet { moc::build::Progress::Quiet } else { moc::build::Progress::Shown };
             if platform.is_empty() {
                 platform = moc::build::default_platforms();
             }
             platform.sort();
             platform.dedup();
             let dir = tempfile_dir(&target)?;
-            let built = moc::build::build(
-                &compiled.info,
-                &compiled.source,
-                &dir,
-                &cache,
-                &platform,
-                progress,
-            );
+            let built = moc::build::build(&compiled.info, &compiled.source, &dir, &cache, &platform, progress);
             let built = built.map_err(|e| {
                 let _ = std::fs::remove_dir_all(&dir);
                 format!("error: {e}")
@@ -110,8 +85,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Check { file, model } => {
             let source = read(&file)?;
-            let compiled =
-                moc::compile(&source, model.as_deref()).map_err(|d| d.render(&source))?;
+            let compiled = moc::compile(&source, model.as_deref()).map_err(|d| d.render(&source))?;
             let (states, algebraic, blocks, largest) = compiled.sorted.statistics();
             println!("model {}: {states} states, {algebraic} algebraic variables, {blocks} blocks, largest algebraic loop: {}",
                 compiled.sorted.model.name, if largest == 0 { "none".to_owned() } else { format!("{largest} equations") });
@@ -128,10 +102,7 @@ fn run(cli: Cli) -> Result<(), String> {
 
 /// A fresh folder beside the output to package into.
 fn tempfile_dir(target: &std::path::Path) -> Result<PathBuf, String> {
-    let parent = target
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
+    let parent = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     let dir = parent.join(format!(".moc-build-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| format!("error: {}: {e}", dir.display()))?;
     Ok(dir)

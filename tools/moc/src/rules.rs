@@ -18,9 +18,7 @@
 
 use std::collections::HashSet;
 
-use crate::syntax::ast::{
-    ClassBody, ClassDef, ClassKind, Element, Ident, StoredDefinition, Visibility,
-};
+use crate::syntax::ast::{ClassBody, ClassDef, ClassKind, Element, Ident, StoredDefinition, Visibility};
 use crate::syntax::Diagnostic;
 
 /// The names of the predefined types (§4.8).
@@ -47,22 +45,12 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
     if let ClassBody::Enumeration { literals, .. } = &c.body {
         return enumeration(literals);
     }
-    let ClassBody::Long {
-        elements,
-        equations,
-        initial_equations,
-        algorithms,
-        initial_algorithms,
-        ..
-    } = &c.body
-    else {
+    let ClassBody::Long { elements, equations, initial_equations, algorithms, initial_algorithms, .. } = &c.body else {
         return Ok(());
     };
     if matches!(c.kind, ClassKind::Record | ClassKind::Connector) {
         let kind = c.kind.keyword();
-        let section = |what: &str, span| {
-            Err(Diagnostic::error(format!("a {kind} has no {what} (Modelica specification, section 4.6: a {kind}'s components are its only content)"), span))
-        };
+        let section = |what: &str, span| Err(Diagnostic::error(format!("a {kind} has no {what} (Modelica specification, section 4.6: a {kind}'s components are its only content)"), span));
         if let Some(e) = equations.first() {
             return section("equation section", e.span());
         }
@@ -99,26 +87,14 @@ fn class(c: &ClassDef) -> Result<(), Diagnostic> {
                 class(inner)?;
                 (&inner.name, inner.visibility, "class")
             }
-            Element::Extends {
-                visibility, base, ..
-            } => {
-                if matches!(c.kind, ClassKind::Record | ClassKind::Connector)
-                    && *visibility == Visibility::Protected
-                {
-                    return Err(Diagnostic::error(
-                        format!(
-                            "a {} has no protected section (Modelica specification, section 4.6)",
-                            c.kind.keyword()
-                        ),
-                        base.span,
-                    ));
+            Element::Extends { visibility, base, .. } => {
+                if matches!(c.kind, ClassKind::Record | ClassKind::Connector) && *visibility == Visibility::Protected {
+                    return Err(Diagnostic::error(format!("a {} has no protected section (Modelica specification, section 4.6)", c.kind.keyword()), base.span));
                 }
                 continue;
             }
         };
-        if matches!(c.kind, ClassKind::Record | ClassKind::Connector)
-            && visibility == Visibility::Protected
-        {
+        if matches!(c.kind, ClassKind::Record | ClassKind::Connector) && visibility == Visibility::Protected {
             let class_kind = c.kind.keyword();
             return Err(Diagnostic::error(format!("the {class_kind} {kind} `{}` is protected, but a {class_kind} has no protected section (Modelica specification, section 4.6)", name.text), name.span));
         }
@@ -140,13 +116,7 @@ fn enumeration(literals: &[(Ident, Option<String>)]) -> Result<(), Diagnostic> {
             return Err(Diagnostic::error(format!("`{}` names an attribute of the enumeration type and cannot be one of its literals (Modelica specification, section 4.9.5)", literal.text), literal.span));
         }
         if !seen.insert(literal.text.as_str()) {
-            return Err(Diagnostic::error(
-                format!(
-                    "the enumeration has two literals `{}` (Modelica specification, section 4.9.5)",
-                    literal.text
-                ),
-                literal.span,
-            ));
+            return Err(Diagnostic::error(format!("the enumeration has two literals `{}` (Modelica specification, section 4.9.5)", literal.text), literal.span));
         }
     }
     Ok(())

@@ -38,10 +38,7 @@ pub fn differentiate(e: &Expr, v: usize) -> Result<Expr, NotDifferentiable> {
         E::Neg(a) => Expr::neg(d(a)?),
         E::Add(a, b) => Expr::add(d(a)?, d(b)?),
         E::Sub(a, b) => Expr::sub(d(a)?, d(b)?),
-        E::Mul(a, b) => Expr::add(
-            Expr::mul(d(a)?, (**b).clone()),
-            Expr::mul((**a).clone(), d(b)?),
-        ),
+        E::Mul(a, b) => Expr::add(Expr::mul(d(a)?, (**b).clone()), Expr::mul((**a).clone(), d(b)?)),
         E::Div(a, b) => {
             let (a, b) = (&**a, &**b);
             if !b.contains(v) {
@@ -57,10 +54,7 @@ pub fn differentiate(e: &Expr, v: usize) -> Result<Expr, NotDifferentiable> {
             let (a, b) = (&**a, &**b);
             if !b.contains(v) {
                 // d(a^b) = b·a^(b−1)·a'
-                Expr::mul(
-                    Expr::mul(b.clone(), Expr::pow(a.clone(), Expr::sub(b.clone(), one()))),
-                    d(a)?,
-                )
+                Expr::mul(Expr::mul(b.clone(), Expr::pow(a.clone(), Expr::sub(b.clone(), one()))), d(a)?)
             } else {
                 // d(a^b) = a^b·(b'·ln a + b·a'/a)
                 Expr::mul(
@@ -112,22 +106,14 @@ fn builtin_derivative(f: Builtin, args: &[Expr], v: usize) -> Result<Expr, NotDi
         Min | Max => {
             let b = args[1].clone();
             let db = differentiate(&b, v)?;
-            let relation = if f == Min {
-                crate::expr::Relation::Less
-            } else {
-                crate::expr::Relation::Greater
-            };
+            let relation = if f == Min { crate::expr::Relation::Less } else { crate::expr::Relation::Greater };
             Expr::if_then_else(Expr::Compare(relation, Box::new(a), Box::new(b)), da, db)
         }
         Mod | Rem => {
             let b = args[1].clone();
             let db = differentiate(&b, v)?;
             let quotient = if f == Mod { Floor } else { Div };
-            let q = if quotient == Floor {
-                call(Floor, Expr::div(a, b))
-            } else {
-                Expr::call(Div, vec![a, b])
-            };
+            let q = if quotient == Floor { call(Floor, Expr::div(a, b)) } else { Expr::call(Div, vec![a, b]) };
             Expr::sub(da, Expr::mul(q, db))
         }
     })
@@ -155,9 +141,7 @@ pub fn time_partial(e: &Expr) -> Result<Expr, NotDifferentiable> {
             E::Or(a, b) => E::Or(f(a), f(b)),
             E::If(c, a, b) => E::If(f(c), f(a), f(b)),
             E::Call(g, args) => E::Call(*g, args.iter().map(with_time_as_variable).collect()),
-            E::Function(g, args) => {
-                E::Function(*g, args.iter().map(with_time_as_variable).collect())
-            }
+            E::Function(g, args) => E::Function(*g, args.iter().map(with_time_as_variable).collect()),
         }
     }
     let d = differentiate(&with_time_as_variable(e), TIME)?;
@@ -220,15 +204,7 @@ mod tests {
             c(Max, vec![x(), Expr::mul(y(), Const(0.5))]),
             c(Mod, vec![Expr::mul(x(), Const(3.0)), Const(0.7)]),
             c(Rem, vec![Expr::mul(x(), Const(3.0)), Const(0.7)]),
-            Expr::if_then_else(
-                Expr::Compare(
-                    crate::expr::Relation::Less,
-                    Box::new(x()),
-                    Box::new(Const(1.0)),
-                ),
-                Expr::mul(x(), x()),
-                x(),
-            ),
+            Expr::if_then_else(Expr::Compare(crate::expr::Relation::Less, Box::new(x()), Box::new(Const(1.0))), Expr::mul(x(), x()), x()),
         ];
         for e in &cases {
             let d = differentiate(e, 0).unwrap();
@@ -236,10 +212,7 @@ mod tests {
                 let h = 1e-6;
                 let numeric = (value(e, px + h, py) - value(e, px - h, py)) / (2.0 * h);
                 let symbolic = value(&d, px, py);
-                assert!(
-                    (numeric - symbolic).abs() < 1e-5 * symbolic.abs().max(1.0),
-                    "{e:?} at {px}: {symbolic} vs {numeric}"
-                );
+                assert!((numeric - symbolic).abs() < 1e-5 * symbolic.abs().max(1.0), "{e:?} at {px}: {symbolic} vs {numeric}");
             }
         }
     }
@@ -247,18 +220,12 @@ mod tests {
     #[test]
     fn solves_linear_occurrences_and_refuses_non_linear_ones() {
         // 3·x + y·x − 4 = 0  →  x = 4 / (3 + y)
-        let r = Expr::sub(
-            Expr::add(Expr::mul(Const(3.0), x()), Expr::mul(y(), x())),
-            Const(4.0),
-        );
+        let r = Expr::sub(Expr::add(Expr::mul(Const(3.0), x()), Expr::mul(y(), x())), Const(4.0));
         let s = solve_linear(&r, 0).unwrap();
         assert!((value(&s, 0.0, 1.0) - 1.0).abs() < 1e-15);
         assert!(solve_linear(&Expr::sub(Expr::mul(x(), x()), Const(4.0)), 0).is_none());
         assert!(solve_linear(&Expr::sub(Expr::call(Builtin::Sin, vec![x()]), y()), 0).is_none());
-        assert!(
-            solve_linear(&Expr::sub(y(), Const(1.0)), 0).is_none(),
-            "x does not occur"
-        );
+        assert!(solve_linear(&Expr::sub(y(), Const(1.0)), 0).is_none(), "x does not occur");
         assert!(solve_linear(&Expr::Function(0, vec![x()]), 0).is_none());
     }
 
@@ -267,9 +234,6 @@ mod tests {
         assert_eq!(Expr::add(Const(2.0), Const(3.0)), Const(5.0));
         assert_eq!(Expr::mul(Const(0.0), x()), Const(0.0));
         assert_eq!(Expr::mul(Const(1.0), x()), x());
-        assert_eq!(
-            differentiate(&Expr::mul(Const(5.0), y()), 0).unwrap(),
-            Const(0.0)
-        );
+        assert_eq!(differentiate(&Expr::mul(Const(5.0), y()), 0).unwrap(), Const(0.0));
     }
 }

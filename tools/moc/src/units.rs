@@ -16,11 +16,7 @@ const SYMBOLS: &[(&str, [i32; 8], f64)] = &[
     ("mol", [0, 0, 0, 0, 0, 1, 0, 0], 1.0),
     ("cd", [0, 0, 0, 0, 0, 0, 1, 0], 1.0),
     ("rad", [0, 0, 0, 0, 0, 0, 0, 1], 1.0),
-    (
-        "deg",
-        [0, 0, 0, 0, 0, 0, 0, 1],
-        std::f64::consts::PI / 180.0,
-    ),
+    ("deg", [0, 0, 0, 0, 0, 0, 0, 1], std::f64::consts::PI / 180.0),
     ("N", [1, 1, -2, 0, 0, 0, 0, 0], 1.0),
     ("J", [1, 2, -2, 0, 0, 0, 0, 0], 1.0),
     ("W", [1, 2, -3, 0, 0, 0, 0, 0], 1.0),
@@ -35,25 +31,11 @@ const SYMBOLS: &[(&str, [i32; 8], f64)] = &[
     ("l", [0, 3, 0, 0, 0, 0, 0, 0], 1e-3),
     ("min", [0, 0, 1, 0, 0, 0, 0, 0], 60.0),
     ("h", [0, 0, 1, 0, 0, 0, 0, 0], 3600.0),
-    (
-        "rpm",
-        [0, 0, -1, 0, 0, 0, 0, 1],
-        std::f64::consts::PI / 30.0,
-    ),
+    ("rpm", [0, 0, -1, 0, 0, 0, 0, 1], std::f64::consts::PI / 30.0),
 ];
 
 const PREFIXES: &[(&str, f64)] = &[
-    ("G", 1e9),
-    ("M", 1e6),
-    ("k", 1e3),
-    ("h", 1e2),
-    ("da", 1e1),
-    ("d", 1e-1),
-    ("c", 1e-2),
-    ("m", 1e-3),
-    ("u", 1e-6),
-    ("n", 1e-9),
-    ("p", 1e-12),
+    ("G", 1e9), ("M", 1e6), ("k", 1e3), ("h", 1e2), ("da", 1e1), ("d", 1e-1), ("c", 1e-2), ("m", 1e-3), ("u", 1e-6), ("n", 1e-9), ("p", 1e-12),
 ];
 
 /// A unit in SI base units: `value_SI = factor · value`.
@@ -64,53 +46,28 @@ pub struct SiUnit {
 }
 
 fn factor(text: &str) -> Option<SiUnit> {
-    let split = text
-        .find(|c: char| c.is_ascii_digit() || c == '-')
-        .unwrap_or(text.len());
+    let split = text.find(|c: char| c.is_ascii_digit() || c == '-').unwrap_or(text.len());
     let (symbol, power) = text.split_at(split);
-    let power: i32 = if power.is_empty() {
-        1
-    } else {
-        power.parse().ok()?
-    };
-    let base = |s: &str| {
-        SYMBOLS
-            .iter()
-            .find(|(name, _, _)| *name == s)
-            .map(|&(_, e, f)| (e, f))
-    };
+    let power: i32 = if power.is_empty() { 1 } else { power.parse().ok()? };
+    let base = |s: &str| SYMBOLS.iter().find(|(name, _, _)| *name == s).map(|&(_, e, f)| (e, f));
     // An exact symbol wins over a prefix reading ("min" is minutes, "m" is metre).
     let (exponents, scale) = base(symbol).or_else(|| {
-        PREFIXES.iter().find_map(|&(p, f)| {
-            symbol
-                .strip_prefix(p)
-                .and_then(base)
-                .map(|(e, g)| (e, f * g))
-        })
+        PREFIXES.iter().find_map(|&(p, f)| symbol.strip_prefix(p).and_then(base).map(|(e, g)| (e, f * g)))
     })?;
-    Some(SiUnit {
-        exponents: exponents.map(|x| x * power),
-        factor: scale.powi(power),
-    })
+    Some(SiUnit { exponents: exponents.map(|x| x * power), factor: scale.powi(power) })
 }
 
 /// Parses a unit string; `None` when it is not one this grammar knows.
 pub fn parse(text: &str) -> Option<SiUnit> {
     let text = text.trim();
     if text == "1" || text.is_empty() {
-        return Some(SiUnit {
-            exponents: [0; 8],
-            factor: 1.0,
-        });
+        return Some(SiUnit { exponents: [0; 8], factor: 1.0 });
     }
     let (numerator, denominator) = match text.split_once('/') {
         Some((n, d)) => (n, Some(d)),
         None => (text, None),
     };
-    let mut unit = SiUnit {
-        exponents: [0; 8],
-        factor: 1.0,
-    };
+    let mut unit = SiUnit { exponents: [0; 8], factor: 1.0 };
     let mut apply = |part: &str, sign: i32| -> Option<()> {
         if part == "1" {
             return Some(());

@@ -30,12 +30,7 @@ fn a_violated_assertion_fails_the_step_with_fmi2error() {
             Ok(()) => {}
             Err(e) => {
                 assert_eq!(e.status(), Some(fmi_import::Status::Error), "{e}");
-                assert!(
-                    e.to_string().contains(
-                        "the assertion at Asserted.mo:6:3 is violated: x has passed its limit"
-                    ),
-                    "{e}"
-                );
+                assert!(e.to_string().contains("the assertion at Asserted.mo:6:3 is violated: x has passed its limit"), "{e}");
                 failed_at = Some(t + h);
                 break;
             }
@@ -67,10 +62,7 @@ fn an_assertion_in_an_if_equation_holds_where_its_branch_is_taken() {
     let text = "model Guarded\n  Real x = 2 * time;\nequation\n  if time > 0.5 then\n    assert(x < 0.5, \"x too large late\");\n  else\n    assert(x < 1.5, \"x too large early\");\n  end if;\nend Guarded;\n";
     let file = SourceFile::new("Guarded.mo", text.to_owned());
     let out = tempfile::tempdir().unwrap();
-    let fmu = fmi_import::Fmu::open(
-        moc::build_fmu(&file, None, out.path()).unwrap_or_else(|e| panic!("{e}")),
-    )
-    .unwrap();
+    let fmu = fmi_import::Fmu::open(moc::build_fmu(&file, None, out.path()).unwrap_or_else(|e| panic!("{e}"))).unwrap();
     let mut instance = fmu.instantiate("guarded", false).unwrap();
     instance.setup_experiment(None, 0.0, None).unwrap();
     instance.enter_initialization_mode().unwrap();

@@ -3,9 +3,9 @@
 //! spring–damper built from its parts (outside connectors), and of signal blocks with causal
 //! connectors, each against an independent solution.
 
-use common::linear;
 use fmi_import::{Fmu, Instance};
 use fmu_runtime::nalgebra::{DMatrix, DVector};
+use common::linear;
 use moc::syntax::SourceFile;
 
 mod common;
@@ -13,11 +13,7 @@ mod common;
 /// The package, then the model `text`, compiled and opened.
 fn build(name: &str, text: &str) -> Fmu {
     let package = std::fs::read_to_string(common::fixture("connectors/Mech.mo")).unwrap();
-    common::compile(
-        &SourceFile::new(format!("{name}.mo"), format!("{package}{text}")),
-        Some(name),
-        "moc-connectors",
-    )
+    common::compile(&SourceFile::new(format!("{name}.mo"), format!("{package}{text}")), Some(name), "moc-connectors")
 }
 
 fn start(fmu: &Fmu) -> Instance {
@@ -26,14 +22,7 @@ fn start(fmu: &Fmu) -> Instance {
 
 /// Steps `instance` `steps` times by `h`; the largest `error(instance, exact)` over the
 /// communication points, `exact` being the linear solution there.
-fn worst_over_steps(
-    instance: &mut Instance,
-    a: &DMatrix<f64>,
-    x0: &DVector<f64>,
-    h: f64,
-    steps: usize,
-    mut error: impl FnMut(&mut Instance, &DVector<f64>) -> f64,
-) -> f64 {
+fn worst_over_steps(instance: &mut Instance, a: &DMatrix<f64>, x0: &DVector<f64>, h: f64, steps: usize, mut error: impl FnMut(&mut Instance, &DVector<f64>) -> f64) -> f64 {
     let mut worst = 0.0f64;
     for k in 0..steps {
         instance.do_step(k as f64 * h, h).unwrap();
@@ -63,45 +52,15 @@ end TwoMasses;
     );
     // x = (s1, v1, s2, v2): m1·s1'' = −c1·s1 + c2·(s2 − s1), m2·s2'' = −c2·(s2 − s1).
     let (m1, m2, c1, c2) = (1.0, 2.0, 100.0, 50.0);
-    let a = DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            -(c1 + c2) / m1,
-            0.0,
-            c2 / m1,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            c2 / m2,
-            0.0,
-            -c2 / m2,
-            0.0,
-        ],
-    );
+    let a = DMatrix::from_row_slice(4, 4, &[0.0, 1.0, 0.0, 0.0, -(c1 + c2) / m1, 0.0, c2 / m1, 0.0, 0.0, 0.0, 0.0, 1.0, c2 / m2, 0.0, -c2 / m2, 0.0]);
     let x0 = DVector::from_vec(vec![0.1, 0.0, 0.0, 0.0]);
     let mut instance = start(&fmu);
     let worst = worst_over_steps(&mut instance, &a, &x0, 1e-2, 200, |instance, exact| {
         // The wall holds the spring at 0 and takes its force.
-        assert_eq!(
-            instance.get_real_by_name("spring1.flange_a.s").unwrap(),
-            0.0
-        );
+        assert_eq!(instance.get_real_by_name("spring1.flange_a.s").unwrap(), 0.0);
         let wall = instance.get_real_by_name("wall.flange.f").unwrap();
-        assert!(
-            (wall - c1 * instance.get_real_by_name("mass1.s").unwrap()).abs() < 1e-9,
-            "{wall}"
-        );
-        [("mass1.s", 0), ("mass2.s", 2), ("mass2.v", 3)]
-            .iter()
-            .map(|&(name, i)| (instance.get_real_by_name(name).unwrap() - exact[i]).abs())
-            .fold(0.0, f64::max)
+        assert!((wall - c1 * instance.get_real_by_name("mass1.s").unwrap()).abs() < 1e-9, "{wall}");
+        [("mass1.s", 0), ("mass2.s", 2), ("mass2.v", 3)].iter().map(|&(name, i)| (instance.get_real_by_name(name).unwrap() - exact[i]).abs()).fold(0.0, f64::max)
     });
     assert!(worst <= 1e-6, "off the linear solution by {worst}");
     // The free flange of the last mass is unconnected: its force is zero.
@@ -131,12 +90,8 @@ end Series;
     let x0 = DVector::from_vec(vec![0.05, 0.0]);
     let mut instance = start(&fmu);
     let worst = worst_over_steps(&mut instance, &a, &x0, 1e-2, 300, |instance, exact| {
-        let node = instance
-            .get_real_by_name("mount.spring1.flange_b.s")
-            .unwrap();
-        (instance.get_real_by_name("mass.s").unwrap() - exact[0])
-            .abs()
-            .max((node - c * exact[0] / c1).abs())
+        let node = instance.get_real_by_name("mount.spring1.flange_b.s").unwrap();
+        (instance.get_real_by_name("mass.s").unwrap() - exact[0]).abs().max((node - c * exact[0] / c1).abs())
     });
     assert!(worst <= 1e-6, "off the oscillator by {worst}");
 }
@@ -205,10 +160,7 @@ end Signals;
     }
     assert!(worst <= 1e-6, "off the analytic signals by {worst}");
     // Only the top level's own variables are inputs or outputs of the FMU.
-    let outputs: Vec<String> = fmu
-        .variables_with(modeldesc::Causality::Output)
-        .map(|v| v.name.clone())
-        .collect();
+    let outputs: Vec<String> = fmu.variables_with(modeldesc::Causality::Output).map(|v| v.name.clone()).collect();
     assert_eq!(outputs, vec!["y".to_owned()]);
 }
 
@@ -216,13 +168,7 @@ end Signals;
 fn signals_travel_over_joined_expandable_buses() {
     let text = std::fs::read_to_string(common::fixture("connectors/Bus.mo")).unwrap();
     let fmu = build("Bus", &text);
-    assert!(
-        fmu.description()
-            .model_variables
-            .iter()
-            .all(|v| !v.name.contains("unused")),
-        "an element never connected is not there"
-    );
+    assert!(fmu.description().model_variables.iter().all(|v| !v.name.contains("unused")), "an element never connected is not there");
     let mut instance = start(&fmu);
     for k in 0..10 {
         let t = k as f64 * 0.1;

@@ -26,30 +26,16 @@ fn every_file_of_the_runtime_crates_but_their_tests_is_embedded_as_it_is() {
         let mut files = Vec::new();
         files_below(&root.join(krate), &mut files);
         let tests = root.join(krate).join("tests");
-        on_disk.extend(
-            files
-                .into_iter()
-                .filter(|f| !f.starts_with(&tests))
-                .map(|f| f.strip_prefix(&root).unwrap().to_str().unwrap().to_owned()),
-        );
+        on_disk.extend(files.into_iter().filter(|f| !f.starts_with(&tests)).map(|f| f.strip_prefix(&root).unwrap().to_str().unwrap().to_owned()));
     }
     on_disk.sort();
     let mut embedded: Vec<String> = FILES.iter().map(|(path, _)| path.to_string()).collect();
     embedded.sort();
-    assert_eq!(
-        embedded, on_disk,
-        "the files moc embeds (tools/moc/build.rs) and those of {CRATES:?}"
-    );
+    assert_eq!(embedded, on_disk, "the files moc embeds (tools/moc/build.rs) and those of {CRATES:?}");
     for (path, bytes) in FILES {
-        assert!(
-            std::fs::read(root.join(path)).unwrap() == *bytes,
-            "{path} differs from its embedded copy"
-        );
+        assert!(std::fs::read(root.join(path)).unwrap() == *bytes, "{path} differs from its embedded copy");
     }
-    assert_eq!(
-        LOCK,
-        std::fs::read_to_string(root.join("Cargo.lock")).unwrap()
-    );
+    assert_eq!(LOCK, std::fs::read_to_string(root.join("Cargo.lock")).unwrap());
 }
 
 #[test]
@@ -57,18 +43,9 @@ fn the_fmu_runtime_depends_on_the_embedded_crates_only_in_this_workspace() {
     // `cargo tree -p fmu-runtime` in short: its path dependencies are the embedded crates.
     let root = fmu_build::workspace_root();
     let manifest = std::fs::read_to_string(root.join("fmu-src/runtime/Cargo.toml")).unwrap();
-    let dependencies = manifest
-        .split("[dependencies]")
-        .nth(1)
-        .unwrap()
-        .split("\n[")
-        .next()
-        .unwrap();
+    let dependencies = manifest.split("[dependencies]").nth(1).unwrap().split("\n[").next().unwrap();
     for line in dependencies.lines().filter(|l| l.contains("path =")) {
         let name = line.split('=').next().unwrap().trim();
-        assert!(
-            CRATES.iter().any(|c| c.ends_with(name)),
-            "the runtime depends on {name}, which moc does not embed"
-        );
+        assert!(CRATES.iter().any(|c| c.ends_with(name)), "the runtime depends on {name}, which moc does not embed");
     }
 }

@@ -12,10 +12,7 @@ fn fixtures_flatten_to_their_golden_form() {
         if path.extension().is_none_or(|e| e != "mo") {
             continue;
         }
-        let file = moc::syntax::SourceFile::new(
-            path.file_name().unwrap().to_string_lossy().into_owned(),
-            std::fs::read_to_string(&path).unwrap(),
-        );
+        let file = moc::syntax::SourceFile::new(path.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&path).unwrap());
         let flat = moc::flat(&file, None).unwrap_or_else(|d| panic!("{}", d.render(&file)));
         let golden = std::fs::read_to_string(path.with_extension("flat")).unwrap();
         assert_eq!(moc::flat_text(&flat), golden, "{}", path.display());

@@ -18,10 +18,7 @@ const STEPS: [f64; 3] = [1e-3, 1e-2, 0.1];
 
 fn build(name: &str) -> Fmu {
     let path = common::fixture(&format!("hybrid/{name}.mo"));
-    let file = SourceFile::new(
-        format!("{name}.mo"),
-        std::fs::read_to_string(&path).unwrap(),
-    );
+    let file = SourceFile::new(format!("{name}.mo"), std::fs::read_to_string(&path).unwrap());
     common::compile(&file, None, "moc-hybrid")
 }
 
@@ -32,9 +29,7 @@ fn run(fmu: &Fmu, h: f64, stop: f64, mut observe: impl FnMut(f64, &mut Instance)
     let n = (stop / h).round() as usize;
     for k in 0..n {
         let t = k as f64 * h;
-        instance
-            .do_step(t, h)
-            .unwrap_or_else(|e| panic!("step {t} -> {}: {e}", t + h));
+        instance.do_step(t, h).unwrap_or_else(|e| panic!("step {t} -> {}: {e}", t + h));
         observe((k + 1) as f64 * h, &mut instance);
     }
 }
@@ -53,11 +48,7 @@ fn impact_times(e: f64, g: f64, h0: f64, n: usize) -> (Vec<f64>, f64) {
 #[test]
 fn the_bouncing_ball_hits_the_floor_at_the_analytic_times_then_comes_to_rest() {
     let fmu = build("BouncingBall");
-    assert_eq!(
-        fmu.description().number_of_event_indicators,
-        Some(2),
-        "the relations h <= 0 (used twice) and v <= 0"
-    );
+    assert_eq!(fmu.description().number_of_event_indicators, Some(2), "the relations h <= 0 (used twice) and v <= 0");
     let (e, g) = (0.8, 9.81);
     let (times, accumulation) = impact_times(e, g, 1.0, 10);
     for h in STEPS {
@@ -81,36 +72,18 @@ fn the_bouncing_ball_hits_the_floor_at_the_analytic_times_then_comes_to_rest() {
                 };
                 worst = worst.max((instance.get_real_by_name("h").unwrap() - exact).abs());
             }
-            end = (
-                instance.get_real_by_name("h").unwrap(),
-                instance.get_real_by_name("v").unwrap(),
-                instance.get_integer_by_name("impacts").unwrap(),
-                instance.get_boolean_by_name("flying").unwrap(),
-            );
+            end = (instance.get_real_by_name("h").unwrap(), instance.get_real_by_name("v").unwrap(), instance.get_integer_by_name("impacts").unwrap(), instance.get_boolean_by_name("flying").unwrap());
         });
         assert!(seen.len() >= 10, "h = {h}: {} impacts seen", seen.len());
         for (k, (&got, &expected)) in seen.iter().zip(&times).enumerate() {
-            assert!(
-                (got - expected).abs() <= 1e-9,
-                "h = {h}: impact {} at {got}, analytic {expected}",
-                k + 1
-            );
+            assert!((got - expected).abs() <= 1e-9, "h = {h}: impact {} at {got}, analytic {expected}", k + 1);
         }
-        assert!(
-            worst <= 1e-8,
-            "h = {h}: the height is off the analytic one by {worst} m"
-        );
+        assert!(worst <= 1e-8, "h = {h}: the height is off the analytic one by {worst} m");
         // Once a rebound is slower than v_min = 0.01 m/s (the 28th), before the impacts would
         // accumulate at 4.06 s, the ball rests on the floor.
         let (height, velocity, impacts, flying) = end;
-        let resting = (0..)
-            .find(|&k| e.powi(k + 1) * (2.0 * g).sqrt() <= 0.01)
-            .unwrap()
-            + 1;
-        assert!(
-            !flying && velocity == 0.0 && height.abs() < 1e-9,
-            "h = {h}: at 6 s h = {height}, v = {velocity}, flying {flying}"
-        );
+        let resting = (0..).find(|&k| e.powi(k + 1) * (2.0 * g).sqrt() <= 0.01).unwrap() + 1;
+        assert!(!flying && velocity == 0.0 && height.abs() < 1e-9, "h = {h}: at 6 s h = {height}, v = {velocity}, flying {flying}");
         assert_eq!(impacts, resting, "h = {h}");
     }
     // Without the threshold the impacts accumulate (Zeno) at 4.06 s, their intervals
@@ -132,11 +105,7 @@ fn the_bouncing_ball_hits_the_floor_at_the_analytic_times_then_comes_to_rest() {
                 failed = Some(e);
                 break;
             }
-            assert!(
-                instance.get_real_by_name("h").unwrap() > -1e-9,
-                "h = {h}: through the floor at t = {}",
-                (k + 1) as f64 * h
-            );
+            assert!(instance.get_real_by_name("h").unwrap() > -1e-9, "h = {h}: through the floor at t = {}", (k + 1) as f64 * h);
         }
         let impacts = instance.get_integer_by_name("impacts").unwrap();
         assert!((50..1000).contains(&impacts), "h = {h}: {impacts} impacts");
@@ -144,27 +113,13 @@ fn the_bouncing_ball_hits_the_floor_at_the_analytic_times_then_comes_to_rest() {
             Some(e) => {
                 assert_eq!(e.status(), Some(Status::Discard), "{e}");
                 let stopped = instance.last_successful_time().unwrap();
-                assert!(
-                    (stopped - accumulation).abs() < 1e-6,
-                    "h = {h}: stopped at {stopped}, the impacts accumulate at {accumulation}"
-                );
+                assert!((stopped - accumulation).abs() < 1e-6, "h = {h}: stopped at {stopped}, the impacts accumulate at {accumulation}");
             }
             None => {
-                let (height, velocity) = (
-                    instance.get_real_by_name("h").unwrap(),
-                    instance.get_real_by_name("v").unwrap(),
-                );
-                assert!(
-                    !instance.get_boolean_by_name("flying").unwrap()
-                        && velocity == 0.0
-                        && height.abs() < 1e-9,
-                    "h = {h}: h = {height}, v = {velocity}"
-                );
+                let (height, velocity) = (instance.get_real_by_name("h").unwrap(), instance.get_real_by_name("v").unwrap());
+                assert!(!instance.get_boolean_by_name("flying").unwrap() && velocity == 0.0 && height.abs() < 1e-9, "h = {h}: h = {height}, v = {velocity}");
                 let rested = instance.get_real_by_name("t_impact").unwrap();
-                assert!(
-                    (rested - accumulation).abs() < 1e-6,
-                    "h = {h}: at rest from {rested}, the impacts accumulate at {accumulation}"
-                );
+                assert!((rested - accumulation).abs() < 1e-6, "h = {h}: at rest from {rested}, the impacts accumulate at {accumulation}");
             }
         }
     }
@@ -197,19 +152,13 @@ fn the_mass_meets_its_bump_stops_at_the_analytic_instants() {
             if times.iter().all(|&tc| (tc - t).abs() > 1e-9) {
                 assert_eq!(contacts, began, "h = {h}, t = {t}");
                 if contacts > 0 {
-                    worst = worst.max(
-                        (instance.get_real_by_name("t_contact").unwrap() - times[contacts - 1])
-                            .abs(),
-                    );
+                    worst = worst.max((instance.get_real_by_name("t_contact").unwrap() - times[contacts - 1]).abs());
                     checked += 1;
                 }
             }
         });
         assert!(checked > 0 && times.len() > 5);
-        assert!(
-            worst <= 1e-9,
-            "h = {h}: a contact instant is off by {worst} s"
-        );
+        assert!(worst <= 1e-9, "h = {h}: a contact instant is off by {worst} s");
     }
 }
 
@@ -236,21 +185,10 @@ fn the_sampled_controller_acts_at_the_exact_sample_instants() {
             worst = worst.max((instance.get_real_by_name("y").unwrap() - exact).abs());
             let on_sample = ((t / ts) - (t / ts).round()).abs() < 1e-9;
             if !on_sample {
-                assert_eq!(
-                    instance.get_integer_by_name("samples").unwrap() as usize,
-                    k + 1,
-                    "h = {h}, t = {t}"
-                );
-                assert!(
-                    (instance.get_real_by_name("u").unwrap() - u_k).abs() < 1e-9,
-                    "h = {h}, t = {t}"
-                );
+                assert_eq!(instance.get_integer_by_name("samples").unwrap() as usize, k + 1, "h = {h}, t = {t}");
+                assert!((instance.get_real_by_name("u").unwrap() - u_k).abs() < 1e-9, "h = {h}, t = {t}");
                 // The sample instants are start + k·interval, exactly.
-                assert_eq!(
-                    instance.get_real_by_name("t_sample").unwrap(),
-                    0.0 + k as f64 * ts,
-                    "h = {h}, t = {t}"
-                );
+                assert_eq!(instance.get_real_by_name("t_sample").unwrap(), 0.0 + k as f64 * ts, "h = {h}, t = {t}");
             }
         });
         assert!(worst <= 1e-9, "h = {h}: the plant output is off by {worst}");
@@ -261,33 +199,18 @@ fn the_sampled_controller_acts_at_the_exact_sample_instants() {
 fn the_hysteresis_switch_switches_at_the_analytic_times() {
     let fmu = build("Hysteresis");
     let (low, high, w): (f64, f64, f64) = (-0.2, 0.5, 2.0);
-    let on_times: Vec<f64> = (0..4)
-        .map(|k| (high.asin() + 2.0 * PI * k as f64) / w)
-        .collect();
-    let off_times: Vec<f64> = (0..4)
-        .map(|k| (PI + (-low).asin() + 2.0 * PI * k as f64) / w)
-        .collect();
+    let on_times: Vec<f64> = (0..4).map(|k| (high.asin() + 2.0 * PI * k as f64) / w).collect();
+    let off_times: Vec<f64> = (0..4).map(|k| (PI + (-low).asin() + 2.0 * PI * k as f64) / w).collect();
     for h in STEPS {
         let (mut worst, mut checked) = (0.0f64, 0);
         run(&fmu, h, 10.0, |t, instance| {
             let last = |times: &[f64]| times.iter().copied().rfind(|&s| s <= t);
-            if on_times
-                .iter()
-                .chain(&off_times)
-                .any(|&s| (s - t).abs() < 1e-9)
-            {
+            if on_times.iter().chain(&off_times).any(|&s| (s - t).abs() < 1e-9) {
                 return;
             }
-            let (t_on, t_off) = (
-                instance.get_real_by_name("t_on").unwrap(),
-                instance.get_real_by_name("t_off").unwrap(),
-            );
+            let (t_on, t_off) = (instance.get_real_by_name("t_on").unwrap(), instance.get_real_by_name("t_off").unwrap());
             let on = instance.get_boolean_by_name("on").unwrap();
-            assert_eq!(
-                on,
-                last(&on_times).unwrap_or(-1.0) > last(&off_times).unwrap_or(-1.0),
-                "h = {h}, t = {t}"
-            );
+            assert_eq!(on, last(&on_times).unwrap_or(-1.0) > last(&off_times).unwrap_or(-1.0), "h = {h}, t = {t}");
             if let Some(s) = last(&on_times) {
                 worst = worst.max((t_on - s).abs());
                 checked += 1;
@@ -295,22 +218,11 @@ fn the_hysteresis_switch_switches_at_the_analytic_times() {
             if let Some(s) = last(&off_times) {
                 worst = worst.max((t_off - s).abs());
             }
-            let switches = on_times
-                .iter()
-                .chain(&off_times)
-                .filter(|&&s| s <= t)
-                .count();
-            assert_eq!(
-                instance.get_integer_by_name("switches").unwrap() as usize,
-                switches,
-                "h = {h}, t = {t}"
-            );
+            let switches = on_times.iter().chain(&off_times).filter(|&&s| s <= t).count();
+            assert_eq!(instance.get_integer_by_name("switches").unwrap() as usize, switches, "h = {h}, t = {t}");
         });
         assert!(checked > 50);
-        assert!(
-            worst <= 1e-9,
-            "h = {h}: a switching time is off by {worst} s"
-        );
+        assert!(worst <= 1e-9, "h = {h}: a switching time is off by {worst} s");
     }
 }
 
@@ -329,15 +241,9 @@ fn terminate_ends_the_simulation_with_discard_and_fmi2terminated() {
         };
         assert_eq!(error.status(), Some(Status::Discard), "{error}");
         assert!(error.to_string().contains("the tank is full"), "{error}");
-        assert!(
-            instance.terminate_requested().unwrap(),
-            "h = {h}: fmi2Terminated"
-        );
+        assert!(instance.terminate_requested().unwrap(), "h = {h}: fmi2Terminated");
         let stopped = instance.last_successful_time().unwrap();
-        assert!(
-            (stopped - 4.0).abs() <= 1e-9,
-            "h = {h}: stopped at {stopped}"
-        );
+        assert!((stopped - 4.0).abs() <= 1e-9, "h = {h}: stopped at {stopped}");
         assert!((instance.get_real_by_name("level").unwrap() - 1.0).abs() <= 1e-9);
     }
 }
@@ -375,27 +281,15 @@ fn the_switched_mount_changes_its_setting_with_hysteresis_on_the_input_speed() {
     let fmu = common::compile(&file, None, "moc-hybrid");
     let mut instance = start(&fmu, 1e-8);
     let h = 1e-3;
-    let speed = |t: f64| {
-        if t < 3.0 {
-            60.0 + 20.0 * t
-        } else {
-            120.0 - 20.0 * (t - 3.0)
-        }
-    };
+    let speed = |t: f64| if t < 3.0 { 60.0 + 20.0 * t } else { 120.0 - 20.0 * (t - 3.0) };
     let mut soft = false;
     for k in 0..6000 {
         let t = k as f64 * h;
         let omega = speed(t);
         instance.set_real_by_name("omega", omega).unwrap();
-        instance
-            .do_step(t, h)
-            .unwrap_or_else(|e| panic!("step at {t}: {e}"));
+        instance.do_step(t, h).unwrap_or_else(|e| panic!("step at {t}: {e}"));
         soft = if soft { omega > 80.0 } else { omega > 90.0 };
-        assert_eq!(
-            instance.get_boolean_by_name("soft").unwrap(),
-            soft,
-            "t = {t}, omega = {omega}"
-        );
+        assert_eq!(instance.get_boolean_by_name("soft").unwrap(), soft, "t = {t}, omega = {omega}");
         assert!(instance.get_real_by_name("F").unwrap().is_finite());
     }
     assert_eq!(instance.get_integer_by_name("switches").unwrap(), 2);
@@ -409,17 +303,10 @@ fn an_if_equation_without_else_under_a_parameter_condition_selects_its_branch() 
     let file = SourceFile::new("StructuralIf.mo", std::fs::read_to_string(&path).unwrap());
     let fmu = common::compile(&file, None, "moc-hybrid");
     let mounts = fmu.variable("mounts").unwrap();
-    assert_eq!(
-        format!("{:?}", mounts.variability),
-        "Some(Constant)",
-        "{mounts:?}"
-    );
+    assert_eq!(format!("{:?}", mounts.variability), "Some(Constant)", "{mounts:?}");
     let mut instance = start(&fmu, 1e-8);
     assert_eq!(instance.get_real_by_name("k").unwrap(), 600e3);
-    assert!(
-        instance.set_integer_by_name("mounts", 1).is_err(),
-        "a constant cannot be set"
-    );
+    assert!(instance.set_integer_by_name("mounts", 1).is_err(), "a constant cannot be set");
 }
 
 #[test]
@@ -438,14 +325,8 @@ fn a_loop_through_a_relation_is_torn_and_fails_where_it_has_no_solution() {
     for k in 0..9 {
         instance.do_step(k as f64 * 0.1, 0.1).unwrap();
         let t = (k + 1) as f64 * 0.1;
-        let (x, y) = (
-            instance.get_real_by_name("x").unwrap(),
-            instance.get_real_by_name("y").unwrap(),
-        );
-        assert!(
-            (x - t).abs() < 1e-12 && (y - t - 1.0).abs() < 1e-12,
-            "t = {t}: x = {x}, y = {y}"
-        );
+        let (x, y) = (instance.get_real_by_name("x").unwrap(), instance.get_real_by_name("y").unwrap());
+        assert!((x - t).abs() < 1e-12 && (y - t - 1.0).abs() < 1e-12, "t = {t}: x = {x}, y = {y}");
     }
     let e = instance.do_step(0.9, 0.2).unwrap_err();
     assert_eq!(e.status(), Some(Status::Discard), "{e}");

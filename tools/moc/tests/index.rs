@@ -10,10 +10,7 @@ use moc::syntax::SourceFile;
 mod common;
 
 fn build(name: &str) -> Fmu {
-    let file = SourceFile::new(
-        format!("{name}.mo"),
-        std::fs::read_to_string(common::fixture(&format!("{name}.mo"))).unwrap(),
-    );
+    let file = SourceFile::new(format!("{name}.mo"), std::fs::read_to_string(common::fixture(&format!("{name}.mo"))).unwrap());
     common::compile(&file, None, "moc-index")
 }
 
@@ -22,11 +19,7 @@ fn states(fmu: &Fmu) -> Vec<String> {
     let vars = &fmu.description().model_variables;
     let mut out: Vec<String> = vars
         .iter()
-        .filter_map(|v| {
-            v.as_real()
-                .and_then(|r| r.derivative)
-                .map(|d| vars[d - 1].name.clone())
-        })
+        .filter_map(|v| v.as_real().and_then(|r| r.derivative).map(|d| vars[d - 1].name.clone()))
         .collect();
     out.sort();
     out
@@ -86,10 +79,7 @@ fn two_rigidly_joined_masses_move_as_one() {
         instance.do_step(k as f64 * h, h).unwrap();
         let t = (k + 1) as f64 * h;
         let [s1, s2, f] = ["s1", "s2", "f"].map(|n| instance.get_real_by_name(n).unwrap());
-        assert!(
-            (s1 - t * t / 4.0).abs() <= 1e-9 && (s2 - s1).abs() <= 1e-12,
-            "t = {t}: s1 = {s1}, s2 = {s2}"
-        );
+        assert!((s1 - t * t / 4.0).abs() <= 1e-9 && (s2 - s1).abs() <= 1e-12, "t = {t}: s1 = {s1}, s2 = {s2}");
         assert!((f - 1.5).abs() <= 1e-9, "t = {t}: f = {f}");
     }
 }
@@ -105,9 +95,6 @@ fn a_state_given_by_an_equation_of_time_is_differentiated() {
     for k in 0..20 {
         instance.do_step(k as f64 * 0.1, 0.1).unwrap();
         let t = (k + 1) as f64 * 0.1;
-        assert!(
-            (instance.get_real_by_name("y").unwrap() - t.cos()).abs() < 1e-12,
-            "t = {t}"
-        );
+        assert!((instance.get_real_by_name("y").unwrap() - t.cos()).abs() < 1e-12, "t = {t}");
     }
 }

@@ -14,8 +14,7 @@ mod common;
 use std::process::Command;
 use std::time::Instant;
 
-const DECAY: &str =
-    "model Decay\n  Real x(start = 1, fixed = true);\nequation\n  der(x) = -x;\nend Decay;\n";
+const DECAY: &str = "model Decay\n  Real x(start = 1, fixed = true);\nequation\n  der(x) = -x;\nend Decay;\n";
 
 #[test]
 fn the_installed_moc_builds_an_fmu_outside_the_checkout() {
@@ -25,33 +24,17 @@ fn the_installed_moc_builds_an_fmu_outside_the_checkout() {
     let started = Instant::now();
     let install = Command::new(&cargo)
         .current_dir(&root)
-        .args([
-            "install",
-            "--path",
-            "tools/moc",
-            "--debug",
-            "--locked",
-            "--offline",
-            "--quiet",
-            "--root",
-        ])
+        .args(["install", "--path", "tools/moc", "--debug", "--locked", "--offline", "--quiet", "--root"])
         .arg(installed.path())
         .arg("--target-dir")
         .arg(fmu_build::target_dir())
         .output()
         .unwrap();
-    assert!(
-        install.status.success(),
-        "cargo install failed:\n{}",
-        String::from_utf8_lossy(&install.stderr)
-    );
+    assert!(install.status.success(), "cargo install failed:\n{}", String::from_utf8_lossy(&install.stderr));
     eprintln!("installed moc in {:.1} s", started.elapsed().as_secs_f64());
 
     let work = tempfile::tempdir().unwrap();
-    assert!(
-        !work.path().starts_with(&root),
-        "the model's folder is outside the checkout"
-    );
+    assert!(!work.path().starts_with(&root), "the model's folder is outside the checkout");
     std::fs::write(work.path().join("Decay.mo"), DECAY).unwrap();
     let started = Instant::now();
     let build = Command::new(installed.path().join("bin/moc"))
@@ -64,14 +47,8 @@ fn the_installed_moc_builds_an_fmu_outside_the_checkout() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&build.stderr);
     assert!(build.status.success(), "moc build failed:\n{stderr}");
-    eprintln!(
-        "built Decay.fmu with a cold cache in {:.1} s",
-        started.elapsed().as_secs_f64()
-    );
-    assert!(
-        stderr.contains("first build"),
-        "a cold build says what it does: {stderr}"
-    );
+    eprintln!("built Decay.fmu with a cold cache in {:.1} s", started.elapsed().as_secs_f64());
+    assert!(stderr.contains("first build"), "a cold build says what it does: {stderr}");
     assert_eq!(String::from_utf8_lossy(&build.stdout).trim(), "Decay.fmu");
 
     let fmu = fmi_import::Fmu::open(work.path().join("Decay.fmu")).unwrap();
@@ -80,9 +57,5 @@ fn the_installed_moc_builds_an_fmu_outside_the_checkout() {
         instance.do_step(n as f64 * 0.1, 0.1).unwrap();
     }
     let x = instance.get_real_by_name("x").unwrap();
-    assert!(
-        (x - (-1.0f64).exp()).abs() < 1e-6,
-        "x(1) = {x}, e^-1 = {}",
-        (-1.0f64).exp()
-    );
+    assert!((x - (-1.0f64).exp()).abs() < 1e-6, "x(1) = {x}, e^-1 = {}", (-1.0f64).exp());
 }

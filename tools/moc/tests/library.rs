@@ -10,11 +10,7 @@ use moc::syntax::SourceFile;
 mod common;
 
 fn build(name: &str, text: &str) -> Fmu {
-    common::compile(
-        &SourceFile::new(format!("{name}.mo"), text.to_owned()),
-        None,
-        "moc-library",
-    )
+    common::compile(&SourceFile::new(format!("{name}.mo"), text.to_owned()), None, "moc-library")
 }
 
 fn start(fmu: &Fmu) -> Instance {
@@ -43,28 +39,12 @@ end TwoMassOscillator;
     let s = fmu.variable("mass1.s").unwrap();
     assert!(format!("{s:?}").contains("\"m\""), "{s:?}");
     let (m1, m2, c1, c2, d) = (1.0, 2.0, 100.0, 50.0, 0.5);
-    let a = DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            -(c1 + c2) / m1,
-            -d / m1,
-            c2 / m1,
-            d / m1,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            c2 / m2,
-            d / m2,
-            -c2 / m2,
-            -d / m2,
-        ],
-    );
+    let a = DMatrix::from_row_slice(4, 4, &[
+        0.0, 1.0, 0.0, 0.0,
+        -(c1 + c2) / m1, -d / m1, c2 / m1, d / m1,
+        0.0, 0.0, 0.0, 1.0,
+        c2 / m2, d / m2, -c2 / m2, -d / m2,
+    ]);
     let x0 = DVector::from_vec(vec![0.1, 0.0, 0.0, 0.0]);
     let mut instance = start(&fmu);
     let h = 1e-2;
@@ -109,14 +89,8 @@ end GearDrive;
         let t = (k + 1) as f64 * 0.05;
         let w_motor = instance.get_real_by_name("motor.w").unwrap();
         let w_load = instance.get_real_by_name("speed.w").unwrap();
-        assert!(
-            (w_motor - a_motor * t).abs() <= 1e-6 * (1.0 + a_motor * t),
-            "t = {t}: {w_motor}"
-        );
-        assert!(
-            (w_load - a_motor * t / 4.0).abs() <= 1e-6 * (1.0 + a_motor * t),
-            "t = {t}: {w_load}"
-        );
+        assert!((w_motor - a_motor * t).abs() <= 1e-6 * (1.0 + a_motor * t), "t = {t}: {w_motor}");
+        assert!((w_load - a_motor * t / 4.0).abs() <= 1e-6 * (1.0 + a_motor * t), "t = {t}: {w_load}");
     }
 }
 
@@ -145,21 +119,7 @@ end SpeedControl;
     );
     let (k, t_i, j, w_ref) = (2.0, 0.5, 0.2, 10.0);
     // z = (x, w, 1): x' = (w_ref − w)/T, w' = k·(x + w_ref − w)/J.
-    let a = DMatrix::from_row_slice(
-        3,
-        3,
-        &[
-            0.0,
-            -1.0 / t_i,
-            w_ref / t_i,
-            k / j,
-            -k / j,
-            k * w_ref / j,
-            0.0,
-            0.0,
-            0.0,
-        ],
-    );
+    let a = DMatrix::from_row_slice(3, 3, &[0.0, -1.0 / t_i, w_ref / t_i, k / j, -k / j, k * w_ref / j, 0.0, 0.0, 0.0]);
     let z0 = DVector::from_vec(vec![0.0, 0.0, 1.0]);
     let mut instance = start(&fmu);
     let mut worst = 0.0f64;
@@ -169,10 +129,7 @@ end SpeedControl;
         worst = worst.max((instance.get_real_by_name("inertia.w").unwrap() - exact[1]).abs());
     }
     assert!(worst <= 1e-6, "off the closed loop by {worst}");
-    assert!(
-        (instance.get_real_by_name("inertia.w").unwrap() - w_ref).abs() < 0.05,
-        "settles at the set speed"
-    );
+    assert!((instance.get_real_by_name("inertia.w").unwrap() - w_ref).abs() < 0.05, "settles at the set speed");
 }
 
 #[test]
@@ -199,15 +156,9 @@ end Settings;
         instance.do_step(k as f64 * 0.1, 0.1).unwrap();
         let t = (k + 1) as f64 * 0.1;
         let expected = 3.0 * 2.0 * (2.0 * std::f64::consts::PI * 0.5 * t + 0.1).sin();
-        assert!(
-            (instance.get_real_by_name("y").unwrap() - expected).abs() < 1e-12,
-            "t = {t}"
-        );
+        assert!((instance.get_real_by_name("y").unwrap() - expected).abs() < 1e-12, "t = {t}");
     }
-    assert_eq!(
-        instance.get_real_by_name("two_pi").unwrap(),
-        2.0 * std::f64::consts::PI
-    );
+    assert_eq!(instance.get_real_by_name("two_pi").unwrap(), 2.0 * std::f64::consts::PI);
 }
 
 #[test]
@@ -234,16 +185,10 @@ end Imported;
         instance.do_step(k as f64 * 0.05, 0.05).unwrap();
         let t = (k + 1) as f64 * 0.05;
         let s = instance.get_real_by_name("mass.s").unwrap();
-        assert!(
-            (s - 0.1 * (2.0 * std::f64::consts::PI * t).cos()).abs() < 1e-7,
-            "t = {t}: {s}"
-        );
+        assert!((s - 0.1 * (2.0 * std::f64::consts::PI * t).cos()).abs() < 1e-7, "t = {t}: {s}");
     }
     let m = fmu.variable("m").unwrap();
-    assert!(
-        format!("{m:?}").contains("\"kg\""),
-        "the unit of SI.Mass: {m:?}"
-    );
+    assert!(format!("{m:?}").contains("\"kg\""), "the unit of SI.Mass: {m:?}");
 }
 
 #[test]
@@ -278,21 +223,12 @@ end Chain;
     let vars = &fmu.description().model_variables;
     let mut states: Vec<&str> = vars
         .iter()
-        .filter_map(|v| {
-            v.as_real()
-                .and_then(|r| r.derivative)
-                .map(|d| vars[d - 1].name.as_str())
-        })
+        .filter_map(|v| v.as_real().and_then(|r| r.derivative).map(|d| vars[d - 1].name.as_str()))
         .collect();
     states.sort();
-    let mut expected: Vec<String> = (1..=10)
-        .flat_map(|i| [format!("mass[{i}].s"), format!("mass[{i}].v")])
-        .collect();
+    let mut expected: Vec<String> = (1..=10).flat_map(|i| [format!("mass[{i}].s"), format!("mass[{i}].v")]).collect();
     expected.sort();
-    assert_eq!(
-        states, expected,
-        "the masses' positions and velocities are the 20 states"
-    );
+    assert_eq!(states, expected, "the masses' positions and velocities are the 20 states");
 
     // z = (s_1..s_10, v_1..v_10, p, q) with p = sin(2π·f·t + phase), q = cos(…): p' = ω·q,
     // q' = −ω·p, so the sine force is part of the linear system z' = A·z.
@@ -332,19 +268,12 @@ end Chain;
         instance.do_step(step as f64 * h, h).unwrap();
         let exact = common::linear(&a, &z0, (step + 1) as f64 * h);
         for i in 0..n {
-            let s = instance
-                .get_real_by_name(&format!("mass[{}].s", i + 1))
-                .unwrap();
-            let v = instance
-                .get_real_by_name(&format!("mass[{}].v", i + 1))
-                .unwrap();
+            let s = instance.get_real_by_name(&format!("mass[{}].s", i + 1)).unwrap();
+            let v = instance.get_real_by_name(&format!("mass[{}].v", i + 1)).unwrap();
             worst_s = worst_s.max((s - exact[i]).abs());
             worst_v = worst_v.max((v - exact[n + i]).abs());
         }
     }
     eprintln!("chain: largest error in position {worst_s:e} m, in velocity {worst_v:e} m/s");
-    assert!(
-        worst_s <= 1e-6 && worst_v <= 1e-6,
-        "off the linear solution by {worst_s} m, {worst_v} m/s"
-    );
+    assert!(worst_s <= 1e-6 && worst_v <= 1e-6, "off the linear solution by {worst_s} m, {worst_v} m/s");
 }

@@ -22,11 +22,7 @@ fn a_nan_output_is_refused_naming_its_equation() {
     instance.get_real(&[y], &mut value).unwrap();
     assert!((value[0] - 1000.0 * 0.005f64.sqrt()).abs() < 1e-9);
     let refused = instance.do_step(0.01, 0.01).unwrap_err();
-    assert_eq!(
-        refused.status(),
-        Some(fmi_import::Status::Discard),
-        "{refused}"
-    );
+    assert_eq!(refused.status(), Some(fmi_import::Status::Discard), "{refused}");
     let text = refused.to_string();
     assert!(
         text.contains("the variable \"y\" (computed by the equation at Draining.mo:4:3: y = 1000*sqrt(0.015 - time)) would be NaN"),
@@ -50,11 +46,7 @@ fn an_unsolvable_loop_fails_initialization_naming_its_equations() {
     instance.setup_experiment(None, 0.0, None).unwrap();
     instance.enter_initialization_mode().unwrap();
     let refused = instance.exit_initialization_mode().unwrap_err();
-    assert_eq!(
-        refused.status(),
-        Some(fmi_import::Status::Error),
-        "{refused}"
-    );
+    assert_eq!(refused.status(), Some(fmi_import::Status::Error), "{refused}");
     let message = refused.to_string();
     assert!(message.contains("the 2 equations of one algebraic loop, at Parallel.mo:6:3: a + b = 1; Parallel.mo:7:3: 2*a + 2*b = 3"), "{message}");
 }

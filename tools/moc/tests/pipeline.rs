@@ -34,37 +34,16 @@ fn oscillator() -> FlatModel {
     vars[0].binding = Some(Const(2.0));
     vars[1].binding = Some(Const(50.0));
     vars[2].binding = Some(Const(0.1));
-    vars[3].binding = Some(Expr::mul(
-        Expr::mul(Const(2.0), Var(2)),
-        Expr::call(moc::expr::Builtin::Sqrt, vec![Expr::mul(Var(1), Var(0))]),
-    ));
+    vars[3].binding = Some(Expr::mul(Expr::mul(Const(2.0), Var(2)), Expr::call(moc::expr::Builtin::Sqrt, vec![Expr::mul(Var(1), Var(0))])));
     vars[5].start = Some(Const(1.0));
     vars[5].unit = Some("m".into());
     vars[6].start = Some(Const(0.0));
     vars[7].derivative_of = Some(5);
     vars[8].derivative_of = Some(6);
-    let (m, k, c, f, x, v, dx, dv, y1, y2, z) = (
-        Var(0),
-        Var(1),
-        Var(3),
-        Var(4),
-        Var(5),
-        Var(6),
-        Var(7),
-        Var(8),
-        Var(9),
-        Var(10),
-        Var(11),
-    );
+    let (m, k, c, f, x, v, dx, dv, y1, y2, z) = (Var(0), Var(1), Var(3), Var(4), Var(5), Var(6), Var(7), Var(8), Var(9), Var(10), Var(11));
     let equations = vec![
         eq(dx, v.clone()),
-        eq(
-            Expr::add(
-                Expr::add(Expr::mul(m, dv), Expr::mul(c, v.clone())),
-                Expr::mul(k, x.clone()),
-            ),
-            f,
-        ),
+        eq(Expr::add(Expr::add(Expr::mul(m, dv), Expr::mul(c, v.clone())), Expr::mul(k, x.clone())), f),
         eq(Expr::add(y1.clone(), y2.clone()), x.clone()),
         eq(Expr::sub(y1, y2), v),
         eq(Expr::add(Expr::pow(z.clone(), Const(3.0)), z), x),
@@ -81,12 +60,7 @@ fn oscillator() -> FlatModel {
         reinits: vec![],
         terminations: vec![],
         functions: vec![],
-        experiment: Experiment {
-            start_time: Some(0.0),
-            stop_time: Some(2.0),
-            tolerance: Some(1e-10),
-            interval: Some(1e-3),
-        },
+        experiment: Experiment { start_time: Some(0.0), stop_time: Some(2.0), tolerance: Some(1e-10), interval: Some(1e-3) },
     }
 }
 
@@ -104,21 +78,9 @@ fn blocks_are_solved_the_right_way() {
             Solution::Nonlinear { .. } => "nonlinear",
         })
         .collect();
-    assert_eq!(
-        kinds.iter().filter(|k| **k == "explicit").count(),
-        2,
-        "{kinds:?}"
-    );
-    assert_eq!(
-        kinds.iter().filter(|k| **k == "linear").count(),
-        1,
-        "{kinds:?}"
-    );
-    assert_eq!(
-        kinds.iter().filter(|k| **k == "nonlinear").count(),
-        1,
-        "{kinds:?}"
-    );
+    assert_eq!(kinds.iter().filter(|k| **k == "explicit").count(), 2, "{kinds:?}");
+    assert_eq!(kinds.iter().filter(|k| **k == "linear").count(), 1, "{kinds:?}");
+    assert_eq!(kinds.iter().filter(|k| **k == "nonlinear").count(), 1, "{kinds:?}");
     assert_eq!(sorted.statistics(), (2, 3, 4, 2));
 }
 
@@ -127,40 +89,23 @@ fn structural_errors_name_the_equations_and_unknowns() {
     let mut under = oscillator();
     under.equations.pop();
     let e = analyse(under).unwrap_err();
-    assert!(
-        e.message.contains("4 equations but 5 unknowns") && e.message.contains("under-determined"),
-        "{}",
-        e.message
-    );
+    assert!(e.message.contains("4 equations but 5 unknowns") && e.message.contains("under-determined"), "{}", e.message);
     let mut singular = oscillator();
     singular.equations[4] = eq(Var(9), Var(5)); // y1 = x: nothing left for z
     let e = analyse(singular).unwrap_err();
-    assert!(
-        e.message.contains("structurally singular") && e.message.contains('z'),
-        "{}",
-        e.message
-    );
+    assert!(e.message.contains("structurally singular") && e.message.contains('z'), "{}", e.message);
 }
 
 #[test]
 fn the_compiled_fmu_follows_the_analytic_solution() {
     let sorted = analyse(oscillator()).unwrap();
-    let provisional =
-        moc::interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}").unwrap();
+    let provisional = moc::interface::interface(&sorted, "{00000000-0000-0000-0000-000000000000}").unwrap();
     let guid = moc::build::guid_of(&moc::codegen::generate(&sorted, &provisional));
     let info = moc::interface::interface(&sorted, &guid).unwrap();
     let source = moc::codegen::generate(&sorted, &info);
     let out = tempfile::tempdir().unwrap();
     let cache = moc::build::Cache::locate().unwrap();
-    let fmu_path = moc::build::build(
-        &info,
-        &source,
-        out.path(),
-        &cache,
-        &moc::build::default_platforms(),
-        moc::build::Progress::Quiet,
-    )
-    .unwrap();
+    let fmu_path = moc::build::build(&info, &source, out.path(), &cache, &moc::build::default_platforms(), moc::build::Progress::Quiet).unwrap();
 
     let fmu = fmi_import::Fmu::open(&fmu_path).unwrap();
     let mut instance = fmu.instantiate("oscillator", false).unwrap();
@@ -177,10 +122,7 @@ fn the_compiled_fmu_follows_the_analytic_solution() {
         let exact = (-zeta * w0 * t).exp() * ((wd * t).cos() + zeta * w0 / wd * (wd * t).sin());
         let x = instance.get_real_by_name("x").unwrap();
         assert!((x - exact).abs() < 1e-7, "t = {t}: {x} vs {exact}");
-        let (y1, z) = (
-            instance.get_real_by_name("y1").unwrap(),
-            instance.get_real_by_name("z").unwrap(),
-        );
+        let (y1, z) = (instance.get_real_by_name("y1").unwrap(), instance.get_real_by_name("z").unwrap());
         let v = instance.get_real_by_name("v").unwrap();
         assert!((y1 - (x + v) / 2.0).abs() < 1e-12, "linear loop");
         assert!((z * z * z + z - x).abs() < 1e-12, "non-linear block");

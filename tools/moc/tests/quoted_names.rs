@@ -26,15 +26,9 @@ fn quoted_names_build_and_keep_their_spelling() {
     let fmu = fmi_import::Fmu::open(&path).unwrap();
     let md = fmu.description();
     assert_eq!(md.model_name, "'Engine mount #2'");
-    assert_eq!(
-        md.variable_naming_convention(),
-        modeldesc::VariableNamingConvention::Flat
-    );
+    assert_eq!(md.variable_naming_convention(), modeldesc::VariableNamingConvention::Flat);
     for name in ["'c\"x'", "'k 1'", "'ü'", "der('ü')", "'y.out'"] {
-        assert!(
-            md.model_variables.iter().any(|v| v.name == name),
-            "{name} in modelDescription.xml"
-        );
+        assert!(md.model_variables.iter().any(|v| v.name == name), "{name} in modelDescription.xml");
     }
     let reference = |name: &str| fmu.variable(name).unwrap().value_reference;
     let mut instance = fmu.instantiate("quoted", false).unwrap();
@@ -45,9 +39,7 @@ fn quoted_names_build_and_keep_their_spelling() {
         instance.do_step(k as f64 * 0.01, 0.01).unwrap();
     }
     let mut y = [0.0; 2];
-    instance
-        .get_real(&[reference("'ü'"), reference("'y.out'")], &mut y)
-        .unwrap();
+    instance.get_real(&[reference("'ü'"), reference("'y.out'")], &mut y).unwrap();
     // ü' = −2·ü from 1: e^(−2) at t = 1, integrated by the exact stepper.
     let exact = (-2.0f64).exp();
     assert!((y[0] - exact).abs() < 1e-12, "{} vs {exact}", y[0]);
@@ -57,16 +49,9 @@ fn quoted_names_build_and_keep_their_spelling() {
 /// A model whose names are all structured keeps the structured convention.
 #[test]
 fn plain_names_stay_structured() {
-    let file = SourceFile::new(
-        "Plain.mo",
-        "model Plain\n  Real x(start = 1, fixed = true);\nequation\n  der(x) = -x;\nend Plain;\n"
-            .to_owned(),
-    );
+    let file = SourceFile::new("Plain.mo", "model Plain\n  Real x(start = 1, fixed = true);\nequation\n  der(x) = -x;\nend Plain;\n".to_owned());
     let compiled = moc::compile(&file, None).unwrap_or_else(|d| panic!("{}", d.render(&file)));
     let md = fmu_package::description::model_description(&compiled.info);
-    assert_eq!(
-        md.variable_naming_convention(),
-        modeldesc::VariableNamingConvention::Structured
-    );
+    assert_eq!(md.variable_naming_convention(), modeldesc::VariableNamingConvention::Structured);
     assert_eq!(compiled.info.model_identifier, "Plain");
 }

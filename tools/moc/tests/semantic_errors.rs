@@ -5,11 +5,7 @@
 #[test]
 fn every_broken_model_gets_its_message_at_its_place() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/semantic");
-    let mut cases: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "mo"))
-        .collect();
+    let mut cases: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "mo")).collect();
     cases.sort();
     assert!(cases.len() >= 20, "{} cases", cases.len());
     let mut failures = Vec::new();
@@ -21,26 +17,16 @@ fn every_broken_model_gets_its_message_at_its_place() {
         let (message, location) = (lines.next().unwrap(), lines.next().unwrap());
         let file = moc::syntax::SourceFile::new(name.clone(), text);
         match std::panic::catch_unwind(|| moc::compile(&file, None).map(|_| ())) {
-            Ok(Ok(())) => {
-                failures.push(format!("{name}: compiled, but should fail with {message}"))
-            }
+            Ok(Ok(())) => failures.push(format!("{name}: compiled, but should fail with {message}")),
             Ok(Err(d)) => {
                 let rendered = d.render(&file);
                 let first = rendered.lines().next().unwrap_or("");
                 if first != message || !rendered.contains(location) {
-                    failures.push(format!(
-                        "{name}:\n  expected {message}\n           {location}\n  got\n{rendered}"
-                    ));
+                    failures.push(format!("{name}:\n  expected {message}\n           {location}\n  got\n{rendered}"));
                 }
             }
             Err(_) => failures.push(format!("{name}: panicked")),
         }
     }
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases wrong:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "{} of {} cases wrong:\n{}", failures.len(), cases.len(), failures.join("\n"));
 }

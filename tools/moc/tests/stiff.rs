@@ -22,18 +22,13 @@ impl log::Log for Capture {
 fn robertson_switches_to_the_implicit_method_with_the_generated_jacobian() {
     log::set_logger(&Capture).unwrap();
     log::set_max_level(log::LevelFilter::Trace);
-    let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/Robertson.mo"),
-    )
-    .unwrap();
+    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/Robertson.mo")).unwrap();
     let file = moc::syntax::SourceFile::new("Robertson.mo", text);
     let out = tempfile::tempdir().unwrap();
     let fmu = fmi_import::Fmu::open(moc::build_fmu(&file, None, out.path()).unwrap()).unwrap();
     let mut instance = fmu.instantiate("robertson", true).unwrap();
     instance.set_debug_logging(true, &["logSolver"]).unwrap();
-    instance
-        .setup_experiment(Some(1e-6), 0.0, Some(40.0))
-        .unwrap();
+    instance.setup_experiment(Some(1e-6), 0.0, Some(40.0)).unwrap();
     instance.enter_initialization_mode().unwrap();
     instance.exit_initialization_mode().unwrap();
     for n in 0..40 {
@@ -42,20 +37,9 @@ fn robertson_switches_to_the_implicit_method_with_the_generated_jacobian() {
     let y = ["y1", "y2", "y3"].map(|v| instance.get_real_by_name(v).unwrap());
     let reference = [0.7158270687, 9.185534764e-6, 0.2841637457];
     for (value, expected) in y.iter().zip(reference) {
-        assert!(
-            (value - expected).abs() < 1e-4 * expected,
-            "{value} vs {expected}"
-        );
+        assert!((value - expected).abs() < 1e-4 * expected, "{value} vs {expected}");
     }
     let messages = MESSAGES.lock().unwrap().clone();
-    assert!(
-        messages.iter().any(|m| m.contains("stiffness detected")),
-        "{messages:#?}"
-    );
-    assert!(
-        messages
-            .iter()
-            .any(|m| m.contains("Rodas") && m.contains("the model's")),
-        "the generated Jacobian must be used: {messages:#?}"
-    );
+    assert!(messages.iter().any(|m| m.contains("stiffness detected")), "{messages:#?}");
+    assert!(messages.iter().any(|m| m.contains("Rodas") && m.contains("the model's")), "the generated Jacobian must be used: {messages:#?}");
 }

@@ -56,10 +56,7 @@ fn span(text: &str, needle: &str, nth: usize) -> Span {
 }
 
 fn ident(text: &str, needle: &str, nth: usize) -> Ident {
-    Ident {
-        text: needle.to_string(),
-        span: span(text, needle, nth),
-    }
+    Ident { text: needle.to_string(), span: span(text, needle, nth) }
 }
 
 fn name(text: &str, needle: &str, nth: usize) -> Name {
@@ -68,10 +65,7 @@ fn name(text: &str, needle: &str, nth: usize) -> Name {
     let mut offset = whole.start;
     for part in needle.split('.') {
         let len = part.len() as u32;
-        parts.push(Ident {
-            text: part.to_string(),
-            span: Span::new(offset, offset + len),
-        });
+        parts.push(Ident { text: part.to_string(), span: Span::new(offset, offset + len) });
         offset += len + 1;
     }
     Name { parts, span: whole }
@@ -90,11 +84,7 @@ fn sexpr(expr: &Expr) -> String {
         ExprKind::String(s) => format!("{s:?}"),
         ExprKind::Ref(n) => n.to_string(),
         ExprKind::Time => "time".to_string(),
-        ExprKind::Call {
-            function,
-            args,
-            named,
-        } => {
+        ExprKind::Call { function, args, named } => {
             let mut out = format!("(call {function}");
             for a in args {
                 out += &format!(" {}", sexpr(a));
@@ -115,10 +105,7 @@ fn sexpr(expr: &Expr) -> String {
         ExprKind::Binary { op, lhs, rhs } => {
             format!("({} {} {})", op.symbol(), sexpr(lhs), sexpr(rhs))
         }
-        ExprKind::If {
-            branches,
-            otherwise,
-        } => {
+        ExprKind::If { branches, otherwise } => {
             let mut out = "(if".to_string();
             for (c, v) in branches {
                 out += &format!(" {} {}", sexpr(c), sexpr(v));
@@ -130,10 +117,8 @@ fn sexpr(expr: &Expr) -> String {
             format!("{{{}}}", items.join(" "))
         }
         ExprKind::Matrix(rows) => {
-            let rows: Vec<String> = rows
-                .iter()
-                .map(|r| r.iter().map(sexpr).collect::<Vec<_>>().join(" "))
-                .collect();
+            let rows: Vec<String> =
+                rows.iter().map(|r| r.iter().map(sexpr).collect::<Vec<_>>().join(" ")).collect();
             format!("[{}]", rows.join("; "))
         }
         ExprKind::Indexed(r) => format!("(index {r})"),
@@ -143,16 +128,7 @@ fn sexpr(expr: &Expr) -> String {
             None => format!("(: {} {})", sexpr(start), sexpr(stop)),
         },
         ExprKind::Comprehension { body, indices } => {
-            let indices: Vec<String> = indices
-                .iter()
-                .map(|i| {
-                    format!(
-                        "{} {}",
-                        i.index.text,
-                        i.range.as_ref().map_or(String::new(), sexpr)
-                    )
-                })
-                .collect();
+            let indices: Vec<String> = indices.iter().map(|i| format!("{} {}", i.index.text, i.range.as_ref().map_or(String::new(), sexpr))).collect();
             format!("(for {} {})", sexpr(body), indices.join(" "))
         }
     }
@@ -223,8 +199,8 @@ fn short_class_definition() {
                 modification: Some(Modification {
                     arguments: vec![
                         Argument {
-                            each: false,
-                            redeclared: None,
+                        each: false,
+                        redeclared: None,
                             is_final: false,
                             path: name(t, "unit", 0),
                             modification: Some(Modification {
@@ -236,8 +212,8 @@ fn short_class_definition() {
                             span: span(t, "unit = \"m\"", 0),
                         },
                         Argument {
-                            each: false,
-                            redeclared: None,
+                        each: false,
+                        redeclared: None,
                             is_final: false,
                             path: name(t, "min", 0),
                             modification: Some(Modification {
@@ -265,13 +241,7 @@ fn one_declaration_of_several_components() {
     let t = "within Lib;\nmodel M\n  parameter Real x, y(start = 1) = 2 \"why\";\nprotected\n  Real z;\nend M;";
     let def = ok(t);
     assert_eq!(def.within, Some(name(t, "Lib", 0)));
-    let ClassBody::Long {
-        elements,
-        equations,
-        annotation,
-        ..
-    } = &def.classes[0].body
-    else {
+    let ClassBody::Long { elements, equations, annotation, .. } = &def.classes[0].body else {
         panic!("long form expected")
     };
     assert!(equations.is_empty() && annotation.is_none());
@@ -305,8 +275,8 @@ fn one_declaration_of_several_components() {
             name: ident(t, "y", 0),
             modification: Some(Modification {
                 arguments: vec![Argument {
-                    each: false,
-                    redeclared: None,
+                        each: false,
+                        redeclared: None,
                     is_final: false,
                     path: name(t, "start", 0),
                     modification: Some(Modification {
@@ -328,10 +298,7 @@ fn one_declaration_of_several_components() {
             dimensions: Vec::new(),
             condition: None,
             constraint: None,
-            prefixes: Prefixes {
-                visibility: Visibility::Protected,
-                ..Prefixes::default()
-            },
+            prefixes: Prefixes { visibility: Visibility::Protected, ..Prefixes::default() },
             type_name: name(t, "Real", 1),
             name: ident(t, "z", 0),
             modification: None,
@@ -349,15 +316,13 @@ fn one_declaration_of_several_components() {
 fn extends_with_a_modification() {
     let t = "model M\n  extends Base(final k = 2) annotation(x = 1);\nend M;";
     let def = ok(t);
-    let ClassBody::Long { elements, .. } = &def.classes[0].body else {
-        panic!()
-    };
+    let ClassBody::Long { elements, .. } = &def.classes[0].body else { panic!() };
     let expected = Element::Extends {
         base: name(t, "Base", 0),
         modification: Some(Modification {
             arguments: vec![Argument {
-                each: false,
-                redeclared: None,
+                        each: false,
+                        redeclared: None,
                 is_final: true,
                 path: name(t, "k", 0),
                 modification: Some(Modification {
@@ -373,8 +338,8 @@ fn extends_with_a_modification() {
         }),
         annotation: Some(Modification {
             arguments: vec![Argument {
-                each: false,
-                redeclared: None,
+                        each: false,
+                        redeclared: None,
                 is_final: false,
                 path: name(t, "x", 1),
                 modification: Some(Modification {
@@ -398,9 +363,7 @@ fn extends_with_a_modification() {
 fn simple_and_if_equations() {
     let t = "model M\nequation\n  der(xv) = -xv \"decay\";\n  if cond then yv = 1; else yv = 2; end if;\nend M;";
     let def = ok(t);
-    let ClassBody::Long { equations, .. } = &def.classes[0].body else {
-        panic!()
-    };
+    let ClassBody::Long { equations, .. } = &def.classes[0].body else { panic!() };
     let xv = |nth| e(ExprKind::Ref(name(t, "xv", nth)), span(t, "xv", nth));
     let yv_eq = |value: &str, nth| Equation::Simple {
         lhs: e(ExprKind::Ref(name(t, "yv", nth)), span(t, "yv", nth)),
@@ -412,18 +375,11 @@ fn simple_and_if_equations() {
     let expected = vec![
         Equation::Simple {
             lhs: e(
-                ExprKind::Call {
-                    function: name(t, "der", 0),
-                    args: vec![xv(0)],
-                    named: vec![],
-                },
+                ExprKind::Call { function: name(t, "der", 0), args: vec![xv(0)], named: vec![] },
                 span(t, "der(xv)", 0),
             ),
             rhs: e(
-                ExprKind::Unary {
-                    op: UnaryOp::Neg,
-                    operand: Box::new(xv(1)),
-                },
+                ExprKind::Unary { op: UnaryOp::Neg, operand: Box::new(xv(1)) },
                 span(t, "-xv", 0),
             ),
             description: Some("decay".into()),
@@ -448,9 +404,7 @@ fn simple_and_if_equations() {
 fn for_loop_with_a_step() {
     let t = "function f\nalgorithm\n  for k in 10:-2:1 loop\n    s := k;\n  end for;\nend f;";
     let def = ok(t);
-    let ClassBody::Long { algorithms, .. } = &def.classes[0].body else {
-        panic!()
-    };
+    let ClassBody::Long { algorithms, .. } = &def.classes[0].body else { panic!() };
     let expected = Statement::For {
         indices: vec![ForIndex {
             index: ident(t, "k", 0),
@@ -484,10 +438,8 @@ fn for_loop_with_a_step() {
 
 #[test]
 fn class_kinds_and_prefixes() {
-    let def = ok(
-        "partial model A end A; class B end B; block C end C; record D end D; \
-                  package E end E; function F end F; final encapsulated type G = Real;",
-    );
+    let def = ok("partial model A end A; class B end B; block C end C; record D end D; \
+                  package E end E; function F end F; final encapsulated type G = Real;");
     let kinds: Vec<_> = def.classes.iter().map(|c| c.kind).collect();
     assert_eq!(
         kinds,
@@ -506,47 +458,29 @@ fn class_kinds_and_prefixes() {
     assert_eq!(ok("within; model A end A;").within, None);
 
     let def = ok("package P\n  final model N end N;\n  final parameter Real k = 1;\nend P;");
-    let ClassBody::Long { elements, .. } = &def.classes[0].body else {
-        panic!()
-    };
+    let ClassBody::Long { elements, .. } = &def.classes[0].body else { panic!() };
     assert!(matches!(&elements[0], Element::Class(c) if c.is_final && c.name.text == "N"));
     assert!(matches!(&elements[1], Element::Component(c) if c.prefixes.is_final));
-    assert!(err("model M final final Real x; end M;")
-        .message
-        .contains("duplicate"));
+    assert!(err("model M final final Real x; end M;").message.contains("duplicate"));
 }
 
 #[test]
 fn quoted_identifiers_keep_their_quotes() {
     let def = ok("model 'my model'\n  Real 'my var' = 1;\nend 'my model';");
     assert_eq!(def.classes[0].name.text, "'my model'");
-    let ClassBody::Long { elements, .. } = &def.classes[0].body else {
-        panic!()
-    };
-    let Element::Component(c) = &elements[0] else {
-        panic!()
-    };
+    let ClassBody::Long { elements, .. } = &def.classes[0].body else { panic!() };
+    let Element::Component(c) = &elements[0] else { panic!() };
     assert_eq!(c.name.text, "'my var'");
 }
 
 #[test]
 fn class_annotation_and_experiment() {
-    let def =
-        ok("model M\nequation\nannotation(experiment(StopTime = 2, Interval = 1e-3));\nend M;");
+    let def = ok("model M\nequation\nannotation(experiment(StopTime = 2, Interval = 1e-3));\nend M;");
     let annotation = def.classes[0].annotation().expect("class annotation");
-    let experiment = annotation
-        .argument("experiment")
-        .and_then(|a| a.modification.as_ref())
-        .unwrap();
-    let stop = experiment
-        .argument("StopTime")
-        .and_then(Argument::binding)
-        .unwrap();
+    let experiment = annotation.argument("experiment").and_then(|a| a.modification.as_ref()).unwrap();
+    let stop = experiment.argument("StopTime").and_then(Argument::binding).unwrap();
     assert_eq!(stop.kind, ExprKind::Integer(2));
-    let interval = experiment
-        .argument("Interval")
-        .and_then(Argument::binding)
-        .unwrap();
+    let interval = experiment.argument("Interval").and_then(Argument::binding).unwrap();
     assert_eq!(interval.kind, ExprKind::Real(1e-3));
 }
 
@@ -559,10 +493,7 @@ fn golden_asts() {
     assert!(files.len() >= 6, "fixtures missing in {}", dir.display());
     let mut failures = Vec::new();
     for path in files {
-        let file = SourceFile::new(
-            path.file_name().unwrap(),
-            fs::read_to_string(&path).unwrap(),
-        );
+        let file = SourceFile::new(path.file_name().unwrap(), fs::read_to_string(&path).unwrap());
         let def = parse(&file).unwrap_or_else(|d| panic!("{}", d.render(&file)));
         let printed = format!("{def:#?}\n");
         let golden = path.with_extension("ast");
@@ -572,18 +503,13 @@ fn golden_asts() {
             failures.push(path.display().to_string());
         }
     }
-    assert!(
-        failures.is_empty(),
-        "AST differs from the golden file (MOC_BLESS=1 to update): {failures:?}"
-    );
+    assert!(failures.is_empty(), "AST differs from the golden file (MOC_BLESS=1 to update): {failures:?}");
 }
 
 #[test]
 fn the_tractor_example_parses() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/TractorEngine.mo");
-    let Ok(text) = fs::read_to_string(&path) else {
-        return;
-    };
+    let Ok(text) = fs::read_to_string(&path) else { return };
     let file = SourceFile::new("TractorEngine.mo", text);
     let def = parse(&file).unwrap_or_else(|d| panic!("{}", d.render(&file)));
     assert_eq!(def.classes.len(), 1);
@@ -615,17 +541,11 @@ fn precedence_and_associativity() {
         ("not a and b", "(and (not a) b)"),
         ("not a < b", "(not (< a b))"),
         ("not a + 1 == 2", "(not (== (+ a 1) 2))"),
-        (
-            "a + b < c * d and e <> f",
-            "(and (< (+ a b) (* c d)) (<> e f))",
-        ),
+        ("a + b < c * d and e <> f", "(and (< (+ a b) (* c d)) (<> e f))"),
         ("a <= b or a >= b", "(or (<= a b) (>= a b))"),
         ("a > b == true", "ERR"),
         ("if a then b else c", "(if a b c)"),
-        (
-            "if a then b elseif c then d else e + 1",
-            "(if a b c d (+ e 1))",
-        ),
+        ("if a then b elseif c then d else e + 1", "(if a b c d (+ e 1))"),
         ("if a then b else if c then d else e", "(if a b (if c d e))"),
         ("if a or b then 1 else 2", "(if (or a b) 1 2)"),
         ("2 * (if a then 1 else 2)", "(* 2 (if a 1 2))"),
@@ -649,18 +569,7 @@ fn precedence_and_associativity() {
 
 #[test]
 fn what_the_grammar_rejects() {
-    for text in [
-        "a ^ b ^ c",
-        "a < b < c",
-        "not not a",
-        "a * -b",
-        "a ^ -1",
-        "a - -b",
-        "1 + if a then 1 else 2",
-        "a b",
-        "()",
-        "f(x",
-    ] {
+    for text in ["a ^ b ^ c", "a < b < c", "not not a", "a * -b", "a ^ -1", "a - -b", "1 + if a then 1 else 2", "a b", "()", "f(x"] {
         let d = expr_err(text);
         assert!(!d.message.is_empty(), "{text}");
     }
@@ -683,9 +592,7 @@ fn printed_expressions_parse_back() {
 
 /// A random valid expression of the subset, with redundant parentheses now and then.
 fn random_expression(rng: &mut XorShift, depth: usize) -> String {
-    let leaves = [
-        "x", "y.z", "1", "2.5", "1e-3", "true", "time", "\"s\"", "der(x)", "f()",
-    ];
+    let leaves = ["x", "y.z", "1", "2.5", "1e-3", "true", "time", "\"s\"", "der(x)", "f()"];
     if depth > 4 || rng.below(3) == 0 {
         return rng.pick(&leaves).to_string();
     }
@@ -693,27 +600,14 @@ fn random_expression(rng: &mut XorShift, depth: usize) -> String {
     let b = random_expression(rng, depth + 1);
     let paren = |s: String| format!("({s})");
     match rng.below(9) {
-        0 => format!(
-            "{} {} {}",
-            paren(a),
-            rng.pick(&["+", "-", "*", "/", "^"]),
-            paren(b)
-        ),
+        0 => format!("{} {} {}", paren(a), rng.pick(&["+", "-", "*", "/", "^"]), paren(b)),
         1 => format!("{} {} {}", paren(a), rng.pick(&["or", "and"]), paren(b)),
-        2 => format!(
-            "({a}) {} ({b})",
-            rng.pick(&["<", "<=", ">", ">=", "==", "<>"])
-        ),
+        2 => format!("({a}) {} ({b})", rng.pick(&["<", "<=", ">", ">=", "==", "<>"])),
         3 => format!("not ({a})"),
         4 => format!("-({a}) + {}", paren(b)),
         5 => format!("if {a} then {b} else {}", random_expression(rng, depth + 1)),
         6 => format!("g({a}, k = {b})"),
-        7 => format!(
-            "{} + {} - {}",
-            paren(a),
-            paren(b),
-            paren(random_expression(rng, depth + 1))
-        ),
+        7 => format!("{} + {} - {}", paren(a), paren(b), paren(random_expression(rng, depth + 1))),
         _ => paren(a),
     }
 }
@@ -725,9 +619,7 @@ fn expression_spans_cover_their_text() {
     let t = "f(a, b = 2) + (c * d)";
     let whole = expr(t);
     assert_eq!(whole.span, Span::new(0, t.len() as u32));
-    let ExprKind::Binary { lhs, rhs, .. } = &whole.kind else {
-        panic!()
-    };
+    let ExprKind::Binary { lhs, rhs, .. } = &whole.kind else { panic!() };
     assert_eq!(lhs.span, span(t, "f(a, b = 2)", 0));
     // Parentheses widen the span of the expression inside them.
     assert_eq!(rhs.span, span(t, "(c * d)", 0));
@@ -739,17 +631,8 @@ fn locations_are_one_based_lines_and_character_columns() {
     let file = source(t);
     ok(t);
     let x = span(t, "x", 0);
-    assert_eq!(
-        file.location(x.start),
-        Location {
-            line: 2,
-            column: 21
-        }
-    );
-    assert_eq!(
-        file.location(span(t, "end", 0).start),
-        Location { line: 3, column: 1 }
-    );
+    assert_eq!(file.location(x.start), Location { line: 2, column: 21 });
+    assert_eq!(file.location(span(t, "end", 0).start), Location { line: 3, column: 1 });
 }
 
 #[test]
@@ -758,13 +641,7 @@ fn error_locations_point_at_the_offending_token() {
     let file = source(t);
     let d = parse(&file).unwrap_err();
     assert_eq!(d.span, span(t, ";", 0));
-    assert_eq!(
-        file.location(d.span.start),
-        Location {
-            line: 2,
-            column: 15
-        }
-    );
+    assert_eq!(file.location(d.span.start), Location { line: 2, column: 15 });
     // A missing `;` at the end of the file points right after the last token.
     let t = "model M\nend M";
     let file = source(t);
@@ -832,22 +709,20 @@ fn error_corpus() {
         }
         match fs::read_to_string(&expected_path) {
             Ok(expected) if expected == head => {}
-            Ok(expected) => failures.push(format!(
-                "{file_name}:\nexpected:\n{expected}got:\n{rendered}"
-            )),
+            Ok(expected) => failures.push(format!("{file_name}:\nexpected:\n{expected}got:\n{rendered}")),
             Err(_) => failures.push(format!("{file_name}: no .expected file; got:\n{rendered}")),
         }
     }
     for entry in fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|x| x == "expected") && !path.with_extension("mo").exists()
-        {
+        if path.extension().is_some_and(|x| x == "expected") && !path.with_extension("mo").exists() {
             failures.push(format!("{}: no .mo file", path.display()));
         }
     }
     assert!(files.len() >= 25, "only {} corpus cases", files.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
 
 // ----- robustness ----------------------------------------------------------------------------
 
@@ -877,106 +752,26 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
     assert!(err(&nested_classes).message.contains("too deep"));
     let nested_modifications = format!("model M Real x{}; end M;", deep("(a", "", ")", 10_000));
     assert!(err(&nested_modifications).message.contains("too deep"));
-    let nested_ifs = format!(
-        "model M equation {} end M;",
-        deep("if c then ", "x = 1;", " end if;", 10_000)
-    );
+    let nested_ifs =
+        format!("model M equation {} end M;", deep("if c then ", "x = 1;", " end if;", 10_000));
     assert!(err(&nested_ifs).message.contains("too deep"));
     let nested_loops = format!(
         "function f algorithm {} end f;",
         deep("while c loop ", "x := 1;", " end while;", 10_000)
     );
     assert!(err(&nested_loops).message.contains("too deep"));
-    let nested_arrays = format!(
-        "model M annotation(x = {}); end M;",
-        deep("{", "1", "}", 10_000)
-    );
+    let nested_arrays = format!("model M annotation(x = {}); end M;", deep("{", "1", "}", 10_000));
     assert!(err(&nested_arrays).message.contains("too deep"));
 }
 
 const SOUP: &[&str] = &[
-    "model",
-    "end",
-    "M",
-    "x",
-    "y",
-    "Real",
-    "parameter",
-    "input",
-    "output",
-    "equation",
-    "algorithm",
-    "initial",
-    "if",
-    "then",
-    "else",
-    "elseif",
-    "for",
-    "in",
-    "loop",
-    "while",
-    "when",
-    "connect",
-    "der",
-    "time",
-    "annotation",
-    "extends",
-    "type",
-    "function",
-    "record",
-    "package",
-    "block",
-    "within",
-    "final",
-    "partial",
-    "protected",
-    "public",
-    "and",
-    "or",
-    "not",
-    "true",
-    "(",
-    ")",
-    "[",
-    "]",
-    "{",
-    "}",
-    ",",
-    ";",
-    ".",
-    ":",
-    "=",
-    ":=",
-    "==",
-    "<>",
-    "<",
-    "<=",
-    "+",
-    "-",
-    "*",
-    "/",
-    "^",
-    ".*",
-    "1",
-    "2.5",
-    "1e3",
-    "1e",
-    ".5",
-    "\"s\"",
-    "\"open",
-    "'q'",
-    "/*",
-    "*/",
-    "// c\n",
-    "\n",
-    "@",
-    "\u{e9}",
-    "return",
-    "break",
-    "import",
-    "flow",
-    "each",
-    "redeclare",
+    "model", "end", "M", "x", "y", "Real", "parameter", "input", "output", "equation",
+    "algorithm", "initial", "if", "then", "else", "elseif", "for", "in", "loop", "while", "when",
+    "connect", "der", "time", "annotation", "extends", "type", "function", "record", "package",
+    "block", "within", "final", "partial", "protected", "public", "and", "or", "not", "true",
+    "(", ")", "[", "]", "{", "}", ",", ";", ".", ":", "=", ":=", "==", "<>", "<", "<=", "+", "-",
+    "*", "/", "^", ".*", "1", "2.5", "1e3", "1e", ".5", "\"s\"", "\"open", "'q'", "/*", "*/",
+    "// c\n", "\n", "@", "\u{e9}", "return", "break", "import", "flow", "each", "redeclare",
 ];
 
 #[test]
@@ -1072,28 +867,14 @@ fn large_models_parse() {
     }
     text += "equation\n";
     for i in 0..20_000 {
-        text += &format!(
-            "  if p{i} > 1 then der(x{i}) = -p{i} * x{i} + sin(time); else x{i} = 0; end if;\n"
-        );
+        text += &format!("  if p{i} > 1 then der(x{i}) = -p{i} * x{i} + sin(time); else x{i} = 0; end if;\n");
     }
     text += "end Big;\n";
     let started = std::time::Instant::now();
     let def = ok(&text);
-    let ClassBody::Long {
-        elements,
-        equations,
-        ..
-    } = &def.classes[0].body
-    else {
-        panic!()
-    };
+    let ClassBody::Long { elements, equations, .. } = &def.classes[0].body else { panic!() };
     assert_eq!((elements.len(), equations.len()), (20_000, 20_000));
     // Linear time: a few megabytes parse in well under a second even unoptimised; a quadratic
     // step would take minutes.
-    assert!(
-        started.elapsed().as_secs() < 20,
-        "{:?} for {} bytes",
-        started.elapsed(),
-        text.len()
-    );
+    assert!(started.elapsed().as_secs() < 20, "{:?} for {} bytes", started.elapsed(), text.len());
 }

@@ -14,9 +14,7 @@ use fmi_import::Fmu;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-const OUTPUTS: [&str; 11] = [
-    "y1", "y2", "phi", "y_d", "y1_dot", "y2_dot", "phi_dot", "y_d_dot", "F_d", "F_u", "delta",
-];
+const OUTPUTS: [&str; 11] = ["y1", "y2", "phi", "y_d", "y1_dot", "y2_dot", "phi_dot", "y_d_dot", "F_d", "F_u", "delta"];
 
 /// The outputs at each of 4000 steps of 1 ms, with omega, c_d, M_res ramping or oscillating, a
 /// 10 mm road bump under the front wheels at 1.0–1.2 s, and m_d off its default.
@@ -33,12 +31,8 @@ fn run(fmu: &Fmu, tolerance: Option<f64>) -> Vec<[f64; 11]> {
         let t = n as f64 * h;
         instance.set_real_by_name("omega", 50.0 + 30.0 * t).unwrap();
         instance.set_real_by_name("c_d", 300e3 - 10e3 * t).unwrap();
-        instance
-            .set_real_by_name("M_res", 2000.0 * t.sin())
-            .unwrap();
-        instance
-            .set_real_by_name("z1", if (1.0..1.2).contains(&t) { 0.01 } else { 0.0 })
-            .unwrap();
+        instance.set_real_by_name("M_res", 2000.0 * t.sin()).unwrap();
+        instance.set_real_by_name("z1", if (1.0..1.2).contains(&t) { 0.01 } else { 0.0 }).unwrap();
         instance.do_step(t, h).unwrap();
         let mut row = [0.0; OUTPUTS.len()];
         for (k, name) in OUTPUTS.iter().enumerate() {
@@ -53,13 +47,7 @@ fn run(fmu: &Fmu, tolerance: Option<f64>) -> Vec<[f64; 11]> {
 /// parallel, and would otherwise write the same archive at once).
 fn hand_written() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
-    FMU.get_or_init(|| {
-        fmu_build::build_tractor_engine(
-            &fmu_build::target_dir().join("fmu"),
-            &fmu_build::Options::release(),
-        )
-        .unwrap()
-    })
+    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()).unwrap())
 }
 
 fn unit(v: &ScalarVariable) -> Option<&str> {
@@ -79,33 +67,19 @@ fn compare_with_hand_written(example: &str) -> Vec<(&'static str, f64)> {
     let text = std::fs::read_to_string(root.join("examples").join(example)).unwrap();
     let file = moc::syntax::SourceFile::new(example, text);
     let compiled = moc::build_fmu(&file, None, out.path()).unwrap_or_else(|e| panic!("{e}"));
-    let (compiled, hand) = (
-        Fmu::open(&compiled).unwrap(),
-        Fmu::open(hand_written()).unwrap(),
-    );
+    let (compiled, hand) = (Fmu::open(&compiled).unwrap(), Fmu::open(hand_written()).unwrap());
     let scripted = |v: &&ScalarVariable| {
-        v.name != "start_steady"
-            && matches!(
-                v.causality(),
-                Causality::Input | Causality::Output | Causality::Parameter
-            )
+        v.name != "start_steady" && matches!(v.causality(), Causality::Input | Causality::Output | Causality::Parameter)
     };
     for v in hand.description().model_variables.iter().filter(scripted) {
-        let other = compiled
-            .variable(&v.name)
-            .unwrap_or_else(|_| panic!("{example} lacks {}", v.name));
+        let other = compiled.variable(&v.name).unwrap_or_else(|_| panic!("{example} lacks {}", v.name));
         assert_eq!(other.causality(), v.causality(), "{example}: {}", v.name);
         assert_eq!(unit(other), unit(v), "{example}: {}", v.name);
     }
     let (a, b) = (run(&hand, None), run(&compiled, Some(1e-12)));
     let differences = OUTPUTS.iter().enumerate().map(|(k, &name)| {
         let scale = a.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
-        let diff = a
-            .iter()
-            .zip(&b)
-            .map(|(x, y)| (x[k] - y[k]).abs())
-            .fold(0.0, f64::max)
-            / scale;
+        let diff = a.iter().zip(&b).map(|(x, y)| (x[k] - y[k]).abs()).fold(0.0, f64::max) / scale;
         println!("{example} {name}: largest relative difference {diff:e}");
         (name, diff)
     });

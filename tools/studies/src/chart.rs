@@ -57,10 +57,8 @@ impl Chart {
             return Err("no font for the figures' text: install fonts-dejavu-core or set FMU_PLOT_FONT to a .ttf file".into());
         }
         let size = (1000, 640);
-        self.draw_on(BitMapBackend::new(png, size).into_drawing_area())
-            .map_err(|e| format!("{}: {e}", png.display()))?;
-        self.draw_on(SVGBackend::new(svg, size).into_drawing_area())
-            .map_err(|e| format!("{}: {e}", svg.display()))
+        self.draw_on(BitMapBackend::new(png, size).into_drawing_area()).map_err(|e| format!("{}: {e}", png.display()))?;
+        self.draw_on(SVGBackend::new(svg, size).into_drawing_area()).map_err(|e| format!("{}: {e}", svg.display()))
     }
 
     fn draw_on<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String> {
@@ -69,40 +67,23 @@ impl Chart {
         let root = match &self.note {
             Some(note) => {
                 let (top, rest) = root.split_vertically(58);
-                top.titled(&self.title, ("sans-serif", 22))
-                    .map_err(|e| failed(&e))?
-                    .draw_text(note, &("sans-serif", 15).into_text_style(&top), (12, 4))
-                    .map_err(|e| failed(&e))?;
+                top.titled(&self.title, ("sans-serif", 22)).map_err(|e| failed(&e))?
+                    .draw_text(note, &("sans-serif", 15).into_text_style(&top), (12, 4)).map_err(|e| failed(&e))?;
                 rest
             }
-            None => root
-                .titled(&self.title, ("sans-serif", 22))
-                .map_err(|e| failed(&e))?,
+            None => root.titled(&self.title, ("sans-serif", 22)).map_err(|e| failed(&e))?,
         };
-        let xs: Vec<f64> = self
-            .curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.0))
-            .collect();
-        let ys: Vec<f64> = self
-            .curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.1))
-            .collect();
+        let xs: Vec<f64> = self.curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)).collect();
+        let ys: Vec<f64> = self.curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).collect();
         let (x0, x1) = span(&xs);
         let (y0, y1) = range(&ys);
         let mut builder = ChartBuilder::on(&root);
-        builder
-            .margin(14)
-            .x_label_area_size(48)
-            .y_label_area_size(80);
+        builder.margin(14).x_label_area_size(48).y_label_area_size(80);
         if self.top_axis.is_some() {
             // Room for the top scale, drawn by hand below.
             builder.margin_top(58);
         }
-        let mut chart = builder
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| failed(&e))?;
+        let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| failed(&e))?;
         let (xd, yd) = (decimals(x1 - x0, X_LABELS), decimals(y1 - y0, Y_LABELS));
         let x_label = move |x: &f64| tick_label(*x, xd);
         let y_label = move |y: &f64| tick_label(*y, yd);
@@ -139,40 +120,24 @@ impl Chart {
                 t += step;
             }
             chart
-                .draw_series(std::iter::once(
-                    EmptyElement::at((x0 + 0.42 * (x1 - x0), y1))
-                        + Text::new(label.clone(), (0, -44), ("sans-serif", 17).into_font()),
-                ))
+                .draw_series(std::iter::once(EmptyElement::at((x0 + 0.42 * (x1 - x0), y1)) + Text::new(label.clone(), (0, -44), ("sans-serif", 17).into_font())))
                 .map_err(|e| failed(&e))?;
         }
         for (k, curve) in self.curves.iter().enumerate() {
             let color = COLORS[k % COLORS.len()];
-            let points = curve
-                .points
-                .iter()
-                .copied()
-                .filter(|(x, y)| x.is_finite() && y.is_finite());
+            let points = curve.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
             let series = match curve.style {
                 Style::Line => chart.draw_series(LineSeries::new(points, color.stroke_width(2))),
-                Style::Dots => {
-                    chart.draw_series(points.map(|p| Circle::new(p, 2, color.mix(0.5).filled())))
-                }
-                Style::Marker => {
-                    chart.draw_series(points.map(|p| TriangleMarker::new(p, 9, color.filled())))
-                }
+                Style::Dots => chart.draw_series(points.map(|p| Circle::new(p, 2, color.mix(0.5).filled()))),
+                Style::Marker => chart.draw_series(points.map(|p| TriangleMarker::new(p, 9, color.filled()))),
             }
             .map_err(|e| failed(&e))?;
             let style = curve.style;
-            series
-                .label(curve.label.as_str())
-                .legend(move |(x, y)| match style {
-                    Style::Line => {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                            .into_dyn()
-                    }
-                    Style::Dots => Circle::new((x + 10, y), 3, color.filled()).into_dyn(),
-                    Style::Marker => TriangleMarker::new((x + 10, y), 7, color.filled()).into_dyn(),
-                });
+            series.label(curve.label.as_str()).legend(move |(x, y)| match style {
+                Style::Line => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)).into_dyn(),
+                Style::Dots => Circle::new((x + 10, y), 3, color.filled()).into_dyn(),
+                Style::Marker => TriangleMarker::new((x + 10, y), 7, color.filled()).into_dyn(),
+            });
         }
         chart
             .configure_series_labels()
@@ -190,26 +155,11 @@ impl Chart {
 fn tick_step(span: f64, labels: usize) -> f64 {
     let raw = span / labels.max(1) as f64;
     let power = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * power)
-        .find(|&s| s >= raw)
-        .unwrap_or(10.0 * power)
+    [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * power).find(|&s| s >= raw).unwrap_or(10.0 * power)
 }
 
 /// The exact span of `values` (an x axis ends where the data end), or a unit span.
 fn span(values: &[f64]) -> (f64, f64) {
-    let (lo, hi) = values
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v), h.max(v))
-        });
-    if lo < hi {
-        (lo, hi)
-    } else if lo.is_finite() {
-        (lo - 1.0, lo + 1.0)
-    } else {
-        (0.0, 1.0)
-    }
+    let (lo, hi) = values.iter().filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+    if lo < hi { (lo, hi) } else if lo.is_finite() { (lo - 1.0, lo + 1.0) } else { (0.0, 1.0) }
 }

@@ -86,11 +86,7 @@ fn figures(x: &[f64], vibration: &[f64], keep: impl Fn(usize) -> bool) -> Figure
         n += 1;
     }
     let n = n.max(1) as f64;
-    Figures {
-        rms: (sum / n).sqrt(),
-        peak,
-        vibration_rms: (vib / n).sqrt(),
-    }
+    Figures { rms: (sum / n).sqrt(), peak, vibration_rms: (vib / n).sqrt() }
 }
 
 /// Samples in the 0.25 s moving mean (at the 1 ms step).
@@ -108,11 +104,7 @@ pub fn compare(variants: &[Variant], weight: f64, out: &Path) -> Result<Comparis
     }
     for v in variants {
         if !v.schedule.is_file() {
-            return Err(format!(
-                "{}: the schedule of variant {:?} is not a file",
-                v.schedule.display(),
-                v.name
-            ));
+            return Err(format!("{}: the schedule of variant {:?} is not a file", v.schedule.display(), v.name));
         }
     }
     let mut outcomes: Vec<Outcome> = Vec::new();
@@ -120,17 +112,9 @@ pub fn compare(variants: &[Variant], weight: f64, out: &Path) -> Result<Comparis
     let mut files = Vec::new();
     let mut time = Vec::new();
     for v in variants {
-        let assembled =
-            crate::field_work::assemble_with(out, &format!("field-work-{}", v.name), &v.schedule)
-                .map_err(|e| e.to_string())?;
+        let assembled = crate::field_work::assemble_with(out, &format!("field-work-{}", v.name), &v.schedule).map_err(|e| e.to_string())?;
         let system = cosim::System::load(&assembled.archive).map_err(|e| e.to_string())?;
-        let record = [
-            "LoadProfile.M_res",
-            "SupportController.c_d",
-            "SupportController.alpha_d",
-            "TractorEngine.y_d",
-            "TractorEngine.F_d",
-        ];
+        let record = ["LoadProfile.M_res", "SupportController.c_d", "SupportController.alpha_d", "TractorEngine.y_d", "TractorEngine.F_d"];
         let options = cosim::Options {
             start: None,
             stop: None,
@@ -142,32 +126,17 @@ pub fn compare(variants: &[Variant], weight: f64, out: &Path) -> Result<Comparis
         };
         let results = cosim::run(&system, &options).map_err(|e| e.to_string())?;
         let csv = out.join(format!("field-work-{}.csv", v.name));
-        results
-            .write_csv(&csv)
-            .map_err(|e| format!("{}: {e}", csv.display()))?;
+        results.write_csv(&csv).map_err(|e| format!("{}: {e}", csv.display()))?;
         files.push(csv);
-        let column = |name: &str| {
-            results
-                .column(name)
-                .ok_or_else(|| format!("{name} was not recorded"))
-        };
-        let (m_res, y_d, f_d) = (
-            column("LoadProfile.M_res")?,
-            column("TractorEngine.y_d")?,
-            column("TractorEngine.F_d")?,
-        );
+        let column = |name: &str| results.column(name).ok_or_else(|| format!("{name} was not recorded"));
+        let (m_res, y_d, f_d) = (column("LoadProfile.M_res")?, column("TractorEngine.y_d")?, column("TractorEngine.F_d")?);
         time = results.times();
         let mut sorted = m_res.clone();
         sorted.sort_by(f64::total_cmp);
         let median = sorted[sorted.len() / 2];
         let threshold = median + 0.25 * (sorted[sorted.len() - 1] - median);
         let surge = |i: usize| m_res[i] > threshold;
-        let vibration = |x: &[f64]| {
-            x.iter()
-                .zip(moving_mean(x, WINDOW))
-                .map(|(v, m)| v - m)
-                .collect::<Vec<f64>>()
-        };
+        let vibration = |x: &[f64]| x.iter().zip(moving_mean(x, WINDOW)).map(|(v, m)| v - m).collect::<Vec<f64>>();
         let (vy, vf) = (vibration(&y_d), vibration(&f_d));
         let outcome = Outcome {
             name: v.name.clone(),
@@ -193,14 +162,7 @@ pub fn compare(variants: &[Variant], weight: f64, out: &Path) -> Result<Comparis
             .iter()
             .map(|t| {
                 let trace = if pick == 1 { &t.1 } else { &t.2 };
-                Curve {
-                    label: t.0.clone(),
-                    style: Style::Line,
-                    points: (0..trace.len())
-                        .step_by(every)
-                        .map(|i| (time[i], trace[i] * scale))
-                        .collect(),
-                }
+                Curve { label: t.0.clone(), style: Style::Line, points: (0..trace.len()).step_by(every).map(|i| (time[i], trace[i] * scale)).collect() }
             })
             .collect();
         let chart = Chart {
@@ -211,10 +173,7 @@ pub fn compare(variants: &[Variant], weight: f64, out: &Path) -> Result<Comparis
             top_axis: None,
             note: Some("vibration: the signal minus its 0.25 s moving mean; the surges are the load peaks of the ploughing cycle".into()),
         };
-        let (png, svg) = (
-            out.join(format!("comparison-{name}.png")),
-            out.join(format!("comparison-{name}.svg")),
-        );
+        let (png, svg) = (out.join(format!("comparison-{name}.png")), out.join(format!("comparison-{name}.svg")));
         chart.draw(&png, &svg)?;
         files.extend([png, svg]);
     }
@@ -224,10 +183,7 @@ pub fn compare(variants: &[Variant], weight: f64, out: &Path) -> Result<Comparis
 /// RMS of `x` over a centred 0.5 s window.
 fn moving_rms(x: &[f64]) -> Vec<f64> {
     let squares: Vec<f64> = x.iter().map(|v| v * v).collect();
-    moving_mean(&squares, 2 * WINDOW)
-        .into_iter()
-        .map(f64::sqrt)
-        .collect()
+    moving_mean(&squares, 2 * WINDOW).into_iter().map(f64::sqrt).collect()
 }
 
 /// The outcomes as CSV, SI units.
@@ -238,61 +194,22 @@ pub fn to_csv(outcomes: &[Outcome]) -> String {
     );
     for o in outcomes {
         let f = |x: &Figures| format!("{},{},{}", x.rms, x.peak, x.vibration_rms);
-        csv.push_str(&format!(
-            "{},{},{},{},{},{}\n",
-            o.name,
-            o.objective,
-            f(&o.y_d),
-            f(&o.f_d),
-            f(&o.surge_y_d),
-            f(&o.surge_f_d)
-        ));
+        csv.push_str(&format!("{},{},{},{},{},{}\n", o.name, o.objective, f(&o.y_d), f(&o.f_d), f(&o.surge_y_d), f(&o.surge_f_d)));
     }
     csv
 }
 
 /// The outcomes as a text table in display units (mm, N).
 pub fn to_table(outcomes: &[Outcome]) -> String {
-    let mut t = format!(
-        "{:<24} | {:^27} | {:^27} | {:^27} | {:^27}\n",
-        "", "y_d [mm]", "F_d [N]", "y_d in surges [mm]", "F_d in surges [N]"
-    );
+    let mut t = format!("{:<24} | {:^27} | {:^27} | {:^27} | {:^27}\n", "", "y_d [mm]", "F_d [N]", "y_d in surges [mm]", "F_d in surges [N]");
     t.push_str(&format!(
         "{:<14}{:>10} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9} | {:>9}{:>9}{:>9}\n",
-        "variant",
-        "objective",
-        "rms",
-        "peak",
-        "vib rms",
-        "rms",
-        "peak",
-        "vib rms",
-        "rms",
-        "peak",
-        "vib rms",
-        "rms",
-        "peak",
-        "vib rms"
+        "variant", "objective", "rms", "peak", "vib rms", "rms", "peak", "vib rms", "rms", "peak", "vib rms", "rms", "peak", "vib rms"
     ));
     for o in outcomes {
-        let mm = |x: &Figures| {
-            format!(
-                "{:>9.4}{:>9.4}{:>9.4}",
-                x.rms * 1e3,
-                x.peak * 1e3,
-                x.vibration_rms * 1e3
-            )
-        };
+        let mm = |x: &Figures| format!("{:>9.4}{:>9.4}{:>9.4}", x.rms * 1e3, x.peak * 1e3, x.vibration_rms * 1e3);
         let n = |x: &Figures| format!("{:>9.1}{:>9.1}{:>9.1}", x.rms, x.peak, x.vibration_rms);
-        t.push_str(&format!(
-            "{:<14}{:>10.4} | {} | {} | {} | {}\n",
-            o.name,
-            o.objective,
-            mm(&o.y_d),
-            n(&o.f_d),
-            mm(&o.surge_y_d),
-            n(&o.surge_f_d)
-        ));
+        t.push_str(&format!("{:<14}{:>10.4} | {} | {} | {} | {}\n", o.name, o.objective, mm(&o.y_d), n(&o.f_d), mm(&o.surge_y_d), n(&o.surge_f_d)));
     }
     t
 }
@@ -304,19 +221,13 @@ mod tests {
     #[test]
     fn the_moving_mean_removes_a_constant_and_keeps_a_fast_sine() {
         let n = 5000;
-        let x: Vec<f64> = (0..n)
-            .map(|i| 2.0 + (200.0 * i as f64 * STEP).sin())
-            .collect();
+        let x: Vec<f64> = (0..n).map(|i| 2.0 + (200.0 * i as f64 * STEP).sin()).collect();
         let m = moving_mean(&x, WINDOW);
         // Away from the ends, the mean of the sine over 0.25 s (≈ 8 periods) is below 1/(Ω·T/2).
         for &v in &m[WINDOW..n - WINDOW] {
             assert!((v - 2.0).abs() < 2.0 / (200.0 * 0.25), "{v}");
         }
-        let f = figures(
-            &x,
-            &x.iter().zip(&m).map(|(a, b)| a - b).collect::<Vec<_>>(),
-            |i| i >= WINDOW && i < n - WINDOW,
-        );
+        let f = figures(&x, &x.iter().zip(&m).map(|(a, b)| a - b).collect::<Vec<_>>(), |i| i >= WINDOW && i < n - WINDOW);
         assert!((f.vibration_rms - 0.5f64.sqrt()).abs() < 0.05, "{f:?}");
         assert!((f.peak - 3.0).abs() < 1e-6);
     }

@@ -12,9 +12,7 @@ use std::path::{Path, PathBuf};
 
 use crate::chart::{Chart, Curve, Style};
 use crate::frequency::rpm;
-use crate::schedule::{
-    mean_performance, optimise, to_detail_csv, to_table_csv, Objective, Request, Setting,
-};
+use crate::schedule::{mean_performance, optimise, to_detail_csv, to_table_csv, Objective, Request, Setting};
 
 /// The schedule and the files written.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,11 +40,7 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
     write(&detail, &to_detail_csv(&settings))?;
     let mut files = vec![schedule_csv.clone(), detail];
     let w = request.objective.weight;
-    let line = |label: &str, points: Vec<(f64, f64)>| Curve {
-        label: label.into(),
-        style: Style::Line,
-        points,
-    };
+    let line = |label: &str, points: Vec<(f64, f64)>| Curve { label: label.into(), style: Style::Line, points };
     let charts = [
         (
             "schedule-stiffness",
@@ -54,21 +48,9 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
                 title: format!("Optimal support stiffness against crank speed (w = {w})"),
                 x_label: "crank speed ω [rad/s]".into(),
                 y_label: "support stiffness c_d [kN/m]".into(),
-                curves: with_range(
-                    line(
-                        "optimal c_d",
-                        settings.iter().map(|s| (s.omega, s.c_d / 1e3)).collect(),
-                    ),
-                    &request.speeds,
-                    request.bounds.c_d,
-                    1e-3,
-                ),
+                curves: with_range(line("optimal c_d", settings.iter().map(|s| (s.omega, s.c_d / 1e3)).collect()), &request.speeds, request.bounds.c_d, 1e-3),
                 top_axis: Some(("crank speed [rpm]".into(), rpm)),
-                note: Some(format!(
-                    "adjustable range {}–{} kN/m",
-                    request.bounds.c_d.0 / 1e3,
-                    request.bounds.c_d.1 / 1e3
-                )),
+                note: Some(format!("adjustable range {}–{} kN/m", request.bounds.c_d.0 / 1e3, request.bounds.c_d.1 / 1e3)),
             },
         ),
         (
@@ -77,36 +59,20 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
                 title: format!("Optimal support damping against crank speed (w = {w})"),
                 x_label: "crank speed ω [rad/s]".into(),
                 y_label: "support damping α_d [N·s/m]".into(),
-                curves: with_range(
-                    line(
-                        "optimal α_d",
-                        settings.iter().map(|s| (s.omega, s.alpha_d)).collect(),
-                    ),
-                    &request.speeds,
-                    request.bounds.alpha_d,
-                    1.0,
-                ),
+                curves: with_range(line("optimal α_d", settings.iter().map(|s| (s.omega, s.alpha_d)).collect()), &request.speeds, request.bounds.alpha_d, 1.0),
                 top_axis: Some(("crank speed [rpm]".into(), rpm)),
-                note: Some(format!(
-                    "adjustable range {}–{} N·s/m",
-                    request.bounds.alpha_d.0, request.bounds.alpha_d.1
-                )),
+                note: Some(format!("adjustable range {}–{} N·s/m", request.bounds.alpha_d.0, request.bounds.alpha_d.1)),
             },
         ),
         ("tradeoff", tradeoff_chart(request, &passive, &front)?),
     ];
     for (name, chart) in charts {
-        let (png, svg) = (
-            dir.join(format!("{name}.png")),
-            dir.join(format!("{name}.svg")),
-        );
+        let (png, svg) = (dir.join(format!("{name}.png")), dir.join(format!("{name}.svg")));
         chart.draw(&png, &svg)?;
         files.extend([png, svg]);
     }
     let tradeoff_csv = dir.join("tradeoff.csv");
-    let mut csv = String::from(
-        "kind,weight,c_d [N/m],alpha_d [N.s/m],mean amplitude y_d [m],mean force F_d [N]\n",
-    );
+    let mut csv = String::from("kind,weight,c_d [N/m],alpha_d [N.s/m],mean amplitude y_d [m],mean force F_d [N]\n");
     for (c, a, m, f) in &passive {
         csv.push_str(&format!("passive,,{c},{a},{m},{f}\n"));
     }
@@ -115,27 +81,15 @@ pub fn write_schedule(request: &Request, dir: &Path) -> Result<Written, String> 
     }
     write(&tradeoff_csv, &csv)?;
     files.push(tradeoff_csv);
-    Ok(Written {
-        settings,
-        schedule_csv,
-        files,
-    })
+    Ok(Written { settings, schedule_csv, files })
 }
 
 /// `curve` with the adjustable range's two limits (scaled by `scale`) as lines, so that the
 /// axis spans the range and a schedule at a limit shows as one.
 fn with_range(curve: Curve, speeds: &[f64], (low, high): (f64, f64), scale: f64) -> Vec<Curve> {
     let (first, last) = (speeds[0], speeds[speeds.len() - 1]);
-    let limit = |label: &str, v: f64| Curve {
-        label: label.into(),
-        style: Style::Line,
-        points: vec![(first, v * scale), (last, v * scale)],
-    };
-    vec![
-        limit("range maximum", high),
-        limit("range minimum", low),
-        curve,
-    ]
+    let limit = |label: &str, v: f64| Curve { label: label.into(), style: Style::Line, points: vec![(first, v * scale), (last, v * scale)] };
+    vec![limit("range maximum", high), limit("range minimum", low), curve]
 }
 
 /// `(c_d, α_d, mean amplitude, mean force)` of each passive support of a grid over the range.
@@ -158,71 +112,35 @@ fn adaptive_front(request: &Request) -> Result<Vec<(f64, f64, f64)>, String> {
     (0..=10)
         .map(|k| {
             let weight = k as f64 / 10.0;
-            let r = Request {
-                objective: Objective {
-                    weight,
-                    ..request.objective
-                },
-                ..request.clone()
-            };
+            let r = Request { objective: Objective { weight, ..request.objective }, ..request.clone() };
             let s = optimise(&r).map_err(|e| e.to_string())?;
             let n = s.len() as f64;
-            Ok((
-                weight,
-                s.iter().map(|s| s.optimum.amplitude).sum::<f64>() / n,
-                s.iter().map(|s| s.optimum.force).sum::<f64>() / n,
-            ))
+            Ok((weight, s.iter().map(|s| s.optimum.amplitude).sum::<f64>() / n, s.iter().map(|s| s.optimum.force).sum::<f64>() / n))
         })
         .collect()
 }
 
-fn tradeoff_chart(
-    request: &Request,
-    passive: &[(f64, f64, f64, f64)],
-    front: &[(f64, f64, f64)],
-) -> Result<Chart, String> {
+fn tradeoff_chart(request: &Request, passive: &[(f64, f64, f64, f64)], front: &[(f64, f64, f64)]) -> Result<Chart, String> {
     let mm = |m: f64| m * 1e3;
     let mut curves = vec![
-        Curve {
-            label: "passive supports over the range".into(),
-            style: Style::Dots,
-            points: passive.iter().map(|p| (mm(p.2), p.3)).collect(),
-        },
-        Curve {
-            label: "adaptive schedules, w = 0 … 1".into(),
-            style: Style::Line,
-            points: front.iter().map(|p| (mm(p.1), p.2)).collect(),
-        },
+        Curve { label: "passive supports over the range".into(), style: Style::Dots, points: passive.iter().map(|p| (mm(p.2), p.3)).collect() },
+        Curve { label: "adaptive schedules, w = 0 … 1".into(), style: Style::Line, points: front.iter().map(|p| (mm(p.1), p.2)).collect() },
     ];
     for (c, a) in [(250e3, 3000.0), (300e3, 3000.0), (350e3, 3000.0)] {
         let (m, f) = mean_performance(c, a, &request.speeds).map_err(|e| e.to_string())?;
-        curves.push(Curve {
-            label: format!("paper: {} kN/m, {a} N·s/m", c / 1e3),
-            style: Style::Marker,
-            points: vec![(mm(m), f)],
-        });
+        curves.push(Curve { label: format!("paper: {} kN/m, {a} N·s/m", c / 1e3), style: Style::Marker, points: vec![(mm(m), f)] });
     }
     let w = request.objective.weight;
-    let chosen = front
-        .iter()
-        .min_by(|p, q| (p.0 - w).abs().total_cmp(&(q.0 - w).abs()))
-        .filter(|p| (p.0 - w).abs() < 1e-9);
+    let chosen = front.iter().min_by(|p, q| (p.0 - w).abs().total_cmp(&(q.0 - w).abs())).filter(|p| (p.0 - w).abs() < 1e-9);
     let optimum = match chosen {
         Some(p) => (mm(p.1), p.2),
         None => {
             let s = optimise(request).map_err(|e| e.to_string())?;
             let n = s.len() as f64;
-            (
-                mm(s.iter().map(|s| s.optimum.amplitude).sum::<f64>() / n),
-                s.iter().map(|s| s.optimum.force).sum::<f64>() / n,
-            )
+            (mm(s.iter().map(|s| s.optimum.amplitude).sum::<f64>() / n), s.iter().map(|s| s.optimum.force).sum::<f64>() / n)
         }
     };
-    curves.push(Curve {
-        label: format!("adaptive optimum, w = {w}"),
-        style: Style::Marker,
-        points: vec![optimum],
-    });
+    curves.push(Curve { label: format!("adaptive optimum, w = {w}"), style: Style::Marker, points: vec![optimum] });
     let (from, to) = (request.speeds[0], request.speeds[request.speeds.len() - 1]);
     Ok(Chart {
         title: "Amplitude against transmitted force: passive and adaptive supports".into(),

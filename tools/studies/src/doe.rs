@@ -67,32 +67,18 @@ const _: fn() = || {
 pub enum DoeError {
     /// The points file is malformed, or names a variable the FMU cannot take.
     #[error("{}:{line}: {message}", file.display())]
-    Input {
-        file: PathBuf,
-        line: usize,
-        message: String,
-    },
+    Input { file: PathBuf, line: usize, message: String },
     /// A settle time or step that is not a positive number.
     #[error("{0}")]
     Settings(String),
     #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     /// The FMU could not be opened.
     #[error("opening {}: {source}", path.display())]
-    Open {
-        path: PathBuf,
-        source: fmi_import::Error,
-    },
+    Open { path: PathBuf, source: fmi_import::Error },
     /// A point failed in the FMU.
     #[error("{}:{line}: the point failed: {source}", file.display())]
-    Point {
-        file: PathBuf,
-        line: usize,
-        source: fmi_import::Error,
-    },
+    Point { file: PathBuf, line: usize, source: fmi_import::Error },
 }
 
 /// The points of a study as read from their file.
@@ -128,65 +114,37 @@ pub struct Outcome {
 impl Outcome {
     /// The values in the order of [`RESULT_COLUMNS`].
     pub fn values(&self) -> [f64; 4] {
-        [
-            self.amplitude_y_d,
-            self.phase_y_d,
-            self.amplitude_f_d,
-            self.phase_f_d,
-        ]
+        [self.amplitude_y_d, self.phase_y_d, self.amplitude_f_d, self.phase_f_d]
     }
 }
 
 /// Reads the points file at `path` (syntax only; [`check_variables`] checks the names against
 /// an FMU).
 pub fn read_points(path: &Path) -> Result<Study, DoeError> {
-    let text = std::fs::read_to_string(path).map_err(|source| DoeError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|source| DoeError::Io { path: path.to_owned(), source })?;
     parse_points(&text, path)
 }
 
 /// Parses a points CSV; `file` names it in errors.
 pub fn parse_points(text: &str, file: &Path) -> Result<Study, DoeError> {
-    let error = |line: usize, message: String| DoeError::Input {
-        file: file.to_owned(),
-        line,
-        message,
-    };
+    let error = |line: usize, message: String| DoeError::Input { file: file.to_owned(), line, message };
     let mut lines = text
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let Some((header_line, header)) = lines.next() else {
-        return Err(error(
-            1,
-            "no header: the file is empty or holds only comments".into(),
-        ));
+        return Err(error(1, "no header: the file is empty or holds only comments".into()));
     };
     let mut variables: Vec<String> = Vec::new();
     for (i, cell) in header.split(',').enumerate() {
         let cell = cell.trim();
-        let name = cell
-            .strip_prefix('"')
-            .and_then(|c| c.strip_suffix('"'))
-            .unwrap_or(cell)
-            .trim();
+        let name = cell.strip_prefix('"').and_then(|c| c.strip_suffix('"')).unwrap_or(cell).trim();
         if name.is_empty() {
-            return Err(error(
-                header_line,
-                format!("column {} of the header has no name", i + 1),
-            ));
+            return Err(error(header_line, format!("column {} of the header has no name", i + 1)));
         }
         if variables.iter().any(|v| v == name) {
-            return Err(error(
-                header_line,
-                format!(
-                    "column {}: variable {name} appears twice in the header",
-                    i + 1
-                ),
-            ));
+            return Err(error(header_line, format!("column {}: variable {name} appears twice in the header", i + 1)));
         }
         variables.push(name.to_owned());
     }
@@ -196,35 +154,20 @@ pub fn parse_points(text: &str, file: &Path) -> Result<Study, DoeError> {
         if cells.len() != variables.len() {
             return Err(error(
                 line,
-                format!(
-                    "expected {} values ({}), found {}",
-                    variables.len(),
-                    variables.join(", "),
-                    cells.len()
-                ),
+                format!("expected {} values ({}), found {}", variables.len(), variables.join(", "), cells.len()),
             ));
         }
         let mut values = Vec::with_capacity(cells.len());
         for (i, cell) in cells.iter().enumerate() {
-            values.push(parse_number(cell).map_err(|why| {
-                error(line, format!("column {} ({}): {why}", i + 1, variables[i]))
-            })?);
+            values.push(parse_number(cell).map_err(|why| error(line, format!("column {} ({}): {why}", i + 1, variables[i])))?);
         }
         points.push(Point { line, values });
     }
     if points.is_empty() {
         let last = text.lines().count().max(1);
-        return Err(error(
-            last,
-            "the study has no points: a header and no rows".into(),
-        ));
+        return Err(error(last, "the study has no points: a header and no rows".into()));
     }
-    Ok(Study {
-        file: file.to_owned(),
-        header_line,
-        variables,
-        points,
-    })
+    Ok(Study { file: file.to_owned(), header_line, variables, points })
 }
 
 /// A cell as a finite number, or why not.
@@ -244,11 +187,7 @@ fn parse_number(cell: &str) -> Result<f64, String> {
 /// references in column order.
 pub fn check_variables(study: &Study, fmu: &Fmu) -> Result<Vec<u32>, DoeError> {
     let model = &fmu.description().model_name;
-    let error = |message: String| DoeError::Input {
-        file: study.file.clone(),
-        line: study.header_line,
-        message,
-    };
+    let error = |message: String| DoeError::Input { file: study.file.clone(), line: study.header_line, message };
     let mut references = Vec::with_capacity(study.variables.len());
     for (i, name) in study.variables.iter().enumerate() {
         let column = i + 1;
@@ -294,25 +233,17 @@ fn settable_real(v: &fmi_import::modeldesc::ScalarVariable) -> bool {
 pub fn step_count(settings: SteadyState) -> Result<usize, DoeError> {
     let SteadyState { settle_time, step } = settings;
     if !(settle_time.is_finite() && settle_time > 0.0) {
-        return Err(DoeError::Settings(format!(
-            "the settle time must be a positive number of seconds, not {settle_time}"
-        )));
+        return Err(DoeError::Settings(format!("the settle time must be a positive number of seconds, not {settle_time}")));
     }
     if !(step.is_finite() && step > 0.0) {
-        return Err(DoeError::Settings(format!(
-            "the step must be a positive number of seconds, not {step}"
-        )));
+        return Err(DoeError::Settings(format!("the step must be a positive number of seconds, not {step}")));
     }
     let n = (settle_time / step).round();
     if n < 1.0 {
-        return Err(DoeError::Settings(format!(
-            "the settle time {settle_time} s is shorter than half a step of {step} s"
-        )));
+        return Err(DoeError::Settings(format!("the settle time {settle_time} s is shorter than half a step of {step} s")));
     }
     if n > 1e12 {
-        return Err(DoeError::Settings(format!(
-            "{n} steps of {step} s for a settle time of {settle_time} s are too many"
-        )));
+        return Err(DoeError::Settings(format!("{n} steps of {step} s for a settle time of {settle_time} s are too many")));
     }
     Ok(n as usize)
 }
@@ -333,12 +264,7 @@ impl Readout {
         Ok(Readout {
             omega: real("omega")?,
             k: fmu.var::<i32>("k")?.value_reference(),
-            state: [
-                real("der(y_d_dot)")?,
-                real("y_d_dot")?,
-                real("theta")?,
-                real("F_d")?,
-            ],
+            state: [real("der(y_d_dot)")?, real("y_d_dot")?, real("theta")?, real("F_d")?],
             f_d: real("F_d")?,
         })
     }
@@ -346,51 +272,26 @@ impl Readout {
 
 /// Runs every point of `study` on `fmu` (see the module documentation), in parallel, and
 /// returns the outcomes in the order of the points. `progress` shows a progress bar on stderr.
-pub fn run(
-    fmu: &Fmu,
-    study: &Study,
-    settings: SteadyState,
-    progress: bool,
-) -> Result<Vec<Outcome>, DoeError> {
+pub fn run(fmu: &Fmu, study: &Study, settings: SteadyState, progress: bool) -> Result<Vec<Outcome>, DoeError> {
     let steps = step_count(settings)?;
     let references = check_variables(study, fmu)?;
-    let readout = Readout::resolve(fmu).map_err(|source| DoeError::Open {
-        path: fmu.path().to_owned(),
-        source,
-    })?;
+    let readout = Readout::resolve(fmu).map_err(|source| DoeError::Open { path: fmu.path().to_owned(), source })?;
     let bar = if progress {
-        indicatif::ProgressBar::with_draw_target(
-            Some(study.points.len() as u64),
-            indicatif::ProgressDrawTarget::stderr(),
-        )
+        indicatif::ProgressBar::with_draw_target(Some(study.points.len() as u64), indicatif::ProgressDrawTarget::stderr())
     } else {
         indicatif::ProgressBar::hidden()
     };
     bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} points, {elapsed} elapsed, {eta} left",
-        )
-        .expect("a valid template"),
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, {elapsed} elapsed, {eta} left")
+            .expect("a valid template"),
     );
     let outcomes = study
         .points
         .par_iter()
         .enumerate()
         .map(|(index, point)| {
-            let outcome = run_point(
-                fmu,
-                &references,
-                &point.values,
-                readout,
-                settings.step,
-                steps,
-                index,
-            )
-            .map_err(|source| DoeError::Point {
-                file: study.file.clone(),
-                line: point.line,
-                source,
-            });
+            let outcome = run_point(fmu, &references, &point.values, readout, settings.step, steps, index)
+                .map_err(|source| DoeError::Point { file: study.file.clone(), line: point.line, source });
             bar.inc(1);
             outcome
         })
@@ -430,19 +331,9 @@ fn run_point(
     let k = k[0] as f64;
     let frequency = k * omega[0];
     // The oscillating part of y_d from the acceleration: ÿ_d = −Ω²·(y_d − static part).
-    let (amplitude_y_d, phase_y_d) = harmonic(
-        -y_d_ddot / (frequency * frequency),
-        y_d_dot,
-        frequency,
-        k * theta,
-    );
+    let (amplitude_y_d, phase_y_d) = harmonic(-y_d_ddot / (frequency * frequency), y_d_dot, frequency, k * theta);
     let (amplitude_f_d, phase_f_d) = harmonic(f_d, f_d_dot[0], frequency, k * theta);
-    Ok(Outcome {
-        amplitude_y_d,
-        phase_y_d,
-        amplitude_f_d,
-        phase_f_d,
-    })
+    Ok(Outcome { amplitude_y_d, phase_y_d, amplitude_f_d, phase_f_d })
 }
 
 /// Amplitude and phase of `x = A·sin(Ω·t + …)` from `x` and `ẋ` at one instant, the phase
@@ -461,12 +352,7 @@ pub fn to_csv(study: &Study, outcomes: &[Outcome]) -> String {
     }
     csv.push('\n');
     for (point, outcome) in study.points.iter().zip(outcomes) {
-        let cells: Vec<String> = point
-            .values
-            .iter()
-            .chain(&outcome.values())
-            .map(|v| format!("{v}"))
-            .collect();
+        let cells: Vec<String> = point.values.iter().chain(&outcome.values()).map(|v| format!("{v}")).collect();
         csv.push_str(&cells.join(","));
         csv.push('\n');
     }
@@ -484,37 +370,18 @@ pub struct Summary {
 
 /// Reads the points at `points`, runs them on the FMU at `fmu_path` and writes the results to
 /// `out` — only when every point succeeded.
-pub fn run_file(
-    points: &Path,
-    out: &Path,
-    fmu_path: &Path,
-    settings: SteadyState,
-    progress: bool,
-) -> Result<Summary, DoeError> {
+pub fn run_file(points: &Path, out: &Path, fmu_path: &Path, settings: SteadyState, progress: bool) -> Result<Summary, DoeError> {
     let steps_per_point = step_count(settings)?;
     let study = read_points(points)?;
-    let fmu = Fmu::open(fmu_path).map_err(|source| DoeError::Open {
-        path: fmu_path.to_owned(),
-        source,
-    })?;
+    let fmu = Fmu::open(fmu_path).map_err(|source| DoeError::Open { path: fmu_path.to_owned(), source })?;
     let start = std::time::Instant::now();
     let outcomes = run(&fmu, &study, settings, progress)?;
     let seconds = start.elapsed().as_secs_f64();
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|source| DoeError::Io {
-            path: dir.to_owned(),
-            source,
-        })?;
+        std::fs::create_dir_all(dir).map_err(|source| DoeError::Io { path: dir.to_owned(), source })?;
     }
-    std::fs::write(out, to_csv(&study, &outcomes)).map_err(|source| DoeError::Io {
-        path: out.to_owned(),
-        source,
-    })?;
-    Ok(Summary {
-        points: study.points.len(),
-        steps_per_point,
-        seconds,
-    })
+    std::fs::write(out, to_csv(&study, &outcomes)).map_err(|source| DoeError::Io { path: out.to_owned(), source })?;
+    Ok(Summary { points: study.points.len(), steps_per_point, seconds })
 }
 
 #[cfg(test)]
@@ -531,124 +398,51 @@ mod tests {
         assert_eq!(study.header_line, 3);
         assert_eq!(study.variables, ["omega", "c_d", "alpha_d"]);
         assert_eq!(study.points.len(), 2);
-        assert_eq!(
-            study.points[0],
-            Point {
-                line: 5,
-                values: vec![100.0, 250e3, 3000.0]
-            }
-        );
-        assert_eq!(
-            study.points[1],
-            Point {
-                line: 6,
-                values: vec![120.0, 3.5e5, 2500.5]
-            }
-        );
+        assert_eq!(study.points[0], Point { line: 5, values: vec![100.0, 250e3, 3000.0] });
+        assert_eq!(study.points[1], Point { line: 6, values: vec![120.0, 3.5e5, 2500.5] });
     }
 
     #[test]
     fn error_messages_name_file_line_and_problem() {
         let cases: [(&str, &str); 9] = [
-            (
-                "",
-                "points.csv:1: no header: the file is empty or holds only comments",
-            ),
-            (
-                "# only\n# comments\n",
-                "points.csv:1: no header: the file is empty or holds only comments",
-            ),
-            (
-                "omega,c_d\n",
-                "points.csv:1: the study has no points: a header and no rows",
-            ),
-            (
-                "# c\nomega,c_d\n\n# c\n",
-                "points.csv:4: the study has no points: a header and no rows",
-            ),
-            (
-                "omega,c_d\n100,2OOe3\n",
-                "points.csv:2: column 2 (c_d): \"2OOe3\" is not a number",
-            ),
-            (
-                "omega,c_d\n100,1e5\n100,inf\n",
-                "points.csv:3: column 2 (c_d): \"inf\" is not a finite number",
-            ),
-            (
-                "omega,c_d\n100\n",
-                "points.csv:2: expected 2 values (omega, c_d), found 1",
-            ),
-            (
-                "omega,,c_d\n",
-                "points.csv:1: column 2 of the header has no name",
-            ),
-            (
-                "omega,c_d,omega\n1,2,3\n",
-                "points.csv:1: column 3: variable omega appears twice in the header",
-            ),
+            ("", "points.csv:1: no header: the file is empty or holds only comments"),
+            ("# only\n# comments\n", "points.csv:1: no header: the file is empty or holds only comments"),
+            ("omega,c_d\n", "points.csv:1: the study has no points: a header and no rows"),
+            ("# c\nomega,c_d\n\n# c\n", "points.csv:4: the study has no points: a header and no rows"),
+            ("omega,c_d\n100,2OOe3\n", "points.csv:2: column 2 (c_d): \"2OOe3\" is not a number"),
+            ("omega,c_d\n100,1e5\n100,inf\n", "points.csv:3: column 2 (c_d): \"inf\" is not a finite number"),
+            ("omega,c_d\n100\n", "points.csv:2: expected 2 values (omega, c_d), found 1"),
+            ("omega,,c_d\n", "points.csv:1: column 2 of the header has no name"),
+            ("omega,c_d,omega\n1,2,3\n", "points.csv:1: column 3: variable omega appears twice in the header"),
         ];
         for (text, message) in cases {
             assert_eq!(parse(text).unwrap_err(), message, "for {text:?}");
         }
-        assert_eq!(
-            parse("omega,c_d\n100,\n").unwrap_err(),
-            "points.csv:2: column 2 (c_d): empty cell"
-        );
-        assert_eq!(
-            parse("omega\nNaN\n").unwrap_err(),
-            "points.csv:2: column 1 (omega): \"NaN\" is not a finite number"
-        );
+        assert_eq!(parse("omega,c_d\n100,\n").unwrap_err(), "points.csv:2: column 2 (c_d): empty cell");
+        assert_eq!(parse("omega\nNaN\n").unwrap_err(), "points.csv:2: column 1 (omega): \"NaN\" is not a finite number");
     }
 
     #[test]
     fn settings_must_be_positive() {
-        let count = |settle_time, step| {
-            step_count(SteadyState { settle_time, step }).map_err(|e| e.to_string())
-        };
+        let count = |settle_time, step| step_count(SteadyState { settle_time, step }).map_err(|e| e.to_string());
         assert_eq!(count(3.0, 1e-3), Ok(3000));
-        assert_eq!(
-            count(0.0, 1e-3).unwrap_err(),
-            "the settle time must be a positive number of seconds, not 0"
-        );
-        assert_eq!(
-            count(-1.0, 1e-3).unwrap_err(),
-            "the settle time must be a positive number of seconds, not -1"
-        );
-        assert_eq!(
-            count(3.0, 0.0).unwrap_err(),
-            "the step must be a positive number of seconds, not 0"
-        );
-        assert_eq!(
-            count(3.0, f64::NAN).unwrap_err(),
-            "the step must be a positive number of seconds, not NaN"
-        );
-        assert_eq!(
-            count(1e-4, 1e-3).unwrap_err(),
-            "the settle time 0.0001 s is shorter than half a step of 0.001 s"
-        );
+        assert_eq!(count(0.0, 1e-3).unwrap_err(), "the settle time must be a positive number of seconds, not 0");
+        assert_eq!(count(-1.0, 1e-3).unwrap_err(), "the settle time must be a positive number of seconds, not -1");
+        assert_eq!(count(3.0, 0.0).unwrap_err(), "the step must be a positive number of seconds, not 0");
+        assert_eq!(count(3.0, f64::NAN).unwrap_err(), "the step must be a positive number of seconds, not NaN");
+        assert_eq!(count(1e-4, 1e-3).unwrap_err(), "the settle time 0.0001 s is shorter than half a step of 0.001 s");
     }
 
     #[test]
     fn csv_keeps_every_bit() {
         let study = parse("omega,c_d\n0.1,3e5\n").unwrap();
-        let outcome = Outcome {
-            amplitude_y_d: 5.651234567890123e-4,
-            phase_y_d: -0.1,
-            amplitude_f_d: 1e-20,
-            phase_f_d: 3.0,
-        };
+        let outcome = Outcome { amplitude_y_d: 5.651234567890123e-4, phase_y_d: -0.1, amplitude_f_d: 1e-20, phase_f_d: 3.0 };
         let csv = to_csv(&study, &[outcome]);
         assert_eq!(
             csv,
             "omega,c_d,amplitude_y_d,phase_y_d,amplitude_F_d,phase_F_d\n0.1,300000,0.0005651234567890123,-0.1,0.00000000000000000001,3\n"
         );
-        let row: Vec<f64> = csv
-            .lines()
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .map(|c| c.parse().unwrap())
-            .collect();
+        let row: Vec<f64> = csv.lines().nth(1).unwrap().split(',').map(|c| c.parse().unwrap()).collect();
         assert_eq!(row[2].to_bits(), outcome.amplitude_y_d.to_bits());
     }
 }

@@ -61,23 +61,13 @@ fn errors(run: &Results, reference: &Results, ratio: usize) -> Vec<SignalError> 
                 sum += e * e;
                 reference_max = reference_max.max(r.abs());
             }
-            SignalError {
-                signal: SIGNALS[j].to_owned(),
-                max_abs,
-                rms: (sum / run.len() as f64).sqrt(),
-                reference_max,
-            }
+            SignalError { signal: SIGNALS[j].to_owned(), max_abs, rms: (sum / run.len() as f64).sqrt(), reference_max }
         })
         .collect()
 }
 
 /// Runs the three simulations of `system` to `stop`.
-pub fn compare(
-    system: &System,
-    coarse_step: f64,
-    fine_step: f64,
-    stop: f64,
-) -> Result<Comparison, cosim::Error> {
+pub fn compare(system: &System, coarse_step: f64, fine_step: f64, stop: f64) -> Result<Comparison, cosim::Error> {
     let ratio = (coarse_step / fine_step).round() as usize;
     let reference = cosim::run(system, &options(fine_step, stop, false))?;
     let held = cosim::run(system, &options(coarse_step, stop, false))?;
@@ -100,15 +90,8 @@ pub fn to_table(c: &Comparison) -> String {
         "| signal | inputs over a {} ms step | max error | RMS error | max error / max reference |\n|---|---|---|---|---|\n",
         c.coarse_step * 1e3
     );
-    let spread = format!(
-        "{} ms run extrapolated (vs the {} ms held reference)",
-        c.fine_step * 1e3,
-        c.fine_step * 1e3
-    );
-    let both = format!(
-        "extrapolated, vs the {} ms extrapolated run",
-        c.fine_step * 1e3
-    );
+    let spread = format!("{} ms run extrapolated (vs the {} ms held reference)", c.fine_step * 1e3, c.fine_step * 1e3);
+    let both = format!("extrapolated, vs the {} ms extrapolated run", c.fine_step * 1e3);
     let rows = [
         ("held", &c.held),
         ("extrapolated", &c.extrapolated),
@@ -119,10 +102,7 @@ pub fn to_table(c: &Comparison) -> String {
         for e in errors {
             out += &format!(
                 "| {} | {label} | {:.3e} | {:.3e} | {:.2e} |\n",
-                e.signal,
-                e.max_abs,
-                e.rms,
-                e.max_abs / e.reference_max
+                e.signal, e.max_abs, e.rms, e.max_abs / e.reference_max
             );
         }
     }

@@ -20,10 +20,7 @@ pub struct Assembled {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> fmu_build::Error + '_ {
-    move |source| fmu_build::Error::Io {
-        path: path.to_owned(),
-        source,
-    }
+    move |source| fmu_build::Error::Io { path: path.to_owned(), source }
 }
 
 /// Builds the FMUs and writes `<out>/field-work/` and `<out>/field-work.ssp`.
@@ -34,24 +31,14 @@ pub fn assemble(out: &Path) -> Result<Assembled, fmu_build::Error> {
 /// [`assemble`] with the support controller's table from `schedule` (a CSV in the table-FMU
 /// format `omega [rad/s], c_d [N/m], alpha_d [N.s/m]`), into `<out>/<name>/` and
 /// `<out>/<name>.ssp`.
-pub fn assemble_with(
-    out: &Path,
-    name: &str,
-    schedule: &Path,
-) -> Result<Assembled, fmu_build::Error> {
+pub fn assemble_with(out: &Path, name: &str, schedule: &Path) -> Result<Assembled, fmu_build::Error> {
     let src = sources();
     let folder = out.join(name);
     let resources = folder.join("resources");
     std::fs::create_dir_all(&resources).map_err(io(&resources))?;
     let options = fmu_build::Options::release();
     fmu_build::build_tractor_engine(&resources, &options)?;
-    fmu_build::build_table_fmu(
-        &src.join("ploughing.csv"),
-        "LoadProfile",
-        "Ploughing cycle with load surges: engine speed and resistance moment",
-        &resources,
-        &options,
-    )?;
+    fmu_build::build_table_fmu(&src.join("ploughing.csv"), "LoadProfile", "Ploughing cycle with load surges: engine speed and resistance moment", &resources, &options)?;
     fmu_build::build_table_fmu(
         schedule,
         "SupportController",
@@ -64,18 +51,10 @@ pub fn assemble_with(
     let archive = out.join(format!("{name}.ssp"));
     let file = std::fs::File::create(&archive).map_err(io(&archive))?;
     let mut zip = zip::ZipWriter::new(file);
-    let options =
-        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
-    let zipped = |source| fmu_build::Error::Zip {
-        path: archive.clone(),
-        source,
-    };
+    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    let zipped = |source| fmu_build::Error::Zip { path: archive.clone(), source };
     let mut entries = vec![("SystemStructure.ssd".to_owned(), ssd.clone())];
-    for name in [
-        "LoadProfile.fmu",
-        "SupportController.fmu",
-        "TractorEngine.fmu",
-    ] {
+    for name in ["LoadProfile.fmu", "SupportController.fmu", "TractorEngine.fmu"] {
         entries.push((format!("resources/{name}"), resources.join(name)));
     }
     for (name, path) in entries {

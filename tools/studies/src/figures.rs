@@ -22,24 +22,12 @@ pub struct Case {
 /// The paper's cases: stiffness 250, 300, 350 kN/m at 3 000 N·s/m (Figs. 2 and 4), and damping
 /// 1 500, 3 000, 6 000 N·s/m at 300 kN/m (Fig. 3).
 pub fn stiffness_cases() -> Vec<Case> {
-    [250e3, 300e3, 350e3]
-        .map(|c_d| Case {
-            label: format!("c_d = {} kN/m", c_d / 1e3),
-            c_d,
-            alpha_d: 3000.0,
-        })
-        .to_vec()
+    [250e3, 300e3, 350e3].map(|c_d| Case { label: format!("c_d = {} kN/m", c_d / 1e3), c_d, alpha_d: 3000.0 }).to_vec()
 }
 
 /// See [`stiffness_cases`].
 pub fn damping_cases() -> Vec<Case> {
-    [1500.0, 3000.0, 6000.0]
-        .map(|alpha_d| Case {
-            label: format!("α_d = {alpha_d} N·s/m"),
-            c_d: 300e3,
-            alpha_d,
-        })
-        .to_vec()
+    [1500.0, 3000.0, 6000.0].map(|alpha_d| Case { label: format!("α_d = {alpha_d} N·s/m"), c_d: 300e3, alpha_d }).to_vec()
 }
 
 /// The speeds of the figures: 50–200 rad/s, the paper's range, every 0.25 rad/s.
@@ -49,17 +37,7 @@ pub fn figure_speeds() -> Vec<f64> {
 
 /// The frequency response of each case at `omegas`.
 pub fn responses(cases: &[Case], omegas: &[f64]) -> Result<Vec<Response>, FrequencyError> {
-    cases
-        .iter()
-        .map(|c| {
-            frequency_response(
-                &TractorEngine::default(),
-                &[("c_d", c.c_d), ("alpha_d", c.alpha_d)],
-                "omega",
-                omegas,
-            )
-        })
-        .collect()
+    cases.iter().map(|c| frequency_response(&TractorEngine::default(), &[("c_d", c.c_d), ("alpha_d", c.alpha_d)], "omega", omegas)).collect()
 }
 
 /// A quantity a figure shows of each response, in the unit its axis shows.
@@ -102,76 +80,23 @@ pub fn write_figures(dir: &Path) -> Result<Written, String> {
     let damping = damping_cases();
     let by_stiffness = responses(&stiffness, &omegas).map_err(|e| e.to_string())?;
     let by_damping = responses(&damping, &omegas).map_err(|e| e.to_string())?;
-    let amplitude = Quantity {
-        axis: "amplitude of y_d [mm]",
-        csv: "amplitude_y_d_mm",
-        value: amplitude_mm,
-    };
-    let phase = Quantity {
-        axis: "phase of y_d relative to F_u [°]",
-        csv: "phase_y_d_deg",
-        value: phase_deg,
-    };
-    let force = Quantity {
-        axis: "force transmissibility |F_d| / |F_u| [-]",
-        csv: "transmissibility",
-        value: transmissibility,
-    };
+    let amplitude = Quantity { axis: "amplitude of y_d [mm]", csv: "amplitude_y_d_mm", value: amplitude_mm };
+    let phase = Quantity { axis: "phase of y_d relative to F_u [°]", csv: "phase_y_d_deg", value: phase_deg };
+    let force = Quantity { axis: "force transmissibility |F_d| / |F_u| [-]", csv: "transmissibility", value: transmissibility };
     let phase_note = "y_d = A·sin(k·θ + φ) with the imbalance force F_u = U·(k·ω)²·sin(k·θ): φ < 0 is a lag of the power unit behind the force";
     let figures = [
-        (
-            "fig2-amplitude-stiffness",
-            "Fig. 2: power-unit amplitude, support stiffness varied (α_d = 3000 N·s/m)",
-            &amplitude,
-            &stiffness,
-            &by_stiffness,
-            None,
-        ),
-        (
-            "fig3-amplitude-damping",
-            "Fig. 3: power-unit amplitude, support damping varied (c_d = 300 kN/m)",
-            &amplitude,
-            &damping,
-            &by_damping,
-            None,
-        ),
-        (
-            "fig4-phase-stiffness",
-            "Fig. 4: phase of the power unit, support stiffness varied (α_d = 3000 N·s/m)",
-            &phase,
-            &stiffness,
-            &by_stiffness,
-            Some(phase_note),
-        ),
-        (
-            "transmissibility-stiffness",
-            "Force transmissibility of the support, stiffness varied (α_d = 3000 N·s/m)",
-            &force,
-            &stiffness,
-            &by_stiffness,
-            None,
-        ),
-        (
-            "transmissibility-damping",
-            "Force transmissibility of the support, damping varied (c_d = 300 kN/m)",
-            &force,
-            &damping,
-            &by_damping,
-            None,
-        ),
+        ("fig2-amplitude-stiffness", "Fig. 2: power-unit amplitude, support stiffness varied (α_d = 3000 N·s/m)", &amplitude, &stiffness, &by_stiffness, None),
+        ("fig3-amplitude-damping", "Fig. 3: power-unit amplitude, support damping varied (c_d = 300 kN/m)", &amplitude, &damping, &by_damping, None),
+        ("fig4-phase-stiffness", "Fig. 4: phase of the power unit, support stiffness varied (α_d = 3000 N·s/m)", &phase, &stiffness, &by_stiffness, Some(phase_note)),
+        ("transmissibility-stiffness", "Force transmissibility of the support, stiffness varied (α_d = 3000 N·s/m)", &force, &stiffness, &by_stiffness, None),
+        ("transmissibility-damping", "Force transmissibility of the support, damping varied (c_d = 300 kN/m)", &force, &damping, &by_damping, None),
     ];
     let mut files = Vec::new();
     for (name, title, quantity, cases, responses, note) in figures {
         let curves = cases
             .iter()
             .zip(responses)
-            .map(|(case, r)| Curve {
-                label: case.label.clone(),
-                style: Style::Line,
-                points: (0..omegas.len())
-                    .map(|i| (omegas[i], (quantity.value)(r, i)))
-                    .collect(),
-            })
+            .map(|(case, r)| Curve { label: case.label.clone(), style: Style::Line, points: (0..omegas.len()).map(|i| (omegas[i], (quantity.value)(r, i))).collect() })
             .collect();
         let chart = Chart {
             title: title.to_owned(),
@@ -181,32 +106,19 @@ pub fn write_figures(dir: &Path) -> Result<Written, String> {
             top_axis: Some(("crank speed [rpm]".into(), rpm)),
             note: note.map(str::to_owned),
         };
-        let (png, svg, csv) = (
-            dir.join(format!("{name}.png")),
-            dir.join(format!("{name}.svg")),
-            dir.join(format!("{name}.csv")),
-        );
+        let (png, svg, csv) = (dir.join(format!("{name}.png")), dir.join(format!("{name}.svg")), dir.join(format!("{name}.csv")));
         chart.draw(&png, &svg)?;
-        std::fs::write(&csv, figure_csv(quantity, cases, responses, &omegas))
-            .map_err(|e| format!("{}: {e}", csv.display()))?;
+        std::fs::write(&csv, figure_csv(quantity, cases, responses, &omegas)).map_err(|e| format!("{}: {e}", csv.display()))?;
         files.extend([png, svg, csv]);
     }
     Ok(Written { files })
 }
 
 /// A figure's data: the speed in rad/s and rpm, then one column per case.
-fn figure_csv(
-    quantity: &Quantity,
-    cases: &[Case],
-    responses: &[Response],
-    omegas: &[f64],
-) -> String {
+fn figure_csv(quantity: &Quantity, cases: &[Case], responses: &[Response], omegas: &[f64]) -> String {
     let mut csv = String::from("omega [rad/s],omega [rpm]");
     for case in cases {
-        csv.push_str(&format!(
-            ",{} (c_d={} N/m; alpha_d={} N.s/m)",
-            quantity.csv, case.c_d, case.alpha_d
-        ));
+        csv.push_str(&format!(",{} (c_d={} N/m; alpha_d={} N.s/m)", quantity.csv, case.c_d, case.alpha_d));
     }
     csv.push('\n');
     for (i, &omega) in omegas.iter().enumerate() {
@@ -233,14 +145,8 @@ mod tests {
         let r = responses(&damping_cases(), &[50.0]).unwrap();
         let amplitude: Vec<f64> = r.iter().map(|r| amplitude_mm(r, 0)).collect();
         let force: Vec<f64> = r.iter().map(|r| transmissibility(r, 0)).collect();
-        assert!(
-            amplitude[0] > amplitude[1] && amplitude[1] > amplitude[2],
-            "amplitudes {amplitude:?} for α_d 1500, 3000, 6000"
-        );
-        assert!(
-            force[0] < force[1] && force[1] < force[2],
-            "transmissibility {force:?}"
-        );
+        assert!(amplitude[0] > amplitude[1] && amplitude[1] > amplitude[2], "amplitudes {amplitude:?} for α_d 1500, 3000, 6000");
+        assert!(force[0] < force[1] && force[1] < force[2], "transmissibility {force:?}");
     }
 
     /// The phase is unwrapped: neighbouring speeds (0.25 rad/s apart) differ by less than 20°.

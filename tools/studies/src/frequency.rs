@@ -38,9 +38,7 @@ pub enum FrequencyError {
     Speed(f64),
     #[error("the parameter values are rejected by the model: {0}")]
     Rejected(String),
-    #[error(
-        "the model has no linear form at these parameter values (a non-linear support, c_d3 > 0?)"
-    )]
+    #[error("the model has no linear form at these parameter values (a non-linear support, c_d3 > 0?)")]
     NotLinear,
     #[error("the model has no harmonic forcing at these parameter values")]
     NoForcing,
@@ -79,31 +77,17 @@ impl Response {
     /// `(speed, amplitude, phase)` of output `name` at every speed.
     pub fn curve(&self, name: &str) -> Option<Vec<(f64, f64, f64)>> {
         let i = self.output(name)?;
-        Some(
-            self.points
-                .iter()
-                .map(|p| (p.speed, p.amplitude[i], p.phase[i]))
-                .collect(),
-        )
+        Some(self.points.iter().map(|p| (p.speed, p.amplitude[i], p.phase[i])).collect())
     }
 }
 
 /// The frequency response of `model` at `parameters` (name, value: any Real parameter or input)
 /// for each value of the speed variable `speed` (rad/s) in `speeds`.
-pub fn frequency_response<M: Model>(
-    model: &M,
-    parameters: &[(&str, f64)],
-    speed: &str,
-    speeds: &[f64],
-) -> Result<Response, FrequencyError> {
+pub fn frequency_response<M: Model>(model: &M, parameters: &[(&str, f64)], speed: &str, speeds: &[f64]) -> Result<Response, FrequencyError> {
     let info = model.info();
     let mut store = Store::with_start_values(info);
     let settable = |name: &str| -> Result<u32, FrequencyError> {
-        let v = info
-            .variables
-            .iter()
-            .find(|v| v.name == name && matches!(v.ty, Type::Real { .. }))
-            .ok_or_else(|| FrequencyError::UnknownVariable(name.into()))?;
+        let v = info.variables.iter().find(|v| v.name == name && matches!(v.ty, Type::Real { .. })).ok_or_else(|| FrequencyError::UnknownVariable(name.into()))?;
         match v.causality {
             Causality::Parameter | Causality::Input => Ok(v.value_reference),
             _ => Err(FrequencyError::NotSettable(name.into())),
@@ -112,29 +96,19 @@ pub fn frequency_response<M: Model>(
     for &(name, value) in parameters {
         let vr = settable(name)?;
         if !value.is_finite() {
-            return Err(FrequencyError::NotFinite {
-                name: name.into(),
-                value,
-            });
+            return Err(FrequencyError::NotFinite { name: name.into(), value });
         }
         store.reals[vr as usize] = value;
     }
     let speed_vr = settable(speed)? as usize;
-    let outputs: Vec<_> = info
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output && matches!(v.ty, Type::Real { .. }))
-        .collect();
+    let outputs: Vec<_> = info.variables.iter().filter(|v| v.causality == Causality::Output && matches!(v.ty, Type::Real { .. })).collect();
     let n = info.states.len();
     let mut form = LinearForm::zeros(n);
     let mut checked: Option<DMatrix<f64>> = None;
     let mut points = Vec::with_capacity(speeds.len());
     let y = |store: &mut Store, x: &[f64]| -> Vec<f64> {
         model.calculate_values(store, 0.0, x);
-        outputs
-            .iter()
-            .map(|v| store.reals[v.value_reference as usize])
-            .collect()
+        outputs.iter().map(|v| store.reals[v.value_reference as usize]).collect()
     };
     for &omega in speeds {
         if !(omega > 0.0 && omega.is_finite()) {
@@ -154,13 +128,9 @@ pub fn frequency_response<M: Model>(
         }
         let frequency = harmonic.frequency;
         let m = reduced.rest.len();
-        let system = DMatrix::from_fn(m, m, |i, j| {
-            Complex::new(-reduced.a[(i, j)], if i == j { frequency } else { 0.0 })
-        });
+        let system = DMatrix::from_fn(m, m, |i, j| Complex::new(-reduced.a[(i, j)], if i == j { frequency } else { 0.0 }));
         let g = DVector::from_fn(m, |i, _| Complex::new(harmonic.g[reduced.rest[i]], 0.0));
-        let phasor = system.lu().solve(&g).ok_or_else(|| {
-            FrequencyError::NoSteadyState(format!("iΩ·I − A is singular at Ω = {frequency} rad/s"))
-        })?;
+        let phasor = system.lu().solve(&g).ok_or_else(|| FrequencyError::NoSteadyState(format!("iΩ·I − A is singular at Ω = {frequency} rad/s")))?;
         let mut x = vec![0.0; n];
         let y0 = y(&mut store, &x);
         let clock = harmonic.phase_state;
@@ -174,28 +144,11 @@ pub fn frequency_response<M: Model>(
             x[i] = phasor[k].im;
         }
         let im = y(&mut store, &x);
-        let output: Vec<Complex<f64>> = (0..outputs.len())
-            .map(|j| Complex::new(re[j] - y0[j], im[j] - y0[j]))
-            .collect();
-        points.push(Point {
-            speed: omega,
-            frequency,
-            amplitude: output.iter().map(|c| c.norm()).collect(),
-            phase: output.iter().map(|c| c.arg()).collect(),
-        });
+        let output: Vec<Complex<f64>> = (0..outputs.len()).map(|j| Complex::new(re[j] - y0[j], im[j] - y0[j])).collect();
+        points.push(Point { speed: omega, frequency, amplitude: output.iter().map(|c| c.norm()).collect(), phase: output.iter().map(|c| c.arg()).collect() });
     }
-    let units = outputs
-        .iter()
-        .map(|v| match v.ty {
-            Type::Real { unit, .. } => unit.unwrap_or(""),
-            _ => "",
-        })
-        .collect();
-    Ok(Response {
-        outputs: outputs.iter().map(|v| v.name).collect(),
-        units,
-        points,
-    })
+    let units = outputs.iter().map(|v| match v.ty { Type::Real { unit, .. } => unit.unwrap_or(""), _ => "" }).collect();
+    Ok(Response { outputs: outputs.iter().map(|v| v.name).collect(), units, points })
 }
 
 /// The response as CSV: the speed in rad/s and rpm, then the amplitude (SI unit) and the phase
@@ -227,9 +180,7 @@ pub fn speeds(from: f64, to: f64, count: usize) -> Vec<f64> {
     match count {
         0 => Vec::new(),
         1 => vec![from],
-        _ => (0..count)
-            .map(|i| from + (to - from) * i as f64 / (count - 1) as f64)
-            .collect(),
+        _ => (0..count).map(|i| from + (to - from) * i as f64 / (count - 1) as f64).collect(),
     }
 }
 
@@ -250,10 +201,7 @@ mod tests {
         let e = frequency_response(&m, &[("y_d", 1.0)], "omega", &[100.0]).unwrap_err();
         assert_eq!(e, FrequencyError::NotSettable("y_d".into()));
         let e = frequency_response(&m, &[("c_d", -1.0)], "omega", &[100.0]).unwrap_err();
-        assert!(
-            matches!(e, FrequencyError::Rejected(ref s) if s.contains("c_d")),
-            "{e}"
-        );
+        assert!(matches!(e, FrequencyError::Rejected(ref s) if s.contains("c_d")), "{e}");
         let e = frequency_response(&m, &[], "omega", &[0.0]).unwrap_err();
         assert_eq!(e, FrequencyError::Speed(0.0));
         let e = frequency_response(&m, &[("c_d3", 1e9)], "omega", &[100.0]).unwrap_err();
@@ -269,11 +217,7 @@ mod tests {
             let store = Store::with_start_values(model().info());
             let u = store.reals[tractor_engine::interface::vr::U as usize];
             let expected = u * p.frequency * p.frequency;
-            assert!(
-                (p.amplitude[f_u] - expected).abs() <= 1e-12 * expected,
-                "{} vs {expected}",
-                p.amplitude[f_u]
-            );
+            assert!((p.amplitude[f_u] - expected).abs() <= 1e-12 * expected, "{} vs {expected}", p.amplitude[f_u]);
             assert!(p.phase[f_u].abs() <= 1e-12);
         }
     }

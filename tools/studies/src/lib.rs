@@ -9,15 +9,15 @@
 //! the state instead of from sampled peaks, which would underestimate it by up to
 //! `1 − cos(Ω·h/2)`.
 
+pub mod doe;
 pub mod chart;
 pub mod comparison;
 pub mod design;
-pub mod doe;
 pub mod extrapolation;
-pub mod field_work;
 pub mod figures;
-pub mod frequency;
 pub mod schedule;
+pub mod frequency;
+pub mod field_work;
 
 use fmu_runtime::{FmiError, Slave};
 use tractor_engine::interface::vr;
@@ -35,10 +35,7 @@ pub struct SteadyState {
 impl Default for SteadyState {
     fn default() -> Self {
         // The slowest free mode (frame bounce) decays as e^(−1.1 t): 30 s leaves 1e-14 of it.
-        SteadyState {
-            settle_time: 30.0,
-            step: 1e-3,
-        }
+        SteadyState { settle_time: 30.0, step: 1e-3 }
     }
 }
 
@@ -55,12 +52,7 @@ pub struct Response {
 
 /// Runs the tractor at constant speed `omega` with support stiffness `c_d` and damping
 /// `alpha_d` until steady state and reads the power unit's amplitude and phase.
-pub fn steady_state_response(
-    omega: f64,
-    c_d: f64,
-    alpha_d: f64,
-    settings: SteadyState,
-) -> Result<Response, FmiError> {
+pub fn steady_state_response(omega: f64, c_d: f64, alpha_d: f64, settings: SteadyState) -> Result<Response, FmiError> {
     let mut slave = Slave::<TractorEngine>::new("steady-state", None, false);
     slave.setup_experiment(None, 0.0, None)?;
     slave.enter_initialization_mode()?;
@@ -78,24 +70,14 @@ pub fn steady_state_response(
     let [y_d, y_d_dot, theta] = y;
     let amplitude = (y_d * y_d + (y_d_dot / frequency).powi(2)).sqrt();
     let phase = wrap(y_d.atan2(y_d_dot / frequency) - k[0] as f64 * theta);
-    Ok(Response {
-        omega,
-        c_d,
-        alpha_d,
-        amplitude,
-        phase,
-    })
+    Ok(Response { omega, c_d, alpha_d, amplitude, phase })
 }
 
 /// The angle in (−π, π].
 fn wrap(angle: f64) -> f64 {
     let tau = std::f64::consts::TAU;
     let a = angle.rem_euclid(tau);
-    if a > std::f64::consts::PI {
-        a - tau
-    } else {
-        a
-    }
+    if a > std::f64::consts::PI { a - tau } else { a }
 }
 
 /// The paper's scenario: speeds 50, 60, …, 200 rad/s, supports of 250, 300 and 350 kN/m with
@@ -106,21 +88,10 @@ pub fn paper_sweep() -> Result<Vec<Response>, frequency::FrequencyError> {
     let omegas: Vec<f64> = (5..=20).map(|i| 10.0 * i as f64).collect();
     let mut responses = Vec::new();
     for case in figures::stiffness_cases() {
-        let r = frequency::frequency_response(
-            &TractorEngine::default(),
-            &[("c_d", case.c_d), ("alpha_d", case.alpha_d)],
-            "omega",
-            &omegas,
-        )?;
+        let r = frequency::frequency_response(&TractorEngine::default(), &[("c_d", case.c_d), ("alpha_d", case.alpha_d)], "omega", &omegas)?;
         let y_d = r.output("y_d").expect("TractorEngine has y_d");
         for p in &r.points {
-            responses.push(Response {
-                omega: p.speed,
-                c_d: case.c_d,
-                alpha_d: case.alpha_d,
-                amplitude: p.amplitude[y_d],
-                phase: p.phase[y_d],
-            });
+            responses.push(Response { omega: p.speed, c_d: case.c_d, alpha_d: case.alpha_d, amplitude: p.amplitude[y_d], phase: p.phase[y_d] });
         }
     }
     Ok(responses)
@@ -128,14 +99,9 @@ pub fn paper_sweep() -> Result<Vec<Response>, frequency::FrequencyError> {
 
 /// The sweep as CSV: one row per operating point, SI units.
 pub fn to_csv(responses: &[Response]) -> String {
-    let mut csv = String::from(
-        "omega_rad_per_s,c_d_N_per_m,alpha_d_N_s_per_m,amplitude_y_d_m,phase_y_d_rad\n",
-    );
+    let mut csv = String::from("omega_rad_per_s,c_d_N_per_m,alpha_d_N_s_per_m,amplitude_y_d_m,phase_y_d_rad\n");
     for r in responses {
-        csv.push_str(&format!(
-            "{},{},{},{:.9e},{:.6}\n",
-            r.omega, r.c_d, r.alpha_d, r.amplitude, r.phase
-        ));
+        csv.push_str(&format!("{},{},{},{:.9e},{:.6}\n", r.omega, r.c_d, r.alpha_d, r.amplitude, r.phase));
     }
     csv
 }
@@ -178,10 +144,7 @@ mod tests {
     /// is not needed — the reading must agree with sampled peaks of a finely stepped run.
     #[test]
     fn amplitude_from_state_matches_sampled_peaks() {
-        let settings = SteadyState {
-            settle_time: 25.0,
-            step: 1e-4,
-        };
+        let settings = SteadyState { settle_time: 25.0, step: 1e-4 };
         let r = steady_state_response(120.0, 300e3, 3000.0, settings).unwrap();
         let mut slave = Slave::<TractorEngine>::new("peaks", None, false);
         slave.setup_experiment(None, 0.0, None).unwrap();
@@ -199,11 +162,7 @@ mod tests {
             }
         }
         // Peaks sampled every 1e-4 s fall short by at most 1 − cos(120·1e-4/2) ≈ 2e-5.
-        assert!(
-            (peak - r.amplitude).abs() < 3e-5 * r.amplitude,
-            "{peak} vs {}",
-            r.amplitude
-        );
+        assert!((peak - r.amplitude).abs() < 3e-5 * r.amplitude, "{peak} vs {}", r.amplitude);
         assert!(peak <= r.amplitude * (1.0 + 1e-9));
     }
 

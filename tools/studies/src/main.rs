@@ -141,54 +141,16 @@ enum Study {
 fn main() -> ExitCode {
     match Args::parse().study {
         Study::PaperSweep { csv, figures } => paper_sweep(csv, figures),
-        Study::Frequency {
-            from,
-            to,
-            speeds,
-            set,
-            out,
-        } => frequency(from, to, speeds, &set, out),
-        Study::Compare {
-            schedule,
-            weight,
-            out,
-        } => compare(schedule, weight, out),
-        Study::Schedule {
-            from,
-            to,
-            speeds,
-            c_d_min,
-            c_d_max,
-            alpha_d_min,
-            alpha_d_max,
-            weight,
-            stroke_limit,
-            out,
-        } => {
-            let bounds = studies::schedule::Bounds {
-                c_d: (c_d_min, c_d_max),
-                alpha_d: (alpha_d_min, alpha_d_max),
-            };
-            let objective = studies::schedule::Objective {
-                weight,
-                stroke_limit,
-                ..Default::default()
-            };
+        Study::Frequency { from, to, speeds, set, out } => frequency(from, to, speeds, &set, out),
+        Study::Compare { schedule, weight, out } => compare(schedule, weight, out),
+        Study::Schedule { from, to, speeds, c_d_min, c_d_max, alpha_d_min, alpha_d_max, weight, stroke_limit, out } => {
+            let bounds = studies::schedule::Bounds { c_d: (c_d_min, c_d_max), alpha_d: (alpha_d_min, alpha_d_max) };
+            let objective = studies::schedule::Objective { weight, stroke_limit, ..Default::default() };
             schedule(from, to, speeds, bounds, objective, out)
         }
         Study::FieldWork { out, gauss_seidel } => field_work(out, gauss_seidel),
-        Study::Extrapolation {
-            step,
-            reference_step,
-            stop,
-        } => extrapolation(step, reference_step, stop),
-        Study::Doe {
-            points,
-            out,
-            settle,
-            step,
-            fmu,
-        } => doe(&points, &out, settle, step, fmu),
+        Study::Extrapolation { step, reference_step, stop } => extrapolation(step, reference_step, stop),
+        Study::Doe { points, out, settle, step, fmu } => doe(&points, &out, settle, step, fmu),
     }
 }
 
@@ -201,58 +163,34 @@ fn field_work(out: Option<PathBuf>, gauss_seidel: bool) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    println!(
-        "system: {} (also {})",
-        assembled.folder.display(),
-        assembled.archive.display()
-    );
+    println!("system: {} (also {})", assembled.folder.display(), assembled.archive.display());
     let outcome = (|| -> Result<(PathBuf, PathBuf), fmu_cli::Failure> {
         let system = cosim::System::load(&assembled.archive)?;
         let options = cosim::Options {
             start: None,
             stop: None,
             step: 1e-3,
-            algorithm: if gauss_seidel {
-                cosim::Algorithm::GaussSeidel
-            } else {
-                cosim::Algorithm::Jacobi
-            },
+            algorithm: if gauss_seidel { cosim::Algorithm::GaussSeidel } else { cosim::Algorithm::Jacobi },
             // The recorded outputs, and the speed and stiffness as the tractor sees them (in its
             // display units rpm and kN/m in the plot).
-            record: studies::field_work::RECORDED
-                .iter()
-                .chain(&["TractorEngine.omega", "TractorEngine.c_d"])
-                .map(|s| s.to_string())
-                .collect(),
+            record: studies::field_work::RECORDED.iter().chain(&["TractorEngine.omega", "TractorEngine.c_d"]).map(|s| s.to_string()).collect(),
             progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
             extrapolate_inputs: false,
         };
         let results = cosim::run(&system, &options)?;
         let csv = out.join("field-work.csv");
-        results
-            .write_csv(&csv)
-            .map_err(|e| fmu_cli::Failure(format!("{}: {e}", csv.display())))?;
+        results.write_csv(&csv).map_err(|e| fmu_cli::Failure(format!("{}: {e}", csv.display())))?;
         let png = out.join("field-work.png");
-        let plotted: Vec<String> = [
-            "TractorEngine.omega",
-            "LoadProfile.M_res",
-            "TractorEngine.c_d",
-            "TractorEngine.y_d",
-            "TractorEngine.F_d",
-        ]
-        .map(String::from)
-        .to_vec();
+        let plotted: Vec<String> = ["TractorEngine.omega", "LoadProfile.M_res", "TractorEngine.c_d", "TractorEngine.y_d", "TractorEngine.F_d"]
+            .map(String::from)
+            .to_vec();
         fmu_cli::cosim::plot_results(&system, &results, &plotted, &png)?;
         Ok((csv, png))
     })();
     match outcome {
         Ok((csv, png)) => {
-            println!(
-                "CSV: {}
-PNG: {}",
-                csv.display(),
-                png.display()
-            );
+            println!("CSV: {}
+PNG: {}", csv.display(), png.display());
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -265,18 +203,14 @@ PNG: {}",
 fn extrapolation(step: f64, reference_step: f64, stop: f64) -> ExitCode {
     let out = fmu_build::target_dir().join("examples");
     let outcome = (|| -> Result<String, fmu_cli::Failure> {
-        let assembled =
-            studies::field_work::assemble(&out).map_err(|e| fmu_cli::Failure(e.to_string()))?;
+        let assembled = studies::field_work::assemble(&out).map_err(|e| fmu_cli::Failure(e.to_string()))?;
         let system = cosim::System::load(&assembled.archive)?;
         let comparison = studies::extrapolation::compare(&system, step, reference_step, stop)?;
         Ok(studies::extrapolation::to_table(&comparison))
     })();
     match outcome {
         Ok(table) => {
-            println!(
-                "field-work, {stop} s, against a {} ms reference:\n\n{table}",
-                reference_step * 1e3
-            );
+            println!("field-work, {stop} s, against a {} ms reference:\n\n{table}", reference_step * 1e3);
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -287,10 +221,7 @@ fn extrapolation(step: f64, reference_step: f64, stop: f64) -> ExitCode {
 }
 
 fn paper_sweep(csv: Option<PathBuf>, figures: Option<PathBuf>) -> ExitCode {
-    let fmu = match fmu_build::build_tractor_engine(
-        &fmu_build::target_dir().join("fmu"),
-        &fmu_build::Options::release(),
-    ) {
+    let fmu = match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()) {
         Ok(path) => path,
         Err(e) => {
             eprintln!("studies: building the FMU: {e}");
@@ -320,15 +251,8 @@ fn paper_sweep(csv: Option<PathBuf>, figures: Option<PathBuf>) -> ExitCode {
     match studies::figures::write_figures(&dir) {
         Ok(written) => {
             println!("Figures (PNG, SVG, CSV) in {}:", dir.display());
-            for file in written
-                .files
-                .iter()
-                .filter(|f| f.extension().is_some_and(|e| e == "png"))
-            {
-                println!(
-                    "  {}",
-                    file.file_name().unwrap_or_default().to_string_lossy()
-                );
+            for file in written.files.iter().filter(|f| f.extension().is_some_and(|e| e == "png")) {
+                println!("  {}", file.file_name().unwrap_or_default().to_string_lossy());
             }
             ExitCode::SUCCESS
         }
@@ -339,19 +263,10 @@ fn paper_sweep(csv: Option<PathBuf>, figures: Option<PathBuf>) -> ExitCode {
     }
 }
 
-fn doe(
-    points: &std::path::Path,
-    out: &std::path::Path,
-    settle: f64,
-    step: f64,
-    fmu: Option<PathBuf>,
-) -> ExitCode {
+fn doe(points: &std::path::Path, out: &std::path::Path, settle: f64, step: f64, fmu: Option<PathBuf>) -> ExitCode {
     let fmu = match fmu {
         Some(path) => path,
-        None => match fmu_build::build_tractor_engine(
-            &fmu_build::target_dir().join("fmu"),
-            &fmu_build::Options::release(),
-        ) {
+        None => match fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()) {
             Ok(path) => path,
             Err(e) => {
                 eprintln!("studies: building the FMU: {e}");
@@ -359,25 +274,10 @@ fn doe(
             }
         },
     };
-    let settings = SteadyState {
-        settle_time: settle,
-        step,
-    };
-    match studies::doe::run_file(
-        points,
-        out,
-        &fmu,
-        settings,
-        std::io::IsTerminal::is_terminal(&std::io::stderr()),
-    ) {
+    let settings = SteadyState { settle_time: settle, step };
+    match studies::doe::run_file(points, out, &fmu, settings, std::io::IsTerminal::is_terminal(&std::io::stderr())) {
         Ok(summary) => {
-            println!(
-                "{} points, {} steps each, in {:.2} s: {}",
-                summary.points,
-                summary.steps_per_point,
-                summary.seconds,
-                out.display()
-            );
+            println!("{} points, {} steps each, in {:.2} s: {}", summary.points, summary.steps_per_point, summary.seconds, out.display());
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -387,14 +287,7 @@ fn doe(
     }
 }
 
-fn schedule(
-    from: f64,
-    to: f64,
-    count: usize,
-    bounds: studies::schedule::Bounds,
-    objective: studies::schedule::Objective,
-    out: Option<PathBuf>,
-) -> ExitCode {
+fn schedule(from: f64, to: f64, count: usize, bounds: studies::schedule::Bounds, objective: studies::schedule::Objective, out: Option<PathBuf>) -> ExitCode {
     let request = match studies::schedule::Request::over(from, to, count, bounds, objective) {
         Ok(r) => r,
         Err(e) => {
@@ -411,34 +304,15 @@ fn schedule(
             return ExitCode::FAILURE;
         }
     };
-    println!(
-        "{:>14}{:>14}{:>18}{:>10}{:>14}{:>14}{:>14}",
-        "omega [rad/s]",
-        "c_d [kN/m]",
-        "alpha_d [N.s/m]",
-        "cost",
-        "y_d [mm]",
-        "F_d [N]",
-        "stroke [mm]"
-    );
+    println!("{:>14}{:>14}{:>18}{:>10}{:>14}{:>14}{:>14}", "omega [rad/s]", "c_d [kN/m]", "alpha_d [N.s/m]", "cost", "y_d [mm]", "F_d [N]", "stroke [mm]");
     for s in &written.settings {
         println!(
             "{:>14}{:>14.1}{:>18.0}{:>10.4}{:>14.4}{:>14.1}{:>14.4}",
-            s.omega,
-            s.c_d / 1e3,
-            s.alpha_d,
-            s.cost,
-            s.optimum.amplitude * 1e3,
-            s.optimum.force,
-            s.optimum.stroke * 1e3
+            s.omega, s.c_d / 1e3, s.alpha_d, s.cost, s.optimum.amplitude * 1e3, s.optimum.force, s.optimum.stroke * 1e3
         );
         if let Some(limit) = objective.stroke_limit {
             if s.optimum.stroke > limit * 1.001 {
-                println!(
-                    "{:>14}  warning: no support in the range keeps the stroke within {} mm here",
-                    "",
-                    limit * 1e3
-                );
+                println!("{:>14}  warning: no support in the range keeps the stroke within {} mm here", "", limit * 1e3);
             }
         }
     }
@@ -468,43 +342,22 @@ fn compare(schedule: Option<PathBuf>, weight: f64, out: Option<PathBuf>) -> Exit
         }
         std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
         let passive = out.join("passive-schedule.csv");
-        std::fs::write(
-            &passive,
-            studies::comparison::passive_schedule(300e3, 3000.0),
-        )
-        .map_err(|e| format!("{}: {e}", passive.display()))?;
+        std::fs::write(&passive, studies::comparison::passive_schedule(300e3, 3000.0)).map_err(|e| format!("{}: {e}", passive.display()))?;
         let optimised = match schedule {
             Some(path) => path,
             None => {
-                let objective = studies::schedule::Objective {
-                    weight,
-                    ..Default::default()
-                };
-                let request = studies::schedule::Request::over(
-                    50.0,
-                    220.0,
-                    35,
-                    Default::default(),
-                    objective,
-                )
-                .map_err(|e| e.to_string())?;
+                let objective = studies::schedule::Objective { weight, ..Default::default() };
+                let request = studies::schedule::Request::over(50.0, 220.0, 35, Default::default(), objective).map_err(|e| e.to_string())?;
                 let settings = studies::schedule::optimise(&request).map_err(|e| e.to_string())?;
                 let path = out.join("support-schedule-optimal.csv");
-                std::fs::write(&path, studies::schedule::to_table_csv(&settings, &request))
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                std::fs::write(&path, studies::schedule::to_table_csv(&settings, &request)).map_err(|e| format!("{}: {e}", path.display()))?;
                 path
             }
         };
-        let variant = |name: &str, schedule: PathBuf| studies::comparison::Variant {
-            name: name.into(),
-            schedule,
-        };
+        let variant = |name: &str, schedule: PathBuf| studies::comparison::Variant { name: name.into(), schedule };
         let variants = [
             variant("passive", passive),
-            variant(
-                "hand-written",
-                studies::field_work::sources().join("support-schedule.csv"),
-            ),
+            variant("hand-written", studies::field_work::sources().join("support-schedule.csv")),
             variant("optimised", optimised),
         ];
         studies::comparison::compare(&variants, weight, &out)
@@ -514,14 +367,7 @@ fn compare(schedule: Option<PathBuf>, weight: f64, out: Option<PathBuf>) -> Exit
             println!("Field-work cycle, 60 s, 1 ms Jacobi; objective w*V(y_d)/V_passive + (1-w)*V(F_d)/V_passive with w = {weight}:\n");
             print!("{}", studies::comparison::to_table(&c.outcomes));
             if let (Some(first), Some(last)) = (c.outcomes.first(), c.outcomes.last()) {
-                println!(
-                    "\n{} against {}: objective {:.4} vs {:.4} ({:+.1} %)",
-                    last.name,
-                    first.name,
-                    last.objective,
-                    first.objective,
-                    100.0 * (last.objective / first.objective - 1.0)
-                );
+                println!("\n{} against {}: objective {:.4} vs {:.4} ({:+.1} %)", last.name, first.name, last.objective, first.objective, 100.0 * (last.objective / first.objective - 1.0));
             }
             println!("files in {}", out.display());
             ExitCode::SUCCESS
@@ -538,49 +384,28 @@ fn frequency(from: f64, to: f64, count: usize, set: &[String], out: Option<PathB
         studies::schedule::check_speed_range(from, to, count).map_err(|e| e.to_string())?;
         let mut parameters = Vec::new();
         for item in set {
-            let (name, value) = item
-                .split_once('=')
-                .ok_or_else(|| format!("--set {item}: expected NAME=VALUE"))?;
-            let value: f64 = value
-                .trim()
-                .parse()
-                .map_err(|_| format!("--set {item}: {:?} is not a number", value.trim()))?;
+            let (name, value) = item.split_once('=').ok_or_else(|| format!("--set {item}: expected NAME=VALUE"))?;
+            let value: f64 = value.trim().parse().map_err(|_| format!("--set {item}: {:?} is not a number", value.trim()))?;
             parameters.push((name.trim(), value));
         }
         let omegas = studies::frequency::speeds(from, to, count);
-        let response = studies::frequency::frequency_response(
-            &tractor_engine::TractorEngine::default(),
-            &parameters,
-            "omega",
-            &omegas,
-        )
-        .map_err(|e| format!("--set: {e}"))?;
-        let path =
-            out.unwrap_or_else(|| fmu_build::target_dir().join("studies/frequency-response.csv"));
+        let response = studies::frequency::frequency_response(&tractor_engine::TractorEngine::default(), &parameters, "omega", &omegas).map_err(|e| format!("--set: {e}"))?;
+        let path = out.unwrap_or_else(|| fmu_build::target_dir().join("studies/frequency-response.csv"));
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         }
-        std::fs::write(&path, studies::frequency::to_csv(&response))
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        std::fs::write(&path, studies::frequency::to_csv(&response)).map_err(|e| format!("{}: {e}", path.display()))?;
         Ok((response, path))
     })();
     match outcome {
         Ok((r, path)) => {
             let column = |name: &str| r.output(name).expect("a TractorEngine output");
             let (y_d, f_d, delta) = (column("y_d"), column("F_d"), column("delta"));
-            println!(
-                "{:>14}{:>14}{:>14}{:>14}{:>14}{:>14}",
-                "omega [rad/s]", "y_d [mm]", "phase [deg]", "F_d [N]", "phase [deg]", "delta [mm]"
-            );
+            println!("{:>14}{:>14}{:>14}{:>14}{:>14}{:>14}", "omega [rad/s]", "y_d [mm]", "phase [deg]", "F_d [N]", "phase [deg]", "delta [mm]");
             for p in &r.points {
                 println!(
                     "{:>14}{:>14.4}{:>14.2}{:>14.1}{:>14.2}{:>14.4}",
-                    p.speed,
-                    p.amplitude[y_d] * 1e3,
-                    p.phase[y_d].to_degrees(),
-                    p.amplitude[f_d],
-                    p.phase[f_d].to_degrees(),
-                    p.amplitude[delta] * 1e3
+                    p.speed, p.amplitude[y_d] * 1e3, p.phase[y_d].to_degrees(), p.amplitude[f_d], p.phase[f_d].to_degrees(), p.amplitude[delta] * 1e3
                 );
             }
             println!("\nCSV (every output): {}", path.display());

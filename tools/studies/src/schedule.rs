@@ -40,10 +40,7 @@ pub struct Bounds {
 
 impl Default for Bounds {
     fn default() -> Self {
-        Bounds {
-            c_d: (150e3, 450e3),
-            alpha_d: (1000.0, 8000.0),
-        }
+        Bounds { c_d: (150e3, 450e3), alpha_d: (1000.0, 8000.0) }
     }
 }
 
@@ -60,11 +57,7 @@ pub struct Objective {
 
 impl Default for Objective {
     fn default() -> Self {
-        Objective {
-            weight: 0.5,
-            stroke_limit: None,
-            reference: (300e3, 3000.0),
-        }
+        Objective { weight: 0.5, stroke_limit: None, reference: (300e3, 3000.0) }
     }
 }
 
@@ -80,10 +73,7 @@ pub struct Request {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ScheduleError {
     #[error("{option}: {message}")]
-    Option {
-        option: &'static str,
-        message: String,
-    },
+    Option { option: &'static str, message: String },
     #[error(transparent)]
     Model(#[from] FrequencyError),
     #[error("the optimiser failed at {omega} rad/s: {message}")]
@@ -98,35 +88,19 @@ fn refuse(option: &'static str, message: String) -> ScheduleError {
 /// speed at `from = to`).
 pub fn check_speed_range(from: f64, to: f64, count: usize) -> Result<(), ScheduleError> {
     if count == 0 {
-        return Err(refuse(
-            "--speeds",
-            "the speed range is empty: give at least one speed".into(),
-        ));
+        return Err(refuse("--speeds", "the speed range is empty: give at least one speed".into()));
     }
     if from.is_nan() || to.is_nan() || from > to || (from == to && count > 1) {
-        return Err(refuse(
-            "--from/--to",
-            format!("the speed range {from}–{to} rad/s is empty (--from must be below --to)"),
-        ));
+        return Err(refuse("--from/--to", format!("the speed range {from}–{to} rad/s is empty (--from must be below --to)")));
     }
     Ok(())
 }
 
 impl Request {
     /// `count` speeds evenly spaced over `[from, to]` (rad/s), checked.
-    pub fn over(
-        from: f64,
-        to: f64,
-        count: usize,
-        bounds: Bounds,
-        objective: Objective,
-    ) -> Result<Request, ScheduleError> {
+    pub fn over(from: f64, to: f64, count: usize, bounds: Bounds, objective: Objective) -> Result<Request, ScheduleError> {
         check_speed_range(from, to, count)?;
-        let request = Request {
-            speeds: crate::frequency::speeds(from, to, count),
-            bounds,
-            objective,
-        };
+        let request = Request { speeds: crate::frequency::speeds(from, to, count), bounds, objective };
         request.validate()?;
         Ok(request)
     }
@@ -134,38 +108,18 @@ impl Request {
     /// Checks the request before anything is computed or written.
     pub fn validate(&self) -> Result<(), ScheduleError> {
         if self.speeds.is_empty() {
-            return Err(refuse(
-                "--speeds",
-                "the speed range is empty: give at least one speed".into(),
-            ));
+            return Err(refuse("--speeds", "the speed range is empty: give at least one speed".into()));
         }
         if let Some(&bad) = self.speeds.iter().find(|&&w| !(w > 0.0 && w.is_finite())) {
-            return Err(refuse(
-                "--from/--to",
-                format!("the speed {bad} rad/s is not a positive number"),
-            ));
+            return Err(refuse("--from/--to", format!("the speed {bad} rad/s is not a positive number")));
         }
-        let ranges = [
-            ("--c-d-min/--c-d-max", "stiffness", "N/m", self.bounds.c_d),
-            (
-                "--alpha-d-min/--alpha-d-max",
-                "damping",
-                "N.s/m",
-                self.bounds.alpha_d,
-            ),
-        ];
+        let ranges = [("--c-d-min/--c-d-max", "stiffness", "N/m", self.bounds.c_d), ("--alpha-d-min/--alpha-d-max", "damping", "N.s/m", self.bounds.alpha_d)];
         for (option, what, unit, (low, high)) in ranges {
             if !(low.is_finite() && high.is_finite()) {
-                return Err(refuse(
-                    option,
-                    format!("the {what} range [{low}, {high}] {unit} is not finite"),
-                ));
+                return Err(refuse(option, format!("the {what} range [{low}, {high}] {unit} is not finite")));
             }
             if low <= 0.0 {
-                return Err(refuse(
-                    option,
-                    format!("the {what} range must be positive: its minimum is {low} {unit}"),
-                ));
+                return Err(refuse(option, format!("the {what} range must be positive: its minimum is {low} {unit}")));
             }
             if low > high {
                 return Err(refuse(option, format!("the {what} range's minimum {low} {unit} is above its maximum {high} {unit}")));
@@ -173,25 +127,16 @@ impl Request {
         }
         let w = self.objective.weight;
         if !(0.0..=1.0).contains(&w) {
-            return Err(refuse(
-                "--weight",
-                format!("the weight {w} is outside [0, 1]"),
-            ));
+            return Err(refuse("--weight", format!("the weight {w} is outside [0, 1]")));
         }
         if let Some(s) = self.objective.stroke_limit {
             if !(s > 0.0 && s.is_finite()) {
-                return Err(refuse(
-                    "--stroke-limit",
-                    format!("the stroke limit {s} m is not a positive number"),
-                ));
+                return Err(refuse("--stroke-limit", format!("the stroke limit {s} m is not a positive number")));
             }
         }
         let (c, a) = self.objective.reference;
         if !(c > 0.0 && a >= 0.0 && c.is_finite() && a.is_finite()) {
-            return Err(refuse(
-                "--reference",
-                format!("the reference support ({c} N/m, {a} N.s/m) is not a valid support"),
-            ));
+            return Err(refuse("--reference", format!("the reference support ({c} N/m, {a} N.s/m) is not a valid support")));
         }
         Ok(())
     }
@@ -209,30 +154,10 @@ pub struct Performance {
 }
 
 /// [`Performance`] of the support `(c_d, α_d)` at each of `speeds`.
-pub fn performance(
-    c_d: f64,
-    alpha_d: f64,
-    speeds: &[f64],
-) -> Result<Vec<Performance>, FrequencyError> {
-    let r = frequency_response(
-        &TractorEngine::default(),
-        &[("c_d", c_d), ("alpha_d", alpha_d)],
-        "omega",
-        speeds,
-    )?;
-    let (y_d, f_d, delta) = (
-        r.output("y_d").expect("y_d"),
-        r.output("F_d").expect("F_d"),
-        r.output("delta").expect("delta"),
-    );
-    Ok(r.points
-        .iter()
-        .map(|p| Performance {
-            amplitude: p.amplitude[y_d],
-            force: p.amplitude[f_d],
-            stroke: p.amplitude[delta],
-        })
-        .collect())
+pub fn performance(c_d: f64, alpha_d: f64, speeds: &[f64]) -> Result<Vec<Performance>, FrequencyError> {
+    let r = frequency_response(&TractorEngine::default(), &[("c_d", c_d), ("alpha_d", alpha_d)], "omega", speeds)?;
+    let (y_d, f_d, delta) = (r.output("y_d").expect("y_d"), r.output("F_d").expect("F_d"), r.output("delta").expect("delta"));
+    Ok(r.points.iter().map(|p| Performance { amplitude: p.amplitude[y_d], force: p.amplitude[f_d], stroke: p.amplitude[delta] }).collect())
 }
 
 /// One row of the schedule.
@@ -260,16 +185,12 @@ struct Cost {
 impl Cost {
     fn support(&self, u: &[f64]) -> (f64, f64) {
         let along = |(low, high): (f64, f64), t: f64| low + (high - low) * t.clamp(0.0, 1.0);
-        (
-            along(self.bounds.c_d, u[0]),
-            along(self.bounds.alpha_d, u[1]),
-        )
+        (along(self.bounds.c_d, u[0]), along(self.bounds.alpha_d, u[1]))
     }
 
     fn of(&self, p: &Performance) -> f64 {
         let w = self.objective.weight;
-        let mut j =
-            w * p.amplitude / self.reference.amplitude + (1.0 - w) * p.force / self.reference.force;
+        let mut j = w * p.amplitude / self.reference.amplitude + (1.0 - w) * p.force / self.reference.force;
         if let Some(limit) = self.objective.stroke_limit {
             j += 1e6 * (p.stroke / limit - 1.0).max(0.0).powi(2);
         }
@@ -303,12 +224,7 @@ pub fn optimise(request: &Request) -> Result<Vec<Setting>, ScheduleError> {
     let references = performance(c_ref, a_ref, &request.speeds)?;
     let mut settings = Vec::with_capacity(request.speeds.len());
     for (&omega, &reference) in request.speeds.iter().zip(&references) {
-        let cost = Cost {
-            omega,
-            bounds: request.bounds,
-            objective: request.objective,
-            reference,
-        };
+        let cost = Cost { omega, bounds: request.bounds, objective: request.objective, reference };
         let mut best = (f64::INFINITY, [0.5, 0.5]);
         for i in 0..SCAN {
             for j in 0..SCAN {
@@ -322,41 +238,16 @@ pub fn optimise(request: &Request) -> Result<Vec<Setting>, ScheduleError> {
         let [u0, u1] = best.1;
         let side = 0.5 / (SCAN - 1) as f64;
         let simplex = vec![vec![u0, u1], vec![u0 + side, u1], vec![u0, u1 + side]];
-        let failed = |e: argmin::core::Error| ScheduleError::Optimiser {
-            omega,
-            message: e.to_string(),
-        };
-        let solver = NelderMead::new(simplex)
-            .with_sd_tolerance(1e-12)
-            .map_err(failed)?;
-        let result = Executor::new(cost, solver)
-            .configure(|s| s.max_iters(400))
-            .run()
-            .map_err(failed)?;
+        let failed = |e: argmin::core::Error| ScheduleError::Optimiser { omega, message: e.to_string() };
+        let solver = NelderMead::new(simplex).with_sd_tolerance(1e-12).map_err(failed)?;
+        let result = Executor::new(cost, solver).configure(|s| s.max_iters(400)).run().map_err(failed)?;
         let state = result.state();
         let u = state.get_best_param().cloned().unwrap_or(vec![u0, u1]);
-        let evaluations = (SCAN * SCAN) as u64
-            + state
-                .get_func_counts()
-                .get("cost_count")
-                .copied()
-                .unwrap_or(0);
-        let cost = &result
-            .problem
-            .problem
-            .as_ref()
-            .expect("the executor hands the problem back");
+        let evaluations = (SCAN * SCAN) as u64 + state.get_func_counts().get("cost_count").copied().unwrap_or(0);
+        let cost = &result.problem.problem.as_ref().expect("the executor hands the problem back");
         let (c_d, alpha_d) = cost.support(&u);
         let (value, optimum) = cost.at(&[u[0].clamp(0.0, 1.0), u[1].clamp(0.0, 1.0)])?;
-        settings.push(Setting {
-            omega,
-            c_d,
-            alpha_d,
-            optimum,
-            reference,
-            cost: value,
-            evaluations,
-        });
+        settings.push(Setting { omega, c_d, alpha_d, optimum, reference, cost: value, evaluations });
     }
     Ok(settings)
 }
@@ -383,17 +274,7 @@ pub fn to_detail_csv(settings: &[Setting]) -> String {
     for s in settings {
         csv.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{},{}\n",
-            s.omega,
-            s.c_d,
-            s.alpha_d,
-            s.cost,
-            s.optimum.amplitude,
-            s.optimum.force,
-            s.optimum.stroke,
-            s.reference.amplitude,
-            s.reference.force,
-            s.reference.stroke,
-            s.evaluations
+            s.omega, s.c_d, s.alpha_d, s.cost, s.optimum.amplitude, s.optimum.force, s.optimum.stroke, s.reference.amplitude, s.reference.force, s.reference.stroke, s.evaluations
         ));
     }
     csv
@@ -401,17 +282,10 @@ pub fn to_detail_csv(settings: &[Setting]) -> String {
 
 /// The mean over `speeds` of the amplitude and of the force of a passive support, the
 /// coordinates of the trade-off plot.
-pub fn mean_performance(
-    c_d: f64,
-    alpha_d: f64,
-    speeds: &[f64],
-) -> Result<(f64, f64), FrequencyError> {
+pub fn mean_performance(c_d: f64, alpha_d: f64, speeds: &[f64]) -> Result<(f64, f64), FrequencyError> {
     let p = performance(c_d, alpha_d, speeds)?;
     let n = p.len() as f64;
-    Ok((
-        p.iter().map(|p| p.amplitude).sum::<f64>() / n,
-        p.iter().map(|p| p.force).sum::<f64>() / n,
-    ))
+    Ok((p.iter().map(|p| p.amplitude).sum::<f64>() / n, p.iter().map(|p| p.force).sum::<f64>() / n))
 }
 
 #[cfg(test)]
@@ -419,11 +293,7 @@ mod tests {
     use super::*;
 
     fn request() -> Request {
-        Request {
-            speeds: vec![60.0, 120.0, 200.0],
-            bounds: Bounds::default(),
-            objective: Objective::default(),
-        }
+        Request { speeds: vec![60.0, 120.0, 200.0], bounds: Bounds::default(), objective: Objective::default() }
     }
 
     #[test]
@@ -436,24 +306,15 @@ mod tests {
                 other => panic!("{other:?}"),
             }
         };
-        assert!(refused(|r| r.bounds.c_d = (500e3, 400e3))
-            .starts_with("--c-d-min/--c-d-max: the stiffness range's minimum 500000 N/m is above"));
-        assert!(refused(|r| r.bounds.alpha_d = (9000.0, 8000.0))
-            .starts_with("--alpha-d-min/--alpha-d-max"));
+        assert!(refused(|r| r.bounds.c_d = (500e3, 400e3)).starts_with("--c-d-min/--c-d-max: the stiffness range's minimum 500000 N/m is above"));
+        assert!(refused(|r| r.bounds.alpha_d = (9000.0, 8000.0)).starts_with("--alpha-d-min/--alpha-d-max"));
         assert!(refused(|r| r.bounds.c_d = (0.0, 400e3)).contains("must be positive"));
         assert!(refused(|r| r.bounds.c_d = (-1.0, 400e3)).contains("must be positive"));
-        assert!(refused(|r| r.objective.weight = 1.5)
-            .starts_with("--weight: the weight 1.5 is outside [0, 1]"));
+        assert!(refused(|r| r.objective.weight = 1.5).starts_with("--weight: the weight 1.5 is outside [0, 1]"));
         assert!(refused(|r| r.objective.weight = f64::NAN).starts_with("--weight"));
         assert!(refused(|r| r.speeds.clear()).starts_with("--speeds: the speed range is empty"));
-        let over = |from, to, count| {
-            Request::over(from, to, count, Bounds::default(), Objective::default())
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-        };
-        assert!(over(220.0, 50.0, 10)
-            .unwrap_err()
-            .starts_with("--from/--to: the speed range 220–50 rad/s is empty"));
+        let over = |from, to, count| Request::over(from, to, count, Bounds::default(), Objective::default()).map(|_| ()).map_err(|e| e.to_string());
+        assert!(over(220.0, 50.0, 10).unwrap_err().starts_with("--from/--to: the speed range 220–50 rad/s is empty"));
         assert!(over(50.0, 220.0, 0).unwrap_err().starts_with("--speeds"));
         assert!(over(50.0, 220.0, 3).is_ok() && over(100.0, 100.0, 1).is_ok());
         assert!(refused(|r| r.objective.stroke_limit = Some(0.0)).starts_with("--stroke-limit"));
@@ -467,32 +328,15 @@ mod tests {
         let settings = optimise(&r).unwrap();
         for s in &settings {
             assert!(s.cost <= 1.0 + 1e-12, "{s:?}");
-            let cost = Cost {
-                omega: s.omega,
-                bounds: r.bounds,
-                objective: r.objective,
-                reference: s.reference,
-            };
+            let cost = Cost { omega: s.omega, bounds: r.bounds, objective: r.objective, reference: s.reference };
             let n = 33;
             for i in 0..n {
                 for j in 0..n {
-                    let (value, _) = cost
-                        .at(&[i as f64 / (n - 1) as f64, j as f64 / (n - 1) as f64])
-                        .unwrap();
-                    assert!(
-                        s.cost <= value + 1e-9,
-                        "at {} rad/s the scan's {value} beats the optimum {}",
-                        s.omega,
-                        s.cost
-                    );
+                    let (value, _) = cost.at(&[i as f64 / (n - 1) as f64, j as f64 / (n - 1) as f64]).unwrap();
+                    assert!(s.cost <= value + 1e-9, "at {} rad/s the scan's {value} beats the optimum {}", s.omega, s.cost);
                 }
             }
-            assert!(
-                s.c_d >= r.bounds.c_d.0
-                    && s.c_d <= r.bounds.c_d.1
-                    && s.alpha_d >= r.bounds.alpha_d.0
-                    && s.alpha_d <= r.bounds.alpha_d.1
-            );
+            assert!(s.c_d >= r.bounds.c_d.0 && s.c_d <= r.bounds.c_d.1 && s.alpha_d >= r.bounds.alpha_d.0 && s.alpha_d <= r.bounds.alpha_d.1);
         }
     }
 
@@ -504,49 +348,18 @@ mod tests {
         let r = request();
         let free = optimise(&r).unwrap();
         for f in &free {
-            let scan = Cost {
-                omega: f.omega,
-                bounds: r.bounds,
-                objective: r.objective,
-                reference: f.reference,
-            };
+            let scan = Cost { omega: f.omega, bounds: r.bounds, objective: r.objective, reference: f.reference };
             let n = 17;
             let smallest = (0..n * n)
-                .map(|k| {
-                    scan.at(&[
-                        (k / n) as f64 / (n - 1) as f64,
-                        (k % n) as f64 / (n - 1) as f64,
-                    ])
-                    .unwrap()
-                    .1
-                    .stroke
-                })
+                .map(|k| scan.at(&[(k / n) as f64 / (n - 1) as f64, (k % n) as f64 / (n - 1) as f64]).unwrap().1.stroke)
                 .fold(f64::INFINITY, f64::min);
-            assert!(
-                smallest < f.optimum.stroke,
-                "at {} rad/s the free optimum already has the smallest stroke",
-                f.omega
-            );
+            assert!(smallest < f.optimum.stroke, "at {} rad/s the free optimum already has the smallest stroke", f.omega);
             let limit = 0.5 * (smallest + f.optimum.stroke);
-            let mut limited = Request {
-                speeds: vec![f.omega],
-                ..r.clone()
-            };
+            let mut limited = Request { speeds: vec![f.omega], ..r.clone() };
             limited.objective.stroke_limit = Some(limit);
             let b = optimise(&limited).unwrap()[0];
-            assert!(
-                b.optimum.stroke <= limit * 1.01,
-                "{} rad/s: stroke {} over the limit {limit}",
-                b.omega,
-                b.optimum.stroke
-            );
-            assert!(
-                b.cost > f.cost,
-                "{} rad/s: the limit cost nothing ({} vs {})",
-                b.omega,
-                b.cost,
-                f.cost
-            );
+            assert!(b.optimum.stroke <= limit * 1.01, "{} rad/s: stroke {} over the limit {limit}", b.omega, b.optimum.stroke);
+            assert!(b.cost > f.cost, "{} rad/s: the limit cost nothing ({} vs {})", b.omega, b.cost, f.cost);
         }
     }
 }

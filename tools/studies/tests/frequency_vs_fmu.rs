@@ -14,25 +14,14 @@ use tractor_engine::TractorEngine;
 /// TractorEngine.fmu, built once for the tests of this file (which run in parallel).
 fn tractor_fmu() -> std::path::PathBuf {
     static FMU: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
-    FMU.get_or_init(|| {
-        fmu_build::build_tractor_engine(
-            &fmu_build::target_dir().join("fmu"),
-            &fmu_build::Options::release(),
-        )
-        .unwrap()
-    })
-    .clone()
+    FMU.get_or_init(|| fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release()).unwrap()).clone()
 }
 
 const OUTPUTS: [&str; 6] = ["y_d", "phi", "y1", "y2", "F_d", "delta"];
 
 /// Amplitude and phase of each of [`OUTPUTS`] in the FMU's steady state at `omega`.
 fn time_domain(fmu: &fmi_import::Fmu, parameters: &[(&str, f64)], omega: f64) -> Vec<(f64, f64)> {
-    let reference = |name: &str| {
-        fmu.variable(name)
-            .unwrap_or_else(|e| panic!("{name}: {e}"))
-            .value_reference
-    };
+    let reference = |name: &str| fmu.variable(name).unwrap_or_else(|e| panic!("{name}: {e}")).value_reference;
     let mut instance = fmu.instantiate("time-domain", false).unwrap();
     instance.setup_experiment(None, 0.0, None).unwrap();
     instance.enter_initialization_mode().unwrap();
@@ -78,53 +67,32 @@ fn amplitudes_and_phases_equal_the_fmus_steady_state() {
     let fmu = fmi_import::Fmu::open(tractor_fmu()).unwrap();
     type Case<'a> = (&'a [(&'a str, f64)], &'a [f64]);
     let cases: [Case; 2] = [
-        (
-            &[("c_d", 300e3), ("alpha_d", 3000.0)],
-            &[50.0, 80.0, 110.0, 140.0, 170.0, 200.0],
-        ),
-        (
-            &[("c_d", 250e3), ("alpha_d", 6000.0), ("M_res", 2000.0)],
-            &[60.0, 125.0, 190.0],
-        ),
+        (&[("c_d", 300e3), ("alpha_d", 3000.0)], &[50.0, 80.0, 110.0, 140.0, 170.0, 200.0]),
+        (&[("c_d", 250e3), ("alpha_d", 6000.0), ("M_res", 2000.0)], &[60.0, 125.0, 190.0]),
     ];
     let (mut worst_amplitude, mut worst_phase) = (0.0f64, 0.0f64);
     for (parameters, speeds) in cases {
-        let response =
-            frequency_response(&TractorEngine::default(), parameters, "omega", speeds).unwrap();
+        let response = frequency_response(&TractorEngine::default(), parameters, "omega", speeds).unwrap();
         for (point, &omega) in response.points.iter().zip(speeds) {
             let measured = time_domain(&fmu, parameters, omega);
             for (name, (amplitude, phase)) in OUTPUTS.iter().zip(measured) {
                 let i = response.output(name).unwrap();
                 let relative = (point.amplitude[i] - amplitude).abs() / amplitude;
-                let turned = (point.phase[i] - phase + std::f64::consts::PI)
-                    .rem_euclid(std::f64::consts::TAU)
-                    - std::f64::consts::PI;
+                let turned = (point.phase[i] - phase + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
                 assert!(relative <= 1e-6, "{name} at {omega} rad/s, {parameters:?}: amplitude {} vs {amplitude} ({relative:e})", point.amplitude[i]);
-                assert!(
-                    turned.abs() <= 1e-6,
-                    "{name} at {omega} rad/s, {parameters:?}: phase {} vs {phase}",
-                    point.phase[i]
-                );
+                assert!(turned.abs() <= 1e-6, "{name} at {omega} rad/s, {parameters:?}: phase {} vs {phase}", point.phase[i]);
                 worst_amplitude = worst_amplitude.max(relative);
                 worst_phase = worst_phase.max(turned.abs());
             }
         }
     }
-    println!(
-        "largest difference: amplitude {worst_amplitude:e} relative, phase {worst_phase:e} rad"
-    );
+    println!("largest difference: amplitude {worst_amplitude:e} relative, phase {worst_phase:e} rad");
 }
 
 /// A support with a cubic term has no linear form, so no frequency response.
 #[test]
 fn a_non_linear_support_is_refused() {
-    let e = frequency_response(
-        &TractorEngine::default(),
-        &[("c_d3", 1e10)],
-        "omega",
-        &[100.0],
-    )
-    .unwrap_err();
+    let e = frequency_response(&TractorEngine::default(), &[("c_d3", 1e10)], "omega", &[100.0]).unwrap_err();
     assert_eq!(e, FrequencyError::NotLinear);
 }
 
@@ -140,30 +108,18 @@ fn the_study_runner_reads_the_frequency_response() {
     for (row, outcome) in points.lines().skip(1).zip(&outcomes) {
         let v: Vec<f64> = row.split(',').map(|x| x.trim().parse().unwrap()).collect();
         let parameters = [("c_d", v[1]), ("alpha_d", v[2]), ("M_res", v[3])];
-        let r =
-            frequency_response(&TractorEngine::default(), &parameters, "omega", &[v[0]]).unwrap();
+        let r = frequency_response(&TractorEngine::default(), &parameters, "omega", &[v[0]]).unwrap();
         let (y_d, f_d) = (r.output("y_d").unwrap(), r.output("F_d").unwrap());
         let p = &r.points[0];
         for (what, measured, expected) in [
             ("y_d amplitude", outcome.amplitude_y_d, p.amplitude[y_d]),
             ("F_d amplitude", outcome.amplitude_f_d, p.amplitude[f_d]),
         ] {
-            assert!(
-                (measured - expected).abs() <= 1e-6 * expected,
-                "{row}: {what} {measured} vs {expected}"
-            );
+            assert!((measured - expected).abs() <= 1e-6 * expected, "{row}: {what} {measured} vs {expected}");
         }
-        for (what, measured, expected) in [
-            ("y_d phase", outcome.phase_y_d, p.phase[y_d]),
-            ("F_d phase", outcome.phase_f_d, p.phase[f_d]),
-        ] {
-            let turned = (measured - expected + std::f64::consts::PI)
-                .rem_euclid(std::f64::consts::TAU)
-                - std::f64::consts::PI;
-            assert!(
-                turned.abs() <= 1e-6,
-                "{row}: {what} {measured} vs {expected}"
-            );
+        for (what, measured, expected) in [("y_d phase", outcome.phase_y_d, p.phase[y_d]), ("F_d phase", outcome.phase_f_d, p.phase[f_d])] {
+            let turned = (measured - expected + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            assert!(turned.abs() <= 1e-6, "{row}: {what} {measured} vs {expected}");
         }
     }
 }

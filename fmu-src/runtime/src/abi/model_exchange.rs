@@ -11,10 +11,7 @@ pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     with_slave::<M>(c, Call::EnterEventMode, |s| s.enter_event_mode())
 }
 
-pub unsafe fn new_discrete_states<M: Model>(
-    c: fmi2Component,
-    event_info: *mut fmi2EventInfo,
-) -> fmi2Status {
+pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
     let call = Call::NewDiscreteStates;
     with_slave::<M>(c, call, |s| {
         if event_info.is_null() {
@@ -52,9 +49,7 @@ pub unsafe fn new_discrete_states<M: Model>(
 }
 
 pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::EnterContinuousTimeMode, |s| {
-        s.enter_continuous_time_mode()
-    })
+    with_slave::<M>(c, Call::EnterContinuousTimeMode, |s| s.enter_continuous_time_mode())
 }
 
 pub unsafe fn completed_integrator_step<M: Model>(
@@ -66,26 +61,14 @@ pub unsafe fn completed_integrator_step<M: Model>(
     let call = Call::CompletedIntegratorStep;
     with_slave::<M>(c, call, |s| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
-            let which = if enter_event_mode.is_null() {
-                "enterEventMode"
-            } else {
-                "terminateSimulation"
-            };
+            let which = if enter_event_mode.is_null() { "enterEventMode" } else { "terminateSimulation" };
             return Err(s.reject(call, format!("{which} is NULL")));
         }
         let outcome = s.completed_integrator_step(no_set_fmu_state_prior != fmi2False)?;
         // SAFETY: both pointers are non-NULL and point to the host's fmi2Boolean variables.
-        *enter_event_mode = if outcome.enter_event_mode {
-            fmi2True
-        } else {
-            fmi2False
-        };
+        *enter_event_mode = if outcome.enter_event_mode { fmi2True } else { fmi2False };
         // SAFETY: as above.
-        *terminate_simulation = if outcome.terminate_simulation {
-            fmi2True
-        } else {
-            fmi2False
-        };
+        *terminate_simulation = if outcome.terminate_simulation { fmi2True } else { fmi2False };
         Ok(())
     })
 }
@@ -94,11 +77,7 @@ pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status
     with_slave::<M>(c, Call::SetTime, |s| s.set_time(time))
 }
 
-pub unsafe fn set_continuous_states<M: Model>(
-    c: fmi2Component,
-    x: *const fmi2Real,
-    nx: usize,
-) -> fmi2Status {
+pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::SetContinuousStates;
     with_slave::<M>(c, call, |s| {
         let x = slice(s, call, "x", x, nx)?;
@@ -106,11 +85,7 @@ pub unsafe fn set_continuous_states<M: Model>(
     })
 }
 
-pub unsafe fn get_derivatives<M: Model>(
-    c: fmi2Component,
-    derivatives: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
+pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::GetDerivatives;
     with_slave::<M>(c, call, |s| {
         let dx = slice_mut(s, call, "derivatives", derivatives, nx)?;
@@ -118,11 +93,7 @@ pub unsafe fn get_derivatives<M: Model>(
     })
 }
 
-pub unsafe fn get_event_indicators<M: Model>(
-    c: fmi2Component,
-    indicators: *mut fmi2Real,
-    ni: usize,
-) -> fmi2Status {
+pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
     let call = Call::GetEventIndicators;
     with_slave::<M>(c, call, |s| {
         let z = slice_mut(s, call, "eventIndicators", indicators, ni)?;
@@ -130,11 +101,7 @@ pub unsafe fn get_event_indicators<M: Model>(
     })
 }
 
-pub unsafe fn get_continuous_states<M: Model>(
-    c: fmi2Component,
-    x: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
+pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::GetContinuousStates;
     with_slave::<M>(c, call, |s| {
         let x = slice_mut(s, call, "x", x, nx)?;
@@ -142,11 +109,7 @@ pub unsafe fn get_continuous_states<M: Model>(
     })
 }
 
-pub unsafe fn get_nominals_of_continuous_states<M: Model>(
-    c: fmi2Component,
-    nominals: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
+pub unsafe fn get_nominals_of_continuous_states<M: Model>(c: fmi2Component, nominals: *mut fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::GetNominalsOfContinuousStates;
     with_slave::<M>(c, call, |s| {
         let nominals = slice_mut(s, call, "x_nominal", nominals, nx)?;

@@ -41,11 +41,11 @@
 //! its 64-bit state), so corruption is caught even where the value would look plausible.
 
 use crate::fmu_state::FmuState;
-use crate::model_exchange::EventIteration;
 use crate::slave::Integrator;
 use crate::solver::dopri5::Dopri5;
-use crate::solver::rodas::Rodas;
 use crate::solver::step_clock::StepClock;
+use crate::solver::rodas::Rodas;
+use crate::model_exchange::EventIteration;
 use crate::state_machine::{Call, Interface, State};
 use crate::variables::{Causality, ModelInfo, Store, Type};
 
@@ -59,9 +59,7 @@ const CHECKSUM: usize = 8;
 
 /// 64-bit FNV-1a.
 fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    })
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
 /// The code of a state-machine state in the serialized form. Exhaustive, so a new state must be
@@ -118,11 +116,7 @@ impl Writer {
         self.0.push(v);
     }
     fn u32(&mut self, v: usize) {
-        self.bytes(
-            &u32::try_from(v)
-                .expect("sizes of a model fit in 32 bits")
-                .to_le_bytes(),
-        );
+        self.bytes(&u32::try_from(v).expect("sizes of a model fit in 32 bits").to_le_bytes());
     }
     fn u64(&mut self, v: u64) {
         self.bytes(&v.to_le_bytes());
@@ -148,12 +142,7 @@ pub fn encode(state: &FmuState) -> Vec<u8> {
     w.u64(0); // the length, filled in below
     w.text(state.guid);
     w.text(state.model_identifier);
-    for n in [
-        state.store.reals.len(),
-        state.store.integers.len(),
-        state.store.booleans.len(),
-        state.x.len(),
-    ] {
+    for n in [state.store.reals.len(), state.store.integers.len(), state.store.booleans.len(), state.x.len()] {
         w.u32(n);
     }
     w.u8(match state.interface {
@@ -175,11 +164,7 @@ pub fn encode(state: &FmuState) -> Vec<u8> {
         w.opt(t);
     }
     state.store.reals.iter().for_each(|&v| w.f64(v));
-    state
-        .store
-        .integers
-        .iter()
-        .for_each(|&v| w.bytes(&v.to_le_bytes()));
+    state.store.integers.iter().for_each(|&v| w.bytes(&v.to_le_bytes()));
     state.store.booleans.iter().for_each(|&v| w.u8(v as u8));
     state.x.iter().for_each(|&v| w.f64(v));
     let d = &state.dopri5;
@@ -225,11 +210,7 @@ type Check<T> = Result<T, String>;
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize, what: &str) -> Check<&'a [u8]> {
-        match self
-            .at
-            .checked_add(n)
-            .filter(|&end| end <= self.bytes.len())
-        {
+        match self.at.checked_add(n).filter(|&end| end <= self.bytes.len()) {
             Some(end) => {
                 let b = &self.bytes[self.at..end];
                 self.at = end;
@@ -329,16 +310,11 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
             bytes.len()));
     }
     if bytes.len() < HEADER + CHECKSUM {
-        return Err(format!(
-            "the serialized state is truncated: {} bytes, fewer than its header and checksum",
-            bytes.len()
-        ));
+        return Err(format!("the serialized state is truncated: {} bytes, fewer than its header and checksum", bytes.len()));
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
     if version != VERSION {
-        return Err(format!(
-            "the serialized state has format version {version}; this FMU reads version {VERSION}"
-        ));
+        return Err(format!("the serialized state has format version {version}; this FMU reads version {VERSION}"));
     }
     let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
     if declared != bytes.len() as u64 {
@@ -351,10 +327,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
     if fnv1a(body) != stored {
         return Err("the checksum of the serialized state does not match its contents: the bytes were changed".into());
     }
-    let mut r = Reader {
-        bytes: body,
-        at: HEADER,
-    };
+    let mut r = Reader { bytes: body, at: HEADER };
     let guid = r.text("the GUID")?;
     let identifier = r.text("the model identifier")?;
     if guid != info.guid || identifier != info.model_identifier {
@@ -364,12 +337,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
     }
     let (nr, ni, nb) = info.store_sizes();
     let nx = info.states.len();
-    let counts = [
-        r.u32("the Real count")?,
-        r.u32("the Integer count")?,
-        r.u32("the Boolean count")?,
-        r.u32("the state count")?,
-    ];
+    let counts = [r.u32("the Real count")?, r.u32("the Integer count")?, r.u32("the Boolean count")?, r.u32("the state count")?];
     if counts != [nr, ni, nb, nx] {
         return Err(format!(
             "the state holds {} Real, {} Integer, {} Boolean values and {} states; this FMU has {nr}, {ni}, {nb} and {nx}",
@@ -378,20 +346,12 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
     let interface = match r.u8("the interface")? {
         0 => Interface::ModelExchange,
         1 => Interface::CoSimulation,
-        other => {
-            return Err(format!(
-                "the interface code {other} is not 0 (Model Exchange) or 1 (Co-Simulation)"
-            ))
-        }
+        other => return Err(format!("the interface code {other} is not 0 (Model Exchange) or 1 (Co-Simulation)")),
     };
     let code = r.u8("the state-machine state")?;
-    let machine = state_of_code(code)
-        .ok_or_else(|| format!("the state-machine state code {code} is not a state"))?;
+    let machine = state_of_code(code).ok_or_else(|| format!("the state-machine state code {code} is not a state"))?;
     if !Call::GetFmuState.allowed_in(interface, machine) {
-        return Err(format!(
-            "the state-machine state {} is not one in which an FMU state can be taken",
-            machine.name()
-        ));
+        return Err(format!("the state-machine state {} is not one in which an FMU state can be taken", machine.name()));
     }
     let integrator = match r.u8("the integrator")? {
         0 => Integrator::Automatic,
@@ -401,9 +361,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
     };
     let flags = r.u8("the flags")?;
     if flags > 0b1_1111 {
-        return Err(format!(
-            "the flags byte {flags:#04x} has bits other than 0 to 4 set"
-        ));
+        return Err(format!("the flags byte {flags:#04x} has bits other than 0 to 4 set"));
     }
     let event_updates = r.count("the event update count")?;
     let time = r.finite("the time")?;
@@ -411,28 +369,18 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
     let last_successful_time = r.finite("the last successful time")?;
     let stop_time = r.opt("the stop time", Reader::finite)?;
     if let Some(stop) = stop_time.filter(|&stop| stop < start_time) {
-        return Err(format!(
-            "the stop time {stop} is before the start time {start_time}"
-        ));
+        return Err(format!("the stop time {stop} is before the start time {start_time}"));
     }
     let tolerance = r.opt("the tolerance", Reader::tolerance)?;
     let stiff_since = r.opt("the time stiffness was detected", Reader::finite)?;
     let store = Store {
-        reals: (0..nr)
-            .map(|i| r.f64(&format!("Real value {i}")))
-            .collect::<Check<_>>()?,
-        integers: (0..ni)
-            .map(|i| Ok(i32::from_le_bytes(r.array(&format!("Integer value {i}"))?)))
-            .collect::<Check<_>>()?,
-        booleans: (0..nb)
-            .map(|i| r.flag(&format!("Boolean value {i}")))
-            .collect::<Check<_>>()?,
+        reals: (0..nr).map(|i| r.f64(&format!("Real value {i}"))).collect::<Check<_>>()?,
+        integers: (0..ni).map(|i| Ok(i32::from_le_bytes(r.array(&format!("Integer value {i}"))?))).collect::<Check<_>>()?,
+        booleans: (0..nb).map(|i| r.flag(&format!("Boolean value {i}"))).collect::<Check<_>>()?,
         trig: Default::default(),
     };
     check_settable_values(&store, info)?;
-    let x = (0..nx)
-        .map(|i| r.finite(&format!("continuous state x[{i}]")))
-        .collect::<Check<Vec<f64>>>()?;
+    let x = (0..nx).map(|i| r.finite(&format!("continuous state x[{i}]"))).collect::<Check<Vec<f64>>>()?;
 
     let rtol = r.tolerance("the Dormand-Prince rtol")?;
     let mut dopri5 = Dopri5::new(rtol, r.atol(nx, "the Dormand-Prince atol")?);
@@ -449,31 +397,19 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
     rodas.max_steps = r.step_limit("the Rodas step limit")?;
     rodas.next_step = r.opt("the Rodas next step size", Reader::positive)?;
     let accepted = r.flag("the presence byte of the Rodas controller memory")?;
-    let (h, err) = (
-        r.f64("the Rodas last accepted step")?,
-        r.f64("the Rodas last accepted error")?,
-    );
+    let (h, err) = (r.f64("the Rodas last accepted step")?, r.f64("the Rodas last accepted error")?);
     rodas.last_accepted = match accepted {
         true if h.is_finite() && h > 0.0 && err.is_finite() && err > 0.0 => Some((h, err)),
-        true => {
-            return Err(format!(
-                "the Rodas controller memory (step {h}, error {err}) is not two positive numbers"
-            ))
-        }
+        true => return Err(format!("the Rodas controller memory (step {h}, error {err}) is not two positive numbers")),
         false if h.to_bits() == 0 && err.to_bits() == 0 => None,
-        false => {
-            return Err("the Rodas controller memory is absent but its bytes are not zero".into())
-        }
+        false => return Err("the Rodas controller memory is absent but its bytes are not zero".into()),
     };
     rodas.analytic_jacobian = r.flag("the Rodas Jacobian flag")?;
     let n_slopes = r.u32("the number of input derivatives")?;
     let mut input_slopes = Vec::with_capacity(n_slopes.min(nr));
     for i in 0..n_slopes {
-        let vr =
-            u32::from_le_bytes(r.array(&format!("the value reference of input derivative {i}"))?);
-        let is_input = info
-            .real(vr)
-            .is_some_and(|v| v.causality == Causality::Input);
+        let vr = u32::from_le_bytes(r.array(&format!("the value reference of input derivative {i}"))?);
+        let is_input = info.real(vr).is_some_and(|v| v.causality == Causality::Input);
         if !is_input {
             return Err(format!("input derivative {i} names value reference {vr}, which is not a Real input of this FMU"));
         }
@@ -485,10 +421,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         reused: r.u64("the exact stepper's step count")?,
     };
     if r.at != body.len() {
-        return Err(format!(
-            "{} unexpected bytes follow the last field of the serialized state",
-            body.len() - r.at
-        ));
+        return Err(format!("{} unexpected bytes follow the last field of the serialized state", body.len() - r.at));
     }
     Ok(FmuState {
         guid: info.guid,
@@ -510,10 +443,7 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
         dopri5,
         rodas,
         terminated: flags & 4 != 0,
-        event_iteration: EventIteration {
-            updates: event_updates,
-            pending: flags & 8 != 0,
-        },
+        event_iteration: EventIteration { updates: event_updates, pending: flags & 8 != 0 },
         input_slopes,
         exact_clock,
     })
@@ -522,35 +452,22 @@ pub fn decode(bytes: &[u8], info: &'static ModelInfo) -> Check<FmuState> {
 /// Parameters and inputs must hold what `fmi2Set*` would have accepted: finite and in range.
 /// (Calculated values may be anything a model computed, NaN included.)
 fn check_settable_values(store: &Store, info: &ModelInfo) -> Check<()> {
-    for v in info
-        .variables
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
-    {
+    for v in info.variables.iter().filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input)) {
         let i = v.value_reference as usize;
         match v.ty {
             Type::Real { min, max, .. } => {
                 let value = store.reals[i];
                 if !value.is_finite() {
-                    return Err(format!(
-                        "the value of \"{}\" is {value}, not a finite number",
-                        v.name
-                    ));
+                    return Err(format!("the value of \"{}\" is {value}, not a finite number", v.name));
                 }
                 if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                    return Err(format!(
-                        "the value {value} of \"{}\" is outside its range",
-                        v.name
-                    ));
+                    return Err(format!("the value {value} of \"{}\" is outside its range", v.name));
                 }
             }
             Type::Integer { min, max } => {
                 let value = store.integers[i];
                 if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                    return Err(format!(
-                        "the value {value} of \"{}\" is outside its range",
-                        v.name
-                    ));
+                    return Err(format!("the value {value} of \"{}\" is outside its range", v.name));
                 }
             }
             Type::Boolean => {}

@@ -18,16 +18,9 @@ const U: u32 = 3;
 const FLAG: u32 = 0;
 
 static VARIABLES: [Variable; 5] = [
-    Variable::real("x", X, Output, Continuous, "m", "position")
-        .with_initial(Initial::Exact)
-        .with_start(2.0),
-    Variable::real("v", V, Output, Continuous, "m/s", "velocity")
-        .with_initial(Initial::Exact)
-        .with_start(0.0),
-    Variable::real("mu", MU, Parameter, Fixed, "1", "damping")
-        .with_initial(Initial::Exact)
-        .with_start(1.0)
-        .with_min(0.0),
+    Variable::real("x", X, Output, Continuous, "m", "position").with_initial(Initial::Exact).with_start(2.0),
+    Variable::real("v", V, Output, Continuous, "m/s", "velocity").with_initial(Initial::Exact).with_start(0.0),
+    Variable::real("mu", MU, Parameter, Fixed, "1", "damping").with_initial(Initial::Exact).with_start(1.0).with_min(0.0),
     Variable::real("u", U, Input, Continuous, "m/s2", "forcing").with_start(0.0),
     Variable {
         name: "flag",
@@ -50,12 +43,7 @@ static INFO: ModelInfo = ModelInfo {
     version: "1",
     variables: &VARIABLES,
     units: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 10.0,
-        tolerance: 1e-6,
-        step_size: 0.01,
-    },
+    default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, tolerance: 1e-6, step_size: 0.01 },
     states: &[X, V],
     dependencies: &[],
     event_indicators: 0,
@@ -118,9 +106,7 @@ fn run(s: &mut Slave<VanDerPol>, steps: usize, h: f64) -> Vec<u64> {
 /// Restores the checksum after a deliberate change, so that the checks behind it are reached.
 fn rechecksum(bytes: &mut [u8]) {
     let n = bytes.len() - 8;
-    let sum = bytes[..n].iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
-    });
+    let sum = bytes[..n].iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3));
     bytes[n..].copy_from_slice(&sum.to_le_bytes());
 }
 
@@ -132,10 +118,7 @@ fn continuing_from_a_restored_state_is_bitwise_identical() {
         let state = s.get_fmu_state().unwrap();
         let original = run(&mut s, 300, 0.02);
         if mu == 1000.0 {
-            assert!(
-                s.stiffness_detected_at().is_some(),
-                "mu = 1000 must switch to Rodas"
-            );
+            assert!(s.stiffness_detected_at().is_some(), "mu = 1000 must switch to Rodas");
         }
         // The same instance.
         s.set_fmu_state(&state).unwrap();
@@ -146,11 +129,7 @@ fn continuing_from_a_restored_state_is_bitwise_identical() {
         let restored = fresh.deserialize_fmu_state(&bytes).unwrap();
         assert_eq!(encode(&restored), bytes, "decode ∘ encode is the identity");
         fresh.set_fmu_state(&restored).unwrap();
-        assert_eq!(
-            run(&mut fresh, 300, 0.02),
-            original,
-            "mu = {mu}: fresh instance from bytes"
-        );
+        assert_eq!(run(&mut fresh, 300, 0.02), original, "mu = {mu}: fresh instance from bytes");
     }
 }
 
@@ -170,10 +149,7 @@ fn the_integrators_memory_is_part_of_the_state() {
     let restored = fresh.deserialize_fmu_state(&bytes).unwrap();
     assert_eq!(restored.rodas.next_step, state.rodas.next_step);
     assert_eq!(restored.rodas.last_accepted, state.rodas.last_accepted);
-    assert_eq!(
-        (restored.dopri5.stiff_steps, restored.dopri5.err_old),
-        (state.dopri5.stiff_steps, state.dopri5.err_old)
-    );
+    assert_eq!((restored.dopri5.stiff_steps, restored.dopri5.err_old), (state.dopri5.stiff_steps, state.dopri5.err_old));
     fresh.set_fmu_state(&restored).unwrap();
     assert_eq!(fresh.stiffness_detected_at(), Some(switched));
     // Without the memory (restarted integrators) the continuation differs: the memory
@@ -189,11 +165,7 @@ fn the_integrators_memory_is_part_of_the_state() {
     let original = run(&mut s, 10, 0.5);
     s.set_fmu_state(&state).unwrap();
     s.dopri5.restart();
-    assert_ne!(
-        run(&mut s, 10, 0.5),
-        original,
-        "Dormand-Prince's memory must matter"
-    );
+    assert_ne!(run(&mut s, 10, 0.5), original, "Dormand-Prince's memory must matter");
     s.set_fmu_state(&state).unwrap();
     assert_eq!(run(&mut s, 10, 0.5), original);
 }
@@ -208,37 +180,20 @@ fn the_error_scale_reached_is_part_of_the_state() {
     assert_eq!(start, vec![rtol * 2.0, rtol * crate::solver::scale::FLOOR]);
     run(&mut s, 100, 0.05);
     let state = s.get_fmu_state().unwrap();
-    assert!(
-        state.dopri5.atol[1] > rtol * 2.0,
-        "the scale of v followed its swings: {:?}",
-        state.dopri5.atol
-    );
-    assert_eq!(
-        state.rodas.atol, state.dopri5.atol,
-        "one scale for both integrators"
-    );
+    assert!(state.dopri5.atol[1] > rtol * 2.0, "the scale of v followed its swings: {:?}", state.dopri5.atol);
+    assert_eq!(state.rodas.atol, state.dopri5.atol, "one scale for both integrators");
     let bytes = s.serialize_fmu_state(&state).unwrap();
     let mut fresh = initialized(1.0);
     let restored = fresh.deserialize_fmu_state(&bytes).unwrap();
-    assert_eq!(
-        (&restored.dopri5.atol, &restored.dopri5.follows),
-        (&state.dopri5.atol, &vec![true, true])
-    );
-    assert_eq!(
-        (&restored.rodas.atol, &restored.rodas.follows),
-        (&state.rodas.atol, &vec![true, true])
-    );
+    assert_eq!((&restored.dopri5.atol, &restored.dopri5.follows), (&state.dopri5.atol, &vec![true, true]));
+    assert_eq!((&restored.rodas.atol, &restored.rodas.follows), (&state.rodas.atol, &vec![true, true]));
     let original = run(&mut s, 20, 0.5);
     fresh.set_fmu_state(&restored).unwrap();
     assert_eq!(run(&mut fresh, 20, 0.5), original);
     // The scale matters: continuing with the scale of the start gives other bits.
     s.set_fmu_state(&state).unwrap();
     s.dopri5.atol = start;
-    assert_ne!(
-        run(&mut s, 20, 0.5),
-        original,
-        "the error scale must matter"
-    );
+    assert_ne!(run(&mut s, 20, 0.5), original, "the error scale must matter");
 }
 
 #[test]
@@ -252,15 +207,9 @@ fn a_state_restores_the_state_machine_and_the_settings() {
     s.terminate().unwrap();
     let terminated = s.get_fmu_state().unwrap();
     s.set_fmu_state(&instantiated).unwrap();
-    assert_eq!(
-        (s.state(), s.time(), s.tolerance, s.stop_time),
-        (State::Instantiated, 0.0, None, None)
-    );
+    assert_eq!((s.state(), s.time(), s.tolerance, s.stop_time), (State::Instantiated, 0.0, None, None));
     s.set_fmu_state(&terminated).unwrap();
-    assert_eq!(
-        (s.state(), s.time(), s.tolerance, s.stop_time),
-        (State::Terminated, 1.5, Some(1e-4), Some(3.0))
-    );
+    assert_eq!((s.state(), s.time(), s.tolerance, s.stop_time), (State::Terminated, 1.5, Some(1e-4), Some(3.0)));
     assert!(s.do_step(1.5, 0.1).is_err(), "Terminated again");
 }
 
@@ -275,23 +224,11 @@ fn a_state_of_another_model_is_rejected_and_changes_nothing() {
     foreign.time = 99.0;
     let e = s.set_fmu_state(&foreign).unwrap_err();
     assert_eq!(e.status, Status::Error);
-    assert!(
-        e.message.contains("fmi2SetFMUstate") && e.message.contains("\"Other\""),
-        "{}",
-        e.message
-    );
-    assert!(s
-        .serialize_fmu_state(&foreign)
-        .unwrap_err()
-        .message
-        .contains("{another-model}"));
+    assert!(e.message.contains("fmi2SetFMUstate") && e.message.contains("\"Other\""), "{}", e.message);
+    assert!(s.serialize_fmu_state(&foreign).unwrap_err().message.contains("{another-model}"));
     let mut short = before.clone();
     short.x.pop();
-    assert!(s
-        .set_fmu_state(&short)
-        .unwrap_err()
-        .message
-        .contains("states"));
+    assert!(s.set_fmu_state(&short).unwrap_err().message.contains("states"));
     assert_eq!(s.time(), before.time);
     assert_eq!(encode(&s.get_fmu_state().unwrap()), encode(&before));
 }
@@ -301,16 +238,8 @@ fn wrong_states_are_rejected() {
     let mut s = initialized(1.0);
     let state = s.get_fmu_state().unwrap();
     s.enter_fatal(crate::state_machine::Call::DoStep, "test");
-    for e in [
-        s.get_fmu_state().unwrap_err(),
-        s.set_fmu_state(&state).unwrap_err(),
-        s.free_fmu_state().unwrap_err(),
-    ] {
-        assert!(
-            e.message.contains("not allowed in state Fatal"),
-            "{}",
-            e.message
-        );
+    for e in [s.get_fmu_state().unwrap_err(), s.set_fmu_state(&state).unwrap_err(), s.free_fmu_state().unwrap_err()] {
+        assert!(e.message.contains("not allowed in state Fatal"), "{}", e.message);
     }
 }
 
@@ -355,12 +284,7 @@ fn decoding_names_what_is_wrong() {
     rechecksum(&mut b);
     reject(&b, "interface code 2");
     let machine_at = interface_at + 1;
-    for (code, fragment) in [
-        (3, "StepInProgress"),
-        (8, "Fatal"),
-        (9, "EventMode"),
-        (11, "code 11"),
-    ] {
+    for (code, fragment) in [(3, "StepInProgress"), (8, "Fatal"), (9, "EventMode"), (11, "code 11")] {
         let mut b = good.clone();
         b[machine_at] = code;
         rechecksum(&mut b);

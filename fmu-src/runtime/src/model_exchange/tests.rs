@@ -7,9 +7,7 @@ use std::sync::{Arc, Mutex};
 use crate::model::{EventUpdate, Model};
 use crate::slave::Slave;
 use crate::state_machine::{Interface, State};
-use crate::variables::{
-    Causality::*, DefaultExperiment, Initial, ModelInfo, Store, Variability::*, Variable,
-};
+use crate::variables::{Causality::*, DefaultExperiment, Initial, ModelInfo, Store, Variability::*, Variable};
 use crate::Status;
 
 const X: u32 = 0;
@@ -26,33 +24,17 @@ const CHATTER: u32 = 1;
 const GEAR: u32 = 2;
 
 static VARIABLES: [Variable; 11] = [
-    Variable::real("x", X, Output, Continuous, "m", "position")
-        .with_initial(Initial::Exact)
-        .with_start(1.0)
-        .with_nominal(0.5),
-    Variable::real("v", V, Output, Continuous, "m/s", "velocity")
-        .with_initial(Initial::Exact)
-        .with_start(0.0),
+    Variable::real("x", X, Output, Continuous, "m", "position").with_initial(Initial::Exact).with_start(1.0).with_nominal(0.5),
+    Variable::real("v", V, Output, Continuous, "m/s", "velocity").with_initial(Initial::Exact).with_start(0.0),
     Variable::real("der(x)", DER_X, Local, Continuous, "m/s", "").derivative_of(X),
     Variable::real("der(v)", DER_V, Local, Continuous, "m/s2", "").derivative_of(V),
-    Variable::real("omega", OMEGA, Parameter, Tunable, "rad/s", "")
-        .with_initial(Initial::Exact)
-        .with_start(2.0),
-    Variable::real("m", MASS, Parameter, Fixed, "kg", "")
-        .with_initial(Initial::Exact)
-        .with_start(1.0),
+    Variable::real("omega", OMEGA, Parameter, Tunable, "rad/s", "").with_initial(Initial::Exact).with_start(2.0),
+    Variable::real("m", MASS, Parameter, Fixed, "kg", "").with_initial(Initial::Exact).with_start(1.0),
     Variable::real("F", FORCE, Input, Continuous, "N", "").with_start(0.0),
     Variable::real("E", ENERGY, Output, Continuous, "J", "energy per unit mass"),
     Variable::integer("events", EVENTS, Output, Discrete, "event updates so far"),
-    Variable::integer(
-        "chatter",
-        CHATTER,
-        Parameter,
-        Tunable,
-        "1: every update asks for another",
-    )
-    .with_initial(Initial::Exact)
-    .with_integer_start(0),
+    Variable::integer("chatter", CHATTER, Parameter, Tunable, "1: every update asks for another")
+        .with_initial(Initial::Exact).with_integer_start(0),
     Variable::integer("gear", GEAR, Input, Discrete, "").with_integer_start(1),
 ];
 
@@ -65,12 +47,7 @@ static INFO: ModelInfo = ModelInfo {
     version: "1",
     variables: &VARIABLES,
     units: &[],
-    default_experiment: DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 1.0,
-        tolerance: 1e-8,
-        step_size: 1e-3,
-    },
+    default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, tolerance: 1e-8, step_size: 1e-3 },
     states: &[X, V],
     dependencies: &[],
     event_indicators: 1,
@@ -98,18 +75,10 @@ impl Model for Oscillator {
         Ok(())
     }
     fn derivatives(&self, store: &Store, _t: f64, x: &[f64], dx: &mut [f64]) {
-        let (omega, m, force) = (
-            store.reals[OMEGA as usize],
-            store.reals[MASS as usize],
-            store.reals[FORCE as usize],
-        );
+        let (omega, m, force) = (store.reals[OMEGA as usize], store.reals[MASS as usize], store.reals[FORCE as usize]);
         dx[0] = x[1];
         // Outside |F| ≤ 1e6 N the model has no answer (a model outside its domain).
-        dx[1] = if force.abs() > 1e6 {
-            f64::NAN
-        } else {
-            -omega * omega * x[0] + force / m
-        };
+        dx[1] = if force.abs() > 1e6 { f64::NAN } else { -omega * omega * x[0] + force / m };
     }
     fn calculate_values(&self, store: &mut Store, t: f64, x: &[f64]) {
         let mut dx = [0.0; 2];
@@ -127,17 +96,9 @@ impl Model for Oscillator {
     fn next_time_event(&self, _store: &Store, t: f64) -> Option<f64> {
         Some(t.floor() + 1.0)
     }
-    fn event_update(
-        &self,
-        store: &mut Store,
-        _t: f64,
-        _x: &mut [f64],
-    ) -> Result<EventUpdate, String> {
+    fn event_update(&self, store: &mut Store, _t: f64, _x: &mut [f64]) -> Result<EventUpdate, String> {
         store.integers[EVENTS as usize] += 1;
-        Ok(EventUpdate {
-            iterate: store.integers[CHATTER as usize] == 1,
-            ..Default::default()
-        })
+        Ok(EventUpdate { iterate: store.integers[CHATTER as usize] == 1, ..Default::default() })
     }
 }
 
@@ -150,9 +111,7 @@ fn instance(interface: Interface) -> (Slave<Oscillator>, Messages) {
         Oscillator,
         interface,
         "osc",
-        Some(Box::new(move |s: Status, _: &str, m: &str| {
-            sink.lock().unwrap().push((s, m.to_owned()))
-        })),
+        Some(Box::new(move |s: Status, _: &str, m: &str| sink.lock().unwrap().push((s, m.to_owned())))),
         false,
     );
     (slave, log)
@@ -189,11 +148,7 @@ fn the_lifecycle_reaches_each_mode() {
     s.set_real(&[X], &[0.25]).unwrap();
     let mut x = [0.0; 2];
     s.get_continuous_states(&mut x).unwrap();
-    assert_eq!(
-        x,
-        [0.25, 0.0],
-        "the initial state follows the start values set"
-    );
+    assert_eq!(x, [0.25, 0.0], "the initial state follows the start values set");
     let mut z = [0.0];
     s.get_event_indicators(&mut z).unwrap();
     assert_eq!(z, [0.25]);
@@ -204,10 +159,7 @@ fn the_lifecycle_reaches_each_mode() {
     assert_eq!(info.next_event_time, Some(1.0));
     s.enter_continuous_time_mode().unwrap();
     assert_eq!(s.state(), State::ContinuousTimeMode);
-    assert_eq!(
-        s.completed_integrator_step(true).unwrap(),
-        Default::default()
-    );
+    assert_eq!(s.completed_integrator_step(true).unwrap(), Default::default());
     s.enter_event_mode().unwrap();
     assert_eq!(s.state(), State::EventMode);
     s.terminate().unwrap();
@@ -216,10 +168,7 @@ fn the_lifecycle_reaches_each_mode() {
     s.get_integer(&[EVENTS], &mut events).unwrap();
     assert_eq!(events, [1]);
     s.reset().unwrap();
-    assert_eq!(
-        (s.state(), s.interface()),
-        (State::Instantiated, Interface::ModelExchange)
-    );
+    assert_eq!((s.state(), s.interface()), (State::Instantiated, Interface::ModelExchange));
 }
 
 #[test]
@@ -272,12 +221,7 @@ fn a_host_integrator_on_the_derivatives_reproduces_the_analytic_solution() {
     }
     let mut y = [0.0; 2];
     s.get_real(&[X, V], &mut y).unwrap();
-    assert!(
-        (y[0] - 4.0f64.cos()).abs() < 1e-11,
-        "x(2) = {} vs {}",
-        y[0],
-        4.0f64.cos()
-    );
+    assert!((y[0] - 4.0f64.cos()).abs() < 1e-11, "x(2) = {} vs {}", y[0], 4.0f64.cos());
     assert!((y[1] + 2.0 * 4.0f64.sin()).abs() < 1e-11, "v(2) = {}", y[1]);
 }
 
@@ -286,17 +230,9 @@ fn functions_of_the_other_interface_are_refused() {
     let (mut me, log) = in_event_mode();
     let e = me.do_step(0.0, 1e-3).unwrap_err();
     assert_eq!(e.status, Status::Error);
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2DoStep", "Co-Simulation function", "Model Exchange"],
-    );
+    one_message(&log, Status::Error, &["fmi2DoStep", "Co-Simulation function", "Model Exchange"]);
     assert!(me.last_successful_time().is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2GetRealStatus", "Co-Simulation function"],
-    );
+    one_message(&log, Status::Error, &["fmi2GetRealStatus", "Co-Simulation function"]);
     assert_eq!(me.state(), State::EventMode);
 
     let (mut cs, log) = instance(Interface::CoSimulation);
@@ -304,17 +240,9 @@ fn functions_of_the_other_interface_are_refused() {
     cs.exit_initialization_mode().unwrap();
     assert_eq!(cs.state(), State::StepComplete);
     assert!(cs.set_time(1.0).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2SetTime", "Model Exchange function", "Co-Simulation"],
-    );
+    one_message(&log, Status::Error, &["fmi2SetTime", "Model Exchange function", "Co-Simulation"]);
     assert!(cs.get_derivatives(&mut [0.0; 2]).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2GetDerivatives", "Model Exchange function"],
-    );
+    one_message(&log, Status::Error, &["fmi2GetDerivatives", "Model Exchange function"]);
     assert_eq!(cs.time(), 0.0);
 }
 
@@ -323,27 +251,12 @@ fn wrong_states_wrong_sizes_and_non_finite_numbers_are_rejected_and_change_nothi
     let (mut s, log) = in_event_mode();
     // Continuous states are set in Continuous-Time Mode only.
     assert!(s.set_continuous_states(&[0.1, 0.2]).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2SetContinuousStates", "not allowed in state EventMode"],
-    );
+    one_message(&log, Status::Error, &["fmi2SetContinuousStates", "not allowed in state EventMode"]);
     assert!(s.completed_integrator_step(true).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2CompletedIntegratorStep", "EventMode"],
-    );
+    one_message(&log, Status::Error, &["fmi2CompletedIntegratorStep", "EventMode"]);
     s.enter_continuous_time_mode().unwrap();
     assert!(s.new_discrete_states().is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &[
-            "fmi2NewDiscreteStates",
-            "not allowed in state ContinuousTimeMode",
-        ],
-    );
+    one_message(&log, Status::Error, &["fmi2NewDiscreteStates", "not allowed in state ContinuousTimeMode"]);
 
     assert!(s.set_continuous_states(&[0.1, 0.2, 0.3]).is_err());
     one_message(&log, Status::Error, &["nx = 3", "2 continuous states"]);
@@ -360,27 +273,15 @@ fn wrong_states_wrong_sizes_and_non_finite_numbers_are_rejected_and_change_nothi
     assert!(s.get_continuous_states(&mut [0.0; 1]).is_err());
     one_message(&log, Status::Error, &["fmi2GetContinuousStates", "nx = 1"]);
     assert!(s.get_nominals_of_continuous_states(&mut [0.0; 0]).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2GetNominalsOfContinuousStates", "nx = 0"],
-    );
-    assert_eq!(
-        (s.time(), s.continuous_state()),
-        (0.0, &[1.0, 0.0][..]),
-        "nothing changed"
-    );
+    one_message(&log, Status::Error, &["fmi2GetNominalsOfContinuousStates", "nx = 0"]);
+    assert_eq!((s.time(), s.continuous_state()), (0.0, &[1.0, 0.0][..]), "nothing changed");
 
     // A model that evaluates to NaN: fmi2Discard naming the derivative, and nothing written.
     s.set_real(&[FORCE], &[2e6]).unwrap();
     let mut dx = [7.0; 2];
     let e = s.get_derivatives(&mut dx).unwrap_err();
     assert_eq!(e.status, Status::Discard);
-    one_message(
-        &log,
-        Status::Discard,
-        &["fmi2GetDerivatives", "\"der(v)\" is NaN"],
-    );
+    one_message(&log, Status::Discard, &["fmi2GetDerivatives", "\"der(v)\" is NaN"]);
     assert_eq!(dx, [7.0; 2]);
 }
 
@@ -392,20 +293,12 @@ fn which_variables_may_be_set_depends_on_the_mode() {
     s.set_integer(&[GEAR], &[2]).unwrap();
     s.set_real(&[FORCE], &[1.0]).unwrap();
     assert!(s.set_real(&[MASS], &[2.0]).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["\"m\"", "cannot be set in state EventMode"],
-    );
+    one_message(&log, Status::Error, &["\"m\"", "cannot be set in state EventMode"]);
     // Continuous-Time Mode: continuous inputs only.
     s.enter_continuous_time_mode().unwrap();
     s.set_real(&[FORCE], &[2.0]).unwrap();
     assert!(s.set_real(&[OMEGA], &[4.0]).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["\"omega\"", "cannot be set in state ContinuousTimeMode"],
-    );
+    one_message(&log, Status::Error, &["\"omega\"", "cannot be set in state ContinuousTimeMode"]);
     assert!(s.set_integer(&[GEAR], &[3]).is_err());
     one_message(&log, Status::Error, &["\"gear\"", "ContinuousTimeMode"]);
     let mut dx = [0.0; 2];
@@ -415,11 +308,7 @@ fn which_variables_may_be_set_depends_on_the_mode() {
     s.enter_event_mode().unwrap();
     s.set_real(&[OMEGA], &[-1.0]).unwrap();
     assert!(s.get_derivatives(&mut dx).is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2GetDerivatives", "omega must not be negative"],
-    );
+    one_message(&log, Status::Error, &["fmi2GetDerivatives", "omega must not be negative"]);
 }
 
 #[test]
@@ -430,26 +319,14 @@ fn event_iteration_is_bounded_and_must_settle_before_continuous_time() {
         assert!(s.new_discrete_states().unwrap().new_discrete_states_needed);
     }
     assert!(s.enter_continuous_time_mode().is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2EnterContinuousTimeMode", "newDiscreteStatesNeeded"],
-    );
+    one_message(&log, Status::Error, &["fmi2EnterContinuousTimeMode", "newDiscreteStatesNeeded"]);
     let mut events = [0];
     s.get_integer(&[EVENTS], &mut events).unwrap();
     assert_eq!(events[0], super::MAX_EVENT_ITERATIONS as i32);
     assert!(s.new_discrete_states().is_err());
-    one_message(
-        &log,
-        Status::Error,
-        &["fmi2NewDiscreteStates", "did not settle", "100 updates"],
-    );
+    one_message(&log, Status::Error, &["fmi2NewDiscreteStates", "did not settle", "100 updates"]);
     s.get_integer(&[EVENTS], &mut events).unwrap();
-    assert_eq!(
-        events[0],
-        super::MAX_EVENT_ITERATIONS as i32,
-        "the refused update changed nothing"
-    );
+    assert_eq!(events[0], super::MAX_EVENT_ITERATIONS as i32, "the refused update changed nothing");
     assert_eq!(s.state(), State::EventMode);
     // A settled iteration lets the host go on.
     let (mut s, _) = in_event_mode();

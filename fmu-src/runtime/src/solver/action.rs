@@ -65,24 +65,9 @@ const MAX_DEGREE: usize = 18;
 /// the stage norm degree `m` truncates to unit roundoff (module documentation; a test checks
 /// each entry against the bound).
 const THETA: [f64; MAX_DEGREE + 1] = [
-    1.110222e-16,
-    1.490115e-08,
-    8.733436e-06,
-    2.271827e-04,
-    1.677830e-03,
-    6.555126e-03,
-    1.771961e-02,
-    3.793823e-02,
-    6.939594e-02,
-    1.135365e-01,
-    1.711094e-01,
-    2.423046e-01,
-    3.269033e-01,
-    4.244120e-01,
-    5.341682e-01,
-    6.554188e-01,
-    7.873756e-01,
-    9.292513e-01,
+    1.110222e-16, 1.490115e-08, 8.733436e-06, 2.271827e-04, 1.677830e-03, 6.555126e-03,
+    1.771961e-02, 3.793823e-02, 6.939594e-02, 1.135365e-01, 1.711094e-01, 2.423046e-01,
+    3.269033e-01, 4.244120e-01, 5.341682e-01, 6.554188e-01, 7.873756e-01, 9.292513e-01,
     1.080284,
 ];
 
@@ -128,11 +113,7 @@ pub struct Matrix<'a> {
 impl Matrix<'_> {
     /// Column `j` (its `n` entries).
     pub fn column(&mut self, j: usize) -> &mut [f64] {
-        assert!(
-            j < self.n,
-            "column {j} is inside the {0}×{0} matrix",
-            self.n
-        );
+        assert!(j < self.n, "column {j} is inside the {0}×{0} matrix", self.n);
         &mut self.m[j * self.rows..j * self.rows + self.n]
     }
 }
@@ -140,22 +121,14 @@ impl Matrix<'_> {
 impl Index<(usize, usize)> for Matrix<'_> {
     type Output = f64;
     fn index(&self, (i, j): (usize, usize)) -> &f64 {
-        assert!(
-            i < self.n && j < self.n,
-            "({i}, {j}) is inside the {0}×{0} matrix",
-            self.n
-        );
+        assert!(i < self.n && j < self.n, "({i}, {j}) is inside the {0}×{0} matrix", self.n);
         &self.m[j * self.rows + i]
     }
 }
 
 impl IndexMut<(usize, usize)> for Matrix<'_> {
     fn index_mut(&mut self, (i, j): (usize, usize)) -> &mut f64 {
-        assert!(
-            i < self.n && j < self.n,
-            "({i}, {j}) is inside the {0}×{0} matrix",
-            self.n
-        );
+        assert!(i < self.n && j < self.n, "({i}, {j}) is inside the {0}×{0} matrix", self.n);
         &mut self.m[j * self.rows + i]
     }
 }
@@ -173,10 +146,7 @@ pub enum Declined {
 
 /// The least degree `m` with `THETA[m] ≥ θ`, for `θ ≤ STAGE_NORM`.
 fn degree(theta: f64) -> usize {
-    THETA
-        .iter()
-        .position(|&limit| theta <= limit)
-        .unwrap_or(MAX_DEGREE)
+    THETA.iter().position(|&limit| theta <= limit).unwrap_or(MAX_DEGREE)
 }
 
 /// Stages `s` and degree `m` for the balanced norm `norm`: the fewest stages with
@@ -200,11 +170,7 @@ impl ExpAction {
         } else {
             self.m.fill(0.0);
         }
-        Matrix {
-            n,
-            rows: padded(n),
-            m: &mut self.m,
-        }
+        Matrix { n, rows: padded(n), m: &mut self.m }
     }
 
     /// `z ← e^{M}·z` for the matrix filled through [`ExpAction::matrix`]. On `Err`, `z` is
@@ -260,9 +226,7 @@ struct Kernel<'a, const N: usize, const P: usize> {
 impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
     fn new(m: &'a [f64]) -> Self {
         let (columns, _) = m.as_chunks::<P>();
-        Kernel {
-            columns: columns.try_into().expect("N columns of P rows"),
-        }
+        Kernel { columns: columns.try_into().expect("N columns of P rows") }
     }
 
     /// [`Kernel::apply`] compiled for AVX and FMA where the processor has them (four products
@@ -270,15 +234,9 @@ impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
     /// through explicit fused multiply–adds in both builds, and the compiler neither reorders
     /// nor fuses floating-point operations on its own, so the results are bitwise those of
     /// the plain build (a test checks).
-    fn apply_fastest(
-        &self,
-        z: &mut [f64],
-        scale: &mut [f64; N],
-        rebalance: bool,
-    ) -> Result<usize, Declined> {
+    fn apply_fastest(&self, z: &mut [f64], scale: &mut [f64; N], rebalance: bool) -> Result<usize, Declined> {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
-        {
+        if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma") {
             // SAFETY: the processor supports AVX and FMA (detected just above), the one
             // requirement of `apply_avx`.
             return unsafe { self.apply_avx(z, scale, rebalance) };
@@ -290,24 +248,14 @@ impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
     /// The processor must support AVX and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx,fma")]
-    unsafe fn apply_avx(
-        &self,
-        z: &mut [f64],
-        scale: &mut [f64; N],
-        rebalance: bool,
-    ) -> Result<usize, Declined> {
+    unsafe fn apply_avx(&self, z: &mut [f64], scale: &mut [f64; N], rebalance: bool) -> Result<usize, Declined> {
         self.apply(z, scale, rebalance)
     }
 
     /// The action, balancing first when `rebalance` (else `scale` holds `D` of this pattern);
     /// returns the number of matrix–vector products.
     #[inline(always)]
-    fn apply(
-        &self,
-        z: &mut [f64],
-        scale: &mut [f64; N],
-        rebalance: bool,
-    ) -> Result<usize, Declined> {
+    fn apply(&self, z: &mut [f64], scale: &mut [f64; N], rebalance: bool) -> Result<usize, Declined> {
         if rebalance {
             *scale = self.balance();
         }
@@ -366,11 +314,7 @@ impl<'a, const N: usize, const P: usize> Kernel<'a, N, P> {
         let mut rows = [[0.0; N]; N];
         for (j, column) in self.columns.iter().enumerate() {
             for (i, &v) in column[..N].iter().enumerate() {
-                let v = if i == j {
-                    0.0
-                } else {
-                    f64::from_bits(v.to_bits() & EXPONENT)
-                };
+                let v = if i == j { 0.0 } else { f64::from_bits(v.to_bits() & EXPONENT) };
                 columns[j][i] = v;
                 rows[i][j] = v;
             }

@@ -22,9 +22,7 @@
 //! `r₁ = y₀`, `r₂ = y₁ − y₀`, `r₃ = h·k₁ − r₂`, `r₄ = r₂ − h·k₇ − r₃` and `r₅ = h·Σ dᵢkᵢ`. It costs
 //! no evaluation of `f` (k₇ is the FSAL stage) and is kept only when an observer asks for it.
 
-use super::{
-    all_finite, error_norm, starting_step, trial_step, Deadline, Halt, SolverError, Stats,
-};
+use super::{all_finite, error_norm, starting_step, trial_step, Deadline, Halt, SolverError, Stats};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -157,13 +155,7 @@ impl Dopri5 {
 
     /// Integrates `ẏ = f(t, y)` from `t0` to `t1` in place. On error `y` holds the state at the
     /// time the error reports, the last one reached to tolerance.
-    pub fn integrate<F>(
-        &mut self,
-        f: F,
-        t0: f64,
-        t1: f64,
-        y: &mut [f64],
-    ) -> Result<Stats, SolverError>
+    pub fn integrate<F>(&mut self, f: F, t0: f64, t1: f64, y: &mut [f64]) -> Result<Stats, SolverError>
     where
         F: Fn(f64, &[f64], &mut [f64]),
     {
@@ -198,11 +190,7 @@ impl Dopri5 {
     /// The state at `t` from the continuous extension of the last accepted step of an observed
     /// integration (`t` within that step).
     pub fn dense_output(&self, t: f64, out: &mut [f64]) {
-        let theta = if self.dense_h > 0.0 {
-            (t - self.dense_t) / self.dense_h
-        } else {
-            0.0
-        };
+        let theta = if self.dense_h > 0.0 { (t - self.dense_t) / self.dense_h } else { 0.0 };
         let theta1 = 1.0 - theta;
         let [r1, r2, r3, r4, r5] = &self.dense;
         for (i, o) in out.iter_mut().enumerate() {
@@ -224,8 +212,7 @@ impl Dopri5 {
             r2[i] = difference;
             r3[i] = spline;
             r4[i] = difference - h * k7[i] - spline;
-            r5[i] =
-                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
     }
 
@@ -243,11 +230,10 @@ impl Dopri5 {
     where
         F: Fn(f64, &[f64], &mut [f64]),
     {
-        self.run(f, t0, t1, y, true, None)
-            .map(|(stats, halt)| match halt {
-                Halt::Stiff(at) => (stats, Some(at)),
-                _ => (stats, None),
-            })
+        self.run(f, t0, t1, y, true, None).map(|(stats, halt)| match halt {
+            Halt::Stiff(at) => (stats, Some(at)),
+            _ => (stats, None),
+        })
     }
 
     #[allow(clippy::type_complexity)]
@@ -264,11 +250,7 @@ impl Dopri5 {
         F: Fn(f64, &[f64], &mut [f64]),
     {
         let n = y.len();
-        assert_eq!(
-            n,
-            self.atol.len(),
-            "state dimension differs from the tolerance vector"
-        );
+        assert_eq!(n, self.atol.len(), "state dimension differs from the tolerance vector");
         let mut stats = Stats::default();
         let mut t = t0;
         if t1 <= t0 {
@@ -288,10 +270,7 @@ impl Dopri5 {
         let mut deadline = Deadline::default();
         loop {
             if stats.accepted + stats.rejected >= self.max_steps {
-                return Err(SolverError::TooManySteps {
-                    time: t,
-                    steps: self.max_steps,
-                });
+                return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
             deadline.check(stats.accepted + stats.rejected, t, self.max_duration)?;
             // Finish exactly at t1; avoid a sliver of a last step.
@@ -322,11 +301,7 @@ impl Dopri5 {
                 y.copy_from_slice(&self.y_new);
                 self.follow_magnitude(y);
                 self.k.swap(0, 6); // FSAL: the last stage is f(t + h, y_new).
-                let h_next = if last_rejected {
-                    h.min(h * fac)
-                } else {
-                    h * fac
-                };
+                let h_next = if last_rejected { h.min(h * fac) } else { h * fac };
                 last_rejected = false;
                 if let Some(observe) = observe.as_mut() {
                     if observe(t, y) {
@@ -369,11 +344,7 @@ impl Dopri5 {
             num += (self.k[6][i] - self.k[5][i]).powi(2);
             den += (self.y_new[i] - self.y_stage[i]).powi(2);
         }
-        let h_rho = if den > 0.0 {
-            h * (num / den).sqrt()
-        } else {
-            0.0
-        };
+        let h_rho = if den > 0.0 { h * (num / den).sqrt() } else { 0.0 };
         if h_rho > STIFF_H_RHO {
             self.non_stiff_steps = 0;
             self.stiff_steps += 1;
@@ -412,20 +383,18 @@ impl Dopri5 {
         }
         f(t + C5 * h, ys, k5);
         for i in 0..n {
-            ys[i] =
-                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            ys[i] = y[i]
+                + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
         f(t + h, ys, k6);
         let yn = &mut self.y_new;
         for i in 0..n {
-            yn[i] =
-                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            yn[i] = y[i]
+                + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         f(t + h, yn, k7);
         stats.evaluations += 6;
-        let e = |i: usize| {
-            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
-        };
+        let e = |i: usize| h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         let err = error_norm(e, y, yn, self.rtol, &self.atol);
         if err.is_finite() && all_finite(yn) && all_finite(k7) {
             err
@@ -450,6 +419,7 @@ impl Dopri5 {
     }
 }
 
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -469,12 +439,7 @@ mod tests {
             solver.integrate(f, t, t + 0.1, &mut y).unwrap();
             t += 0.1;
         }
-        assert!(
-            (y[0] - (w * t).cos()).abs() < 1e-8,
-            "{} vs {}",
-            y[0],
-            (w * t).cos()
-        );
+        assert!((y[0] - (w * t).cos()).abs() < 1e-8, "{} vs {}", y[0], (w * t).cos());
         assert!((y[1] + w * (w * t).sin()).abs() < 3e-8);
     }
 
@@ -495,28 +460,19 @@ mod tests {
             let mut steps = 0;
             let mut t_end = 0.0;
             while t_end < 5.0 {
-                let (_, halt) = solver
-                    .integrate_observed(f, t_end, 5.0, &mut y, false, |_, _| true)
-                    .unwrap();
-                let Halt::Observed(t1) = halt else {
-                    panic!("every step is observed: {halt:?}")
-                };
+                let (_, halt) = solver.integrate_observed(f, t_end, 5.0, &mut y, false, |_, _| true).unwrap();
+                let Halt::Observed(t1) = halt else { panic!("every step is observed: {halt:?}") };
                 steps += 1;
                 let mut out = [0.0; 2];
                 for j in 0..=10 {
                     let t = t_end + (t1 - t_end) * j as f64 / 10.0;
                     solver.dense_output(t, &mut out);
-                    worst = worst
-                        .max((out[0] - (w * t).cos()).abs())
-                        .max((out[1] + w * (w * t).sin()).abs() / w);
+                    worst = worst.max((out[0] - (w * t).cos()).abs()).max((out[1] + w * (w * t).sin()).abs() / w);
                 }
                 t_end = t1;
             }
             assert!(steps > 10, "tol {tol}: {steps} steps");
-            assert!(
-                worst < 50.0 * tol,
-                "tol {tol}: dense output off by {worst:e}"
-            );
+            assert!(worst < 50.0 * tol, "tol {tol}: dense output off by {worst:e}");
         }
     }
 
@@ -531,11 +487,7 @@ mod tests {
             let mut y = [1.0];
             solver.integrate(f, 0.0, 2.0, &mut y).unwrap();
             errors.push((y[0] - exact).abs());
-            assert!(
-                (y[0] - exact).abs() < 100.0 * tol * exact.max(1.0),
-                "tol {tol}: {}",
-                y[0]
-            );
+            assert!((y[0] - exact).abs() < 100.0 * tol * exact.max(1.0), "tol {tol}: {}", y[0]);
         }
         assert!(errors[2] < errors[1] && errors[1] < errors[0], "{errors:?}");
     }
@@ -583,21 +535,14 @@ mod tests {
     #[test]
     fn stiffness_is_detected_on_a_stiff_problem() {
         let lambda = -1e4;
-        let f =
-            move |t: f64, y: &[f64], dy: &mut [f64]| dy[0] = lambda * (y[0] - t.cos()) - t.sin();
+        let f = move |t: f64, y: &[f64], dy: &mut [f64]| dy[0] = lambda * (y[0] - t.cos()) - t.sin();
         let mut solver = Dopri5::new(1e-6, vec![1e-6]);
         let mut y = [0.0];
-        let (stats, stiff_at) = solver
-            .integrate_watching_stiffness(f, 0.0, 10.0, &mut y)
-            .unwrap();
+        let (stats, stiff_at) = solver.integrate_watching_stiffness(f, 0.0, 10.0, &mut y).unwrap();
         let t = stiff_at.expect("stiffness must be found");
         assert!(t < 0.05, "found at t = {t} after {stats:?}");
         assert!(stats.accepted < 200, "{stats:?}");
-        assert!(
-            (y[0] - t.cos()).abs() < 1e-5,
-            "the state at {t} is to tolerance: {}",
-            y[0]
-        );
+        assert!((y[0] - t.cos()).abs() < 1e-5, "the state at {t} is to tolerance: {}", y[0]);
     }
 
     /// The same solution without the stiff term, and a lightly damped oscillator: no stiffness,
@@ -615,17 +560,13 @@ mod tests {
         for tol in [1e-3, 1e-6, 1e-9] {
             let (mut a, mut b) = (Dopri5::new(tol, vec![tol]), Dopri5::new(tol, vec![tol]));
             let (mut ya, mut yb) = ([0.0], [0.0]);
-            let (sa, stiff) = a
-                .integrate_watching_stiffness(forced, 0.0, 20.0, &mut ya)
-                .unwrap();
+            let (sa, stiff) = a.integrate_watching_stiffness(forced, 0.0, 20.0, &mut ya).unwrap();
             let sb = b.integrate(forced, 0.0, 20.0, &mut yb).unwrap();
             assert_eq!((stiff, ya, sa), (None, yb, sb), "tol {tol}");
             if tol < 1e-3 {
                 let mut solver = Dopri5::new(tol, vec![tol; 2]);
                 let mut y = [1.0, 0.0];
-                let (_, stiff) = solver
-                    .integrate_watching_stiffness(oscillator, 0.0, 50.0, &mut y)
-                    .unwrap();
+                let (_, stiff) = solver.integrate_watching_stiffness(oscillator, 0.0, 50.0, &mut y).unwrap();
                 assert_eq!(stiff, None, "oscillator at tol {tol}");
             }
         }

@@ -154,9 +154,7 @@ impl LastForm {
 
 /// The harmonic forcing that needs the oscillator: present, non-zero and at a non-zero frequency.
 fn oscillating(form: &LinearForm) -> Option<&Harmonic> {
-    form.harmonic
-        .as_ref()
-        .filter(|hm| hm.frequency != 0.0 && hm.g.as_slice().iter().any(|&v| v != 0.0))
+    form.harmonic.as_ref().filter(|hm| hm.frequency != 0.0 && hm.g.as_slice().iter().any(|&v| v != 0.0))
 }
 
 #[derive(Debug, Clone)]
@@ -223,9 +221,7 @@ impl ExactStepper {
     /// Whether a step under `next` would find the `A` and harmonic forcing of the last step
     /// (and so take the cached path).
     pub fn continues_with(&self, next: &LinearForm) -> bool {
-        self.last
-            .as_ref()
-            .is_some_and(|l| l.matches(&next.a, oscillating(next)))
+        self.last.as_ref().is_some_and(|l| l.matches(&next.a, oscillating(next)))
     }
 
     /// Forgets the last step's form: the next step takes the action of the exponential.
@@ -253,12 +249,7 @@ impl ExactStepper {
         if self.form_changed || self.last.is_none() {
             match &mut self.last {
                 Some(l) => l.record(&form.a, harmonic),
-                None => {
-                    self.last = Some(LastForm {
-                        a: form.a.clone(),
-                        harmonic: harmonic.map(|hm| (hm.g.clone(), hm.frequency)),
-                    })
-                }
+                None => self.last = Some(LastForm { a: form.a.clone(), harmonic: harmonic.map(|hm| (hm.g.clone(), hm.frequency)) }),
             }
         }
         self.form_changed = false;
@@ -278,40 +269,20 @@ impl ExactStepper {
     /// Advances `x` over the host's step `h` from `t0` under `form` (integrating the length
     /// [`StepClock`] chooses, within rounding of the times of `h`). On error `x` and the clock
     /// are unchanged.
-    pub fn step(
-        &mut self,
-        form: &LinearForm,
-        x: &mut [f64],
-        h: f64,
-        t0: f64,
-    ) -> Result<(), SolverError> {
+    pub fn step(&mut self, form: &LinearForm, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
         self.step_sharing(form, x, h, t0, &SinCosMemo::default())
     }
 
     /// [`ExactStepper::step`], taking the sine and cosine of the starting phase through `trig`
     /// (the instance store's memo, where the model's `calculate_values` at the end of the last
     /// step may have left them).
-    pub fn step_sharing(
-        &mut self,
-        form: &LinearForm,
-        x: &mut [f64],
-        h: f64,
-        t0: f64,
-        trig: &SinCosMemo,
-    ) -> Result<(), SolverError> {
+    pub fn step_sharing(&mut self, form: &LinearForm, x: &mut [f64], h: f64, t0: f64, trig: &SinCosMemo) -> Result<(), SolverError> {
         self.advance(form, x, h, t0, trig).map(|_| ())
     }
 
     /// [`ExactStepper::step`], returning the length integrated.
     #[inline]
-    fn advance(
-        &mut self,
-        form: &LinearForm,
-        x: &mut [f64],
-        host_step: f64,
-        t0: f64,
-        trig: &SinCosMemo,
-    ) -> Result<f64, SolverError> {
+    fn advance(&mut self, form: &LinearForm, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
         let mut x0 = std::mem::take(&mut self.work.x1);
         let mapped = self.advance_mapped(x, host_step, t0, trig, x0.as_mut_slice());
         self.work.x1 = x0;
@@ -328,19 +299,9 @@ impl ExactStepper {
     /// for the length this step integrates: one product, the start state copied to `x0` (of the
     /// length of `x`). `None`, and nothing changed, when the map does not apply.
     #[inline]
-    pub fn advance_mapped(
-        &mut self,
-        x: &mut [f64],
-        host_step: f64,
-        t0: f64,
-        trig: &SinCosMemo,
-        x0: &mut [f64],
-    ) -> Option<Result<f64, SolverError>> {
+    pub fn advance_mapped(&mut self, x: &mut [f64], host_step: f64, t0: f64, trig: &SinCosMemo, x0: &mut [f64]) -> Option<Result<f64, SolverError>> {
         let (h, clock) = self.clock.plan(host_step, t0);
-        let map = self
-            .map
-            .as_ref()
-            .filter(|map| !self.form_changed && map.h == h && x0.len() == x.len())?;
+        let map = self.map.as_ref().filter(|map| !self.form_changed && map.h == h && x0.len() == x.len())?;
         let (s0, c0) = map.phase(x).map_or((0.0, 1.0), |phase| trig.sin_cos(phase));
         let finite = map.apply(x, s0, c0, x0);
         Some(self.mapped(finite, t0, h, clock))
@@ -349,15 +310,7 @@ impl ExactStepper {
     /// [`ExactStepper::advance`] when the step map does not apply: the action of the
     /// exponential, the resonant step, or the cached path forming the map.
     #[inline(never)]
-    fn advance_anew(
-        &mut self,
-        form: &LinearForm,
-        x: &mut [f64],
-        h: f64,
-        clock: StepClock,
-        t0: f64,
-        trig: &SinCosMemo,
-    ) -> Result<f64, SolverError> {
+    fn advance_anew(&mut self, form: &LinearForm, x: &mut [f64], h: f64, clock: StepClock, t0: f64, trig: &SinCosMemo) -> Result<f64, SolverError> {
         let n = x.len();
         if self.work.x0.len() != n {
             self.work = Work {
@@ -371,10 +324,7 @@ impl ExactStepper {
         }
         self.work.x0.copy_from_slice(x);
         self.work.b.copy_from(&form.b);
-        let mut harmonic = form
-            .harmonic
-            .as_ref()
-            .filter(|hm| hm.g.as_slice().iter().any(|&v| v != 0.0));
+        let mut harmonic = form.harmonic.as_ref().filter(|hm| hm.g.as_slice().iter().any(|&v| v != 0.0));
         let phase = harmonic.map_or(0.0, |hm| hm.phase(x));
         // A harmonic at zero frequency is the constant forcing g·sin ψ₀ of this step alone.
         let mut folded = false;
@@ -393,9 +343,7 @@ impl ExactStepper {
         let resonant = match harmonic {
             Some(hm) => {
                 self.refresh_harmonic(&form.a, &hm.g, hm.frequency, t0)?;
-                self.harmonic
-                    .as_ref()
-                    .is_some_and(|c| c.amplitude.is_none())
+                self.harmonic.as_ref().is_some_and(|c| c.amplitude.is_none())
             }
             None => false,
         };
@@ -417,14 +365,7 @@ impl ExactStepper {
             gamma_b: gamma_b.as_slice(),
             harmonic: harmonic.zip(amplitude).map(|(hm, (p, q))| {
                 let (sin_wh, cos_wh) = (hm.frequency * h).sin_cos();
-                HarmonicParts {
-                    p: p.as_slice(),
-                    q: q.as_slice(),
-                    sin_wh,
-                    cos_wh,
-                    phase_state: hm.phase_state,
-                    phase_factor: hm.phase_factor,
-                }
+                HarmonicParts { p: p.as_slice(), q: q.as_slice(), sin_wh, cos_wh, phase_state: hm.phase_state, phase_factor: hm.phase_factor }
             }),
         };
         let map = StepMap::new(h, n, parts);
@@ -438,13 +379,7 @@ impl ExactStepper {
     /// After a [`StepMap::apply`]: the clock moves on when the step's end was finite (and
     /// stored); the length integrated, or the error.
     #[inline]
-    fn mapped(
-        &mut self,
-        finite: bool,
-        t0: f64,
-        h: f64,
-        clock: StepClock,
-    ) -> Result<f64, SolverError> {
+    fn mapped(&mut self, finite: bool, t0: f64, h: f64, clock: StepClock) -> Result<f64, SolverError> {
         if !finite {
             return Err(SolverError::NonFinite { time: t0 });
         }
@@ -454,13 +389,7 @@ impl ExactStepper {
 
     /// `x ← x₁` when finite, and the clock moves on; returns the length integrated.
     #[inline]
-    fn finish(
-        &mut self,
-        x: &mut [f64],
-        t0: f64,
-        h: f64,
-        clock: StepClock,
-    ) -> Result<f64, SolverError> {
+    fn finish(&mut self, x: &mut [f64], t0: f64, h: f64, clock: StepClock) -> Result<f64, SolverError> {
         let x1 = self.work.x1.as_slice();
         if !x1.iter().fold(true, |finite, v| finite & v.is_finite()) {
             return Err(SolverError::NonFinite { time: t0 });
@@ -482,13 +411,7 @@ impl ExactStepper {
     /// bits of `x + b·h`). False when the action declines (too large or not finite): the caller
     /// takes the exponential, which refuses or computes it.
     #[inline(never)] // its own entry in a profile
-    fn action_step(
-        &mut self,
-        form: &LinearForm,
-        harmonic: Option<&Harmonic>,
-        phase: f64,
-        h: f64,
-    ) -> bool {
+    fn action_step(&mut self, form: &LinearForm, harmonic: Option<&Harmonic>, phase: f64, h: f64) -> bool {
         let n = form.a.nrows();
         let a = form.a.as_slice();
         // The states in M: when they fit, all but the phase state of the harmonic forcing if it
@@ -502,11 +425,7 @@ impl ExactStepper {
         let kept = &mut self.work.kept;
         kept.clear();
         if n + 3 <= MAX_DIMENSION {
-            let phase = form
-                .harmonic
-                .as_ref()
-                .map(|hm| hm.phase_state)
-                .filter(|&k| k < n && uncoupled(k));
+            let phase = form.harmonic.as_ref().map(|hm| hm.phase_state).filter(|&k| k < n && uncoupled(k));
             kept.extend((0..n).filter(|&k| Some(k) != phase));
         } else {
             kept.extend((0..n).filter(|&k| !uncoupled(k)));
@@ -570,14 +489,7 @@ impl ExactStepper {
 
     /// Advances `x` by `h` under `form` plus the ramp forcing `b₁·τ` (τ the time since `t0`).
     /// On error `x` is unchanged.
-    pub fn step_with_ramp(
-        &mut self,
-        form: &LinearForm,
-        b1: &DVector<f64>,
-        x: &mut [f64],
-        h: f64,
-        t0: f64,
-    ) -> Result<(), SolverError> {
+    pub fn step_with_ramp(&mut self, form: &LinearForm, b1: &DVector<f64>, x: &mut [f64], h: f64, t0: f64) -> Result<(), SolverError> {
         let x0 = x.to_vec();
         let clock = self.clock;
         let h = self.advance(form, x, h, t0, &SinCosMemo::default())?;
@@ -608,14 +520,8 @@ impl ExactStepper {
 
     /// Fills `Φ = e^{A·h}` and `Γ = ∫₀ʰ e^{A·s} ds` unless the cache holds them for `A` and `h`.
     /// On error (see [`checked_exp`]) the cache is left empty.
-    fn refresh_homogeneous(
-        &mut self,
-        a: &DMatrix<f64>,
-        h: f64,
-        time: f64,
-    ) -> Result<(), SolverError> {
-        let fresh =
-            matches!(&self.homogeneous, Some(c) if c.h == h && (!self.verify_caches || c.a == *a));
+    fn refresh_homogeneous(&mut self, a: &DMatrix<f64>, h: f64, time: f64) -> Result<(), SolverError> {
+        let fresh = matches!(&self.homogeneous, Some(c) if c.h == h && (!self.verify_caches || c.a == *a));
         if fresh {
             return Ok(());
         }
@@ -639,13 +545,7 @@ impl ExactStepper {
     /// Solves `(iΩ·I − A)·X = g` unless the cache holds the solution for `A`, `Ω` and `g`.
     /// An amplitude that is not finite (forcing or frequency too large) is an error, and the
     /// cache is left empty.
-    fn refresh_harmonic(
-        &mut self,
-        a: &DMatrix<f64>,
-        g: &DVector<f64>,
-        frequency: f64,
-        time: f64,
-    ) -> Result<(), SolverError> {
+    fn refresh_harmonic(&mut self, a: &DMatrix<f64>, g: &DVector<f64>, frequency: f64, time: f64) -> Result<(), SolverError> {
         // An unchanged form has the frequency and forcing it had: compare only after a change.
         let fresh = matches!(&self.harmonic,
             Some(c) if !self.verify_caches || (c.frequency == frequency && c.g == *g && c.a == *a));
@@ -653,10 +553,7 @@ impl ExactStepper {
             return Ok(());
         }
         self.harmonic = None;
-        if !frequency.is_finite()
-            || !g.iter().all(|v| v.is_finite())
-            || !a.iter().all(|v| v.is_finite())
-        {
+        if !frequency.is_finite() || !g.iter().all(|v| v.is_finite()) || !a.iter().all(|v| v.is_finite()) {
             return Err(SolverError::NonFinite { time });
         }
         let n = a.nrows();
@@ -669,8 +566,7 @@ impl ExactStepper {
         let largest = pivots.iter().cloned().fold(0.0, f64::max);
         let smallest = pivots.iter().cloned().fold(f64::INFINITY, f64::min);
         let amplitude = if largest > 0.0 && smallest >= RESONANCE_PIVOT_RATIO * largest {
-            lu.solve(&g.map(|v| Complex::new(v, 0.0)))
-                .map(|x| (x.map(|c| c.re), x.map(|c| c.im)))
+            lu.solve(&g.map(|v| Complex::new(v, 0.0))).map(|x| (x.map(|c| c.re), x.map(|c| c.im)))
         } else {
             None
         };
@@ -679,12 +575,7 @@ impl ExactStepper {
                 return Err(SolverError::NonFinite { time });
             }
         }
-        self.harmonic = Some(HarmonicSolution {
-            a: a.clone(),
-            g: g.clone(),
-            frequency,
-            amplitude,
-        });
+        self.harmonic = Some(HarmonicSolution { a: a.clone(), g: g.clone(), frequency, amplitude });
         Ok(())
     }
 }

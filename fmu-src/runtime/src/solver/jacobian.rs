@@ -27,11 +27,7 @@ pub fn none(_t: f64, _y: &[f64], _jacobian: &mut DMatrix<f64>) -> bool {
 /// The forward-difference increment for a value `v` of typical magnitude `typical`.
 fn increment(v: f64, typical: f64) -> f64 {
     let delta = f64::EPSILON.sqrt() * v.abs().max(typical.abs());
-    let delta = if delta > 0.0 {
-        delta
-    } else {
-        f64::EPSILON.sqrt()
-    };
+    let delta = if delta > 0.0 { delta } else { f64::EPSILON.sqrt() };
     let delta = if v < 0.0 { -delta } else { delta };
     // The increment the sum actually carries.
     (v + delta) - v
@@ -70,15 +66,8 @@ where
 
 /// Writes the forward difference of `f` in time at `(t, y)` into `ft`, given `f0 = f(t, y)`
 /// and the step size `h` as the time scale. `work` is scratch of length n. Costs one evaluation.
-pub fn time_derivative<F>(
-    f: &F,
-    t: f64,
-    h: f64,
-    y: &[f64],
-    f0: &[f64],
-    ft: &mut [f64],
-    work: &mut [f64],
-) where
+pub fn time_derivative<F>(f: &F, t: f64, h: f64, y: &[f64], f0: &[f64], ft: &mut [f64], work: &mut [f64])
+where
     F: Fn(f64, &[f64], &mut [f64]),
 {
     let delta = increment(t, h);
@@ -106,18 +95,13 @@ mod tests {
             f(0.0, &y, &mut f0);
             let mut jac = DMatrix::zeros(2, 2);
             let mut work = [0.0; 2];
-            let evaluations =
-                forward_difference(&f, 0.0, &mut y, &f0, &[1.0, 1.0], &mut jac, &mut work);
+            let evaluations = forward_difference(&f, 0.0, &mut y, &f0, &[1.0, 1.0], &mut jac, &mut work);
             assert_eq!(evaluations, 2);
             assert_eq!(y, [y0, y1], "the state is restored");
-            let exact =
-                DMatrix::from_column_slice(2, 2, &[2.0 * y0 * y1, y0.cos(), y0 * y0, y1.exp()]);
+            let exact = DMatrix::from_column_slice(2, 2, &[2.0 * y0 * y1, y0.cos(), y0 * y0, y1.exp()]);
             let scale = exact.amax().max(1.0);
             let error = (&jac - &exact).amax() / scale;
-            assert!(
-                error < 1e-6,
-                "at {y:?}: {jac} vs {exact}, relative error {error:e}"
-            );
+            assert!(error < 1e-6, "at {y:?}: {jac} vs {exact}, relative error {error:e}");
         }
     }
 

@@ -81,22 +81,14 @@ pub(crate) struct Deadline {
 impl Deadline {
     /// Called after every internal step with the count of steps so far; `Err` once the call
     /// has run longer than `limit` (measured from its first clock reading).
-    pub(crate) fn check(
-        &mut self,
-        steps: usize,
-        time: f64,
-        limit: std::time::Duration,
-    ) -> Result<(), SolverError> {
+    pub(crate) fn check(&mut self, steps: usize, time: f64, limit: std::time::Duration) -> Result<(), SolverError> {
         if steps == 0 || !steps.is_multiple_of(CLOCK_CHECK_INTERVAL) {
             return Ok(());
         }
         let now = std::time::Instant::now();
         let started = *self.started.get_or_insert(now);
         if now.duration_since(started) > limit {
-            return Err(SolverError::TimeLimit {
-                time,
-                seconds: limit.as_secs_f64(),
-            });
+            return Err(SolverError::TimeLimit { time, seconds: limit.as_secs_f64() });
         }
         Ok(())
     }
@@ -184,27 +176,14 @@ impl std::ops::AddAssign for Stats {
 /// The weighted root-mean-square norm both error-controlled integrators use (Hairer, Nørsett,
 /// Wanner, Solving ODEs I, II.4): `√(mean((vᵢ / (atolᵢ + rtol·|yᵢ|))²))`, with `yᵢ` the
 /// larger of the magnitudes the caller passes.
-pub(crate) fn weighted_rms(
-    v: impl Fn(usize) -> f64,
-    magnitude: impl Fn(usize) -> f64,
-    rtol: f64,
-    atol: &[f64],
-) -> f64 {
+pub(crate) fn weighted_rms(v: impl Fn(usize) -> f64, magnitude: impl Fn(usize) -> f64, rtol: f64, atol: &[f64]) -> f64 {
     let n = atol.len();
-    let sum: f64 = (0..n)
-        .map(|i| (v(i) / (atol[i] + rtol * magnitude(i))).powi(2))
-        .sum();
+    let sum: f64 = (0..n).map(|i| (v(i) / (atol[i] + rtol * magnitude(i))).powi(2)).sum();
     (sum / n.max(1) as f64).sqrt()
 }
 
 /// The norm of a step's error estimate `e`, scaled by the old and new states.
-pub(crate) fn error_norm(
-    e: impl Fn(usize) -> f64,
-    y: &[f64],
-    y_new: &[f64],
-    rtol: f64,
-    atol: &[f64],
-) -> f64 {
+pub(crate) fn error_norm(e: impl Fn(usize) -> f64, y: &[f64], y_new: &[f64], rtol: f64, atol: &[f64]) -> f64 {
     weighted_rms(e, |i| y[i].abs().max(y_new[i].abs()), rtol, atol)
 }
 
@@ -214,28 +193,14 @@ pub(crate) fn error_norm(
 pub(crate) fn trial_step(y: &[f64], f0: &[f64], rtol: f64, atol: &[f64], span: f64) -> (f64, f64) {
     let d0 = weighted_rms(|i| y[i], |i| y[i].abs(), rtol, atol);
     let d1 = weighted_rms(|i| f0[i], |i| y[i].abs(), rtol, atol);
-    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
     (h0.min(span), d1)
 }
 
 /// Second half: the step from the estimate of the second derivative, for a method whose error
 /// estimate is of order `order − 1`.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn starting_step(
-    h0: f64,
-    d1: f64,
-    y: &[f64],
-    f0: &[f64],
-    f1: &[f64],
-    rtol: f64,
-    atol: &[f64],
-    order: f64,
-    span: f64,
-) -> f64 {
+pub(crate) fn starting_step(h0: f64, d1: f64, y: &[f64], f0: &[f64], f1: &[f64], rtol: f64, atol: &[f64], order: f64, span: f64) -> f64 {
     let d2 = weighted_rms(|i| f1[i] - f0[i], |i| y[i].abs(), rtol, atol) / h0;
     let h1 = if !d2.is_finite() {
         h0 * 1e-3

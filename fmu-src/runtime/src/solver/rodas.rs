@@ -41,9 +41,7 @@
 
 use nalgebra::{DMatrix, DVectorViewMut, Dyn, LU};
 
-use super::{
-    all_finite, error_norm, jacobian, starting_step, trial_step, Deadline, Halt, SolverError, Stats,
-};
+use super::{all_finite, error_norm, jacobian, starting_step, trial_step, Deadline, Halt, SolverError, Stats};
 
 const GAMMA: f64 = 0.25;
 const STAGES: usize = 6;
@@ -60,20 +58,8 @@ const A54: f64 = -0.687_886_036_105_895;
 const A: [[f64; STAGES - 1]; STAGES] = [
     [0.0; 5],
     [1.544, 0.0, 0.0, 0.0, 0.0],
-    [
-        0.946_678_528_081_582_6,
-        0.255_701_169_898_328_4,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        3.314_825_187_068_521,
-        2.896_124_015_972_201,
-        0.998_641_913_997_781_7,
-        0.0,
-        0.0,
-    ],
+    [0.946_678_528_081_582_6, 0.255_701_169_898_328_4, 0.0, 0.0, 0.0],
+    [3.314_825_187_068_521, 2.896_124_015_972_201, 0.998_641_913_997_781_7, 0.0, 0.0],
     [A51, A52, A53, A54, 0.0],
     [A51, A52, A53, A54, 1.0],
 ];
@@ -81,52 +67,16 @@ const A: [[f64; STAGES - 1]; STAGES] = [
 const CC: [[f64; STAGES - 1]; STAGES] = [
     [0.0; 5],
     [-5.6688, 0.0, 0.0, 0.0, 0.0],
-    [
-        -2.430_093_356_833_875,
-        -0.206_359_915_709_191_5,
-        0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        -0.107_352_905_815_137_5,
-        -9.594_562_251_023_355,
-        -20.470_286_148_096_16,
-        0.0,
-        0.0,
-    ],
-    [
-        7.496_443_313_967_647,
-        -10.246_804_314_643_52,
-        -33.999_903_528_199_05,
-        11.708_908_932_061_6,
-        0.0,
-    ],
-    [
-        8.083_246_795_921_522,
-        -7.981_132_988_064_893,
-        -31.521_594_328_743_71,
-        16.319_305_431_231_36,
-        -6.058_818_238_834_054,
-    ],
+    [-2.430_093_356_833_875, -0.206_359_915_709_191_5, 0.0, 0.0, 0.0],
+    [-0.107_352_905_815_137_5, -9.594_562_251_023_355, -20.470_286_148_096_16, 0.0, 0.0],
+    [7.496_443_313_967_647, -10.246_804_314_643_52, -33.999_903_528_199_05, 11.708_908_932_061_6, 0.0],
+    [8.083_246_795_921_522, -7.981_132_988_064_893, -31.521_594_328_743_71, 16.319_305_431_231_36, -6.058_818_238_834_054],
 ];
 
 /// Dense output: `q₁ = Σ H[0][j]·uⱼ`, `q₂ = Σ H[1][j]·uⱼ` over the first five stages.
 const H: [[f64; STAGES - 1]; 2] = [
-    [
-        10.126_235_083_445_86,
-        -7.487_995_877_610_167,
-        -34.800_918_615_557_47,
-        -7.992_771_707_568_823,
-        1.025_137_723_295_662,
-    ],
-    [
-        -0.676_280_339_280_125_3,
-        6.087_714_651_680_015,
-        16.430_843_208_924_78,
-        24.767_225_114_183_86,
-        -6.594_389_125_716_872,
-    ],
+    [10.126_235_083_445_86, -7.487_995_877_610_167, -34.800_918_615_557_47, -7.992_771_707_568_823, 1.025_137_723_295_662],
+    [-0.676_280_339_280_125_3, 6.087_714_651_680_015, 16.430_843_208_924_78, 24.767_225_114_183_86, -6.594_389_125_716_872],
 ];
 
 /// Step-size controller constants.
@@ -247,20 +197,12 @@ impl Rodas {
     /// `J = ∂f/∂y` (zeroed before the call) and returns `true`, or returns `false` to have it
     /// computed by finite differences ([`jacobian::none`] always does). On error `y` holds the
     /// state at the time the error reports, the last one reached to tolerance.
-    pub fn integrate<F, J>(
-        &mut self,
-        f: F,
-        jacobian: J,
-        t0: f64,
-        t1: f64,
-        y: &mut [f64],
-    ) -> Result<Stats, SolverError>
+    pub fn integrate<F, J>(&mut self, f: F, jacobian: J, t0: f64, t1: f64, y: &mut [f64]) -> Result<Stats, SolverError>
     where
         F: Fn(f64, &[f64], &mut [f64]),
         J: Fn(f64, &[f64], &mut DMatrix<f64>) -> bool,
     {
-        self.run(f, jacobian, t0, t1, y, None)
-            .map(|(stats, _)| stats)
+        self.run(f, jacobian, t0, t1, y, None).map(|(stats, _)| stats)
     }
 
     /// As [`Rodas::integrate`], calling `observe(t, y)` after every accepted step with its end
@@ -292,11 +234,7 @@ impl Rodas {
     /// The state at `t` from the continuous extension of the last accepted step of an observed
     /// integration (`t` within that step).
     pub fn dense_output(&self, t: f64, out: &mut [f64]) {
-        let theta = if self.dense_h > 0.0 {
-            (t - self.dense_t) / self.dense_h
-        } else {
-            0.0
-        };
+        let theta = if self.dense_h > 0.0 { (t - self.dense_t) / self.dense_h } else { 0.0 };
         let theta1 = 1.0 - theta;
         let [y0, y1, q1, q2] = &self.dense;
         for (i, o) in out.iter_mut().enumerate() {
@@ -333,11 +271,7 @@ impl Rodas {
         J: Fn(f64, &[f64], &mut DMatrix<f64>) -> bool,
     {
         let n = y.len();
-        assert_eq!(
-            n,
-            self.atol.len(),
-            "state dimension differs from the tolerance vector"
-        );
+        assert_eq!(n, self.atol.len(), "state dimension differs from the tolerance vector");
         let mut stats = Stats::default();
         let mut t = t0;
         if t1 <= t0 {
@@ -358,10 +292,7 @@ impl Rodas {
         let mut deadline = Deadline::default();
         loop {
             if stats.accepted + stats.rejected >= self.max_steps {
-                return Err(SolverError::TooManySteps {
-                    time: t,
-                    steps: self.max_steps,
-                });
+                return Err(SolverError::TooManySteps { time: t, steps: self.max_steps });
             }
             deadline.check(stats.accepted + stats.rejected, t, self.max_duration)?;
             let planned = h;
@@ -383,8 +314,7 @@ impl Rodas {
                 stats.accepted += 1;
                 let mut ratio = (SAFETY * err.powf(-1.0 / ERROR_ORDER)).clamp(FAC_MIN, FAC_MAX);
                 if let Some((h_acc, err_acc)) = self.last_accepted {
-                    let predicted =
-                        SAFETY * (h / h_acc) * (err_acc / (err * err)).powf(1.0 / ERROR_ORDER);
+                    let predicted = SAFETY * (h / h_acc) * (err_acc / (err * err)).powf(1.0 / ERROR_ORDER);
                     ratio = ratio.min(predicted.clamp(FAC_MIN, FAC_MAX));
                 }
                 self.last_accepted = Some((h, err.max(1e-2)));
@@ -403,19 +333,8 @@ impl Rodas {
                 if finishing || observed {
                     // A last step clipped to the end says little about the step size the
                     // solution allows: keep the planned one if it was larger.
-                    self.next_step = Some(if h < planned {
-                        h_next.max(planned)
-                    } else {
-                        h_next
-                    });
-                    return Ok((
-                        stats,
-                        if observed {
-                            Halt::Observed(t)
-                        } else {
-                            Halt::End
-                        },
-                    ));
+                    self.next_step = Some(if h < planned { h_next.max(planned) } else { h_next });
+                    return Ok((stats, if observed { Halt::Observed(t) } else { Halt::End }));
                 }
                 f(t, y, &mut self.f0);
                 stats.evaluations += 1;
@@ -442,15 +361,7 @@ impl Rodas {
     }
 
     /// Evaluates `J` and `f_t` at `(t, y)`, with `f0 = f(t, y)` already computed.
-    fn linearize<F, J>(
-        &mut self,
-        f: &F,
-        jac: &J,
-        t: f64,
-        h: f64,
-        y: &mut [f64],
-        stats: &mut Stats,
-    ) -> Result<(), SolverError>
+    fn linearize<F, J>(&mut self, f: &F, jac: &J, t: f64, h: f64, y: &mut [f64], stats: &mut Stats) -> Result<(), SolverError>
     where
         F: Fn(f64, &[f64], &mut [f64]),
         J: Fn(f64, &[f64], &mut DMatrix<f64>) -> bool,
@@ -458,15 +369,8 @@ impl Rodas {
         self.jacobian.fill(0.0);
         self.analytic_jacobian = jac(t, y, &mut self.jacobian);
         if !self.analytic_jacobian {
-            stats.evaluations += jacobian::forward_difference(
-                f,
-                t,
-                y,
-                &self.f0,
-                &self.typical,
-                &mut self.jacobian,
-                &mut self.dy,
-            );
+            stats.evaluations +=
+                jacobian::forward_difference(f, t, y, &self.f0, &self.typical, &mut self.jacobian, &mut self.dy);
         }
         jacobian::time_derivative(f, t, h, y, &self.f0, &mut self.ft, &mut self.dy);
         stats.evaluations += 1;
@@ -541,19 +445,10 @@ impl Rodas {
         }
         f(t + h0, &self.y_stage, &mut self.dy);
         stats.evaluations += 1;
-        starting_step(
-            h0,
-            d1,
-            y,
-            &self.f0,
-            &self.dy,
-            self.rtol,
-            &self.atol,
-            ERROR_ORDER,
-            span,
-        )
+        starting_step(h0, d1, y, &self.f0, &self.dy, self.rtol, &self.atol, ERROR_ORDER, span)
     }
 }
+
 
 #[cfg(test)]
 mod tests {
@@ -569,9 +464,7 @@ mod tests {
             DMatrix::from_fn(STAGES, STAGES, |i, j| if j < i { m[i][j] } else { 0.0 })
         };
         let gamma_inverse = DMatrix::identity(STAGES, STAGES) / GAMMA - lower(&CC);
-        let gamma = gamma_inverse
-            .try_inverse()
-            .expect("Γ⁻¹ is triangular with 1/γ on the diagonal");
+        let gamma = gamma_inverse.try_inverse().expect("Γ⁻¹ is triangular with 1/γ on the diagonal");
         let alpha = lower(&A) * &gamma;
         let m = DVector::from_row_slice(&[A51, A52, A53, A54, 1.0, 1.0]);
         let m_hat = DVector::from_row_slice(&[A51, A52, A53, A54, 1.0, 0.0]);
@@ -584,20 +477,8 @@ mod tests {
     fn stage_times_and_time_coefficients_are_the_row_sums() {
         let (alpha, gamma, _, _) = standard_form();
         for i in 0..STAGES {
-            assert!(
-                (alpha.row(i).sum() - C[i]).abs() < 1e-12,
-                "c{}: {} vs {}",
-                i + 1,
-                alpha.row(i).sum(),
-                C[i]
-            );
-            assert!(
-                (gamma.row(i).sum() - D[i]).abs() < 1e-12,
-                "d{}: {} vs {}",
-                i + 1,
-                gamma.row(i).sum(),
-                D[i]
-            );
+            assert!((alpha.row(i).sum() - C[i]).abs() < 1e-12, "c{}: {} vs {}", i + 1, alpha.row(i).sum(), C[i]);
+            assert!((gamma.row(i).sum() - D[i]).abs() < 1e-12, "d{}: {} vs {}", i + 1, gamma.row(i).sum(), D[i]);
         }
     }
 
@@ -618,41 +499,20 @@ mod tests {
                 ("Σ b = 1", w.sum(), 1.0),
                 ("Σ b β' = 1/2 − γ", w.dot(&beta1), 0.5 - g),
                 ("Σ b α² = 1/3", w.dot(&a2), 1.0 / 3.0),
-                (
-                    "Σ b β β' = 1/6 − γ + γ²",
-                    w.dot(&(&beta * &beta1)),
-                    1.0 / 6.0 - g + g * g,
-                ),
+                ("Σ b β β' = 1/6 − γ + γ²", w.dot(&(&beta * &beta1)), 1.0 / 6.0 - g + g * g),
                 ("Σ b α³ = 1/4", w.dot(&a2.component_mul(&a)), 0.25),
-                (
-                    "Σ b α (α β') = 1/8 − γ/3",
-                    w.dot(&a.component_mul(&(&alpha * &beta1))),
-                    0.125 - g / 3.0,
-                ),
-                (
-                    "Σ b β α² = 1/12 − γ/3",
-                    w.dot(&(&beta * &a2)),
-                    1.0 / 12.0 - g / 3.0,
-                ),
-                (
-                    "Σ b β β β' = 1/24 − γ/2 + 3γ²/2 − γ³",
-                    w.dot(&(&beta * &beta * &beta1)),
-                    1.0 / 24.0 - g / 2.0 + 1.5 * g * g - g * g * g,
-                ),
+                ("Σ b α (α β') = 1/8 − γ/3", w.dot(&a.component_mul(&(&alpha * &beta1))), 0.125 - g / 3.0),
+                ("Σ b β α² = 1/12 − γ/3", w.dot(&(&beta * &a2)), 1.0 / 12.0 - g / 3.0),
+                ("Σ b β β β' = 1/24 − γ/2 + 3γ²/2 − γ³", w.dot(&(&beta * &beta * &beta1)),
+                    1.0 / 24.0 - g / 2.0 + 1.5 * g * g - g * g * g),
             ]
         };
         for (name, value, expected) in conditions(&b) {
-            assert!(
-                (value - expected).abs() < 1e-10,
-                "order 4 solution, {name}: {value} vs {expected}"
-            );
+            assert!((value - expected).abs() < 1e-10, "order 4 solution, {name}: {value} vs {expected}");
         }
         let embedded = conditions(&b_hat);
         for (name, value, expected) in &embedded[..4] {
-            assert!(
-                (value - expected).abs() < 1e-10,
-                "order 3 solution, {name}: {value} vs {expected}"
-            );
+            assert!((value - expected).abs() < 1e-10, "order 3 solution, {name}: {value} vs {expected}");
         }
         // And the embedded solution is not of order 4 (else the estimate would be zero).
         assert!(embedded[4..].iter().any(|(_, v, e)| (v - e).abs() > 1e-4));
@@ -735,16 +595,10 @@ mod tests {
         for s in 0..steps {
             let t = s as f64 * h;
             autonomous(t, &y, &mut rodas.f0);
-            rodas
-                .linearize(&autonomous, &autonomous_jacobian, t, h, &mut y, &mut stats)
-                .unwrap();
+            rodas.linearize(&autonomous, &autonomous_jacobian, t, h, &mut y, &mut stats).unwrap();
             assert!(rodas.ft.iter().all(|&d| d == 0.0));
             rodas.try_step(&autonomous, t, h, &y, &mut stats);
-            y.copy_from_slice(if embedded {
-                &rodas.y_stage
-            } else {
-                &rodas.y_new
-            });
+            y.copy_from_slice(if embedded { &rodas.y_stage } else { &rodas.y_new });
         }
         let exact = nonlinear_solution(1.0);
         (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs())
@@ -753,16 +607,10 @@ mod tests {
     #[test]
     fn observed_orders_are_four_and_three() {
         for (embedded, order) in [(false, 4.0), (true, 3.0)] {
-            let errors: Vec<f64> = [0.05, 0.025, 0.0125]
-                .iter()
-                .map(|&h| fixed_step_error(h, embedded))
-                .collect();
+            let errors: Vec<f64> = [0.05, 0.025, 0.0125].iter().map(|&h| fixed_step_error(h, embedded)).collect();
             for pair in errors.windows(2) {
                 let observed = (pair[0] / pair[1]).log2();
-                assert!(
-                    (observed - order).abs() < 0.1,
-                    "order {order} expected, observed {observed} ({errors:?})"
-                );
+                assert!((observed - order).abs() < 0.1, "order {order} expected, observed {observed} ({errors:?})");
             }
         }
     }
@@ -776,15 +624,9 @@ mod tests {
         let mut y = [1.0];
         let f = |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = lambda * y[0];
         f(0.0, &y, &mut rodas.f0);
-        rodas
-            .linearize(&f, &jacobian::none, 0.0, 1.0, &mut y, &mut stats)
-            .unwrap();
+        rodas.linearize(&f, &jacobian::none, 0.0, 1.0, &mut y, &mut stats).unwrap();
         rodas.try_step(&f, 0.0, 1.0, &y, &mut stats);
-        assert!(
-            rodas.y_new[0].abs() < 1e-10,
-            "y after one step of hλ = {lambda:e}: {}",
-            rodas.y_new[0]
-        );
+        assert!(rodas.y_new[0].abs() < 1e-10, "y after one step of hλ = {lambda:e}: {}", rodas.y_new[0]);
     }
 
     #[test]
@@ -797,9 +639,7 @@ mod tests {
             // Several calls, as over communication steps: each must end exactly at its goal.
             for k in 0..8 {
                 let (t0, t1) = (0.25 * k as f64, 0.25 * (k + 1) as f64);
-                rodas
-                    .integrate(nonlinear, nonlinear_jacobian, t0, t1, &mut y)
-                    .unwrap();
+                rodas.integrate(nonlinear, nonlinear_jacobian, t0, t1, &mut y).unwrap();
             }
             let error = (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs());
             assert!(error < 10.0 * tol, "tol {tol:e}: error {error:e}");
@@ -813,28 +653,13 @@ mod tests {
         let exact = nonlinear_solution(2.0);
         let mut rodas = Rodas::new(1e-8, vec![1e-8; 2]);
         let mut y = [0.5, 1.0];
-        let stats = rodas
-            .integrate(nonlinear, jacobian::none, 0.0, 2.0, &mut y)
-            .unwrap();
+        let stats = rodas.integrate(nonlinear, jacobian::none, 0.0, 2.0, &mut y).unwrap();
         assert!(!rodas.jacobian_is_analytic());
-        assert!(
-            (y[0] - exact[0]).abs() < 1e-7 && (y[1] - exact[1]).abs() < 1e-7,
-            "{y:?} vs {exact:?}"
-        );
+        assert!((y[0] - exact[0]).abs() < 1e-7 && (y[1] - exact[1]).abs() < 1e-7, "{y:?} vs {exact:?}");
         // n = 2 difference evaluations and one in time per Jacobian.
-        assert!(
-            stats.evaluations >= 6 * stats.accepted + 3 * stats.jacobians,
-            "{stats:?}"
-        );
-        assert_eq!(
-            stats.jacobians, stats.accepted,
-            "one Jacobian per accepted step: {stats:?}"
-        );
-        assert_eq!(
-            stats.decompositions,
-            stats.accepted + stats.rejected,
-            "{stats:?}"
-        );
+        assert!(stats.evaluations >= 6 * stats.accepted + 3 * stats.jacobians, "{stats:?}");
+        assert_eq!(stats.jacobians, stats.accepted, "one Jacobian per accepted step: {stats:?}");
+        assert_eq!(stats.decompositions, stats.accepted + stats.rejected, "{stats:?}");
     }
 
     #[test]
@@ -843,9 +668,7 @@ mod tests {
         let f = |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = y[0] * y[0];
         let mut rodas = Rodas::new(1e-8, vec![1e-8]);
         let mut y = [1.0];
-        let err = rodas
-            .integrate(f, jacobian::none, 0.0, 2.0, &mut y)
-            .unwrap_err();
+        let err = rodas.integrate(f, jacobian::none, 0.0, 2.0, &mut y).unwrap_err();
         let t = err.time();
         assert!(t > 0.99 && t < 1.001, "{err:?}");
         assert!(y[0].is_finite() && y[0] > 1e3, "state left at {}", y[0]);
@@ -866,28 +689,19 @@ mod tests {
             let mut y = [1.0, 0.0];
             let (mut worst, mut steps, mut t_end): (f64, usize, f64) = (0.0, 0, 0.0);
             while t_end < 5.0 {
-                let (_, halt) = rodas
-                    .integrate_observed(f, jacobian::none, t_end, 5.0, &mut y, |_, _| true)
-                    .unwrap();
-                let Halt::Observed(t1) = halt else {
-                    panic!("every step is observed: {halt:?}")
-                };
+                let (_, halt) = rodas.integrate_observed(f, jacobian::none, t_end, 5.0, &mut y, |_, _| true).unwrap();
+                let Halt::Observed(t1) = halt else { panic!("every step is observed: {halt:?}") };
                 steps += 1;
                 let mut out = [0.0; 2];
                 for j in 0..=10 {
                     let t = t_end + (t1 - t_end) * j as f64 / 10.0;
                     rodas.dense_output(t, &mut out);
-                    worst = worst
-                        .max((out[0] - (w * t).cos()).abs())
-                        .max((out[1] + w * (w * t).sin()).abs() / w);
+                    worst = worst.max((out[0] - (w * t).cos()).abs()).max((out[1] + w * (w * t).sin()).abs() / w);
                 }
                 t_end = t1;
             }
             assert!(steps > 10, "tol {tol}: {steps} steps");
-            assert!(
-                worst < 100.0 * tol,
-                "tol {tol}: dense output off by {worst:e}"
-            );
+            assert!(worst < 100.0 * tol, "tol {tol}: dense output off by {worst:e}");
         }
     }
 
@@ -896,15 +710,9 @@ mod tests {
         let f = |t: f64, _y: &[f64], dy: &mut [f64]| dy[0] = if t > 0.5 { f64::NAN } else { 1.0 };
         let mut rodas = Rodas::new(1e-8, vec![1e-8]);
         let mut y = [0.0];
-        let err = rodas
-            .integrate(f, jacobian::none, 0.0, 1.0, &mut y)
-            .unwrap_err();
+        let err = rodas.integrate(f, jacobian::none, 0.0, 1.0, &mut y).unwrap_err();
         assert!(matches!(err, SolverError::NonFinite { .. }), "{err:?}");
-        assert!(
-            err.time() <= 0.5 + 1e-12 && (y[0] - err.time()).abs() < 1e-9,
-            "{err:?}, y = {}",
-            y[0]
-        );
+        assert!(err.time() <= 0.5 + 1e-12 && (y[0] - err.time()).abs() < 1e-9, "{err:?}, y = {}", y[0]);
     }
 
     #[test]
@@ -929,13 +737,8 @@ mod tests {
         let mut rodas = Rodas::new(1e-10, vec![1e-10]);
         rodas.max_steps = 20;
         let mut y = [0.0];
-        let err = rodas
-            .integrate(f, jacobian::none, 0.0, 10.0, &mut y)
-            .unwrap_err();
-        assert!(
-            matches!(err, SolverError::TooManySteps { steps: 20, .. }),
-            "{err:?}"
-        );
+        let err = rodas.integrate(f, jacobian::none, 0.0, 10.0, &mut y).unwrap_err();
+        assert!(matches!(err, SolverError::TooManySteps { steps: 20, .. }), "{err:?}");
         assert!((y[0] - (100.0 * err.time()).sin() / 100.0).abs() < 1e-8);
     }
 }

@@ -57,9 +57,7 @@ pub fn declared_nominals(info: &ModelInfo) -> Vec<Option<f64>> {
     info.states
         .iter()
         .map(|&vr| match info.real(vr).map(|v| v.ty) {
-            Some(Type::Real {
-                nominal: Some(n), ..
-            }) => Some(n.abs()),
+            Some(Type::Real { nominal: Some(n), .. }) => Some(n.abs()),
             _ => None,
         })
         .collect()
@@ -67,20 +65,13 @@ pub fn declared_nominals(info: &ModelInfo) -> Vec<Option<f64>> {
 
 /// Whether each state's scale follows its running magnitude (it declares no `nominal`).
 pub fn follows_magnitude(info: &ModelInfo) -> Vec<bool> {
-    declared_nominals(info)
-        .iter()
-        .map(Option::is_none)
-        .collect()
+    declared_nominals(info).iter().map(Option::is_none).collect()
 }
 
 /// The absolute tolerances at the start of a run from the state `x0` at the start time: the rule
 /// of the module documentation before the first step.
 pub fn initial_tolerances(rtol: f64, nominals: &[Option<f64>], x0: &[f64]) -> Vec<f64> {
-    nominals
-        .iter()
-        .zip(x0)
-        .map(|(nominal, x)| rtol * nominal.unwrap_or_else(|| x.abs().max(FLOOR)))
-        .collect()
+    nominals.iter().zip(x0).map(|(nominal, x)| rtol * nominal.unwrap_or_else(|| x.abs().max(FLOOR))).collect()
 }
 
 /// Raises the absolute tolerance of every component that follows its magnitude to `rtol·|yᵢ|`
@@ -102,11 +93,7 @@ pub(crate) fn follow(atol: &mut [f64], follows: &[bool], rtol: f64, y: &[f64]) -
 /// state `x` (after a communication step, whichever integrator — or the exact stepper — took it).
 /// Allocates nothing, and returns at once when no state follows its magnitude (every state
 /// declares a nominal), so the exact stepper's hot path pays a scan of `n` flags.
-pub(crate) fn share(
-    dopri5: &mut super::dopri5::Dopri5,
-    rodas: &mut super::rodas::Rodas,
-    x: &[f64],
-) {
+pub(crate) fn share(dopri5: &mut super::dopri5::Dopri5, rodas: &mut super::rodas::Rodas, x: &[f64]) {
     if !dopri5.follows.contains(&true) && !rodas.follows.contains(&true) {
         return;
     }
@@ -133,11 +120,7 @@ pub(crate) struct Peak {
 impl Peak {
     /// A peak for integrators whose components follow their magnitude where `follows` says.
     pub(crate) fn new(follows: &[bool]) -> Peak {
-        Peak {
-            magnitude: vec![0.0; follows.len()],
-            pending: false,
-            fixed: !follows.contains(&true),
-        }
+        Peak { magnitude: vec![0.0; follows.len()], pending: false, fixed: !follows.contains(&true) }
     }
 
     /// Records the state at a communication point.
@@ -159,11 +142,7 @@ impl Peak {
     }
 
     /// Raises both integrators' scales by the magnitudes recorded, and forgets them.
-    pub(crate) fn settle(
-        &mut self,
-        dopri5: &mut super::dopri5::Dopri5,
-        rodas: &mut super::rodas::Rodas,
-    ) {
+    pub(crate) fn settle(&mut self, dopri5: &mut super::dopri5::Dopri5, rodas: &mut super::rodas::Rodas) {
         if self.pending {
             share(dopri5, rodas, &self.magnitude);
             self.clear();
@@ -206,9 +185,7 @@ mod tests {
         let wd = w * (1.0 - zeta * zeta).sqrt();
         let c = -q;
         let d = (-p * forcing + zeta * w * c) / wd;
-        p * (forcing * t).sin()
-            + q * (forcing * t).cos()
-            + (-zeta * w * t).exp() * (c * (wd * t).cos() + d * (wd * t).sin())
+        p * (forcing * t).sin() + q * (forcing * t).cos() + (-zeta * w * t).exp() * (c * (wd * t).cos() + d * (wd * t).sin())
     }
 
     /// Runs the oscillator on 20 ms communication steps to 2 s; the largest error of y relative
@@ -234,25 +211,15 @@ mod tests {
         let (a, h) = (1e-4, 1e-4);
         for t in [0.1, 0.7, 1.9] {
             let y = |t: f64| exact(a, t);
-            let (yd, ydd) = (
-                (y(t + h) - y(t - h)) / (2.0 * h),
-                (y(t + h) - 2.0 * y(t) + y(t - h)) / (h * h),
-            );
+            let (yd, ydd) = ((y(t + h) - y(t - h)) / (2.0 * h), (y(t + h) - 2.0 * y(t) + y(t - h)) / (h * h));
             let mut dy = [0.0; 2];
             oscillator(a)(t, &[y(t), yd], &mut dy);
             // The central difference is exact to h²/12·y⁗ ≈ 5e-6 here; a wrong constant of the
             // closed form would leave a residual of the order of a·ω² = 0.36.
-            assert!(
-                (ydd - dy[1]).abs() < 1e-4 * a * 3600.0,
-                "t = {t}: ÿ {ydd} against {}",
-                dy[1]
-            );
+            assert!((ydd - dy[1]).abs() < 1e-4 * a * 3600.0, "t = {t}: ÿ {ydd} against {}", dy[1]);
         }
         let h = 1e-7;
-        assert!(
-            exact(a, 0.0).abs() < 1e-20
-                && (exact(a, h) - exact(a, -h)).abs() / (2.0 * h) < 1e-9 * a
-        );
+        assert!(exact(a, 0.0).abs() < 1e-20 && (exact(a, h) - exact(a, -h)).abs() / (2.0 * h) < 1e-9 * a);
     }
 
     #[test]
@@ -266,14 +233,8 @@ mod tests {
         // The FMI default: nominal 1 for both states, fixed.
         let (unscaled, _) = run(Dopri5::new(rtol, vec![rtol; 2]), a, &[false, false]);
         println!("0.1 mm oscillator at rtol 1e-6: error / range {scaled:.3e} (running scale), {unscaled:.3e} (nominal 1)");
-        assert!(
-            scaled <= 1e-5,
-            "running scale: error {scaled:e} of the range"
-        );
-        assert!(
-            unscaled > 30.0 * scaled,
-            "nominal 1: error {unscaled:e} of the range, running scale {scaled:e}"
-        );
+        assert!(scaled <= 1e-5, "running scale: error {scaled:e} of the range");
+        assert!(unscaled > 30.0 * scaled, "nominal 1: error {unscaled:e} of the range, running scale {scaled:e}");
     }
 
     #[test]
@@ -300,14 +261,8 @@ mod tests {
         let scaled = run(rodas);
         let unscaled = run(Rodas::new(rtol, vec![rtol; 2]));
         println!("0.1 mm oscillator through Rodas at rtol 1e-6: error / range {scaled:.3e} (running scale), {unscaled:.3e} (nominal 1)");
-        assert!(
-            scaled <= 1e-5,
-            "running scale: error {scaled:e} of the range"
-        );
-        assert!(
-            unscaled > 30.0 * scaled,
-            "nominal 1: error {unscaled:e}, running scale {scaled:e}"
-        );
+        assert!(scaled <= 1e-5, "running scale: error {scaled:e} of the range");
+        assert!(unscaled > 30.0 * scaled, "nominal 1: error {unscaled:e}, running scale {scaled:e}");
     }
 
     #[test]
@@ -318,18 +273,14 @@ mod tests {
         let errors: Vec<f64> = [1e-4, 1e2]
             .iter()
             .map(|&a| {
-                let mut dopri5 =
-                    Dopri5::new(rtol, initial_tolerances(rtol, &[None, None], &[0.0, 0.0]));
+                let mut dopri5 = Dopri5::new(rtol, initial_tolerances(rtol, &[None, None], &[0.0, 0.0]));
                 dopri5.follows = vec![true; 2];
                 run(dopri5, a, &[true, true]).0
             })
             .collect();
         println!("error / range in m and in µm: {errors:?}");
         assert!(errors[0] <= 1e-5 && errors[1] <= 1e-5, "{errors:?}");
-        assert!(
-            errors[0] / errors[1] < 3.0 && errors[1] / errors[0] < 3.0,
-            "{errors:?}"
-        );
+        assert!(errors[0] / errors[1] < 3.0 && errors[1] / errors[0] < 3.0, "{errors:?}");
     }
 
     #[test]
@@ -349,10 +300,7 @@ mod tests {
         let declared = steps(vec![rtol], false);
         let floor = steps(initial_tolerances(rtol, &[None], &[0.0]), true);
         println!("a state from 0 to 1: {floor} steps with the floor, {declared} with nominal 1");
-        assert!(
-            floor <= declared + 40,
-            "floor: {floor} steps, nominal 1: {declared}"
-        );
+        assert!(floor <= declared + 40, "floor: {floor} steps, nominal 1: {declared}");
         // A state that stays at zero costs nothing: its error estimate is zero (with no floor it
         // would be 0/0). The RMS norm averages over one more component, hence `<=`.
         let g = |_: f64, y: &[f64], dy: &mut [f64]| {
@@ -363,20 +311,12 @@ mod tests {
             }
         };
         let run = |n: usize| {
-            let mut d = Dopri5::new(
-                rtol,
-                initial_tolerances(rtol, &vec![None; n], &[1.0, 0.0, 0.0][..n]),
-            );
+            let mut d = Dopri5::new(rtol, initial_tolerances(rtol, &vec![None; n], &[1.0, 0.0, 0.0][..n]));
             d.follows = vec![true; n];
             let mut y = [1.0, 0.0, 0.0];
             d.integrate(g, 0.0, 10.0, &mut y[..n]).unwrap().accepted
         };
-        assert!(
-            run(3) <= run(2),
-            "{} steps with a zero state, {} without",
-            run(3),
-            run(2)
-        );
+        assert!(run(3) <= run(2), "{} steps with a zero state, {} without", run(3), run(2));
     }
 
     #[test]
@@ -403,20 +343,13 @@ mod tests {
             d.follows = vec![true; n];
             d.max_steps = 100_000;
             let mut y = [1.0, 0.0, 0.0];
-            d.integrate(g, 0.0, 10.0, &mut y[..n])
-                .map(|s| s.accepted + s.rejected)
+            d.integrate(g, 0.0, 10.0, &mut y[..n]).map(|s| s.accepted + s.rejected)
         };
         let (clean, noisy) = (steps(2, FLOOR).unwrap(), steps(3, FLOOR).unwrap());
         let tiny = steps(3, 1e-30);
         println!("oscillator: {clean} steps; with a noisy zero state: {noisy} (floor {FLOOR:e}), {tiny:?} (floor 1e-30)");
-        assert!(
-            noisy <= clean + 2,
-            "{noisy} steps with the noisy state, {clean} without"
-        );
-        assert!(
-            tiny.is_err() || tiny.unwrap() > 2 * clean,
-            "a scale of 1e-30 was expected to control the noise: {tiny:?}"
-        );
+        assert!(noisy <= clean + 2, "{noisy} steps with the noisy state, {clean} without");
+        assert!(tiny.is_err() || tiny.unwrap() > 2 * clean, "a scale of 1e-30 was expected to control the noise: {tiny:?}");
     }
 
     #[test]
@@ -449,12 +382,10 @@ mod tests {
     #[test]
     fn a_settled_peak_gives_the_scales_of_sharing_every_step() {
         let rtol = 1.3e-7; // not a power of two: products round
-        let states: Vec<[f64; 3]> = (0..50)
-            .map(|k| {
-                let t = k as f64 * 0.37;
-                [t.sin() * 1e-3, -t * 7.1, (3.0 * t).cos() + 0.1]
-            })
-            .collect();
+        let states: Vec<[f64; 3]> = (0..50).map(|k| {
+            let t = k as f64 * 0.37;
+            [t.sin() * 1e-3, -t * 7.1, (3.0 * t).cos() + 0.1]
+        }).collect();
         let new = || {
             let mut d = Dopri5::new(rtol, vec![rtol * FLOOR; 3]);
             let mut r = Rodas::new(rtol, vec![rtol * FLOOR; 3]);
@@ -469,19 +400,11 @@ mod tests {
             share(&mut d_each, &mut r_each, x);
             peak.observe(x);
         }
-        assert_eq!(
-            d_peak.atol,
-            vec![rtol * FLOOR; 3],
-            "nothing raised before settling"
-        );
+        assert_eq!(d_peak.atol, vec![rtol * FLOOR; 3], "nothing raised before settling");
         peak.settle(&mut d_peak, &mut r_peak);
         assert_eq!(d_peak.atol, d_each.atol);
         assert_eq!(r_peak.atol, r_each.atol);
-        assert_eq!(
-            d_peak.atol[1],
-            rtol * states[49][1].abs(),
-            "the largest magnitude"
-        );
+        assert_eq!(d_peak.atol[1], rtol * states[49][1].abs(), "the largest magnitude");
         // Settled: a second settle changes nothing, and a cleared peak raises nothing.
         peak.settle(&mut d_peak, &mut r_peak);
         assert_eq!(d_peak.atol, d_each.atol);

@@ -33,17 +33,11 @@ const MAX_SCHUR_ITERATIONS: usize = 10_000;
 pub fn periodic_steady_state(form: &LinearForm, x: &mut [f64]) -> Result<(), String> {
     let n = form.a.nrows();
     if x.len() != n {
-        return Err(format!(
-            "the linear form has {n} states, the state vector {}",
-            x.len()
-        ));
+        return Err(format!("the linear form has {n} states, the state vector {}", x.len()));
     }
     let Reduced { rest, a, b } = reduced(form)?;
     check_stable(&a)?;
-    let constant =
-        a.clone().lu().solve(&(-&b)).ok_or(
-            "the state matrix is singular: the constant forcing has no unique equilibrium",
-        )?;
+    let constant = a.clone().lu().solve(&(-&b)).ok_or("the state matrix is singular: the constant forcing has no unique equilibrium")?;
     let mut steady = constant;
     if let Some(h) = &form.harmonic {
         let (sin, cos) = h.phase(x).sin_cos();
@@ -72,31 +66,16 @@ pub struct Reduced {
 /// `A` zero, the forcing not driving it) and that the form is finite and square.
 pub fn reduced(form: &LinearForm) -> Result<Reduced, String> {
     let n = form.a.nrows();
-    if form.a.ncols() != n
-        || form.b.len() != n
-        || form.harmonic.as_ref().is_some_and(|h| h.g.len() != n)
-    {
-        return Err(format!(
-            "the linear form has {}×{} A and {} b entries",
-            n,
-            form.a.ncols(),
-            form.b.len()
-        ));
+    if form.a.ncols() != n || form.b.len() != n || form.harmonic.as_ref().is_some_and(|h| h.g.len() != n) {
+        return Err(format!("the linear form has {}×{} A and {} b entries", n, form.a.ncols(), form.b.len()));
     }
     let clock = form.harmonic.as_ref().map(|h| h.phase_state);
     if let Some(p) = clock {
-        let h = form
-            .harmonic
-            .as_ref()
-            .expect("a clock comes from a harmonic");
+        let h = form.harmonic.as_ref().expect("a clock comes from a harmonic");
         if p >= n {
-            return Err(format!(
-                "the harmonic's phase state {p} is not one of the {n} states"
-            ));
+            return Err(format!("the harmonic's phase state {p} is not one of the {n} states"));
         }
-        if (0..n).any(|j| form.a[(p, j)] != 0.0 || (j != p && form.a[(j, p)] != 0.0))
-            || h.g[p] != 0.0
-        {
+        if (0..n).any(|j| form.a[(p, j)] != 0.0 || (j != p && form.a[(j, p)] != 0.0)) || h.g[p] != 0.0 {
             return Err(format!("state {p}, the harmonic's phase, is coupled to the other states: it is not a clock"));
         }
     }
@@ -111,11 +90,7 @@ pub fn reduced(form: &LinearForm) -> Result<Reduced, String> {
 }
 
 /// `(u, v)` of the harmonic part `u·sin ψ + v·cos ψ` for the reduced matrix `a`.
-fn harmonic_amplitudes(
-    a: &DMatrix<f64>,
-    h: &Harmonic,
-    rest: &[usize],
-) -> Result<(DVector<f64>, DVector<f64>), String> {
+fn harmonic_amplitudes(a: &DMatrix<f64>, h: &Harmonic, rest: &[usize]) -> Result<(DVector<f64>, DVector<f64>), String> {
     let m = a.nrows();
     let omega = h.frequency;
     if !omega.is_finite() || !h.g.iter().all(|v| v.is_finite()) {
@@ -132,10 +107,7 @@ fn harmonic_amplitudes(
     for (k, &i) in rest.iter().enumerate() {
         rhs[k] = h.g[i];
     }
-    let uv = system
-        .lu()
-        .solve(&rhs)
-        .ok_or("the forcing frequency is an eigenfrequency of the undamped system (resonance)")?;
+    let uv = system.lu().solve(&rhs).ok_or("the forcing frequency is an eigenfrequency of the undamped system (resonance)")?;
     Ok((uv.rows(0, m).into_owned(), uv.rows(m, m).into_owned()))
 }
 
@@ -150,10 +122,7 @@ pub fn check_stable(a: &DMatrix<f64>) -> Result<(), String> {
     // The largest real part, against the size of the matrix: a damping too small to tell
     // from rounding counts as none.
     let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    let slowest = eigenvalues
-        .iter()
-        .max_by(|p, q| p.re.total_cmp(&q.re))
-        .expect("at least one eigenvalue");
+    let slowest = eigenvalues.iter().max_by(|p, q| p.re.total_cmp(&q.re)).expect("at least one eigenvalue");
     if slowest.re >= -1e-12 * scale {
         return Err(format!(
             "the system is not asymptotically stable (an eigenvalue {:.6e}{:+.6e}i has no negative real part), so no periodic steady state is approached",
@@ -176,12 +145,7 @@ mod tests {
         form.b[2] = omega;
         let mut g = DVector::zeros(3);
         g[1] = force;
-        form.harmonic = Some(Harmonic {
-            g,
-            frequency: omega,
-            phase_state: 2,
-            phase_factor: 1.0,
-        });
+        form.harmonic = Some(Harmonic { g, frequency: omega, phase_state: 2, phase_factor: 1.0 });
         form
     }
 
@@ -201,16 +165,8 @@ mod tests {
             let y_dot = amplitude * omega * (theta - lag).cos();
             // sin(θ − φ) of the reference rounds θ − φ: an error of ε·θ in the phase.
             let tolerance = 1e-14 * theta.max(1.0);
-            assert!(
-                (x[0] - y).abs() <= tolerance * y.abs().max(amplitude),
-                "θ = {theta}: y {} against {y}",
-                x[0]
-            );
-            assert!(
-                (x[1] - y_dot).abs() <= tolerance * amplitude * omega,
-                "θ = {theta}: ẏ {} against {y_dot}",
-                x[1]
-            );
+            assert!((x[0] - y).abs() <= tolerance * y.abs().max(amplitude), "θ = {theta}: y {} against {y}", x[0]);
+            assert!((x[1] - y_dot).abs() <= tolerance * amplitude * omega, "θ = {theta}: ẏ {} against {y_dot}", x[1]);
             assert_eq!(x[2], theta, "the clock is left as it is");
         }
     }
@@ -219,14 +175,10 @@ mod tests {
     fn an_undamped_or_coupled_system_is_refused() {
         let mut x = [0.0, 0.0, 0.0];
         let undamped = oscillator(0.0, 30.0, 1.0, 1.0, 10.0);
-        assert!(periodic_steady_state(&undamped, &mut x)
-            .unwrap_err()
-            .contains("not asymptotically stable"));
+        assert!(periodic_steady_state(&undamped, &mut x).unwrap_err().contains("not asymptotically stable"));
         let mut coupled = oscillator(0.1, 30.0, 1.0, 1.0, 10.0);
         coupled.a[(1, 2)] = 1.0;
-        assert!(periodic_steady_state(&coupled, &mut x)
-            .unwrap_err()
-            .contains("not a clock"));
+        assert!(periodic_steady_state(&coupled, &mut x).unwrap_err().contains("not a clock"));
         assert_eq!(x, [0.0, 0.0, 0.0], "nothing written");
     }
 }

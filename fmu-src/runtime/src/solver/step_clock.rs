@@ -72,50 +72,21 @@ impl StepClock {
         // The reference step itself with no lag (a host stepping with a constant `h`): what the
         // first case below gives, without computing its bound.
         if self.reference == Some(h) && self.lag == 0.0 {
-            return (
-                h,
-                StepClock {
-                    reused: self.reused + 1,
-                    ..*self
-                },
-            );
+            return (h, StepClock { reused: self.reused + 1, ..*self });
         }
         let bound = reuse_bound(t0, h);
         match self.reference {
-            Some(r) if (self.lag + (h - r)).abs() <= bound => (
-                r,
-                StepClock {
-                    reference: Some(r),
-                    lag: self.lag + (h - r),
-                    reused: self.reused + 1,
-                },
-            ),
+            Some(r) if (self.lag + (h - r)).abs() <= bound => {
+                (r, StepClock { reference: Some(r), lag: self.lag + (h - r), reused: self.reused + 1 })
+            }
             Some(r) if self.lag != 0.0 && self.lag.abs() <= 0.5 * h => {
                 // Correction: the state catches up with the FMU's time; the next reference is
                 // the mean step of the steps just integrated with `r`.
-                let mean = if self.reused > 0 {
-                    r + self.lag / self.reused as f64
-                } else {
-                    h
-                };
-                (
-                    h + self.lag,
-                    StepClock {
-                        reference: Some(mean),
-                        lag: 0.0,
-                        reused: 0,
-                    },
-                )
+                let mean = if self.reused > 0 { r + self.lag / self.reused as f64 } else { h };
+                (h + self.lag, StepClock { reference: Some(mean), lag: 0.0, reused: 0 })
             }
             Some(_) if self.lag != 0.0 => (h, *self), // a step too short to correct the lag in
-            _ => (
-                h,
-                StepClock {
-                    reference: Some(h),
-                    lag: 0.0,
-                    reused: 0,
-                },
-            ),
+            _ => (h, StepClock { reference: Some(h), lag: 0.0, reused: 0 }),
         }
     }
 }
@@ -130,38 +101,15 @@ mod tests {
     /// A damped oscillator `ÿ + 2ζω₀ẏ + ω₀²y = F·sin(Ωt)` with the forcing's phase as third state.
     fn oscillator(zeta: f64, w0: f64, force: f64, frequency: f64) -> LinearForm {
         LinearForm {
-            a: DMatrix::from_row_slice(
-                3,
-                3,
-                &[
-                    0.0,
-                    1.0,
-                    0.0,
-                    -w0 * w0,
-                    -2.0 * zeta * w0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-            ),
+            a: DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -w0 * w0, -2.0 * zeta * w0, 0.0, 0.0, 0.0, 0.0]),
             b: DVector::from_vec(vec![0.0, 0.0, frequency]),
-            harmonic: Some(Harmonic {
-                g: DVector::from_vec(vec![0.0, force, 0.0]),
-                frequency,
-                phase_state: 2,
-                phase_factor: 1.0,
-            }),
+            harmonic: Some(Harmonic { g: DVector::from_vec(vec![0.0, force, 0.0]), frequency, phase_state: 2, phase_factor: 1.0 }),
         }
     }
 
     /// Steps `n` host steps of a grid from `start` (`time(k)` the host's `t_k`), returning the
     /// state, the stepper, and the largest |lag| / bound seen.
-    fn run_on_grid(
-        form: &LinearForm,
-        time: impl Fn(u64) -> f64,
-        n: u64,
-    ) -> ([f64; 3], ExactStepper, f64) {
+    fn run_on_grid(form: &LinearForm, time: impl Fn(u64) -> f64, n: u64) -> ([f64; 3], ExactStepper, f64) {
         let mut stepper = ExactStepper::new();
         let mut x = [0.01, 0.0, 0.0];
         let mut worst: f64 = 0.0;
@@ -193,27 +141,14 @@ mod tests {
         assert_eq!(reference.exponentials, 1);
         let nanoseconds = |k: u64| (k * 1_000_000) as f64 / 1e9;
         let float_grid = |k: u64| k as f64 * 1e-3;
-        let bits_differ = (0..60_000u64)
-            .filter(|&k| nanoseconds(k + 1) - nanoseconds(k) != h)
-            .count();
-        assert!(
-            bits_differ > 10_000,
-            "the grid must exercise the criterion: {bits_differ} steps differ from h"
-        );
-        for (name, clock) in [
-            ("nanosecond clock", &nanoseconds as &dyn Fn(u64) -> f64),
-            ("float grid", &float_grid),
-        ] {
+        let bits_differ = (0..60_000u64).filter(|&k| nanoseconds(k + 1) - nanoseconds(k) != h).count();
+        assert!(bits_differ > 10_000, "the grid must exercise the criterion: {bits_differ} steps differ from h");
+        for (name, clock) in [("nanosecond clock", &nanoseconds as &dyn Fn(u64) -> f64), ("float grid", &float_grid)] {
             let (x, stepper, worst) = run_on_grid(&form, clock, 60_000);
             assert_eq!(stepper.exponentials, 1, "{name}: Φ must be reused");
             assert!(worst <= 1.0, "{name}: lag {worst} of its bound");
-            let deviation = (x[0] - x_constant[0])
-                .abs()
-                .max((x[1] - x_constant[1]).abs() / 210.0);
-            assert!(
-                deviation <= 1e-12 * amplitude,
-                "{name}: {deviation:e} of amplitude {amplitude:e}"
-            );
+            let deviation = (x[0] - x_constant[0]).abs().max((x[1] - x_constant[1]).abs() / 210.0);
+            assert!(deviation <= 1e-12 * amplitude, "{name}: {deviation:e} of amplitude {amplitude:e}");
         }
     }
 
@@ -227,29 +162,19 @@ mod tests {
         let nanoseconds = |k: u64| (start_ns + k * 1_000_000) as f64 / 1e9;
         let (x, stepper, worst) = run_on_grid(&form, nanoseconds, 60_000);
         assert!(worst <= 1.0, "lag {worst} of its bound");
-        assert!(
-            stepper.exponentials <= 12,
-            "{} exponentials in 60 000 steps",
-            stepper.exponentials
-        );
+        assert!(stepper.exponentials <= 12, "{} exponentials in 60 000 steps", stepper.exponentials);
         let mut reference = ExactStepper::new();
         let mut x_constant = [0.01, 0.0, 0.0];
         let mut speed: f64 = 0.0;
         for k in 0..60_000 {
-            reference
-                .step(&form, &mut x_constant, 1e-3, nanoseconds(k))
-                .unwrap();
+            reference.step(&form, &mut x_constant, 1e-3, nanoseconds(k)).unwrap();
             speed = speed.max(x_constant[1].abs());
         }
         // The constant run integrates 60 000·fl(1e-3) s, the grid run 60 s − lag: they differ by
         // 60 000·|fl(1e-3) − 1e-3| + |lag|.
         let time_difference = 60_000.0 * 2.1e-20 + reuse_bound(1060.0, 1e-3);
         let deviation = (x[0] - x_constant[0]).abs();
-        assert!(
-            deviation <= speed * time_difference + 1e-12 * 0.01,
-            "{deviation:e} vs {:e}",
-            speed * time_difference
-        );
+        assert!(deviation <= speed * time_difference + 1e-12 * 0.01, "{deviation:e} vs {:e}", speed * time_difference);
     }
 
     /// A step that is not the grid's (a short last step, an event's sub-interval) corrects the
@@ -259,37 +184,20 @@ mod tests {
     #[test]
     fn a_different_step_corrects_the_lag() {
         let form = oscillator(0.1, 2.0, 0.0, 1.0);
-        let lagging = StepClock {
-            reference: Some(0.1),
-            lag: 3e-15,
-            reused: 3,
-        };
+        let lagging = StepClock { reference: Some(0.1), lag: 3e-15, reused: 3 };
         let mut stepper = ExactStepper::new();
         stepper.set_clock(lagging);
         let mut x = [1.0, 0.0, 0.0];
         stepper.step(&form, &mut x, 0.3, 5.0).unwrap();
-        assert_eq!(
-            stepper.clock(),
-            StepClock {
-                reference: Some(0.1 + 1e-15),
-                lag: 0.0,
-                reused: 0
-            }
-        );
+        assert_eq!(stepper.clock(), StepClock { reference: Some(0.1 + 1e-15), lag: 0.0, reused: 0 });
         let mut y = [1.0, 0.0, 0.0];
-        ExactStepper::new()
-            .step(&form, &mut y, 0.3 + 3e-15, 5.0)
-            .unwrap();
+        ExactStepper::new().step(&form, &mut y, 0.3 + 3e-15, 5.0).unwrap();
         assert_eq!(x, y, "the correction step integrates h + lag");
 
         stepper.set_clock(lagging);
         let mut x = [1.0, 0.0, 0.0];
         stepper.step(&form, &mut x, 1e-15, 5.0).unwrap();
-        assert_eq!(
-            stepper.clock(),
-            lagging,
-            "too short to correct in: the lag is kept"
-        );
+        assert_eq!(stepper.clock(), lagging, "too short to correct in: the lag is kept");
         let mut y = [1.0, 0.0, 0.0];
         let mut fresh = ExactStepper::new();
         fresh.set_last_form(&form); // the same (cached-matrix) path as `stepper`'s second step

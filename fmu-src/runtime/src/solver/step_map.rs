@@ -70,15 +70,7 @@ impl StepMap {
             columns[j * stride..j * stride + n].copy_from_slice(&parts.phi[j * n..(j + 1) * n]);
         }
         let mut phase = None;
-        if let Some(HarmonicParts {
-            p,
-            q,
-            sin_wh: sw,
-            cos_wh: cw,
-            phase_state: state,
-            phase_factor: factor,
-        }) = parts.harmonic
-        {
+        if let Some(HarmonicParts { p, q, sin_wh: sw, cos_wh: cw, phase_state: state, phase_factor: factor }) = parts.harmonic {
             let (u, v) = columns[n * stride..(n + 2) * stride].split_at_mut(stride);
             for i in 0..n {
                 let (mut phi_p, mut phi_q) = (0.0, 0.0);
@@ -92,18 +84,8 @@ impl StepMap {
             phase = Some((state, factor));
         }
         columns[(n + 2) * stride..(n + 2) * stride + n].copy_from_slice(parts.gamma_b);
-        let columns = columns
-            .chunks_exact(BLOCK)
-            .map(|b| [b[0], b[1], b[2], b[3]])
-            .collect();
-        StepMap {
-            h,
-            n,
-            stride,
-            columns,
-            phase,
-            kernel: kernel_for(n),
-        }
+        let columns = columns.chunks_exact(BLOCK).map(|b| [b[0], b[1], b[2], b[3]]).collect();
+        StepMap { h, n, stride, columns, phase, kernel: kernel_for(n) }
     }
 
     /// The harmonic's phase at `x`, when the map has a harmonic.
@@ -124,13 +106,7 @@ impl StepMap {
     /// The processor must support AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn apply_avx<const B: usize, const C: usize>(
-        &self,
-        x: &mut [f64],
-        s0: f64,
-        c0: f64,
-        x0: &mut [f64],
-    ) -> bool {
+    unsafe fn apply_avx<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
         self.apply_fixed::<B, C>(x, s0, c0, x0)
     }
 
@@ -139,13 +115,7 @@ impl StepMap {
     /// infinity in registers (the OR of the bits of `v − v`, as in `crate::finite`) before it is
     /// stored.
     #[inline(always)]
-    fn apply_fixed<const B: usize, const C: usize>(
-        &self,
-        x: &mut [f64],
-        s0: f64,
-        c0: f64,
-        x0: &mut [f64],
-    ) -> bool {
+    fn apply_fixed<const B: usize, const C: usize>(&self, x: &mut [f64], s0: f64, c0: f64, x0: &mut [f64]) -> bool {
         let n = C - 3;
         let (columns, x, x0) = (&self.columns[..B * C], &mut x[..n], &mut x0[..n]);
         let mut z = [1.0; C];
@@ -223,11 +193,8 @@ fn kernel_for(n: usize) -> Kernel {
             }
         };
     }
-    choose!((1, 1, 4)(2, 1, 5)(3, 1, 6)(4, 1, 7)(5, 2, 8)(6, 2, 9)(
-        7, 2, 10
-    )(8, 2, 11)(9, 3, 12)(10, 3, 13)(11, 3, 14)(12, 3, 15)(
-        13, 4, 16
-    )(14, 4, 17)(15, 4, 18)(16, 4, 19))
+    choose!((1, 1, 4) (2, 1, 5) (3, 1, 6) (4, 1, 7) (5, 2, 8) (6, 2, 9) (7, 2, 10) (8, 2, 11)
+        (9, 3, 12) (10, 3, 13) (11, 3, 14) (12, 3, 15) (13, 4, 16) (14, 4, 17) (15, 4, 18) (16, 4, 19))
 }
 
 /// The unrolled kernel of `B` blocks and `C` columns, compiled for AVX when `avx` (the
@@ -254,26 +221,13 @@ mod tests {
 
     /// A map with every kind of column, against `T·z` written out.
     fn map(n: usize) -> Formed {
-        let phi: Vec<f64> = (0..n * n)
-            .map(|k| ((k * 7919 % 101) as f64 - 50.0) * 1e-2)
-            .collect();
+        let phi: Vec<f64> = (0..n * n).map(|k| ((k * 7919 % 101) as f64 - 50.0) * 1e-2).collect();
         let gamma_b: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
         let p: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
         let q: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
         let (sw, cw) = 0.4f64.sin_cos();
-        let harmonic = HarmonicParts {
-            p: &p,
-            q: &q,
-            sin_wh: sw,
-            cos_wh: cw,
-            phase_state: n - 1,
-            phase_factor: 2.0,
-        };
-        let parts = Parts {
-            phi: &phi,
-            gamma_b: &gamma_b,
-            harmonic: Some(harmonic),
-        };
+        let harmonic = HarmonicParts { p: &p, q: &q, sin_wh: sw, cos_wh: cw, phase_state: n - 1, phase_factor: 2.0 };
+        let parts = Parts { phi: &phi, gamma_b: &gamma_b, harmonic: Some(harmonic) };
         (StepMap::new(1e-3, n, parts), phi, gamma_b, p, q, sw, cw)
     }
 
@@ -294,11 +248,7 @@ mod tests {
                 for j in 0..n {
                     expected += phi[j * n + i] * (x0[j] - p[j] * s0 - q[j] * c0);
                 }
-                assert!(
-                    (x1[i] - expected).abs() <= 1e-14 * (1.0 + expected.abs()),
-                    "n = {n}, row {i}: {} vs {expected}",
-                    x1[i]
-                );
+                assert!((x1[i] - expected).abs() <= 1e-14 * (1.0 + expected.abs()), "n = {n}, row {i}: {} vs {expected}", x1[i]);
             }
         }
     }
@@ -311,22 +261,10 @@ mod tests {
         let (mut plain, mut fastest, mut any) = (x0.clone(), x0.clone(), x0.clone());
         assert!(m.apply_fixed::<2, 10>(&mut plain, 0.3, -0.9, &mut [0.0; 7]));
         let avx = std::arch::is_x86_feature_detected!("avx");
-        assert!(fixed::<2, 10>(avx)(
-            &m,
-            &mut fastest,
-            0.3,
-            -0.9,
-            &mut [0.0; 7]
-        ));
+        assert!(fixed::<2, 10>(avx)(&m, &mut fastest, 0.3, -0.9, &mut [0.0; 7]));
         assert!(m.apply_any(&mut any, 0.3, -0.9, &mut [0.0; 7]));
-        assert_eq!(
-            plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            any.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-        );
-        assert_eq!(
-            plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-        );
+        assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), any.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert_eq!(plain.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), fastest.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
     }
 
     /// A step whose end is not finite leaves the state as it was, on every kernel.

@@ -11,11 +11,8 @@ use std::sync::OnceLock;
 pub fn tractor_engine() -> &'static Path {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
-        fmu_build::build_tractor_engine(
-            &fmu_build::target_dir().join("fmu"),
-            &fmu_build::Options::release(),
-        )
-        .unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
+        fmu_build::build_tractor_engine(&fmu_build::target_dir().join("fmu"), &fmu_build::Options::release())
+            .unwrap_or_else(|e| panic!("building TractorEngine.fmu: {e}"))
     })
 }
 
@@ -45,10 +42,7 @@ pub const PROBE_GUID: &str = "{probe-0001}";
 /// Compiles `c/probe.c` into a shared library in `dir` with the given `-D` definitions.
 pub fn compile_probe(dir: &Path, defines: &[&str]) -> PathBuf {
     let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/probe.c");
-    let output = dir.join(format!(
-        "libprobe-{}.so",
-        defines.join("-").replace(['=', '"'], "_")
-    ));
+    let output = dir.join(format!("libprobe-{}.so", defines.join("-").replace(['=', '"'], "_")));
     let target = env!("FMI_IMPORT_TARGET");
     let compiler = cc::Build::new()
         .cargo_metadata(false)
@@ -58,10 +52,7 @@ pub fn compile_probe(dir: &Path, defines: &[&str]) -> PathBuf {
         .try_get_compiler()
         .expect("a C compiler");
     let mut command = compiler.to_command();
-    command
-        .args(["-shared", "-fPIC", "-Wall", "-o"])
-        .arg(&output)
-        .arg(&source);
+    command.args(["-shared", "-fPIC", "-Wall", "-o"]).arg(&output).arg(&source);
     command.arg(format!("-I{}", fmi2_sys::C_INCLUDE_DIR));
     for define in defines {
         command.arg(format!("-D{define}"));
@@ -75,8 +66,7 @@ pub fn compile_probe(dir: &Path, defines: &[&str]) -> PathBuf {
 pub fn write_zip(path: &Path, entries: &[(&str, &[u8])]) {
     let mut zip = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
     for (name, bytes) in entries {
-        zip.start_file(*name, zip::write::SimpleFileOptions::default())
-            .unwrap();
+        zip.start_file(*name, zip::write::SimpleFileOptions::default()).unwrap();
         zip.write_all(bytes).unwrap();
     }
     zip.finish().unwrap();
@@ -88,10 +78,7 @@ pub fn probe_fmu(dir: &Path, guid: &str, defines: &[&str]) -> PathBuf {
     let path = dir.join(format!("Probe{}.fmu", defines.len()));
     write_zip(
         &path,
-        &[
-            ("modelDescription.xml", probe_description(guid).as_bytes()),
-            ("binaries/linux64/Probe.so", &library),
-        ],
+        &[("modelDescription.xml", probe_description(guid).as_bytes()), ("binaries/linux64/Probe.so", &library)],
     );
     path
 }
@@ -122,10 +109,7 @@ pub mod captured {
             true
         }
         fn log(&self, record: &log::Record) {
-            RECORDS
-                .lock()
-                .unwrap()
-                .push((record.level(), record.args().to_string()));
+            RECORDS.lock().unwrap().push((record.level(), record.args().to_string()));
         }
         fn flush(&self) {}
     }
@@ -139,12 +123,6 @@ pub mod captured {
 
     /// The records so far whose text contains `needle`.
     pub fn containing(needle: &str) -> Vec<(log::Level, String)> {
-        RECORDS
-            .lock()
-            .unwrap()
-            .iter()
-            .filter(|(_, text)| text.contains(needle))
-            .cloned()
-            .collect()
+        RECORDS.lock().unwrap().iter().filter(|(_, text)| text.contains(needle)).cloned().collect()
     }
 }

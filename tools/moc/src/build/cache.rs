@@ -57,20 +57,13 @@ fn hash() -> String {
     all.extend_from_slice(embedded::WORKSPACE_MANIFEST.as_bytes());
     all.extend_from_slice(LOCK.as_bytes());
     let guid = fmu_runtime::content_guid(&all);
-    guid.chars()
-        .filter(char::is_ascii_hexdigit)
-        .take(16)
-        .collect()
+    guid.chars().filter(char::is_ascii_hexdigit).take(16).collect()
 }
 
 impl Cache {
     /// The cache named by the environment (see the module documentation).
     pub fn locate() -> Result<Cache, BuildError> {
-        let nonempty = |name: &str| {
-            std::env::var_os(name)
-                .filter(|v| !v.is_empty())
-                .map(PathBuf::from)
-        };
+        let nonempty = |name: &str| std::env::var_os(name).filter(|v| !v.is_empty()).map(PathBuf::from);
         nonempty(CACHE_VARIABLE)
             .or_else(|| nonempty("XDG_CACHE_HOME").map(|d| d.join("moc")))
             .or_else(|| nonempty("HOME").map(|d| d.join(".cache/moc")))
@@ -106,10 +99,7 @@ impl Cache {
 
     /// The folder of the generated crate of model `model_identifier`.
     pub fn crate_dir(&self, model_identifier: &str) -> PathBuf {
-        self.root
-            .join(version())
-            .join("models")
-            .join(model_identifier)
+        self.root.join(version()).join("models").join(model_identifier)
     }
 
     /// The folder of the embedded crates of this moc, written out if it is not yet there;
@@ -122,11 +112,7 @@ impl Cache {
         }
         // Written beside and renamed, so that a folder that is there is complete, also when
         // two moc processes start at once.
-        let partial = self.root.join(format!(
-            ".runtime-{}.partial-{}",
-            version(),
-            std::process::id()
-        ));
+        let partial = self.root.join(format!(".runtime-{}.partial-{}", version(), std::process::id()));
         let io = |path: &Path| {
             let path = path.to_owned();
             move |source| BuildError::Io { path, source }
@@ -136,8 +122,7 @@ impl Cache {
         files.push(("Cargo.lock", LOCK.as_bytes()));
         for (path, bytes) in files {
             let file = partial.join(path);
-            std::fs::create_dir_all(file.parent().expect("a file is in a folder"))
-                .map_err(io(&file))?;
+            std::fs::create_dir_all(file.parent().expect("a file is in a folder")).map_err(io(&file))?;
             std::fs::write(&file, bytes).map_err(io(&file))?;
         }
         std::fs::create_dir_all(&version_dir).map_err(io(&version_dir))?;
@@ -147,10 +132,7 @@ impl Cache {
             return Ok((runtime, false));
         }
         if !runtime.join("Cargo.toml").is_file() {
-            return Err(BuildError::Io {
-                path: runtime,
-                source: std::io::Error::other("the runtime's sources could not be written"),
-            });
+            return Err(BuildError::Io { path: runtime, source: std::io::Error::other("the runtime's sources could not be written") });
         }
         Ok((runtime, true))
     }
@@ -159,11 +141,7 @@ impl Cache {
     pub fn has_compiled_runtime(&self) -> bool {
         let fingerprints = self.target().join("release/.fingerprint");
         std::fs::read_dir(fingerprints)
-            .map(|entries| {
-                entries
-                    .flatten()
-                    .any(|e| e.file_name().to_string_lossy().starts_with("fmu-runtime-"))
-            })
+            .map(|entries| entries.flatten().any(|e| e.file_name().to_string_lossy().starts_with("fmu-runtime-")))
             .unwrap_or(false)
     }
 }

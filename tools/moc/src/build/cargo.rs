@@ -29,13 +29,7 @@ struct Run {
 
 /// Compiles the crate in `crate_dir` (release) with `toolchain` into `target`; `what` names it
 /// for the user.
-pub fn build(
-    crate_dir: &Path,
-    target: &Path,
-    toolchain: &Toolchain,
-    what: &str,
-    progress: Progress,
-) -> Result<(), BuildError> {
+pub fn build(crate_dir: &Path, target: &Path, toolchain: &Toolchain, what: &str, progress: Progress) -> Result<(), BuildError> {
     let started = Instant::now();
     if progress == Progress::Shown {
         eprintln!("moc: {what}…");
@@ -50,11 +44,7 @@ pub fn build(
         run = cargo(crate_dir, target, toolchain, false, progress)?;
     }
     if !run.status.success() {
-        return Err(BuildError::Compile {
-            status: run.status,
-            crate_dir: crate_dir.to_owned(),
-            stderr: run.stderr,
-        });
+        return Err(BuildError::Compile { status: run.status, crate_dir: crate_dir.to_owned(), stderr: run.stderr });
     }
     if progress == Progress::Shown {
         eprintln!("moc: compiled in {:.0} s", started.elapsed().as_secs_f64());
@@ -62,13 +52,7 @@ pub fn build(
     Ok(())
 }
 
-fn cargo(
-    crate_dir: &Path,
-    target: &Path,
-    toolchain: &Toolchain,
-    offline: bool,
-    progress: Progress,
-) -> Result<Run, BuildError> {
+fn cargo(crate_dir: &Path, target: &Path, toolchain: &Toolchain, offline: bool, progress: Progress) -> Result<Run, BuildError> {
     let mut command = toolchain.cargo_build(true);
     command.current_dir(crate_dir).args(["--color", "never"]);
     if offline {
@@ -83,10 +67,7 @@ fn cargo(
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
-        .map_err(|source| BuildError::Io {
-            path: toolchain.cargo.clone(),
-            source,
-        })?;
+        .map_err(|source| BuildError::Io { path: toolchain.cargo.clone(), source })?;
     let spinner = (progress == Progress::Shown).then(|| {
         let spinner = indicatif::ProgressBar::new_spinner();
         spinner.enable_steady_tick(Duration::from_millis(120));
@@ -97,16 +78,7 @@ fn cargo(
     for line in BufReader::new(pipe).lines().map_while(Result::ok) {
         if let Some(spinner) = &spinner {
             let step = line.trim_start();
-            if [
-                "Compiling",
-                "Downloading",
-                "Downloaded",
-                "Updating",
-                "Locking",
-            ]
-            .iter()
-            .any(|s| step.starts_with(s))
-            {
+            if ["Compiling", "Downloading", "Downloaded", "Updating", "Locking"].iter().any(|s| step.starts_with(s)) {
                 spinner.set_message(step.to_owned());
             }
         }
@@ -116,9 +88,6 @@ fn cargo(
     if let Some(spinner) = spinner {
         spinner.finish_and_clear();
     }
-    let status = child.wait().map_err(|source| BuildError::Io {
-        path: "cargo".into(),
-        source,
-    })?;
+    let status = child.wait().map_err(|source| BuildError::Io { path: "cargo".into(), source })?;
     Ok(Run { status, stderr })
 }

@@ -60,28 +60,13 @@ pub(super) fn integrated(sorted: &SortedModel) -> Vec<bool> {
         integrated[x] = true;
     }
     fn uses(e: &Expr, integrated: &[bool]) -> bool {
-        matches!(e, Expr::Time)
-            || matches!(e, Expr::Var(i) if integrated[*i])
-            || e.children().iter().any(|c| uses(c, integrated))
+        matches!(e, Expr::Time) || matches!(e, Expr::Var(i) if integrated[*i]) || e.children().iter().any(|c| uses(c, integrated))
     }
     for block in &sorted.blocks {
         let (unknowns, expressions): (Vec<usize>, Vec<&Expr>) = match block {
-            crate::analysis::Solution::Explicit { variable, value } => {
-                (vec![*variable], vec![value])
-            }
-            crate::analysis::Solution::Linear {
-                unknowns,
-                matrix,
-                rhs,
-            } => (
-                unknowns.clone(),
-                matrix.iter().flatten().chain(rhs).collect(),
-            ),
-            crate::analysis::Solution::Nonlinear {
-                unknowns,
-                residuals,
-                ..
-            } => (unknowns.clone(), residuals.iter().collect()),
+            crate::analysis::Solution::Explicit { variable, value } => (vec![*variable], vec![value]),
+            crate::analysis::Solution::Linear { unknowns, matrix, rhs } => (unknowns.clone(), matrix.iter().flatten().chain(rhs).collect()),
+            crate::analysis::Solution::Nonlinear { unknowns, residuals, .. } => (unknowns.clone(), residuals.iter().collect()),
         };
         if expressions.iter().any(|e| uses(e, &integrated)) {
             for u in unknowns {
@@ -101,11 +86,7 @@ pub(super) fn assignment(names: &Names, i: usize, value: &Expr) -> String {
     let var = |i: usize| names.var(i);
     let model = &names.sorted.model;
     let located = |z: &Expr| z.variables().iter().any(|&w| names.integrated[w]) || z.has_time();
-    match model
-        .indicators
-        .iter()
-        .find(|d| d.relation == i && located(&d.z))
-    {
+    match model.indicators.iter().find(|d| d.relation == i && located(&d.z)) {
         Some(d) => format!(
             "{} = {{ let z = {}; if z == 0.0 && !initial {{ !bools[{}] }} else {{ {} != 0.0 }} }}",
             slot(names, i),
@@ -130,41 +111,17 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &Interface) -
     let mut pass = String::new();
     super::blocks(&mut pass, sorted, names, true);
     // Whether the values settled (a torn loop may find no consistent discrete values).
-    writeln!(
-        out,
-        "fn evaluate_event({arrays}, t: f64, initial: bool) -> bool {{"
-    )
-    .unwrap();
+    writeln!(out, "fn evaluate_event({arrays}, t: f64, initial: bool) -> bool {{").unwrap();
     if sorted.torn {
         let discrete_reals: Vec<String> = (0..model.variables.len())
-            .filter(|&i| {
-                model.variables[i].ty == Type::Real
-                    && model.variables[i].is_discrete()
-                    && !model.variables[i].is_parameter()
-            })
+            .filter(|&i| model.variables[i].ty == Type::Real && model.variables[i].is_discrete() && !model.variables[i].is_parameter())
             .map(|i| slot(names, i))
             .collect();
-        let reals = format!(
-            "[{}]",
-            discrete_reals
-                .iter()
-                .map(|s| format!("{s}.to_bits()"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        let reals = format!("[{}]", discrete_reals.iter().map(|s| format!("{s}.to_bits()")).collect::<Vec<_>>().join(", "));
         writeln!(out, "    for _ in 0..MAX_EVENT_ROUNDS {{").unwrap();
-        writeln!(
-            out,
-            "    let before: (_, _, [u64; {}]) = (*ints, *bools, {reals});",
-            discrete_reals.len()
-        )
-        .unwrap();
+        writeln!(out, "    let before: (_, _, [u64; {}]) = (*ints, *bools, {reals});", discrete_reals.len()).unwrap();
         out.push_str(&pass);
-        writeln!(
-            out,
-            "    if before == (*ints, *bools, {reals}) {{ return true; }}"
-        )
-        .unwrap();
+        writeln!(out, "    if before == (*ints, *bools, {reals}) {{ return true; }}").unwrap();
         writeln!(out, "    }}").unwrap();
         writeln!(out, "    false").unwrap();
     } else {
@@ -174,11 +131,7 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &Interface) -
     writeln!(out, "}}").unwrap();
     // The discrete assignments alone, from the values at hand: at the initialization, where the
     // start values are the guesses a torn loop begins from.
-    writeln!(
-        out,
-        "fn evaluate_discrete({arrays}, t: f64, initial: bool) {{"
-    )
-    .unwrap();
+    writeln!(out, "fn evaluate_discrete({arrays}, t: f64, initial: bool) {{").unwrap();
     for block in &sorted.blocks {
         if let crate::analysis::Solution::Explicit { variable, value } = block {
             if model.variables[*variable].is_discrete() {
@@ -203,68 +156,29 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &Interface) -
     let differs: Vec<String> = pres
         .iter()
         .map(|&(p, of)| match model.variables[p].ty {
-            Type::Real => format!(
-                "{}.to_bits() != {}.to_bits()",
-                slot(names, p),
-                slot(names, of)
-            ),
+            Type::Real => format!("{}.to_bits() != {}.to_bits()", slot(names, p), slot(names, of)),
             _ => format!("{} != {}", slot(names, p), slot(names, of)),
         })
         .collect();
-    writeln!(
-        out,
-        "    false{}",
-        differs
-            .iter()
-            .map(|d| format!(" || {d}"))
-            .collect::<String>()
-    )
-    .unwrap();
+    writeln!(out, "    false{}", differs.iter().map(|d| format!(" || {d}")).collect::<String>()).unwrap();
     writeln!(out, "}}").unwrap();
     // The fired reinits and terminations of a round.
     writeln!(out, "fn react({arrays}, t: f64, x: &mut [f64], update: &mut EventUpdate) -> Result<bool, String> {{").unwrap();
     writeln!(out, "    let mut changed = false;").unwrap();
-    writeln!(
-        out,
-        "    let mut new: [Option<f64>; {}] = [None; {}];",
-        model.reinits.len(),
-        model.reinits.len()
-    )
-    .unwrap();
+    writeln!(out, "    let mut new: [Option<f64>; {}] = [None; {}];", model.reinits.len(), model.reinits.len()).unwrap();
     for (k, r) in model.reinits.iter().enumerate() {
-        writeln!(
-            out,
-            "    if {} != 0.0 {{ new[{k}] = Some({}); }}",
-            rust(&r.fire, &var),
-            rust(&r.value, &var)
-        )
-        .unwrap();
+        writeln!(out, "    if {} != 0.0 {{ new[{k}] = Some({}); }}", rust(&r.fire, &var), rust(&r.value, &var)).unwrap();
     }
     for (k, r) in model.reinits.iter().enumerate() {
-        let x = sorted
-            .states
-            .iter()
-            .position(|&s| s == r.state)
-            .expect("reinit of a state, checked by the analysis");
+        let x = sorted.states.iter().position(|&s| s == r.state).expect("reinit of a state, checked by the analysis");
         let name = &model.variables[r.state].name;
         writeln!(out, "    if let Some(value) = new[{k}] {{").unwrap();
         writeln!(out, "        if !value.is_finite() {{ return Err(format!(\"reinit({name}, ...) at t = {{t}} s gives {{value}}\")); }}").unwrap();
-        writeln!(
-            out,
-            "        x[{x}] = value; v[{}] = value; changed = true;",
-            names.vrs[r.state]
-        )
-        .unwrap();
+        writeln!(out, "        x[{x}] = value; v[{}] = value; changed = true;", names.vrs[r.state]).unwrap();
         writeln!(out, "    }}").unwrap();
     }
     for term in &model.terminations {
-        writeln!(
-            out,
-            "    if {} != 0.0 {{ update.terminate = true; update.reason = Some({:?}); }}",
-            rust(&term.fire, &var),
-            term.message
-        )
-        .unwrap();
+        writeln!(out, "    if {} != 0.0 {{ update.terminate = true; update.reason = Some({:?}); }}", rust(&term.fire, &var), term.message).unwrap();
     }
     writeln!(out, "    update.states_changed |= changed;").unwrap();
     writeln!(out, "    Ok(changed)").unwrap();
@@ -274,39 +188,18 @@ pub(super) fn functions(sorted: &SortedModel, names: &Names, info: &Interface) -
 }
 
 /// The `events` function: the initialization (`initial`) or the event iteration at `t`.
-fn events(
-    sorted: &SortedModel,
-    names: &Names,
-    pres: &[(usize, usize)],
-    (nr, ni, nb): (usize, usize, usize),
-) -> String {
+fn events(sorted: &SortedModel, names: &Names, pres: &[(usize, usize)], (nr, ni, nb): (usize, usize, usize)) -> String {
     let model = &sorted.model;
     let var = |i: usize| names.var(i);
     let initial = model.variables.iter().position(|v| v.role == Role::Initial);
     let mut out = String::new();
     writeln!(out, "fn unsettled(t: f64) -> String {{ format!(\"at t = {{t}} s the equations of a loop through discrete values have no consistent solution: they did not settle in {{MAX_EVENT_ROUNDS}} passes\") }}").unwrap();
     writeln!(out, "fn events(s: &mut Store, t: f64, x: &mut [f64], initial: bool) -> Result<EventUpdate, String> {{").unwrap();
-    writeln!(
-        out,
-        "    let mut v = [0.0f64; {nr}]; v.copy_from_slice(&s.reals);"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "    let mut ints = [0i32; {ni}]; ints.copy_from_slice(&s.integers);"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "    let mut bools = [false; {nb}]; bools.copy_from_slice(&s.booleans);"
-    )
-    .unwrap();
+    writeln!(out, "    let mut v = [0.0f64; {nr}]; v.copy_from_slice(&s.reals);").unwrap();
+    writeln!(out, "    let mut ints = [0i32; {ni}]; ints.copy_from_slice(&s.integers);").unwrap();
+    writeln!(out, "    let mut bools = [false; {nb}]; bools.copy_from_slice(&s.booleans);").unwrap();
     writeln!(out, "    parameters(&mut v, &ints, &bools);").unwrap();
-    writeln!(
-        out,
-        "    for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}"
-    )
-    .unwrap();
+    writeln!(out, "    for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
     writeln!(out, "    let mut update = EventUpdate::default();").unwrap();
     writeln!(out, "    let tolerance = 1e-12 * t.abs().max(1.0);").unwrap();
     writeln!(out, "    if initial {{").unwrap();
@@ -322,11 +215,7 @@ fn events(
     }
     for sample in &model.samples {
         let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
-        writeln!(
-            out,
-            "        {{ let (start, interval) = ({start}, {interval});"
-        )
-        .unwrap();
+        writeln!(out, "        {{ let (start, interval) = ({start}, {interval});").unwrap();
         writeln!(out, "          if !(interval > 0.0 && interval.is_finite() && start.is_finite()) {{ return Err(format!(\"sample(start = {{start}}, interval = {{interval}}): the interval must be a positive number\")); }}").unwrap();
         writeln!(out, "          v[{}] = ((t - start) / interval - 1e-9).ceil().max(0.0); bools[{}] = false; }}", names.vrs[sample.count], names.vrs[sample.active]).unwrap();
     }
@@ -334,30 +223,17 @@ fn events(
         writeln!(out, "        bools[{}] = true;", names.vrs[i]).unwrap();
     }
     if sorted.torn {
-        writeln!(
-            out,
-            "        evaluate_discrete(&mut v, &mut ints, &mut bools, t, true);"
-        )
-        .unwrap();
+        writeln!(out, "        evaluate_discrete(&mut v, &mut ints, &mut bools, t, true);").unwrap();
     }
     writeln!(out, "        if !evaluate_event(&mut v, &mut ints, &mut bools, t, true) {{ return Err(unsettled(t)); }}").unwrap();
-    writeln!(
-        out,
-        "        react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;"
-    )
-    .unwrap();
+    writeln!(out, "        react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
     if let Some(i) = initial {
         writeln!(out, "        bools[{}] = false;", names.vrs[i]).unwrap();
     }
     writeln!(out, "    }} else {{").unwrap();
     writeln!(out, "        evaluate(&mut v, &ints, &bools, t);").unwrap();
     for d in &model.indicators {
-        writeln!(
-            out,
-            "        bools[{}] = bools[{}];",
-            names.vrs[d.left], names.vrs[d.relation]
-        )
-        .unwrap();
+        writeln!(out, "        bools[{}] = bools[{}];", names.vrs[d.left], names.vrs[d.relation]).unwrap();
     }
     writeln!(out, "    }}").unwrap();
     writeln!(out, "    copy_pre(&mut v, &mut ints, &mut bools);").unwrap();
@@ -367,40 +243,19 @@ fn events(
     writeln!(out, "        round += 1;").unwrap();
     for sample in &model.samples {
         let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
-        writeln!(
-            out,
-            "        bools[{}] = {start} + v[{}] * {interval} <= t + tolerance;",
-            names.vrs[sample.active], names.vrs[sample.count]
-        )
-        .unwrap();
+        writeln!(out, "        bools[{}] = {start} + v[{}] * {interval} <= t + tolerance;", names.vrs[sample.active], names.vrs[sample.count]).unwrap();
     }
     // The iteration at the start time follows no crossing: its relations are as written.
     writeln!(out, "        if !evaluate_event(&mut v, &mut ints, &mut bools, t, initial) {{ return Err(unsettled(t)); }}").unwrap();
-    writeln!(
-        out,
-        "        let reinit = react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "        if update.terminate {{ settled = true; break; }}"
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "        if !reinit && !pre_differs(&mut v, &mut ints, &mut bools) {{"
-    )
-    .unwrap();
+    writeln!(out, "        let reinit = react(&mut v, &mut ints, &mut bools, t, x, &mut update)?;").unwrap();
+    writeln!(out, "        if update.terminate {{ settled = true; break; }}").unwrap();
+    writeln!(out, "        if !reinit && !pre_differs(&mut v, &mut ints, &mut bools) {{").unwrap();
     writeln!(out, "            let mut active = false;").unwrap();
     for sample in &model.samples {
         let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
         let (a, c) = (names.vrs[sample.active], names.vrs[sample.count]);
         writeln!(out, "            if bools[{a}] {{ active = true; let (start, interval) = ({start}, {interval});").unwrap();
-        writeln!(
-            out,
-            "              v[{c}] = (v[{c}] + 1.0).max(((t - start) / interval).floor() + 1.0);"
-        )
-        .unwrap();
+        writeln!(out, "              v[{c}] = (v[{c}] + 1.0).max(((t - start) / interval).floor() + 1.0);").unwrap();
         writeln!(out, "              while start + v[{c}] * interval <= t + tolerance {{ v[{c}] += 1.0; }} }}").unwrap();
     }
     writeln!(out, "            if !active {{ settled = true; break; }}").unwrap();
@@ -423,17 +278,9 @@ pub(super) fn methods(sorted: &SortedModel, names: &Names, n_reals: usize) -> St
     writeln!(out, "    fn initial_update(&self, s: &mut Store, t: f64, x: &mut [f64]) -> Result<(), String> {{ events(s, t, x, true).map(|_| ()) }}").unwrap();
     writeln!(out, "    fn event_update(&self, s: &mut Store, t: f64, x: &mut [f64]) -> Result<EventUpdate, String> {{ events(s, t, x, false) }}").unwrap();
     if !model.indicators.is_empty() {
-        writeln!(
-            out,
-            "    fn event_indicators(&self, s: &Store, t: f64, x: &[f64], z: &mut [f64]) {{"
-        )
-        .unwrap();
+        writeln!(out, "    fn event_indicators(&self, s: &Store, t: f64, x: &[f64], z: &mut [f64]) {{").unwrap();
         writeln!(out, "        let mut v = [0.0f64; {n_reals}]; v.copy_from_slice(&s.reals); let (ints, bools) = (&s.integers, &s.booleans);").unwrap();
-        writeln!(
-            out,
-            "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}"
-        )
-        .unwrap();
+        writeln!(out, "        for (k, &i) in STATE_VRS.iter().enumerate() {{ v[i] = x[k]; }}").unwrap();
         writeln!(out, "        evaluate(&mut v, ints, bools, t);").unwrap();
         for (k, indicator) in model.indicators.iter().enumerate() {
             writeln!(out, "        z[{k}] = {};", rust(&indicator.z, &var)).unwrap();
@@ -441,16 +288,8 @@ pub(super) fn methods(sorted: &SortedModel, names: &Names, n_reals: usize) -> St
         writeln!(out, "    }}").unwrap();
     }
     if !model.samples.is_empty() {
-        writeln!(
-            out,
-            "    fn next_time_event(&self, s: &Store, t: f64) -> Option<f64> {{"
-        )
-        .unwrap();
-        writeln!(
-            out,
-            "        let (v, ints, bools) = (&s.reals, &s.integers, &s.booleans);"
-        )
-        .unwrap();
+        writeln!(out, "    fn next_time_event(&self, s: &Store, t: f64) -> Option<f64> {{").unwrap();
+        writeln!(out, "        let (v, ints, bools) = (&s.reals, &s.integers, &s.booleans);").unwrap();
         writeln!(out, "        let mut next = f64::INFINITY;").unwrap();
         for sample in &model.samples {
             let (start, interval) = (rust(&sample.start, &var), rust(&sample.interval, &var));
@@ -461,3 +300,4 @@ pub(super) fn methods(sorted: &SortedModel, names: &Names, n_reals: usize) -> St
     }
     out
 }
+

@@ -56,61 +56,29 @@ fn not(a: Expr) -> Expr {
 impl Run {
     /// `e` with each assigned variable replaced by its current value.
     fn now(&self, e: &Expr) -> Expr {
-        e.substitute(&|i| {
-            self.current
-                .get(&i)
-                .cloned()
-                .or_else(|| self.initial.as_ref().and_then(|m| m.get(&i).cloned()))
-        })
+        e.substitute(&|i| self.current.get(&i).cloned().or_else(|| self.initial.as_ref().and_then(|m| m.get(&i).cloned())))
     }
 
     /// The guard `g` with the loops' activity.
     fn reached(&self, g: &Expr) -> Expr {
-        self.active
-            .iter()
-            .fold(g.clone(), |acc, a| and(acc, a.clone()))
+        self.active.iter().fold(g.clone(), |acc, a| and(acc, a.clone()))
     }
 }
 
 impl<'a> Flattener<'a> {
     /// The equations of one algorithm section written in `scope`, instance `prefix`.
-    pub(super) fn algorithm(
-        &mut self,
-        algorithm: &'a ast::Algorithm,
-        prefix: &str,
-        scope: &Scoped<'a>,
-        out: &mut Vec<Equation>,
-    ) -> Result<(), Diagnostic> {
+    pub(super) fn algorithm(&mut self, algorithm: &'a ast::Algorithm, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         let outer = self.written_in.replace(scope.clone());
-        let result = self.with_events(false, |this| {
-            this.algorithm_in_scope(algorithm, prefix, scope, out)
-        });
+        let result = self.with_events(false, |this| this.algorithm_in_scope(algorithm, prefix, scope, out));
         self.written_in = outer;
         result
     }
 
-    fn algorithm_in_scope(
-        &mut self,
-        algorithm: &'a ast::Algorithm,
-        prefix: &str,
-        scope: &Scoped<'a>,
-        out: &mut Vec<Equation>,
-    ) -> Result<(), Diagnostic> {
+    fn algorithm_in_scope(&mut self, algorithm: &'a ast::Algorithm, prefix: &str, scope: &Scoped<'a>, out: &mut Vec<Equation>) -> Result<(), Diagnostic> {
         // A first run finds the assigned variables; the second starts them from their start or
         // pre values.
-        let mut first = Run {
-            current: HashMap::new(),
-            initial: None,
-            active: Vec::new(),
-            assertions: Vec::new(),
-        };
-        self.statements(
-            &algorithm.statements,
-            &Expr::Const(1.0),
-            prefix,
-            scope,
-            &mut first,
-        )?;
+        let mut first = Run { current: HashMap::new(), initial: None, active: Vec::new(), assertions: Vec::new() };
+        self.statements(&algorithm.statements, &Expr::Const(1.0), prefix, scope, &mut first)?;
         let assigned: BTreeSet<usize> = first.current.keys().copied().collect();
         let mut initial = HashMap::new();
         for &v in &assigned {
@@ -122,25 +90,10 @@ impl<'a> Flattener<'a> {
             };
             initial.insert(v, start);
         }
-        let mut run = Run {
-            current: HashMap::new(),
-            initial: Some(initial.clone()),
-            active: Vec::new(),
-            assertions: Vec::new(),
-        };
-        self.statements(
-            &algorithm.statements,
-            &Expr::Const(1.0),
-            prefix,
-            scope,
-            &mut run,
-        )?;
+        let mut run = Run { current: HashMap::new(), initial: Some(initial.clone()), active: Vec::new(), assertions: Vec::new() };
+        self.statements(&algorithm.statements, &Expr::Const(1.0), prefix, scope, &mut run)?;
         for &v in &assigned {
-            let value = run
-                .current
-                .get(&v)
-                .cloned()
-                .unwrap_or_else(|| initial[&v].clone());
+            let value = run.current.get(&v).cloned().unwrap_or_else(|| initial[&v].clone());
             let ty = self.ty_of(v);
             out.push(self.simple_equation((Expr::Var(v), ty), (value, ty), algorithm.span)?);
         }
@@ -150,24 +103,11 @@ impl<'a> Flattener<'a> {
 
     /// A for-loop's body once per value of its indices, the first outermost; a `break` leaves
     /// the whole loop.
-    fn for_statement(
-        &mut self,
-        indices: &'a [ast::ForIndex],
-        body: &'a [ast::Statement],
-        guard: &Expr,
-        prefix: &str,
-        scope: &Scoped<'a>,
-        run: &mut Run,
-    ) -> Result<(), Diagnostic> {
+    fn for_statement(&mut self, indices: &'a [ast::ForIndex], body: &'a [ast::Statement], guard: &Expr, prefix: &str, scope: &Scoped<'a>, run: &mut Run) -> Result<(), Diagnostic> {
         let Some((first, rest)) = indices.split_first() else {
             return self.statements(body, guard, prefix, scope, run);
         };
-        let (values, ty) = self.loop_values(
-            first,
-            super::arrays::Body::Statements(body),
-            &Names::Instance(prefix),
-            scope,
-        )?;
+        let (values, ty) = self.loop_values(first, super::arrays::Body::Statements(body), &Names::Instance(prefix), scope)?;
         for v in values {
             self.for_scope.push((first.index.text.clone(), v, ty));
             let result = self.for_statement(rest, body, guard, prefix, scope, run);
@@ -177,27 +117,11 @@ impl<'a> Flattener<'a> {
         Ok(())
     }
 
-    fn statements(
-        &mut self,
-        statements: &'a [ast::Statement],
-        guard: &Expr,
-        prefix: &str,
-        scope: &Scoped<'a>,
-        run: &mut Run,
-    ) -> Result<(), Diagnostic> {
-        statements
-            .iter()
-            .try_for_each(|s| self.statement_in_model(s, guard, prefix, scope, run))
+    fn statements(&mut self, statements: &'a [ast::Statement], guard: &Expr, prefix: &str, scope: &Scoped<'a>, run: &mut Run) -> Result<(), Diagnostic> {
+        statements.iter().try_for_each(|s| self.statement_in_model(s, guard, prefix, scope, run))
     }
 
-    fn statement_in_model(
-        &mut self,
-        s: &'a ast::Statement,
-        guard: &Expr,
-        prefix: &str,
-        scope: &Scoped<'a>,
-        run: &mut Run,
-    ) -> Result<(), Diagnostic> {
+    fn statement_in_model(&mut self, s: &'a ast::Statement, guard: &Expr, prefix: &str, scope: &Scoped<'a>, run: &mut Run) -> Result<(), Diagnostic> {
         let names = Names::Instance(prefix);
         match s {
             ast::Statement::Assign { target, value, span } => {

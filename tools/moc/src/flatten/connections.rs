@@ -37,31 +37,15 @@ impl<'a> Flattener<'a> {
             return vec![(String::new(), i)];
         }
         let inner = format!("{path}.");
-        let mut out: Vec<(String, usize)> = self
-            .index
-            .iter()
-            .filter_map(|(name, &i)| name.strip_prefix(&inner).map(|r| (r.to_owned(), i)))
-            .collect();
+        let mut out: Vec<(String, usize)> = self.index.iter().filter_map(|(name, &i)| name.strip_prefix(&inner).map(|r| (r.to_owned(), i))).collect();
         out.sort();
         out
     }
 
     /// A component of a connector class, `name`: registered, and checked (section 9.3).
-    pub(super) fn connector_component(
-        &mut self,
-        decl: &ast::ComponentDecl,
-        name: &str,
-    ) -> Result<(), Diagnostic> {
-        if let Some(v) = decl
-            .prefixes
-            .variability
-            .filter(|v| matches!(v, ast::Variability::Constant | ast::Variability::Parameter))
-        {
-            let word = if v == ast::Variability::Constant {
-                "constant"
-            } else {
-                "parameter"
-            };
+    pub(super) fn connector_component(&mut self, decl: &ast::ComponentDecl, name: &str) -> Result<(), Diagnostic> {
+        if let Some(v) = decl.prefixes.variability.filter(|v| matches!(v, ast::Variability::Constant | ast::Variability::Parameter)) {
+            let word = if v == ast::Variability::Constant { "constant" } else { "parameter" };
             return Err(err(format!("the connector `{}` is declared {word}: a connector component cannot be (Modelica specification, section 9.3)", decl.name.text), decl.name.span));
         }
         self.connectors.insert(name.to_owned());
@@ -72,18 +56,8 @@ impl<'a> Flattener<'a> {
     /// parameters, constants and causal variables.
     fn balanced(&self, path: &str, name: &Name) -> Result<(), Diagnostic> {
         let vars = self.connector_variables(path);
-        let flows = vars
-            .iter()
-            .filter(|(_, i)| self.flow_variables.contains(i))
-            .count();
-        let potentials = vars
-            .iter()
-            .filter(|(_, i)| {
-                !self.flow_variables.contains(i)
-                    && !self.variables[*i].is_parameter()
-                    && !self.declared_causality.contains_key(i)
-            })
-            .count();
+        let flows = vars.iter().filter(|(_, i)| self.flow_variables.contains(i)).count();
+        let potentials = vars.iter().filter(|(_, i)| !self.flow_variables.contains(i) && !self.variables[*i].is_parameter() && !self.declared_causality.contains_key(i)).count();
         if flows > 0 && flows != potentials {
             return Err(err(format!("`{name}` has {potentials} potential and {flows} flow variables: a connector with flow variables has as many potential ones (Modelica specification, section 9.3.1)"), name.span));
         }
@@ -94,16 +68,7 @@ impl<'a> Flattener<'a> {
     /// outside; else it is a connector of a component, inside. More than one component before
     /// the connector is not a form `connect` takes (section 9.1).
     fn inside(&self, name: &Name, prefix: &str) -> Result<bool, Diagnostic> {
-        let part = |k: usize| {
-            format!(
-                "{prefix}{}",
-                name.parts[..k]
-                    .iter()
-                    .map(|p| p.text.as_str())
-                    .collect::<Vec<_>>()
-                    .join(".")
-            )
-        };
+        let part = |k: usize| format!("{prefix}{}", name.parts[..k].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join("."));
         if self.connectors.contains(&part(1)) {
             return Ok(false);
         }
@@ -115,27 +80,11 @@ impl<'a> Flattener<'a> {
 
     /// `connect(a, b)` of references that may have subscripts or be arrays of connectors: one
     /// connection per pair of the connectors they select (section 9.1).
-    pub(super) fn connect_references(
-        &mut self,
-        a: &'a ast::ComponentRef,
-        b: &'a ast::ComponentRef,
-        span: ast::Span,
-        prefix: &str,
-        scope: &Scoped<'a>,
-    ) -> Result<(), Diagnostic> {
+    pub(super) fn connect_references(&mut self, a: &'a ast::ComponentRef, b: &'a ast::ComponentRef, span: ast::Span, prefix: &str, scope: &Scoped<'a>) -> Result<(), Diagnostic> {
         // A connection to a conditional component that is not there is not there either
         // (section 4.4.5).
         for r in [a, b] {
-            if (1..=r.name.parts.len()).any(|k| {
-                self.removed.contains(&format!(
-                    "{prefix}{}",
-                    r.name.parts[..k]
-                        .iter()
-                        .map(|p| p.text.as_str())
-                        .collect::<Vec<_>>()
-                        .join(".")
-                ))
-            }) {
+            if (1..=r.name.parts.len()).any(|k| self.removed.contains(&format!("{prefix}{}", r.name.parts[..k].iter().map(|p| p.text.as_str()).collect::<Vec<_>>().join(".")))) {
                 return Ok(());
             }
         }
@@ -143,10 +92,7 @@ impl<'a> Flattener<'a> {
         // Expandable connectors: two are joined once all their elements are known; an element
         // that a connection names is added (expandable.rs).
         let (fa, fb) = (format!("{prefix}{}", a.name), format!("{prefix}{}", b.name));
-        match (
-            self.expandables.contains(&fa),
-            self.expandables.contains(&fb),
-        ) {
+        match (self.expandables.contains(&fa), self.expandables.contains(&fb)) {
             (true, true) => {
                 if !self.joined.contains(&(fa.clone(), fb.clone())) {
                     self.expandable_links.push((fa, fb, span));
@@ -166,13 +112,7 @@ impl<'a> Flattener<'a> {
         }
         // Each selected connector as a name relative to the instance (`m[2].flange`).
         let relative = |path: &str, r: &ast::ComponentRef| Name {
-            parts: path[prefix.len()..]
-                .split('.')
-                .map(|p| ast::Ident {
-                    text: p.to_owned(),
-                    span: r.span,
-                })
-                .collect(),
+            parts: path[prefix.len()..].split('.').map(|p| ast::Ident { text: p.to_owned(), span: r.span }).collect(),
             span: r.span,
         };
         for (x, y) in pa.iter().zip(&pb) {
@@ -183,25 +123,14 @@ impl<'a> Flattener<'a> {
 
     /// The element of an expandable connector that `connect(a, b)` names, added if it is not
     /// there yet (expandable.rs).
-    pub(super) fn augment_from(
-        &mut self,
-        a: &'a ast::ComponentRef,
-        b: &'a ast::ComponentRef,
-        span: ast::Span,
-        prefix: &str,
-        scope: &Scoped<'a>,
-    ) -> Result<(), Diagnostic> {
+    pub(super) fn augment_from(&mut self, a: &'a ast::ComponentRef, b: &'a ast::ComponentRef, span: ast::Span, prefix: &str, scope: &Scoped<'a>) -> Result<(), Diagnostic> {
         let names = Names::Instance(prefix);
         for (this, other) in [(a, b), (b, a)] {
             let full = format!("{prefix}{}", this.name);
-            if self.expandable_of(&full).is_none()
-                || self.connectors.contains(&full)
-                || self.index.contains_key(&full)
-            {
+            if self.expandable_of(&full).is_none() || self.connectors.contains(&full) || self.index.contains_key(&full) {
                 continue;
             }
-            let (po, so) =
-                self.selected_paths(&other.name, &other.subscripts, other.span, &names, scope)?;
+            let (po, so) = self.selected_paths(&other.name, &other.subscripts, other.span, &names, scope)?;
             if this.has_subscripts() {
                 // `bus.x[2]`: the element is an array with (at least) that element.
                 let last = this.subscripts.len() - 1;
@@ -211,10 +140,7 @@ impl<'a> Flattener<'a> {
                 let mut indices = Vec::new();
                 for s in &this.subscripts[last] {
                     let ast::Subscript::Expr(e) = s else {
-                        return Err(Diagnostic::unsupported(
-                            "an element of an expandable connector added with `:`",
-                            this.span,
-                        ));
+                        return Err(Diagnostic::unsupported("an element of an expandable connector added with `:`", this.span));
                     };
                     let (i, t) = self.compile_time_number(e, &names, scope)?;
                     if t != Ty::Integer || i < 1.0 {
@@ -222,19 +148,10 @@ impl<'a> Flattener<'a> {
                     }
                     indices.push(i as usize);
                 }
-                let element = format!(
-                    "{full}[{}]",
-                    indices
-                        .iter()
-                        .map(|i| i.to_string())
-                        .collect::<Vec<_>>()
-                        .join(",")
-                );
+                let element = format!("{full}[{}]", indices.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(","));
                 self.augment(&element, &po[0], span)?;
                 let dims = match self.arrays.get(&full) {
-                    Some(d) if d.len() == indices.len() => {
-                        d.iter().zip(&indices).map(|(a, b)| *a.max(b)).collect()
-                    }
+                    Some(d) if d.len() == indices.len() => d.iter().zip(&indices).map(|(a, b)| *a.max(b)).collect(),
                     _ => indices,
                 };
                 self.arrays.insert(full, dims);
@@ -250,12 +167,7 @@ impl<'a> Flattener<'a> {
             }
             // An element added only from inputs has no value (section 9.1.3): checked once all
             // connections are known.
-            if po.iter().all(|p| {
-                self.connector_variables(p)
-                    .iter()
-                    .all(|(_, i)| self.declared_causality.get(i) == Some(&ast::Causality::Input))
-            }) && other.name.parts.len() > 1
-            {
+            if po.iter().all(|p| self.connector_variables(p).iter().all(|(_, i)| self.declared_causality.get(i) == Some(&ast::Causality::Input))) && other.name.parts.len() > 1 {
                 self.needs_source.push((full.clone(), span));
             }
         }
@@ -263,46 +175,23 @@ impl<'a> Flattener<'a> {
     }
 
     /// `connect(a, b)` written in an instance under `prefix`: checked, and kept for the sets.
-    pub(super) fn connect(
-        &mut self,
-        a: &Name,
-        b: &Name,
-        span: ast::Span,
-        prefix: &str,
-    ) -> Result<(), Diagnostic> {
+    pub(super) fn connect(&mut self, a: &Name, b: &Name, span: ast::Span, prefix: &str) -> Result<(), Diagnostic> {
         let paths = [format!("{prefix}{a}"), format!("{prefix}{b}")];
         for (name, path) in [a, b].into_iter().zip(&paths) {
             if !self.connectors.contains(path) {
-                let known =
-                    self.index.contains_key(path) || !self.connector_variables(path).is_empty();
-                let why = if known {
-                    "is not a connector"
-                } else {
-                    "is not a component"
-                };
+                let known = self.index.contains_key(path) || !self.connector_variables(path).is_empty();
+                let why = if known { "is not a connector" } else { "is not a component" };
                 return Err(err(format!("`{name}` {why}: connect() joins two connectors (Modelica specification, section 9.1)"), name.span));
             }
         }
         if paths[0] == paths[1] {
-            return Err(err(
-                format!("connect({a}, {b}) joins a connector to itself"),
-                span,
-            ));
+            return Err(err(format!("connect({a}, {b}) joins a connector to itself"), span));
         }
         let (inside_a, inside_b) = (self.inside(a, prefix)?, self.inside(b, prefix)?);
         self.balanced(&paths[0], a)?;
         self.balanced(&paths[1], b)?;
-        let (va, vb) = (
-            self.connector_variables(&paths[0]),
-            self.connector_variables(&paths[1]),
-        );
-        let shown = |r: &str, n: &Name| {
-            if r.is_empty() {
-                n.to_string()
-            } else {
-                format!("{n}.{r}")
-            }
-        };
+        let (va, vb) = (self.connector_variables(&paths[0]), self.connector_variables(&paths[1]));
+        let shown = |r: &str, n: &Name| if r.is_empty() { n.to_string() } else { format!("{n}.{r}") };
         for (r, i) in &va {
             let Some((_, j)) = vb.iter().find(|(s, _)| s == r) else {
                 return Err(err(format!("connect({a}, {b}): `{}` has no counterpart in `{b}`: connected connectors have the same variables (Modelica specification, section 9.3)", shown(r, a)), span));
@@ -313,37 +202,20 @@ impl<'a> Flattener<'a> {
             }
             if x.is_parameter() || y.is_parameter() {
                 // Constants and parameters are not connected, but must agree (section 9.3).
-                let (p, q) = (
-                    self.parameter_value(&Expr::Var(*i)),
-                    self.parameter_value(&Expr::Var(*j)),
-                );
+                let (p, q) = (self.parameter_value(&Expr::Var(*i)), self.parameter_value(&Expr::Var(*j)));
                 if x.variability != y.variability || p.is_none() || p != q {
                     return Err(err(format!("connect({a}, {b}): `{}` and `{}` are constants or parameters that differ (in variability or value) (Modelica specification, section 9.3)", shown(r, a), shown(r, b)), span));
                 }
                 continue;
             }
-            let (ci, cj) = (
-                self.declared_causality.get(i),
-                self.declared_causality.get(j),
-            );
+            let (ci, cj) = (self.declared_causality.get(i), self.declared_causality.get(j));
             // An element of an expandable connector takes the causality of what it connects.
-            if ci.is_some() != cj.is_some()
-                && !self.augmented.contains(i)
-                && !self.augmented.contains(j)
-            {
-                let (causal, other) = if ci.is_some() {
-                    (shown(r, a), shown(r, b))
-                } else {
-                    (shown(r, b), shown(r, a))
-                };
+            if ci.is_some() != cj.is_some() && !self.augmented.contains(i) && !self.augmented.contains(j) {
+                let (causal, other) = if ci.is_some() { (shown(r, a), shown(r, b)) } else { (shown(r, b), shown(r, a)) };
                 return Err(err(format!("connect({a}, {b}): `{causal}` is an input or output and `{other}` is neither (Modelica specification, section 9.3)"), span));
             }
             if self.flow_variables.contains(i) != self.flow_variables.contains(j) {
-                let (flow, other) = if self.flow_variables.contains(i) {
-                    (shown(r, a), shown(r, b))
-                } else {
-                    (shown(r, b), shown(r, a))
-                };
+                let (flow, other) = if self.flow_variables.contains(i) { (shown(r, a), shown(r, b)) } else { (shown(r, b), shown(r, a)) };
                 return Err(err(format!("connect({a}, {b}): `{flow}` is a flow variable and `{other}` is not (Modelica specification, section 9.3)"), span));
             }
         }
@@ -351,8 +223,7 @@ impl<'a> Flattener<'a> {
             return Err(err(format!("connect({a}, {b}): `{}` has no counterpart in `{a}`: connected connectors have the same variables (Modelica specification, section 9.3)", shown(r, b)), span));
         }
         let [pa, pb] = paths;
-        self.connections
-            .push(((pa, inside_a), (pb, inside_b), span));
+        self.connections.push(((pa, inside_a), (pb, inside_b), span));
         Ok(())
     }
 
@@ -396,39 +267,17 @@ impl<'a> Flattener<'a> {
             sets[s].push(k);
         }
         // Every connector is balanced, connected or not.
-        let mut outer: Vec<&String> = self
-            .connectors
-            .iter()
-            .filter(|p| {
-                !self
-                    .connectors
-                    .iter()
-                    .any(|q| p.starts_with(&format!("{q}.")))
-            })
-            .collect();
+        let mut outer: Vec<&String> = self.connectors.iter().filter(|p| !self.connectors.iter().any(|q| p.starts_with(&format!("{q}.")))).collect();
         outer.sort();
         for path in outer {
-            let at = self
-                .connector_variables(path)
-                .first()
-                .map(|&(_, i)| self.variables[i].origin)
-                .unwrap_or_default();
-            let name = Name {
-                parts: vec![ast::Ident {
-                    text: path.clone(),
-                    span: super::span_of(at),
-                }],
-                span: super::span_of(at),
-            };
+            let at = self.connector_variables(path).first().map(|&(_, i)| self.variables[i].origin).unwrap_or_default();
+            let name = Name { parts: vec![ast::Ident { text: path.clone(), span: super::span_of(at) }], span: super::span_of(at) };
             self.balanced(path, &name)?;
         }
         let mut out = Vec::new();
         for set in &sets {
             let span = first_span[set[0]];
-            let members: Vec<(Vec<(String, usize)>, bool)> = set
-                .iter()
-                .map(|&k| (self.connector_variables(&elements[k].0), elements[k].1))
-                .collect();
+            let members: Vec<(Vec<(String, usize)>, bool)> = set.iter().map(|&k| (self.connector_variables(&elements[k].0), elements[k].1)).collect();
             for (n, (relative, first)) in members[0].0.iter().enumerate() {
                 if self.variables[*first].is_parameter() {
                     continue; // constants and parameters of connectors are not connected
@@ -437,44 +286,24 @@ impl<'a> Flattener<'a> {
                 let sources: Vec<usize> = members
                     .iter()
                     .map(|(vars, inside)| (vars[n].1, *inside))
-                    .filter(|&(i, inside)| {
-                        !self.augmented.contains(&i)
-                            && matches!(
-                                (self.declared_causality.get(&i), inside),
-                                (Some(ast::Causality::Output), true)
-                                    | (Some(ast::Causality::Input), false)
-                            )
-                    })
+                    .filter(|&(i, inside)| !self.augmented.contains(&i) && matches!((self.declared_causality.get(&i), inside), (Some(ast::Causality::Output), true) | (Some(ast::Causality::Input), false)))
                     .map(|(i, _)| i)
                     .collect();
                 if sources.len() > 1 {
-                    let names: Vec<&str> = sources
-                        .iter()
-                        .map(|&i| self.variables[i].name.as_str())
-                        .collect();
+                    let names: Vec<&str> = sources.iter().map(|&i| self.variables[i].name.as_str()).collect();
                     return Err(err(format!("one connection set has {} signal sources, {}: a set has at most one (an inside output or an outside input) (Modelica specification, section 9.3)", sources.len(), names.join(" and ")), span));
                 }
                 if self.flow_variables.contains(first) {
-                    let sum = members
-                        .iter()
-                        .fold(Expr::Const(0.0), |acc, (vars, inside)| {
-                            let term = Expr::Var(vars[n].1);
-                            if *inside {
-                                Expr::add(acc, term)
-                            } else {
-                                Expr::sub(acc, term)
-                            }
-                        });
+                    let sum = members.iter().fold(Expr::Const(0.0), |acc, (vars, inside)| {
+                        let term = Expr::Var(vars[n].1);
+                        if *inside { Expr::add(acc, term) } else { Expr::sub(acc, term) }
+                    });
                     out.push(Equation::residual(sum, origin(span)));
                 } else {
                     for (vars, _) in &members[1..] {
                         debug_assert_eq!(&vars[n].0, relative);
                         let ty = Ty::of(self.variables[*first].ty);
-                        out.push(self.simple_equation(
-                            (Expr::Var(*first), ty),
-                            (Expr::Var(vars[n].1), ty),
-                            span,
-                        )?);
+                        out.push(self.simple_equation((Expr::Var(*first), ty), (Expr::Var(vars[n].1), ty), span)?);
                     }
                 }
             }
@@ -486,12 +315,7 @@ impl<'a> Flattener<'a> {
             .connectors
             .iter()
             .filter(|p| !number.contains_key(&((*p).clone(), true)))
-            .filter(|p| {
-                !self
-                    .connectors
-                    .iter()
-                    .any(|q| p.starts_with(&format!("{q}.")))
-            })
+            .filter(|p| !self.connectors.iter().any(|q| p.starts_with(&format!("{q}."))))
             .collect();
         unconnected.sort();
         for path in unconnected {

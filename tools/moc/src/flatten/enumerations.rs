@@ -20,20 +20,11 @@ impl<'a> Flattener<'a> {
 
     /// The index of the enumeration type `class`, registered at its first use.
     fn enumeration_index(&mut self, class: &'a ClassDef) -> Option<usize> {
-        let ClassBody::Enumeration { literals, .. } = &class.body else {
-            return None;
-        };
-        if let Some(k) = self
-            .enumerations
-            .iter()
-            .position(|(c, _)| std::ptr::eq(*c, class))
-        {
+        let ClassBody::Enumeration { literals, .. } = &class.body else { return None };
+        if let Some(k) = self.enumerations.iter().position(|(c, _)| std::ptr::eq(*c, class)) {
             return Some(k);
         }
-        self.enumerations.push((
-            class,
-            literals.iter().map(|(l, _)| l.text.clone()).collect(),
-        ));
+        self.enumerations.push((class, literals.iter().map(|(l, _)| l.text.clone()).collect()));
         Some(self.enumerations.len() - 1)
     }
 
@@ -52,24 +43,14 @@ impl<'a> Flattener<'a> {
     }
 
     /// `E.literal`: its position and type.
-    pub(super) fn enumeration_literal(
-        &mut self,
-        name: &Name,
-        scope: &Scoped<'a>,
-    ) -> Option<(Expr, Ty)> {
+    pub(super) fn enumeration_literal(&mut self, name: &Name, scope: &Scoped<'a>) -> Option<(Expr, Ty)> {
         let (last, path) = name.parts.split_last()?;
         if path.is_empty() {
             return None;
         }
-        let type_name = Name {
-            parts: path.to_vec(),
-            span: name.span,
-        };
+        let type_name = Name { parts: path.to_vec(), span: name.span };
         let k = self.enumeration_type(&type_name, scope)?;
-        let position = self.enumerations[k]
-            .1
-            .iter()
-            .position(|l| *l == last.text)?;
+        let position = self.enumerations[k].1.iter().position(|l| *l == last.text)?;
         Some((Expr::Const((position + 1) as f64), Ty::Enumeration(k)))
     }
 
@@ -80,11 +61,6 @@ impl<'a> Flattener<'a> {
             return Some((vec![0.0, 1.0], Ty::Boolean));
         }
         let k = self.enumeration_type(name, scope)?;
-        Some((
-            (1..=self.enumerations[k].1.len())
-                .map(|p| p as f64)
-                .collect(),
-            Ty::Enumeration(k),
-        ))
+        Some(((1..=self.enumerations[k].1.len()).map(|p| p as f64).collect(), Ty::Enumeration(k)))
     }
 }

@@ -27,13 +27,9 @@ pub(super) fn constant_value(e: &Expr, functions: &[Function]) -> Option<f64> {
     (!failed.get() && value.is_finite()).then_some(value)
 }
 
+
 /// Runs function `f` on `args`: its output, or `None` when a statement cannot be run.
-fn run(
-    f: &Function,
-    args: &[f64],
-    functions: &[Function],
-    budget: &std::cell::Cell<usize>,
-) -> Option<f64> {
+fn run(f: &Function, args: &[f64], functions: &[Function], budget: &std::cell::Cell<usize>) -> Option<f64> {
     let n = f.inputs.len();
     if args.len() != n {
         return None;
@@ -58,43 +54,24 @@ enum Flow {
     Return,
 }
 
-fn block(
-    body: &[Statement],
-    locals: &mut Vec<f64>,
-    functions: &[Function],
-    budget: &std::cell::Cell<usize>,
-) -> Option<Flow> {
+fn block(body: &[Statement], locals: &mut Vec<f64>, functions: &[Function], budget: &std::cell::Cell<usize>) -> Option<Flow> {
     for s in body {
         let left = budget.get().checked_sub(1)?;
         budget.set(left);
-        let eval = |e: &Expr, locals: &[f64]| {
-            e.eval(&|k| locals[k], 0.0, &|g, a| {
-                run(&functions[g], a, functions, budget).unwrap_or(f64::NAN)
-            })
-        };
+        let eval = |e: &Expr, locals: &[f64]| e.eval(&|k| locals[k], 0.0, &|g, a| run(&functions[g], a, functions, budget).unwrap_or(f64::NAN));
         match s {
             Statement::Assign(i, e) => {
                 let value = eval(e, locals);
                 *locals.get_mut(*i)? = value;
             }
             Statement::If(branches, otherwise) => {
-                let chosen = branches
-                    .iter()
-                    .find(|(c, _)| eval(c, locals) != 0.0)
-                    .map(|(_, b)| b)
-                    .unwrap_or(otherwise);
+                let chosen = branches.iter().find(|(c, _)| eval(c, locals) != 0.0).map(|(_, b)| b).unwrap_or(otherwise);
                 match block(chosen, locals, functions, budget)? {
                     Flow::Next => {}
                     other => return Some(other),
                 }
             }
-            Statement::For {
-                index,
-                from,
-                step,
-                to,
-                body,
-            } => {
+            Statement::For { index, from, step, to, body } => {
                 let (from, step, to) = (eval(from, locals), eval(step, locals), eval(to, locals));
                 if step == 0.0 || !from.is_finite() || !step.is_finite() || !to.is_finite() {
                     return None;

@@ -22,12 +22,7 @@ impl<'a> Flattener<'a> {
 
     /// Adds the element `element` (a full name) to its expandable connector, with the
     /// variables of the connector or signal `like` (a full name), unless it is there already.
-    pub(super) fn augment(
-        &mut self,
-        element: &str,
-        like: &str,
-        span: ast::Span,
-    ) -> Result<(), Diagnostic> {
+    pub(super) fn augment(&mut self, element: &str, like: &str, span: ast::Span) -> Result<(), Diagnostic> {
         if self.connectors.contains(element) {
             return Ok(());
         }
@@ -36,19 +31,9 @@ impl<'a> Flattener<'a> {
             return Err(err(format!("connect() adds `{element}` to an expandable connector with the variables of `{like}`, which has none"), span));
         }
         for (relative, i) in template {
-            let name = if relative.is_empty() {
-                element.to_owned()
-            } else {
-                format!("{element}.{relative}")
-            };
+            let name = if relative.is_empty() { element.to_owned() } else { format!("{element}.{relative}") };
             let model = &self.variables[i];
-            let mut v = Variable::new(
-                name.clone(),
-                model.ty,
-                model.variability,
-                crate::flat::Causality::Local,
-                origin(span),
-            );
+            let mut v = Variable::new(name.clone(), model.ty, model.variability, crate::flat::Causality::Local, origin(span));
             v.unit = model.unit.clone();
             v.quantity = model.quantity.clone();
             let k = self.variables.len();
@@ -72,13 +57,7 @@ impl<'a> Flattener<'a> {
     /// Every element added from inputs is connected to something that gives it a value.
     pub(super) fn check_sources(&self) -> Result<(), Diagnostic> {
         for (element, span) in &self.needs_source {
-            let uses = self
-                .connections
-                .iter()
-                .filter(|(a, b, _)| {
-                    a.0.starts_with(element.as_str()) || b.0.starts_with(element.as_str())
-                })
-                .count();
+            let uses = self.connections.iter().filter(|(a, b, _)| a.0.starts_with(element.as_str()) || b.0.starts_with(element.as_str())).count();
             if uses < 2 {
                 return Err(err(format!("`{element}` is added to its expandable connector by an input only: nothing gives it a value (Modelica specification, section 9.1.3)"), *span));
             }
@@ -91,11 +70,7 @@ impl<'a> Flattener<'a> {
         let inner = format!("{path}.");
         self.connectors
             .iter()
-            .filter_map(|c| {
-                c.strip_prefix(&inner)
-                    .filter(|rest| !rest.contains('.'))
-                    .map(|rest| (rest.to_owned(), c.clone()))
-            })
+            .filter_map(|c| c.strip_prefix(&inner).filter(|rest| !rest.contains('.')).map(|rest| (rest.to_owned(), c.clone())))
             .collect()
     }
 
@@ -137,23 +112,12 @@ impl<'a> Flattener<'a> {
                     if element != *model {
                         self.augment(&element, model, span)?;
                         // An element of an array: the array's dimensions too.
-                        if let (Some((base, _)), Some((model_base, _))) =
-                            (element.split_once('['), model.split_once('['))
-                        {
+                        if let (Some((base, _)), Some((model_base, _))) = (element.split_once('['), model.split_once('[')) {
                             if let Some(dims) = self.arrays.get(model_base).cloned() {
                                 self.arrays.insert(base.to_owned(), dims);
                             }
                         }
-                        let name_of = |path: &str| Name {
-                            parts: path
-                                .split('.')
-                                .map(|p| Ident {
-                                    text: p.to_owned(),
-                                    span,
-                                })
-                                .collect(),
-                            span,
-                        };
+                        let name_of = |path: &str| Name { parts: path.split('.').map(|p| Ident { text: p.to_owned(), span }).collect(), span };
                         self.connect(&name_of(model), &name_of(&element), span, "")?;
                     }
                 }

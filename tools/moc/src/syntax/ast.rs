@@ -112,11 +112,7 @@ impl ComponentRef {
     /// The reference `name` without subscripts.
     pub fn plain(name: Name) -> ComponentRef {
         let span = name.span;
-        ComponentRef {
-            subscripts: vec![Vec::new(); name.parts.len()],
-            name,
-            span,
-        }
+        ComponentRef { subscripts: vec![Vec::new(); name.parts.len()], name, span }
     }
 
     pub fn has_subscripts(&self) -> bool {
@@ -223,9 +219,9 @@ impl ClassDef {
     /// The class annotation (`annotation(...)` in the body, or after a short definition).
     pub fn annotation(&self) -> Option<&Modification> {
         match &self.body {
-            ClassBody::Long { annotation, .. }
-            | ClassBody::Short { annotation, .. }
-            | ClassBody::Enumeration { annotation, .. } => annotation.as_ref(),
+            ClassBody::Long { annotation, .. } | ClassBody::Short { annotation, .. } | ClassBody::Enumeration { annotation, .. } => {
+                annotation.as_ref()
+            }
         }
     }
 }
@@ -641,12 +637,8 @@ impl BinaryOp {
             | BinaryOp::Ge
             | BinaryOp::Eq
             | BinaryOp::Ne => Precedence::Relation,
-            BinaryOp::Add | BinaryOp::Sub | BinaryOp::ElemAdd | BinaryOp::ElemSub => {
-                Precedence::Arithmetic
-            }
-            BinaryOp::Mul | BinaryOp::Div | BinaryOp::ElemMul | BinaryOp::ElemDiv => {
-                Precedence::Term
-            }
+            BinaryOp::Add | BinaryOp::Sub | BinaryOp::ElemAdd | BinaryOp::ElemSub => Precedence::Arithmetic,
+            BinaryOp::Mul | BinaryOp::Div | BinaryOp::ElemMul | BinaryOp::ElemDiv => Precedence::Term,
             BinaryOp::Pow | BinaryOp::ElemPow => Precedence::Factor,
         }
     }
@@ -732,18 +724,8 @@ impl fmt::Display for Expr {
                 write_comprehension(f, body, indices)?;
                 f.write_str("}")
             }
-            ExprKind::Call { function, args, .. }
-                if matches!(
-                    args.as_slice(),
-                    [Expr {
-                        kind: ExprKind::Comprehension { .. },
-                        ..
-                    }]
-                ) =>
-            {
-                let ExprKind::Comprehension { body, indices } = &args[0].kind else {
-                    unreachable!()
-                };
+            ExprKind::Call { function, args, .. } if matches!(args.as_slice(), [Expr { kind: ExprKind::Comprehension { .. }, .. }]) => {
+                let ExprKind::Comprehension { body, indices } = &args[0].kind else { unreachable!() };
                 write!(f, "{function}(")?;
                 write_comprehension(f, body, indices)?;
                 f.write_str(")")
@@ -842,11 +824,7 @@ impl fmt::Display for Expr {
 }
 
 /// `body for i in r, j in s`, the inside of a comprehension or a reduction's argument.
-fn write_comprehension(
-    f: &mut fmt::Formatter<'_>,
-    body: &Expr,
-    indices: &[ForIndex],
-) -> fmt::Result {
+fn write_comprehension(f: &mut fmt::Formatter<'_>, body: &Expr, indices: &[ForIndex]) -> fmt::Result {
     write!(f, "{body} for ")?;
     for (i, index) in indices.iter().enumerate() {
         if i > 0 {

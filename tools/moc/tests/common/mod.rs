@@ -11,9 +11,7 @@ use moc::syntax::SourceFile;
 
 /// A test fixture under tests/fixtures.
 pub fn fixture(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures")
-        .join(path)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(path)
 }
 
 /// Compiles model `model` (the file's default one when `None`) of `file` into an FMU in a
@@ -22,19 +20,14 @@ pub fn fixture(path: &str) -> PathBuf {
 pub fn compile(file: &SourceFile, model: Option<&str>, suite: &str) -> Fmu {
     static NEXT: AtomicUsize = AtomicUsize::new(0);
     let n = NEXT.fetch_add(1, Ordering::Relaxed);
-    let out = fmu_build::target_dir()
-        .join("fmu-tests")
-        .join(suite)
-        .join(n.to_string());
+    let out = fmu_build::target_dir().join("fmu-tests").join(suite).join(n.to_string());
     Fmu::open(moc::build_fmu(file, model, &out).unwrap_or_else(|e| panic!("{e}"))).unwrap()
 }
 
 /// An instance through initialization at t = 0, with the relative tolerance given.
 pub fn start(fmu: &Fmu, tolerance: f64) -> Instance {
     let mut instance = fmu.instantiate("moc-test", false).unwrap();
-    instance
-        .setup_experiment(Some(tolerance), 0.0, None)
-        .unwrap();
+    instance.setup_experiment(Some(tolerance), 0.0, None).unwrap();
     instance.enter_initialization_mode().unwrap();
     instance.exit_initialization_mode().unwrap();
     instance

@@ -8,28 +8,9 @@ use crate::model::Harmonic;
 /// States (y, ẏ, ψ) with ψ̇ = Ω the phase of the forcing.
 fn oscillator(zeta: f64, w0: f64, force: f64, constant: f64, frequency: f64) -> LinearForm {
     LinearForm {
-        a: DMatrix::from_row_slice(
-            3,
-            3,
-            &[
-                0.0,
-                1.0,
-                0.0,
-                -w0 * w0,
-                -2.0 * zeta * w0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-        ),
+        a: DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -w0 * w0, -2.0 * zeta * w0, 0.0, 0.0, 0.0, 0.0]),
         b: DVector::from_vec(vec![0.0, constant, frequency]),
-        harmonic: Some(Harmonic {
-            g: DVector::from_vec(vec![0.0, force, 0.0]),
-            frequency,
-            phase_state: 2,
-            phase_factor: 1.0,
-        }),
+        harmonic: Some(Harmonic { g: DVector::from_vec(vec![0.0, force, 0.0]), frequency, phase_state: 2, phase_factor: 1.0 }),
     }
 }
 
@@ -50,14 +31,8 @@ fn steady_state_of_forced_damped_oscillator() {
         }
     }
     let amplitude = f / ((w0 * w0 - w * w).powi(2) + (2.0 * zeta * w0 * w).powi(2)).sqrt();
-    assert!(
-        (peak - amplitude).abs() < 1e-3 * amplitude,
-        "{peak} vs {amplitude}"
-    );
-    assert_eq!(
-        stepper.exponentials, 1,
-        "Φ and Γ must be reused while A and h are unchanged"
-    );
+    assert!((peak - amplitude).abs() < 1e-3 * amplitude, "{peak} vs {amplitude}");
+    assert_eq!(stepper.exponentials, 1, "Φ and Γ must be reused while A and h are unchanged");
 }
 
 /// The complete solution at one instant, from the general solution of the same equation.
@@ -93,11 +68,7 @@ fn undamped_resonance_uses_the_augmented_exponential() {
     stepper.step(&form, &mut x, 5.0, 0.0).unwrap();
     let t: f64 = 5.0;
     let y = f / (2.0 * w) * ((w * t).sin() / w - t * (w * t).cos());
-    assert!(
-        (x[0] - y).abs() < 1e-10 * y.abs().max(1.0),
-        "{} vs {y}",
-        x[0]
-    );
+    assert!((x[0] - y).abs() < 1e-10 * y.abs().max(1.0), "{} vs {y}", x[0]);
 }
 
 /// A ramp force on a damped oscillator, against its closed-form solution: for
@@ -110,15 +81,12 @@ fn ramp_forcing_matches_closed_form() {
     let b1 = DVector::from_vec(vec![0.0, r, 0.0]);
     let mut x = [0.0, 0.0, 0.0];
     let t: f64 = 2.3;
-    ExactStepper::new()
-        .step_with_ramp(&form, &b1, &mut x, t, 0.0)
-        .unwrap();
+    ExactStepper::new().step_with_ramp(&form, &b1, &mut x, t, 0.0).unwrap();
     let wd = w0 * (1.0 - zeta * zeta).sqrt();
     let c = 2.0 * zeta * r / w0.powi(3);
     // ẏ(0) = r/ω₀² − ζω₀C + ω_d D = 0.
     let d = (zeta * w0 * c - r / (w0 * w0)) / wd;
-    let y = r / (w0 * w0) * (t - 2.0 * zeta / w0)
-        + (-zeta * w0 * t).exp() * (c * (wd * t).cos() + d * (wd * t).sin());
+    let y = r / (w0 * w0) * (t - 2.0 * zeta / w0) + (-zeta * w0 * t).exp() * (c * (wd * t).cos() + d * (wd * t).sin());
     assert!((x[0] - y).abs() < 1e-12, "{} vs {y}", x[0]);
 }
 
@@ -158,13 +126,7 @@ fn action_steps_agree_with_the_matrix_path_when_the_form_changes_every_step() {
     let h = 1e-3;
     let form_at = |k: usize| {
         let s = (k as f64 * 0.013).sin();
-        oscillator(
-            0.05 + 0.02 * s,
-            40.0 + 8.0 * s,
-            300.0 + 50.0 * s,
-            20.0,
-            120.0 + 30.0 * s,
-        )
+        oscillator(0.05 + 0.02 * s, 40.0 + 8.0 * s, 300.0 + 50.0 * s, 20.0, 120.0 + 30.0 * s)
     };
     let (mut by_action, mut by_matrix) = (ExactStepper::new(), ExactStepper::new());
     let (mut xa, mut xm) = ([1e-3, 0.0, 0.0], [1e-3, 0.0, 0.0]);
@@ -178,17 +140,11 @@ fn action_steps_agree_with_the_matrix_path_when_the_form_changes_every_step() {
         by_matrix.step(&form, &mut xm, h, t).unwrap();
         largest = largest.max(xm[0].abs());
         worst = worst.max((xa[0] - xm[0]).abs());
-        assert!(
-            (xa[1] - xm[1]).abs() <= 1e-12 * 40.0 * largest.max(1e-3),
-            "step {k}: {xa:?} vs {xm:?}"
-        );
+        assert!((xa[1] - xm[1]).abs() <= 1e-12 * 40.0 * largest.max(1e-3), "step {k}: {xa:?} vs {xm:?}");
     }
     assert_eq!((by_action.actions, by_action.exponentials), (3000, 0));
     assert_eq!((by_matrix.actions, by_matrix.exponentials), (0, 3000));
-    assert!(
-        worst <= 1e-12 * largest,
-        "largest difference {worst:e} of a response of {largest:e}"
-    );
+    assert!(worst <= 1e-12 * largest, "largest difference {worst:e} of a response of {largest:e}");
 }
 
 /// A stiffness of 1e100 (ω₀ = 1e50 rad/s): nalgebra's exponential would never return; the
@@ -197,9 +153,7 @@ fn action_steps_agree_with_the_matrix_path_when_the_form_changes_every_step() {
 fn refuses_a_huge_exponent_and_keeps_the_state() {
     let form = oscillator(0.1, 1e50, 1.0, 0.0, 3.0);
     let mut x = [0.1, 0.2, 0.3];
-    let err = ExactStepper::new()
-        .step(&form, &mut x, 0.01, 2.0)
-        .unwrap_err();
+    let err = ExactStepper::new().step(&form, &mut x, 0.01, 2.0).unwrap_err();
     match err {
         SolverError::ExponentTooLarge { time, norm } => {
             assert_eq!(time, 2.0);
@@ -218,17 +172,11 @@ fn refuses_non_finite_exponents() {
     let mut x = [0.0, 0.0, 0.0];
     let mut form = oscillator(0.1, 1e154, 0.0, 0.0, 1.0);
     let err = stepper.step(&form, &mut x, 1e10, 0.0).unwrap_err();
-    assert!(
-        matches!(err, SolverError::ExponentTooLarge { norm, .. } if norm == f64::INFINITY),
-        "{err:?}"
-    );
+    assert!(matches!(err, SolverError::ExponentTooLarge { norm, .. } if norm == f64::INFINITY), "{err:?}");
     form.a[(1, 1)] = f64::NAN;
     stepper.form_changed();
     let err = stepper.step(&form, &mut x, 0.1, 0.0).unwrap_err();
-    assert!(
-        matches!(err, SolverError::ExponentTooLarge { norm, .. } if norm.is_nan()),
-        "{err:?}"
-    );
+    assert!(matches!(err, SolverError::ExponentTooLarge { norm, .. } if norm.is_nan()), "{err:?}");
     assert_eq!(x, [0.0, 0.0, 0.0]);
     // Then a sane form works again: no stale cache survives the failures.
     let sane = oscillator(0.1, 2.0, 0.0, 0.0, 1.0);
@@ -248,19 +196,11 @@ fn large_but_allowed_exponents_are_accurate() {
         harmonic: None,
     };
     let mut x = [1.0, 0.0];
-    ExactStepper::new()
-        .step(&decay(1e9), &mut x, 1.0, 0.0)
-        .unwrap();
+    ExactStepper::new().step(&decay(1e9), &mut x, 1.0, 0.0).unwrap();
     assert!(x[0].abs() < 1e-300, "{}", x[0]);
     let mut x = [1.0, 0.0];
-    ExactStepper::new()
-        .step(&decay(20.0), &mut x, 1.0, 0.0)
-        .unwrap();
-    assert!(
-        (x[0] - (-20.0f64).exp()).abs() < 1e-12 * (-20.0f64).exp(),
-        "{}",
-        x[0]
-    );
+    ExactStepper::new().step(&decay(20.0), &mut x, 1.0, 0.0).unwrap();
+    assert!((x[0] - (-20.0f64).exp()).abs() < 1e-12 * (-20.0f64).exp(), "{}", x[0]);
 }
 
 /// A harmonic forcing so large that its particular solution overflows fails a step on the

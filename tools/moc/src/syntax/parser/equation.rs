@@ -195,11 +195,7 @@ impl Parser<'_> {
         self.comment()?;
         self.expect(&TokenKind::Semicolon, "after `end for`")?;
         self.leave();
-        Ok(Equation::For {
-            indices,
-            body,
-            span,
-        })
+        Ok(Equation::For { indices, body, span })
     }
 
     /// `connect(a, b)` of two component references.
@@ -222,11 +218,7 @@ impl Parser<'_> {
         let mut branches = Vec::new();
         loop {
             // A vector of conditions, `when {c1, c2} then`, is the one array moc reads.
-            let condition = if self.at(&TokenKind::LBrace) {
-                self.array_constructor()?
-            } else {
-                self.expression()?
-            };
+            let condition = if self.at(&TokenKind::LBrace) { self.array_constructor()? } else { self.expression()? };
             self.expect_keyword(Keyword::Then, "after the condition of the when-equation")?;
             branches.push((condition, self.equations_until_branch_end()?));
             if !self.eat_keyword(Keyword::Elsewhen) {

@@ -92,11 +92,7 @@ impl Parser<'_> {
             let index = self.ident("the name of the loop index")?;
             let range = if self.eat_keyword(Keyword::In) {
                 Some(self.expression()?)
-            } else if self.at_keyword(Keyword::Loop)
-                || self.at(&TokenKind::RBrace)
-                || self.at(&TokenKind::RParen)
-                || self.at(&TokenKind::Comma)
-            {
+            } else if self.at_keyword(Keyword::Loop) || self.at(&TokenKind::RBrace) || self.at(&TokenKind::RParen) || self.at(&TokenKind::Comma) {
                 None
             } else {
                 return Err(self.expected("`in` after the loop index"));
@@ -411,10 +407,7 @@ impl Parser<'_> {
         if self.at(&TokenKind::Dot) {
             // A global name (of a class's constant): an empty first part.
             let dot = self.bump().span;
-            parts.push(Ident {
-                text: String::new(),
-                span: Span::at(dot.start),
-            });
+            parts.push(Ident { text: String::new(), span: Span::at(dot.start) });
             subscripts.push(Vec::new());
         }
         parts.push(self.ident(what)?);
@@ -426,14 +419,7 @@ impl Parser<'_> {
         }
         let span = parts[0].span.to(Span::at(self.prev_end()));
         let name_span = parts[0].span.to(parts[parts.len() - 1].span);
-        Ok(ComponentRef {
-            name: Name {
-                parts,
-                span: name_span,
-            },
-            subscripts,
-            span,
-        })
+        Ok(ComponentRef { name: Name { parts, span: name_span }, subscripts, span })
     }
 
     /// `"[" subscript {"," subscript} "]"`, if one is next; a subscript is `:` or an expression.
@@ -504,16 +490,9 @@ impl Parser<'_> {
                         self.bump();
                         let indices = self.for_indices()?;
                         let span = arg.span.to(Span::at(self.prev_end()));
-                        args.push(Expr {
-                            kind: ExprKind::Comprehension {
-                                body: Box::new(arg),
-                                indices,
-                            },
-                            span,
-                        });
+                        args.push(Expr { kind: ExprKind::Comprehension { body: Box::new(arg), indices }, span });
                         if !named.is_empty() || args.len() > 1 {
-                            return Err(self
-                                .expected("`)`: a reduction `f(e for i in r)` has one argument"));
+                            return Err(self.expected("`)`: a reduction `f(e for i in r)` has one argument"));
                         }
                         break;
                     }
@@ -555,10 +534,7 @@ impl Parser<'_> {
                 let close = self.expect(&TokenKind::RBrace, "to close the array comprehension")?;
                 self.leave();
                 let body = Box::new(items.remove(0));
-                return Ok(Expr {
-                    kind: ExprKind::Comprehension { body, indices },
-                    span: open.span.to(close),
-                });
+                return Ok(Expr { kind: ExprKind::Comprehension { body, indices }, span: open.span.to(close) });
             }
             let close = self.expect(&TokenKind::RBrace, "to close the array")?;
             (close, ExprKind::Array(items))

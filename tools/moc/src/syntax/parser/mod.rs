@@ -222,10 +222,7 @@ impl<'a> Parser<'a> {
         if self.at(&TokenKind::Dot) {
             // A global name: an empty first part.
             let dot = self.bump().span;
-            parts.push(Ident {
-                text: String::new(),
-                span: Span::at(dot.start),
-            });
+            parts.push(Ident { text: String::new(), span: Span::at(dot.start) });
         }
         parts.push(self.ident(what)?);
         while self.at(&TokenKind::Dot) {
@@ -341,8 +338,7 @@ impl<'a> Parser<'a> {
             *flag = true;
             self.bump();
         }
-        let expandable =
-            self.at_keyword(Keyword::Expandable) && self.nth_is_keyword(1, Keyword::Connector);
+        let expandable = self.at_keyword(Keyword::Expandable) && self.nth_is_keyword(1, Keyword::Connector);
         if expandable {
             self.bump();
         }
@@ -488,13 +484,7 @@ impl<'a> Parser<'a> {
         self.expect(&TokenKind::RParen, "to close the enumeration's literals")?;
         self.leave();
         let (description, annotation) = self.comment()?;
-        Ok((
-            description,
-            ClassBody::Enumeration {
-                literals,
-                annotation,
-            },
-        ))
+        Ok((description, ClassBody::Enumeration { literals, annotation }))
     }
 
     fn short_class(&mut self) -> PResult<(Option<String>, ClassBody)> {
@@ -713,8 +703,7 @@ impl<'a> Parser<'a> {
         match self.kind() {
             TokenKind::Keyword(Keyword::Import) => {
                 let start = self.bump().span; // `import`
-                let named = matches!(self.kind(), TokenKind::Ident(_))
-                    && self.nth(1).kind == TokenKind::Equals;
+                let named = matches!(self.kind(), TokenKind::Ident(_)) && self.nth(1).kind == TokenKind::Equals;
                 let alias = if named {
                     let alias = self.ident("the name the import gives")?;
                     self.bump(); // `=`
@@ -723,18 +712,10 @@ impl<'a> Parser<'a> {
                     None
                 };
                 let name = self.name("the imported class or constant")?;
-                if matches!(
-                    self.kind(),
-                    TokenKind::Dot | TokenKind::DotStar | TokenKind::LBrace
-                ) || self.at(&TokenKind::Star)
-                {
-                    return Err(Diagnostic::unsupported(
-                        "unqualified and multiple imports (`import A.*`, `import A.{b, c}`)",
-                        start.to(self.span()),
-                    ));
+                if matches!(self.kind(), TokenKind::Dot | TokenKind::DotStar | TokenKind::LBrace) || self.at(&TokenKind::Star) {
+                    return Err(Diagnostic::unsupported("unqualified and multiple imports (`import A.*`, `import A.{b, c}`)", start.to(self.span())));
                 }
-                let alias =
-                    alias.unwrap_or_else(|| name.parts.last().expect("a name has a part").clone());
+                let alias = alias.unwrap_or_else(|| name.parts.last().expect("a name has a part").clone());
                 let span = start.to(name.span);
                 self.comment()?;
                 elements.push(Element::Import { alias, name, span });
@@ -774,12 +755,7 @@ impl<'a> Parser<'a> {
     /// After `replaceable`: a class definition or a component clause, marked replaceable, and
     /// its constraining clause `constrainedby Name [(modification)] comment`, read and not kept
     /// (moc checks a redeclaration by the model it gives, not by the constraint).
-    fn replaceable_element(
-        &mut self,
-        is_final: bool,
-        visibility: Visibility,
-        elements: &mut Vec<Element>,
-    ) -> PResult<()> {
+    fn replaceable_element(&mut self, is_final: bool, visibility: Visibility, elements: &mut Vec<Element>) -> PResult<()> {
         let from = elements.len();
         if self.nth_starts_class(0) {
             let mut class = self.class_definition(visibility, "a class definition")?;
@@ -920,11 +896,7 @@ impl<'a> Parser<'a> {
             let mut dimensions = self.subscripts()?;
             dimensions.extend(type_dimensions.iter().cloned());
             let modification = self.modification()?;
-            let condition = if self.eat_keyword(Keyword::If) {
-                Some(self.expression()?)
-            } else {
-                None
-            };
+            let condition = if self.eat_keyword(Keyword::If) { Some(self.expression()?) } else { None };
             let (description, annotation) = self.comment()?;
             let span = name.span.to(Span::at(self.prev_end()));
             elements.push(Element::Component(ComponentDecl {
@@ -957,11 +929,7 @@ impl<'a> Parser<'a> {
             TokenKind::Assign => {
                 self.bump();
                 let value = self.expression()?;
-                return Ok(Some(Modification {
-                    arguments: Vec::new(),
-                    binding: Some(value),
-                    span: start.to(Span::at(self.prev_end())),
-                }));
+                return Ok(Some(Modification { arguments: Vec::new(), binding: Some(value), span: start.to(Span::at(self.prev_end())) }));
             }
             _ => return Ok(None),
         };
@@ -1045,10 +1013,7 @@ impl<'a> Parser<'a> {
             let mut declared = Vec::new();
             self.component_clause(is_final, Visibility::Public, &mut declared)?;
             let [Element::Component(mut c)] = <[Element; 1]>::try_from(declared).map_err(|_| {
-                Diagnostic::error(
-                    "a redeclaration declares one component",
-                    start.to(Span::at(self.prev_end())),
-                )
+                Diagnostic::error("a redeclaration declares one component", start.to(Span::at(self.prev_end())))
             })?
             else {
                 unreachable!("component_clause declares components")
@@ -1072,10 +1037,7 @@ impl<'a> Parser<'a> {
             each,
             redeclared: Some(Box::new(element)),
             is_final,
-            path: Name {
-                span: name.span,
-                parts: vec![name],
-            },
+            path: Name { span: name.span, parts: vec![name] },
             modification: None,
             description: None,
             span,
@@ -1097,21 +1059,11 @@ fn undot(arguments: Vec<Argument>) -> Vec<Argument> {
             continue;
         }
         let first = a.path.parts.remove(0);
-        a.path.span = a.path.parts[0]
-            .span
-            .to(a.path.parts[a.path.parts.len() - 1].span);
+        a.path.span = a.path.parts[0].span.to(a.path.parts[a.path.parts.len() - 1].span);
         let span = a.span;
         // Join with an earlier argument of the same element without a value of its own.
-        if let Some(host) = out.iter_mut().find(|h| {
-            h.path.is(&first.text)
-                && h.redeclared.is_none()
-                && h.modification.as_ref().is_none_or(|m| m.binding.is_none())
-        }) {
-            let m = host.modification.get_or_insert_with(|| Modification {
-                arguments: Vec::new(),
-                binding: None,
-                span,
-            });
+        if let Some(host) = out.iter_mut().find(|h| h.path.is(&first.text) && h.redeclared.is_none() && h.modification.as_ref().is_none_or(|m| m.binding.is_none())) {
+            let m = host.modification.get_or_insert_with(|| Modification { arguments: Vec::new(), binding: None, span });
             m.arguments.push(a);
             m.arguments = undot(std::mem::take(&mut m.arguments));
             continue;
@@ -1120,15 +1072,8 @@ fn undot(arguments: Vec<Argument>) -> Vec<Argument> {
             each: false,
             redeclared: None,
             is_final: false,
-            path: Name {
-                span: first.span,
-                parts: vec![first],
-            },
-            modification: Some(Modification {
-                arguments: undot(vec![a]),
-                binding: None,
-                span,
-            }),
+            path: Name { span: first.span, parts: vec![first] },
+            modification: Some(Modification { arguments: undot(vec![a]), binding: None, span }),
             description: None,
             span,
         });
