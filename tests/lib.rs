@@ -72,7 +72,9 @@ pub fn python_env() -> PathBuf {
                 assert!(status.success(), "{} {} failed: {status}", program.display(), args.join(" "));
             };
             run(Path::new("python3"), &["-m", "venv", venv.to_str().unwrap()]);
-            run(&python, &["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r", requirements.to_str().unwrap()]);
+            // No byte-compiling of every installed module (a third of the install): Python compiles
+            // what the suites import when they import it.
+            run(&python, &["-m", "pip", "install", "--quiet", "--no-compile", "--disable-pip-version-check", "-r", requirements.to_str().unwrap()]);
             std::fs::write(&stamp, wanted).expect("writing the requirements stamp");
             python
         })

@@ -1,13 +1,14 @@
-//! moc as an installed tool: `cargo install --path tools/moc` into a temporary root, then the
-//! installed `moc build` in a folder outside the checkout with a fresh cache folder — the
-//! runtime's sources come from the binary — gives an FMU that solves `der(x) = -x`,
-//! `x(0) = 1`: `x(1) = e^-1`.
+//! moc as an installed tool: the moc program, alone in a temporary `<root>/bin` as
+//! `cargo install --path tools/moc --root <root>` leaves it, run in a folder outside the
+//! checkout with a fresh cache folder — the runtime's sources come from the binary — gives an
+//! FMU that solves `der(x) = -x`, `x(0) = 1`: `x(1) = e^-1`.
 //!
-//! The installation is `--debug` so that it reuses the workspace's test build of moc and its
-//! dependencies (`--target-dir`), and the installed moc compiles into the workspace's target
-//! folder too (`MOC_TARGET_DIR`), reusing the compiled nalgebra; what is checked — that the
-//! binary needs no checkout: the runtime's sources it compiles are the ones it writes into the
-//! fresh cache — depends on neither.
+//! The program is the one cargo built for this test (`cargo install` builds the same binary
+//! and copies it; building it a second time with `moc`'s own feature set would recompile moc
+//! and nalgebra, a minute of the test run, for nothing this test checks). The installed moc
+//! compiles into the workspace's target folder (`MOC_TARGET_DIR`), reusing the compiled
+//! nalgebra; what is checked — that the binary needs no checkout: the runtime's sources it
+//! compiles are the ones it writes into the fresh cache — depends on neither.
 
 mod common;
 
@@ -20,24 +21,15 @@ const DECAY: &str = "model Decay\n  Real x(start = 1, fixed = true);\nequation\n
 fn the_installed_moc_builds_an_fmu_outside_the_checkout() {
     let root = fmu_build::workspace_root();
     let installed = tempfile::tempdir().unwrap();
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let started = Instant::now();
-    let install = Command::new(&cargo)
-        .current_dir(&root)
-        .args(["install", "--path", "tools/moc", "--debug", "--locked", "--offline", "--quiet", "--root"])
-        .arg(installed.path())
-        .arg("--target-dir")
-        .arg(fmu_build::target_dir())
-        .output()
-        .unwrap();
-    assert!(install.status.success(), "cargo install failed:\n{}", String::from_utf8_lossy(&install.stderr));
-    eprintln!("installed moc in {:.1} s", started.elapsed().as_secs_f64());
+    let program = installed.path().join("bin").join(format!("moc{}", std::env::consts::EXE_SUFFIX));
+    std::fs::create_dir_all(program.parent().unwrap()).unwrap();
+    std::fs::copy(env!("CARGO_BIN_EXE_moc"), &program).unwrap();
 
     let work = tempfile::tempdir().unwrap();
     assert!(!work.path().starts_with(&root), "the model's folder is outside the checkout");
     std::fs::write(work.path().join("Decay.mo"), DECAY).unwrap();
     let started = Instant::now();
-    let build = Command::new(installed.path().join("bin/moc"))
+    let build = Command::new(&program)
         .current_dir(work.path())
         .args(["build", "Decay.mo"])
         .env("MOC_CACHE_DIR", work.path().join("cache"))

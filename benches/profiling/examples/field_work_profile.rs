@@ -2,7 +2,7 @@
 //! variables recorded) a given number of times in one process, for a profiler:
 //!
 //! ```sh
-//! cargo build --release -p benchmarks --example field_work_profile
+//! cargo build --release -p profiling --example field_work_profile
 //! perf record -g target/release/examples/field_work_profile 20
 //! ```
 //!

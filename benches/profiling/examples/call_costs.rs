@@ -1,5 +1,5 @@
 //! What each call of TractorEngine's set + step + get costs alone through `fmi-import`, for
-//! profiling the per-call work: `cargo run --release -p benchmarks --example call_costs`.
+//! profiling the per-call work: `cargo run --release -p profiling --example call_costs`.
 //! Prints the mean time per call of `fmi2SetReal` (the same four inputs), `fmi2GetReal`
 //! (four outputs) and `fmi2DoStep` (1 ms), each in a loop of its own; `-- N set|get|step` runs
 //! only that loop, N times (for `perf record`).

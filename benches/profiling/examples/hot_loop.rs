@@ -2,7 +2,7 @@
 //! (`perf record`): the iteration of `tractor_engine/*step_1ms_through_fmi_import` in
 //! benches/steps.rs without criterion's statistics around it.
 //!
-//! Run: `cargo run --release -p benchmarks --example hot_loop -- [constant|grid] [iterations]`;
+//! Run: `cargo run --release -p profiling --example hot_loop -- [constant|grid] [iterations]`;
 //! prints the mean time per iteration (a rough figure; the benchmark is the measurement).
 
 fn main() {
