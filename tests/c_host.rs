@@ -2,7 +2,9 @@
 //! declarations in `fmi2-sys/include/fmi2_api.h`), compiled here with the C compiler the `cc`
 //! crate finds: the packaged binary, loaded with `dlopen` by a separate C process, reaches the
 //! steady-state amplitude of the paper and rejects a step at the wrong time. A missing C
-//! compiler fails the test. The same host under wine loads the Windows binary (`win64.rs`).
+//! compiler fails the test. The same host under wine loads the Windows binary ([`win64`]).
+
+mod win64;
 
 use fmu_build::Platform;
 use fmu_tests::c_hosts::{compiled_host, run_host, Scenario};

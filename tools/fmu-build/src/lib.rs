@@ -65,7 +65,7 @@ impl Options {
 /// Compiles the `cdylib` of workspace package `package` with `toolchain` and returns the
 /// library's path.
 pub fn build_library(package: &str, release: bool, toolchain: &Toolchain) -> Result<PathBuf, Error> {
-    let mut command = toolchain.cargo_build(release);
+    let mut command = toolchain.cargo_build(release, &target_dir());
     command.current_dir(workspace_root()).args(["-p", package]);
     let status = command.status().map_err(io(&toolchain.cargo))?;
     if !status.success() {

@@ -193,11 +193,23 @@ impl Toolchain {
         })
     }
 
-    /// `cargo build --lib` for this platform, with the target, flags and environment it needs;
-    /// the caller adds the package, folder and output options.
-    pub fn cargo_build(&self, release: bool) -> Command {
+    /// The target folder of this toolchain's builds for the target folder `target_dir`: that
+    /// folder for the host build, its `cross` subfolder for another platform's. A cross build
+    /// (its own compiler, perhaps its own standard library) shares no compiled crate with the
+    /// host build; in a folder of its own, neither waits for cargo's lock on the other's.
+    pub fn target_dir(&self, target_dir: &Path) -> PathBuf {
+        match self.standard_library {
+            StandardLibrary::Host => target_dir.to_owned(),
+            _ => target_dir.join("cross"),
+        }
+    }
+
+    /// `cargo build --lib` for this platform into [`Toolchain::target_dir`] of `target_dir`,
+    /// with the target, flags and environment it needs; the caller adds the package, folder
+    /// and output options.
+    pub fn cargo_build(&self, release: bool, target_dir: &Path) -> Command {
         let mut command = Command::new(&self.cargo);
-        command.args(["build", "--lib"]);
+        command.args(["build", "--lib"]).env("CARGO_TARGET_DIR", self.target_dir(target_dir));
         if release {
             command.arg("--release");
         }
@@ -219,9 +231,10 @@ impl Toolchain {
         command
     }
 
-    /// The folder cargo writes the library into, below the target folder `target_dir`.
+    /// The folder cargo writes the library into, for the target folder `target_dir`.
     pub fn output_dir(&self, target_dir: &Path, release: bool) -> PathBuf {
         let profile = if release { "release" } else { "debug" };
+        let target_dir = self.target_dir(target_dir);
         match self.standard_library {
             StandardLibrary::Host => target_dir.join(profile),
             _ => target_dir.join(self.platform.rust_target()).join(profile),
@@ -323,9 +336,10 @@ mod tests {
         assert_eq!(toolchain.standard_library, StandardLibrary::Host);
         let target = Path::new("/t");
         assert_eq!(toolchain.library_path(target, true, "a-b"), Path::new("/t/release").join(host.cargo_library_name("a-b")));
-        let command = toolchain.cargo_build(true);
+        let command = toolchain.cargo_build(true, target);
         let args: Vec<_> = command.get_args().map(|a| a.to_string_lossy().into_owned()).collect();
         assert_eq!(args, ["build", "--lib", "--release"]);
+        assert!(command.get_envs().any(|(k, v)| k == "CARGO_TARGET_DIR" && v == Some(target.as_os_str())));
     }
 
     #[test]
@@ -337,17 +351,18 @@ mod tests {
             standard_library: StandardLibrary::FromSource,
             linker: Some("/usr/bin/x86_64-w64-mingw32-gcc".into()),
         };
-        let command = toolchain.cargo_build(false);
+        let command = toolchain.cargo_build(false, Path::new("/t"));
         let args: Vec<_> = command.get_args().map(|a| a.to_string_lossy().into_owned()).collect();
         assert_eq!(args, ["build", "--lib", "--target", "x86_64-pc-windows-gnu", "-Zbuild-std=std,panic_abort"]);
         let env: Vec<_> =
             command.get_envs().map(|(k, v)| (k.to_string_lossy().into_owned(), v.map(|v| v.to_string_lossy().into_owned()))).collect();
         assert!(env.contains(&("RUSTC".into(), Some("/usr/bin/rustc".into()))));
         assert!(env.contains(&("RUSTC_BOOTSTRAP".into(), Some("1".into()))));
+        assert!(env.contains(&("CARGO_TARGET_DIR".into(), Some("/t/cross".into()))));
         assert!(env.contains(&("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER".into(), Some("/usr/bin/x86_64-w64-mingw32-gcc".into()))));
         assert_eq!(
             toolchain.library_path(Path::new("/t"), false, "moc-x"),
-            Path::new("/t/x86_64-pc-windows-gnu/debug/moc_x.dll")
+            Path::new("/t/cross/x86_64-pc-windows-gnu/debug/moc_x.dll")
         );
     }
 }

@@ -53,7 +53,7 @@ pub fn build(crate_dir: &Path, target: &Path, toolchain: &Toolchain, what: &str,
 }
 
 fn cargo(crate_dir: &Path, target: &Path, toolchain: &Toolchain, offline: bool, progress: Progress) -> Result<Run, BuildError> {
-    let mut command = toolchain.cargo_build(true);
+    let mut command = toolchain.cargo_build(true, target);
     command.current_dir(crate_dir).args(["--color", "never"]);
     if offline {
         command.arg("--offline");
@@ -62,7 +62,6 @@ fn cargo(crate_dir: &Path, target: &Path, toolchain: &Toolchain, offline: bool, 
         command.arg("--quiet");
     }
     let mut child = command
-        .env("CARGO_TARGET_DIR", target)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())

@@ -191,9 +191,18 @@ fn run_on_both(fmu: &Path, model_identifier: &str, scenario: &Scenario, agreemen
     eprintln!("{model_identifier}: amplitude linux64 {:.17e} m, win64 {:.17e} m ({off_linux:.1e} relative)", linux.amplitude, windows.amplitude);
 }
 
+/// One test for both FMUs: the first Windows build compiles the standard library (and
+/// nalgebra) for the target, which the second reuses, and the two would wait for each other on
+/// the cross target folder's lock anyway; as one test they occupy one test thread, and the
+/// other tests of the program run beside them.
 #[test]
-fn tractor_engine_fmu_with_a_windows_binary_runs_in_a_windows_host_as_on_linux() {
+fn windows_binaries_run_in_a_windows_host_as_the_linux_ones_do() {
     windows_tools();
+    a_moc_fmu_gets_a_windows_binary_the_same_way();
+    tractor_engine_fmu_with_a_windows_binary_runs_in_a_windows_host_as_on_linux();
+}
+
+fn tractor_engine_fmu_with_a_windows_binary_runs_in_a_windows_host_as_on_linux() {
     let out = fmu_build::target_dir().join("fmu-tests/win64");
     let fmu_file =
         fmu_build::build_tractor_engine(&out, &both_platforms()).unwrap_or_else(|e| panic!("{e}"));
@@ -230,9 +239,7 @@ fn tractor_engine_fmu_with_a_windows_binary_runs_in_a_windows_host_as_on_linux()
     let _ = std::fs::remove_dir_all(&fmu);
 }
 
-#[test]
 fn a_moc_fmu_gets_a_windows_binary_the_same_way() {
-    windows_tools();
     let root = fmu_build::workspace_root();
     let out = fmu_build::target_dir().join("fmu-tests/win64-moc");
     let text = std::fs::read_to_string(root.join("examples/TractorEngine.mo")).unwrap();
