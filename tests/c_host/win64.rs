@@ -6,7 +6,7 @@
 //! is the C library's `sin` and `cos`): to 1e-12 for TractorEngine, 1e-9 for the moc FMU,
 //! whose integrator's step-size control reacts to those differences. The tools (a Rust toolchain for win64,
 //! mingw-w64, wine) are installed from Debian's packages where missing; a machine without them
-//! fails these tests.
+//! fails this test.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -34,10 +34,12 @@ const SYSTEM_DLLS: &[&str] = &[
     "ws2_32.dll",
 ];
 
+/// Both platforms, Windows first: its build (the standard library from source) is the long one,
+/// and in the cross target folder it waits for no other test's Linux build.
 fn both_platforms() -> Options {
     Options {
         release: true,
-        platforms: vec![Platform::Linux64, Platform::Win64],
+        platforms: vec![Platform::Win64, Platform::Linux64],
     }
 }
 
