@@ -34,12 +34,10 @@ const SYSTEM_DLLS: &[&str] = &[
     "ws2_32.dll",
 ];
 
-/// Both platforms, Windows first: its build (the standard library from source) is the long one,
-/// and in the cross target folder it waits for no other test's Linux build.
 fn both_platforms() -> Options {
     Options {
         release: true,
-        platforms: vec![Platform::Win64, Platform::Linux64],
+        platforms: vec![Platform::Linux64, Platform::Win64],
     }
 }
 
