@@ -1,9 +1,10 @@
-//! The FMI 2.0 C ABI over [`Slave`], generic in the model.
+//! The FMI 2.0 C ABI over [`Slave`], for any model: an instance is a [`Slave`] of a
+//! [`BoxedModel`], so this module, and all it calls, is compiled once, here, whatever the model.
 //!
 //! [`export_fmi2!`](crate::export_fmi2) expands, in a model's `cdylib`, to one
 //! `#[no_mangle] extern "C"` function per FMI 2.0 common, co-simulation and model-exchange
-//! function, each
-//! calling the function of the same name here. These functions own the C side of every call:
+//! function, each calling the function of the same name here; `fmi2Instantiate` passes the
+//! model type's [`Factory`]. The model's equations are reached through the box's vtable. These functions own the C side of every call:
 //! the component pointer is checked against the registry of live instances (so a NULL, freed or
 //! foreign pointer gets `fmi2Error` instead of undefined behaviour), NULL arrays and strings are
 //! rejected, and the body runs under `catch_unwind`, so no panic ever crosses into the host.
@@ -29,13 +30,16 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::ffi::*;
 use crate::fmu_state;
 use crate::logging::LogSink;
-use crate::model::Model;
+use crate::model::{BoxedModel, Factory, Model};
 use crate::registry;
 use crate::slave::{FmiResult, Slave};
 use crate::state_machine::{Call, Interface};
 
 mod model_exchange;
 pub use model_exchange::*;
+
+/// An FMU instance as the C ABI holds it.
+pub type Instance = Slave<BoxedModel>;
 
 fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -56,8 +60,8 @@ fn status_of(result: FmiResult) -> fmi2Status {
 }
 
 /// Runs `body` on the instance behind `c`, with every C-side check and no unwinding out.
-unsafe fn with_slave<M: Model>(c: fmi2Component, call: Call, body: impl FnOnce(&mut Slave<M>) -> FmiResult) -> fmi2Status {
-    let Some(slave) = registry::lookup::<Slave<M>>(c) else {
+unsafe fn with_slave(c: fmi2Component, call: Call, body: impl FnOnce(&mut Instance) -> FmiResult) -> fmi2Status {
+    let Some(slave) = registry::lookup::<Instance>(c) else {
         // No instance, so no logger to tell: the status is all the host gets.
         return Status::Error as fmi2Status;
     };
@@ -79,7 +83,7 @@ unsafe fn with_slave<M: Model>(c: fmi2Component, call: Call, body: impl FnOnce(&
 }
 
 /// A slice from a C array, or an error naming the NULL argument.
-unsafe fn slice<'a, T>(slave: &mut Slave<impl Model>, call: Call, what: &str, ptr: *const T, n: usize) -> FmiResult<&'a [T]> {
+unsafe fn slice<'a, T>(slave: &mut Instance, call: Call, what: &str, ptr: *const T, n: usize) -> FmiResult<&'a [T]> {
     if n == 0 {
         Ok(&[])
     } else if ptr.is_null() {
@@ -89,7 +93,7 @@ unsafe fn slice<'a, T>(slave: &mut Slave<impl Model>, call: Call, what: &str, pt
     }
 }
 
-unsafe fn slice_mut<'a, T>(slave: &mut Slave<impl Model>, call: Call, what: &str, ptr: *mut T, n: usize) -> FmiResult<&'a mut [T]> {
+unsafe fn slice_mut<'a, T>(slave: &mut Instance, call: Call, what: &str, ptr: *mut T, n: usize) -> FmiResult<&'a mut [T]> {
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
@@ -138,8 +142,10 @@ pub fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// `fmi2Instantiate`.
-pub unsafe fn instantiate<M: Model>(
+/// `fmi2Instantiate`, making the model with `factory`.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate(
+    factory: Factory,
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -181,7 +187,7 @@ pub unsafe fn instantiate<M: Model>(
                 Err(why) => return refuse(why),
             }
         };
-        let model = match M::instantiate(resources.as_deref()) {
+        let model = match factory(resources.as_deref()) {
             Ok(model) => model,
             Err(why) => return refuse(why),
         };
@@ -272,15 +278,15 @@ fn resource_dir_on(uri: &str, windows: bool) -> Result<Option<String>, String> {
 }
 
 /// `fmi2FreeInstance`: always frees a live instance, whatever its state, so nothing leaks.
-pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    if let Some(slave) = registry::unregister::<Slave<M>>(c) {
+pub unsafe fn free_instance(c: fmi2Component) {
+    if let Some(slave) = registry::unregister::<Instance>(c) {
         let _ = catch_unwind(AssertUnwindSafe(|| drop(slave)));
     }
 }
 
-pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_debug_logging(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
     let call = Call::SetDebugLogging;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let pointers = slice(s, call, "categories", categories, n)?;
         let mut names = Vec::with_capacity(n);
         for &p in pointers {
@@ -293,7 +299,7 @@ pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: 
     })
 }
 
-pub unsafe fn setup_experiment<M: Model>(
+pub unsafe fn setup_experiment(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -301,7 +307,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    with_slave::<M>(c, Call::SetupExperiment, |s| {
+    with_slave(c, Call::SetupExperiment, |s| {
         s.setup_experiment(
             (tolerance_defined != fmi2False).then_some(tolerance),
             start_time,
@@ -310,26 +316,26 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
-pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::EnterInitializationMode, |s| s.enter_initialization_mode())
+pub unsafe fn enter_initialization_mode(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::EnterInitializationMode, |s| s.enter_initialization_mode())
 }
 
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::ExitInitializationMode, |s| s.exit_initialization_mode())
+pub unsafe fn exit_initialization_mode(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::ExitInitializationMode, |s| s.exit_initialization_mode())
 }
 
-pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::Terminate, |s| s.terminate())
+pub unsafe fn terminate(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::Terminate, |s| s.terminate())
 }
 
-pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::Reset, |s| s.reset())
+pub unsafe fn reset(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::Reset, |s| s.reset())
 }
 
 /// The instance behind `c` for a call whose usual case is answered without [`with_slave`]
 /// (by code that cannot panic), when `c` is one and the arrays are there.
-unsafe fn usual<'a, M: Model>(c: fmi2Component, n: usize, vr: *const fmi2ValueReference, value: *const f64) -> Option<(&'a mut Slave<M>, &'a [u32])> {
-    let slave = registry::lookup::<Slave<M>>(c)?;
+unsafe fn usual<'a>(c: fmi2Component, n: usize, vr: *const fmi2ValueReference, value: *const f64) -> Option<(&'a mut Instance, &'a [u32])> {
+    let slave = registry::lookup::<Instance>(c)?;
     if n == 0 || vr.is_null() || value.is_null() {
         return None;
     }
@@ -338,70 +344,70 @@ unsafe fn usual<'a, M: Model>(c: fmi2Component, n: usize, vr: *const fmi2ValueRe
     Some((&mut *slave, std::slice::from_raw_parts(vr, n)))
 }
 
-pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
-    if let Some((slave, vrs)) = usual::<M>(c, n, vr, value) {
+pub unsafe fn get_real(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
+    if let Some((slave, vrs)) = usual(c, n, vr, value) {
         // SAFETY: `value` is not NULL and holds `n` values (FMI 2.0).
         if slave.read_reals(vrs, std::slice::from_raw_parts_mut(value, n)) {
             return Status::Ok as fmi2Status;
         }
     }
-    get_real_any::<M>(c, vr, n, value)
+    get_real_any(c, vr, n, value)
 }
 
 /// `fmi2GetReal` through the general entry: everything [`get_real`]'s usual case does not
 /// answer. A function of its own, so that the usual case saves no registers for it.
 #[inline(never)]
-unsafe fn get_real_any<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
+unsafe fn get_real_any(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
     let call = Call::GetReal;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let value = slice_mut(s, call, "value", value, n)?;
         s.get_real(vr, value)
     })
 }
 
-pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
-    if let Some((slave, vrs)) = usual::<M>(c, n, vr, value) {
+pub unsafe fn set_real(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+    if let Some((slave, vrs)) = usual(c, n, vr, value) {
         // SAFETY: `value` is not NULL and holds `n` values (FMI 2.0).
         if slave.reals_unchanged(vrs, std::slice::from_raw_parts(value, n)) {
             return Status::Ok as fmi2Status;
         }
     }
-    set_real_any::<M>(c, vr, n, value)
+    set_real_any(c, vr, n, value)
 }
 
 /// `fmi2SetReal` through the general entry (see [`get_real_any`]).
 #[inline(never)]
-unsafe fn set_real_any<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+unsafe fn set_real_any(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
     let call = Call::SetReal;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let value = slice(s, call, "value", value, n)?;
         s.set_real(vr, value)
     })
 }
 
-pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
     let call = Call::GetInteger;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let value = slice_mut(s, call, "value", value, n)?;
         s.get_integer(vr, value)
     })
 }
 
-pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe fn set_integer(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
     let call = Call::SetInteger;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let value = slice(s, call, "value", value, n)?;
         s.set_integer(vr, value)
     })
 }
 
-pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
     let call = Call::GetBoolean;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let value = slice_mut(s, call, "value", value, n)?;
         let mut flags = vec![false; n];
@@ -413,9 +419,9 @@ pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
     })
 }
 
-pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe fn set_boolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
     let call = Call::SetBoolean;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let value = slice(s, call, "value", value, n)?;
         let flags: Vec<bool> = value.iter().map(|&v| v != fmi2False).collect();
@@ -423,49 +429,49 @@ pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
     })
 }
 
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
     let call = Call::GetString;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         slice_mut(s, call, "value", value, n)?;
         s.check_strings(call, vr)
     })
 }
 
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
     let call = Call::SetString;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         slice(s, call, "value", value, n)?;
         s.check_strings(call, vr)
     })
 }
 
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    with_slave::<M>(c, Call::GetFmuState, |s| fmu_state::get_c(s, state))
+pub unsafe fn get_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave(c, Call::GetFmuState, |s| fmu_state::get_c(s, state))
 }
 
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    with_slave::<M>(c, Call::SetFmuState, |s| fmu_state::set_c(s, state))
+pub unsafe fn set_fmu_state(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    with_slave(c, Call::SetFmuState, |s| fmu_state::set_c(s, state))
 }
 
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    with_slave::<M>(c, Call::FreeFmuState, |s| fmu_state::free_c(s, state))
+pub unsafe fn free_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave(c, Call::FreeFmuState, |s| fmu_state::free_c(s, state))
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    with_slave::<M>(c, Call::SerializedFmuStateSize, |s| fmu_state::size_c(s, state, size))
+pub unsafe fn serialized_fmu_state_size(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    with_slave(c, Call::SerializedFmuStateSize, |s| fmu_state::size_c(s, state, size))
 }
 
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
-    with_slave::<M>(c, Call::SerializeFmuState, |s| fmu_state::serialize_c(s, state, bytes, size))
+pub unsafe fn serialize_fmu_state(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+    with_slave(c, Call::SerializeFmuState, |s| fmu_state::serialize_c(s, state, bytes, size))
 }
 
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
-    with_slave::<M>(c, Call::DeSerializeFmuState, |s| fmu_state::deserialize_c(s, bytes, size, state))
+pub unsafe fn deserialize_fmu_state(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_slave(c, Call::DeSerializeFmuState, |s| fmu_state::deserialize_c(s, bytes, size, state))
 }
 
-pub unsafe fn get_directional_derivative<M: Model>(
+pub unsafe fn get_directional_derivative(
     c: fmi2Component,
     unknowns: *const fmi2ValueReference,
     n_unknowns: usize,
@@ -475,7 +481,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
     let call = Call::GetDirectionalDerivative;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         s.check_call(call)?;
         let unknowns = slice(s, call, "vUnknown_ref", unknowns, n_unknowns)?;
         let knowns = slice(s, call, "vKnown_ref", knowns, n_knowns)?;
@@ -485,7 +491,7 @@ pub unsafe fn get_directional_derivative<M: Model>(
     })
 }
 
-pub unsafe fn set_real_input_derivatives<M: Model>(
+pub unsafe fn set_real_input_derivatives(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
@@ -493,7 +499,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     let call = Call::SetRealInputDerivatives;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let order = slice(s, call, "order", order, n)?;
         let value = slice(s, call, "value", value, n)?;
@@ -501,7 +507,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     })
 }
 
-pub unsafe fn get_real_output_derivatives<M: Model>(
+pub unsafe fn get_real_output_derivatives(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
@@ -509,7 +515,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let call = Call::GetRealOutputDerivatives;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let vr = slice(s, call, "vr", vr, n)?;
         let order = slice(s, call, "order", order, n)?;
         let value = slice_mut(s, call, "value", value, n)?;
@@ -517,19 +523,19 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     })
 }
 
-pub unsafe fn do_step<M: Model>(c: fmi2Component, point: fmi2Real, step: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
-    with_slave::<M>(c, Call::DoStep, |s| s.do_step(point, step))
+pub unsafe fn do_step(c: fmi2Component, point: fmi2Real, step: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
+    with_slave(c, Call::DoStep, |s| s.do_step(point, step))
 }
 
-pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::CancelStep, |s| {
+pub unsafe fn cancel_step(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::CancelStep, |s| {
         s.check_call(Call::CancelStep)?;
         Err(s.unsupported(Call::CancelStep, "asynchronous steps are never started"))
     })
 }
 
 /// Writes through an output pointer, or rejects a NULL one.
-unsafe fn put<T>(s: &mut Slave<impl Model>, call: Call, what: &str, ptr: *mut T, value: T) -> FmiResult {
+unsafe fn put<T>(s: &mut Instance, call: Call, what: &str, ptr: *mut T, value: T) -> FmiResult {
     if ptr.is_null() {
         return Err(s.reject(call, format!("{what} is NULL")));
     }
@@ -548,13 +554,13 @@ fn kind_name(kind: fmi2StatusKind) -> String {
     }
 }
 
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
-    with_slave::<M>(c, Call::GetStatus, |s| Err(s.status_not_available(Call::GetStatus, &kind_name(kind))))
+pub unsafe fn get_status(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
+    with_slave(c, Call::GetStatus, |s| Err(s.status_not_available(Call::GetStatus, &kind_name(kind))))
 }
 
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real_status(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     let call = Call::GetRealStatus;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         if kind != fmi2LastSuccessfulTime {
             return Err(s.status_not_available(call, &format!("{} as a Real", kind_name(kind))));
         }
@@ -563,14 +569,14 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, 
     })
 }
 
-pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer_status(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
     let call = Call::GetIntegerStatus;
-    with_slave::<M>(c, call, |s| Err(s.status_not_available(call, &format!("{} as an Integer", kind_name(kind)))))
+    with_slave(c, call, |s| Err(s.status_not_available(call, &format!("{} as an Integer", kind_name(kind)))))
 }
 
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     let call = Call::GetBooleanStatus;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         if kind != fmi2Terminated {
             return Err(s.status_not_available(call, &format!("{} as a Boolean", kind_name(kind))));
         }
@@ -579,9 +585,9 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKin
     })
 }
 
-pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string_status(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
     let call = Call::GetStringStatus;
-    with_slave::<M>(c, call, |s| Err(s.status_not_available(call, &format!("{} as a String", kind_name(kind)))))
+    with_slave(c, call, |s| Err(s.status_not_available(call, &format!("{} as a String", kind_name(kind)))))
 }
 
 #[cfg(test)]

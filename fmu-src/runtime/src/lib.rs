@@ -45,7 +45,7 @@ pub mod variables;
 /// The linear algebra of the model contract (`DMatrix` in `Model::jacobian`), for generated models.
 pub use nalgebra;
 pub use ffi::Status;
-pub use model::{EventUpdate, Harmonic, LinearForm, Model};
+pub use model::{BoxedModel, EventUpdate, Factory, Harmonic, LinearForm, Model};
 pub use fmu_state::FmuState;
 pub use model_exchange::{EventInfo, IntegratorStepOutcome};
 pub use slave::{FmiError, FmiResult, Integrator, Slave};
@@ -69,7 +69,10 @@ macro_rules! export_fmi2 {
             use $crate::abi;
             use $crate::ffi::*;
 
-            type M = $model;
+            /// The model of a new instance, boxed for the runtime's C ABI.
+            fn factory(resources: Option<&std::path::Path>) -> Result<$crate::model::BoxedModel, String> {
+                <$model as $crate::Model>::instantiate(resources).map(|model| Box::new(model) as $crate::model::BoxedModel)
+            }
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -81,177 +84,177 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
-                abi::set_debug_logging::<M>(c, on, n, categories)
+                abi::set_debug_logging(c, on, n, categories)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(name: fmi2String, fmu_type: fmi2Type, guid: fmi2String, resources: fmi2String,
                 functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging_on: fmi2Boolean) -> fmi2Component {
-                abi::instantiate::<M>(name, fmu_type, guid, resources, functions, visible, logging_on)
+                abi::instantiate(factory, name, fmu_type, guid, resources, functions, visible, logging_on)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                abi::free_instance::<M>(c)
+                abi::free_instance(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, tolerance_defined: fmi2Boolean, tolerance: fmi2Real,
                 start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real) -> fmi2Status {
-                abi::setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
+                abi::setup_experiment(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                abi::enter_initialization_mode::<M>(c)
+                abi::enter_initialization_mode(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                abi::exit_initialization_mode::<M>(c)
+                abi::exit_initialization_mode(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                abi::terminate::<M>(c)
+                abi::terminate(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                abi::reset::<M>(c)
+                abi::reset(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
-                abi::get_real::<M>(c, vr, n, value)
+                abi::get_real(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
-                abi::get_integer::<M>(c, vr, n, value)
+                abi::get_integer(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
-                abi::get_boolean::<M>(c, vr, n, value)
+                abi::get_boolean(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
-                abi::get_string::<M>(c, vr, n, value)
+                abi::get_string(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
-                abi::set_real::<M>(c, vr, n, value)
+                abi::set_real(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
-                abi::set_integer::<M>(c, vr, n, value)
+                abi::set_integer(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
-                abi::set_boolean::<M>(c, vr, n, value)
+                abi::set_boolean(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
-                abi::set_string::<M>(c, vr, n, value)
+                abi::set_string(c, vr, n, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-                abi::get_fmu_state::<M>(c, state)
+                abi::get_fmu_state(c, state)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-                abi::set_fmu_state::<M>(c, state)
+                abi::set_fmu_state(c, state)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-                abi::free_fmu_state::<M>(c, state)
+                abi::free_fmu_state(c, state)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-                abi::serialized_fmu_state_size::<M>(c, state, size)
+                abi::serialized_fmu_state_size(c, state, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
-                abi::serialize_fmu_state::<M>(c, state, bytes, size)
+                abi::serialize_fmu_state(c, state, bytes, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
-                abi::deserialize_fmu_state::<M>(c, bytes, size, state)
+                abi::deserialize_fmu_state(c, bytes, size, state)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: fmi2Component, unknowns: *const fmi2ValueReference, n_unknowns: usize,
                 knowns: *const fmi2ValueReference, n_knowns: usize, dv_known: *const fmi2Real, dv_unknown: *mut fmi2Real) -> fmi2Status {
-                abi::get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, dv_known, dv_unknown)
+                abi::get_directional_derivative(c, unknowns, n_unknowns, knowns, n_knowns, dv_known, dv_unknown)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                 order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
-                abi::set_real_input_derivatives::<M>(c, vr, n, order, value)
+                abi::set_real_input_derivatives(c, vr, n, order, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, n: usize,
                 order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status {
-                abi::get_real_output_derivatives::<M>(c, vr, n, order, value)
+                abi::get_real_output_derivatives(c, vr, n, order, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, point: fmi2Real, step: fmi2Real, no_set_prior: fmi2Boolean) -> fmi2Status {
-                abi::do_step::<M>(c, point, step, no_set_prior)
+                abi::do_step(c, point, step, no_set_prior)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                abi::cancel_step::<M>(c)
+                abi::cancel_step(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-                abi::get_status::<M>(c, kind, value)
+                abi::get_status(c, kind, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-                abi::get_real_status::<M>(c, kind, value)
+                abi::get_real_status(c, kind, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
-                abi::get_integer_status::<M>(c, kind, value)
+                abi::get_integer_status(c, kind, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
-                abi::get_boolean_status::<M>(c, kind, value)
+                abi::get_boolean_status(c, kind, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
-                abi::get_string_status::<M>(c, kind, value)
+                abi::get_string_status(c, kind, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-                abi::enter_event_mode::<M>(c)
+                abi::enter_event_mode(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
-                abi::new_discrete_states::<M>(c, event_info)
+                abi::new_discrete_states(c, event_info)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-                abi::enter_continuous_time_mode::<M>(c)
+                abi::enter_continuous_time_mode(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: fmi2Component, no_set_prior: fmi2Boolean,
                 enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean) -> fmi2Status {
-                abi::completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate_simulation)
+                abi::completed_integrator_step(c, no_set_prior, enter_event_mode, terminate_simulation)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-                abi::set_time::<M>(c, time)
+                abi::set_time(c, time)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
-                abi::set_continuous_states::<M>(c, x, nx)
+                abi::set_continuous_states(c, x, nx)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
-                abi::get_derivatives::<M>(c, derivatives, nx)
+                abi::get_derivatives(c, derivatives, nx)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
-                abi::get_event_indicators::<M>(c, indicators, ni)
+                abi::get_event_indicators(c, indicators, ni)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
-                abi::get_continuous_states::<M>(c, x, nx)
+                abi::get_continuous_states(c, x, nx)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
-                abi::get_nominals_of_continuous_states::<M>(c, x_nominal, nx)
+                abi::get_nominals_of_continuous_states(c, x_nominal, nx)
             }
         }
     };

@@ -79,10 +79,16 @@ impl LinearForm {
 /// All methods are pure: they read the model's immutable data, the store and the state they
 /// are given. `Err(message)` rejects the current parameter or input values (or the resources)
 /// with a message for the host's log.
-pub trait Model: Sized + 'static {
+///
+/// The trait is object-safe: the C ABI runs every model as a [`BoxedModel`], so that the
+/// runtime's ABI, integrators and event handling are compiled once, in this crate, and not
+/// again for each model type in each FMU's crate.
+pub trait Model: 'static {
     /// Makes the model for one instance. `resources` is the FMU's unpacked `resources/` folder
     /// when the host passed a `file:` resource location.
-    fn instantiate(resources: Option<&Path>) -> Result<Self, String>;
+    fn instantiate(resources: Option<&Path>) -> Result<Self, String>
+    where
+        Self: Sized;
 
     /// The model's interface. Value references in it index the [`Store`].
     fn info(&self) -> &'static ModelInfo;
@@ -218,3 +224,73 @@ pub trait Model: Sized + 'static {
         Ok(EventUpdate::default())
     }
 }
+
+/// Any model, behind a pointer: what the C ABI ([`crate::abi`]) instantiates, so that one
+/// compiled copy of the runtime serves every model type. Each method forwards to the boxed
+/// model's own, defaults included.
+pub type BoxedModel = Box<dyn Model>;
+
+/// Makes the model of an instance from the FMU's resources folder, as [`Model::instantiate`]
+/// does: the one thing of a model's type the C ABI needs.
+pub type Factory = fn(Option<&Path>) -> Result<BoxedModel, String>;
+
+impl Model for BoxedModel {
+    /// A boxed model is made by its model type's [`Factory`]; this is never called by the runtime.
+    fn instantiate(_resources: Option<&Path>) -> Result<Self, String> {
+        Err("a boxed model is made by the factory of its model type".to_owned())
+    }
+    fn info(&self) -> &'static ModelInfo {
+        (**self).info()
+    }
+    fn check(&self, store: &Store) -> Result<(), String> {
+        (**self).check(store)
+    }
+    fn initial_state(&self, store: &Store, x: &mut [f64]) -> Result<(), String> {
+        (**self).initial_state(store, x)
+    }
+    fn derivatives(&self, store: &Store, t: f64, x: &[f64], dx: &mut [f64]) {
+        (**self).derivatives(store, t, x, dx)
+    }
+    fn calculate_values(&self, store: &mut Store, t: f64, x: &[f64]) {
+        (**self).calculate_values(store, t, x)
+    }
+    fn origin(&self, vr: u32) -> Option<&'static str> {
+        (**self).origin(vr)
+    }
+    fn check_assertions(&self, store: &Store, t: f64, warn: &mut dyn FnMut(&str)) -> Result<(), String> {
+        (**self).check_assertions(store, t, warn)
+    }
+    fn has_assertions(&self) -> bool {
+        (**self).has_assertions()
+    }
+    fn linear_form(&self, store: &Store, form: &mut LinearForm) -> bool {
+        (**self).linear_form(store, form)
+    }
+    fn jacobian(&self, store: &Store, t: f64, x: &[f64], jac: &mut DMatrix<f64>) -> bool {
+        (**self).jacobian(store, t, x, jac)
+    }
+    fn is_stiff(&self, store: &Store) -> bool {
+        (**self).is_stiff(store)
+    }
+    fn directional_derivative(&self, store: &Store, t: f64, x: &[f64], dx: &[f64], d_reals: &[f64], d_out: &mut [f64]) -> bool {
+        (**self).directional_derivative(store, t, x, dx, d_reals, d_out)
+    }
+    fn event_indicators(&self, store: &Store, t: f64, x: &[f64], z: &mut [f64]) {
+        (**self).event_indicators(store, t, x, z)
+    }
+    fn next_time_event(&self, store: &Store, t: f64) -> Option<f64> {
+        (**self).next_time_event(store, t)
+    }
+    fn initial_update(&self, store: &mut Store, t: f64, x: &mut [f64]) -> Result<(), String> {
+        (**self).initial_update(store, t, x)
+    }
+    fn has_discrete_states(&self) -> bool {
+        (**self).has_discrete_states()
+    }
+    fn event_update(&self, store: &mut Store, t: f64, x: &mut [f64]) -> Result<EventUpdate, String> {
+        (**self).event_update(store, t, x)
+    }
+}
+
+#[cfg(test)]
+mod tests;

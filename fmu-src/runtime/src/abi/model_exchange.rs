@@ -4,16 +4,15 @@
 
 use super::{slice, slice_mut, with_slave};
 use crate::ffi::*;
-use crate::model::Model;
 use crate::state_machine::Call;
 
-pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::EnterEventMode, |s| s.enter_event_mode())
+pub unsafe fn enter_event_mode(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::EnterEventMode, |s| s.enter_event_mode())
 }
 
-pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
+pub unsafe fn new_discrete_states(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
     let call = Call::NewDiscreteStates;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         if event_info.is_null() {
             return Err(s.reject(call, "fmi2EventInfo is NULL"));
         }
@@ -48,18 +47,18 @@ pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut f
     })
 }
 
-pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_slave::<M>(c, Call::EnterContinuousTimeMode, |s| s.enter_continuous_time_mode())
+pub unsafe fn enter_continuous_time_mode(c: fmi2Component) -> fmi2Status {
+    with_slave(c, Call::EnterContinuousTimeMode, |s| s.enter_continuous_time_mode())
 }
 
-pub unsafe fn completed_integrator_step<M: Model>(
+pub unsafe fn completed_integrator_step(
     c: fmi2Component,
     no_set_fmu_state_prior: fmi2Boolean,
     enter_event_mode: *mut fmi2Boolean,
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     let call = Call::CompletedIntegratorStep;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         if enter_event_mode.is_null() || terminate_simulation.is_null() {
             let which = if enter_event_mode.is_null() { "enterEventMode" } else { "terminateSimulation" };
             return Err(s.reject(call, format!("{which} is NULL")));
@@ -73,45 +72,45 @@ pub unsafe fn completed_integrator_step<M: Model>(
     })
 }
 
-pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    with_slave::<M>(c, Call::SetTime, |s| s.set_time(time))
+pub unsafe fn set_time(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with_slave(c, Call::SetTime, |s| s.set_time(time))
 }
 
-pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe fn set_continuous_states(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::SetContinuousStates;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let x = slice(s, call, "x", x, nx)?;
         s.set_continuous_states(x)
     })
 }
 
-pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe fn get_derivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::GetDerivatives;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let dx = slice_mut(s, call, "derivatives", derivatives, nx)?;
         s.get_derivatives(dx)
     })
 }
 
-pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+pub unsafe fn get_event_indicators(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
     let call = Call::GetEventIndicators;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let z = slice_mut(s, call, "eventIndicators", indicators, ni)?;
         s.get_event_indicators(z)
     })
 }
 
-pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe fn get_continuous_states(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::GetContinuousStates;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let x = slice_mut(s, call, "x", x, nx)?;
         s.get_continuous_states(x)
     })
 }
 
-pub unsafe fn get_nominals_of_continuous_states<M: Model>(c: fmi2Component, nominals: *mut fmi2Real, nx: usize) -> fmi2Status {
+pub unsafe fn get_nominals_of_continuous_states(c: fmi2Component, nominals: *mut fmi2Real, nx: usize) -> fmi2Status {
     let call = Call::GetNominalsOfContinuousStates;
-    with_slave::<M>(c, call, |s| {
+    with_slave(c, call, |s| {
         let nominals = slice_mut(s, call, "x_nominal", nominals, nx)?;
         s.get_nominals_of_continuous_states(nominals)
     })
