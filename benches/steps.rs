@@ -5,7 +5,9 @@
 //!   makes one 1 ms step and reads four outputs (y_d, phi, F_d, y1). `step_1ms_through_fmi_import`
 //!   steps with a constant `h = 1e-3`; `grid_step_1ms_through_fmi_import` as a master on a
 //!   nanosecond clock does (libcosim, `cosim`): `t_k = k·10⁶ ns / 10⁹`, `h = t_{k+1} − t_k`, an
-//!   `h` that differs from `1e-3` in its last bits in most steps.
+//!   `h` that differs from `1e-3` in its last bits in most steps; `cubic_step_1ms_through_fmi_import`
+//!   with a cubic support term (`c_d3 = 1e12 N/m³`), which the exact stepper cannot take, so
+//!   that every step integrates the model's right-hand side (Dormand–Prince).
 //! - `field_work_10s`: the three-FMU field-work system through `cosim` (Jacobi, 1 ms), 10 s
 //!   = 10 000 communication steps per iteration, recording seven variables.
 //!
@@ -40,6 +42,24 @@ fn tractor_engine_step(c: &mut Criterion) {
             grid.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
             grid.do_step(t, next - t).unwrap();
             grid.get_real(&outputs, &mut values).unwrap();
+            k += 1;
+            values[0]
+        })
+    });
+    // A cubic support term: no linear form, so each step is Dormand–Prince on the model's
+    // right-hand side, called through the C ABI's boxed model.
+    let mut cubic = fmu.instantiate("bench-cubic", false).expect("instantiating");
+    let c_d3 = fmu.variable("c_d3").expect("the cubic coefficient").value_reference;
+    cubic.set_real(&[c_d3], &[1e12]).expect("setting c_d3");
+    cubic.setup_experiment(None, 0.0, None).expect("fmi2SetupExperiment");
+    cubic.enter_initialization_mode().expect("fmi2EnterInitializationMode");
+    cubic.exit_initialization_mode().expect("fmi2ExitInitializationMode");
+    let mut k: u64 = 0;
+    group.bench_function("cubic_step_1ms_through_fmi_import", |b| {
+        b.iter(|| {
+            cubic.set_real(&inputs, &[200.0, 300e3, 3000.0, 5000.0]).unwrap();
+            cubic.do_step(k as f64 * h, h).unwrap();
+            cubic.get_real(&outputs, &mut values).unwrap();
             k += 1;
             values[0]
         })

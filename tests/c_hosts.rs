@@ -206,6 +206,31 @@ pub struct Scenario<'a> {
     pub y_d: u32,
 }
 
+/// One wine session at a time: the first creates the prefix.
+static WINE: Mutex<()> = Mutex::new(());
+
+/// `wine`, with the test's own prefix (in the target folder) and no debug output.
+fn wine() -> Command {
+    let mut command = Command::new("wine");
+    command
+        .env("WINEPREFIX", fmu_build::target_dir().join("fmu-tests/wine-prefix"))
+        .env("WINEDEBUG", "-all")
+        // No Mono or Gecko installer dialogs while the prefix is created.
+        .env("WINEDLLOVERRIDES", "mscoree=;mshtml=");
+    command
+}
+
+/// Creates the wine prefix on a thread of its own (`wineboot --init`, several seconds on a new
+/// prefix, most of them waiting), so that it is ready when the first Windows host runs: call it
+/// before a long build. A host run waits for it; should it fail, that run fails with wine's
+/// own message.
+pub fn prepare_wine() {
+    std::thread::spawn(|| {
+        let _one = WINE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let _ = wine().args(["wineboot", "--init"]).output();
+    });
+}
+
 /// Runs `host` (from [`compiled_host`] for `platform`) on `library` and panics unless it
 /// succeeds and prints the amplitude.
 pub fn run_host(host: &Path, platform: Platform, library: &Path, scenario: &Scenario) -> HostRun {
@@ -222,21 +247,8 @@ pub fn run_host(host: &Path, platform: Platform, library: &Path, scenario: &Scen
     let output = match platform {
         Platform::Linux64 => Command::new(host).arg(library).args(&args).output(),
         Platform::Win64 => {
-            // One wine session at a time: the first creates the prefix.
-            static WINE: Mutex<()> = Mutex::new(());
             let _one = WINE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-            Command::new("wine")
-                .arg(host)
-                .arg(wine_path(library))
-                .args(&args)
-                .env(
-                    "WINEPREFIX",
-                    fmu_build::target_dir().join("fmu-tests/wine-prefix"),
-                )
-                .env("WINEDEBUG", "-all")
-                // No Mono or Gecko installer dialogs while the prefix is created.
-                .env("WINEDLLOVERRIDES", "mscoree=;mshtml=")
-                .output()
+            wine().arg(host).arg(wine_path(library)).args(&args).output()
         }
     }
     .unwrap_or_else(|e| panic!("cannot run {}: {e}", host.display()));

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fmu_build::{Options, Platform};
-use fmu_tests::c_hosts::{compiled_host, run_host, windows_tools, Scenario};
+use fmu_tests::c_hosts::{compiled_host, prepare_wine, run_host, windows_tools, Scenario};
 
 /// The paper's steady-state amplitude of `y_d` at 200 rad/s with the default parameters, m.
 const EXPECTED_AMPLITUDE: f64 = 0.5500e-3;
@@ -198,6 +198,7 @@ fn run_on_both(fmu: &Path, model_identifier: &str, scenario: &Scenario, agreemen
 #[test]
 fn windows_binaries_run_in_a_windows_host_as_the_linux_ones_do() {
     windows_tools();
+    prepare_wine();
     a_moc_fmu_gets_a_windows_binary_the_same_way();
     tractor_engine_fmu_with_a_windows_binary_runs_in_a_windows_host_as_on_linux();
 }

@@ -1,21 +1,35 @@
 //! A plain loop of TractorEngine's set + step + get through `fmi-import`, for profilers
-//! (`perf record`): the iteration of `tractor_engine/*step_1ms_through_fmi_import` in
-//! benches/steps.rs without criterion's statistics around it.
+//! (`perf record`, `valgrind --tool=callgrind`): the iteration of
+//! `tractor_engine/*step_1ms_through_fmi_import` in benches/steps.rs without criterion's
+//! statistics around it. `cubic` steps with a cubic support term (`c_d3 = 1e12`), integrated by
+//! Dormand–Prince instead of the exact stepper.
 //!
-//! Run: `cargo run --release -p profiling --example hot_loop -- [constant|grid] [iterations]`;
+//! Run: `cargo run --release -p profiling --example hot_loop -- [constant|grid|cubic] [iterations]`;
 //! prints the mean time per iteration (a rough figure; the benchmark is the measurement).
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let grid = match args.next().as_deref() {
-        None | Some("constant") => false,
-        Some("grid") => true,
-        Some(other) => panic!("unknown mode {other:?}: constant or grid"),
+    let mode = args.next().unwrap_or_else(|| "constant".to_owned());
+    let (grid, cubic) = match mode.as_str() {
+        "constant" => (false, false),
+        "grid" => (true, false),
+        "cubic" => (false, true),
+        other => panic!("unknown mode {other:?}: constant, grid or cubic"),
     };
     let iterations: u64 = args.next().map_or(10_000_000, |n| n.parse().expect("a number of iterations"));
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
     let (inputs, outputs) = benchmarks::tractor_references(&fmu);
-    let mut instance = benchmarks::stepping_instance(&fmu, "hot-loop");
+    let mut instance = if cubic {
+        let mut instance = fmu.instantiate("hot-loop", false).unwrap();
+        let c_d3 = fmu.variable("c_d3").unwrap().value_reference;
+        instance.set_real(&[c_d3], &[1e12]).unwrap();
+        instance.setup_experiment(None, 0.0, None).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        instance.exit_initialization_mode().unwrap();
+        instance
+    } else {
+        benchmarks::stepping_instance(&fmu, "hot-loop")
+    };
     let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
     let mut values = [0.0; 4];
     let mut sum = 0.0;
@@ -31,5 +45,5 @@ fn main() {
     }
     let elapsed = start.elapsed();
     println!("{} iterations ({}), {:.1} ns per iteration (checksum {sum:e})",
-        iterations, if grid { "grid h" } else { "constant h" }, elapsed.as_nanos() as f64 / iterations as f64);
+        iterations, mode, elapsed.as_nanos() as f64 / iterations as f64);
 }

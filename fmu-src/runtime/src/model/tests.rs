@@ -162,7 +162,7 @@ fn answers(model: &dyn Model) -> Vec<String> {
 fn a_boxed_model_answers_every_method_as_its_model_does() {
     let direct = Marked::default();
     let expected = answers(&direct);
-    let boxed: BoxedModel = Box::new(Marked::default());
+    let boxed: BoxedModel = Box::<Marked>::default();
     // Through `Model for BoxedModel`, as the runtime calls it.
     assert_eq!(answers(&boxed), expected);
 
