@@ -4,10 +4,11 @@
 //! [`export_fmi2!`](crate::export_fmi2) expands, in a model's `cdylib`, to one
 //! `#[no_mangle] extern "C"` function per FMI 2.0 common, co-simulation and model-exchange
 //! function, each calling the function of the same name here; `fmi2Instantiate` passes the
-//! model type's [`Factory`]. The model's equations are reached through the box's vtable. These functions own the C side of every call:
-//! the component pointer is checked against the registry of live instances (so a NULL, freed or
-//! foreign pointer gets `fmi2Error` instead of undefined behaviour), NULL arrays and strings are
-//! rejected, and the body runs under `catch_unwind`, so no panic ever crosses into the host.
+//! model type's [`Factory`], and the model's equations are reached through the box's vtable.
+//! These functions own the C side of every call: the component pointer is checked against the
+//! registry of live instances (so a NULL, freed or foreign pointer gets `fmi2Error` instead of
+//! undefined behaviour), NULL arrays and strings are rejected, and the body runs under
+//! `catch_unwind`, so no panic ever crosses into the host.
 //!
 //! An `fmi2Component` is the address of the instance's slot in `registry`, not of the
 //! instance: the check reads one slot of a static table with one atomic load and takes no lock,
