@@ -26,6 +26,7 @@ const DESCRIPTION: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="2" dependencies=""/><Unknown index="5" dependencies="3"/><Unknown index="6" dependencies="4"/><Unknown index="7" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="2" dependencies=""/><Unknown index="5" dependencies="3"/><Unknown index="6" dependencies="4"/><Unknown index="7" dependencies=""/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
 "#;
