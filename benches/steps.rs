@@ -48,12 +48,7 @@ fn tractor_engine_step(c: &mut Criterion) {
     });
     // A cubic support term: no linear form, so each step is Dormand–Prince on the model's
     // right-hand side, called through the C ABI's boxed model.
-    let mut cubic = fmu.instantiate("bench-cubic", false).expect("instantiating");
-    let c_d3 = fmu.variable("c_d3").expect("the cubic coefficient").value_reference;
-    cubic.set_real(&[c_d3], &[1e12]).expect("setting c_d3");
-    cubic.setup_experiment(None, 0.0, None).expect("fmi2SetupExperiment");
-    cubic.enter_initialization_mode().expect("fmi2EnterInitializationMode");
-    cubic.exit_initialization_mode().expect("fmi2ExitInitializationMode");
+    let mut cubic = benchmarks::stepping_instance_with(&fmu, "bench-cubic", &[("c_d3", 1e12)]);
     let mut k: u64 = 0;
     group.bench_function("cubic_step_1ms_through_fmi_import", |b| {
         b.iter(|| {

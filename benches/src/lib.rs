@@ -16,7 +16,17 @@ pub fn tractor_references(fmu: &fmi_import::Fmu) -> ([u32; 4], [u32; 4]) {
 
 /// An instance of `fmu` initialized at t = 0 with its start values, ready to step.
 pub fn stepping_instance(fmu: &fmi_import::Fmu, name: &str) -> fmi_import::Instance {
+    stepping_instance_with(fmu, name, &[])
+}
+
+/// [`stepping_instance`] with the Real parameters `parameters` (name, value) set before
+/// initialization.
+pub fn stepping_instance_with(fmu: &fmi_import::Fmu, name: &str, parameters: &[(&str, f64)]) -> fmi_import::Instance {
     let mut instance = fmu.instantiate(name, false).expect("instantiating");
+    for &(parameter, value) in parameters {
+        let vr = fmu.variable(parameter).unwrap_or_else(|e| panic!("{parameter}: {e}")).value_reference;
+        instance.set_real(&[vr], &[value]).unwrap_or_else(|e| panic!("setting {parameter}: {e}"));
+    }
     instance.setup_experiment(None, 0.0, None).expect("fmi2SetupExperiment");
     instance.enter_initialization_mode().expect("fmi2EnterInitializationMode");
     instance.exit_initialization_mode().expect("fmi2ExitInitializationMode");

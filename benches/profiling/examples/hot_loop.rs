@@ -19,17 +19,8 @@ fn main() {
     let iterations: u64 = args.next().map_or(10_000_000, |n| n.parse().expect("a number of iterations"));
     let fmu = fmi_import::Fmu::open(benchmarks::tractor_fmu()).unwrap();
     let (inputs, outputs) = benchmarks::tractor_references(&fmu);
-    let mut instance = if cubic {
-        let mut instance = fmu.instantiate("hot-loop", false).unwrap();
-        let c_d3 = fmu.variable("c_d3").unwrap().value_reference;
-        instance.set_real(&[c_d3], &[1e12]).unwrap();
-        instance.setup_experiment(None, 0.0, None).unwrap();
-        instance.enter_initialization_mode().unwrap();
-        instance.exit_initialization_mode().unwrap();
-        instance
-    } else {
-        benchmarks::stepping_instance(&fmu, "hot-loop")
-    };
+    let parameters: &[(&str, f64)] = if cubic { &[("c_d3", 1e12)] } else { &[] };
+    let mut instance = benchmarks::stepping_instance_with(&fmu, "hot-loop", parameters);
     let clock = |k: u64| (k * 1_000_000) as f64 / 1e9;
     let mut values = [0.0; 4];
     let mut sum = 0.0;
