@@ -152,8 +152,9 @@ fn check_dll(dll: &Path) {
 }
 
 /// Runs the C host's scenario on both binaries of an unpacked FMU and checks the Windows run
-/// against the paper's amplitude and, to `agreement` relative, the Linux run.
-fn run_on_both(fmu: &Path, model_identifier: &str, scenario: &Scenario, agreement: f64) {
+/// against the paper's amplitude and, to `agreement` relative, the Linux run; `label` names the
+/// FMU in the printed amplitudes.
+fn run_on_both(label: &str, fmu: &Path, model_identifier: &str, scenario: &Scenario, agreement: f64) {
     let linux = run_host(
         compiled_host(Platform::Linux64),
         Platform::Linux64,
@@ -188,7 +189,7 @@ fn run_on_both(fmu: &Path, model_identifier: &str, scenario: &Scenario, agreemen
         windows.amplitude,
         linux.amplitude
     );
-    eprintln!("{model_identifier}: amplitude linux64 {:.17e} m, win64 {:.17e} m ({off_linux:.1e} relative)", linux.amplitude, windows.amplitude);
+    eprintln!("{label}: amplitude linux64 {:.17e} m, win64 {:.17e} m ({off_linux:.1e} relative)", linux.amplitude, windows.amplitude);
 }
 
 /// One test for both FMUs: the first Windows build compiles the standard library (and
@@ -236,7 +237,7 @@ fn tractor_engine_fmu_with_a_windows_binary_runs_in_a_windows_host_as_on_linux()
     };
     // The solution is a matrix exponential applied step by step: the two binaries differ only in
     // the last bits of the C library's sin and cos (measured: 7.9e-16).
-    run_on_both(&fmu, "TractorEngine", &scenario, 1e-12);
+    run_on_both("fmu-build TractorEngine.fmu", &fmu, "TractorEngine", &scenario, 1e-12);
     let _ = std::fs::remove_dir_all(&fmu);
 }
 
@@ -283,6 +284,6 @@ fn a_moc_fmu_gets_a_windows_binary_the_same_way() {
     // The compiled model is integrated with error control at the runtime's default tolerance
     // (1e-8; the host sets none): last-bit differences of sin and cos move its step sizes a
     // little, and the result by far less than the tolerance (measured: 2.5e-11).
-    run_on_both(&fmu, identifier, &scenario, 1e-9);
+    run_on_both("moc examples/TractorEngine.mo", &fmu, identifier, &scenario, 1e-9);
     let _ = std::fs::remove_dir_all(&fmu);
 }
