@@ -195,7 +195,7 @@ impl<'a> Flattener<'a> {
                     c_ty.boolean("the condition of a while-loop", condition.span)?;
                     let go = and(run.reached(guard), run.now(&c_expr));
                     match go.constant() {
-                        Some(x) if x == 0.0 => break,
+                        Some(0.0) => break,
                         Some(_) => self.statements(body, guard, prefix, scope, run)?,
                         None => return Err(Diagnostic::unsupported("a while-loop in a model's algorithm whose condition is not known at compile time", condition.span)),
                     }
