@@ -68,6 +68,8 @@ pub fn build(info: &Interface, source: &str, out_dir: &Path, cache: &Cache, plat
     // Every toolchain first, so that a missing one fails before anything is compiled.
     let toolchains = platforms.iter().map(|&p| Toolchain::find(p)).collect::<Result<Vec<_>, _>>()?;
     let (runtime, fresh) = cache.runtime()?;
+    // Held until the FMU is written: the crate folder and its library are this build's.
+    let _crate_lock = cache.lock_crate(&info.model_identifier)?;
     let crate_dir = cache.crate_dir(&info.model_identifier);
     std::fs::create_dir_all(&crate_dir).map_err(io(&crate_dir))?;
     let package = format!("moc-{}", info.model_identifier.to_lowercase().replace('_', "-"));

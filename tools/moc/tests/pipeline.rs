@@ -186,3 +186,30 @@ end Checks;
     assert_eq!(flat.variables.iter().filter(|v| v.name == "x").count(), 1);
     assert!(flat.index_of("y").is_some());
 }
+
+#[test]
+fn builds_of_different_models_with_one_model_identifier_at_once_each_package_their_own() {
+    // Builds share the cache's crate folder of a modelIdentifier: each must write, compile and
+    // package its own source while no other build of that identifier touches the folder.
+    let builds: Vec<_> = (1..=4)
+        .map(|k| {
+            std::thread::spawn(move || {
+                let text = format!("model SharedIdentifier\n  output Real y = {k}.0 * time;\nend SharedIdentifier;\n");
+                let file = moc::syntax::SourceFile::new("SharedIdentifier.mo", text);
+                let out = tempfile::tempdir().unwrap();
+                let fmu_file = moc::build_fmu(&file, None, out.path()).unwrap_or_else(|e| panic!("build {k}: {e}"));
+                let fmu = fmi_import::Fmu::open(&fmu_file).unwrap();
+                let mut instance = fmu.instantiate("shared", false).unwrap_or_else(|e| panic!("build {k}: {e}"));
+                instance.setup_experiment(None, 0.0, None).unwrap();
+                instance.enter_initialization_mode().unwrap();
+                instance.exit_initialization_mode().unwrap();
+                instance.do_step(0.0, 0.5).unwrap();
+                (k, instance.get_real_by_name("y").unwrap())
+            })
+        })
+        .collect();
+    for build in builds {
+        let (k, y) = build.join().unwrap();
+        assert_eq!(y, k as f64 * 0.5, "build {k} packaged another build's binary");
+    }
+}

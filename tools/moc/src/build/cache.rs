@@ -8,6 +8,7 @@
 //! <cache>/<version>/runtime/fmi2-sys/…     the embedded crates
 //! <cache>/<version>/runtime/fmu-src/runtime/…
 //! <cache>/<version>/models/<modelIdentifier>/   a generated crate (Cargo.toml, lib.rs, Cargo.lock)
+//! <cache>/<version>/models/<modelIdentifier>.lock   held by the build using that crate
 //! ```
 //!
 //! `<version>` is a hash of everything embedded, so a moc with other runtime sources writes
@@ -102,6 +103,22 @@ impl Cache {
         self.root.join(version()).join("models").join(model_identifier)
     }
 
+    /// Exclusive use of the generated crate of `model_identifier` for as long as the returned
+    /// file stays open: a lock on `models/<modelIdentifier>.lock`, beside the crate's folder.
+    /// Two builds of different models with the same identifier (two moc processes, or threads
+    /// of one) would otherwise write, compile and package each other's source; the second waits
+    /// here until the first has packaged its FMU.
+    pub fn lock_crate(&self, model_identifier: &str) -> Result<std::fs::File, BuildError> {
+        let crate_dir = self.crate_dir(model_identifier);
+        let models = crate_dir.parent().expect("a crate folder is in the models folder");
+        std::fs::create_dir_all(models).map_err(|source| BuildError::Io { path: models.to_owned(), source })?;
+        let path = models.join(format!("{model_identifier}.lock"));
+        let io = |source| BuildError::Io { path: path.clone(), source };
+        let file = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&path).map_err(io)?;
+        file.lock().map_err(io)?;
+        Ok(file)
+    }
+
     /// The folder of the embedded crates of this moc, written out if it is not yet there;
     /// and whether it was written now (the runtime is then still to be compiled).
     pub fn runtime(&self) -> Result<(PathBuf, bool), BuildError> {
@@ -112,7 +129,10 @@ impl Cache {
         }
         // Written beside and renamed, so that a folder that is there is complete, also when
         // two moc processes start at once.
-        let partial = self.root.join(format!(".runtime-{}.partial-{}", version(), std::process::id()));
+        // One partial folder per writer, also for threads of one process.
+        static WRITERS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let writer = WRITERS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let partial = self.root.join(format!(".runtime-{}.partial-{}-{writer}", version(), std::process::id()));
         let io = |path: &Path| {
             let path = path.to_owned();
             move |source| BuildError::Io { path, source }
