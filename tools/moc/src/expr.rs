@@ -102,6 +102,12 @@ impl Builtin {
         }
     }
 
+    /// Whether the function of Integer arguments is an Integer (abs, sign, min, max, mod, rem,
+    /// div); the others are Real.
+    pub fn integer_valued(self) -> bool {
+        matches!(self, Builtin::Abs | Builtin::Sign | Builtin::Min | Builtin::Max | Builtin::Mod | Builtin::Rem | Builtin::Div)
+    }
+
     /// Where the function is defined for arguments `(a, b)`, when it is not everywhere: the
     /// domain as text, and whether the arguments are in it. `None` for arguments in the domain.
     /// (`mod`, `rem`, `div` by zero are undefined too: Modelica 3.5, 3.7.2.)

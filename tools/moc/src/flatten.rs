@@ -1400,6 +1400,27 @@ impl<'a> Flattener<'a> {
 }
 
 /// Functions whose use is outside the subset.
+/// Built-in function `b` (the call `e`) of the scalar arguments `args`, flattened to `values`:
+/// Integer for the [`Builtin::integer_valued`] functions of Integers, Real otherwise; constant
+/// arguments outside the function's domain are an error now, not a NaN at run time.
+fn builtin_of_scalars(b: Builtin, e: &ast::Expr, args: &[ast::Expr], values: Vec<(Expr, Ty)>) -> Result<(Expr, Ty), Diagnostic> {
+    let mut all_integer = true;
+    for ((_, t), a) in values.iter().zip(args) {
+        all_integer &= t.numeric(&format!("an argument of {}()", b.name()), a.span)? == Ty::Integer;
+    }
+    let ty = if all_integer && b.integer_valued() { Ty::Integer } else { Ty::Real };
+    let values: Vec<Expr> = values.into_iter().map(|(x, _)| x).collect();
+    let constants: Option<Vec<f64>> = values.iter().map(Expr::constant).collect();
+    if let Some(v) = constants {
+        let (x, y) = (v[0], v.get(1).copied().unwrap_or(0.0));
+        if let Some(domain) = b.outside_domain(x, y) {
+            let shown = v.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ");
+            return Err(err(format!("{}({shown}) is undefined: the function is defined for {domain} (Modelica specification, section 3.7)", b.name()), e.span));
+        }
+    }
+    Ok((Expr::call(b, values), ty))
+}
+
 const UNSUPPORTED_CALLS: &[&str] = &[
     "reinit", "assert", "terminate", "delay", "cardinality",
     "homotopy", "semiLinear", "inStream", "actualStream", "spatialDistribution", "getInstanceName",
@@ -1907,26 +1928,10 @@ impl<'a> Flattener<'a> {
                 return Err(err(format!("{fname}() takes {} argument(s), not {}", b.arity(), args.len()), e.span));
             }
             let mut values = Vec::with_capacity(args.len());
-            let mut all_integer = true;
             for a in args {
-                let (x, t) = self.typed(a, names, scope)?;
-                all_integer &= t.numeric(&format!("an argument of {fname}()"), a.span)? == Ty::Integer;
-                values.push(x);
+                values.push(self.typed(a, names, scope)?);
             }
-            // abs, sign, min, max, mod, rem, div of Integers are Integers; the rest is Real.
-            let integer_valued = matches!(b, Builtin::Abs | Builtin::Sign | Builtin::Min | Builtin::Max | Builtin::Mod | Builtin::Rem | Builtin::Div);
-            let ty = if all_integer && integer_valued { Ty::Integer } else { Ty::Real };
-            // A constant argument outside the function's domain is an error now, not a NaN at
-            // run time.
-            let constants: Option<Vec<f64>> = values.iter().map(Expr::constant).collect();
-            if let Some(v) = constants {
-                let (x, y) = (v[0], v.get(1).copied().unwrap_or(0.0));
-                if let Some(domain) = b.outside_domain(x, y) {
-                    let shown = v.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ");
-                    return Err(err(format!("{fname}({shown}) is undefined: the function is defined for {domain} (Modelica specification, section 3.7)"), e.span));
-                }
-            }
-            return Ok((Expr::call(b, values), ty));
+            return builtin_of_scalars(b, e, args, values);
         }
         let class = self
             .lookup

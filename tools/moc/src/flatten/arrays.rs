@@ -913,11 +913,16 @@ impl<'a> Flattener<'a> {
                 for a in args {
                     values.push(self.value(a, names, scope)?);
                 }
-                let Some(array) = values.iter().find(|v| !v.is_scalar()).cloned() else { return Ok(None) };
+                let Some(array) = values.iter().find(|v| !v.is_scalar()).cloned() else {
+                    // Scalars: the arguments are flattened already (flattening them again in
+                    // the scalar call would double the work at each level of nesting).
+                    let scalars = values.into_iter().zip(args).map(|(v, a)| v.into_scalar(a.span)).collect::<Result<Vec<_>, _>>()?;
+                    let (x, ty) = super::builtin_of_scalars(b, e, args, scalars)?;
+                    return Ok(Some(Value::scalar(x, ty)));
+                };
                 if values.iter().any(|v| !v.is_scalar() && v.shape != array.shape) {
                     return Err(err(format!("the array arguments of {fname}() have different sizes"), span));
                 }
-                let integer_valued = matches!(b, Builtin::Abs | Builtin::Sign | Builtin::Min | Builtin::Max | Builtin::Mod | Builtin::Rem | Builtin::Div);
                 let mut all_integer = true;
                 for (v, a) in values.iter().zip(args) {
                     all_integer &= v.ty.numeric(&format!("an argument of {fname}()"), a.span)? == Ty::Integer;
@@ -925,7 +930,7 @@ impl<'a> Flattener<'a> {
                 let elements = (0..array.elements.len())
                     .map(|k| Expr::call(b, values.iter().map(|v| v.elements[if v.is_scalar() { 0 } else { k }].clone()).collect()))
                     .collect();
-                let ty = if all_integer && integer_valued { Ty::Integer } else { Ty::Real };
+                let ty = if all_integer && b.integer_valued() { Ty::Integer } else { Ty::Real };
                 Value { shape: array.shape, elements, ty }
             }
         };
