@@ -115,8 +115,12 @@ impl Cache {
         let path = models.join(format!("{model_identifier}.lock"));
         let io = |source| BuildError::Io { path: path.clone(), source };
         let file = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&path).map_err(io)?;
-        file.lock().map_err(io)?;
-        Ok(file)
+        match file.lock() {
+            // A file system without locks: builds of one identifier must then not overlap.
+            Err(e) if e.kind() == std::io::ErrorKind::Unsupported => Ok(file),
+            Err(e) => Err(io(e)),
+            Ok(()) => Ok(file),
+        }
     }
 
     /// The folder of the embedded crates of this moc, written out if it is not yet there;
